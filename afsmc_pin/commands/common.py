@@ -1,0 +1,74 @@
+"""Arguments and printing shared by several sub-commands."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+from typing import Any
+
+from tqdm import tqdm
+
+
+def add_config_arguments(parser: argparse.ArgumentParser) -> None:
+    """CONFIG positional (default: the paper's nominal experiment) and ``--set``."""
+    parser.add_argument(
+        "config",
+        nargs="?",
+        default=None,
+        help="experiment YAML file (default: configs/paper/nominal.yaml)",
+    )
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a config value, e.g. --set controller.K_P0=150 (repeatable)",
+    )
+
+
+def progress_bar(
+    duration: float, label: str, enabled: bool
+) -> tuple[Callable[[float], None] | None, Any]:
+    """A tqdm bar over simulated time, or (None, None) when disabled."""
+    if not enabled:
+        return None, None
+    bar = tqdm(
+        total=duration,
+        desc=label,
+        unit="s",
+        file=sys.stderr,
+        leave=False,
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} s sim [{elapsed}]",
+    )
+
+    def update(t: float) -> None:
+        bar.update(t - bar.n)
+
+    return update, bar
+
+
+def format_metrics(metrics: dict[str, Any]) -> str:
+    """Metrics as aligned ``key: value`` lines."""
+    width = max(len(key) for key in metrics)
+    lines = []
+    for key, value in metrics.items():
+        if isinstance(value, float):
+            text = f"{value:.6g}"
+        elif isinstance(value, list):
+            text = (
+                "["
+                + ", ".join(
+                    f"{item:.6g}" if isinstance(item, float) else str(item) for item in value
+                )
+                + "]"
+            )
+        elif isinstance(value, dict):
+            text = ", ".join(
+                f"{k}: {v:.6g}" if isinstance(v, float) else f"{k}: {v}" for k, v in value.items()
+            )
+        else:
+            text = str(value)
+        lines.append(f"  {key.ljust(width)}  {text}")
+    return "\n".join(lines)

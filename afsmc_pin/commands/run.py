@@ -1,0 +1,66 @@
+"""``afsmc-pin run``: one experiment, results written to a directory."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from afsmc_pin.commands.common import add_config_arguments, format_metrics, progress_bar
+from afsmc_pin.experiments.config import load_config
+from afsmc_pin.experiments.build import build_experiment
+from afsmc_pin.experiments.run import simulate_experiment
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``run``."""
+    parser = subparsers.add_parser(
+        "run",
+        help="run one experiment (default: the paper's nominal case)",
+        description="Run one experiment and write log.npz, metrics.json, config.yaml and "
+        "PNG plots into the output directory. Exit code 0 if the run completed, 1 if it "
+        "diverged or stopped on contact loss, 2 for bad input.",
+    )
+    add_config_arguments(parser)
+    parser.add_argument(
+        "--out", type=Path, default=None, help="output directory (default: runs/NAME)"
+    )
+    parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    return parser
+
+
+def main(args: argparse.Namespace) -> int:
+    """Run the experiment and print its metrics."""
+    config, base_dir = load_config(args.config, args.overrides)
+    experiment = build_experiment(config, base_dir)
+    out_dir = args.out if args.out is not None else Path("runs") / config.name
+    print(
+        f"running '{config.name}': controller {config.controller.get('type')}, "
+        f"{config.simulation.duration:g} s simulated, step {config.simulation.step:g} s"
+    )
+    progress, bar = progress_bar(config.simulation.duration, config.name, not args.quiet)
+    try:
+        result = simulate_experiment(
+            experiment, out_dir, plots=not args.no_plots, progress=progress
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    print(format_metrics(result.metrics))
+    print(
+        f"results in {out_dir}/ (log.npz, metrics.json, config.yaml"
+        f"{', plots' if not args.no_plots else ''})"
+    )
+    if result.meta["contact_loss_time"] is not None:
+        print(
+            f"warning: contact lost at t = {result.meta['contact_loss_time']:.4f} s",
+            file=sys.stderr,
+        )
+    if result.status != "completed":
+        print(
+            f"afsmc-pin: {result.message} (log so far kept in {out_dir}/log.npz)", file=sys.stderr
+        )
+        return 1
+    return 0

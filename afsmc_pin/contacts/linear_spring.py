@@ -1,0 +1,50 @@
+"""Linear spring environment, eq. (3): F̄ = K̄ (x − x_e) along the surface normal."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.contacts.contact_model import CONTACT_MODELS, ContactForce, ContactModel
+from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.validation import StrictModel
+
+
+@CONTACT_MODELS.register("linear_spring")
+class LinearSpring(ContactModel):
+    """Frictionless spring along the outward normal n̂: F̄ = k δ (−n̂), δ the penetration.
+
+    Parameters
+    ----------
+    surface : environment geometry; x_e of eq. (3) is the surface point.
+    stiffness : k [N/m].
+    unilateral : if True (default), the surface only pushes: F̄ = 0 for δ ≤ 0. If False the
+        spring also pulls (the paper's eq. 3 taken literally, permanent contact).
+    """
+
+    class Params(StrictModel):
+        """Linear spring parameters."""
+
+        stiffness: float = pydantic.Field(gt=0, description="k [N/m]")
+        unilateral: bool = pydantic.Field(True, description="push only, no pull")
+
+    def __init__(self, surface: Surface, stiffness: float, unilateral: bool = True) -> None:
+        super().__init__(surface)
+        self.stiffness = float(stiffness)
+        self.unilateral = bool(unilateral)
+
+    @classmethod
+    def from_params(cls, params: Params, **context: Any) -> LinearSpring:
+        """Build from validated parameters; ``context['surface']`` is the geometry."""
+        return cls(context["surface"], params.stiffness, params.unilateral)
+
+    def contact_force(self, position_world: np.ndarray, velocity_world: np.ndarray) -> ContactForce:
+        """Eq. (3) along the normal: F̄ = k δ (−n̂), clipped at δ ≤ 0 when unilateral."""
+        penetration = self.surface.penetration(position_world)
+        if self.unilateral and penetration <= 0.0:
+            return ContactForce(np.zeros(3), penetration, False)
+        normal = self.surface.normal_at(position_world)
+        force = -self.stiffness * penetration * normal
+        return ContactForce(force, penetration, penetration > 0.0 or not self.unilateral)

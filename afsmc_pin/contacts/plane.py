@@ -1,0 +1,47 @@
+"""Plane surface: a point on it and its outward normal."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.contacts.surface import SURFACES, Surface, unit_vector
+from afsmc_pin.validation import StrictModel
+
+
+@SURFACES.register("plane")
+class Plane(Surface):
+    """Infinite plane through ``point`` with outward unit ``normal``.
+
+    Parameters
+    ----------
+    point : a point of the plane in the world frame [m], shape (3,).
+    normal : outward normal (into free space), normalised on construction, shape (3,).
+    """
+
+    class Params(StrictModel):
+        """Plane parameters."""
+
+        point: tuple[float, float, float] = pydantic.Field(description="point on the plane [m]")
+        normal: tuple[float, float, float] = pydantic.Field(
+            description="outward normal, into free space (any length > 0)"
+        )
+
+    def __init__(self, point: np.ndarray, normal: np.ndarray) -> None:
+        self.point = np.array(point, dtype=float)
+        self.normal = unit_vector(normal, "environment.surface.normal")
+
+    @classmethod
+    def from_params(cls, params: Params, **context: Any) -> Plane:
+        """Build from validated config parameters."""
+        return cls(np.array(params.point), np.array(params.normal))
+
+    def signed_distance(self, position_world: np.ndarray) -> float:
+        """Signed distance to the plane [m], > 0 on the normal's side."""
+        return float(np.dot(np.asarray(position_world) - self.point, self.normal))
+
+    def normal_at(self, position_world: np.ndarray) -> np.ndarray:
+        """The plane's outward normal (the same everywhere)."""
+        return self.normal

@@ -1,0 +1,42 @@
+"""Surface geometry: where the environment is, its outward normal, how to draw it."""
+
+from __future__ import annotations
+
+from abc import abstractmethod
+
+import numpy as np
+
+from afsmc_pin.registry import Plugin, Registry
+
+
+class Surface(Plugin):
+    """Boundary of the environment's material.
+
+    The outward normal points from the material into free space (a table's normal is up).
+    """
+
+    @abstractmethod
+    def signed_distance(self, position_world: np.ndarray) -> float:
+        """Distance from the surface [m]: > 0 in free space, < 0 inside the material."""
+
+    @abstractmethod
+    def normal_at(self, position_world: np.ndarray) -> np.ndarray:
+        """Outward unit normal at the surface point closest to ``position_world``, shape (3,)."""
+
+    def penetration(self, position_world: np.ndarray) -> float:
+        """Depth of ``position_world`` inside the material [m] (negative in free space)."""
+        return -self.signed_distance(position_world)
+
+
+SURFACES: Registry[type[Surface]] = Registry("surface", Surface)
+
+
+def unit_vector(vector: np.ndarray, key: str) -> np.ndarray:
+    """``vector`` normalised; raises ConfigError naming ``key`` if it has zero length."""
+    from afsmc_pin.exceptions import ConfigError
+
+    vector = np.asarray(vector, dtype=float)
+    norm = float(np.linalg.norm(vector))
+    if not np.isfinite(norm) or norm < 1e-12:
+        raise ConfigError(key, f"normal {vector.tolist()} has zero length")
+    return vector / norm

@@ -1,0 +1,51 @@
+"""Controllers (plugins registered by name) and the shared sliding-mode algebra."""
+
+from afsmc_pin.controllers.afsmc import AFSMC, AFSMCParams
+from afsmc_pin.controllers.controller import (
+    CONTROLLERS,
+    Controller,
+    ControllerContext,
+    ControllerParams,
+)
+from afsmc_pin.controllers.decomposition import Decomposition, damped_pseudo_inverse, decompose
+from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate, ForceDirections
+from afsmc_pin.controllers.sensing import FilteredDerivative, SensingOptions, TaskMeasurement
+from afsmc_pin.controllers.sliding_mode import (
+    SlidingModeController,
+    SlidingModeParams,
+    SlidingVariable,
+)
+from afsmc_pin.controllers.sliding_surface import SlidingSurface
+from afsmc_pin.controllers.tsk_fuzzy import (
+    MEMBERSHIP_PRESETS,
+    PAPER_AS_PRINTED,
+    PAPER_STEEP,
+    MembershipFunction,
+    TSKFuzzy,
+)
+
+__all__ = [
+    "AFSMC",
+    "CONTROLLERS",
+    "MEMBERSHIP_PRESETS",
+    "PAPER_AS_PRINTED",
+    "PAPER_STEEP",
+    "AFSMCParams",
+    "Controller",
+    "ControllerContext",
+    "ControllerParams",
+    "Decomposition",
+    "EnvironmentEstimate",
+    "FilteredDerivative",
+    "ForceDirections",
+    "MembershipFunction",
+    "SensingOptions",
+    "SlidingModeController",
+    "SlidingModeParams",
+    "SlidingSurface",
+    "SlidingVariable",
+    "TSKFuzzy",
+    "TaskMeasurement",
+    "damped_pseudo_inverse",
+    "decompose",
+]

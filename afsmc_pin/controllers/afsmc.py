@@ -1,0 +1,138 @@
+"""Adaptive fuzzy sliding-mode controller, Theorem 1 (eqs. 42-44)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
+from afsmc_pin.controllers.sliding_mode import (
+    SlidingModeController,
+    SlidingModeParams,
+    SlidingVariable,
+)
+from afsmc_pin.controllers.tsk_fuzzy import MEMBERSHIP_PRESETS, MembershipFunction, TSKFuzzy
+from afsmc_pin.exceptions import ConfigError
+
+
+class AFSMCParams(SlidingModeParams):
+    """AFSMC design parameters; defaults are the paper's Table 2.
+
+    ``gamma`` = (γ_j1, γ_j2, γ_j3) of eq. (44), the same for every joint. ``membership`` is a
+    preset name (``paper_steep``: eq. 56 read as MATLAB's sigmf with slope 50, the default;
+    ``paper_as_printed``) or a list of membership functions. ``theta0`` has one entry per
+    membership function. ``sign`` = +1 is the stable law τ = −(θ̂ᵀW + K_P s + K_I ∫s);
+    −1 flips the overall sign (ERRATA: it diverges; kept to demonstrate the guard).
+    """
+
+    gamma: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    K_P0: float = pydantic.Field(1000.0, ge=0, description="initial K_P [N·m·s/rad]")
+    K_I0: float = pydantic.Field(10000.0, ge=0, description="initial K_I [N·m/rad]")
+    e_hat0: float = pydantic.Field(0.5, description="initial ê [N·m]")
+    theta0: tuple[float, ...] = (-7.5, -5.0, -2.5, 0.0, 2.5, 5.0)
+    membership: str | tuple[MembershipFunction, ...] = "paper_steep"
+    sign: int = pydantic.Field(1, description="+1 (stable) or -1 (diverges)")
+
+    @pydantic.field_validator("gamma")
+    @classmethod
+    def _positive_gamma(cls, gamma: tuple[float, float, float]) -> tuple[float, float, float]:
+        if min(gamma) <= 0:
+            raise ValueError(f"every adaptation gain must be > 0, got {list(gamma)}")
+        return gamma
+
+    @pydantic.field_validator("sign")
+    @classmethod
+    def _unit_sign(cls, sign: int) -> int:
+        if sign not in (1, -1):
+            raise ValueError(f"sign must be +1 or -1, got {sign}")
+        return sign
+
+
+@CONTROLLERS.register("afsmc")
+class AFSMC(SlidingModeController):
+    """Model-free AFSMC: a TSK fuzzy equivalent control plus an adaptive PI robust term.
+
+    Per joint j (eq. 42-43): τ_j = −(θ̂_jᵀ W_j(s_j) + K_Pj s_j + K_Ij ∫s_j).
+    Adaptation (eq. 44), explicit Euler over one control period Δt, after the torque:
+    θ̂_j += Δt γ_j1 s_j W_j;  ê_j += Δt γ_j2 |s_j|;  [K_Pj, K_Ij] += Δt γ_j3 s_j [s_j, ∫s_j];
+    then ∫s_j += Δt s_j. ê is adapted but, as in the paper, never enters the law (ERRATA 4).
+    Only J (from the estimated link lengths) and K̂ are used: no M, C, G.
+
+    Parameters
+    ----------
+    context : estimated models, references, period, sensing.
+    params : design parameters (Table 2 defaults).
+    """
+
+    Params = AFSMCParams
+
+    def __init__(self, context: ControllerContext, params: AFSMCParams) -> None:
+        super().__init__(context, params)
+        self.params: AFSMCParams = params
+        if isinstance(params.membership, str):
+            if params.membership not in MEMBERSHIP_PRESETS:
+                raise ConfigError(
+                    "controller.membership",
+                    f"unknown preset '{params.membership}' "
+                    f"(known: {', '.join(MEMBERSHIP_PRESETS)} or a list of functions)",
+                )
+            functions = MEMBERSHIP_PRESETS[params.membership]
+        else:
+            functions = params.membership
+        self.fuzzy = TSKFuzzy(functions)
+        if len(params.theta0) != self.fuzzy.n_rules:
+            raise ConfigError(
+                "controller.theta0",
+                f"has {len(params.theta0)} entries but there are {self.fuzzy.n_rules} "
+                "membership functions",
+            )
+        self.reset()
+
+    @classmethod
+    def from_params(cls, params: AFSMCParams, **context: Any) -> AFSMC:
+        """Build from validated parameters and ``context['context']``."""
+        return cls(context["context"], params)
+
+    def reset(self) -> None:
+        """Table 2 initial values for θ̂, ê, K_P, K_I; zero integrals."""
+        super().reset()
+        n = self.robot.nq
+        self.theta_hat = np.tile(np.asarray(self.params.theta0, dtype=float), (n, 1))
+        self.e_hat = np.full(n, float(self.params.e_hat0))
+        self.K_P = np.full(n, float(self.params.K_P0))
+        self.K_I = np.full(n, float(self.params.K_I0))
+        self.s_integral = np.zeros(n)
+        self._W = np.zeros_like(self.theta_hat)
+
+    def control_law(self, sliding: SlidingVariable) -> np.ndarray:
+        """Eqs. (42)-(43): τ = −(θ̂ᵀW(s) + K_P s + K_I ∫s)."""
+        s = sliding.s
+        self._W = self.fuzzy.weights(s)
+        tau_fuzzy = self.fuzzy.output(self.theta_hat, self._W)  # eq. (37)
+        tau_robust = self.K_P * s + self.K_I * self.s_integral  # eq. (43)
+        return -self.params.sign * (tau_fuzzy + tau_robust)
+
+    def adapt(self, sliding: SlidingVariable) -> None:
+        """Eq. (44) over one control period, then ∫s += s Δt."""
+        s, dt = sliding.s, self.period
+        gamma1, gamma2, gamma3 = self.params.gamma
+        self.theta_hat = self.theta_hat + dt * gamma1 * s[:, None] * self._W
+        self.e_hat = self.e_hat + dt * gamma2 * np.abs(s)
+        K_P_rate = gamma3 * s * s
+        K_I_rate = gamma3 * s * self.s_integral
+        self.K_P = self.K_P + dt * K_P_rate
+        self.K_I = self.K_I + dt * K_I_rate
+        self.s_integral = self.s_integral + dt * s
+
+    def diagnostics(self) -> dict[str, np.ndarray]:
+        """Sliding variables plus the adapted parameters θ̂, ê, K_P, K_I."""
+        signals = super().diagnostics()
+        signals.update(
+            theta_hat=self.theta_hat.copy(),
+            e_hat=self.e_hat.copy(),
+            K_P=self.K_P.copy(),
+            K_I=self.K_I.copy(),
+        )
+        return signals

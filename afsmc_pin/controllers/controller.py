@@ -1,0 +1,101 @@
+"""Controller interface: measurements in, joint torques out, at the controller's own rate."""
+
+from __future__ import annotations
+
+from abc import abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
+from afsmc_pin.controllers.sensing import SensingOptions, TaskMeasurement
+from afsmc_pin.references.reference_set import ReferenceSet
+from afsmc_pin.registry import Plugin, Registry
+from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.validation import StrictModel
+
+
+@dataclass(frozen=True)
+class ControllerContext:
+    """Everything a controller may know: its own estimated models, never the plant's.
+
+    Attributes
+    ----------
+    robot : the controller's estimated robot model.
+    task : task frame and axes on the estimated model.
+    environment : estimated surface and stiffness.
+    references : desired force, position and posture trajectories.
+    period : control period [s]; the torque is held between updates.
+    sensing : how x and Ḟ are obtained.
+    """
+
+    robot: RobotModel
+    task: TaskSpace
+    environment: EnvironmentEstimate
+    references: ReferenceSet
+    period: float
+    sensing: SensingOptions
+
+
+class Controller(Plugin):
+    """A hybrid force/position controller.
+
+    ``compute_torque`` is called once per control period with what a real robot measures;
+    the controller keeps its own state (integrals, adapted parameters) between calls, so the
+    same object can run in a real 1 kHz loop.
+
+    Parameters
+    ----------
+    context : estimated models, references, period and sensing options.
+    """
+
+    def __init__(self, context: ControllerContext) -> None:
+        self.context = context
+        self.robot = context.robot
+        self.task = context.task
+        self.period = float(context.period)
+
+    @abstractmethod
+    def compute_torque(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        measured_wrench: np.ndarray,
+        measured_task: TaskMeasurement | None = None,
+    ) -> np.ndarray:
+        """Joint torques for one control period.
+
+        Parameters
+        ----------
+        t : time [s].
+        q : measured joint positions [rad], shape (n,).
+        v : measured joint velocities [rad/s], shape (n,).
+        measured_wrench : force the end effector exerts on the environment, world frame
+            [N], shape (3,) (a wrist force sensor).
+        measured_task : external measurement of the task frame, used when
+            ``sensing.position == 'measured'``.
+
+        Returns
+        -------
+        Joint torques τ [N·m], shape (n,).
+        """
+
+    @abstractmethod
+    def reset(self) -> None:
+        """Return to the initial internal state (integrals, adapted parameters)."""
+
+    @abstractmethod
+    def diagnostics(self) -> dict[str, np.ndarray]:
+        """Internal signals of the last step (sliding variables, adapted parameters) to log."""
+
+
+class ControllerParams(StrictModel):
+    """Parameters every controller has: the control period [s]."""
+
+    period: float = pydantic.Field(1e-3, gt=0, description="control period [s]")
+
+
+CONTROLLERS: Registry[type[Controller]] = Registry("controller", Controller)

@@ -1,0 +1,68 @@
+"""Subspace decomposition of eqs. (5)-(6): J⁺, J⁻, K⁺, K⁻."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+
+class Decomposition(NamedTuple):
+    """Projectors onto the force, position and redundant-joint subspaces.
+
+    Attributes
+    ----------
+    J_plus : J⁺ = Jᵀ(JJᵀ)⁻¹ (damped near singularities), shape (n, m).
+    J_minus : J⁻ = I − J⁺J, projector onto the null space of J, shape (n, n).
+    K_plus : K⁺ = Kᵀ(KKᵀ)⁻¹, shape (m, l).
+    K_minus : K⁻ = I − K⁺K, projector onto the null space of K, shape (m, m).
+    """
+
+    J_plus: np.ndarray
+    J_minus: np.ndarray
+    K_plus: np.ndarray
+    K_minus: np.ndarray
+
+
+def damped_pseudo_inverse(
+    J: np.ndarray, singular_threshold: float = 1e-3, max_damping: float = 1e-2
+) -> np.ndarray:
+    """Right pseudo-inverse Jᵀ(JJᵀ + μ²I)⁻¹, damped only near singularities.
+
+    μ² = max_damping² (1 − (σ_min/ε)²) when the smallest singular value σ_min < ε, else 0
+    (Nakamura's variable damping), so J⁺ is exact away from singularities.
+
+    Parameters
+    ----------
+    J : full-row-rank or nearly singular matrix, shape (m, n) with m ≤ n.
+    singular_threshold : ε, the singular value below which damping starts [same units as J].
+    max_damping : μ at σ_min = 0 [same units as J].
+    """
+    m = J.shape[0]
+    JJt = J @ J.T
+    sigma_min = float(np.sqrt(max(np.linalg.eigvalsh(JJt)[0], 0.0)))
+    damping = 0.0
+    if sigma_min < singular_threshold:
+        damping = max_damping**2 * (1.0 - (sigma_min / singular_threshold) ** 2)
+    return J.T @ np.linalg.inv(JJt + damping * np.eye(m))
+
+
+def decompose(
+    J: np.ndarray, K: np.ndarray, singular_threshold: float = 1e-3, max_damping: float = 1e-2
+) -> Decomposition:
+    """Eq. (6): pseudo-inverses and null-space projectors of J (m×n) and K (l×m).
+
+    Parameters
+    ----------
+    J : task Jacobian, shape (m, n).
+    K : environment stiffness estimate K̂, shape (l, m), full row rank.
+    singular_threshold : where the damping of J⁺ starts (see :func:`damped_pseudo_inverse`).
+    max_damping : damping of J⁺ at a singularity.
+    """
+    n = J.shape[1]
+    m = J.shape[0]
+    J_plus = damped_pseudo_inverse(J, singular_threshold, max_damping)
+    J_minus = np.eye(n) - J_plus @ J
+    K_plus = K.T @ np.linalg.inv(K @ K.T)
+    K_minus = np.eye(m) - K_plus @ K
+    return Decomposition(J_plus, J_minus, K_plus, K_minus)

@@ -1,0 +1,51 @@
+"""The controller's belief about the environment: surface geometry and stiffness k̂."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.exceptions import DimensionError
+from afsmc_pin.robot.task_space import TaskSpace
+
+
+class ForceDirections(NamedTuple):
+    """Force subspace at the current contact point.
+
+    Attributes
+    ----------
+    direction_world : unit vector into the material (−n̂), world frame, shape (l, 3).
+    K_hat : stiffness estimate K̂ = k̂ d̂ᵀ in task coordinates [N/m], shape (l, m) (eq. 4).
+    """
+
+    direction_world: np.ndarray
+    K_hat: np.ndarray
+
+
+class EnvironmentEstimate:
+    """Estimated surface and stiffness; K̂ is built at the current contact point.
+
+    Parameters
+    ----------
+    surface : the controller's estimate of the surface (may differ from the true one).
+    stiffness : k̂ [N/m].
+    """
+
+    def __init__(self, surface: Surface, stiffness: float) -> None:
+        if not stiffness > 0:
+            raise DimensionError(f"estimated stiffness must be > 0 [N/m], got {stiffness}")
+        self.surface = surface
+        self.stiffness = float(stiffness)
+
+    def force_directions(self, position_world: np.ndarray, task: TaskSpace) -> ForceDirections:
+        """K̂ = k̂ d̂ᵀ with d̂ = −n̂(position) expressed in the task coordinates, l = 1."""
+        direction = -self.surface.normal_at(position_world)
+        direction_task = task.from_world(direction)
+        if np.linalg.norm(direction_task) < 1e-6:
+            raise DimensionError(
+                f"the surface normal {(-direction).tolist()} has no component along the task "
+                f"axes {list(task.axes)}: force cannot be controlled"
+            )
+        return ForceDirections(direction[None, :], self.stiffness * direction_task[None, :])

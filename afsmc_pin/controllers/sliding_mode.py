@@ -1,0 +1,178 @@
+"""Shared algebra of every sliding-mode controller: sliding variables of eqs. (13)-(17)."""
+
+from __future__ import annotations
+
+from abc import abstractmethod
+from typing import NamedTuple
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
+from afsmc_pin.controllers.decomposition import Decomposition, decompose
+from afsmc_pin.controllers.sensing import FilteredDerivative, TaskMeasurement
+from afsmc_pin.controllers.sliding_surface import SlidingSurface
+from afsmc_pin.exceptions import DimensionError
+from afsmc_pin.references.reference import ReferenceSample
+from afsmc_pin.robot.robot_state import RobotState
+
+
+class SlidingModeParams(ControllerParams):
+    """Parameters shared by the sliding-mode controllers.
+
+    ``lambda`` is λ of eq. (13) [1/s]; ``singular_threshold`` and ``max_damping`` set the
+    damping of J⁺ near singularities (see :func:`damped_pseudo_inverse`).
+    """
+
+    lam: float = pydantic.Field(1.0, gt=0, alias="lambda", description="λ [1/s]")
+    singular_threshold: float = pydantic.Field(1e-3, gt=0)
+    max_damping: float = pydantic.Field(1e-2, ge=0)
+
+
+class SlidingVariable(NamedTuple):
+    """Everything computed from one measurement on the way to s (eq. 16).
+
+    Shapes: n joints, m task coordinates, l force directions.
+    """
+
+    t: float
+    state: RobotState
+    decomposition: Decomposition
+    K_hat: np.ndarray
+    force_direction_world: np.ndarray
+    force: np.ndarray
+    force_rate: np.ndarray
+    x: np.ndarray
+    xdot: np.ndarray
+    force_reference: ReferenceSample
+    position_reference: ReferenceSample
+    posture_reference: ReferenceSample
+    force_error: np.ndarray
+    force_error_rate: np.ndarray
+    position_error: np.ndarray
+    position_error_rate: np.ndarray
+    posture_error: np.ndarray
+    posture_error_rate: np.ndarray
+    s_F: np.ndarray
+    s_x: np.ndarray
+    s_q: np.ndarray
+    s: np.ndarray
+
+
+class SlidingModeController(Controller):
+    """Base of AFSMC, SMC and the ideal law: computes s, leaves the law to subclasses.
+
+    Parameters
+    ----------
+    context : estimated models, references, period, sensing.
+    params : λ and the J⁺ damping.
+    """
+
+    def __init__(self, context: ControllerContext, params: SlidingModeParams) -> None:
+        super().__init__(context)
+        self.params = params
+        n, m = self.robot.nq, self.task.m
+        self.force_surface = SlidingSurface(1, params.lam)
+        self.position_surface = SlidingSurface(m, params.lam)
+        self.posture_surface = SlidingSurface(n, params.lam)
+        self._force_rate_filter = FilteredDerivative(
+            1, self.period, context.sensing.force_rate_cutoff
+        )
+        self.last: SlidingVariable | None = None
+
+    # ------------------------------------------------------------------ sliding variables
+    def sliding_variable(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        measured_wrench: np.ndarray,
+        measured_task: TaskMeasurement | None = None,
+    ) -> SlidingVariable:
+        """Compute s and its parts from one measurement (eqs. 13, 16, 17)."""
+        state = RobotState(self.robot, self.task, q, v)
+        sensing = self.context.sensing
+        if sensing.position == "measured":
+            if measured_task is None:
+                raise DimensionError(
+                    "sensing.position is 'measured' but no task measurement was given"
+                )
+            position_world = np.asarray(measured_task.position_world)
+            x = self.task.from_world(position_world)
+            xdot = self.task.from_world(np.asarray(measured_task.velocity_world))
+        else:
+            position_world, x, xdot = state.position_world, state.x, state.xdot
+        directions = self.context.environment.force_directions(position_world, self.task)
+        K_hat = directions.K_hat
+        force = directions.direction_world @ np.asarray(measured_wrench, dtype=float)
+        if sensing.force_rate == "model":
+            force_rate = K_hat @ xdot  # Ḟ = K̂ ẋ, eq. (8)
+        else:
+            force_rate = self._force_rate_filter.update(force)
+        force_ref, position_ref, posture_ref = self.context.references.sample(t)
+        force_error = force - force_ref.value
+        force_error_rate = force_rate - force_ref.rate
+        position_error = x - position_ref.value
+        position_error_rate = xdot - position_ref.rate
+        posture_error = state.q - posture_ref.value
+        posture_error_rate = state.v - posture_ref.rate
+        # Eq. (13) for η = F, x, q.
+        s_F = self.force_surface.evaluate(force_error, force_error_rate)
+        s_x = self.position_surface.evaluate(position_error, position_error_rate)
+        s_q = self.posture_surface.evaluate(posture_error, posture_error_rate)
+        dec = decompose(state.J, K_hat, self.params.singular_threshold, self.params.max_damping)
+        # Eq. (16): s = J+ [K+ s_F + K- s_x] + J- s_q
+        s = dec.J_plus @ (dec.K_plus @ s_F + dec.K_minus @ s_x) + dec.J_minus @ s_q
+        return SlidingVariable(
+            t, state, dec, K_hat, directions.direction_world, force, force_rate, x, xdot,
+            force_ref, position_ref, posture_ref, force_error, force_error_rate,
+            position_error, position_error_rate, posture_error, posture_error_rate,
+            s_F, s_x, s_q, s,
+        )  # fmt: skip
+
+    # ------------------------------------------------------------------ control loop
+    def compute_torque(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        measured_wrench: np.ndarray,
+        measured_task: TaskMeasurement | None = None,
+    ) -> np.ndarray:
+        """Sliding variable → control law → adaptation → advance the integrals."""
+        sliding = self.sliding_variable(t, q, v, measured_wrench, measured_task)
+        tau = self.control_law(sliding)
+        self.adapt(sliding)
+        self.force_surface.advance(sliding.force_error, self.period)
+        self.position_surface.advance(sliding.position_error, self.period)
+        self.posture_surface.advance(sliding.posture_error, self.period)
+        self.last = sliding
+        return tau
+
+    @abstractmethod
+    def control_law(self, sliding: SlidingVariable) -> np.ndarray:
+        """Joint torques from the sliding variable [N·m], shape (n,)."""
+
+    @abstractmethod
+    def adapt(self, sliding: SlidingVariable) -> None:
+        """Advance the controller's own states over one period, after the torque is computed."""
+
+    def reset(self) -> None:
+        """Zero the sliding-surface integrals and the force-rate filter."""
+        self.force_surface.reset()
+        self.position_surface.reset()
+        self.posture_surface.reset()
+        self._force_rate_filter.reset()
+        self.last = None
+
+    def diagnostics(self) -> dict[str, np.ndarray]:
+        """Sliding variables and the controller's own x of the last step."""
+        if self.last is None:
+            return {}
+        return {
+            "s": self.last.s,
+            "s_F": self.last.s_F,
+            "s_x": self.last.s_x,
+            "s_q": self.last.s_q,
+            "x_hat": self.last.x,
+        }

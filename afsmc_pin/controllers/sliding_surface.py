@@ -1,0 +1,46 @@
+"""Sliding surface of eq. (13): s_η = (d/dt + λ)² ∫η̃ = η̃̇ + 2λη̃ + λ²∫η̃."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class SlidingSurface:
+    """Sliding variable of one quantity η (force F, task position x or posture q).
+
+    The integral ∫η̃ is the controller's state, advanced by explicit Euler at the control rate.
+
+    Parameters
+    ----------
+    size : dimension of η.
+    lam : λ > 0 [1/s].
+    """
+
+    def __init__(self, size: int, lam: float) -> None:
+        if not lam > 0:
+            raise ValueError(f"lambda must be > 0, got {lam}")
+        self.size = int(size)
+        self.lam = float(lam)
+        self.error_integral = np.zeros(self.size)
+
+    def reset(self) -> None:
+        """Zero the error integral."""
+        self.error_integral = np.zeros(self.size)
+
+    def evaluate(self, error: np.ndarray, error_rate: np.ndarray) -> np.ndarray:
+        """Eq. (13): s_η = η̃̇ + 2λη̃ + λ²∫η̃ with the current integral."""
+        return error_rate + 2.0 * self.lam * error + self.lam**2 * self.error_integral
+
+    def reference_rate(self, rate_desired: np.ndarray, error: np.ndarray) -> np.ndarray:
+        """η̇_r = η̇_d − 2λη̃ − λ²∫η̃, so that s_η = η̇ − η̇_r (eq. 17)."""
+        return rate_desired - 2.0 * self.lam * error - self.lam**2 * self.error_integral
+
+    def reference_acceleration(
+        self, acceleration_desired: np.ndarray, error: np.ndarray, error_rate: np.ndarray
+    ) -> np.ndarray:
+        """η̈_r = η̈_d − 2λη̃̇ − λ²η̃, the time derivative of :meth:`reference_rate`."""
+        return acceleration_desired - 2.0 * self.lam * error_rate - self.lam**2 * error
+
+    def advance(self, error: np.ndarray, dt: float) -> None:
+        """∫η̃ ← ∫η̃ + η̃ dt (explicit Euler over one control period ``dt`` [s])."""
+        self.error_integral = self.error_integral + error * dt

@@ -1,0 +1,26 @@
+"""Experiments: config schema, building, running, metrics, plots."""
+
+from afsmc_pin.experiments.build import Experiment, build_experiment
+from afsmc_pin.experiments.config import (
+    DEFAULT_CONFIG,
+    ExperimentConfig,
+    apply_overrides,
+    load_config,
+    parse_config,
+)
+from afsmc_pin.experiments.metrics import compute_metrics
+from afsmc_pin.experiments.run import RunResult, run_experiment, simulate_experiment
+
+__all__ = [
+    "DEFAULT_CONFIG",
+    "Experiment",
+    "ExperimentConfig",
+    "RunResult",
+    "apply_overrides",
+    "build_experiment",
+    "compute_metrics",
+    "load_config",
+    "parse_config",
+    "run_experiment",
+    "simulate_experiment",
+]

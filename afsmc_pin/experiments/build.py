@@ -1,0 +1,207 @@
+"""Build the objects of one experiment from its validated config."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from afsmc_pin.contacts.contact_model import CONTACT_MODELS, ContactModel
+from afsmc_pin.contacts.surface import SURFACES, Surface
+from afsmc_pin.controllers.controller import CONTROLLERS, Controller, ControllerContext
+from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
+from afsmc_pin.exceptions import ConfigError, DimensionError, FrameNotFound
+from afsmc_pin.experiments.config import ExperimentConfig, RobotConfig, resolve_path
+from afsmc_pin.references.reference import REFERENCES, Reference
+from afsmc_pin.references.reference_set import ReferenceSet
+from afsmc_pin.registry import build_plugin
+from afsmc_pin.robot.estimated_model import estimated_robot
+from afsmc_pin.robot.inverse_kinematics import solve_position_ik
+from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.robot.robot_state import RobotState
+from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.simulation.plant import Plant
+from afsmc_pin.simulation.simulator import Simulator
+from afsmc_pin.validation import as_vector, validate
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """Everything one run needs, built from a config.
+
+    Attributes
+    ----------
+    config : the validated config.
+    robot, task : the true robot and its task space (the plant's).
+    contact_model : the true environment.
+    estimated_robot, estimated_task : the controller's robot model and task space.
+    environment_estimate : the controller's surface and stiffness.
+    references : desired force, position, posture.
+    controller : the controller.
+    plant : true robot + environment.
+    simulator : the loop.
+    q0, v0 : initial state [rad], [rad/s].
+    """
+
+    config: ExperimentConfig
+    robot: RobotModel
+    task: TaskSpace
+    contact_model: ContactModel
+    estimated_robot: RobotModel
+    estimated_task: TaskSpace
+    environment_estimate: EnvironmentEstimate
+    references: ReferenceSet
+    controller: Controller
+    plant: Plant
+    simulator: Simulator
+    q0: np.ndarray
+    v0: np.ndarray
+
+
+def load_robot(config: RobotConfig, base_dir: Path) -> RobotModel:
+    """The true robot from a URDF path (relative to ``base_dir``) or an example-robot-data name."""
+    gravity = None if config.gravity is None else np.array(config.gravity)
+    if config.example_robot_data is not None:
+        return RobotModel.from_example_robot_data(config.example_robot_data, gravity=gravity)
+    urdf = str(config.urdf)  # RobotConfig guarantees exactly one source
+    path = resolve_path(config.urdf, base_dir, "robot.urdf")
+    package_dirs = tuple(
+        resolve_path(directory, base_dir, "robot.package_dirs") for directory in config.package_dirs
+    )
+    return RobotModel.from_urdf(path, package_dirs or (path.parent,), gravity=gravity)
+
+
+def build_controller(
+    section: Mapping[str, Any],
+    robot: RobotModel,
+    task: TaskSpace,
+    environment: EnvironmentEstimate,
+    references: ReferenceSet,
+    config: ExperimentConfig,
+) -> Controller:
+    """Validate the ``controller`` section against the named controller's parameters."""
+    params = dict(section)
+    if "type" not in params:
+        raise ConfigError("controller.type", f"missing (known: {', '.join(CONTROLLERS.names())})")
+    cls = CONTROLLERS.get(str(params.pop("type")), "controller.type")
+    validated = validate(cls.Params, params, "controller")
+    context = ControllerContext(
+        robot, task, environment, references, validated.period, config.sensing
+    )
+    return cls.from_params(validated, context=context)
+
+
+def build_references(
+    config: ExperimentConfig, x0: np.ndarray, q0: np.ndarray, m: int, n: int
+) -> ReferenceSet:
+    """Force (l = 1, starts at 0 N), position (m, starts at x0) and posture (n, starts at q0)."""
+    hold = {"type": "constant"}
+    sections = config.references
+
+    def build(section: Mapping[str, Any] | None, key: str, size: int, start: Any) -> Reference:
+        return build_plugin(  # type: ignore[no-any-return]
+            REFERENCES, section or hold, key, size=size, start=start, config_key=key
+        )
+
+    return ReferenceSet(
+        build(sections.force, "references.force", 1, np.zeros(1)),
+        build(sections.position, "references.position", m, x0),
+        build(sections.posture, "references.posture", n, q0),
+    )
+
+
+def _estimated_stiffness(config: ExperimentConfig, contact_model: ContactModel) -> float:
+    estimates = config.estimates
+    if estimates.stiffness is not None:
+        return estimates.stiffness * estimates.stiffness_scale
+    true_stiffness = getattr(contact_model, "stiffness", None)
+    if true_stiffness is None:
+        raise ConfigError(
+            "estimates.stiffness",
+            f"required: contact model '{contact_model.registered_name}' has no linear stiffness",
+        )
+    return float(true_stiffness) * estimates.stiffness_scale
+
+
+def build_estimated_robot(
+    config: ExperimentConfig, robot: RobotModel, base_dir: Path
+) -> RobotModel:
+    """The controller's model: an explicit URDF, or the plant's URDF with scale factors."""
+    estimate = config.estimates.robot
+    gravity = np.array(robot.model.gravity.linear)
+    if estimate.urdf is not None:
+        path = resolve_path(estimate.urdf, base_dir, "estimates.robot.urdf")
+        return RobotModel.from_urdf(path, robot.source.package_dirs, gravity=gravity)
+    if estimate.link_length_scale == 1.0 and estimate.mass_scale == 1.0:
+        return RobotModel.from_urdf_string(robot.urdf_xml, robot.source, gravity=gravity)
+    return estimated_robot(robot, estimate.link_length_scale, estimate.mass_scale)
+
+
+def initial_state(
+    config: ExperimentConfig, robot: RobotModel, task: TaskSpace
+) -> tuple[np.ndarray, np.ndarray]:
+    """q0 (optionally moved by IK onto ``initial.task_position``) and q̇0."""
+    n = robot.nq
+    q0 = as_vector(config.initial.q, n, "initial.q", "q")
+    v0 = (
+        np.zeros(n)
+        if config.initial.v is None
+        else as_vector(config.initial.v, n, "initial.v", "v")
+    )
+    if config.initial.task_position is not None:
+        target = as_vector(
+            config.initial.task_position, task.m, "initial.task_position", "task_position"
+        )
+        q0 = solve_position_ik(robot, task, target, q0)
+    return q0, v0
+
+
+def build_experiment(config: ExperimentConfig, base_dir: Path) -> Experiment:
+    """Build robot, environment, estimates, references, controller and simulator.
+
+    Parameters
+    ----------
+    config : validated experiment config.
+    base_dir : directory that relative paths in the config are resolved against.
+    """
+    robot = load_robot(config.robot, base_dir)
+    try:
+        task = TaskSpace(robot, config.robot.frame, config.robot.task_axes)
+    except FrameNotFound as error:
+        raise ConfigError("robot.frame", str(error)) from None
+    surface: Surface = build_plugin(SURFACES, config.environment.surface, "environment.surface")
+    contact_model: ContactModel = build_plugin(
+        CONTACT_MODELS, config.environment.contact, "environment.contact", surface=surface
+    )
+    model_estimate = build_estimated_robot(config, robot, base_dir)
+    task_estimate = TaskSpace(model_estimate, config.robot.frame, config.robot.task_axes)
+    surface_section = config.estimates.surface or config.environment.surface
+    surface_estimate: Surface = build_plugin(SURFACES, surface_section, "estimates.surface")
+    environment = EnvironmentEstimate(surface_estimate, _estimated_stiffness(config, contact_model))
+    q0, v0 = initial_state(config, robot, task)
+    state0 = RobotState(robot, task, q0, v0)
+    try:
+        environment.force_directions(state0.position_world, task_estimate)
+    except DimensionError as error:
+        raise ConfigError("estimates.surface", str(error)) from None
+    references = build_references(config, state0.x, q0, task.m, robot.nq)
+    controller = build_controller(
+        config.controller, model_estimate, task_estimate, environment, references, config
+    )
+    plant = Plant(robot, task.frame_id, contact_model)
+    simulator = Simulator(
+        plant,
+        controller,
+        references,
+        task,
+        config.simulation,
+        force_noise_std=config.sensing.force_noise_std,
+        seed=config.seed,
+    )
+    return Experiment(
+        config, robot, task, contact_model, model_estimate, task_estimate, environment,
+        references, controller, plant, simulator, q0, v0,
+    )  # fmt: skip

@@ -1,0 +1,178 @@
+"""Experiment configuration: a strict schema for the YAML files, with dotted overrides."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import pydantic
+import yaml
+
+from afsmc_pin.controllers.sensing import SensingOptions
+from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.simulation.simulator import SimulationOptions
+from afsmc_pin.validation import StrictModel, validate
+
+#: The repository root (holds ``configs/`` and ``urdf/``) in an editable install.
+PROJECT_ROOT = Path(__file__).resolve().parents[2]
+DEFAULT_CONFIG = PROJECT_ROOT / "configs" / "paper" / "nominal.yaml"
+
+PluginSection = dict[str, Any]
+
+
+class RobotConfig(StrictModel):
+    """The true robot: exactly one of ``urdf`` (a path) or ``example_robot_data`` (a name)."""
+
+    urdf: str | None = None
+    example_robot_data: str | None = None
+    package_dirs: list[str] = []
+    frame: str
+    task_axes: list[str]
+    gravity: tuple[float, float, float] | None = None
+
+    @pydantic.model_validator(mode="after")
+    def _one_source(self) -> RobotConfig:
+        if (self.urdf is None) == (self.example_robot_data is None):
+            raise ValueError("give exactly one of 'urdf' (a file) or 'example_robot_data' (a name)")
+        return self
+
+
+class InitialConfig(StrictModel):
+    """Initial state: ``q`` (seed) and optionally a task position reached from it by IK."""
+
+    q: list[float]
+    v: list[float] | None = None
+    task_position: list[float] | None = None
+
+
+class EnvironmentConfig(StrictModel):
+    """The true environment: surface geometry and contact model plugin sections."""
+
+    surface: PluginSection
+    contact: PluginSection
+
+
+class RobotEstimateConfig(StrictModel):
+    """The controller's robot model: an explicit URDF, or the plant's with scale factors."""
+
+    urdf: str | None = None
+    link_length_scale: float | dict[str, float] = 1.0
+    mass_scale: float | dict[str, float] = 1.0
+
+
+class EstimatesConfig(StrictModel):
+    """What the controller believes. ``stiffness`` [N/m] defaults to the true stiffness times
+    ``stiffness_scale``; ``surface`` defaults to the true surface."""
+
+    robot: RobotEstimateConfig = RobotEstimateConfig()
+    stiffness: float | None = pydantic.Field(None, gt=0)
+    stiffness_scale: float = pydantic.Field(1.0, gt=0)
+    surface: PluginSection | None = None
+
+
+class ReferencesConfig(StrictModel):
+    """Desired force (l = 1), task position (m) and posture (n) reference sections.
+
+    ``position`` and ``posture`` default to holding the initial value.
+    """
+
+    force: PluginSection
+    position: PluginSection | None = None
+    posture: PluginSection | None = None
+
+
+class ExperimentConfig(StrictModel):
+    """A whole experiment."""
+
+    name: str = "experiment"
+    description: str = ""
+    seed: int = 0
+    robot: RobotConfig
+    initial: InitialConfig
+    environment: EnvironmentConfig
+    estimates: EstimatesConfig = EstimatesConfig()
+    controller: PluginSection
+    references: ReferencesConfig
+    simulation: SimulationOptions = SimulationOptions()
+    sensing: SensingOptions = SensingOptions()
+
+
+def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> dict[str, Any]:
+    """Apply ``dotted.key=value`` overrides (values parsed as YAML) to a nested mapping."""
+    for override in overrides:
+        key, sep, text = override.partition("=")
+        if not sep or not key:
+            raise ConfigError("--set", f"'{override}' is not of the form dotted.key=value")
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError:
+            raise ConfigError(key, f"value '{text}' is not valid YAML") from None
+        set_dotted(data, key, value)
+    return data
+
+
+def set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
+    """Set ``data[a][b][c] = value`` for ``key = 'a.b.c'``, creating mappings on the way."""
+    node = data
+    parts = key.split(".")
+    for depth, part in enumerate(parts[:-1]):
+        child = node.get(part)
+        if child is None:
+            child = node[part] = {}
+        if not isinstance(child, dict):
+            raise ConfigError(
+                ".".join(parts[: depth + 1]), f"is {child!r}, not a mapping: cannot set '{key}'"
+            )
+        node = child
+    node[parts[-1]] = value
+
+
+def read_yaml(path: Path) -> dict[str, Any]:
+    """Read a YAML mapping; a missing or malformed file is a ConfigError."""
+    if not path.is_file():
+        raise ConfigError("config", f"file '{path}' does not exist")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        raise ConfigError("config", f"'{path}' is not valid YAML{where}") from None
+    if not isinstance(data, Mapping):
+        raise ConfigError("config", f"'{path}' must hold a mapping, got {type(data).__name__}")
+    return dict(data)
+
+
+def load_config(
+    path: str | Path | None = None, overrides: Sequence[str] = ()
+) -> tuple[ExperimentConfig, Path]:
+    """Load and validate an experiment file; return the config and the directory that
+    relative paths in it are resolved against (the file's directory).
+
+    Parameters
+    ----------
+    path : YAML file; None for the paper's nominal experiment.
+    overrides : ``dotted.key=value`` strings applied before validation.
+    """
+    path = Path(path) if path is not None else DEFAULT_CONFIG
+    data = apply_overrides(read_yaml(path), overrides)
+    return parse_config(data), path.resolve().parent
+
+
+def parse_config(data: Mapping[str, Any]) -> ExperimentConfig:
+    """Validate a config mapping."""
+    return validate(ExperimentConfig, data)
+
+
+def resolve_path(value: str, base_dir: Path, key: str) -> Path:
+    """A file path from the config: absolute, or relative to the config file's directory."""
+    path = Path(value).expanduser()
+    candidate = path if path.is_absolute() else base_dir / path
+    if not candidate.exists():
+        raise ConfigError(key, f"file '{value}' does not exist (looked for '{candidate}')")
+    return candidate.resolve()
+
+
+def dump_config(config: ExperimentConfig) -> str:
+    """The config as YAML (plugin sections included, aliases such as ``lambda`` kept)."""
+    return yaml.safe_dump(config.model_dump(mode="json", by_alias=True), sort_keys=False)

@@ -1,0 +1,105 @@
+"""Performance metrics of one run, computed from its log."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+#: Band of the force settling time, relative to |F_d| at the end of the run.
+SETTLING_BAND = 0.02
+#: Window at the end of the run for the steady-state force error [s].
+STEADY_WINDOW = 2.0
+#: Position errors are measured after this time [s].
+POSITION_AFTER = 3.0
+#: Torque total variation is measured after this time (skips the initial kick) [s].
+TORQUE_TV_AFTER = 0.1
+
+
+def force_overshoot_percent(F: np.ndarray, F_d: np.ndarray) -> float:
+    """Peak of F above its final set-point, in % of |F_d(end)|."""
+    final = float(F_d[-1])
+    if abs(final) < 1e-12:
+        return float("nan")
+    return float(max(0.0, (np.max(F) - final) / abs(final) * 100.0))
+
+
+def settling_time(t: np.ndarray, F: np.ndarray, F_d: np.ndarray, band: float = SETTLING_BAND):
+    """First time after which |F − F_d| stays within ``band``·|F_d(end)| [s]; None if never."""
+    tolerance = band * abs(float(F_d[-1]))
+    outside = np.abs(F - F_d) > tolerance
+    if outside[-1]:
+        return None
+    if not outside.any():
+        return float(t[0])
+    last_outside = int(np.flatnonzero(outside)[-1])
+    return float(t[last_outside + 1])
+
+
+def tangential_position_error(
+    x: np.ndarray, x_d: np.ndarray, normal_task: np.ndarray
+) -> np.ndarray:
+    """x − x_d with its component along the (task-space) surface normal removed, (N, m)."""
+    error = x - x_d
+    norm = np.linalg.norm(normal_task)
+    if norm < 1e-12:
+        return error
+    unit = normal_task / norm
+    return error - np.outer(error @ unit, unit)
+
+
+def torque_total_variation_rate(t: np.ndarray, tau: np.ndarray, after: float) -> np.ndarray:
+    """Σ_k |τ_{k+1} − τ_k| over t > ``after``, divided by that duration [N·m/s], per joint."""
+    mask = t > after
+    if mask.sum() < 2:
+        return np.full(tau.shape[1], np.nan)
+    window = tau[mask]
+    duration = float(t[mask][-1] - t[mask][0])
+    return np.sum(np.abs(np.diff(window, axis=0)), axis=0) / duration
+
+
+def compute_metrics(
+    arrays: dict[str, np.ndarray],
+    axes: list[str],
+    normal_task: np.ndarray,
+    contact_loss_time: float | None,
+    wall_time: float,
+    status: str,
+) -> dict[str, Any]:
+    """All metrics of a run, as JSON-ready values.
+
+    Parameters
+    ----------
+    arrays : the log (see :data:`afsmc_pin.simulation.log.LOG_FIELDS`).
+    axes : task axis names.
+    normal_task : true surface normal in task coordinates (removed from position errors).
+    contact_loss_time : time contact was lost [s] or None.
+    wall_time : wall-clock duration of the simulation [s].
+    status : how the run ended.
+    """
+    t = arrays["t"]
+    F, F_d = arrays["F"][:, 0], arrays["F_d"][:, 0]
+    tau = arrays["tau"]
+    simulated = float(t[-1]) if t.size else 0.0
+    steady = t >= simulated - STEADY_WINDOW
+    position_error = tangential_position_error(arrays["x"], arrays["x_d"], normal_task)
+    late = t >= POSITION_AFTER
+    tv = torque_total_variation_rate(t, tau, TORQUE_TV_AFTER)
+    return {
+        "status": status,
+        "force_overshoot_percent": force_overshoot_percent(F, F_d),
+        "force_settling_time_s": settling_time(t, F, F_d),
+        "force_steady_mean_abs_error_N": float(np.mean(np.abs(F - F_d)[steady])),
+        "force_final_N": float(F[-1]),
+        "force_max_N": float(np.max(F)),
+        "position_max_abs_error_after_3s_m": {
+            axis: (float(np.max(np.abs(position_error[late, i]))) if late.any() else None)
+            for i, axis in enumerate(axes)
+        },
+        "torque_max_abs_Nm": [float(value) for value in np.max(np.abs(tau), axis=0)],
+        "torque_total_variation_after_0.1s_Nm_per_s": [float(value) for value in tv],
+        "contact_loss_time_s": contact_loss_time,
+        "wall_time_s": float(wall_time),
+        "simulated_time_s": simulated,
+        "wall_time_per_simulated_second": float(wall_time / simulated) if simulated > 0 else None,
+    }

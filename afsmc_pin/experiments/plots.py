@@ -1,0 +1,70 @@
+"""PNG plots of one run: force, position, torques, joints, sliding variables, adaptation."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def _figure(rows: int, title: str):
+    figure, axes = plt.subplots(rows, 1, figsize=(7, 2.4 * rows + 0.6), sharex=True, squeeze=False)
+    figure.suptitle(title)
+    return figure, axes[:, 0]
+
+
+def _save(figure, path: Path) -> Path:
+    figure.axes[-1].set_xlabel("t [s]")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path
+
+
+def plot_run(arrays: dict[str, np.ndarray], axes_names: list[str], out_dir: Path) -> list[Path]:
+    """Write the standard plots of a run into ``out_dir``; return their paths."""
+    t = arrays["t"]
+    paths = []
+
+    figure, (force_axis,) = _figure(1, "Contact force")
+    force_axis.plot(t, arrays["F"][:, 0], label="F")
+    force_axis.plot(t, arrays["F_d"][:, 0], "--", label="F_d")
+    force_axis.set_ylabel("F [N]")
+    force_axis.legend()
+    paths.append(_save(figure, out_dir / "force.png"))
+
+    figure, position_axes = _figure(len(axes_names), "Task position")
+    for i, (axis, name) in enumerate(zip(position_axes, axes_names, strict=True)):
+        axis.plot(t, arrays["x"][:, i], label=name)
+        axis.plot(t, arrays["x_d"][:, i], "--", label=name + "_d")
+        axis.set_ylabel(f"{name} [m]")
+        axis.legend()
+    paths.append(_save(figure, out_dir / "position.png"))
+
+    for key, title, unit, filename in (
+        ("tau", "Joint torques", "τ [N·m]", "torques.png"),
+        ("q", "Joint angles", "q [rad]", "joints.png"),
+        ("s", "Sliding variables (eq. 16)", "s [rad/s]", "sliding.png"),
+    ):
+        figure, (axis,) = _figure(1, title)
+        for j in range(arrays[key].shape[1]):
+            axis.plot(t, arrays[key][:, j], label=f"joint {j + 1}")
+        axis.set_ylabel(unit)
+        axis.legend()
+        paths.append(_save(figure, out_dir / filename))
+
+    adaptive = [
+        key for key in ("ctrl_K_P", "ctrl_K_I", "ctrl_e_hat", "ctrl_theta_hat") if key in arrays
+    ]
+    if adaptive:
+        figure, panels = _figure(len(adaptive), "Adapted parameters (eq. 44)")
+        for axis, key in zip(panels, adaptive, strict=True):
+            values = arrays[key].reshape(len(t), -1)
+            axis.plot(t, values)
+            axis.set_ylabel(key.removeprefix("ctrl_"))
+        paths.append(_save(figure, out_dir / "adaptation.png"))
+    return paths

@@ -1,0 +1,135 @@
+"""Run one experiment and write its results: log.npz, metrics.json, config.yaml, plots."""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from afsmc_pin.experiments.build import Experiment, build_experiment
+from afsmc_pin.experiments.config import ExperimentConfig
+from afsmc_pin.experiments.metrics import compute_metrics
+from afsmc_pin.simulation.log import save_log
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """Outcome of :func:`run_experiment`.
+
+    Attributes
+    ----------
+    arrays : the log.
+    meta : run metadata (axes, names, status...), also stored in the log.
+    metrics : the metrics (also ``metrics.json``).
+    out_dir : where results were written, or None.
+    """
+
+    arrays: dict[str, np.ndarray]
+    meta: dict[str, Any]
+    metrics: dict[str, Any]
+    out_dir: Path | None
+
+    @property
+    def status(self) -> str:
+        """``completed``, ``contact_lost`` or ``diverged``."""
+        return str(self.meta["status"])
+
+    @property
+    def message(self) -> str:
+        """Why the run did not complete (empty if it did)."""
+        return str(self.meta["message"])
+
+
+def resolved_config(experiment: Experiment) -> dict[str, Any]:
+    """The config as run: defaults filled in, the URDF paths made absolute."""
+    data = experiment.config.model_dump(mode="json", by_alias=True)
+    urdf_path = experiment.robot.source.urdf_path
+    if data["robot"]["urdf"] is not None and urdf_path is not None:
+        data["robot"]["urdf"] = str(urdf_path)
+        data["robot"]["package_dirs"] = [str(p) for p in experiment.robot.source.package_dirs]
+    return data
+
+
+def run_experiment(
+    config: ExperimentConfig,
+    base_dir: Path,
+    out_dir: Path | None = None,
+    plots: bool = True,
+    progress: Callable[[float], None] | None = None,
+    on_step: Callable[[float, np.ndarray], None] | None = None,
+) -> RunResult:
+    """Build and simulate an experiment; write its results into ``out_dir`` if given.
+
+    Parameters
+    ----------
+    config : validated experiment config.
+    base_dir : directory relative paths in the config are resolved against.
+    out_dir, plots, progress, on_step : see :func:`simulate_experiment`.
+    """
+    return simulate_experiment(build_experiment(config, base_dir), out_dir, plots, progress, on_step)
+
+
+def simulate_experiment(
+    experiment: Experiment,
+    out_dir: Path | None = None,
+    plots: bool = True,
+    progress: Callable[[float], None] | None = None,
+    on_step: Callable[[float, np.ndarray], None] | None = None,
+) -> RunResult:
+    """Simulate a built experiment; write its results into ``out_dir`` if given.
+
+    A run that diverges or loses contact still writes everything it logged.
+
+    Parameters
+    ----------
+    experiment : the built experiment (see :func:`build_experiment`).
+    out_dir : results directory (created), or None to keep results in memory only.
+    plots : write the PNG plots.
+    progress : called with the simulated time [s] as the run advances.
+    on_step : called with (t, q) at each control instant (live viewers).
+    """
+    config = experiment.config
+    start = time.perf_counter()
+    result = experiment.simulator.run(experiment.q0, experiment.v0, progress, on_step)
+    wall_time = time.perf_counter() - start
+    normal_in = -experiment.contact_model.surface.normal_at(
+        experiment.plant.contact_state(experiment.q0, experiment.v0).position_world
+    )
+    metrics = compute_metrics(
+        result.arrays,
+        list(experiment.task.axes),
+        experiment.task.from_world(normal_in),
+        result.contact_loss_time,
+        wall_time,
+        result.status,
+    )
+    meta = {
+        "name": config.name,
+        "status": result.status,
+        "message": result.message,
+        "contact_loss_time": result.contact_loss_time,
+        "axes": list(experiment.task.axes),
+        "joint_names": experiment.robot.joint_names,
+        "frame": experiment.task.frame,
+        "controller": config.controller.get("type"),
+        "control_period": experiment.controller.period,
+    }
+    if out_dir is not None:
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        save_log(out_dir / "log.npz", result.arrays, meta)
+        (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
+        (out_dir / "config.yaml").write_text(
+            yaml.safe_dump(resolved_config(experiment), sort_keys=False)
+        )
+        if plots and result.arrays:
+            from afsmc_pin.experiments.plots import plot_run
+
+            plot_run(result.arrays, list(experiment.task.axes), out_dir)
+    return RunResult(result.arrays, meta, metrics, out_dir)

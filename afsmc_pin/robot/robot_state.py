@@ -1,0 +1,94 @@
+"""One RobotState per control step: kinematics and dynamics computed once and handed on."""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+import pinocchio as pin
+
+from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.robot.task_space import TaskSpace
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+class RobotState:
+    """Kinematics and dynamics of a robot at (q, v), each computed at most once.
+
+    Kinematics (x, ẋ, J, J̇q̇) are computed on construction; M, C, G on first access.
+    All arrays are copies: later Pinocchio calls on the same data do not change them.
+
+    Parameters
+    ----------
+    robot : the robot model (its Pinocchio data is used as scratch space).
+    task : task frame and axes.
+    q : joint positions [rad or m], shape (n,).
+    v : joint velocities [rad/s or m/s], shape (n,).
+    """
+
+    def __init__(self, robot: RobotModel, task: TaskSpace, q: np.ndarray, v: np.ndarray) -> None:
+        self.robot = robot
+        self.task = task
+        self.q = np.array(q, dtype=float)
+        self.v = np.array(v, dtype=float)
+        self.q.flags.writeable = False
+        self.v.flags.writeable = False
+        model, data = robot.model, robot.data
+        pin.forwardKinematics(model, data, self.q, self.v, np.zeros(model.nv))
+        pin.computeJointJacobians(model, data)
+        placement = pin.updateFramePlacement(model, data, task.frame_id)
+        #: world position of the task frame [m]
+        self.position_world = np.array(placement.translation)
+        #: world orientation of the task frame
+        self.rotation_world = np.array(placement.rotation)
+        #: frame Jacobian, world-aligned [linear; angular], shape (6, n)
+        self.jacobian_world_aligned = np.array(
+            pin.getFrameJacobian(model, data, task.frame_id, _LWA)
+        )
+        twist = pin.getFrameVelocity(model, data, task.frame_id, _LWA)
+        #: world-aligned linear velocity of the frame origin [m/s]
+        self.velocity_world = np.array(twist.linear)
+        acceleration = pin.getFrameClassicalAcceleration(model, data, task.frame_id, _LWA)
+        #: world-aligned J̇ q̇ of the frame origin [m/s^2]
+        self.jdot_v_world = np.array(acceleration.linear)
+
+    # Task-space quantities (eq. 2 and eq. 9).
+    @cached_property
+    def x(self) -> np.ndarray:
+        """Task coordinates x [m], shape (m,)."""
+        return self.task.from_world(self.position_world)
+
+    @cached_property
+    def xdot(self) -> np.ndarray:
+        """Task velocity ẋ = J q̇ [m/s], shape (m,) (eq. 2)."""
+        return self.task.from_world(self.velocity_world)
+
+    @cached_property
+    def J(self) -> np.ndarray:
+        """Task Jacobian J [m/rad], shape (m, n)."""
+        return self.jacobian_world_aligned[self.task.rows]
+
+    @cached_property
+    def Jdot_v(self) -> np.ndarray:
+        """Drift term J̇ q̇ [m/s^2], shape (m,) (eq. 9)."""
+        return self.task.from_world(self.jdot_v_world)
+
+    # Joint-space dynamics of eq. (1).
+    @cached_property
+    def M(self) -> np.ndarray:
+        """Joint-space inertia matrix M(q) [kg·m^2], shape (n, n), symmetric."""
+        M = np.array(pin.crba(self.robot.model, self.robot.data, self.q))
+        return np.triu(M) + np.triu(M, 1).T
+
+    @cached_property
+    def C(self) -> np.ndarray:
+        """Coriolis matrix C(q, q̇) with Ṁ − 2C skew-symmetric [kg·m^2/s], shape (n, n)."""
+        return np.array(
+            pin.computeCoriolisMatrix(self.robot.model, self.robot.data, self.q, self.v)
+        )
+
+    @cached_property
+    def G(self) -> np.ndarray:
+        """Generalized gravity G(q) [N·m], shape (n,)."""
+        return np.array(pin.computeGeneralizedGravity(self.robot.model, self.robot.data, self.q))

@@ -1,0 +1,82 @@
+"""The run log: one row per control step, saved as ``log.npz``."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from afsmc_pin.exceptions import RunDirectoryError
+
+#: Fields every log has, with their meaning (shapes: N rows, n joints, m task axes, l = 1).
+LOG_FIELDS = {
+    "t": "time [s], (N,)",
+    "q": "joint positions [rad], (N, n)",
+    "v": "joint velocities [rad/s], (N, n)",
+    "tau": "applied joint torques [N·m], (N, n)",
+    "x": "true task coordinates of the task frame [m], (N, m)",
+    "x_d": "desired task coordinates [m], (N, m)",
+    "F": "measured contact force along the true inward surface normal [N], (N, l)",
+    "F_d": "desired contact force [N], (N, l)",
+    "s": "joint-space sliding variable of eq. (16) [rad/s], (N, n) (NaN if the controller has none)",
+    "in_contact": "whether the environment pushes, (N,) bool",
+    "position_world": "true world position of the task frame [m], (N, 3)",
+    "wrench": "true force the end effector exerts on the environment, world [N], (N, 3)",
+    "penetration": "depth inside the surface [m], (N,) (< 0: free space)",
+}
+CONTROLLER_PREFIX = "ctrl_"
+
+
+class Log:
+    """Preallocated log rows, grown on demand.
+
+    Parameters
+    ----------
+    capacity : expected number of rows.
+    """
+
+    def __init__(self, capacity: int) -> None:
+        self.capacity = max(int(capacity), 1)
+        self.rows = 0
+        self._arrays: dict[str, np.ndarray] = {}
+
+    def append(self, row: dict[str, Any]) -> None:
+        """Add one row; every row must have the same keys and shapes as the first."""
+        if not self._arrays:
+            for key, value in row.items():
+                value = np.asarray(value)
+                self._arrays[key] = np.zeros((self.capacity, *value.shape), dtype=value.dtype)
+        elif self.rows == self.capacity:
+            self.capacity *= 2
+            for key, array in self._arrays.items():
+                grown = np.zeros((self.capacity, *array.shape[1:]), dtype=array.dtype)
+                grown[: self.rows] = array[: self.rows]
+                self._arrays[key] = grown
+        for key, value in row.items():
+            self._arrays[key][self.rows] = value
+        self.rows += 1
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The logged rows so far, one array per field."""
+        return {key: array[: self.rows].copy() for key, array in self._arrays.items()}
+
+
+def save_log(path: Path, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None:
+    """Write ``log.npz``: the arrays and a JSON string ``meta`` (axes, names, status)."""
+    np.savez_compressed(path, meta=np.array(json.dumps(meta)), **arrays)
+
+
+def load_log(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """Read a ``log.npz`` written by :func:`save_log`."""
+    path = Path(path)
+    if not path.is_file():
+        raise RunDirectoryError(f"no log at '{path}'")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {key: data[key] for key in data.files if key != "meta"}
+            meta = json.loads(str(data["meta"])) if "meta" in data.files else {}
+    except (OSError, ValueError) as error:
+        raise RunDirectoryError(f"'{path}' is not a readable log: {error}") from None
+    return arrays, meta

@@ -1,0 +1,265 @@
+"""The simulation loop: plant at its step, controller at its period (zero-order hold), log, guards."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Literal, NamedTuple
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.controllers.controller import Controller
+from afsmc_pin.controllers.sensing import TaskMeasurement
+from afsmc_pin.exceptions import ConfigError, SimulationDiverged
+from afsmc_pin.references.reference_set import ReferenceSet
+from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.simulation.integrators import get_integrator
+from afsmc_pin.simulation.log import Log
+from afsmc_pin.simulation.plant import ContactState, Plant
+from afsmc_pin.validation import StrictModel
+
+
+class Guards(StrictModel):
+    """Divergence guards: the run stops with a clear error when one fires."""
+
+    max_joint_velocity: float = pydantic.Field(100.0, gt=0, description="[rad/s]")
+    max_torque: float = pydantic.Field(1e6, gt=0, description="[N·m]")
+    max_penetration: float = pydantic.Field(0.5, gt=0, description="[m]")
+    max_distance: float = pydantic.Field(
+        5.0, gt=0, description="task frame distance from its start [m]"
+    )
+
+
+class SimulationOptions(StrictModel):
+    """Simulation settings.
+
+    ``on_contact_loss``: after contact was established, if the environment exerts no force
+    for ``contact_loss_debounce`` seconds, ``stop`` ends the run (log kept, status
+    ``contact_lost``; the safe default: with the force loop open the arm would run away) and
+    ``continue`` only reports it.
+    """
+
+    duration: float = pydantic.Field(10.0, gt=0, description="simulated time [s]")
+    step: float = pydantic.Field(2e-4, gt=0, description="plant integration step [s]")
+    integrator: Literal["rk4", "semi_implicit_euler"] = "rk4"
+    on_contact_loss: Literal["stop", "continue"] = "stop"
+    contact_loss_debounce: float = pydantic.Field(0.05, ge=0, description="[s]")
+    guards: Guards = Guards()
+
+
+class SimulationResult(NamedTuple):
+    """Outcome of a run.
+
+    Attributes
+    ----------
+    arrays : the log fields (see :data:`LOG_FIELDS`) and ``ctrl_*`` controller signals.
+    status : ``completed``, ``contact_lost`` or ``diverged``.
+    message : human-readable reason for a status other than ``completed``.
+    contact_loss_time : time contact was lost [s], or None.
+    """
+
+    arrays: dict[str, np.ndarray]
+    status: str
+    message: str
+    contact_loss_time: float | None
+
+
+@dataclass
+class _ContactMonitor:
+    """Detects loss of an established contact, with a debounce time."""
+
+    debounce: float
+    established: bool = False
+    free_since: float | None = None
+    loss_time: float | None = field(default=None)
+
+    def update(self, t: float, in_contact: bool) -> bool:
+        """Feed one sample; True when a loss is confirmed at this sample."""
+        if in_contact:
+            self.established = True
+            self.free_since = None
+            return False
+        if not self.established or self.loss_time is not None:
+            return False
+        if self.free_since is None:
+            self.free_since = t
+        if t - self.free_since >= self.debounce:
+            self.loss_time = self.free_since
+            return True
+        return False
+
+
+class Simulator:
+    """Run a controller against a plant.
+
+    At each control instant t_k = k·period the controller gets (t, q, q̇, measured F̄) and
+    returns τ, held for ``period/step`` plant steps. One log row per control instant.
+
+    Parameters
+    ----------
+    plant : the true robot and environment.
+    controller : the controller under test.
+    references : desired trajectories (logged beside the measurements).
+    task : task axes of the true robot (for the logged x).
+    options : duration, step, integrator, contact-loss policy, guards.
+    force_noise_std : white noise on each measured force component [N].
+    seed : seed of the sensor noise.
+    """
+
+    def __init__(
+        self,
+        plant: Plant,
+        controller: Controller,
+        references: ReferenceSet,
+        task: TaskSpace,
+        options: SimulationOptions,
+        force_noise_std: float = 0.0,
+        seed: int = 0,
+    ) -> None:
+        ratio = controller.period / options.step
+        self.substeps = int(round(ratio))
+        if self.substeps < 1 or abs(self.substeps - ratio) > 1e-6:
+            raise ConfigError(
+                "controller.period",
+                f"{controller.period} s must be a whole multiple of simulation.step = "
+                f"{options.step} s",
+            )
+        self.plant = plant
+        self.controller = controller
+        self.references = references
+        self.task = task
+        self.options = options
+        self.force_noise_std = float(force_noise_std)
+        self.seed = int(seed)
+        self.integrate = get_integrator(options.integrator)
+
+    def run(
+        self,
+        q0: np.ndarray,
+        v0: np.ndarray,
+        progress: Callable[[float], None] | None = None,
+        on_step: Callable[[float, np.ndarray], None] | None = None,
+    ) -> SimulationResult:
+        """Simulate from (q0, q̇0); the log is kept whatever stops the run.
+
+        Parameters
+        ----------
+        q0 : initial joint positions [rad].
+        v0 : initial joint velocities [rad/s].
+        progress : called with the simulated time [s] about every 1 % of the run.
+        on_step : called with (t, q) at every control instant (live viewers).
+        """
+        options, period = self.options, self.controller.period
+        n_steps = int(round(options.duration / period))
+        h = period / self.substeps
+        rng = np.random.default_rng(self.seed)
+        log = Log(n_steps + 1)
+        monitor = _ContactMonitor(options.contact_loss_debounce)
+        q, v = np.array(q0, dtype=float), np.array(v0, dtype=float)
+        start = self.plant.contact_state(q, v).position_world
+        status, message = "completed", ""
+        report_every = max(n_steps // 100, 1)
+        for k in range(n_steps + 1):
+            t = k * period
+            try:
+                contact = self.plant.contact_state(q, v)
+                self._guard(t, q, v, contact, start)
+                wrench = contact.contact.force_on_environment
+                if self.force_noise_std > 0:
+                    wrench = wrench + rng.normal(0.0, self.force_noise_std, 3)
+                measured_task = TaskMeasurement(contact.position_world, contact.velocity_world)
+                tau = np.asarray(
+                    self.controller.compute_torque(t, q, v, wrench, measured_task), dtype=float
+                )
+                log.append(self._row(t, q, v, tau, wrench, contact))
+                self._guard_torque(t, tau)
+            except SimulationDiverged as diverged:
+                status, message = "diverged", str(diverged)
+                break
+            except (FloatingPointError, np.linalg.LinAlgError) as error:
+                status, message = "diverged", f"simulation diverged at t = {t:.4f} s: {error}"
+                break
+            if on_step is not None:
+                on_step(t, q)
+            if progress is not None and k % report_every == 0:
+                progress(t)
+            if monitor.update(t, contact.contact.in_contact) and options.on_contact_loss == "stop":
+                status = "contact_lost"
+                message = (
+                    f"contact lost at t = {monitor.loss_time:.4f} s; run stopped "
+                    "(simulation.on_contact_loss = stop)"
+                )
+                break
+            if k == n_steps:
+                break
+            for _ in range(self.substeps):
+                q, v = self.integrate(self.plant, q, v, tau, h)
+        return SimulationResult(log.arrays(), status, message, monitor.loss_time)
+
+    def _row(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        tau: np.ndarray,
+        wrench: np.ndarray,
+        contact: ContactState,
+    ) -> dict[str, np.ndarray | float | bool]:
+        force_ref, position_ref, _ = self.references.sample(t)
+        normal_in = -self.plant.contact_model.surface.normal_at(contact.position_world)
+        diagnostics = self.controller.diagnostics()
+        row: dict[str, np.ndarray | float | bool] = {
+            "t": t,
+            "q": q,
+            "v": v,
+            "tau": tau,
+            "x": self.task.from_world(contact.position_world),
+            "x_d": position_ref.value,
+            "F": np.array([normal_in @ wrench]),
+            "F_d": force_ref.value,
+            "s": diagnostics.get("s", np.full(q.shape, np.nan)),
+            "in_contact": contact.contact.in_contact,
+            "position_world": contact.position_world,
+            "wrench": contact.contact.force_on_environment,
+            "penetration": contact.contact.penetration,
+        }
+        for name, value in diagnostics.items():
+            row["ctrl_" + name] = value
+        return row
+
+    def _guard(
+        self, t: float, q: np.ndarray, v: np.ndarray, contact: ContactState, start: np.ndarray
+    ) -> None:
+        guards = self.options.guards
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+            raise SimulationDiverged(t, "non-finite joint state")
+        speed = float(np.max(np.abs(v)))
+        if speed > guards.max_joint_velocity:
+            raise SimulationDiverged(
+                t,
+                f"|q̇| = {speed:.3g} rad/s > guards.max_joint_velocity = "
+                f"{guards.max_joint_velocity}",
+            )
+        if contact.contact.penetration > guards.max_penetration:
+            raise SimulationDiverged(
+                t,
+                f"penetration {contact.contact.penetration:.3g} m > guards.max_penetration = "
+                f"{guards.max_penetration}",
+            )
+        distance = float(np.linalg.norm(contact.position_world - start))
+        if distance > guards.max_distance:
+            raise SimulationDiverged(
+                t,
+                f"task frame moved {distance:.3g} m from its start > guards.max_distance = "
+                f"{guards.max_distance}",
+            )
+
+    def _guard_torque(self, t: float, tau: np.ndarray) -> None:
+        if not np.all(np.isfinite(tau)):
+            raise SimulationDiverged(t, "non-finite torque from the controller")
+        peak = float(np.max(np.abs(tau)))
+        if peak > self.options.guards.max_torque:
+            raise SimulationDiverged(
+                t, f"|τ| = {peak:.3g} N·m > guards.max_torque = {self.options.guards.max_torque}"
+            )

@@ -1,0 +1,84 @@
+"""Strict validation helpers: pydantic errors become one-line :class:`ConfigError` s."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.exceptions import ConfigError
+
+ModelT = TypeVar("ModelT", bound=pydantic.BaseModel)
+
+
+class StrictModel(pydantic.BaseModel):
+    """Base of every config section: unknown keys are errors, values are not coerced silently."""
+
+    model_config = pydantic.ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+def config_error_from_pydantic(error: pydantic.ValidationError, prefix: str = "") -> ConfigError:
+    """Turn the first error of a pydantic ValidationError into a ConfigError naming the key."""
+    first = error.errors()[0]
+    path = ".".join(str(part) for part in first["loc"])
+    key = ".".join(part for part in (prefix, path) if part)
+    if first["type"] == "extra_forbidden":
+        message = "unknown key"
+        parent = key.rpartition(".")[0]
+        fields = _fields_at(error, first["loc"][:-1])
+        if fields:
+            message += f" (allowed in '{parent or 'top level'}': {', '.join(fields)})"
+    else:
+        value = first.get("input")
+        message = f"{first['msg']} (got {value!r})" if "input" in first else first["msg"]
+    return ConfigError(key, message)
+
+
+def _fields_at(error: pydantic.ValidationError, loc: tuple[Any, ...]) -> list[str]:
+    """Allowed field names of the model at ``loc`` inside the model that failed, if known."""
+    model = getattr(error, "_afsmc_model", None)
+    for part in loc:
+        if model is None or not isinstance(part, str) or part not in model.model_fields:
+            return []
+        annotation = model.model_fields[part].annotation
+        model = annotation if isinstance(annotation, type) else _model_in(annotation)
+    if model is None:
+        return []
+    return [field.alias or name for name, field in model.model_fields.items()]
+
+
+def _model_in(annotation: Any) -> type[pydantic.BaseModel] | None:
+    """The pydantic model inside an Optional/Union annotation, if any."""
+    for arg in getattr(annotation, "__args__", ()):
+        if isinstance(arg, type) and issubclass(arg, pydantic.BaseModel):
+            return arg
+    return None
+
+
+def validate(model: type[ModelT], data: Any, prefix: str = "") -> ModelT:
+    """Validate ``data`` against ``model``; raise ConfigError naming the offending key."""
+    if data is None:
+        data = {}
+    if not isinstance(data, Mapping):
+        raise ConfigError(prefix, f"expected a mapping, got {type(data).__name__} {data!r}")
+    try:
+        return model.model_validate(dict(data))
+    except pydantic.ValidationError as error:
+        error._afsmc_model = model  # type: ignore[attr-defined]
+        raise config_error_from_pydantic(error, prefix) from None
+
+
+def as_vector(value: Any, size: int, key: str, name: str = "value") -> np.ndarray:
+    """A float vector of length ``size``; a scalar is broadcast. Raises ConfigError otherwise."""
+    array = np.atleast_1d(np.asarray(value, dtype=float))
+    if array.ndim != 1:
+        raise ConfigError(key, f"{name} must be a scalar or a vector, got shape {array.shape}")
+    if array.size == 1 and size != 1:
+        array = np.full(size, float(array[0]))
+    if array.size != size:
+        raise ConfigError(key, f"{name} has {array.size} entries, {size} needed (got {value!r})")
+    if not np.all(np.isfinite(array)):
+        raise ConfigError(key, f"{name} must be finite (got {value!r})")
+    return array
