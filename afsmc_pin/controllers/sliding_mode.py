@@ -112,7 +112,7 @@ class SlidingModeController(Controller):
         force_ref, position_ref, posture_ref = self.context.references.sample(t)
         force_error = force - force_ref.value
         force_error_rate = force_rate - force_ref.rate
-        position_error = x - position_ref.value
+        position_error = self.task.error(x, position_ref.value)
         position_error_rate = xdot - position_ref.rate
         posture_error = state.q - posture_ref.value
         posture_error_rate = state.v - posture_ref.rate

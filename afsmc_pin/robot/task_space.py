@@ -60,6 +60,14 @@ class TaskSpace:
         """Select the task coordinates of a world 3D (or 6D) vector."""
         return np.asarray(vector_world)[self.rows]
 
+    def error(self, x: np.ndarray, x_desired: np.ndarray) -> np.ndarray:
+        """Task error x̃ = x − x_d [m], shape (m,).
+
+        Every controller computes task errors here, so that coordinates which are not a
+        vector space (orientation) have one definition of their error.
+        """
+        return np.asarray(x) - np.asarray(x_desired)
+
     def to_world(self, vector_task: np.ndarray) -> np.ndarray:
         """Embed task coordinates into a world 3D vector (other entries zero)."""
         world = np.zeros(3)
