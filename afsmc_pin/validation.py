@@ -21,7 +21,9 @@ class StrictModel(pydantic.BaseModel):
 
 def config_error_from_pydantic(error: pydantic.ValidationError, prefix: str = "") -> ConfigError:
     """Turn the first error of a pydantic ValidationError into a ConfigError naming the key."""
-    first = error.errors()[0]
+    errors = error.errors()
+    # A misspelled key also makes its correct spelling "missing": report the misspelling.
+    first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
     path = ".".join(str(part) for part in first["loc"])
     key = ".".join(part for part in (prefix, path) if part)
     if first["type"] == "extra_forbidden":
@@ -72,11 +74,14 @@ def validate(model: type[ModelT], data: Any, prefix: str = "") -> ModelT:
 
 def as_vector(value: Any, size: int, key: str, name: str = "value") -> np.ndarray:
     """A float vector of length ``size``; a scalar is broadcast. Raises ConfigError otherwise."""
-    array = np.atleast_1d(np.asarray(value, dtype=float))
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError(key, f"{name} must be a number or a list of numbers (got {value!r})") from None
+    if array.ndim == 0:
+        array = np.full(size, float(array))
     if array.ndim != 1:
         raise ConfigError(key, f"{name} must be a scalar or a vector, got shape {array.shape}")
-    if array.size == 1 and size != 1:
-        array = np.full(size, float(array[0]))
     if array.size != size:
         raise ConfigError(key, f"{name} has {array.size} entries, {size} needed (got {value!r})")
     if not np.all(np.isfinite(array)):

@@ -24,6 +24,15 @@ class Decomposition(NamedTuple):
     K_minus: np.ndarray
 
 
+def right_pseudo_inverse(A: np.ndarray, damping: float = 0.0) -> np.ndarray:
+    """Aᵀ(AAᵀ + damping·I)⁻¹ for a full-row-rank A of shape (r, c), r ≤ c, as one solve."""
+    rows = A.shape[0]
+    gram = A @ A.T
+    if rows == 1:
+        return A.T / (gram[0, 0] + damping)
+    return np.linalg.solve(gram + damping * np.eye(rows), A).T
+
+
 def damped_pseudo_inverse(
     J: np.ndarray, singular_threshold: float = 1e-3, max_damping: float = 1e-2
 ) -> np.ndarray:
@@ -38,13 +47,11 @@ def damped_pseudo_inverse(
     singular_threshold : ε, the singular value below which damping starts [same units as J].
     max_damping : μ at σ_min = 0 [same units as J].
     """
-    m = J.shape[0]
-    JJt = J @ J.T
-    sigma_min = float(np.sqrt(max(np.linalg.eigvalsh(JJt)[0], 0.0)))
+    sigma_min_squared = max(float(np.linalg.eigvalsh(J @ J.T)[0]), 0.0)
     damping = 0.0
-    if sigma_min < singular_threshold:
-        damping = max_damping**2 * (1.0 - (sigma_min / singular_threshold) ** 2)
-    return J.T @ np.linalg.inv(JJt + damping * np.eye(m))
+    if sigma_min_squared < singular_threshold**2:
+        damping = max_damping**2 * (1.0 - sigma_min_squared / singular_threshold**2)
+    return right_pseudo_inverse(J, damping)
 
 
 def decompose(
@@ -63,6 +70,6 @@ def decompose(
     m = J.shape[0]
     J_plus = damped_pseudo_inverse(J, singular_threshold, max_damping)
     J_minus = np.eye(n) - J_plus @ J
-    K_plus = K.T @ np.linalg.inv(K @ K.T)
+    K_plus = right_pseudo_inverse(K)
     K_minus = np.eye(m) - K_plus @ K
     return Decomposition(J_plus, J_minus, K_plus, K_minus)

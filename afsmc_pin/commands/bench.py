@@ -1,0 +1,40 @@
+"""``afsmc-pin bench``: wall time per simulated second and per-step costs of experiments."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from afsmc_pin.experiments.benchmark import benchmark_experiment
+from afsmc_pin.experiments.build import build_experiment
+from afsmc_pin.experiments.config import load_config
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``bench``."""
+    parser = subparsers.add_parser(
+        "bench",
+        help="measure simulation speed",
+        description="Time a short run of each CONFIG (default: the paper's nominal case) and "
+        "its per-step pieces: controller compute_torque, one plant integration step, one "
+        "RobotState. Prints a markdown table.",
+    )
+    parser.add_argument("configs", nargs="*", default=[None], metavar="CONFIG")
+    parser.add_argument("--duration", type=float, default=2.0, help="timed horizon [s]")
+    parser.add_argument("--set", dest="overrides", action="append", default=[],
+                        metavar="KEY=VALUE", help="override applied to every config")  # fmt: skip
+    return parser
+
+
+def main(args: argparse.Namespace) -> int:
+    """Benchmark each config and print the table."""
+    rows = []
+    for path in args.configs:
+        config, base_dir = load_config(path, args.overrides)
+        rows.append(benchmark_experiment(build_experiment(config, base_dir), args.duration))
+    print("| experiment | n | wall s / sim s | controller step [µs] | plant step [µs] | RobotState [µs] |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for row in rows:
+        print(f"| {row.name} | {row.n_joints} | {row.wall_time_per_simulated_second:.3f} | "
+              f"{row.controller_step_us:.1f} | {row.plant_step_us:.1f} | {row.robot_state_us:.1f} |")
+    return 0

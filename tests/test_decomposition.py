@@ -1,0 +1,48 @@
+"""Projector identities of eqs. (5)-(6) on random redundant cases."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from afsmc_pin.controllers import damped_pseudo_inverse, decompose
+
+RNG = np.random.default_rng(3)
+CASES = [
+    (RNG.normal(size=(m, n)), RNG.normal(size=(1, m)))
+    for n, m in [(2, 2), (3, 2), (7, 3), (6, 3), (9, 3), (4, 1)]
+    for _ in range(3)
+]
+
+
+@pytest.mark.parametrize(("J", "K"), CASES)
+def test_projector_identities(J, K):
+    n, m = J.shape[1], J.shape[0]
+    d = decompose(J, K, singular_threshold=1e-6)
+    np.testing.assert_allclose(J @ d.J_plus, np.eye(m), atol=1e-9)
+    np.testing.assert_allclose(J @ d.J_minus, np.zeros((m, n)), atol=1e-9)
+    np.testing.assert_allclose(d.J_minus @ d.J_minus, d.J_minus, atol=1e-9)
+    np.testing.assert_allclose(d.J_minus, d.J_minus.T, atol=1e-9)
+    np.testing.assert_allclose(K @ d.K_plus, np.eye(1), atol=1e-9)
+    np.testing.assert_allclose(K @ d.K_minus, np.zeros((1, m)), atol=1e-9)
+    # Eq. (5): I = J+ J + J- and I = K+ K + K-.
+    np.testing.assert_allclose(d.J_plus @ J + d.J_minus, np.eye(n), atol=1e-12)
+    np.testing.assert_allclose(d.K_plus @ K + d.K_minus, np.eye(m), atol=1e-12)
+
+
+def test_square_jacobian_has_no_null_space_and_paper_k_plus():
+    J = np.array([[0.3, -0.2], [0.5, 0.4]])
+    K = np.array([[1e4, 0.0]])
+    d = decompose(J, K)
+    np.testing.assert_allclose(d.J_plus, np.linalg.inv(J), atol=1e-12)
+    np.testing.assert_allclose(d.J_minus, 0.0, atol=1e-12)
+    # ERRATA 3: K+ = [1/k, 0]^T, K- = [0 0; 0 1].
+    np.testing.assert_allclose(d.K_plus, [[1e-4], [0.0]], atol=1e-15)
+    np.testing.assert_allclose(d.K_minus, [[0.0, 0.0], [0.0, 1.0]], atol=1e-12)
+
+
+def test_damping_bounds_the_pseudo_inverse_at_a_singularity():
+    J = np.array([[1.0, 1.0], [1e-9, 0.0]])  # rank-deficient to 1e-9
+    J_plus = damped_pseudo_inverse(J, singular_threshold=1e-3, max_damping=1e-2)
+    assert np.all(np.isfinite(J_plus))
+    assert np.linalg.norm(J_plus) < 1e3

@@ -1,0 +1,44 @@
+"""Metrics on synthetic signals with known answers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from afsmc_pin.experiments.metrics import (
+    force_overshoot_percent,
+    settling_time,
+    tangential_position_error,
+    torque_total_variation_rate,
+)
+
+T = np.linspace(0.0, 10.0, 10001)
+
+
+def test_overshoot_and_settling_of_a_second_order_response():
+    F_d = np.full_like(T, 20.0)
+    F = 20.0 * (1.0 - np.exp(-T) * np.cos(3.0 * T))
+    assert force_overshoot_percent(F, F_d) == pytest.approx(
+        100.0 * np.max(-np.exp(-T) * np.cos(3.0 * T)), rel=1e-9
+    )
+    settle = settling_time(T, F, F_d)
+    assert settle is not None
+    assert np.all(np.abs(F - F_d)[T >= settle] <= 0.4)
+    assert np.abs(F - F_d)[T < settle][-1] > 0.4
+
+
+def test_never_settling_is_none():
+    assert settling_time(T, np.zeros_like(T), np.full_like(T, 20.0)) is None
+
+
+def test_tangential_error_removes_the_normal_component():
+    x = np.array([[0.62, 0.49]])
+    x_d = np.array([[0.61, 0.5]])
+    error = tangential_position_error(x, x_d, np.array([1.0, 0.0]))
+    np.testing.assert_allclose(error, [[0.0, -0.01]], atol=1e-15)
+
+
+def test_total_variation_rate_of_a_square_wave():
+    tau = np.sign(np.sin(2 * np.pi * T + 0.1))[:, None]  # 20 jumps of 2 N·m over 10 s, per second: 4
+    rate = torque_total_variation_rate(T, tau, after=0.0)
+    assert rate[0] == pytest.approx(4.0, rel=0.01)

@@ -1,0 +1,130 @@
+"""The simulation loop: free-motion energy, zero-order hold, contact loss, guards, determinism."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import run_nominal
+
+from afsmc_pin.contacts import LinearSpring, Plane
+from afsmc_pin.controllers import Controller, ControllerContext, EnvironmentEstimate, SensingOptions
+from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.references import Constant, ReferenceSet
+from afsmc_pin.simulation import Plant, SimulationOptions, Simulator
+
+FAR_WALL = Plane(np.array([5.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0]))
+WALL = Plane(np.array([0.61, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0]))
+Q0 = np.array([-0.78694, 1.57387])
+
+
+class ScriptedTorque(Controller):
+    """Test controller: τ = torque_of(t), counts its calls."""
+
+    def __init__(self, context, torque_of):
+        super().__init__(context)
+        self.torque_of = torque_of
+        self.calls = []
+
+    @classmethod
+    def from_params(cls, params, **context):
+        raise NotImplementedError("built directly in tests")
+
+    def compute_torque(self, t, q, v, measured_wrench, measured_task=None):
+        self.calls.append(t)
+        return np.asarray(self.torque_of(t, q, v), dtype=float)
+
+    def reset(self):
+        self.calls = []
+
+    def diagnostics(self):
+        return {}
+
+
+def make_simulator(robot, task, surface, torque_of, period=1e-3, **options):
+    references = ReferenceSet(Constant(np.zeros(1)), Constant(np.zeros(2)), Constant(Q0))
+    context = ControllerContext(
+        robot, task, EnvironmentEstimate(surface, 1e4), references, period, SensingOptions()
+    )
+    controller = ScriptedTorque(context, torque_of)
+    plant = Plant(robot, task.frame_id, LinearSpring(surface, 1e4))
+    options.setdefault("step", 2e-4)
+    simulator = Simulator(plant, controller, references, task, SimulationOptions(**options))
+    return simulator, controller
+
+
+def total_energy(robot, q, v):
+    data = robot.model.createData()
+    kinetic = pin.computeKineticEnergy(robot.model, data, q, v)
+    potential = pin.computePotentialEnergy(robot.model, data, q)
+    return kinetic + potential
+
+
+def test_free_motion_conserves_energy_with_rk4(two_link, two_link_task):
+    simulator, _ = make_simulator(
+        two_link, two_link_task, FAR_WALL, lambda t, q, v: np.zeros(2), duration=1.0
+    )
+    result = simulator.run(np.array([0.3, 0.5]), np.zeros(2))
+    assert result.status == "completed"
+    energies = [total_energy(two_link, q, v) for q, v in zip(result.arrays["q"], result.arrays["v"])]
+    drift = np.max(np.abs(np.array(energies) - energies[0]))
+    assert drift < 1e-6 * abs(energies[0])
+    assert np.ptp(result.arrays["q"][:, 0]) > 0.5  # the arm really swung
+
+
+def test_controller_runs_at_its_period_with_zero_order_hold(two_link, two_link_task):
+    simulator, controller = make_simulator(
+        two_link, two_link_task, FAR_WALL, lambda t, q, v: np.array([np.sin(50 * t), 0.0]),
+        period=1e-3, duration=0.1,
+    )  # fmt: skip
+    result = simulator.run(Q0, np.zeros(2))
+    assert simulator.substeps == 5
+    np.testing.assert_allclose(controller.calls, np.arange(101) * 1e-3, atol=1e-12)
+    assert result.arrays["t"].shape == (101,)
+    np.testing.assert_allclose(result.arrays["tau"][:, 0], np.sin(50 * result.arrays["t"]))
+
+
+def test_period_must_be_a_whole_multiple_of_the_step(two_link, two_link_task):
+    with pytest.raises(ConfigError, match="controller.period: 0.0005 s must be a whole multiple"):
+        make_simulator(two_link, two_link_task, WALL, lambda t, q, v: np.zeros(2),
+                       period=5e-4, step=2e-4)  # fmt: skip
+
+
+def push_then_pull(t, q, v):
+    """Push into the wall for 0.2 s, then pull away."""
+    return np.array([60.0, 0.0]) if t < 0.2 else np.array([-120.0, 0.0])
+
+
+@pytest.mark.parametrize(("policy", "status"), [("stop", "contact_lost"), ("continue", "completed")])
+def test_contact_loss_is_detected_and_handled(two_link, two_link_task, policy, status):
+    gravity_hold = lambda t, q, v: push_then_pull(t, q, v) + pin.computeGeneralizedGravity(  # noqa: E731
+        two_link.model, two_link.model.createData(), q
+    )
+    simulator, _ = make_simulator(
+        two_link, two_link_task, WALL, gravity_hold, duration=0.6, on_contact_loss=policy
+    )
+    result = simulator.run(Q0, np.zeros(2))
+    assert result.status == status
+    assert result.contact_loss_time is not None and 0.2 < result.contact_loss_time < 0.4
+    in_contact = result.arrays["in_contact"]
+    assert in_contact[(result.arrays["t"] > 0.05) & (result.arrays["t"] < 0.2)].all()
+    if policy == "stop":
+        assert result.arrays["t"][-1] < 0.5
+        assert "contact lost at t =" in result.message
+    else:
+        assert result.arrays["t"][-1] == pytest.approx(0.6)
+
+
+def test_same_config_and_seed_give_the_same_log():
+    overrides = ["simulation.duration=0.3", "sensing.force_noise_std=0.5", "seed=11"]
+    first, second = run_nominal(overrides), run_nominal(overrides)
+    for key, array in first.arrays.items():
+        np.testing.assert_array_equal(array, second.arrays[key], err_msg=key)
+    other = run_nominal([*overrides[:-1], "seed=12"])
+    assert not np.array_equal(first.arrays["tau"], other.arrays["tau"])
+
+
+def test_semi_implicit_euler_agrees_with_rk4_on_the_nominal_force():
+    rk4 = run_nominal(["simulation.duration=1.0"])
+    euler = run_nominal(["simulation.duration=1.0", "simulation.integrator=semi_implicit_euler"])
+    np.testing.assert_allclose(euler.arrays["F"][-1], rk4.arrays["F"][-1], rtol=0.02)
