@@ -7,17 +7,24 @@ from collections.abc import Callable
 import numpy as np
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.simulation.plant import Plant
+from afsmc_pin.simulation.plant import ContactState, Plant
 
-Integrator = Callable[[Plant, np.ndarray, np.ndarray, np.ndarray, float], tuple[np.ndarray, ...]]
+Integrator = Callable[..., tuple[np.ndarray, np.ndarray]]
+"""``step(plant, q, v, tau, h, contact=None) -> (q_next, v_next)``; ``contact`` is the plant's
+contact state at (q, v) when the caller already has it."""
 
 
 def rk4_step(
-    plant: Plant, q: np.ndarray, v: np.ndarray, tau: np.ndarray, h: float
+    plant: Plant,
+    q: np.ndarray,
+    v: np.ndarray,
+    tau: np.ndarray,
+    h: float,
+    contact: ContactState | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Classical 4th-order Runge-Kutta step of (q, q̇) over ``h`` [s]; the contact force is
     re-evaluated at every stage."""
-    a1, _ = plant.acceleration(q, v, tau)
+    a1, _ = plant.acceleration(q, v, tau, contact)
     q2, v2 = q + 0.5 * h * v, v + 0.5 * h * a1
     a2, _ = plant.acceleration(q2, v2, tau)
     q3, v3 = q + 0.5 * h * v2, v + 0.5 * h * a2
@@ -30,10 +37,15 @@ def rk4_step(
 
 
 def semi_implicit_euler_step(
-    plant: Plant, q: np.ndarray, v: np.ndarray, tau: np.ndarray, h: float
+    plant: Plant,
+    q: np.ndarray,
+    v: np.ndarray,
+    tau: np.ndarray,
+    h: float,
+    contact: ContactState | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Symplectic Euler: q̇ ← q̇ + h q̈(q, q̇), then q ← q + h q̇."""
-    a, _ = plant.acceleration(q, v, tau)
+    a, _ = plant.acceleration(q, v, tau, contact)
     v_next = v + h * a
     return q + h * v_next, v_next
 

@@ -64,10 +64,18 @@ class Plant:
         return ContactState(position, velocity, jacobian, contact)
 
     def acceleration(
-        self, q: np.ndarray, v: np.ndarray, tau: np.ndarray
+        self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact: ContactState | None = None
     ) -> tuple[np.ndarray, ContactState]:
-        """Joint accelerations q̈ = ABA(q, q̇, τ − Jᵀ F̄) and the contact state used."""
-        contact = self.contact_state(q, v)
+        """Joint accelerations q̈ = ABA(q, q̇, τ − Jᵀ F̄) and the contact state used.
+
+        Parameters
+        ----------
+        q, v : joint state [rad], [rad/s].
+        tau : joint torques [N·m].
+        contact : the contact state at exactly (q, v) if already computed (reused, not redone).
+        """
+        if contact is None:
+            contact = self.contact_state(q, v)
         tau_total = tau - contact.jacobian_linear.T @ contact.contact.force_on_environment
         a = pin.aba(self.robot.model, self._data, q, v, tau_total)
         return np.array(a), contact

@@ -193,7 +193,9 @@ class Simulator:
                 break
             if k == n_steps:
                 break
-            for _ in range(self.substeps):
+            # The first substep starts from the state just measured: reuse its contact state.
+            q, v = self.integrate(self.plant, q, v, tau, h, contact)
+            for _ in range(self.substeps - 1):
                 q, v = self.integrate(self.plant, q, v, tau, h)
         return SimulationResult(log.arrays(), status, message, monitor.loss_time)
 
