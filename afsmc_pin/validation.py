@@ -77,7 +77,9 @@ def as_vector(value: Any, size: int, key: str, name: str = "value") -> np.ndarra
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise ConfigError(key, f"{name} must be a number or a list of numbers (got {value!r})") from None
+        raise ConfigError(
+            key, f"{name} must be a number or a list of numbers (got {value!r})"
+        ) from None
     if array.ndim == 0:
         array = np.full(size, float(array))
     if array.ndim != 1:

@@ -61,8 +61,10 @@ def main(duration: float, out: Path) -> None:
     )
     result = simulator.run(q0, np.zeros(2))
     log = result.arrays
-    print(f"{result.status}: F(end) = {log['F'][-1, 0]:.4f} N, "
-          f"x2(end) - x2_d(end) = {log['x'][-1, 1] - log['x_d'][-1, 1]:.2e} m")
+    print(
+        f"{result.status}: F(end) = {log['F'][-1, 0]:.4f} N, "
+        f"x2(end) - x2_d(end) = {log['x'][-1, 1] - log['x_d'][-1, 1]:.2e} m"
+    )
 
     figure, (force_axis, position_axis) = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
     force_axis.plot(log["t"], log["F"][:, 0], label="F")

@@ -66,7 +66,5 @@ def closed_form_dynamics(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, ...]
         ]
     )
     C = np.array([[-h * v[1] * s2, -h * (v[0] + v[1]) * s2], [h * v[0] * s2, 0.0]])
-    G = np.array(
-        [(M1 + M2) * L1 * GRAVITY * c1 + M2 * L2 * GRAVITY * c12, M2 * L2 * GRAVITY * c12]
-    )
+    G = np.array([(M1 + M2) * L1 * GRAVITY * c1 + M2 * L2 * GRAVITY * c12, M2 * L2 * GRAVITY * c12])
     return M, C, G

@@ -68,7 +68,11 @@ def test_one_adaptation_step_matches_eq44_by_hand(two_link, two_link_task):
     s1 = controller.last.s.copy()
     W1 = controller.fuzzy.weights(s1)
     theta1, e1 = controller.theta_hat.copy(), controller.e_hat.copy()
-    K_P1, K_I1, integral1 = controller.K_P.copy(), controller.K_I.copy(), controller.s_integral.copy()
+    K_P1, K_I1, integral1 = (
+        controller.K_P.copy(),
+        controller.K_I.copy(),
+        controller.s_integral.copy(),
+    )
     # State after the first step, by hand from eq. (44):
     theta0 = np.tile([-7.5, -5.0, -2.5, 0.0, 2.5, 5.0], (2, 1))
     np.testing.assert_allclose(theta1, theta0 + dt * gamma[0] * s1[:, None] * W1, rtol=1e-12)
@@ -91,7 +95,9 @@ def test_reset_restores_table2(two_link, two_link_task):
     first = controller.compute_torque(0.0, Q0, np.zeros(2), np.zeros(3))
     controller.compute_torque(1e-3, Q0, np.array([0.3, 0.1]), np.array([5.0, 0.0, 0.0]))
     controller.reset()
-    np.testing.assert_array_equal(controller.compute_torque(0.0, Q0, np.zeros(2), np.zeros(3)), first)
+    np.testing.assert_array_equal(
+        controller.compute_torque(0.0, Q0, np.zeros(2), np.zeros(3)), first
+    )
 
 
 def test_theta0_must_match_the_rule_count(two_link, two_link_task):

@@ -22,7 +22,10 @@ def test_scaled_lengths_move_the_tool_and_the_masses(two_link):
     l1, l2 = 1.2 * L1, 1.2 * L2
     expected = np.array(
         [
-            [M2 * l2**2 + (M1 + M2) * l1**2 + 2 * M2 * l1 * l2 * c2, M2 * l2**2 + M2 * l1 * l2 * c2],
+            [
+                M2 * l2**2 + (M1 + M2) * l1**2 + 2 * M2 * l1 * l2 * c2,
+                M2 * l2**2 + M2 * l1 * l2 * c2,
+            ],
             [M2 * l2**2 + M2 * l1 * l2 * c2, M2 * l2**2],
         ]
     )

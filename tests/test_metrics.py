@@ -39,6 +39,8 @@ def test_tangential_error_removes_the_normal_component():
 
 
 def test_total_variation_rate_of_a_square_wave():
-    tau = np.sign(np.sin(2 * np.pi * T + 0.1))[:, None]  # 20 jumps of 2 N·m over 10 s, per second: 4
+    tau = np.sign(np.sin(2 * np.pi * T + 0.1))[
+        :, None
+    ]  # 20 jumps of 2 N·m over 10 s, per second: 4
     rate = torque_total_variation_rate(T, tau, after=0.0)
     assert rate[0] == pytest.approx(4.0, rel=0.01)

@@ -57,7 +57,9 @@ def test_scalars_broadcast_and_start_is_the_default():
 
 
 def test_wrong_size_is_a_config_error_naming_the_key():
-    with pytest.raises(ConfigError, match=r"references.position.final: value has 3 entries, 2 needed"):
+    with pytest.raises(
+        ConfigError, match=r"references.position.final: value has 3 entries, 2 needed"
+    ):
         build({"type": "exponential", "final": [1.0, 2.0, 3.0]}, 2, np.zeros(2))
     with pytest.raises(ConfigError, match="references.position.time_constant"):
         build({"type": "exponential", "final": 1.0, "time_constant": -1.0}, 2, np.zeros(2))

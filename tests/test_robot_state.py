@@ -72,5 +72,6 @@ def test_state_arrays_are_read_only_copies(two_link, two_link_task):
     with pytest.raises(ValueError):
         state.q[0] = 1.0
     # M is computed lazily from the state's own q, even after the shared data moved on.
-    RobotState(two_link, two_link_task, np.array([1.0, -1.0]), np.ones(2)).M
+    other = RobotState(two_link, two_link_task, np.array([1.0, -1.0]), np.ones(2))
+    assert other.M.shape == (2, 2)
     np.testing.assert_allclose(state.M, closed_form_dynamics(state.q, state.v)[0], atol=1e-9)

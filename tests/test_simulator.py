@@ -66,7 +66,10 @@ def test_free_motion_conserves_energy_with_rk4(two_link, two_link_task):
     )
     result = simulator.run(np.array([0.3, 0.5]), np.zeros(2))
     assert result.status == "completed"
-    energies = [total_energy(two_link, q, v) for q, v in zip(result.arrays["q"], result.arrays["v"])]
+    energies = [
+        total_energy(two_link, q, v)
+        for q, v in zip(result.arrays["q"], result.arrays["v"], strict=True)
+    ]
     drift = np.max(np.abs(np.array(energies) - energies[0]))
     assert drift < 1e-6 * abs(energies[0])
     assert np.ptp(result.arrays["q"][:, 0]) > 0.5  # the arm really swung
@@ -95,11 +98,15 @@ def push_then_pull(t, q, v):
     return np.array([60.0, 0.0]) if t < 0.2 else np.array([-120.0, 0.0])
 
 
-@pytest.mark.parametrize(("policy", "status"), [("stop", "contact_lost"), ("continue", "completed")])
+@pytest.mark.parametrize(
+    ("policy", "status"), [("stop", "contact_lost"), ("continue", "completed")]
+)
 def test_contact_loss_is_detected_and_handled(two_link, two_link_task, policy, status):
-    gravity_hold = lambda t, q, v: push_then_pull(t, q, v) + pin.computeGeneralizedGravity(  # noqa: E731
-        two_link.model, two_link.model.createData(), q
-    )
+    data = two_link.model.createData()
+
+    def gravity_hold(t, q, v):
+        return push_then_pull(t, q, v) + pin.computeGeneralizedGravity(two_link.model, data, q)
+
     simulator, _ = make_simulator(
         two_link, two_link_task, WALL, gravity_hold, duration=0.6, on_contact_loss=policy
     )

@@ -43,7 +43,9 @@ def test_output_is_theta_dot_w():
 
 
 def test_membership_shape_parameters_are_validated():
-    with pytest.raises(pydantic.ValidationError, match="gaussian membership function takes 'sigma'"):
+    with pytest.raises(
+        pydantic.ValidationError, match="gaussian membership function takes 'sigma'"
+    ):
         MembershipFunction(type="gaussian", center=0.0, slope=3.0)
     with pytest.raises(pydantic.ValidationError, match="sigmoid membership function takes 'slope'"):
         MembershipFunction(type="sigmoid", center=0.0)

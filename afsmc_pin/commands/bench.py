@@ -21,8 +21,14 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     parser.add_argument("configs", nargs="*", default=[None], metavar="CONFIG")
     parser.add_argument("--duration", type=float, default=2.0, help="timed horizon [s]")
-    parser.add_argument("--set", dest="overrides", action="append", default=[],
-                        metavar="KEY=VALUE", help="override applied to every config")  # fmt: skip
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override applied to every config",
+    )
     return parser
 
 
@@ -32,9 +38,13 @@ def main(args: argparse.Namespace) -> int:
     for path in args.configs:
         config, base_dir = load_config(path, args.overrides)
         rows.append(benchmark_experiment(build_experiment(config, base_dir), args.duration))
-    print("| experiment | n | wall s / sim s | controller step [µs] | plant step [µs] | RobotState [µs] |")
+    print(
+        "| experiment | n | wall s / sim s | controller step [µs] | plant step [µs] | RobotState [µs] |"
+    )
     print("| --- | --- | --- | --- | --- | --- |")
     for row in rows:
-        print(f"| {row.name} | {row.n_joints} | {row.wall_time_per_simulated_second:.3f} | "
-              f"{row.controller_step_us:.1f} | {row.plant_step_us:.1f} | {row.robot_state_us:.1f} |")
+        print(
+            f"| {row.name} | {row.n_joints} | {row.wall_time_per_simulated_second:.3f} | "
+            f"{row.controller_step_us:.1f} | {row.plant_step_us:.1f} | {row.robot_state_us:.1f} |"
+        )
     return 0

@@ -1,4 +1,7 @@
-"""Exponential approach η_d(t) = η0 + (η1 − η0)(1 − e^(−t/T)), the paper's x2_d = 0.5(1 − e^(−t))."""
+"""Exponential approach η_d(t) = η0 + (η1 − η0)(1 − e^(−t/T)).
+
+The paper's x2_d = 0.5 (1 − e^(−t)) is this with η0 = 0, η1 = 0.5, T = 1 s.
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Ramp η_d from ``initial`` to ``final`` over ``duration`` starting at ``start_time``, then hold."""
+"""Ramp η_d from ``initial`` to ``final`` over ``duration`` from ``start_time``, then hold."""
 
 from __future__ import annotations
 
