@@ -38,9 +38,9 @@ def main(args: argparse.Namespace) -> int:
     for path in args.configs:
         config, base_dir = load_config(path, args.overrides)
         rows.append(benchmark_experiment(build_experiment(config, base_dir), args.duration))
-    print(
-        "| experiment | n | wall s / sim s | controller step [µs] | plant step [µs] | RobotState [µs] |"
-    )
+    columns = ("experiment", "n", "wall s / sim s", "controller step [µs]", "plant step [µs]",
+               "RobotState [µs]")  # fmt: skip
+    print("| " + " | ".join(columns) + " |")
     print("| --- | --- | --- | --- | --- | --- |")
     for row in rows:
         print(

@@ -31,12 +31,12 @@ class Surface(Plugin):
 SURFACES: Registry[type[Surface]] = Registry("surface", Surface)
 
 
-def unit_vector(vector: np.ndarray, key: str) -> np.ndarray:
-    """``vector`` normalised; raises ConfigError naming ``key`` if it has zero length."""
+def unit_vector(vector: np.ndarray, key: str, name: str = "normal") -> np.ndarray:
+    """Normalise ``vector``; raise ConfigError naming ``key`` and ``name`` if it has zero length."""
     from afsmc_pin.exceptions import ConfigError
 
     vector = np.asarray(vector, dtype=float)
     norm = float(np.linalg.norm(vector))
     if not np.isfinite(norm) or norm < 1e-12:
-        raise ConfigError(key, f"normal {vector.tolist()} has zero length")
+        raise ConfigError(key, f"{name} {vector.tolist()} has zero length")
     return vector / norm

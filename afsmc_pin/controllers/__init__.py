@@ -9,6 +9,14 @@ from afsmc_pin.controllers.controller import (
 )
 from afsmc_pin.controllers.decomposition import Decomposition, damped_pseudo_inverse, decompose
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate, ForceDirections
+from afsmc_pin.controllers.feedback import Feedback, measure_feedback
+from afsmc_pin.controllers.gains import Gain, gain_vector
+from afsmc_pin.controllers.ideal import IdealParams, IdealSMC
+from afsmc_pin.controllers.reference_motion import (
+    ReferenceMotion,
+    pseudo_inverse_rate,
+    reference_motion,
+)
 from afsmc_pin.controllers.sensing import FilteredDerivative, SensingOptions, TaskMeasurement
 from afsmc_pin.controllers.sliding_mode import (
     SlidingModeController,
@@ -16,6 +24,7 @@ from afsmc_pin.controllers.sliding_mode import (
     SlidingVariable,
 )
 from afsmc_pin.controllers.sliding_surface import SlidingSurface
+from afsmc_pin.controllers.smc import SMC, SMC2, SWITCHING_FUNCTIONS, SMC2Params, SMCParams
 from afsmc_pin.controllers.tsk_fuzzy import (
     MEMBERSHIP_PRESETS,
     PAPER_AS_PRINTED,

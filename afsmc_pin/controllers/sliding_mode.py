@@ -10,9 +10,9 @@ import pydantic
 
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.decomposition import Decomposition, decompose
+from afsmc_pin.controllers.feedback import measure_feedback
 from afsmc_pin.controllers.sensing import FilteredDerivative, TaskMeasurement
 from afsmc_pin.controllers.sliding_surface import SlidingSurface
-from afsmc_pin.exceptions import DimensionError
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.robot.robot_state import RobotState
 
@@ -41,6 +41,7 @@ class SlidingVariable(NamedTuple):
     K_hat: np.ndarray
     force_direction_world: np.ndarray
     force: np.ndarray
+    wrench_world: np.ndarray
     force_rate: np.ndarray
     x: np.ndarray
     xdot: np.ndarray
@@ -90,22 +91,15 @@ class SlidingModeController(Controller):
         measured_task: TaskMeasurement | None = None,
     ) -> SlidingVariable:
         """Compute s and its parts from one measurement (eqs. 13, 16, 17)."""
-        state = RobotState(self.robot, self.task, q, v)
-        sensing = self.context.sensing
-        if sensing.position == "measured":
-            if measured_task is None:
-                raise DimensionError(
-                    "sensing.position is 'measured' but no task measurement was given"
-                )
-            position_world = np.asarray(measured_task.position_world)
-            x = self.task.from_world(position_world)
-            xdot = self.task.from_world(np.asarray(measured_task.velocity_world))
-        else:
-            position_world, x, xdot = state.position_world, state.x, state.xdot
-        directions = self.context.environment.force_directions(position_world, self.task)
-        K_hat = directions.K_hat
-        force = directions.direction_world @ np.asarray(measured_wrench, dtype=float)
-        if sensing.force_rate == "model":
+        context = self.context
+        feedback = measure_feedback(
+            self.robot, self.task, context.environment, context.sensing,
+            q, v, measured_wrench, measured_task,
+        )  # fmt: skip
+        state, x, xdot, K_hat, force = (
+            feedback.state, feedback.x, feedback.xdot, feedback.K_hat, feedback.force
+        )  # fmt: skip
+        if context.sensing.force_rate == "model":
             force_rate = K_hat @ xdot  # Ḟ = K̂ ẋ, eq. (8)
         else:
             force_rate = self._force_rate_filter.update(force)
@@ -124,7 +118,8 @@ class SlidingModeController(Controller):
         # Eq. (16): s = J+ [K+ s_F + K- s_x] + J- s_q
         s = dec.J_plus @ (dec.K_plus @ s_F + dec.K_minus @ s_x) + dec.J_minus @ s_q
         return SlidingVariable(
-            t, state, dec, K_hat, directions.direction_world, force, force_rate, x, xdot,
+            t, state, dec, K_hat, feedback.force_direction_world, force, feedback.wrench_world,
+            force_rate, x, xdot,
             force_ref, position_ref, posture_ref, force_error, force_error_rate,
             position_error, position_error_rate, posture_error, posture_error_rate,
             s_F, s_x, s_q, s,

@@ -101,15 +101,19 @@ class ExperimentConfig(StrictModel):
 def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> dict[str, Any]:
     """Apply ``dotted.key=value`` overrides (values parsed as YAML) to a nested mapping."""
     for override in overrides:
-        key, sep, text = override.partition("=")
-        if not sep or not key:
-            raise ConfigError("--set", f"'{override}' is not of the form dotted.key=value")
-        try:
-            value = yaml.safe_load(text)
-        except yaml.YAMLError:
-            raise ConfigError(key, f"value '{text}' is not valid YAML") from None
-        set_dotted(data, key, value)
+        set_dotted(data, *parse_override(override))
     return data
+
+
+def parse_override(override: str) -> tuple[str, Any]:
+    """Split one ``dotted.key=value`` string into the key and its value (parsed as YAML)."""
+    key, sep, text = override.partition("=")
+    if not sep or not key:
+        raise ConfigError("--set", f"'{override}' is not of the form dotted.key=value")
+    try:
+        return key, yaml.safe_load(text)
+    except yaml.YAMLError:
+        raise ConfigError(key, f"value '{text}' is not valid YAML") from None
 
 
 def set_dotted(data: dict[str, Any], key: str, value: Any) -> None:

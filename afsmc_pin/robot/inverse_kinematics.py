@@ -1,4 +1,4 @@
-"""Position inverse kinematics, used to place the arm at a given task position at t = 0."""
+"""Task-space inverse kinematics, used to place the arm at a given task position at t = 0."""
 
 from __future__ import annotations
 
@@ -21,14 +21,15 @@ def solve_position_ik(
 ) -> np.ndarray:
     """Joint positions q near ``q_seed`` with task coordinates x(q) = ``target``.
 
-    Damped least squares (Levenberg-Marquardt) on the task coordinates only; for a
-    redundant arm the null-space motion is kept small by starting from the seed.
+    Damped least squares (Levenberg-Marquardt) on the task coordinates only (orientation rows
+    through the SO(3) log of :meth:`TaskSpace.error`); for a redundant arm the null-space
+    motion is kept small by starting from the seed.
 
     Parameters
     ----------
     robot : robot model.
     task : task frame and axes.
-    target : desired task coordinates [m], shape (m,).
+    target : desired task coordinates [m, rad], shape (m,).
     q_seed : initial guess [rad], shape (n,).
     tolerance : stop when ||x(q) − target|| is below this [m].
     max_iterations : iteration budget.
@@ -39,7 +40,7 @@ def solve_position_ik(
     zeros = np.zeros(robot.nq)
     for _ in range(max_iterations):
         state = RobotState(robot, task, q, zeros)
-        error = state.x - target
+        error = task.error(state.x, target)
         if np.linalg.norm(error) < tolerance:
             return q
         J = state.J

@@ -16,7 +16,7 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 class RobotState:
     """Kinematics and dynamics of a robot at (q, v), each computed at most once.
 
-    Kinematics (x, ẋ, J, J̇q̇) are computed on construction; M, C, G on first access.
+    Kinematics (x, ẋ, J, J̇q̇) are computed on construction; J̇, M, C, G on first access.
     All arrays are copies: later Pinocchio calls on the same data do not change them.
 
     Parameters
@@ -49,30 +49,48 @@ class RobotState:
         twist = pin.getFrameVelocity(model, data, task.frame_id, _LWA)
         #: world-aligned linear velocity of the frame origin [m/s]
         self.velocity_world = np.array(twist.linear)
+        #: world angular velocity of the frame ω [rad/s]
+        self.angular_velocity_world = np.array(twist.angular)
         acceleration = pin.getFrameClassicalAcceleration(model, data, task.frame_id, _LWA)
         #: world-aligned J̇ q̇ of the frame origin [m/s^2]
         self.jdot_v_world = np.array(acceleration.linear)
+        #: angular part of J̇ q̇, world frame [rad/s^2]
+        self.angular_jdot_v_world = np.array(acceleration.angular)
 
     # Task-space quantities (eq. 2 and eq. 9).
     @cached_property
     def x(self) -> np.ndarray:
-        """Task coordinates x [m], shape (m,)."""
-        return self.task.from_world(self.position_world)
+        """Task coordinates x [m, rad], shape (m,) (orientation rows: see :mod:`task_space`)."""
+        return self.task.coordinates(self.position_world, self.rotation_world)
 
     @cached_property
     def xdot(self) -> np.ndarray:
-        """Task velocity ẋ = J q̇ [m/s], shape (m,) (eq. 2)."""
-        return self.task.from_world(self.velocity_world)
+        """Task velocity ẋ = J q̇ [m/s, rad/s], shape (m,) (eq. 2); ω on orientation rows."""
+        return self.task.from_world(
+            np.concatenate([self.velocity_world, self.angular_velocity_world])
+        )
 
     @cached_property
     def J(self) -> np.ndarray:
-        """Task Jacobian J [m/rad], shape (m, n)."""
+        """Task Jacobian J [m/rad; -], shape (m, n): world-aligned linear and angular rows."""
         return self.jacobian_world_aligned[self.task.rows]
 
     @cached_property
     def Jdot_v(self) -> np.ndarray:
-        """Drift term J̇ q̇ [m/s^2], shape (m,) (eq. 9)."""
-        return self.task.from_world(self.jdot_v_world)
+        """Drift term J̇ q̇ [m/s^2, rad/s^2], shape (m,) (eq. 9)."""
+        return self.task.from_world(np.concatenate([self.jdot_v_world, self.angular_jdot_v_world]))
+
+    @cached_property
+    def jacobian_rate_world_aligned(self) -> np.ndarray:
+        """Time derivative J̇ of :attr:`jacobian_world_aligned` at (q, q̇) [1/s], shape (6, n)."""
+        model, data = self.robot.model, self.robot.data
+        pin.computeJointJacobiansTimeVariation(model, data, self.q, self.v)
+        return np.array(pin.getFrameJacobianTimeVariation(model, data, self.task.frame_id, _LWA))
+
+    @cached_property
+    def Jdot(self) -> np.ndarray:
+        """Time derivative of the task Jacobian J̇ [m/(rad·s)], shape (m, n)."""
+        return self.jacobian_rate_world_aligned[self.task.rows]
 
     # Joint-space dynamics of eq. (1).
     @cached_property

@@ -1,10 +1,30 @@
-"""Task space: the controlled frame and which of its world-aligned coordinates form x."""
+"""Task space: the controlled frame and which of its six world-aligned coordinates form x.
+
+Coordinates (world frame, the rows of a world-aligned twist [linear; angular]):
+
+- ``x, y, z``: position of the frame origin [m]; their rate is the linear velocity [m/s].
+- ``rx, ry, rz``: orientation as the rotation vector φ = log₃(R R_oᵀ) [rad] of the frame's
+  rotation R relative to the *orientation origin* R_o (the frame's orientation at the
+  initial configuration ``initial.q`` in an experiment; identity if none is given). Their rate is
+  the world angular velocity ω [rad/s] and their Jacobian rows are the angular rows of the
+  world-aligned frame Jacobian.
+
+An orientation reference is a rotation vector in the same coordinates: R_d = exp₃(φ_d) R_o,
+so φ_d = 0 holds the initial orientation. Its rate is read as the world angular velocity ω_d
+(exact when the reference turns about a fixed axis, e.g. ``ry`` of a planar arm).
+
+The task error (:meth:`TaskSpace.error`, :func:`task_error`) is x − x_d on position rows. On
+orientation rows it is the SO(3) log of R R_dᵀ (world frame) when all three of ``rx, ry, rz``
+are selected; with a subset the unselected rotation components are unknown and the
+selected components of φ − φ_d are used (exact while the rotation stays about those axes).
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
 import numpy as np
+import pinocchio as pin
 
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.robot.robot_model import RobotModel
@@ -12,19 +32,58 @@ from afsmc_pin.robot.robot_model import RobotModel
 #: Coordinate names and their row in a 6D world-aligned twist [linear; angular].
 AXIS_ROWS = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
 POSITION_AXES = ("x", "y", "z")
+ORIENTATION_AXES = ("rx", "ry", "rz")
+
+
+def task_error(axes: Sequence[str], x: np.ndarray, x_desired: np.ndarray) -> np.ndarray:
+    """Task error x̃ for coordinates named ``axes``; rows of shape (..., m).
+
+    Position rows: x − x_d [m]. Orientation rows [rad]: log₃(exp₃(φ) exp₃(φ_d)ᵀ) when all
+    of ``rx, ry, rz`` are selected, else φ − φ_d (see the module docstring).
+
+    Parameters
+    ----------
+    axes : task coordinate names, length m.
+    x : task coordinates, shape (m,) or (N, m).
+    x_desired : desired task coordinates, same shape as ``x``.
+    """
+    x = np.asarray(x, dtype=float)
+    x_desired = np.asarray(x_desired, dtype=float)
+    error = x - x_desired
+    columns = [list(axes).index(axis) for axis in ORIENTATION_AXES if axis in axes]
+    if len(columns) < 3:
+        return error
+    phi = x[..., columns].reshape(-1, 3)
+    phi_desired = x_desired[..., columns].reshape(-1, 3)
+    rotation_error = np.array(
+        [
+            pin.log3(pin.exp3(actual) @ pin.exp3(desired).T)
+            for actual, desired in zip(phi, phi_desired, strict=True)
+        ]
+    )
+    error[..., columns] = rotation_error.reshape(error[..., columns].shape)
+    return error
 
 
 class TaskSpace:
-    """The task frame and the task axes: x ∈ R^m are the selected world coordinates.
+    """The task frame and the task axes: x ∈ R^m are selected world coordinates of the frame.
 
     Parameters
     ----------
     robot : the robot model the frame belongs to.
     frame : name of the task frame (the end effector / tool tip).
-    axes : selected coordinates among ``x, y, z`` (world-aligned position of the frame).
+    axes : selected coordinates among ``x, y, z, rx, ry, rz`` (see the module docstring).
+    orientation_origin : R_o, the rotation the orientation coordinates are measured from,
+        shape (3, 3); identity if None.
     """
 
-    def __init__(self, robot: RobotModel, frame: str, axes: Sequence[str]) -> None:
+    def __init__(
+        self,
+        robot: RobotModel,
+        frame: str,
+        axes: Sequence[str],
+        orientation_origin: np.ndarray | None = None,
+    ) -> None:
         axes = list(axes)
         if not axes:
             raise ConfigError("robot.task_axes", "at least one task axis is needed")
@@ -33,11 +92,6 @@ class TaskSpace:
                 raise ConfigError(
                     "robot.task_axes",
                     f"'{axis}' is not a task axis (allowed: {', '.join(AXIS_ROWS)})",
-                )
-            if axis not in POSITION_AXES:
-                raise ConfigError(
-                    "robot.task_axes",
-                    f"orientation axis '{axis}' is not supported yet (allowed: x, y, z)",
                 )
         if len(set(axes)) != len(axes):
             raise ConfigError("robot.task_axes", f"axes {axes} repeat an axis")
@@ -50,26 +104,64 @@ class TaskSpace:
         self.frame_id = robot.frame_id(frame)
         self.axes = tuple(axes)
         self.rows = np.array([AXIS_ROWS[axis] for axis in axes], dtype=int)
+        self.has_orientation = any(axis in ORIENTATION_AXES for axis in axes)
+        origin = np.eye(3) if orientation_origin is None else np.array(orientation_origin)
+        if origin.shape != (3, 3) or not np.allclose(origin @ origin.T, np.eye(3), atol=1e-9):
+            raise ConfigError(
+                "robot.task_axes", f"orientation origin {origin.tolist()} is not a rotation"
+            )
+        self.orientation_origin = origin
+        self.orientation_origin.flags.writeable = False
+
+    @classmethod
+    def at_configuration(
+        cls, robot: RobotModel, frame: str, axes: Sequence[str], q: np.ndarray
+    ) -> TaskSpace:
+        """Task space whose orientation origin is the frame's orientation at ``q`` [rad]."""
+        frame_id = robot.frame_id(frame)
+        pin.framesForwardKinematics(robot.model, robot.data, np.asarray(q, dtype=float))
+        return cls(robot, frame, axes, np.array(robot.data.oMf[frame_id].rotation))
 
     @property
     def m(self) -> int:
         """Number of task coordinates m."""
         return len(self.axes)
 
+    def coordinates(self, position_world: np.ndarray, rotation_world: np.ndarray) -> np.ndarray:
+        """Task coordinates x of a frame pose: position [m] and rotation vector [rad], (m,)."""
+        pose = np.empty(6)
+        pose[:3] = position_world
+        if self.has_orientation:
+            pose[3:] = pin.log3(np.asarray(rotation_world) @ self.orientation_origin.T)
+        else:
+            pose[3:] = 0.0
+        return pose[self.rows]
+
     def from_world(self, vector_world: np.ndarray) -> np.ndarray:
-        """Select the task coordinates of a world 3D (or 6D) vector."""
-        return np.asarray(vector_world)[self.rows]
+        """Select the task coordinates of a world vector.
+
+        ``vector_world`` is 6D [linear; angular] (a twist), or 3D linear (a force direction,
+        a velocity) whose angular part is zero.
+        """
+        vector_world = np.asarray(vector_world)
+        if vector_world.shape[-1] == 3:
+            vector_world = np.concatenate(
+                [vector_world, np.zeros((*vector_world.shape[:-1], 3))], axis=-1
+            )
+        return vector_world[..., self.rows]
 
     def error(self, x: np.ndarray, x_desired: np.ndarray) -> np.ndarray:
-        """Task error x̃ = x − x_d [m], shape (m,).
+        """Task error x̃ [m, rad], shape (m,): the one definition every controller uses.
 
-        Every controller computes task errors here, so that coordinates which are not a
-        vector space (orientation) have one definition of their error.
+        Position rows x − x_d; orientation rows from the SO(3) log (see :func:`task_error`).
         """
-        return np.asarray(x) - np.asarray(x_desired)
+        return task_error(self.axes, x, x_desired)
 
     def to_world(self, vector_task: np.ndarray) -> np.ndarray:
-        """Embed task coordinates into a world 3D vector (other entries zero)."""
-        world = np.zeros(3)
+        """Embed the position rows of task coordinates into a world 3D vector.
+
+        Unselected entries are zero; orientation rows are dropped.
+        """
+        world = np.zeros(6)
         world[self.rows] = vector_task
-        return world
+        return world[:3]
