@@ -9,7 +9,7 @@ from __future__ import annotations
 import importlib
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping
-from typing import Any, Generic, TypeVar
+from typing import Any, ClassVar, Generic, TypeVar
 
 from afsmc_pin.exceptions import ConfigError, UnknownPluginError
 from afsmc_pin.validation import StrictModel, validate
@@ -76,17 +76,19 @@ class Registry(Generic[T]):
         raise UnknownPluginError(self.kind, name, self.names(), key)
 
 
-class Plugin(ABC):
-    """Mixin of plugin classes configured from a YAML section ``{type: name, **params}``.
+class NoParams(StrictModel):
+    """A plugin without parameters."""
 
-    A subclass declares its parameters as a nested :class:`StrictModel` named ``Params`` and
-    builds itself from them in :meth:`from_params`.
+
+class Plugin(ABC):
+    """Base of plugin classes configured from a YAML section ``{type: name, **params}``.
+
+    A subclass declares its parameters as a :class:`StrictModel` class attribute ``Params``
+    (usually a nested class) and builds itself from them in :meth:`from_params`.
     """
 
-    registered_name: str = ""
-
-    class Params(StrictModel):
-        """No parameters."""
+    registered_name: ClassVar[str] = ""
+    Params: ClassVar[type[StrictModel]] = NoParams
 
     @classmethod
     @abstractmethod

@@ -29,7 +29,7 @@ def build(*overrides):
         (["robot.task_axes=[x, w]"], r"^robot.task_axes: 'w' is not a task axis"),
         (["initial.q=[0, 0, 0]"], r"^initial.q: q has 3 entries, 2 needed"),
         (["references.position.final=[1, 2, 3]"], r"^references.position.final: value has 3"),
-        (["environment.contact.type=spring"], r"unknown contact model 'spring' \(known: linear_spring"),
+        (["environment.contact.type=spring"], r"unknown contact model 'spring' \(known: .*linear_spring"),
         (["controller.type=pid"], r"^controller.type: unknown controller 'pid' \(known: .*afsmc"),
         (["environment.surface.normal=[0, 0, 0]"], r"environment.surface.normal: normal .* zero length"),
         (["estimates.surface={type: plane, point: [0, 0, 0], normal: [0, 1, 0]}"],

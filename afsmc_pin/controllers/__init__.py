@@ -11,7 +11,9 @@ from afsmc_pin.controllers.decomposition import Decomposition, damped_pseudo_inv
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate, ForceDirections
 from afsmc_pin.controllers.feedback import Feedback, measure_feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
+from afsmc_pin.controllers.hybrid_pid import HybridPID, HybridPIDParams
 from afsmc_pin.controllers.ideal import IdealParams, IdealSMC
+from afsmc_pin.controllers.impedance import Impedance, ImpedanceParams
 from afsmc_pin.controllers.reference_motion import (
     ReferenceMotion,
     pseudo_inverse_rate,
@@ -25,6 +27,13 @@ from afsmc_pin.controllers.sliding_mode import (
 )
 from afsmc_pin.controllers.sliding_surface import SlidingSurface
 from afsmc_pin.controllers.smc import SMC, SMC2, SWITCHING_FUNCTIONS, SMC2Params, SMCParams
+from afsmc_pin.controllers.task_space_controller import (
+    ForceSelection,
+    TaskSpaceController,
+    TaskSpaceParams,
+    TaskSpaceStep,
+    force_selection,
+)
 from afsmc_pin.controllers.tsk_fuzzy import (
     MEMBERSHIP_PRESETS,
     PAPER_AS_PRINTED,
@@ -39,15 +48,30 @@ __all__ = [
     "MEMBERSHIP_PRESETS",
     "PAPER_AS_PRINTED",
     "PAPER_STEEP",
+    "SMC",
+    "SMC2",
+    "SWITCHING_FUNCTIONS",
     "AFSMCParams",
     "Controller",
     "ControllerContext",
     "ControllerParams",
     "Decomposition",
     "EnvironmentEstimate",
+    "Feedback",
     "FilteredDerivative",
     "ForceDirections",
+    "ForceSelection",
+    "Gain",
+    "HybridPID",
+    "HybridPIDParams",
+    "IdealParams",
+    "IdealSMC",
+    "Impedance",
+    "ImpedanceParams",
     "MembershipFunction",
+    "ReferenceMotion",
+    "SMC2Params",
+    "SMCParams",
     "SensingOptions",
     "SlidingModeController",
     "SlidingModeParams",
@@ -55,6 +79,14 @@ __all__ = [
     "SlidingVariable",
     "TSKFuzzy",
     "TaskMeasurement",
+    "TaskSpaceController",
+    "TaskSpaceParams",
+    "TaskSpaceStep",
     "damped_pseudo_inverse",
     "decompose",
+    "force_selection",
+    "gain_vector",
+    "measure_feedback",
+    "pseudo_inverse_rate",
+    "reference_motion",
 ]

@@ -21,12 +21,15 @@ class SlidingModeParams(ControllerParams):
     """Parameters shared by the sliding-mode controllers.
 
     ``lambda`` is λ of eq. (13) [1/s]; ``singular_threshold`` and ``max_damping`` set the
-    damping of J⁺ near singularities (see :func:`damped_pseudo_inverse`).
+    damping of J⁺ near singularities (see :func:`damped_pseudo_inverse`). ``posture_term``
+    keeps the null-space term J⁻ s_q of eq. (16) (default); false drops it, leaving the
+    self-motion of a redundant arm (n > m) uncontrolled (to show that the term matters).
     """
 
     lam: float = pydantic.Field(1.0, gt=0, alias="lambda", description="λ [1/s]")
     singular_threshold: float = pydantic.Field(1e-3, gt=0)
     max_damping: float = pydantic.Field(1e-2, ge=0)
+    posture_term: bool = pydantic.Field(True, description="keep J⁻ s_q in eq. (16)")
 
 
 class SlidingVariable(NamedTuple):
@@ -116,7 +119,9 @@ class SlidingModeController(Controller):
         s_q = self.posture_surface.evaluate(posture_error, posture_error_rate)
         dec = decompose(state.J, K_hat, self.params.singular_threshold, self.params.max_damping)
         # Eq. (16): s = J+ [K+ s_F + K- s_x] + J- s_q
-        s = dec.J_plus @ (dec.K_plus @ s_F + dec.K_minus @ s_x) + dec.J_minus @ s_q
+        s = dec.J_plus @ (dec.K_plus @ s_F + dec.K_minus @ s_x)
+        if self.params.posture_term:
+            s = s + dec.J_minus @ s_q
         return SlidingVariable(
             t, state, dec, K_hat, feedback.force_direction_world, force, feedback.wrench_world,
             force_rate, x, xdot,

@@ -9,9 +9,15 @@ from typing import Any
 
 import numpy as np
 
-from afsmc_pin.contacts.contact_model import CONTACT_MODELS, ContactModel
+from afsmc_pin.contacts.contact_model import ContactModel
+from afsmc_pin.contacts.friction import build_contact_model
 from afsmc_pin.contacts.surface import SURFACES, Surface
-from afsmc_pin.controllers.controller import CONTROLLERS, Controller, ControllerContext
+from afsmc_pin.controllers.controller import (
+    CONTROLLERS,
+    Controller,
+    ControllerContext,
+    ControllerParams,
+)
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
 from afsmc_pin.exceptions import ConfigError, DimensionError, FrameNotFound
 from afsmc_pin.experiments.config import ExperimentConfig, RobotConfig, resolve_path
@@ -20,6 +26,7 @@ from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.robot.estimated_model import estimated_robot
 from afsmc_pin.robot.inverse_kinematics import solve_position_ik
+from afsmc_pin.robot.locked_joints import lock_joints, locked_positions
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.robot_state import RobotState
 from afsmc_pin.robot.task_space import TaskSpace
@@ -62,16 +69,26 @@ class Experiment:
 
 
 def load_robot(config: RobotConfig, base_dir: Path) -> RobotModel:
-    """The true robot from a URDF path (relative to ``base_dir``) or an example-robot-data name."""
+    """Load the true robot: a URDF path (relative to ``base_dir``) or an example-robot-data name.
+
+    The joints of ``robot.locked_joints`` are made fixed.
+    """
     gravity = None if config.gravity is None else np.array(config.gravity)
     if config.example_robot_data is not None:
-        return RobotModel.from_example_robot_data(config.example_robot_data, gravity=gravity)
-    urdf = str(config.urdf)  # RobotConfig guarantees exactly one source
-    path = resolve_path(config.urdf, base_dir, "robot.urdf")
-    package_dirs = tuple(
-        resolve_path(directory, base_dir, "robot.package_dirs") for directory in config.package_dirs
-    )
-    return RobotModel.from_urdf(path, package_dirs or (path.parent,), gravity=gravity)
+        robot = RobotModel.from_example_robot_data(config.example_robot_data, gravity=gravity)
+    else:
+        urdf = str(config.urdf)  # RobotConfig guarantees exactly one source
+        path = resolve_path(urdf, base_dir, "robot.urdf")
+        package_dirs = tuple(
+            resolve_path(directory, base_dir, "robot.package_dirs")
+            for directory in config.package_dirs
+        )
+        robot = RobotModel.from_urdf(path, package_dirs or (path.parent,), gravity=gravity)
+    locked = locked_positions(config.locked_joints)
+    if not locked:
+        return robot
+    xml = lock_joints(robot.urdf_xml, locked)
+    return RobotModel.from_urdf_string(xml, robot.source, np.array(robot.model.gravity.linear))
 
 
 def build_controller(
@@ -88,6 +105,10 @@ def build_controller(
         raise ConfigError("controller.type", f"missing (known: {', '.join(CONTROLLERS.names())})")
     cls = CONTROLLERS.get(str(params.pop("type")), "controller.type")
     validated = validate(cls.Params, params, "controller")
+    if not isinstance(validated, ControllerParams):
+        raise ConfigError(
+            "controller.type", f"{cls.__name__}.Params must derive from ControllerParams"
+        )
     context = ControllerContext(
         robot, task, environment, references, validated.period, config.sensing
     )
@@ -95,20 +116,32 @@ def build_controller(
 
 
 def build_references(
-    config: ExperimentConfig, x0: np.ndarray, q0: np.ndarray, m: int, n: int
+    config: ExperimentConfig,
+    x0: np.ndarray,
+    q0: np.ndarray,
+    m: int,
+    n: int,
+    **position_context: Any,
 ) -> ReferenceSet:
-    """Force (l = 1, starts at 0 N), position (m, starts at x0) and posture (n, starts at q0)."""
+    """Force (l = 1, starts at 0 N), position (m, starts at x0) and posture (n, starts at q0).
+
+    ``position_context`` (``task``, ``surface``: the controller's estimated surface,
+    ``position_world``: the start point) goes to the position reference: paths on a surface
+    are drawn in its tangent plane.
+    """
     hold = {"type": "constant"}
     sections = config.references
 
-    def build(section: Mapping[str, Any] | None, key: str, size: int, start: Any) -> Reference:
-        return build_plugin(  # type: ignore[no-any-return]
-            REFERENCES, section or hold, key, size=size, start=start, config_key=key
+    def build(
+        section: Mapping[str, Any] | None, key: str, size: int, start: Any, **extra: Any
+    ) -> Reference:
+        return build_plugin(
+            REFERENCES, section or hold, key, size=size, start=start, config_key=key, **extra
         )
 
     return ReferenceSet(
         build(sections.force, "references.force", 1, np.zeros(1)),
-        build(sections.position, "references.position", m, x0),
+        build(sections.position, "references.position", m, x0, **position_context),
         build(sections.posture, "references.posture", n, q0),
     )
 
@@ -168,16 +201,18 @@ def build_experiment(config: ExperimentConfig, base_dir: Path) -> Experiment:
     base_dir : directory that relative paths in the config are resolved against.
     """
     robot = load_robot(config.robot, base_dir)
+    # Orientation task coordinates are measured from the frame's orientation at initial.q.
+    q_seed = as_vector(config.initial.q, robot.nq, "initial.q", "q")
     try:
-        task = TaskSpace(robot, config.robot.frame, config.robot.task_axes)
+        task = TaskSpace.at_configuration(robot, config.robot.frame, config.robot.task_axes, q_seed)
     except FrameNotFound as error:
         raise ConfigError("robot.frame", str(error)) from None
     surface: Surface = build_plugin(SURFACES, config.environment.surface, "environment.surface")
-    contact_model: ContactModel = build_plugin(
-        CONTACT_MODELS, config.environment.contact, "environment.contact", surface=surface
-    )
+    contact_model = build_contact_model(config.environment.contact, "environment.contact", surface)
     model_estimate = build_estimated_robot(config, robot, base_dir)
-    task_estimate = TaskSpace(model_estimate, config.robot.frame, config.robot.task_axes)
+    task_estimate = TaskSpace.at_configuration(
+        model_estimate, config.robot.frame, config.robot.task_axes, q_seed
+    )
     surface_section = config.estimates.surface or config.environment.surface
     surface_estimate: Surface = build_plugin(SURFACES, surface_section, "estimates.surface")
     environment = EnvironmentEstimate(surface_estimate, _estimated_stiffness(config, contact_model))
@@ -187,7 +222,10 @@ def build_experiment(config: ExperimentConfig, base_dir: Path) -> Experiment:
         environment.force_directions(state0.position_world, task_estimate)
     except DimensionError as error:
         raise ConfigError("estimates.surface", str(error)) from None
-    references = build_references(config, state0.x, q0, task.m, robot.nq)
+    references = build_references(
+        config, state0.x, q0, task.m, robot.nq,
+        task=task, surface=surface_estimate, position_world=state0.position_world,
+    )  # fmt: skip
     controller = build_controller(
         config.controller, model_estimate, task_estimate, environment, references, config
     )

@@ -22,11 +22,16 @@ PluginSection = dict[str, Any]
 
 
 class RobotConfig(StrictModel):
-    """The true robot: exactly one of ``urdf`` (a path) or ``example_robot_data`` (a name)."""
+    """The true robot: exactly one of ``urdf`` (a path) or ``example_robot_data`` (a name).
+
+    ``locked_joints`` become fixed joints (e.g. a gripper's fingers): a list of names locked
+    at 0, or a mapping name → position [rad or m].
+    """
 
     urdf: str | None = None
     example_robot_data: str | None = None
     package_dirs: list[str] = []
+    locked_joints: list[str] | dict[str, float] = []
     frame: str
     task_axes: list[str]
     gravity: tuple[float, float, float] | None = None
@@ -83,7 +88,11 @@ class ReferencesConfig(StrictModel):
 
 
 class ExperimentConfig(StrictModel):
-    """A whole experiment."""
+    """A whole experiment.
+
+    ``controllers`` (optional) maps a label to a controller section for ``afsmc-pin
+    compare`` (``type`` defaults to the label); ``run`` uses ``controller`` only.
+    """
 
     name: str = "experiment"
     description: str = ""
@@ -93,6 +102,7 @@ class ExperimentConfig(StrictModel):
     environment: EnvironmentConfig
     estimates: EstimatesConfig = EstimatesConfig()
     controller: PluginSection
+    controllers: dict[str, PluginSection] = {}
     references: ReferencesConfig
     simulation: SimulationOptions = SimulationOptions()
     sensing: SensingOptions = SensingOptions()

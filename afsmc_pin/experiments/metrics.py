@@ -6,6 +6,10 @@ from typing import Any
 
 import numpy as np
 
+from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.robot.robot_state import RobotState
+from afsmc_pin.robot.task_space import TaskSpace, task_error
+
 #: Band of the force settling time, relative to |F_d| at the end of the run.
 SETTLING_BAND = 0.02
 #: Window at the end of the run for the steady-state force error [s].
@@ -37,10 +41,13 @@ def settling_time(t: np.ndarray, F: np.ndarray, F_d: np.ndarray, band: float = S
 
 
 def tangential_position_error(
-    x: np.ndarray, x_d: np.ndarray, normal_task: np.ndarray
+    x: np.ndarray, x_d: np.ndarray, normal_task: np.ndarray, axes: list[str] | None = None
 ) -> np.ndarray:
-    """x − x_d with its component along the (task-space) surface normal removed, (N, m)."""
-    error = x - x_d
+    """x − x_d with its component along the (task-space) surface normal removed, (N, m).
+
+    With ``axes`` the error is :func:`task_error` (orientation rows through the SO(3) log).
+    """
+    error = x - x_d if axes is None else task_error(axes, x, x_d)
     norm = np.linalg.norm(normal_task)
     if norm < 1e-12:
         return error
@@ -56,6 +63,58 @@ def torque_total_variation_rate(t: np.ndarray, tau: np.ndarray, after: float) ->
     window = tau[mask]
     duration = float(t[mask][-1] - t[mask][0])
     return np.sum(np.abs(np.diff(window, axis=0)), axis=0) / duration
+
+
+def joint_limit_violation(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Largest excursion of each joint outside [lower, upper] over the run [rad], (n,); 0 inside."""
+    below = np.max(lower - q, axis=0, initial=0.0)
+    above = np.max(q - upper, axis=0, initial=0.0)
+    return np.maximum(np.maximum(below, above), 0.0)
+
+
+def null_space_posture_error(
+    robot: RobotModel, task: TaskSpace, q: np.ndarray, q_d: np.ndarray, samples: int = 1000
+) -> tuple[np.ndarray, np.ndarray]:
+    """‖J⁻(q)(q − q_d)‖ with the true model's J⁻ = I − J⁺J, on about ``samples`` log rows.
+
+    The part of the posture error that the task does not fix: the self-motion the J⁻ s_q
+    term of eq. (16) must hold. Returns the row indices and the errors [rad].
+    """
+    rows = np.unique(np.r_[np.arange(0, len(q), max(len(q) // samples, 1)), len(q) - 1])
+    zeros = np.zeros(robot.nq)
+    errors = np.empty(len(rows))
+    for i, row in enumerate(rows):
+        J = RobotState(robot, task, q[row], zeros).J
+        J_minus = np.eye(robot.nq) - np.linalg.pinv(J) @ J
+        errors[i] = np.linalg.norm(J_minus @ (q[row] - q_d[row]))
+    return rows, errors
+
+
+def arm_metrics(
+    arrays: dict[str, np.ndarray], robot: RobotModel, task: TaskSpace
+) -> dict[str, Any]:
+    """Metrics of the arm itself: posture (null space), joint limits, torque saturation.
+
+    ``null_space_posture_error_*`` are None when n ≤ m (no self-motion). Joint limits are
+    the true model's; ``torque_saturated_fraction`` is the fraction of control steps at
+    which any joint's torque was clipped at its effort limit (0 with ``torque_limits: none``).
+    """
+    q = arrays["q"]
+    violation = joint_limit_violation(q, robot.lower_position_limit, robot.upper_position_limit)
+    metrics: dict[str, Any] = {
+        "null_space_posture_error_final_rad": None,
+        "null_space_posture_error_max_rad": None,
+    }
+    if robot.nq > task.m:
+        _, errors = null_space_posture_error(robot, task, q, arrays["q_d"])
+        metrics["null_space_posture_error_final_rad"] = float(errors[-1])
+        metrics["null_space_posture_error_max_rad"] = float(np.max(errors))
+    metrics["joint_limit_violation_max_rad"] = float(np.max(violation))
+    metrics["joint_limit_violations"] = [
+        name for name, value in zip(robot.joint_names, violation, strict=True) if value > 0
+    ]
+    metrics["torque_saturated_fraction"] = float(np.mean(np.any(arrays["saturated"], axis=1)))
+    return metrics
 
 
 def compute_metrics(
@@ -82,7 +141,7 @@ def compute_metrics(
     tau = arrays["tau"]
     simulated = float(t[-1]) if t.size else 0.0
     steady = t >= simulated - STEADY_WINDOW
-    position_error = tangential_position_error(arrays["x"], arrays["x_d"], normal_task)
+    position_error = tangential_position_error(arrays["x"], arrays["x_d"], normal_task, axes)
     late = t >= POSITION_AFTER
     tv = torque_total_variation_rate(t, tau, TORQUE_TV_AFTER)
     return {

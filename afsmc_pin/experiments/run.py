@@ -14,7 +14,7 @@ import yaml
 
 from afsmc_pin.experiments.build import Experiment, build_experiment
 from afsmc_pin.experiments.config import ExperimentConfig
-from afsmc_pin.experiments.metrics import compute_metrics
+from afsmc_pin.experiments.metrics import arm_metrics, compute_metrics
 from afsmc_pin.simulation.log import save_log
 
 
@@ -109,6 +109,8 @@ def simulate_experiment(
         wall_time,
         result.status,
     )
+    if result.arrays:
+        metrics.update(arm_metrics(result.arrays, experiment.robot, experiment.task))
     meta = {
         "name": config.name,
         "status": result.status,

@@ -22,12 +22,14 @@ class ContactState(NamedTuple):
     velocity_world : contact frame linear velocity [m/s], shape (3,).
     jacobian_linear : world-aligned linear Jacobian of the contact frame, shape (3, n).
     contact : the contact model's force F̄ and penetration.
+    rotation_world : contact frame orientation, shape (3, 3).
     """
 
     position_world: np.ndarray
     velocity_world: np.ndarray
     jacobian_linear: np.ndarray
     contact: ContactForce
+    rotation_world: np.ndarray
 
 
 class Plant:
@@ -61,7 +63,7 @@ class Plant:
         position = np.array(placement.translation)
         velocity = jacobian @ v
         contact = self.contact_model.contact_force(position, velocity)
-        return ContactState(position, velocity, jacobian, contact)
+        return ContactState(position, velocity, jacobian, contact, np.array(placement.rotation))
 
     def acceleration(
         self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact: ContactState | None = None

@@ -37,12 +37,15 @@ class SimulationOptions(StrictModel):
     ``on_contact_loss``: after contact was established, if the environment exerts no force
     for ``contact_loss_debounce`` seconds, ``stop`` ends the run (log kept, status
     ``contact_lost``; the safe default: with the force loop open the arm would run away) and
-    ``continue`` only reports it.
+    ``continue`` only reports it. ``torque_limits``: ``urdf`` clips the commanded torque at
+    the URDF effort limits before it reaches the plant (logged in ``saturated``); ``none``
+    applies it as commanded.
     """
 
     duration: float = pydantic.Field(10.0, gt=0, description="simulated time [s]")
     step: float = pydantic.Field(2e-4, gt=0, description="plant integration step [s]")
     integrator: Literal["rk4", "semi_implicit_euler"] = "rk4"
+    torque_limits: Literal["none", "urdf"] = "none"
     on_contact_loss: Literal["stop", "continue"] = "stop"
     contact_loss_debounce: float = pydantic.Field(0.05, ge=0, description="[s]")
     guards: Guards = Guards()
@@ -133,6 +136,21 @@ class Simulator:
         self.force_noise_std = float(force_noise_std)
         self.seed = int(seed)
         self.integrate = get_integrator(options.integrator)
+        #: effort limits applied to the commanded torque [N·m], or None
+        self.torque_limit: np.ndarray | None = None
+        if options.torque_limits == "urdf":
+            limit = plant.robot.effort_limit
+            missing = [
+                name
+                for name, value in zip(plant.robot.joint_names, limit, strict=True)
+                if not value > 0
+            ]
+            if missing:
+                raise ConfigError(
+                    "simulation.torque_limits",
+                    f"'urdf' needs an effort limit > 0 for every joint; {missing} have none",
+                )
+            self.torque_limit = limit
 
     def run(
         self,
@@ -169,11 +187,12 @@ class Simulator:
                 if self.force_noise_std > 0:
                     wrench = wrench + rng.normal(0.0, self.force_noise_std, 3)
                 measured_task = TaskMeasurement(contact.position_world, contact.velocity_world)
-                tau = np.asarray(
+                tau_command = np.asarray(
                     self.controller.compute_torque(t, q, v, wrench, measured_task), dtype=float
                 )
-                log.append(self._row(t, q, v, tau, wrench, contact))
-                self._guard_torque(t, tau)
+                tau, saturated = self._saturate(tau_command)
+                log.append(self._row(t, q, v, tau, saturated, wrench, contact))
+                self._guard_torque(t, tau_command)
             except SimulationDiverged as diverged:
                 status, message = "diverged", str(diverged)
                 break
@@ -199,16 +218,24 @@ class Simulator:
                 q, v = self.integrate(self.plant, q, v, tau, h)
         return SimulationResult(log.arrays(), status, message, monitor.loss_time)
 
+    def _saturate(self, tau_command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Applied torque (clipped at the effort limits, if any) and which joints were clipped."""
+        if self.torque_limit is None:
+            return tau_command, np.zeros(tau_command.shape, dtype=bool)
+        tau = np.clip(tau_command, -self.torque_limit, self.torque_limit)
+        return tau, np.abs(tau_command) > self.torque_limit
+
     def _row(
         self,
         t: float,
         q: np.ndarray,
         v: np.ndarray,
         tau: np.ndarray,
+        saturated: np.ndarray,
         wrench: np.ndarray,
         contact: ContactState,
     ) -> dict[str, np.ndarray | float | bool]:
-        force_ref, position_ref, _ = self.references.sample(t)
+        force_ref, position_ref, posture_ref = self.references.sample(t)
         normal_in = -self.plant.contact_model.surface.normal_at(contact.position_world)
         diagnostics = self.controller.diagnostics()
         row: dict[str, np.ndarray | float | bool] = {
@@ -216,8 +243,10 @@ class Simulator:
             "q": q,
             "v": v,
             "tau": tau,
-            "x": self.task.from_world(contact.position_world),
+            "saturated": saturated,
+            "x": self.task.coordinates(contact.position_world, contact.rotation_world),
             "x_d": position_ref.value,
+            "q_d": posture_ref.value,
             "F": np.array([normal_in @ wrench]),
             "F_d": force_ref.value,
             "s": diagnostics.get("s", np.full(q.shape, np.nan)),

@@ -1,0 +1,69 @@
+"""``afsmc-pin sweep``: run one experiment over a grid or a list of cases, in parallel."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from afsmc_pin.experiments.sweep import STATUS_ERROR, Sweep, run_sweep, status_counts
+
+#: Columns printed per case (the full table is in results.csv).
+SUMMARY_COLUMNS = (
+    "force_overshoot_percent",
+    "force_settling_time_s",
+    "force_steady_mean_abs_error_N",
+    "force_max_N",
+)
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``sweep``."""
+    parser = subparsers.add_parser(
+        "sweep",
+        help="run an experiment over a grid or a list of cases (parallel)",
+        description="Run every case of a sweep file (base experiment, common overrides, "
+        "cases and/or a grid of dotted keys) in worker processes; write results.csv (one row "
+        "per case: overrides, status, metrics), sweep.yaml and case_NNN/ directories. A case "
+        "that diverges or loses contact is a row with that status. Exit code 0 if every case "
+        "was built and run, 1 if some could not be built, 2 for bad input.",
+    )
+    parser.add_argument("sweep", type=Path, help="sweep YAML file")
+    parser.add_argument(
+        "--workers", type=int, default=1, help="worker processes (default: 1)"
+    )
+    parser.add_argument(
+        "--out", type=Path, default=None, help="output directory (default: runs/sweeps/NAME)"
+    )
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a config value in every case, e.g. --set simulation.duration=2",
+    )
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    return parser
+
+
+def main(args: argparse.Namespace) -> int:
+    """Run the sweep and print one line per case."""
+    sweep = Sweep.from_yaml(args.sweep, args.overrides)
+    out_dir = args.out if args.out is not None else Path("runs") / "sweeps" / sweep.name
+    cases = sweep.expand()
+    print(f"sweep '{sweep.name}': {len(cases)} cases, {args.workers} worker(s)")
+    table = run_sweep(sweep, args.workers, out_dir, progress=not args.quiet)
+    for result in table.results:
+        values = "  ".join(
+            f"{name}={_format(result.metrics.get(name))}" for name in SUMMARY_COLUMNS
+        )
+        line = f"  [{result.case.index}] {result.case.label}: {result.status}"
+        print(f"{line}  {values}" if result.metrics else f"{line} ({result.message})")
+    counts = ", ".join(f"{count} {status}" for status, count in status_counts(table.results).items())
+    print(f"{counts}; results in {out_dir}/results.csv")
+    return 1 if any(result.status == STATUS_ERROR for result in table.results) else 0
+
+
+def _format(value: Any) -> str:
+    return f"{value:.4g}" if isinstance(value, float) else str(value)

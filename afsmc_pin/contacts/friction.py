@@ -1,0 +1,118 @@
+"""Tangential friction on any contact model: regularised Coulomb plus viscous.
+
+One implementation serves every contact model: :class:`FrictionalContact` wraps a model,
+takes the normal part of its force and adds the tangential part. In a config it is the
+``friction`` sub-section of ``environment.contact``::
+
+    contact: {type: kelvin_voigt, stiffness: 1.0e4, damping: 20.0,
+              friction: {coulomb: 0.3, viscous: 2.0, regularization_velocity: 1.0e-3}}
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.contacts.contact_model import CONTACT_MODELS, ContactForce, ContactModel
+from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.registry import build_plugin
+from afsmc_pin.validation import StrictModel, validate
+
+
+class FrictionParams(StrictModel):
+    """Tangential friction: Coulomb coefficient μ, viscous coefficient b, regularisation v_s."""
+
+    coulomb: float = pydantic.Field(0.0, ge=0, description="μ [-]")
+    viscous: float = pydantic.Field(0.0, ge=0, description="b [N·s/m]")
+    regularization_velocity: float = pydantic.Field(
+        1e-3, gt=0, description="v_s of tanh(|v_t|/v_s) [m/s]"
+    )
+
+
+class FrictionalContact(ContactModel):
+    """A contact model plus tangential friction on the force it exerts.
+
+    With F_n = −n̂ · F̄_inner ≥ 0 the normal force of the wrapped model and v_t = v − (n̂·v) n̂
+    the tangential velocity of the contact point, the end effector drags the environment with
+
+        F̄_t = μ F_n tanh(|v_t| / v_s) v_t/|v_t| + b v_t        (only while F_n > 0),
+
+    so the robot feels −F̄_t, which opposes sliding: the friction power −F̄_t · v ≤ 0 always
+    dissipates. tanh is the smooth regularisation of sign(v_t) (no stick-slip switching);
+    below v_s the Coulomb part acts like a viscous damper of slope μ F_n / v_s.
+
+    Attributes of the wrapped model (``stiffness``, ...) are readable on the wrapper.
+
+    Parameters
+    ----------
+    contact : the wrapped (normal) contact model.
+    friction : μ, b, v_s.
+    """
+
+    Params = FrictionParams
+
+    def __init__(self, contact: ContactModel, friction: FrictionParams) -> None:
+        super().__init__(contact.surface)
+        self.contact = contact
+        self.friction = friction
+        self.registered_name = contact.registered_name
+
+    @classmethod
+    def from_params(cls, params: FrictionParams, **context: Any) -> FrictionalContact:
+        """Wrap ``context['contact']`` with the validated friction parameters."""
+        return cls(context["contact"], params)
+
+    def __getattr__(self, name: str) -> Any:
+        """Read attributes the wrapper lacks (``stiffness``, ``damping``...) on the model."""
+        if name == "contact":  # not yet set: avoid recursion during construction
+            raise AttributeError(name)
+        return getattr(self.contact, name)
+
+    def tangential_force(
+        self, normal: np.ndarray, normal_force: float, velocity_world: np.ndarray
+    ) -> np.ndarray:
+        """F̄_t [N], shape (3,), for outward normal n̂, F_n [N] and contact velocity [m/s]."""
+        velocity_world = np.asarray(velocity_world, dtype=float)
+        tangential = velocity_world - np.dot(normal, velocity_world) * normal
+        speed = float(np.linalg.norm(tangential))
+        v_s = self.friction.regularization_velocity
+        # μ F_n tanh(|v_t|/v_s)/|v_t|, continued by its limit μ F_n / v_s at |v_t| → 0.
+        ratio = np.tanh(speed / v_s) / speed if speed > 1e-12 * v_s else 1.0 / v_s
+        return (self.friction.coulomb * normal_force * ratio + self.friction.viscous) * tangential
+
+    def contact_force(self, position_world: np.ndarray, velocity_world: np.ndarray) -> ContactForce:
+        """Add F̄_t to the wrapped model's force; penetration and contact flag unchanged."""
+        inner = self.contact.contact_force(position_world, velocity_world)
+        if not inner.in_contact:
+            return inner
+        normal = self.surface.normal_at(position_world)
+        normal_force = -float(np.dot(normal, inner.force_on_environment))
+        if normal_force <= 0.0:
+            return inner
+        force = inner.force_on_environment + self.tangential_force(
+            normal, normal_force, velocity_world
+        )
+        return ContactForce(force, inner.penetration, inner.in_contact)
+
+
+def build_contact_model(section: Any, key: str, surface: Surface) -> ContactModel:
+    """Build the contact model of a config section; a ``friction`` sub-section wraps it.
+
+    Parameters
+    ----------
+    section : ``{type: name, **params, friction: {...}}``.
+    key : dotted config path of the section (``environment.contact``).
+    surface : the environment geometry.
+    """
+    if not isinstance(section, Mapping):
+        raise ConfigError(key, f"expected a mapping with a 'type' key, got {section!r}")
+    params = dict(section)
+    friction = params.pop("friction", None)
+    contact: ContactModel = build_plugin(CONTACT_MODELS, params, key, surface=surface)
+    if friction is None:
+        return contact
+    return FrictionalContact(contact, validate(FrictionParams, friction, f"{key}.friction"))

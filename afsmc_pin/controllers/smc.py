@@ -1,0 +1,92 @@
+"""Model-based sliding-mode control of eq. (25): SMC1 (sign) and SMC2 (boundary layer)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Literal
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
+from afsmc_pin.controllers.gains import Gain, gain_vector
+from afsmc_pin.controllers.ideal import IdealParams, IdealSMC
+from afsmc_pin.controllers.sliding_mode import SlidingVariable
+
+#: φ(s; width) of eq. (25), elementwise, each with values in [−1, 1].
+SWITCHING_FUNCTIONS: dict[str, Callable[[np.ndarray, float], np.ndarray]] = {
+    "sign": lambda s, width: np.sign(s),
+    "tanh": lambda s, width: np.tanh(s / width),
+    "saturation": lambda s, width: np.clip(s / width, -1.0, 1.0),
+}
+
+
+class SMCParams(IdealParams):
+    """Parameters of SMC (eq. 25); the paper gives no values (ERRATA), these are ours.
+
+    ``K_D`` [N·m·s/rad]: as for the ideal law, default 200. ``K_p`` [N·m]: the switching
+    gain, default 20 per joint; eq. (27) needs K_pj ≥ |Δz_j|, and on the paper's arm with
+    masses ×0.9 the gravity error alone is |ΔG| ≤ 11.4 N·m. ``switching``: φ = ``sign``
+    (SMC1, the default here), ``tanh`` (φ = tanh(s/w), the sigmoid of SMC2; the logistic
+    2/(1 + e^(−s/w)) − 1 equals tanh(s/2w)) or ``saturation`` (φ = sat(s/w), the classical
+    boundary layer). ``boundary_layer`` w [rad/s], default 0.05, is only allowed with
+    ``tanh`` and ``saturation``.
+    """
+
+    K_p: Gain = pydantic.Field(20.0, description="switching gain [N·m]")
+    switching: Literal["sign", "tanh", "saturation"] = "sign"
+    boundary_layer: float = pydantic.Field(0.05, gt=0, description="width w [rad/s]")
+
+    @pydantic.model_validator(mode="after")
+    def _width_needs_a_layer(self) -> SMCParams:
+        if self.switching == "sign" and "boundary_layer" in self.model_fields_set:
+            raise ValueError(
+                "boundary_layer applies to switching 'tanh' or 'saturation', not 'sign'"
+            )
+        return self
+
+
+@CONTROLLERS.register("smc1")
+class SMC(IdealSMC):
+    """Eq. (25): τ = τ_e + ẑ − K_D s − K_p φ(s), the ideal law plus a switching term.
+
+    Registered as ``smc1`` with φ = sign (the paper's SMC1, which chatters) and, through
+    :class:`SMC2`, as ``smc2`` with a tanh boundary layer. ẑ comes from the controller's
+    estimated model (see :class:`~afsmc_pin.controllers.ideal.IdealSMC`).
+
+    Parameters
+    ----------
+    context : estimated models, references, period, sensing.
+    params : K_D, K_p, switching function and boundary-layer width, λ.
+    """
+
+    Params = SMCParams
+
+    def __init__(self, context: ControllerContext, params: SMCParams) -> None:
+        super().__init__(context, params)
+        self.params: SMCParams = params
+        self.K_p = gain_vector(params.K_p, self.robot.nq, "controller.K_p")
+        self.switching = SWITCHING_FUNCTIONS[params.switching]
+
+    def control_law(self, sliding: SlidingVariable) -> np.ndarray:
+        """Eq. (25): the ideal law of eq. (22) minus K_p φ(s)."""
+        s = sliding.s
+        return super().control_law(sliding) - self.K_p * self.switching(
+            s, self.params.boundary_layer
+        )
+
+
+class SMC2Params(SMCParams):
+    """SMC2: as :class:`SMCParams` with ``switching`` ``tanh`` (default) or ``saturation``."""
+
+    switching: Literal["tanh", "saturation"] = "tanh"  # type: ignore[assignment]
+
+
+@CONTROLLERS.register("smc2")
+class SMC2(SMC):
+    """The paper's SMC2: eq. (25) with a sigmoid-type boundary layer instead of sign(s).
+
+    Same law as :class:`SMC`; only the default (and allowed) switching functions differ.
+    """
+
+    Params = SMC2Params

@@ -1,0 +1,473 @@
+"""Sweeps: one experiment run many times with config keys changed, in parallel worker processes.
+
+A sweep file is a YAML mapping (every key is checked; an unknown key is an error)::
+
+    name: fig6_stiffness                 # results directory name (default: the file's stem)
+    description: k̂ from 0.5k to 2k
+    base: nominal.yaml                   # the experiment file, relative to this file
+    overrides:                           # applied to every case (dotted keys)
+      simulation.duration: 10.0
+    cases:                               # an explicit list of cases (optional)
+      - {controller.K_P0: 100, controller.K_I0: 100}
+      - {controller.K_P0: 150, controller.K_I0: 100}
+    grid:                                # a cartesian product (optional)
+      estimates.stiffness_scale: [0.5, 1.0, 1.5, 2.0]
+      sensing.force_rate: [model, filtered_derivative]
+
+The cases are every entry of ``cases`` (one empty case if there is none) combined with every
+point of ``grid`` (product in the order the keys are written, the last key varying fastest).
+A key may name a whole section (``controller: {type: smc1, ...}``) to replace it. Each case's
+config is validated before anything runs, so a misspelled key stops the sweep at once.
+
+:func:`run_sweep` runs the cases (results ordered by case, whatever the order they finish in)
+and collects a :class:`SweepTable`: one row per case with its overrides, its status and its
+metrics. A case that diverges or loses contact is a row with that status, not an error.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import itertools
+import json
+import math
+import sys
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import numpy as np
+import pydantic
+import yaml
+from tqdm import tqdm
+
+from afsmc_pin.exceptions import AfsmcError, ConfigError
+from afsmc_pin.experiments.build import build_experiment
+from afsmc_pin.experiments.config import (
+    ExperimentConfig,
+    parse_config,
+    parse_override,
+    read_yaml,
+    set_dotted,
+)
+from afsmc_pin.experiments.run import resolved_config, simulate_experiment
+from afsmc_pin.simulation.log import save_log
+from afsmc_pin.validation import StrictModel, validate
+
+#: Status of a case whose experiment could not be built (the message says why).
+STATUS_ERROR = "error"
+
+#: Extra metrics computed in the worker from a case's full log: (arrays, meta) -> {name: value}.
+MetricsFunction = Callable[[dict[str, np.ndarray], dict[str, Any]], dict[str, Any]]
+
+
+class SweepFile(StrictModel):
+    """Schema of a sweep YAML file (see the module docstring)."""
+
+    name: str | None = None
+    description: str = ""
+    base: str
+    overrides: dict[str, Any] = {}
+    grid: dict[str, list[Any]] = {}
+    cases: list[dict[str, Any]] = []
+
+    @pydantic.field_validator("grid")
+    @classmethod
+    def _non_empty_axes(cls, grid: dict[str, list[Any]]) -> dict[str, list[Any]]:
+        for key, values in grid.items():
+            if not values:
+                raise ValueError(f"grid key '{key}' has no values")
+        return grid
+
+
+class SweepCase(NamedTuple):
+    """One case of a sweep.
+
+    Attributes
+    ----------
+    index : position in the sweep (0-based); results are ordered by it.
+    overrides : the dotted keys this case sets on top of the sweep's common overrides.
+    """
+
+    index: int
+    overrides: dict[str, Any]
+
+    @property
+    def label(self) -> str:
+        """``key=value, key=value`` (``base`` for a case that changes nothing)."""
+        if not self.overrides:
+            return "base"
+        return ", ".join(f"{key}={_short(value)}" for key, value in self.overrides.items())
+
+    @property
+    def directory(self) -> str:
+        """Name of the case's results directory inside the sweep's: ``case_000``..."""
+        return f"case_{self.index:03d}"
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """An experiment file and the cases to run it with.
+
+    Parameters
+    ----------
+    base_config_path : the experiment YAML file every case starts from.
+    grid : dotted key -> values; every combination is a case (product, last key fastest).
+    cases : explicit cases, each a mapping of dotted keys to values; combined with the grid.
+    overrides : dotted key -> value applied to every case (before the case's own).
+    name : results directory name.
+    description : one line saying what the sweep studies.
+
+    Raises
+    ------
+    ConfigError
+        If the base file is missing or malformed, or any case's config is invalid (the key
+        is prefixed with the case, e.g. ``case 3: controller.K_P0``).
+    """
+
+    base_config_path: Path
+    grid: Mapping[str, Sequence[Any]] = field(default_factory=dict)
+    cases: Sequence[Mapping[str, Any]] = ()
+    overrides: Mapping[str, Any] = field(default_factory=dict)
+    name: str = "sweep"
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        # Own copies: the caller's mappings may change after the sweep is made.
+        object.__setattr__(self, "base_config_path", Path(self.base_config_path).resolve())
+        object.__setattr__(self, "grid", {k: list(v) for k, v in dict(self.grid).items()})
+        object.__setattr__(self, "cases", [dict(case) for case in self.cases])
+        object.__setattr__(self, "overrides", copy.deepcopy(dict(self.overrides)))
+        for key, values in self.grid.items():
+            if not values:
+                raise ConfigError(f"grid.{key}", "has no values")
+        self._base_data()  # a missing base file fails here, not in a worker
+        for case in self.expand():
+            self.case_config(case)
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_yaml(cls, path: str | Path, extra_overrides: Sequence[str] = ()) -> Sweep:
+        """Load a sweep file; ``extra_overrides`` (``dotted.key=value``) apply to every case.
+
+        The extra overrides come after the file's ``overrides`` and before each case's own,
+        so a case still sets what it sweeps.
+        """
+        path = Path(path)
+        spec = validate(SweepFile, read_yaml(path), "sweep")
+        overrides = dict(spec.overrides)
+        overrides.update(parse_override(text) for text in extra_overrides)
+        base = Path(spec.base).expanduser()
+        base = base if base.is_absolute() else path.resolve().parent / base
+        return cls(
+            base,
+            grid=spec.grid,
+            cases=spec.cases,
+            overrides=overrides,
+            name=spec.name or path.stem,
+            description=spec.description,
+        )
+
+    def with_overrides(self, overrides: Mapping[str, Any]) -> Sweep:
+        """Return the same sweep with more common overrides (applied after the existing ones)."""
+        merged = {**self.overrides, **overrides}
+        return Sweep(
+            self.base_config_path, self.grid, self.cases, merged, self.name, self.description
+        )
+
+    # ------------------------------------------------------------------ cases
+    def expand(self) -> list[SweepCase]:
+        """Every case, in order: each explicit case combined with every grid point."""
+        keys = list(self.grid)
+        products = itertools.product(*self.grid.values())
+        points = [dict(zip(keys, values, strict=True)) for values in products]
+        explicit = self.cases or [{}]
+        combined = [{**case, **point} for case in explicit for point in points]
+        return [SweepCase(index, overrides) for index, overrides in enumerate(combined)]
+
+    def case_data(self, case: SweepCase) -> dict[str, Any]:
+        """Return the case's config mapping: base file, common overrides, then the case's own."""
+        data = self._base_data()
+        for key, value in itertools.chain(self.overrides.items(), case.overrides.items()):
+            _set(data, key, value)
+        return data
+
+    def case_config(self, case: SweepCase) -> ExperimentConfig:
+        """Validate the case's config; an error names the case."""
+        try:
+            return parse_config(self.case_data(case))
+        except ConfigError as error:
+            key = f"case {case.index} ({case.label}): {error.key}"
+            raise ConfigError(key, error.message) from None
+
+    def _base_data(self) -> dict[str, Any]:
+        return read_yaml(self.base_config_path)
+
+    @property
+    def base_dir(self) -> Path:
+        """Directory relative paths in the base file are resolved against."""
+        return self.base_config_path.parent
+
+    def to_yaml(self) -> str:
+        """Write the sweep as a sweep file (base path absolute)."""
+        data = {
+            "name": self.name,
+            "description": self.description,
+            "base": str(self.base_config_path),
+            "overrides": self.overrides,
+            "grid": self.grid,
+            "cases": self.cases,
+        }
+        return yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
+
+
+class LogSelection(NamedTuple):
+    """Which part of each case's log :func:`run_sweep` writes to ``log.npz``.
+
+    Attributes
+    ----------
+    fields : log fields to keep (None: all of them).
+    every : keep one control step in ``every`` (the first and the last are always kept).
+    """
+
+    fields: tuple[str, ...] | None = None
+    every: int = 1
+
+    def apply(self, arrays: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Select the fields and rows of a log."""
+        names = list(arrays) if self.fields is None else [k for k in self.fields if k in arrays]
+        rows = len(arrays["t"]) if "t" in arrays else 0
+        index = np.unique(np.r_[np.arange(0, rows, max(self.every, 1)), max(rows - 1, 0)])
+        return {name: arrays[name][index] if rows else arrays[name] for name in names}
+
+
+#: Every field and every row.
+FULL_LOG = LogSelection()
+
+
+class CaseResult(NamedTuple):
+    """The outcome of one case.
+
+    Attributes
+    ----------
+    case : the case.
+    status : ``completed``, ``contact_lost``, ``diverged`` or ``error`` (not built).
+    message : why the case did not complete (empty if it did).
+    metrics : the run's metrics (empty for ``error``).
+    out_dir : the case's results directory, or None.
+    """
+
+    case: SweepCase
+    status: str
+    message: str
+    metrics: dict[str, Any]
+    out_dir: Path | None
+
+
+def run_case(
+    data: dict[str, Any],
+    base_dir: Path,
+    case: SweepCase,
+    out_dir: Path | None,
+    log_selection: LogSelection | None,
+    extra_metrics: MetricsFunction | None,
+) -> CaseResult:
+    """Build and simulate one case; write its results into ``out_dir`` if given.
+
+    Runs in a worker process, so every argument is plain data or a module-level function.
+
+    Parameters
+    ----------
+    data : the case's config mapping.
+    base_dir : directory relative paths in the config are resolved against.
+    case : the case (its index names the results directory).
+    out_dir : the case's results directory (metrics.json, config.yaml, log.npz) or None.
+    log_selection : the part of the log to write (None: no log file).
+    extra_metrics : more metrics from the full log, merged into the case's metrics.
+    """
+    try:
+        experiment = build_experiment(parse_config(data), base_dir)
+    except AfsmcError as error:
+        return CaseResult(case, STATUS_ERROR, str(error), {}, None)
+    result = simulate_experiment(experiment, out_dir=None, plots=False)
+    metrics = dict(result.metrics)
+    if extra_metrics is not None and result.arrays:
+        metrics.update(extra_metrics(result.arrays, result.meta))
+    if out_dir is not None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
+        (out_dir / "config.yaml").write_text(
+            yaml.safe_dump(resolved_config(experiment), sort_keys=False, allow_unicode=True)
+        )
+        if log_selection is not None and result.arrays:
+            save_log(out_dir / "log.npz", log_selection.apply(result.arrays), result.meta)
+    return CaseResult(case, result.status, result.message, metrics, out_dir)
+
+
+@dataclass(frozen=True)
+class SweepTable:
+    """The results of a sweep, one row per case in case order.
+
+    Attributes
+    ----------
+    sweep : the sweep that was run.
+    results : one :class:`CaseResult` per case, ordered by case index.
+    """
+
+    sweep: Sweep
+    results: tuple[CaseResult, ...]
+
+    @property
+    def override_keys(self) -> list[str]:
+        """The dotted keys the cases set, in first-seen order."""
+        keys: dict[str, None] = {}
+        for result in self.results:
+            keys.update(dict.fromkeys(result.case.overrides))
+        return list(keys)
+
+    def rows(self) -> list[dict[str, Any]]:
+        """Flat rows: ``case``, the overrides, ``status``, ``message``, then every metric.
+
+        A list metric becomes ``name[1]``, ``name[2]``... (1-based, as τ1, τ2), a mapping
+        ``name.key``.
+        """
+        keys = self.override_keys
+        rows = []
+        for result in self.results:
+            row: dict[str, Any] = {"case": result.case.index}
+            row.update({key: result.case.overrides.get(key) for key in keys})
+            row["status"] = result.status
+            row["message"] = result.message
+            row.update(_flatten(result.metrics))
+            rows.append(row)
+        return rows
+
+    @property
+    def columns(self) -> list[str]:
+        """Column names, in order (the union over the rows)."""
+        columns: dict[str, None] = {}
+        for row in self.rows():
+            columns.update(dict.fromkeys(row))
+        return list(columns)
+
+    def column(self, name: str) -> list[Any]:
+        """One column, in case order (None where a row lacks it)."""
+        if name not in self.columns:
+            raise KeyError(f"no column '{name}' (columns: {', '.join(self.columns)})")
+        return [row.get(name) for row in self.rows()]
+
+    def write_csv(self, path: Path) -> Path:
+        """Write the table as CSV (a missing value is an empty cell); return the path."""
+        columns = self.columns
+        with Path(path).open("w", newline="") as stream:
+            writer = csv.DictWriter(stream, columns)
+            writer.writeheader()
+            for row in self.rows():
+                writer.writerow({key: _cell(row.get(key)) for key in columns})
+        return Path(path)
+
+
+def run_sweep(
+    sweep: Sweep,
+    workers: int = 1,
+    out_dir: Path | None = None,
+    progress: bool = True,
+    log_selection: LogSelection | None = FULL_LOG,
+    extra_metrics: MetricsFunction | None = None,
+) -> SweepTable:
+    """Run every case of a sweep and collect the results.
+
+    Parameters
+    ----------
+    sweep : the sweep.
+    workers : worker processes (1: run in this process).
+    out_dir : results directory: ``sweep.yaml``, ``results.csv`` and one ``case_NNN/``
+        per case (metrics.json, config.yaml, log.npz); None keeps results in memory only.
+    progress : show a progress bar over the cases (stderr).
+    log_selection : the part of each log to write (None: no log files).
+    extra_metrics : module-level function adding metrics from each case's full log.
+
+    Returns
+    -------
+    The results table, ordered by case whatever order the cases finished in.
+    """
+    if workers < 1:
+        raise ConfigError("--workers", f"must be at least 1 (got {workers})")
+    cases = sweep.expand()
+    jobs = [
+        (
+            sweep.case_data(case),
+            sweep.base_dir,
+            case,
+            None if out_dir is None else Path(out_dir) / case.directory,
+            log_selection,
+            extra_metrics,
+        )
+        for case in cases
+    ]
+    bar = tqdm(total=len(jobs), desc=sweep.name, unit="case", file=sys.stderr, disable=not progress)
+    results: list[CaseResult] = []
+    try:
+        if workers == 1 or len(jobs) == 1:
+            for job in jobs:
+                results.append(run_case(*job))
+                bar.update(1)
+        else:
+            with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
+                futures = [pool.submit(run_case, *job) for job in jobs]
+                for future in as_completed(futures):
+                    results.append(future.result())
+                    bar.update(1)
+    finally:
+        bar.close()
+    table = SweepTable(sweep, tuple(sorted(results, key=lambda result: result.case.index)))
+    if out_dir is not None:
+        Path(out_dir).mkdir(parents=True, exist_ok=True)
+        (Path(out_dir) / "sweep.yaml").write_text(sweep.to_yaml())
+        table.write_csv(Path(out_dir) / "results.csv")
+    return table
+
+
+def status_counts(results: Iterable[CaseResult]) -> dict[str, int]:
+    """How many cases ended with each status."""
+    counts: dict[str, int] = {}
+    for result in results:
+        counts[result.status] = counts.get(result.status, 0) + 1
+    return counts
+
+
+# ---------------------------------------------------------------------- helpers
+def _set(data: dict[str, Any], key: str, value: Any) -> None:
+    if not isinstance(key, str) or not key or any(not part for part in key.split(".")):
+        raise ConfigError("sweep", f"'{key}' is not a dotted config key")
+    set_dotted(data, key, copy.deepcopy(value))
+
+
+def _flatten(metrics: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    flat: dict[str, Any] = {}
+    for key, value in metrics.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            flat.update(_flatten(value, name + "."))
+        elif isinstance(value, (list, tuple)):
+            for i, item in enumerate(value, start=1):
+                flat[f"{name}[{i}]"] = item
+        else:
+            flat[name] = value
+    return flat
+
+
+def _cell(value: Any) -> Any:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
+    if isinstance(value, (dict, list)):
+        return json.dumps(value)
+    return value
+
+
+def _short(value: Any) -> str:
+    if isinstance(value, Mapping):
+        return "{" + ", ".join(f"{k}: {_short(v)}" for k, v in value.items()) + "}"
+    return f"{value:g}" if isinstance(value, float) else str(value)

@@ -1,0 +1,107 @@
+"""Circle on a surface, e.g. wiping: the start point is on the circle, the speed ramps up."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.references.minimum_jerk import minimum_jerk_profile
+from afsmc_pin.references.reference import REFERENCES, ReferenceSample
+from afsmc_pin.references.surface_path import SurfacePath, SurfacePathParams
+from afsmc_pin.robot.task_space import TaskSpace
+
+
+class CircleParams(SurfacePathParams):
+    """Circle parameters; ``direction`` points from the start point to the centre."""
+
+    radius: float = pydantic.Field(gt=0, description="radius [m]")
+    period: float = pydantic.Field(gt=0, description="time of one revolution at full speed [s]")
+    ramp_time: float = pydantic.Field(
+        1.0, ge=0, description="minimum-jerk ramp of the angular speed from 0 [s]"
+    )
+    clockwise: bool = pydantic.Field(False, description="sense seen from free space")
+
+
+@REFERENCES.register("circle")
+class CirclePath(SurfacePath):
+    """Circle of ``radius`` through the start point, centre at start + radius û.
+
+    The angle φ(t) runs counter-clockwise about the outward normal (clockwise if asked),
+    and the angular speed φ̇ = ω s(t/T_r) rises from 0 to ω = 2π/period along the
+    minimum-jerk profile s over the ramp time T_r, so the path starts at rest with zero
+    acceleration; it then turns at constant speed until the end of the run:
+
+        φ = ω T_r (5τ⁴/2 − 3τ⁵ + τ⁶) for τ = t/T_r < 1, then φ = ω (t − T_r/2),
+        (a, b) = (r (1 − cos φ), ∓ r sin φ)   in the plane axes (û, ŵ).
+
+    Parameters
+    ----------
+    start, task, normal, direction, start_time, config_key : see :class:`SurfacePath`.
+    radius : r [m].
+    period : time of one revolution at full speed [s].
+    ramp_time : T_r [s]; 0 starts at full speed.
+    clockwise : turn clockwise seen from free space.
+    """
+
+    Params = CircleParams
+
+    def __init__(
+        self,
+        start: np.ndarray,
+        task: TaskSpace,
+        normal: np.ndarray,
+        direction: np.ndarray,
+        radius: float,
+        period: float,
+        ramp_time: float = 1.0,
+        clockwise: bool = False,
+        start_time: float = 0.0,
+        config_key: str = "references.position",
+    ) -> None:
+        super().__init__(start, task, normal, direction, start_time, config_key)
+        self.radius = float(radius)
+        self.omega = 2.0 * np.pi / float(period)
+        self.ramp_time = float(ramp_time)
+        self.sense = -1.0 if clockwise else 1.0
+
+    @classmethod
+    def from_params(cls, params: CircleParams, **context: Any) -> CirclePath:
+        """Build from the validated parameters and the start geometry in ``context``."""
+        start, task, normal = cls.geometry(context)
+        return cls(
+            start, task, normal, np.array(params.direction), params.radius, params.period,
+            params.ramp_time, params.clockwise, params.start_time, context["config_key"],
+        )  # fmt: skip
+
+    def angle(self, t: float) -> tuple[float, float, float]:
+        """φ [rad], φ̇ [rad/s], φ̈ [rad/s²] at ``t`` [s] after the start."""
+        if t <= 0.0:
+            return 0.0, 0.0, 0.0
+        if t >= self.ramp_time:
+            return self.omega * (t - 0.5 * self.ramp_time), self.omega, 0.0
+        tau = t / self.ramp_time
+        profile = minimum_jerk_profile(tau)
+        integral = tau**4 * (2.5 - 3.0 * tau + tau * tau)
+        return (
+            self.omega * self.ramp_time * integral,
+            self.omega * profile.value,
+            self.omega * profile.rate / self.ramp_time,
+        )
+
+    def plane_sample(self, t: float) -> ReferenceSample:
+        """Plane coordinates (r (1 − cos φ), −σ r sin φ), σ = +1 anticlockwise, and rates."""
+        phi, rate, acceleration = self.angle(t)
+        cos, sin = np.cos(phi), np.sin(phi)
+        r, sense = self.radius, self.sense
+        return ReferenceSample(
+            np.array([r * (1.0 - cos), -sense * r * sin]),
+            np.array([r * sin * rate, -sense * r * cos * rate]),
+            np.array(
+                [
+                    r * (cos * rate**2 + sin * acceleration),
+                    -sense * r * (cos * acceleration - sin * rate**2),
+                ]
+            ),
+        )

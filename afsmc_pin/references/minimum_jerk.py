@@ -1,0 +1,120 @@
+"""Minimum-jerk motion: η_d moves rest to rest along s(τ) = 10τ³ − 15τ⁴ + 6τ⁵.
+
+:func:`minimum_jerk_profile` is the normalised profile; :func:`minimum_jerk_through` chains
+rest-to-rest segments through waypoints (used by the line and raster paths); the reference
+:class:`MinimumJerk` is one segment from ``initial`` to ``final``.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.references.reference import REFERENCES, Reference, ReferenceSample
+from afsmc_pin.validation import StrictModel, as_vector
+
+Vector = float | list[float] | None
+
+
+class Profile(NamedTuple):
+    """Normalised minimum-jerk profile s(τ) and its τ-derivatives s′, s″ [-]."""
+
+    value: float
+    rate: float
+    acceleration: float
+
+
+def minimum_jerk_profile(tau: float) -> Profile:
+    """s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on [0, 1], 0 before and 1 after; s′ = s″ = 0 at both ends.
+
+    Parameters
+    ----------
+    tau : normalised time t/T [-].
+    """
+    if tau <= 0.0:
+        return Profile(0.0, 0.0, 0.0)
+    if tau >= 1.0:
+        return Profile(1.0, 0.0, 0.0)
+    tau2 = tau * tau
+    return Profile(
+        tau2 * tau * (10.0 - 15.0 * tau + 6.0 * tau2),
+        30.0 * tau2 * (1.0 - 2.0 * tau + tau2),
+        60.0 * tau * (1.0 - 3.0 * tau + 2.0 * tau2),
+    )
+
+
+def minimum_jerk_through(
+    waypoints: np.ndarray, durations: np.ndarray, t: float
+) -> ReferenceSample:
+    """Rest-to-rest minimum-jerk segments through ``waypoints``, at time ``t`` [s].
+
+    Segment i moves from waypoint i to i + 1 in ``durations[i]`` seconds; before t = 0 the
+    first waypoint is held, after the last segment the last one.
+
+    Parameters
+    ----------
+    waypoints : shape (k + 1, d).
+    durations : segment durations [s], shape (k,), each > 0.
+    t : time since the start of the first segment [s].
+    """
+    ends = np.cumsum(durations)
+    if t <= 0.0 or t >= ends[-1]:
+        value = waypoints[0] if t <= 0.0 else waypoints[-1]
+        zeros = np.zeros(waypoints.shape[1])
+        return ReferenceSample(value.copy(), zeros, zeros.copy())
+    segment = int(np.searchsorted(ends, t, side="right"))
+    duration = float(durations[segment])
+    profile = minimum_jerk_profile((t - (ends[segment] - duration)) / duration)
+    step = waypoints[segment + 1] - waypoints[segment]
+    return ReferenceSample(
+        waypoints[segment] + profile.value * step,
+        profile.rate / duration * step,
+        profile.acceleration / duration**2 * step,
+    )
+
+
+@REFERENCES.register("minimum_jerk")
+class MinimumJerk(Reference):
+    """Rest-to-rest minimum-jerk move from ``initial`` to ``final``, then hold.
+
+    Parameters
+    ----------
+    initial : value until ``start_time``, shape (d,).
+    final : value from ``start_time + duration`` on, shape (d,).
+    duration : move duration T [s].
+    start_time : move start [s].
+    """
+
+    class Params(StrictModel):
+        """Minimum-jerk parameters; ``initial`` defaults to the starting value."""
+
+        initial: Vector = None
+        final: float | list[float]
+        duration: float = pydantic.Field(gt=0, description="move duration [s]")
+        start_time: float = pydantic.Field(0.0, ge=0, description="move start [s]")
+
+    def __init__(
+        self, initial: np.ndarray, final: np.ndarray, duration: float, start_time: float = 0.0
+    ) -> None:
+        super().__init__(len(initial))
+        self.waypoints = np.stack([np.array(initial, dtype=float), np.array(final, dtype=float)])
+        self.durations = np.array([float(duration)])
+        self.start_time = float(start_time)
+
+    @classmethod
+    def from_params(cls, params: Params, **context: Any) -> MinimumJerk:
+        """Build; context gives ``size``, ``start`` and ``config_key``."""
+        size, key = context["size"], context["config_key"]
+        initial = context["start"] if params.initial is None else params.initial
+        return cls(
+            as_vector(initial, size, key + ".initial"),
+            as_vector(params.final, size, key + ".final"),
+            params.duration,
+            params.start_time,
+        )
+
+    def sample(self, t: float) -> ReferenceSample:
+        """η_d = η0 + s((t − t0)/T)(η1 − η0) and its analytic derivatives."""
+        return minimum_jerk_through(self.waypoints, self.durations, t - self.start_time)

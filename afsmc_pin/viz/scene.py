@@ -1,0 +1,216 @@
+"""The meshcat scene of a run: robot, contact surface, force arrow, desired and actual paths.
+
+Node paths (all under ``/afsmc_pin``):
+
+- ``robot/visuals/<geometry>``: the robot's URDF visuals (meshes included), placed by
+  Pinocchio's forward kinematics;
+- ``surface``: the contact surface (semi-transparent);
+- ``force``: an arrow of the force the end effector exerts on the environment, its tip at the
+  contact point, pointing into the surface, its length ``force_scale`` × |F|;
+- ``target``: a sphere at the desired task-frame position;
+- ``paths/desired`` (green) and ``paths/actual`` (red): tubes along the two paths.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import meshcat
+import meshcat.geometry as mg
+import meshcat.transformations as tf
+import numpy as np
+import pinocchio as pin
+from pinocchio.visualize import MeshcatVisualizer
+
+from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.exceptions import RobotLoadError
+from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.viz.camera import SceneExtent, set_camera, view_direction
+from afsmc_pin.viz.pose_sink import PoseSink
+from afsmc_pin.viz.shapes import rotation_aiming_y, tube_mesh
+from afsmc_pin.viz.surface_drawing import draw_surface
+
+ROOT = "afsmc_pin"
+ROBOT_NODE = f"{ROOT}/robot"
+SURFACE_NODE = f"{ROOT}/surface"
+FORCE_NODE = f"{ROOT}/force"
+TARGET_NODE = f"{ROOT}/target"
+DESIRED_PATH_NODE = f"{ROOT}/paths/desired"
+ACTUAL_PATH_NODE = f"{ROOT}/paths/actual"
+
+FORCE_COLOR = 0xE8401C
+DESIRED_COLOR = 0x1FA344
+ACTUAL_COLOR = 0xD62728
+#: Length of the arrow's head, as a fraction of the arrow.
+ARROW_HEAD = 0.3
+#: Length of the longest force arrow, in scene radii.
+ARROW_LENGTH = 0.35
+#: Length of an arrow too short to see [m]: a zero scale would make the transform singular.
+HIDDEN_LENGTH = 1e-6
+
+
+class SceneState(NamedTuple):
+    """What one frame shows.
+
+    Attributes
+    ----------
+    q : joint positions [rad], shape (n,).
+    position_world : task-frame (contact point) position [m], shape (3,).
+    desired_world : desired task-frame position [m], shape (3,).
+    wrench : force the end effector exerts on the environment, world frame [N], shape (3,).
+    """
+
+    q: np.ndarray
+    position_world: np.ndarray
+    desired_world: np.ndarray
+    wrench: np.ndarray
+
+
+def mesh_package_dirs(robot: RobotModel) -> list[str]:
+    """Directories searched for ``package://`` meshes of ``robot``.
+
+    example-robot-data URDFs name their meshes ``package://example-robot-data/robots/...``,
+    so the share directory two levels above the recorded robots directory is searched too.
+    """
+    dirs = [str(directory) for directory in robot.source.package_dirs]
+    if robot.source.example_robot_data is not None:
+        dirs += [str(directory.parents[1]) for directory in robot.source.package_dirs]
+    if robot.source.urdf_path is not None:
+        dirs.append(str(robot.source.urdf_path.parent))
+    return dirs
+
+
+def load_visual_model(robot: RobotModel) -> pin.GeometryModel:
+    """The URDF's visual geometry attached to ``robot.model`` (joints locked in the model stay
+    locked: the geometry follows the model the simulator used)."""
+    try:
+        return pin.buildGeomFromUrdfString(
+            robot.model, robot.urdf_xml, pin.GeometryType.VISUAL, package_dirs=mesh_package_dirs(robot)
+        )
+    except (RuntimeError, ValueError) as error:
+        raise RobotLoadError(
+            f"cannot load the visual geometry of robot '{robot.name}': {error} (searched "
+            f"{', '.join(mesh_package_dirs(robot))})"
+        ) from None
+
+
+def frame_points(robot: RobotModel, configurations: np.ndarray) -> np.ndarray:
+    """World positions of every frame of ``robot`` at each configuration [m], shape (K·F, 3)."""
+    model, data = robot.model, robot.model.createData()
+    points = []
+    for q in np.atleast_2d(configurations):
+        pin.framesForwardKinematics(model, data, q)
+        points.extend(np.array(placement.translation) for placement in data.oMf)
+    return np.array(points)
+
+
+def force_scale_for(max_force: float, extent: SceneExtent) -> float:
+    """Arrow length per newton [m/N] that draws ``max_force`` [N] as ``ARROW_LENGTH`` scene
+    radii (0 if no force acts)."""
+    return ARROW_LENGTH * extent.radius / max_force if max_force > 0 else 0.0
+
+
+def _translation(position: np.ndarray) -> np.ndarray:
+    return tf.translation_matrix(np.asarray(position, dtype=float))
+
+
+class Scene:
+    """Draws a run's static parts and places the moving ones frame by frame.
+
+    Parameters
+    ----------
+    viewer : the meshcat visualizer to draw into.
+    robot : the robot (its model must match the configurations that will be shown).
+    surface : the contact surface.
+    extent : the part of the world to frame (also sizes the arrow, markers and tubes).
+    force_scale : arrow length per newton [m/N].
+    camera_points : positions the robot passes through [m], (K, 3), to choose the view.
+    """
+
+    def __init__(
+        self,
+        viewer: meshcat.Visualizer,
+        robot: RobotModel,
+        surface: Surface,
+        extent: SceneExtent,
+        force_scale: float,
+        camera_points: np.ndarray,
+    ) -> None:
+        self.viewer = viewer
+        self.robot = robot
+        self.surface = surface
+        self.extent = extent
+        self.force_scale = float(force_scale)
+        self._paths: tuple[str, ...] = ()
+        self.visual_model = load_visual_model(robot)
+        self._robot_view = MeshcatVisualizer(robot.model, None, self.visual_model)
+        self._robot_view.initViewer(viewer=viewer)
+        self._robot_view.loadViewerModel(rootNodeName=ROBOT_NODE)
+        self.robot_nodes = [
+            self._robot_view.getViewerNodeName(geometry, pin.GeometryType.VISUAL)
+            for geometry in self.visual_model.geometryObjects
+        ]
+        draw_surface(viewer[SURFACE_NODE], surface, extent)
+        self._draw_arrow()
+        viewer[TARGET_NODE].set_object(
+            mg.Sphere(0.02 * extent.radius), mg.MeshPhongMaterial(color=DESIRED_COLOR)
+        )
+        normal = surface.normal_at(extent.center)
+        set_camera(viewer, extent, view_direction(camera_points, normal))
+
+    def _draw_arrow(self) -> None:
+        width = 0.012 * self.extent.radius
+        material = mg.MeshPhongMaterial(color=FORCE_COLOR)
+        shaft, head = self.viewer[f"{FORCE_NODE}/shaft"], self.viewer[f"{FORCE_NODE}/head"]
+        # Unit-length arrow along local +y from its tail; the node's y scale is its length.
+        shaft.set_object(mg.Cylinder(1.0 - ARROW_HEAD, width), material)
+        shaft.set_transform(_translation([0.0, 0.5 * (1.0 - ARROW_HEAD), 0.0]))
+        head.set_object(
+            mg.Cylinder(ARROW_HEAD, radiusTop=0.0, radiusBottom=2.5 * width), material
+        )
+        head.set_transform(_translation([0.0, 1.0 - 0.5 * ARROW_HEAD, 0.0]))
+
+    def draw_paths(self, desired: np.ndarray, actual: np.ndarray) -> None:
+        """(Re)draw the desired and actual task-frame paths, (K, 3) each [m]."""
+        radius = 0.008 * self.extent.radius
+        drawn = []
+        for node, points, color in (
+            (DESIRED_PATH_NODE, desired, DESIRED_COLOR),
+            (ACTUAL_PATH_NODE, actual, ACTUAL_COLOR),
+        ):
+            mesh = tube_mesh(points, radius)
+            if mesh is None:
+                self.viewer[node].delete()
+                continue
+            self.viewer[node].set_object(
+                mg.TriangularMeshGeometry(mesh.vertices, mesh.faces),
+                mg.MeshPhongMaterial(color=color),
+            )
+            drawn.append(node)
+        self._paths = tuple(drawn)
+
+    def place(self, sink: PoseSink, state: SceneState) -> None:
+        """Place the robot, the force arrow and the target marker for one frame."""
+        model, data = self.robot.model, self._robot_view.data
+        visual_data = self._robot_view.visual_data
+        pin.forwardKinematics(model, data, np.asarray(state.q, dtype=float))
+        pin.updateGeometryPlacements(model, data, self.visual_model, visual_data)
+        for index, geometry in enumerate(self.visual_model.geometryObjects):
+            sink.place(
+                self.robot_nodes[index],
+                visual_data.oMg[index].homogeneous,
+                np.asarray(geometry.meshScale, dtype=float),
+            )
+        force = np.asarray(state.wrench, dtype=float)
+        magnitude = float(np.linalg.norm(force))
+        length = magnitude * self.force_scale
+        if length > HIDDEN_LENGTH:
+            direction = force / magnitude
+        else:
+            length = HIDDEN_LENGTH
+            direction = -self.surface.normal_at(state.position_world)
+        pose = np.eye(4)
+        pose[:3, :3] = rotation_aiming_y(direction)
+        pose[:3, 3] = np.asarray(state.position_world, dtype=float) - length * direction
+        sink.place(FORCE_NODE, pose, (1.0, length, 1.0), animate_scale=True)
+        sink.place(TARGET_NODE, _translation(state.desired_world), (1.0, 1.0, 1.0))
