@@ -12,6 +12,9 @@ from afsmc_pin.experiments import ExperimentConfig, RunResult, load_config, run_
 from afsmc_pin.experiments.config import DEFAULT_CONFIG, PROJECT_ROOT
 from afsmc_pin.robot import RobotModel, TaskSpace
 
+#: Fixtures defined in other modules (run directories for the viewer tests).
+pytest_plugins = ["viz_runs"]
+
 PAPER_URDF = PROJECT_ROOT / "urdf" / "two_link_planar.urdf"
 #: Table 1.
 M1, M2, L1, L2, GRAVITY = 15.61, 11.36, 0.432, 0.432, 9.81

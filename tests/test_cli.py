@@ -98,3 +98,22 @@ def test_diverged_run_exits_1_and_keeps_the_log(tmp_path, capsys):
     assert "simulation diverged at t =" in capsys.readouterr().err
     arrays, meta = load_log(tmp_path / "log.npz")
     assert meta["status"] == "diverged" and arrays["t"].size > 10
+
+
+def test_closed_output_pipe_stops_quietly(tmp_path):
+    """``afsmc-pin run | head -1``: the reader leaves early; no BrokenPipeError traceback."""
+    command = [sys.executable, "-m", "afsmc_pin.cli", "run", "--out", str(tmp_path)]
+    command += ["--set", "simulation.duration=0.05", "--quiet", "--no-plots"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    process.stdout.close()  # the reader is gone before the first line is written
+    stderr = process.stderr.read().decode()
+    assert process.wait(timeout=120) == 0, stderr
+    assert "Traceback" not in stderr
+
+
+def test_a_run_that_never_touches_the_surface_warns(tmp_path, capsys):
+    overrides = ["environment.surface.point=[1.5, 0, 0]", "simulation.duration=0.05"]
+    args = ["run", "--out", str(tmp_path), "--quiet", "--no-plots"]
+    assert main(args + [item for o in overrides for item in ("--set", o)]) == 0
+    assert "warning: the tool never touched the surface" in capsys.readouterr().err
+    assert json.loads((tmp_path / "metrics.json").read_text())["first_contact_time_s"] is None

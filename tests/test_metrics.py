@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from afsmc_pin.experiments.metrics import (
+    first_contact_time,
     force_overshoot_percent,
     settling_time,
     tangential_position_error,
@@ -44,3 +45,9 @@ def test_total_variation_rate_of_a_square_wave():
     ]  # 20 jumps of 2 N·m over 10 s, per second: 4
     rate = torque_total_variation_rate(T, tau, after=0.0)
     assert rate[0] == pytest.approx(4.0, rel=0.01)
+
+
+def test_first_contact_time():
+    t = np.arange(5) * 0.1
+    assert first_contact_time(t, np.array([0, 0, 1, 1, 0], dtype=bool)) == pytest.approx(0.2)
+    assert first_contact_time(t, np.zeros(5, dtype=bool)) is None

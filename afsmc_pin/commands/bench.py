@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from afsmc_pin.commands.common import add_override_argument
 from afsmc_pin.experiments.benchmark import benchmark_experiment
 from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import load_config
@@ -21,14 +22,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     parser.add_argument("configs", nargs="*", default=[None], metavar="CONFIG")
     parser.add_argument("--duration", type=float, default=2.0, help="timed horizon [s]")
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override applied to every config",
-    )
+    add_override_argument(parser, help="override applied to every config (repeatable)")
     return parser
 
 

@@ -18,13 +18,16 @@ def add_config_arguments(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="experiment YAML file (default: configs/paper/nominal.yaml)",
     )
+    add_override_argument(parser)
+
+
+def add_override_argument(
+    parser: argparse.ArgumentParser,
+    help: str = "override a config value, e.g. --set controller.K_P0=150 (repeatable)",
+) -> None:
+    """``--set KEY=VALUE`` (repeatable), collected in ``args.overrides``."""
     parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a config value, e.g. --set controller.K_P0=150 (repeatable)",
+        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help=help
     )
 
 

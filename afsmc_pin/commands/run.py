@@ -8,8 +8,9 @@ from pathlib import Path
 from typing import Any
 
 from afsmc_pin.commands.common import add_config_arguments, format_metrics, progress_bar
-from afsmc_pin.experiments.config import load_config
+from afsmc_pin.commands.viz import speed_argument
 from afsmc_pin.experiments.build import build_experiment
+from afsmc_pin.experiments.config import load_config
 from afsmc_pin.experiments.run import simulate_experiment
 
 
@@ -28,6 +29,20 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--viz",
+        action="store_true",
+        help="show the run live in meshcat at the printed URL (from a terminal, the run "
+        "starts when Enter is pressed)",
+    )
+    parser.add_argument(
+        "--viz-speed",
+        type=speed_argument,
+        default=1.0,
+        metavar="X",
+        help="pace of the live view: simulated seconds per second (default 1: real time), "
+        "or 'max' for as fast as possible",
+    )
     return parser
 
 
@@ -40,22 +55,42 @@ def main(args: argparse.Namespace) -> int:
         f"running '{config.name}': controller {config.controller.get('type')}, "
         f"{config.simulation.duration:g} s simulated, step {config.simulation.step:g} s"
     )
+    view = None
+    if args.viz:
+        from afsmc_pin.viz.live import open_live_view
+
+        view = open_live_view(experiment, args.viz_speed, wait_for_enter=sys.stdin.isatty())
     progress, bar = progress_bar(config.simulation.duration, config.name, not args.quiet)
     try:
         result = simulate_experiment(
-            experiment, out_dir, plots=not args.no_plots, progress=progress
+            experiment, out_dir, plots=not args.no_plots, progress=progress, on_step=view
         )
     finally:
         if bar is not None:
             bar.close()
+        if view is not None:
+            view.close()
     print(format_metrics(result.metrics))
     print(
         f"results in {out_dir}/ (log.npz, metrics.json, config.yaml"
         f"{', plots' if not args.no_plots else ''})"
     )
+    if result.metrics["first_contact_time_s"] is None:
+        print(
+            "warning: the tool never touched the surface (check environment.surface, "
+            "initial and references.position)",
+            file=sys.stderr,
+        )
     if result.meta["contact_loss_time"] is not None:
         print(
             f"warning: contact lost at t = {result.meta['contact_loss_time']:.4f} s",
+            file=sys.stderr,
+        )
+    if result.metrics.get("torque_saturated_joints"):
+        print(
+            "warning: torque clipped at the URDF effort limits in "
+            f"{100 * result.metrics['torque_saturated_fraction']:.3g} % of the control steps "
+            f"(joints: {', '.join(result.metrics['torque_saturated_joints'])})",
             file=sys.stderr,
         )
     if result.status != "completed":

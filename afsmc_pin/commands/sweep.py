@@ -29,9 +29,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "was built and run, 1 if some could not be built, 2 for bad input.",
     )
     parser.add_argument("sweep", type=Path, help="sweep YAML file")
-    parser.add_argument(
-        "--workers", type=int, default=1, help="worker processes (default: 1)"
-    )
+    parser.add_argument("--workers", type=int, default=1, help="worker processes (default: 1)")
     parser.add_argument(
         "--out", type=Path, default=None, help="output directory (default: runs/sweeps/NAME)"
     )
@@ -60,7 +58,9 @@ def main(args: argparse.Namespace) -> int:
         )
         line = f"  [{result.case.index}] {result.case.label}: {result.status}"
         print(f"{line}  {values}" if result.metrics else f"{line} ({result.message})")
-    counts = ", ".join(f"{count} {status}" for status, count in status_counts(table.results).items())
+    counts = ", ".join(
+        f"{count} {status}" for status, count in status_counts(table.results).items()
+    )
     print(f"{counts}; results in {out_dir}/results.csv")
     return 1 if any(result.status == STATUS_ERROR for result in table.results) else 0
 

@@ -40,7 +40,7 @@ class ContactModel(Plugin):
 
     @abstractmethod
     def contact_force(self, position_world: np.ndarray, velocity_world: np.ndarray) -> ContactForce:
-        """Force for a contact point at ``position_world`` [m] moving at ``velocity_world`` [m/s]."""
+        """Force on a contact point at ``position_world`` [m], velocity ``velocity_world`` [m/s]."""
 
 
 CONTACT_MODELS: Registry[type[ContactModel]] = Registry("contact model", ContactModel)

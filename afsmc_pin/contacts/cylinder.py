@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import SURFACES, Surface, unit_vector
+from afsmc_pin.contacts.surface import SURFACES, Surface, nonzero_direction, unit_vector
 from afsmc_pin.validation import StrictModel
 
 
@@ -40,9 +40,7 @@ class Cylinder(Surface):
         @pydantic.field_validator("axis")
         @classmethod
         def _nonzero_axis(cls, axis: tuple[float, float, float]) -> tuple[float, float, float]:
-            if not float(np.linalg.norm(axis)) > 1e-12:
-                raise ValueError(f"axis {list(axis)} has zero length")
-            return axis
+            return nonzero_direction(axis, "axis")
 
     def __init__(
         self, point: np.ndarray, axis: np.ndarray, radius: float, inside: bool = False

@@ -59,7 +59,8 @@ class FrictionalContact(ContactModel):
         super().__init__(contact.surface)
         self.contact = contact
         self.friction = friction
-        self.registered_name = contact.registered_name
+        # Not registered itself: it reports the wrapped model's name (in messages, the log).
+        self.registered_name = contact.registered_name  # type: ignore[misc]
 
     @classmethod
     def from_params(cls, params: FrictionParams, **context: Any) -> FrictionalContact:

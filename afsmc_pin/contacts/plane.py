@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import SURFACES, Surface, unit_vector
+from afsmc_pin.contacts.surface import SURFACES, Surface, nonzero_direction, unit_vector
 from afsmc_pin.validation import StrictModel
 
 
@@ -28,6 +28,11 @@ class Plane(Surface):
         normal: tuple[float, float, float] = pydantic.Field(
             description="outward normal, into free space (any length > 0)"
         )
+
+        @pydantic.field_validator("normal")
+        @classmethod
+        def _nonzero_normal(cls, normal: tuple[float, float, float]) -> tuple[float, float, float]:
+            return nonzero_direction(normal, "normal")
 
     def __init__(self, point: np.ndarray, normal: np.ndarray) -> None:
         self.point = np.array(point, dtype=float)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from abc import abstractmethod
 
 import numpy as np
+import pydantic_core
 
 from afsmc_pin.registry import Plugin, Registry
 
@@ -29,6 +30,14 @@ class Surface(Plugin):
 
 
 SURFACES: Registry[type[Surface]] = Registry("surface", Surface)
+
+
+def nonzero_direction(vector: tuple[float, float, float], name: str) -> tuple[float, float, float]:
+    """Config validator: reject a direction (a normal, an axis) of zero length."""
+    if not float(np.linalg.norm(vector)) > 1e-12:
+        values = [float(value) for value in vector]
+        raise pydantic_core.PydanticCustomError("zero_length", f"{name} {values} has zero length")
+    return vector
 
 
 def unit_vector(vector: np.ndarray, key: str, name: str = "normal") -> np.ndarray:

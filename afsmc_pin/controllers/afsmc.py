@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import pydantic
 
@@ -15,6 +13,7 @@ from afsmc_pin.controllers.sliding_mode import (
 )
 from afsmc_pin.controllers.tsk_fuzzy import MEMBERSHIP_PRESETS, MembershipFunction, TSKFuzzy
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.validation import as_vector
 
 
 class AFSMCParams(SlidingModeParams):
@@ -28,8 +27,12 @@ class AFSMCParams(SlidingModeParams):
     """
 
     gamma: tuple[float, float, float] = (1.0, 1.0, 1.0)
-    K_P0: float = pydantic.Field(1000.0, ge=0, description="initial K_P [N·m·s/rad]")
-    K_I0: float = pydantic.Field(10000.0, ge=0, description="initial K_I [N·m/rad]")
+    K_P0: float | tuple[float, ...] = pydantic.Field(
+        1000.0, description="initial K_P [N·m·s/rad], one value or one per joint"
+    )
+    K_I0: float | tuple[float, ...] = pydantic.Field(
+        10000.0, description="initial K_I [N·m/rad], one value or one per joint"
+    )
     e_hat0: float = pydantic.Field(0.5, description="initial ê [N·m]")
     theta0: tuple[float, ...] = (-7.5, -5.0, -2.5, 0.0, 2.5, 5.0)
     membership: str | tuple[MembershipFunction, ...] = "paper_steep"
@@ -78,7 +81,7 @@ class AFSMC(SlidingModeController):
                     f"unknown preset '{params.membership}' "
                     f"(known: {', '.join(MEMBERSHIP_PRESETS)} or a list of functions)",
                 )
-            functions = MEMBERSHIP_PRESETS[params.membership]
+            functions: tuple[MembershipFunction, ...] = MEMBERSHIP_PRESETS[params.membership]
         else:
             functions = params.membership
         self.fuzzy = TSKFuzzy(functions)
@@ -90,19 +93,14 @@ class AFSMC(SlidingModeController):
             )
         self.reset()
 
-    @classmethod
-    def from_params(cls, params: AFSMCParams, **context: Any) -> AFSMC:
-        """Build from validated parameters and ``context['context']``."""
-        return cls(context["context"], params)
-
     def reset(self) -> None:
         """Table 2 initial values for θ̂, ê, K_P, K_I; zero integrals."""
         super().reset()
         n = self.robot.nq
         self.theta_hat = np.tile(np.asarray(self.params.theta0, dtype=float), (n, 1))
         self.e_hat = np.full(n, float(self.params.e_hat0))
-        self.K_P = np.full(n, float(self.params.K_P0))
-        self.K_I = np.full(n, float(self.params.K_I0))
+        self.K_P = _initial_gain(self.params.K_P0, n, "controller.K_P0")
+        self.K_I = _initial_gain(self.params.K_I0, n, "controller.K_I0")
         self.s_integral = np.zeros(n)
         self._W = np.zeros_like(self.theta_hat)
 
@@ -136,3 +134,15 @@ class AFSMC(SlidingModeController):
             K_I=self.K_I.copy(),
         )
         return signals
+
+
+def _initial_gain(value: float | tuple[float, ...], n: int, key: str) -> np.ndarray:
+    """One initial gain per joint from a scalar (broadcast) or a list of n values, all ≥ 0.
+
+    A light wrist joint needs a far smaller gain than a heavy shoulder: K_P Δt / M_jj must
+    stay well below 2 for the discrete loop to be stable.
+    """
+    gain = as_vector(value, n, key, key.rpartition(".")[2])
+    if np.any(gain < 0):
+        raise ConfigError(key, f"gains must be >= 0, got {gain.tolist()}")
+    return gain

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from abc import abstractmethod
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pydantic
@@ -56,6 +57,15 @@ class Controller(Plugin):
         self.robot = context.robot
         self.task = context.task
         self.period = float(context.period)
+
+    @classmethod
+    def from_params(cls, params: Any, **context: Any) -> Any:
+        """Build from validated parameters and ``context['context']``.
+
+        Every registered controller takes ``(context, params)``; one without parameters
+        overrides this.
+        """
+        return cls(context["context"], params)  # type: ignore[call-arg]
 
     @abstractmethod
     def compute_torque(

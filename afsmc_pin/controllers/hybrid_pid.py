@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import pydantic
 
@@ -22,16 +20,18 @@ class HybridPIDParams(TaskSpaceParams):
     """Gains of the hybrid force/position baseline (our choice, tuned on the paper's arm).
 
     Force loop along the constrained direction d̂: ``force_kp`` [-], default 5; ``force_ki``
-    [1/s], default 10; ``force_damping`` c_F [N·s/m], default 600 (active damping along d̂,
+    [1/s], default 5; ``force_damping`` c_F [N·s/m], default 600 (active damping along d̂,
     needed against a stiff surface). Position loop on the free directions:
     ``position_stiffness`` K_P [N/m], default 2000, and ``position_damping`` K_D [N·s/m],
-    default 300, one value or one per task axis. Chosen by a grid over force_kp ∈ {0.2, 1,
-    3, 5}, force_ki ∈ {5, 10}, c_F ∈ {400, 600, 1200} on the nominal case (lowest force
-    overshoot that settles within 1 s). Posture gains: see :class:`TaskSpaceParams`.
+    default 300, one value or one per task axis. The force gains are the lowest force
+    overshoot among those that settle (±2 %) within 2 s, on a grid force_kp ∈ {0.2, 1, 3,
+    5} × force_ki ∈ {5, 10} × c_F ∈ {400, 600, 1200}, nominal case at 1 ms (`afsmc-pin
+    sweep`): 6.7 % overshoot, settled at 0.88 s. Posture gains: see
+    :class:`TaskSpaceParams`.
     """
 
     force_kp: float = pydantic.Field(5.0, ge=0, description="[-]")
-    force_ki: float = pydantic.Field(10.0, ge=0, description="[1/s]")
+    force_ki: float = pydantic.Field(5.0, ge=0, description="[1/s]")
     force_damping: float = pydantic.Field(600.0, ge=0, description="[N·s/m]")
     position_stiffness: Gain = pydantic.Field(2000.0, description="[N/m]")
     position_damping: Gain = pydantic.Field(300.0, description="[N·s/m]")
@@ -68,11 +68,6 @@ class HybridPID(TaskSpaceController):
         )
         super().__init__(context, params)
         self.params: HybridPIDParams = params
-
-    @classmethod
-    def from_params(cls, params: Any, **context: Any) -> HybridPID:
-        """Build from validated parameters and ``context['context']``."""
-        return cls(context["context"], params)
 
     def task_force(
         self,

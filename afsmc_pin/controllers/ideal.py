@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import pydantic
 
@@ -20,11 +18,12 @@ from afsmc_pin.controllers.sliding_mode import (
 class IdealParams(SlidingModeParams):
     """Parameters of the ideal law of eq. (22).
 
-    ``K_D`` [N·m·s/rad], one value for every joint or one per joint: default 200 (the paper
-    gives no value, ERRATA). With the exact model M ṡ + C s = −K_D s, so s decays with
-    time constants between M_min/K_D and M_max/K_D (2 ms to 25 ms on the paper's arm); the
-    discrete loop needs K_D·period < 2 M_min. λ (``lambda``, default 1 1/s) and the J⁺
-    damping are those of every sliding-mode controller.
+    ``K_D`` [N·m·s/rad], one value for every joint or one per joint: default 1000 (the
+    paper gives no value, ERRATA). With the exact model M ṡ + C s = −K_D s, so s decays
+    with time constants between M_min/K_D and M_max/K_D: M's eigenvalues lie between 0.75
+    and 12 kg·m² along the paper's path, so 0.75 ms to 12 ms. The discrete loop needs
+    K_D·period < 2 M_min (K_D < 1500 at a 1 ms period). λ (``lambda``, default 1 1/s) and
+    the J⁺ damping are those of every sliding-mode controller.
     """
 
     K_D: Gain = pydantic.Field(1000.0, description="[N·m·s/rad]")
@@ -55,11 +54,6 @@ class IdealSMC(SlidingModeController):
         self.motion: ReferenceMotion | None = None
         self.z_hat = np.zeros(self.robot.nq)
         self.tau_e = np.zeros(self.robot.nq)
-
-    @classmethod
-    def from_params(cls, params: Any, **context: Any) -> IdealSMC:
-        """Build from validated parameters and ``context['context']``."""
-        return cls(context["context"], params)
 
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
         """Eq. (22): τ = τ_e + ẑ − K_D s."""

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import pydantic
 
@@ -25,15 +23,17 @@ class ImpedanceParams(TaskSpaceParams):
     ``stiffness`` K [N/m], default 3000, and ``damping`` D [N·s/m], default 800, one value or
     one per task axis, act on every task axis, the constrained one included (the surface
     lies between x_d and the arm, so the spring and the force loop act in parallel);
-    ``force_ki`` [1/s], default 5, is the gain of the integral force loop that removes the
-    spring's share of the contact force. Chosen by a grid over K ∈ {1000, 3000}, D ∈ {400,
-    800}, force_ki ∈ {5, 20} on the nominal case (lowest force overshoot). Posture gains:
-    see :class:`TaskSpaceParams`.
+    ``force_ki`` [1/s], default 2, is the gain of the integral force loop that removes the
+    spring's share of the contact force. The gains are the lowest force overshoot among
+    those that settle (±2 %) within 2 s, on grids K ∈ {1000, 3000} × D ∈ {400, 800} ×
+    force_ki ∈ {5, 20} and K = 3000 × D ∈ {800, 1600, 3200} × force_ki ∈ {2, 5}, nominal
+    case at 1 ms (`afsmc-pin sweep`): 9.3 % overshoot, settled at 1.58 s (force_ki = 5
+    settles in 0.99 s with 42 % overshoot). Posture gains: see :class:`TaskSpaceParams`.
     """
 
     stiffness: Gain = pydantic.Field(3000.0, description="[N/m]")
     damping: Gain = pydantic.Field(800.0, description="[N·s/m]")
-    force_ki: float = pydantic.Field(5.0, ge=0, description="[1/s]")
+    force_ki: float = pydantic.Field(2.0, ge=0, description="[1/s]")
 
 
 @CONTROLLERS.register("impedance")
@@ -62,11 +62,6 @@ class Impedance(TaskSpaceController):
         self.damping = gain_vector(params.damping, m, "controller.damping")
         super().__init__(context, params)
         self.params: ImpedanceParams = params
-
-    @classmethod
-    def from_params(cls, params: Any, **context: Any) -> Impedance:
-        """Build from validated parameters and ``context['context']``."""
-        return cls(context["context"], params)
 
     def task_force(
         self,

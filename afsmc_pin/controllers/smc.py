@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import pydantic
@@ -21,29 +21,49 @@ SWITCHING_FUNCTIONS: dict[str, Callable[[np.ndarray, float], np.ndarray]] = {
 }
 
 
+#: Default width w of the boundary layer of SMC2 [rad/s].
+DEFAULT_BOUNDARY_LAYER = 0.05
+
+
 class SMCParams(IdealParams):
     """Parameters of SMC (eq. 25); the paper gives no values (ERRATA), these are ours.
 
-    ``K_D`` [N·m·s/rad]: as for the ideal law, default 200. ``K_p`` [N·m]: the switching
+    ``K_D`` [N·m·s/rad]: as for the ideal law, default 1000. ``K_p`` [N·m]: the switching
     gain, default 20 per joint; eq. (27) needs K_pj ≥ |Δz_j|, and on the paper's arm with
     masses ×0.9 the gravity error alone is |ΔG| ≤ 11.4 N·m. ``switching``: φ = ``sign``
     (SMC1, the default here), ``tanh`` (φ = tanh(s/w), the sigmoid of SMC2; the logistic
     2/(1 + e^(−s/w)) − 1 equals tanh(s/2w)) or ``saturation`` (φ = sat(s/w), the classical
-    boundary layer). ``boundary_layer`` w [rad/s], default 0.05, is only allowed with
-    ``tanh`` and ``saturation``.
+    boundary layer). ``boundary_layer`` w [rad/s] applies to ``tanh`` and ``saturation``
+    only (default 0.05 there); with ``sign`` it must be left out (null).
     """
 
     K_p: Gain = pydantic.Field(20.0, description="switching gain [N·m]")
     switching: Literal["sign", "tanh", "saturation"] = "sign"
-    boundary_layer: float = pydantic.Field(0.05, gt=0, description="width w [rad/s]")
+    boundary_layer: float | None = pydantic.Field(None, gt=0, description="width w [rad/s]")
+
+    @pydantic.model_validator(mode="before")
+    @classmethod
+    def _default_width(cls, data: Any) -> Any:
+        """A smooth φ without a width gets :data:`DEFAULT_BOUNDARY_LAYER`."""
+        if not isinstance(data, dict):
+            return data
+        switching = data.get("switching", cls.model_fields["switching"].default)
+        if switching != "sign" and data.get("boundary_layer") is None:
+            return {**data, "boundary_layer": DEFAULT_BOUNDARY_LAYER}
+        return data
 
     @pydantic.model_validator(mode="after")
     def _width_needs_a_layer(self) -> SMCParams:
-        if self.switching == "sign" and "boundary_layer" in self.model_fields_set:
+        if self.switching == "sign" and self.boundary_layer is not None:
             raise ValueError(
                 "boundary_layer applies to switching 'tanh' or 'saturation', not 'sign'"
             )
         return self
+
+    @property
+    def width(self) -> float:
+        """W [rad/s] (1.0 for ``sign``, where it does not enter φ)."""
+        return 1.0 if self.boundary_layer is None else self.boundary_layer
 
 
 @CONTROLLERS.register("smc1")
@@ -71,15 +91,13 @@ class SMC(IdealSMC):
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
         """Eq. (25): the ideal law of eq. (22) minus K_p φ(s)."""
         s = sliding.s
-        return super().control_law(sliding) - self.K_p * self.switching(
-            s, self.params.boundary_layer
-        )
+        return super().control_law(sliding) - self.K_p * self.switching(s, self.params.width)
 
 
 class SMC2Params(SMCParams):
     """SMC2: as :class:`SMCParams` with ``switching`` ``tanh`` (default) or ``saturation``."""
 
-    switching: Literal["tanh", "saturation"] = "tanh"  # type: ignore[assignment]
+    switching: Literal["tanh", "saturation"] = "tanh"
 
 
 @CONTROLLERS.register("smc2")

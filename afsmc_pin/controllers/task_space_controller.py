@@ -96,7 +96,8 @@ class TaskSpaceController(Controller):
             params.posture_stiffness, n, "controller.posture_stiffness"
         )
         self.posture_damping = gain_vector(params.posture_damping, n, "controller.posture_damping")
-        self.reset()
+        self.force_error_integral = np.zeros(context.references.force.size)
+        self.last: TaskSpaceStep | None = None
 
     def compute_torque(
         self,
@@ -164,7 +165,7 @@ class TaskSpaceController(Controller):
     def reset(self) -> None:
         """Zero the force-error integral."""
         self.force_error_integral = np.zeros(self.context.references.force.size)
-        self.last: TaskSpaceStep | None = None
+        self.last = None
 
     def diagnostics(self) -> dict[str, np.ndarray]:
         """The controller's x, ∫F̃, F_task and the posture torque of the last step."""

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -51,6 +51,10 @@ class Experiment:
     plant : true robot + environment.
     simulator : the loop.
     q0, v0 : initial state [rad], [rad/s].
+    controller_label : the label the controller was built from (see
+        :func:`controller_section`).
+    controller_section : the controller's section as run: ``type`` and every parameter,
+        defaults filled in.
     """
 
     config: ExperimentConfig
@@ -66,6 +70,8 @@ class Experiment:
     simulator: Simulator
     q0: np.ndarray
     v0: np.ndarray
+    controller_label: str = ""
+    controller_section: Mapping[str, Any] = field(default_factory=dict)
 
 
 def load_robot(config: RobotConfig, base_dir: Path) -> RobotModel:
@@ -91,20 +97,54 @@ def load_robot(config: RobotConfig, base_dir: Path) -> RobotModel:
     return RobotModel.from_urdf_string(xml, robot.source, np.array(robot.model.gravity.linear))
 
 
+def controller_section(config: ExperimentConfig, label: str | None = None) -> dict[str, Any]:
+    """The section of the controller labelled ``label`` (default: ``controller.type``).
+
+    It is ``controllers.<label>`` (if the config has that entry; its ``type`` defaults to
+    the label) updated by every key of ``controller`` except ``type``. So ``--set
+    controller.type=smc2`` runs SMC2 with ``controllers.smc2`` (or SMC2's defaults), the
+    keys under ``controller`` win over the entry (``--set controller.K_P0=150``), and
+    ``controller.period`` applies to every controller ``afsmc-pin compare`` runs.
+    """
+    if label is None:
+        if "type" not in config.controller:
+            raise ConfigError(
+                "controller.type", f"missing (known: {', '.join(CONTROLLERS.names())})"
+            )
+        label = str(config.controller["type"])
+    section = {"type": label, **config.controllers.get(label, {})}
+    section.update((key, value) for key, value in config.controller.items() if key != "type")
+    return section
+
+
 def build_controller(
-    section: Mapping[str, Any],
+    config: ExperimentConfig,
     robot: RobotModel,
     task: TaskSpace,
     environment: EnvironmentEstimate,
     references: ReferenceSet,
-    config: ExperimentConfig,
-) -> Controller:
-    """Validate the ``controller`` section against the named controller's parameters."""
-    params = dict(section)
-    if "type" not in params:
-        raise ConfigError("controller.type", f"missing (known: {', '.join(CONTROLLERS.names())})")
-    cls = CONTROLLERS.get(str(params.pop("type")), "controller.type")
-    validated = validate(cls.Params, params, "controller")
+    label: str | None = None,
+) -> tuple[Controller, dict[str, Any]]:
+    """Validate the section of controller ``label`` (see :func:`controller_section`), build it.
+
+    A bad key that comes from the ``controllers.<label>`` entry is reported under that name.
+    Returns the controller and its section as run (every parameter, defaults filled in).
+    """
+    params = controller_section(config, label)
+    label = label if label is not None else str(config.controller["type"])
+    from_entry = "type" in config.controllers.get(label, {})
+    type_key = f"controllers.{label}.type" if from_entry else "controller.type"
+    type_name = str(params.pop("type"))
+    cls = CONTROLLERS.get(type_name, type_key)
+    try:
+        validated = validate(cls.Params, params, "controller")
+    except ConfigError as error:
+        leaf = error.key.split(".")[1] if error.key.count(".") else ""
+        if leaf in config.controller or leaf not in config.controllers.get(label, {}):
+            raise
+        entry = f"controllers.{label}"
+        message = error.message.replace("'controller'", f"'{entry}'")
+        raise ConfigError(entry + error.key.removeprefix("controller"), message) from None
     if not isinstance(validated, ControllerParams):
         raise ConfigError(
             "controller.type", f"{cls.__name__}.Params must derive from ControllerParams"
@@ -112,7 +152,8 @@ def build_controller(
     context = ControllerContext(
         robot, task, environment, references, validated.period, config.sensing
     )
-    return cls.from_params(validated, context=context)
+    section = {"type": type_name, **validated.model_dump(mode="json", by_alias=True)}
+    return cls.from_params(validated, context=context), section
 
 
 def build_references(
@@ -192,13 +233,17 @@ def initial_state(
     return q0, v0
 
 
-def build_experiment(config: ExperimentConfig, base_dir: Path) -> Experiment:
+def build_experiment(
+    config: ExperimentConfig, base_dir: Path, controller_label: str | None = None
+) -> Experiment:
     """Build robot, environment, estimates, references, controller and simulator.
 
     Parameters
     ----------
     config : validated experiment config.
     base_dir : directory that relative paths in the config are resolved against.
+    controller_label : label of the controller to build (see :func:`controller_section`);
+        default ``controller.type``.
     """
     robot = load_robot(config.robot, base_dir)
     # Orientation task coordinates are measured from the frame's orientation at initial.q.
@@ -226,8 +271,8 @@ def build_experiment(config: ExperimentConfig, base_dir: Path) -> Experiment:
         config, state0.x, q0, task.m, robot.nq,
         task=task, surface=surface_estimate, position_world=state0.position_world,
     )  # fmt: skip
-    controller = build_controller(
-        config.controller, model_estimate, task_estimate, environment, references, config
+    controller, section = build_controller(
+        config, model_estimate, task_estimate, environment, references, controller_label
     )
     plant = Plant(robot, task.frame_id, contact_model)
     simulator = Simulator(
@@ -242,4 +287,5 @@ def build_experiment(config: ExperimentConfig, base_dir: Path) -> Experiment:
     return Experiment(
         config, robot, task, contact_model, model_estimate, task_estimate, environment,
         references, controller, plant, simulator, q0, v0,
+        controller_label or str(config.controller["type"]), section,
     )  # fmt: skip

@@ -67,8 +67,11 @@ class RobotEstimateConfig(StrictModel):
 
 
 class EstimatesConfig(StrictModel):
-    """What the controller believes. ``stiffness`` [N/m] defaults to the true stiffness times
-    ``stiffness_scale``; ``surface`` defaults to the true surface."""
+    """What the controller believes.
+
+    ``stiffness`` [N/m] defaults to the true stiffness times ``stiffness_scale``; ``surface``
+    defaults to the true surface.
+    """
 
     robot: RobotEstimateConfig = RobotEstimateConfig()
     stiffness: float | None = pydantic.Field(None, gt=0)
@@ -90,8 +93,11 @@ class ReferencesConfig(StrictModel):
 class ExperimentConfig(StrictModel):
     """A whole experiment.
 
-    ``controllers`` (optional) maps a label to a controller section for ``afsmc-pin
-    compare`` (``type`` defaults to the label); ``run`` uses ``controller`` only.
+    ``controller.type`` names the controller that runs (a registered name or a label of
+    ``controllers``); ``controllers`` (optional) maps a label to a controller section
+    (``type`` defaults to the label). The section that runs is ``controllers.<label>``
+    updated by the other keys of ``controller`` (``experiments.build.controller_section``);
+    ``afsmc-pin compare`` runs several labels on the same bench.
     """
 
     name: str = "experiment"
@@ -160,8 +166,10 @@ def read_yaml(path: Path) -> dict[str, Any]:
 def load_config(
     path: str | Path | None = None, overrides: Sequence[str] = ()
 ) -> tuple[ExperimentConfig, Path]:
-    """Load and validate an experiment file; return the config and the directory that
-    relative paths in it are resolved against (the file's directory).
+    """Load and validate an experiment file.
+
+    Returns the config and the directory that relative paths in it are resolved against (the
+    file's directory).
 
     Parameters
     ----------

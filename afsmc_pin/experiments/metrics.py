@@ -28,9 +28,18 @@ def force_overshoot_percent(F: np.ndarray, F_d: np.ndarray) -> float:
     return float(max(0.0, (np.max(F) - final) / abs(final) * 100.0))
 
 
-def settling_time(t: np.ndarray, F: np.ndarray, F_d: np.ndarray, band: float = SETTLING_BAND):
-    """First time after which |F − F_d| stays within ``band``·|F_d(end)| [s]; None if never."""
-    tolerance = band * abs(float(F_d[-1]))
+def settling_time(
+    t: np.ndarray,
+    F: np.ndarray,
+    F_d: np.ndarray,
+    band: float = SETTLING_BAND,
+    scale: float | None = None,
+):
+    """First time after which |F − F_d| stays within ``band``·scale [s]; None if never.
+
+    ``scale`` defaults to |F_d(end)|; for a position give the stroke |x_d(end) − x_d(0)|.
+    """
+    tolerance = band * (abs(float(F_d[-1])) if scale is None else abs(float(scale)))
     outside = np.abs(F - F_d) > tolerance
     if outside[-1]:
         return None
@@ -43,7 +52,7 @@ def settling_time(t: np.ndarray, F: np.ndarray, F_d: np.ndarray, band: float = S
 def tangential_position_error(
     x: np.ndarray, x_d: np.ndarray, normal_task: np.ndarray, axes: list[str] | None = None
 ) -> np.ndarray:
-    """x − x_d with its component along the (task-space) surface normal removed, (N, m).
+    """The task error x − x_d without its component along the task-space surface normal, (N, m).
 
     With ``axes`` the error is :func:`task_error` (orientation rows through the SO(3) log).
     """
@@ -97,7 +106,8 @@ def arm_metrics(
 
     ``null_space_posture_error_*`` are None when n ≤ m (no self-motion). Joint limits are
     the true model's; ``torque_saturated_fraction`` is the fraction of control steps at
-    which any joint's torque was clipped at its effort limit (0 with ``torque_limits: none``).
+    which any joint's torque was clipped at its effort limit (0 with ``torque_limits: none``)
+    and ``torque_saturated_joints`` names the joints clipped at least once.
     """
     q = arrays["q"]
     violation = joint_limit_violation(q, robot.lower_position_limit, robot.upper_position_limit)
@@ -113,8 +123,20 @@ def arm_metrics(
     metrics["joint_limit_violations"] = [
         name for name, value in zip(robot.joint_names, violation, strict=True) if value > 0
     ]
-    metrics["torque_saturated_fraction"] = float(np.mean(np.any(arrays["saturated"], axis=1)))
+    saturated = arrays["saturated"]
+    metrics["torque_saturated_fraction"] = float(np.mean(np.any(saturated, axis=1)))
+    metrics["torque_saturated_joints"] = [
+        name
+        for name, clipped in zip(robot.joint_names, np.any(saturated, axis=0), strict=True)
+        if clipped
+    ]
     return metrics
+
+
+def first_contact_time(t: np.ndarray, in_contact: np.ndarray) -> float | None:
+    """The first logged time [s] with the environment pushing, or None if it never did."""
+    touching = np.flatnonzero(in_contact)
+    return float(t[touching[0]]) if touching.size else None
 
 
 def compute_metrics(
@@ -157,6 +179,7 @@ def compute_metrics(
         },
         "torque_max_abs_Nm": [float(value) for value in np.max(np.abs(tau), axis=0)],
         "torque_total_variation_after_0.1s_Nm_per_s": [float(value) for value in tv],
+        "first_contact_time_s": first_contact_time(t, arrays["in_contact"]),
         "contact_loss_time_s": contact_loss_time,
         "wall_time_s": float(wall_time),
         "simulated_time_s": simulated,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -11,13 +12,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-def _figure(rows: int, title: str):
+def time_figure(rows: int, title: str) -> tuple[Any, np.ndarray]:
+    """A figure of ``rows`` stacked panels sharing the time axis, and its panels."""
     figure, axes = plt.subplots(rows, 1, figsize=(7, 2.4 * rows + 0.6), sharex=True, squeeze=False)
     figure.suptitle(title)
     return figure, axes[:, 0]
 
 
-def _save(figure, path: Path) -> Path:
+def save_time_figure(figure: Any, path: Path) -> Path:
+    """Label the time axis, write the PNG, close the figure; return ``path``."""
     figure.axes[-1].set_xlabel("t [s]")
     figure.tight_layout()
     figure.savefig(path, dpi=110)
@@ -30,41 +33,41 @@ def plot_run(arrays: dict[str, np.ndarray], axes_names: list[str], out_dir: Path
     t = arrays["t"]
     paths = []
 
-    figure, (force_axis,) = _figure(1, "Contact force")
+    figure, (force_axis,) = time_figure(1, "Contact force")
     force_axis.plot(t, arrays["F"][:, 0], label="F")
     force_axis.plot(t, arrays["F_d"][:, 0], "--", label="F_d")
     force_axis.set_ylabel("F [N]")
     force_axis.legend()
-    paths.append(_save(figure, out_dir / "force.png"))
+    paths.append(save_time_figure(figure, out_dir / "force.png"))
 
-    figure, position_axes = _figure(len(axes_names), "Task position")
+    figure, position_axes = time_figure(len(axes_names), "Task position")
     for i, (axis, name) in enumerate(zip(position_axes, axes_names, strict=True)):
         axis.plot(t, arrays["x"][:, i], label=name)
         axis.plot(t, arrays["x_d"][:, i], "--", label=name + "_d")
         axis.set_ylabel(f"{name} [m]")
         axis.legend()
-    paths.append(_save(figure, out_dir / "position.png"))
+    paths.append(save_time_figure(figure, out_dir / "position.png"))
 
     for key, title, unit, filename in (
         ("tau", "Joint torques", "τ [N·m]", "torques.png"),
         ("q", "Joint angles", "q [rad]", "joints.png"),
         ("s", "Sliding variables (eq. 16)", "s [rad/s]", "sliding.png"),
     ):
-        figure, (axis,) = _figure(1, title)
+        figure, (axis,) = time_figure(1, title)
         for j in range(arrays[key].shape[1]):
             axis.plot(t, arrays[key][:, j], label=f"joint {j + 1}")
         axis.set_ylabel(unit)
         axis.legend()
-        paths.append(_save(figure, out_dir / filename))
+        paths.append(save_time_figure(figure, out_dir / filename))
 
     adaptive = [
         key for key in ("ctrl_K_P", "ctrl_K_I", "ctrl_e_hat", "ctrl_theta_hat") if key in arrays
     ]
     if adaptive:
-        figure, panels = _figure(len(adaptive), "Adapted parameters (eq. 44)")
+        figure, panels = time_figure(len(adaptive), "Adapted parameters (eq. 44)")
         for axis, key in zip(panels, adaptive, strict=True):
             values = arrays[key].reshape(len(t), -1)
             axis.plot(t, values)
             axis.set_ylabel(key.removeprefix("ctrl_"))
-        paths.append(_save(figure, out_dir / "adaptation.png"))
+        paths.append(save_time_figure(figure, out_dir / "adaptation.png"))
     return paths

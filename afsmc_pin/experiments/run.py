@@ -53,6 +53,7 @@ def resolved_config(experiment: Experiment) -> dict[str, Any]:
     if data["robot"]["urdf"] is not None and urdf_path is not None:
         data["robot"]["urdf"] = str(urdf_path)
         data["robot"]["package_dirs"] = [str(p) for p in experiment.robot.source.package_dirs]
+    data["controller"] = dict(experiment.controller_section)
     return data
 
 
@@ -62,7 +63,7 @@ def run_experiment(
     out_dir: Path | None = None,
     plots: bool = True,
     progress: Callable[[float], None] | None = None,
-    on_step: Callable[[float, np.ndarray], None] | None = None,
+    on_step: Callable[[dict[str, Any]], None] | None = None,
 ) -> RunResult:
     """Build and simulate an experiment; write its results into ``out_dir`` if given.
 
@@ -72,7 +73,8 @@ def run_experiment(
     base_dir : directory relative paths in the config are resolved against.
     out_dir, plots, progress, on_step : see :func:`simulate_experiment`.
     """
-    return simulate_experiment(build_experiment(config, base_dir), out_dir, plots, progress, on_step)
+    experiment = build_experiment(config, base_dir)
+    return simulate_experiment(experiment, out_dir, plots, progress, on_step)
 
 
 def simulate_experiment(
@@ -80,7 +82,7 @@ def simulate_experiment(
     out_dir: Path | None = None,
     plots: bool = True,
     progress: Callable[[float], None] | None = None,
-    on_step: Callable[[float, np.ndarray], None] | None = None,
+    on_step: Callable[[dict[str, Any]], None] | None = None,
 ) -> RunResult:
     """Simulate a built experiment; write its results into ``out_dir`` if given.
 
@@ -92,7 +94,7 @@ def simulate_experiment(
     out_dir : results directory (created), or None to keep results in memory only.
     plots : write the PNG plots.
     progress : called with the simulated time [s] as the run advances.
-    on_step : called with (t, q) at each control instant (live viewers).
+    on_step : called with each logged row at each control instant (live viewers).
     """
     config = experiment.config
     start = time.perf_counter()
@@ -119,7 +121,7 @@ def simulate_experiment(
         "axes": list(experiment.task.axes),
         "joint_names": experiment.robot.joint_names,
         "frame": experiment.task.frame,
-        "controller": config.controller.get("type"),
+        "controller": experiment.controller_label,
         "control_period": experiment.controller.period,
     }
     if out_dir is not None:

@@ -31,6 +31,7 @@ import csv
 import itertools
 import json
 import math
+import shutil
 import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -43,8 +44,9 @@ import pydantic
 import yaml
 from tqdm import tqdm
 
+from afsmc_pin.controllers.controller import CONTROLLERS
 from afsmc_pin.exceptions import AfsmcError, ConfigError
-from afsmc_pin.experiments.build import build_experiment
+from afsmc_pin.experiments.build import build_experiment, controller_section
 from afsmc_pin.experiments.config import (
     ExperimentConfig,
     parse_config,
@@ -82,7 +84,8 @@ class SweepFile(StrictModel):
         return grid
 
 
-class SweepCase(NamedTuple):
+@dataclass(frozen=True)
+class SweepCase:
     """One case of a sweep.
 
     Attributes
@@ -195,9 +198,13 @@ class Sweep:
         return data
 
     def case_config(self, case: SweepCase) -> ExperimentConfig:
-        """Validate the case's config; an error names the case."""
+        """Validate the case's config and its controller's parameters; an error names the case."""
         try:
-            return parse_config(self.case_data(case))
+            config = parse_config(self.case_data(case))
+            section = controller_section(config)
+            controller_class = CONTROLLERS.get(str(section.pop("type")), "controller.type")
+            validate(controller_class.Params, section, "controller")
+            return config
         except ConfigError as error:
             key = f"case {case.index} ({case.label}): {error.key}"
             raise ConfigError(key, error.message) from None
@@ -393,41 +400,89 @@ def run_sweep(
     -------
     The results table, ordered by case whatever order the cases finished in.
     """
+    (table,) = run_sweeps(
+        [sweep], workers, [out_dir], progress, log_selection, extra_metrics, sweep.name
+    )
+    return table
+
+
+def run_sweeps(
+    sweeps: Sequence[Sweep],
+    workers: int = 1,
+    out_dirs: Sequence[Path | None] | None = None,
+    progress: bool = True,
+    log_selection: LogSelection | None = FULL_LOG,
+    extra_metrics: MetricsFunction | None = None,
+    label: str = "sweeps",
+) -> list[SweepTable]:
+    """Run the cases of several sweeps in one pool of worker processes.
+
+    A case whose config is the same as an earlier one's (in this or another sweep) is run
+    once; its results directory is copied. The cases are started longest first (by
+    simulated plant steps), so the workers finish together.
+
+    Parameters
+    ----------
+    sweeps : the sweeps.
+    workers : worker processes (1: run in this process).
+    out_dirs : one results directory per sweep (see :func:`run_sweep`), or None entries.
+    progress : one progress bar over every distinct case (stderr).
+    log_selection, extra_metrics : as for :func:`run_sweep`.
+    label : the progress bar's label.
+
+    Returns
+    -------
+    One results table per sweep, in the order of ``sweeps``.
+    """
     if workers < 1:
         raise ConfigError("--workers", f"must be at least 1 (got {workers})")
-    cases = sweep.expand()
-    jobs = [
-        (
-            sweep.case_data(case),
-            sweep.base_dir,
-            case,
-            None if out_dir is None else Path(out_dir) / case.directory,
-            log_selection,
-            extra_metrics,
-        )
-        for case in cases
-    ]
-    bar = tqdm(total=len(jobs), desc=sweep.name, unit="case", file=sys.stderr, disable=not progress)
-    results: list[CaseResult] = []
+    out_dirs = list(out_dirs) if out_dirs is not None else [None] * len(sweeps)
+    if len(out_dirs) != len(sweeps):
+        raise ValueError(f"{len(out_dirs)} output directories for {len(sweeps)} sweeps")
+    # Every (sweep, case) slot, and the distinct jobs they map to.
+    slots: list[tuple[int, SweepCase, Path | None, str]] = []
+    jobs: dict[str, tuple[Any, ...]] = {}
+    costs: dict[str, float] = {}
+    for number, (sweep, out_dir) in enumerate(zip(sweeps, out_dirs, strict=True)):
+        for case in sweep.expand():
+            data = sweep.case_data(case)
+            case_dir = None if out_dir is None else Path(out_dir) / case.directory
+            key = json.dumps([data, str(sweep.base_dir)], sort_keys=True, default=str)
+            slots.append((number, case, case_dir, key))
+            if key not in jobs or (jobs[key][3] is None and case_dir is not None):
+                jobs[key] = (data, sweep.base_dir, case, case_dir, log_selection, extra_metrics)
+                costs[key] = _plant_steps(sweep.case_config(case))
+    order = sorted(jobs, key=lambda key: -costs[key])  # stable: ties keep sweep order
+    done: dict[str, CaseResult] = {}
+    bar = tqdm(total=len(order), desc=label, unit="case", file=sys.stderr, disable=not progress)
     try:
-        if workers == 1 or len(jobs) == 1:
-            for job in jobs:
-                results.append(run_case(*job))
+        if workers == 1 or len(order) == 1:
+            for key in order:
+                done[key] = run_case(*jobs[key])
                 bar.update(1)
         else:
-            with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
-                futures = [pool.submit(run_case, *job) for job in jobs]
+            with ProcessPoolExecutor(max_workers=min(workers, len(order))) as pool:
+                futures = {pool.submit(run_case, *jobs[key]): key for key in order}
                 for future in as_completed(futures):
-                    results.append(future.result())
+                    done[futures[future]] = future.result()
                     bar.update(1)
     finally:
         bar.close()
-    table = SweepTable(sweep, tuple(sorted(results, key=lambda result: result.case.index)))
-    if out_dir is not None:
-        Path(out_dir).mkdir(parents=True, exist_ok=True)
-        (Path(out_dir) / "sweep.yaml").write_text(sweep.to_yaml())
-        table.write_csv(Path(out_dir) / "results.csv")
-    return table
+    per_sweep: list[list[CaseResult]] = [[] for _ in sweeps]
+    for number, case, case_dir, key in slots:
+        result = done[key]
+        if case_dir is not None and result.out_dir is not None and result.out_dir != case_dir:
+            shutil.copytree(result.out_dir, case_dir, dirs_exist_ok=True)
+        per_sweep[number].append(result._replace(case=case, out_dir=case_dir or result.out_dir))
+    tables = []
+    for sweep, results, out_dir in zip(sweeps, per_sweep, out_dirs, strict=True):
+        table = SweepTable(sweep, tuple(sorted(results, key=lambda result: result.case.index)))
+        if out_dir is not None:
+            Path(out_dir).mkdir(parents=True, exist_ok=True)
+            (Path(out_dir) / "sweep.yaml").write_text(sweep.to_yaml())
+            table.write_csv(Path(out_dir) / "results.csv")
+        tables.append(table)
+    return tables
 
 
 def status_counts(results: Iterable[CaseResult]) -> dict[str, int]:
@@ -443,6 +498,11 @@ def _set(data: dict[str, Any], key: str, value: Any) -> None:
     if not isinstance(key, str) or not key or any(not part for part in key.split(".")):
         raise ConfigError("sweep", f"'{key}' is not a dotted config key")
     set_dotted(data, key, copy.deepcopy(value))
+
+
+def _plant_steps(config: ExperimentConfig) -> float:
+    """Plant steps of a run: the cost used to start the longest cases first."""
+    return config.simulation.duration / config.simulation.step
 
 
 def _flatten(metrics: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import pydantic
@@ -11,6 +11,7 @@ from afsmc_pin.references.minimum_jerk import minimum_jerk_profile
 from afsmc_pin.references.reference import REFERENCES, ReferenceSample
 from afsmc_pin.references.surface_path import SurfacePath, SurfacePathParams
 from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.validation import StrictModel
 
 
 class CircleParams(SurfacePathParams):
@@ -45,7 +46,7 @@ class CirclePath(SurfacePath):
     clockwise : turn clockwise seen from free space.
     """
 
-    Params = CircleParams
+    Params: ClassVar[type[StrictModel]] = CircleParams
 
     def __init__(
         self,

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import pydantic
@@ -11,6 +11,7 @@ from afsmc_pin.references.raster import RasterPath
 from afsmc_pin.references.reference import REFERENCES
 from afsmc_pin.references.surface_path import SurfacePathParams
 from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.validation import StrictModel
 
 
 class LineParams(SurfacePathParams):
@@ -33,7 +34,7 @@ class LinePath(RasterPath):
     duration : stroke duration [s].
     """
 
-    Params = LineParams
+    Params: ClassVar[type[StrictModel]] = LineParams
 
     def __init__(
         self,

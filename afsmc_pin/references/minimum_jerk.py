@@ -7,15 +7,12 @@ rest-to-rest segments through waypoints (used by the line and raster paths); the
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
-import pydantic
 
-from afsmc_pin.references.reference import REFERENCES, Reference, ReferenceSample
-from afsmc_pin.validation import StrictModel, as_vector
-
-Vector = float | list[float] | None
+from afsmc_pin.references.ramp import Ramp
+from afsmc_pin.references.reference import REFERENCES, ReferenceSample
 
 
 class Profile(NamedTuple):
@@ -45,9 +42,7 @@ def minimum_jerk_profile(tau: float) -> Profile:
     )
 
 
-def minimum_jerk_through(
-    waypoints: np.ndarray, durations: np.ndarray, t: float
-) -> ReferenceSample:
+def minimum_jerk_through(waypoints: np.ndarray, durations: np.ndarray, t: float) -> ReferenceSample:
     """Rest-to-rest minimum-jerk segments through ``waypoints``, at time ``t`` [s].
 
     Segment i moves from waypoint i to i + 1 in ``durations[i]`` seconds; before t = 0 the
@@ -76,8 +71,11 @@ def minimum_jerk_through(
 
 
 @REFERENCES.register("minimum_jerk")
-class MinimumJerk(Reference):
+class MinimumJerk(Ramp):
     """Rest-to-rest minimum-jerk move from ``initial`` to ``final``, then hold.
+
+    A :class:`Ramp` (same parameters) whose profile is the minimum-jerk s(τ) instead of a
+    straight line: velocity and acceleration are zero at both ends.
 
     Parameters
     ----------
@@ -87,34 +85,7 @@ class MinimumJerk(Reference):
     start_time : move start [s].
     """
 
-    class Params(StrictModel):
-        """Minimum-jerk parameters; ``initial`` defaults to the starting value."""
-
-        initial: Vector = None
-        final: float | list[float]
-        duration: float = pydantic.Field(gt=0, description="move duration [s]")
-        start_time: float = pydantic.Field(0.0, ge=0, description="move start [s]")
-
-    def __init__(
-        self, initial: np.ndarray, final: np.ndarray, duration: float, start_time: float = 0.0
-    ) -> None:
-        super().__init__(len(initial))
-        self.waypoints = np.stack([np.array(initial, dtype=float), np.array(final, dtype=float)])
-        self.durations = np.array([float(duration)])
-        self.start_time = float(start_time)
-
-    @classmethod
-    def from_params(cls, params: Params, **context: Any) -> MinimumJerk:
-        """Build; context gives ``size``, ``start`` and ``config_key``."""
-        size, key = context["size"], context["config_key"]
-        initial = context["start"] if params.initial is None else params.initial
-        return cls(
-            as_vector(initial, size, key + ".initial"),
-            as_vector(params.final, size, key + ".final"),
-            params.duration,
-            params.start_time,
-        )
-
     def sample(self, t: float) -> ReferenceSample:
         """η_d = η0 + s((t − t0)/T)(η1 − η0) and its analytic derivatives."""
-        return minimum_jerk_through(self.waypoints, self.durations, t - self.start_time)
+        waypoints = np.stack([self.initial, self.final])
+        return minimum_jerk_through(waypoints, np.array([self.duration]), t - self.start_time)

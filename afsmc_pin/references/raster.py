@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import pydantic
@@ -11,6 +11,7 @@ from afsmc_pin.references.minimum_jerk import minimum_jerk_through
 from afsmc_pin.references.reference import REFERENCES, ReferenceSample
 from afsmc_pin.references.surface_path import SurfacePath, SurfacePathParams
 from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.validation import StrictModel
 
 
 class RasterParams(SurfacePathParams):
@@ -40,7 +41,7 @@ class RasterPath(SurfacePath):
     step_duration : duration of one step between lines [s].
     """
 
-    Params = RasterParams
+    Params: ClassVar[type[StrictModel]] = RasterParams
 
     def __init__(
         self,

@@ -13,7 +13,7 @@ force loop along the local normal takes up the difference.
 from __future__ import annotations
 
 from abc import abstractmethod
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import pydantic
@@ -50,7 +50,7 @@ class SurfacePath(Reference):
     config_key : config key of the reference, for error messages.
     """
 
-    Params = SurfacePathParams
+    Params: ClassVar[type[StrictModel]] = SurfacePathParams
     #: whether the curve moves along ŵ as well as û
     uses_second_axis = True
 
@@ -70,7 +70,8 @@ class SurfacePath(Reference):
         normal = np.asarray(normal, dtype=float) / np.linalg.norm(normal)
         direction = np.asarray(direction, dtype=float)
         in_plane = direction - np.dot(direction, normal) * normal
-        if not np.linalg.norm(in_plane) > 1e-6 * max(np.linalg.norm(direction), 1e-300):
+        length = max(float(np.linalg.norm(direction)), 1e-300)
+        if not float(np.linalg.norm(in_plane)) > 1e-6 * length:
             raise ConfigError(
                 config_key + ".direction",
                 f"{direction.tolist()} is parallel to the surface normal {normal.tolist()}: "

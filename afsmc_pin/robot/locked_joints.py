@@ -42,7 +42,7 @@ def lock_joints(xml: str, locked: Mapping[str, float]) -> str:
         If a joint is not a movable joint of the URDF or the position is outside its limits.
     """
     root = ElementTree.fromstring(xml)
-    joints = {joint.get("name"): joint for joint in root.iter("joint")}
+    joints = {str(joint.get("name")): joint for joint in root.iter("joint")}
     movable = [name for name, joint in joints.items() if joint.get("type") in _MOVABLE]
     for name, position in locked.items():
         if name not in movable:

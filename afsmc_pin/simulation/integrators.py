@@ -22,8 +22,10 @@ def rk4_step(
     h: float,
     contact: ContactState | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Classical 4th-order Runge-Kutta step of (q, q̇) over ``h`` [s]; the contact force is
-    re-evaluated at every stage."""
+    """Classical 4th-order Runge-Kutta step of (q, q̇) over ``h`` [s].
+
+    The contact force is re-evaluated at every stage.
+    """
     a1, _ = plant.acceleration(q, v, tau, contact)
     q2, v2 = q + 0.5 * h * v, v + 0.5 * h * a1
     a2, _ = plant.acceleration(q2, v2, tau)

@@ -22,7 +22,8 @@ LOG_FIELDS = {
     "q_d": "desired posture q_d of the J⁻ s_q term [rad], (N, n)",
     "F": "measured contact force along the true inward surface normal [N], (N, l)",
     "F_d": "desired contact force [N], (N, l)",
-    "s": "joint-space sliding variable of eq. (16) [rad/s], (N, n) (NaN if the controller has none)",
+    "s": "joint-space sliding variable of eq. (16) [rad/s], (N, n) (NaN if the controller "
+    "has none)",
     "in_contact": "whether the environment pushes, (N,) bool",
     "position_world": "true world position of the task frame [m], (N, 3)",
     "wrench": "true force the end effector exerts on the environment, world [N], (N, 3)",
@@ -67,7 +68,8 @@ class Log:
 
 def save_log(path: Path, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None:
     """Write ``log.npz``: the arrays and a JSON string ``meta`` (axes, names, status)."""
-    np.savez_compressed(path, meta=np.array(json.dumps(meta)), **arrays)
+    fields: dict[str, Any] = {"meta": np.array(json.dumps(meta)), **arrays}
+    np.savez_compressed(path, **fields)
 
 
 def load_log(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:

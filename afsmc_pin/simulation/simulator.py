@@ -1,10 +1,14 @@
-"""The simulation loop: plant at its step, controller at its period (zero-order hold), log, guards."""
+"""The simulation loop.
+
+The plant runs at its step, the controller at its period (zero-order hold); the loop logs,
+guards against divergence and watches for contact loss.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Literal, NamedTuple
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 import pydantic
@@ -157,7 +161,7 @@ class Simulator:
         q0: np.ndarray,
         v0: np.ndarray,
         progress: Callable[[float], None] | None = None,
-        on_step: Callable[[float, np.ndarray], None] | None = None,
+        on_step: Callable[[dict[str, Any]], None] | None = None,
     ) -> SimulationResult:
         """Simulate from (q0, q̇0); the log is kept whatever stops the run.
 
@@ -166,7 +170,8 @@ class Simulator:
         q0 : initial joint positions [rad].
         v0 : initial joint velocities [rad/s].
         progress : called with the simulated time [s] about every 1 % of the run.
-        on_step : called with (t, q) at every control instant (live viewers).
+        on_step : called with the row just logged (field name -> value, the fields of
+            ``log.npz``) at every control instant (live viewers).
         """
         options, period = self.options, self.controller.period
         n_steps = int(round(options.duration / period))
@@ -191,7 +196,8 @@ class Simulator:
                     self.controller.compute_torque(t, q, v, wrench, measured_task), dtype=float
                 )
                 tau, saturated = self._saturate(tau_command)
-                log.append(self._row(t, q, v, tau, saturated, wrench, contact))
+                row = self._row(t, q, v, tau, saturated, wrench, contact)
+                log.append(row)
                 self._guard_torque(t, tau_command)
             except SimulationDiverged as diverged:
                 status, message = "diverged", str(diverged)
@@ -200,7 +206,7 @@ class Simulator:
                 status, message = "diverged", f"simulation diverged at t = {t:.4f} s: {error}"
                 break
             if on_step is not None:
-                on_step(t, q)
+                on_step(row)
             if progress is not None and k % report_every == 0:
                 progress(t)
             if monitor.update(t, contact.contact.in_contact) and options.on_contact_loss == "stop":

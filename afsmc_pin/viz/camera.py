@@ -31,8 +31,11 @@ class SceneExtent(NamedTuple):
 
     @classmethod
     def around(cls, points: np.ndarray, minimum_radius: float = 0.1) -> SceneExtent:
-        """The bounding-box centre of ``points`` (K, 3) [m] and the farthest point's distance
-        (at least ``minimum_radius`` [m])."""
+        """A sphere around ``points`` (K, 3) [m].
+
+        Its centre is the points' bounding-box centre, its radius the farthest point's
+        distance (at least ``minimum_radius`` [m]).
+        """
         points = np.asarray(points, dtype=float).reshape(-1, 3)
         center = 0.5 * (points.min(axis=0) + points.max(axis=0))
         radius = float(np.max(np.linalg.norm(points - center, axis=1)))

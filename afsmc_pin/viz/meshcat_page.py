@@ -80,6 +80,30 @@ class MeshcatPage:
             " viewer.render()"
         )
 
+    def pixel_of(
+        self, path: Sequence[str], local_point: Sequence[float] = (0.0, 0.0, 0.0)
+    ) -> tuple[float, float]:
+        """Where a point of node ``path``'s frame is drawn in the page [px], (right, down).
+
+        Parameters
+        ----------
+        path : node path, e.g. ``['meshcat', 'afsmc_pin', 'force']``.
+        local_point : the point in the node's frame (its scale included).
+        """
+        x, y, z = (float(value) for value in local_point)
+        value = self.browser.evaluate(
+            f"""(() => {{
+  viewer.render();
+  const node = viewer.scene_tree.find({json.dumps(list(path))}).object;
+  node.updateMatrixWorld(true);
+  const point = node.localToWorld(new node.position.constructor({x}, {y}, {z}));
+  point.project(viewer.camera);
+  const canvas = viewer.renderer.domElement;
+  return [(point.x + 1) / 2 * canvas.clientWidth, (1 - point.y) / 2 * canvas.clientHeight];
+}})()"""
+        )
+        return float(value[0]), float(value[1])
+
     def screenshot(self, path: str | Path) -> Path:
         """Write what the page shows as a PNG file."""
         self.browser.evaluate("viewer.render()")

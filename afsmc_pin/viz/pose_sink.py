@@ -19,7 +19,11 @@ class PoseSink(ABC):
 
     @abstractmethod
     def place(
-        self, path: str, pose: np.ndarray, scale: Sequence[float], animate_scale: bool = False
+        self,
+        path: str,
+        pose: np.ndarray,
+        scale: Sequence[float] | np.ndarray,
+        animate_scale: bool = False,
     ) -> None:
         """Put node ``path`` at the rigid ``pose`` (4, 4) with per-axis ``scale``.
 
@@ -45,7 +49,11 @@ class LiveSink(PoseSink):
         self.viewer = viewer
 
     def place(
-        self, path: str, pose: np.ndarray, scale: Sequence[float], animate_scale: bool = False
+        self,
+        path: str,
+        pose: np.ndarray,
+        scale: Sequence[float] | np.ndarray,
+        animate_scale: bool = False,
     ) -> None:
         """Set the node's transform (scale included)."""
         matrix = np.array(pose, dtype=float)
@@ -67,7 +75,11 @@ class AnimationSink(PoseSink):
         self.frame = animation.at_frame(viewer, frame)
 
     def place(
-        self, path: str, pose: np.ndarray, scale: Sequence[float], animate_scale: bool = False
+        self,
+        path: str,
+        pose: np.ndarray,
+        scale: Sequence[float] | np.ndarray,
+        animate_scale: bool = False,
     ) -> None:
         """Record position and orientation, and the scale if it is animated."""
         node = self.frame[path]

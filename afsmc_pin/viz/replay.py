@@ -15,11 +15,10 @@ import numpy as np
 from meshcat.animation import Animation
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.viz.camera import SceneExtent
 from afsmc_pin.viz.frames import DEFAULT_FPS, FrameSelection, select_frames
 from afsmc_pin.viz.pose_sink import AnimationSink, LiveSink
 from afsmc_pin.viz.run_data import RunData
-from afsmc_pin.viz.scene import Scene, SceneState, force_scale_for, frame_points
+from afsmc_pin.viz.scene import Scene, SceneState
 
 
 class Replay(NamedTuple):
@@ -51,9 +50,7 @@ def check_speed(speed: float) -> float:
 
 def run_state(run: RunData, row: int) -> SceneState:
     """The scene state of log row ``row``."""
-    return SceneState(
-        run.q[row], run.position_world[row], run.desired_world[row], run.wrench[row]
-    )
+    return SceneState(run.q[row], run.position_world[row], run.desired_world[row], run.wrench[row])
 
 
 def show_run(
@@ -76,13 +73,13 @@ def show_run(
     speed = check_speed(speed)
     frames = select_frames(run.t, fps)
     rows = frames.indices
-    camera_points = frame_points(run.robot, run.q[rows])
-    extent = SceneExtent.around(
-        np.vstack([camera_points, run.desired_world[rows], run.position_world[rows]])
-    )
-    max_force = float(np.max(np.linalg.norm(run.wrench, axis=1)))
-    scene = Scene(
-        viewer, run.robot, run.surface, extent, force_scale_for(max_force, extent), camera_points
+    scene = Scene.framing(
+        viewer,
+        run.robot,
+        run.surface,
+        run.q[rows],
+        np.vstack([run.desired_world[rows], run.position_world[rows]]),
+        float(np.max(np.linalg.norm(run.wrench, axis=1))),
     )
     scene.draw_paths(run.desired_world[rows], run.position_world[rows])
     scene.place(LiveSink(viewer), run_state(run, int(rows[0])))

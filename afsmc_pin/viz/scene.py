@@ -13,6 +13,7 @@ Node paths (all under ``/afsmc_pin``):
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import meshcat
@@ -26,6 +27,7 @@ from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.exceptions import RobotLoadError
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.viz.camera import SceneExtent, set_camera, view_direction
+from afsmc_pin.viz.collada import drawable_mesh_path
 from afsmc_pin.viz.pose_sink import PoseSink
 from afsmc_pin.viz.shapes import rotation_aiming_y, tube_mesh
 from afsmc_pin.viz.surface_drawing import draw_surface
@@ -81,23 +83,34 @@ def mesh_package_dirs(robot: RobotModel) -> list[str]:
 
 
 def load_visual_model(robot: RobotModel) -> pin.GeometryModel:
-    """The URDF's visual geometry attached to ``robot.model`` (joints locked in the model stay
-    locked: the geometry follows the model the simulator used)."""
+    """The URDF's visual geometry attached to ``robot.model``.
+
+    Joints locked in the model stay locked: the geometry follows the model the simulator used.
+    COLLADA meshes that meshcat would draw in part are replaced by rewritten copies
+    (:mod:`afsmc_pin.viz.collada`).
+    """
     try:
-        return pin.buildGeomFromUrdfString(
-            robot.model, robot.urdf_xml, pin.GeometryType.VISUAL, package_dirs=mesh_package_dirs(robot)
+        visual_model = pin.buildGeomFromUrdfString(
+            robot.model,
+            robot.urdf_xml,
+            pin.GeometryType.VISUAL,
+            package_dirs=mesh_package_dirs(robot),
         )
     except (RuntimeError, ValueError) as error:
         raise RobotLoadError(
             f"cannot load the visual geometry of robot '{robot.name}': {error} (searched "
             f"{', '.join(mesh_package_dirs(robot))})"
         ) from None
+    for geometry in visual_model.geometryObjects:
+        if geometry.meshPath:
+            geometry.meshPath = str(drawable_mesh_path(geometry.meshPath))
+    return visual_model
 
 
 def frame_points(robot: RobotModel, configurations: np.ndarray) -> np.ndarray:
     """World positions of every frame of ``robot`` at each configuration [m], shape (K·F, 3)."""
     model, data = robot.model, robot.model.createData()
-    points = []
+    points: list[np.ndarray] = []
     for q in np.atleast_2d(configurations):
         pin.framesForwardKinematics(model, data, q)
         points.extend(np.array(placement.translation) for placement in data.oMf)
@@ -105,12 +118,14 @@ def frame_points(robot: RobotModel, configurations: np.ndarray) -> np.ndarray:
 
 
 def force_scale_for(max_force: float, extent: SceneExtent) -> float:
-    """Arrow length per newton [m/N] that draws ``max_force`` [N] as ``ARROW_LENGTH`` scene
-    radii (0 if no force acts)."""
+    """Arrow length per newton [m/N].
+
+    ``max_force`` [N] is drawn ``ARROW_LENGTH`` scene radii long; the scale is 0 if no force acts.
+    """
     return ARROW_LENGTH * extent.radius / max_force if max_force > 0 else 0.0
 
 
-def _translation(position: np.ndarray) -> np.ndarray:
+def _translation(position: Sequence[float] | np.ndarray) -> np.ndarray:
     return tf.translation_matrix(np.asarray(position, dtype=float))
 
 
@@ -141,7 +156,6 @@ class Scene:
         self.surface = surface
         self.extent = extent
         self.force_scale = float(force_scale)
-        self._paths: tuple[str, ...] = ()
         self.visual_model = load_visual_model(robot)
         self._robot_view = MeshcatVisualizer(robot.model, None, self.visual_model)
         self._robot_view.initViewer(viewer=viewer)
@@ -158,6 +172,33 @@ class Scene:
         normal = surface.normal_at(extent.center)
         set_camera(viewer, extent, view_direction(camera_points, normal))
 
+    @classmethod
+    def framing(
+        cls,
+        viewer: meshcat.Visualizer,
+        robot: RobotModel,
+        surface: Surface,
+        configurations: np.ndarray,
+        positions: np.ndarray,
+        max_force: float,
+    ) -> Scene:
+        """A scene framed around what it will show.
+
+        Parameters
+        ----------
+        viewer : the meshcat visualizer to draw into.
+        robot : the robot.
+        surface : the contact surface.
+        configurations : robot configurations to keep in view [rad], shape (K, n).
+        positions : task-frame positions to keep in view [m], shape (P, 3).
+        max_force : the force drawn at full arrow length [N].
+        """
+        camera_points = frame_points(robot, configurations)
+        extent = SceneExtent.around(np.vstack([camera_points, np.reshape(positions, (-1, 3))]))
+        return cls(
+            viewer, robot, surface, extent, force_scale_for(max_force, extent), camera_points
+        )
+
     def _draw_arrow(self) -> None:
         width = 0.012 * self.extent.radius
         material = mg.MeshPhongMaterial(color=FORCE_COLOR)
@@ -165,15 +206,12 @@ class Scene:
         # Unit-length arrow along local +y from its tail; the node's y scale is its length.
         shaft.set_object(mg.Cylinder(1.0 - ARROW_HEAD, width), material)
         shaft.set_transform(_translation([0.0, 0.5 * (1.0 - ARROW_HEAD), 0.0]))
-        head.set_object(
-            mg.Cylinder(ARROW_HEAD, radiusTop=0.0, radiusBottom=2.5 * width), material
-        )
+        head.set_object(mg.Cylinder(ARROW_HEAD, radiusTop=0.0, radiusBottom=2.5 * width), material)
         head.set_transform(_translation([0.0, 1.0 - 0.5 * ARROW_HEAD, 0.0]))
 
     def draw_paths(self, desired: np.ndarray, actual: np.ndarray) -> None:
         """(Re)draw the desired and actual task-frame paths, (K, 3) each [m]."""
         radius = 0.008 * self.extent.radius
-        drawn = []
         for node, points, color in (
             (DESIRED_PATH_NODE, desired, DESIRED_COLOR),
             (ACTUAL_PATH_NODE, actual, ACTUAL_COLOR),
@@ -186,8 +224,6 @@ class Scene:
                 mg.TriangularMeshGeometry(mesh.vertices, mesh.faces),
                 mg.MeshPhongMaterial(color=color),
             )
-            drawn.append(node)
-        self._paths = tuple(drawn)
 
     def place(self, sink: PoseSink, state: SceneState) -> None:
         """Place the robot, the force arrow and the target marker for one frame."""

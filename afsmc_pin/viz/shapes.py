@@ -74,8 +74,10 @@ def tube_mesh(points: np.ndarray, radius: float, sides: int = 8) -> TubeMesh | N
 
 
 def rotation_aiming_y(direction: np.ndarray) -> np.ndarray:
-    """A rotation matrix whose second column (local y, three.js's cylinder axis) is the unit
-    ``direction``, shape (3, 3)."""
+    """A rotation matrix (3, 3) whose second column is the unit ``direction``.
+
+    Local y is the axis of three.js's cylinders, so this aims a cylinder along ``direction``.
+    """
     y = np.asarray(direction, dtype=float)
     y = y / np.linalg.norm(y)
     x = _perpendicular(y)

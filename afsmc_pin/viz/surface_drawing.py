@@ -77,9 +77,7 @@ def cylinder_patch(surface: Surface, extent: SceneExtent) -> SurfacePatch:
     axis = axis / np.linalg.norm(axis)
     center = point + ((extent.center - point) @ axis) * axis
     height = PATCH_SIZE * extent.radius
-    return SurfacePatch(
-        mg.Cylinder(height, radius), _pose(rotation_aiming_y(axis), center)
-    )
+    return SurfacePatch(mg.Cylinder(height, radius), _pose(rotation_aiming_y(axis), center))
 
 
 #: Surface type name -> the function that draws it.
@@ -105,8 +103,6 @@ def surface_patch(surface: Surface, extent: SceneExtent) -> SurfacePatch:
 def draw_surface(node: meshcat.Visualizer, surface: Surface, extent: SceneExtent) -> None:
     """Draw ``surface`` at meshcat node ``node``, semi-transparent."""
     patch = surface_patch(surface, extent)
-    material = mg.MeshPhongMaterial(
-        color=SURFACE_COLOR, opacity=SURFACE_OPACITY, transparent=True
-    )
+    material = mg.MeshPhongMaterial(color=SURFACE_COLOR, opacity=SURFACE_OPACITY, transparent=True)
     node.set_object(patch.geometry, material)
     node.set_transform(patch.pose)

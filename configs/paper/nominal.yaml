@@ -18,16 +18,22 @@ environment:
 estimates:
   robot: {link_length_scale: 1.0, mass_scale: 1.0}
   stiffness_scale: 1.0
+# The controller that runs is controller.type; its parameters are controllers.<type> (if
+# given, else its defaults) updated by the other keys under controller, which apply to every
+# controller: `--set controller.type=smc2` runs SMC2 on this bench, `--set controller.K_P0=150`
+# changes AFSMC's K_P0.
 controller:
   type: afsmc
   period: 2.0e-4
-  lambda: 1.0
-  gamma: [1.0, 1.0, 1.0]
-  K_P0: 1000.0
-  K_I0: 10000.0
-  e_hat0: 0.5
-  theta0: [-7.5, -5.0, -2.5, 0.0, 2.5, 5.0]
-  membership: paper_steep
+controllers:
+  afsmc:  # Table 2
+    lambda: 1.0
+    gamma: [1.0, 1.0, 1.0]
+    K_P0: 1000.0
+    K_I0: 10000.0
+    e_hat0: 0.5
+    theta0: [-7.5, -5.0, -2.5, 0.0, 2.5, 5.0]
+    membership: paper_steep
 references:
   force: {type: constant, value: 20.0}
   position: {type: exponential, initial: [0.61, 0.0], final: [0.61, 0.5], time_constant: 1.0}

@@ -1,0 +1,134 @@
+"""``afsmc-pin viz``: replay a logged run in meshcat, or export it as one HTML file."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import signal
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.viz.frames import DEFAULT_FPS, MAX_FRAMES
+
+DESCRIPTION = f"""\
+Replay a run directory written by 'afsmc-pin run' (log.npz and config.yaml) in meshcat: the
+robot with its URDF visuals (meshes included), the contact surface, an arrow of the contact
+force scaled with |F|, the desired (green) and actual (red) task-frame paths, and a marker at
+the desired position, time-synced with the log. Without --html a local meshcat server is
+started and its URL printed; it serves until Ctrl-C (or --hold seconds).
+
+Frames: the log holds one row per control step (5000 per simulated second for the paper's
+0.2 ms period); the replay keeps the row nearest to every 1/FPS s of simulated time plus the
+last row, so a 10 s run at the default {DEFAULT_FPS:g} FPS has 301 frames. A replay holds at
+most {MAX_FRAMES} frames: runs longer than {(MAX_FRAMES - 1) / DEFAULT_FPS:g} s get a lower
+frame rate.
+
+Size: an export holds meshcat's viewer script (0.85 MB), the robot's meshes (about 14 MB
+for the panda, none for the paper's arm, drawn with primitives) and about 2 kB per frame:
+a 10 s run exports to 1.4 MB (paper's arm) or 15.7 MB (panda), and no run to more than
+about 7 MB beyond its meshes. Lower --fps for a smaller file.
+"""
+
+
+def positive_number(text: str) -> float:
+    """A command-line number that must be finite and > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"invalid value '{text}': give a number > 0")
+    return value
+
+
+def speed_argument(text: str) -> float | None:
+    """A playback speed: a number > 0 [simulated s per s], or ``max`` (None: no pacing)."""
+    if text.strip().lower() == "max":
+        return None
+    try:
+        return positive_number(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(
+            f"invalid value '{text}': give a number > 0 (1 = real time) or 'max'"
+        ) from None
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``viz``."""
+    parser = subparsers.add_parser(
+        "viz",
+        help="replay a run in meshcat, or export it as a self-contained HTML file",
+        description=DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run directory")
+    parser.add_argument(
+        "--html",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="write one self-contained animated HTML file (plays offline) instead of serving",
+    )
+    parser.add_argument(
+        "--speed",
+        type=positive_number,
+        default=1.0,
+        metavar="X",
+        help="playback speed, simulated seconds per second (default 1: real time)",
+    )
+    parser.add_argument(
+        "--fps",
+        type=positive_number,
+        default=DEFAULT_FPS,
+        help=f"frames per simulated second (default {DEFAULT_FPS:g}; see Frames above)",
+    )
+    parser.add_argument(
+        "--hold",
+        type=positive_number,
+        default=None,
+        metavar="S",
+        help="serve for S seconds, then exit (default: until Ctrl-C)",
+    )
+    return parser
+
+
+def main(args: argparse.Namespace) -> int:
+    """Export or serve the replay."""
+    from afsmc_pin.viz.html_export import export_html
+    from afsmc_pin.viz.meshcat_server import meshcat_viewer
+    from afsmc_pin.viz.replay import show_run
+    from afsmc_pin.viz.run_data import load_run
+
+    if args.html is not None and args.hold is not None:
+        raise ConfigError("--hold", "only applies when serving; with --html nothing is served")
+    run = load_run(args.run_dir)
+    if args.html is not None:
+        export = export_html(run, args.html, args.fps, args.speed)
+        frames = export.replay.frames
+        print(
+            f"wrote {export.path} ({export.size_bytes / 1e6:.1f} MB): {len(frames.indices)} "
+            f"frames at {frames.fps:g} per simulated second, "
+            f"{export.replay.clip_duration:g} s of playback"
+        )
+        return 0
+    # A terminated server command stops its meshcat server too (the finally blocks run).
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
+    with meshcat_viewer() as viewer:
+        replay = show_run(viewer, run, args.fps, args.speed)
+        print(
+            f"replay of {args.run_dir} at {viewer.url()} ({len(replay.frames.indices)} frames, "
+            f"{replay.clip_duration:g} s of playback; meshcat's Animations panel replays)",
+            flush=True,
+        )
+        try:
+            if args.hold is None:
+                print("Ctrl-C stops the server", flush=True)
+                while True:
+                    time.sleep(3600)
+            time.sleep(args.hold)
+        except KeyboardInterrupt:
+            print("viewer stopped")
+    return 0

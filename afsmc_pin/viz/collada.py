@@ -1,0 +1,96 @@
+"""COLLADA (.dae) meshes rewritten so that meshcat's viewer draws them whole.
+
+meshcat's viewer merges the meshes of a COLLADA file's nodes into one geometry with one
+group per node (``merge_geometries`` in its ``index.js``); a node whose mesh holds several
+``<triangles>`` groups (one per material) then loses some of them: example-robot-data's UR5
+loses the grey bodies of its shoulder, upper arm and wrists. :func:`split_material_groups`
+rewrites such a file so that every group is a geometry of its own, instanced where the
+original was, with the same material binding.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import tempfile
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+NAMESPACE = "http://www.collada.org/2005/11/COLLADASchema"
+#: Primitive elements of a COLLADA <mesh>, each bound to one material.
+PRIMITIVES = {f"{{{NAMESPACE}}}{name}" for name in ("triangles", "polylist", "polygons")}
+#: Where rewritten files are kept (one per source file content).
+CACHE_DIR = Path(tempfile.gettempdir()) / "afsmc_pin_collada"
+
+
+def _tag(name: str) -> str:
+    return f"{{{NAMESPACE}}}{name}"
+
+
+def split_material_groups(text: str) -> str | None:
+    """The COLLADA document ``text`` with one primitive group per geometry.
+
+    None if it already has that, or if it uses textures (their relative paths would break in
+    a rewritten copy).
+    """
+    ET.register_namespace("", NAMESPACE)
+    root = ET.fromstring(text)
+    if root.find(f".//{_tag('library_images')}/{_tag('image')}") is not None:
+        return None
+    library = root.find(_tag("library_geometries"))
+    if library is None:
+        return None
+    parts: dict[str, list[str]] = {}
+    for geometry in list(library):
+        mesh = geometry.find(_tag("mesh"))
+        groups = [] if mesh is None else [child for child in mesh if child.tag in PRIMITIVES]
+        if len(groups) < 2:
+            continue
+        position = list(library).index(geometry)
+        library.remove(geometry)
+        identifier = geometry.get("id", "")
+        parts[identifier] = []
+        for index in range(len(groups)):
+            part = copy.deepcopy(geometry)
+            part_id = f"{identifier}-part{index}"
+            part.set("id", part_id)
+            for part_mesh in part.iter(_tag("mesh")):
+                for other, group in enumerate([c for c in part_mesh if c.tag in PRIMITIVES]):
+                    if other != index:
+                        part_mesh.remove(group)
+            library.insert(position + index, part)
+            parts[identifier].append(part_id)
+    if not parts:
+        return None
+    parents = {child: parent for parent in root.iter() for child in parent}
+    for instance in list(root.iter(_tag("instance_geometry"))):
+        split = parts.get(instance.get("url", "").lstrip("#"))
+        if split is None:
+            continue
+        parent = parents[instance]
+        position = list(parent).index(instance)
+        parent.remove(instance)
+        for index, part_id in enumerate(split):
+            part = copy.deepcopy(instance)
+            part.set("url", f"#{part_id}")
+            parent.insert(position + index, part)
+    return ET.tostring(root, encoding="unicode", xml_declaration=True)
+
+
+def drawable_mesh_path(path: str | Path) -> Path:
+    """``path``, or a rewritten copy of it if it is a COLLADA file meshcat would draw in part."""
+    path = Path(path)
+    if path.suffix.lower() != ".dae":
+        return path
+    text = path.read_text(encoding="utf-8")
+    rewritten = split_material_groups(text)
+    if rewritten is None:
+        return path
+    digest = hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+    target = CACHE_DIR / f"{path.stem}-{digest}.dae"
+    if not target.is_file():
+        CACHE_DIR.mkdir(parents=True, exist_ok=True)
+        partial = target.with_suffix(".tmp")
+        partial.write_text(rewritten, encoding="utf-8")
+        partial.replace(target)
+    return target

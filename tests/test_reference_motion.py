@@ -1,0 +1,76 @@
+"""Reference joint motion q̇_r, q̈_r (eqs. 14-20): q̈_r is the time derivative of q̇_r."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from afsmc_pin.controllers import IdealSMC, reference_motion
+from afsmc_pin.experiments import load_config
+from afsmc_pin.experiments.build import build_experiment
+from afsmc_pin.experiments.config import PROJECT_ROOT
+
+PLANAR3 = PROJECT_ROOT / "configs" / "arms" / "planar3_wall.yaml"
+WALL_X, STIFFNESS = 0.6, 1.0e4
+
+
+def redundant_ideal() -> IdealSMC:
+    """The ideal law on the planar 3-link arm (n = 3 > m = 2: J⁻ ≠ 0)."""
+    # The file's own controller section is replaced (it is tuned for AFSMC).
+    overrides = ["controller={type: ideal, period: 1.0e-3}", "simulation.step=1.0e-3"]
+    config, base_dir = load_config(PLANAR3, overrides)
+    controller = build_experiment(config, base_dir).controller
+    assert isinstance(controller, IdealSMC)
+    return controller
+
+
+def wall_wrench(controller: IdealSMC, q: np.ndarray) -> np.ndarray:
+    """The linear spring's force on the wall at q (so that Ḟ = k ẋ1 holds exactly) [N]."""
+    sliding = controller.sliding_variable(0.0, q, np.zeros(3), np.zeros(3))
+    return np.array([STIFFNESS * (sliding.x[0] - WALL_X), 0.0, 0.0])
+
+
+def qdot_r_at(controller: IdealSMC, t: float, q: np.ndarray, v: np.ndarray, integrals):
+    """q̇_r and q̈_r with the surfaces' integrals set to ``integrals``."""
+    for surface, integral in zip(
+        (controller.force_surface, controller.position_surface, controller.posture_surface),
+        integrals,
+        strict=True,
+    ):
+        surface.error_integral = np.array(integral, dtype=float)
+    sliding = controller.sliding_variable(t, q, v, wall_wrench(controller, q))
+    motion = reference_motion(
+        sliding, controller.force_surface, controller.position_surface, controller.posture_surface
+    )
+    return sliding, motion
+
+
+def test_qddot_r_is_the_time_derivative_of_qdot_r_on_a_redundant_arm():
+    controller = redundant_ideal()
+    t, h = 0.3, 1e-6
+    q = np.array([-0.85, 1.35, 0.7])
+    v = np.array([0.4, -0.7, 0.5])
+    integrals = ([0.3], [0.002, -0.01], [0.01, -0.02, 0.015])
+    sliding, motion = qdot_r_at(controller, t, q, v, integrals)
+    errors = (sliding.force_error, sliding.position_error, sliding.posture_error)
+    # Along the motion, q moves with v and each integral grows with its error.
+    rates = []
+    for sign in (1.0, -1.0):
+        shifted = [np.add(i, sign * h * e) for i, e in zip(integrals, errors, strict=True)]
+        rates.append(qdot_r_at(controller, t + sign * h, q + sign * h * v, v, shifted)[1].qdot_r)
+    finite_difference = (rates[0] - rates[1]) / (2 * h)
+    np.testing.assert_allclose(motion.qddot_r, finite_difference, rtol=1e-5, atol=1e-6)
+    # The J-rate terms are not small here: dropping d(J+)/dt fails the check by ~0.14 rad/s².
+    assert np.linalg.norm(motion.J_plus_rate) > 0.1
+    assert np.linalg.norm(motion.J_minus_rate) > 0.1
+
+
+def test_pseudo_inverse_rate_matches_finite_differences():
+    controller = redundant_ideal()
+    q, v, h = np.array([-0.85, 1.35, 0.7]), np.array([0.4, -0.7, 0.5]), 1e-6
+    integrals = ([0.0], [0.0, 0.0], [0.0, 0.0, 0.0])
+    _, motion = qdot_r_at(controller, 0.0, q, v, integrals)
+    J_plus = [
+        qdot_r_at(controller, 0.0, q + sign * h * v, v, integrals)[0].decomposition.J_plus
+        for sign in (1.0, -1.0)
+    ]
+    np.testing.assert_allclose(motion.J_plus_rate, (J_plus[0] - J_plus[1]) / (2 * h), atol=1e-6)

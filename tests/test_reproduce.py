@@ -1,0 +1,216 @@
+"""``afsmc-pin reproduce``: the paper's experiments, claims, Table 3 and the report.
+
+The quick reproduction (1 ms step, 3 s horizons) runs once for the module, as CI does;
+the tests then check its files and assert the trend claims that reproduce.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+
+import pytest
+
+from afsmc_pin.cli import main
+from afsmc_pin.experiments.sweep import CaseResult, SweepTable
+from afsmc_pin.reproduce import (
+    CLAIMS,
+    FULL,
+    PAPER_EXPERIMENTS,
+    PAPER_TABLE3,
+    QUICK,
+    Reproduction,
+    evaluate_claims,
+    load_sweep,
+    paper_experiment,
+    table3,
+)
+from afsmc_pin.reproduce.claims import (
+    DEPENDS,
+    NOT_EVALUATED,
+    NOT_REPRODUCED,
+    REPRODUCED,
+    ClaimResult,
+    Evidence,
+    settling_times_shorten,
+)
+from afsmc_pin.reproduce.paper_experiments import PAPER_CONFIG_DIR
+from afsmc_pin.reproduce.results import metric
+
+VERDICTS = {REPRODUCED, NOT_REPRODUCED, DEPENDS, NOT_EVALUATED}
+
+
+# ---------------------------------------------------------------------- without running
+@pytest.mark.parametrize("experiment", PAPER_EXPERIMENTS, ids=lambda e: e.key)
+def test_every_paper_experiment_file_validates_in_both_modes(experiment):
+    full = load_sweep(experiment, FULL, PAPER_CONFIG_DIR)
+    quick = load_sweep(experiment, QUICK, PAPER_CONFIG_DIR)
+    assert len(full.expand()) == len(quick.expand()) >= 2
+    for case in quick.expand():
+        config = quick.case_config(case)
+        assert config.simulation.step == QUICK.step
+        assert config.controller["period"] == QUICK.period
+        assert config.simulation.duration <= QUICK.max_duration
+    for key in experiment.interpretations:  # both ERRATA readings are run
+        assert len({str(c.overrides[key]) for c in full.expand()}) == 2, key
+
+
+def test_quick_mode_caps_each_case_horizon_and_keeps_shorter_ones():
+    fig09 = paper_experiment("fig09")
+    durations = [
+        load_sweep(fig09, mode, PAPER_CONFIG_DIR).case_config(case).simulation.duration
+        for mode in (FULL, QUICK)
+        for case in load_sweep(fig09, mode, PAPER_CONFIG_DIR).expand()
+    ]
+    full, quick = durations[:11], durations[11:]
+    assert full[:4] == [10.0] * 4 and full[4:] == [3.0] * 7
+    assert quick == [3.0] * 11
+    table = load_sweep(paper_experiment("table3"), QUICK, PAPER_CONFIG_DIR)
+    assert {table.case_config(c).simulation.duration for c in table.expand()} == {1.5}
+
+
+def paper_reproduction() -> Reproduction:
+    """Table 3's cases, each with the paper's printed values as its metrics."""
+    sweep = load_sweep(paper_experiment("table3"), FULL, PAPER_CONFIG_DIR)
+    printed = {(kp, ki): values for kp, ki, values in PAPER_TABLE3}
+    results = []
+    for case in sweep.expand():
+        x1, F, tau1, tau2 = printed[(case.overrides["controller.K_P0"],
+                                     case.overrides["controller.K_I0"])]  # fmt: skip
+        metrics = {
+            "task_position_max_m": {"x": x1, "z": 0.5},
+            "force_max_N": F,
+            "torque_max_abs_Nm": [tau1, tau2],
+            "simulated_time_s": 3.0,
+        }
+        results.append(CaseResult(case, "completed", "", metrics, None))
+    return Reproduction(FULL, {"table3": SweepTable(sweep, tuple(results))}, 0.0)
+
+
+def test_table3_claims_hold_on_the_papers_own_numbers():
+    """Our tests of the Table 3 statements accept the paper's own table."""
+    reproduction = paper_reproduction()
+    verdicts = {r.claim.key: r.verdict for r in evaluate_claims(reproduction)}
+    assert verdicts == {
+        "table3_values": REPRODUCED,
+        "table3_force_vs_KI": REPRODUCED,
+        "table3_KI_beats_KP": REPRODUCED,
+        "table3_force_vs_KP": REPRODUCED,
+        "table3_torques": REPRODUCED,
+    }
+    ours = table3(reproduction, "model")
+    assert ours.mean_relative_error() == pytest.approx((0.0,) * 4, abs=1e-12)
+    assert len(ours.rows) == 10 and ours.horizon_s == 3.0
+
+
+def test_verdict_combines_the_readings():
+    claim = CLAIMS[0]
+
+    def verdict(*holds):
+        return ClaimResult(claim, tuple(Evidence("r", h, "n") for h in holds)).verdict
+
+    assert verdict(True, True) == REPRODUCED
+    assert verdict(False, False) == NOT_REPRODUCED
+    assert verdict(True, False) == DEPENDS
+    assert verdict(None, None) == NOT_EVALUATED
+    assert verdict(True, None) == REPRODUCED
+
+
+def test_metric_reads_dotted_indexed_and_dotted_names():
+    result = CaseResult(None, "completed", "", {  # type: ignore[arg-type]
+        "a": {"z": 2.0}, "tau": [3.0, 4.0], "tv_after_0.1s": [5.0, 6.0]}, None)  # fmt: skip
+    assert metric(result, "a.z") == 2.0
+    assert metric(result, "tau[2]") == 4.0
+    assert metric(result, "tv_after_0.1s") == [5.0, 6.0]
+    assert metric(result, "tv_after_0.1s[1]") == 5.0
+    assert metric(result, "missing.key") is None
+
+
+# ---------------------------------------------------------------------- the quick run
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduce")
+    assert main(["reproduce", "--quick", "--workers", "2", "--quiet", "--out", str(out)]) == 0
+    return out
+
+
+def read_csv(path):
+    with path.open() as stream:
+        return list(csv.DictReader(stream))
+
+
+def test_quick_run_writes_the_report_with_embedded_figures(quick_report):
+    markdown = (quick_report / "report.md").read_text()
+    page = (quick_report / "report.html").read_text()
+    for key in ("fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "table3", "fig10"):
+        figure = quick_report / "figures" / f"{key}.png"
+        assert figure.stat().st_size > 10_000, key
+        assert f"figures/{key}.png" in markdown
+    images = re.findall(r'<img [^>]*src="([^"]+)"', page)
+    assert len(images) >= 8
+    assert all(src.startswith("data:image/png;base64,") for src in images)
+    assert "Table 3: paper vs ours" in markdown and "quick" in markdown
+
+
+def test_quick_table3_has_ten_rows_of_numbers_with_relative_errors(quick_report):
+    rows = read_csv(quick_report / "table3.csv")
+    assert len(rows) == 10
+    assert [(float(r["K_P0"]), float(r["K_I0"])) for r in rows] == [
+        (kp, ki) for kp, ki, _ in PAPER_TABLE3
+    ]
+    for row, (_, _, printed) in zip(rows, PAPER_TABLE3, strict=True):
+        for column, paper in zip(("max(x1)", "max(F)", "max(tau1)", "max(tau2)"), printed,
+                                 strict=True):  # fmt: skip
+            assert float(row[f"{column} paper"]) == paper
+            ours = float(row[f"{column} ours"])
+            assert float(row[f"{column} relative error"]) == pytest.approx(
+                abs(ours - paper) / paper, abs=1e-4
+            )
+        # max(x1) and max(F) are one peak seen twice: x1 = x1e + F/k.
+        assert float(row["max(x1) ours"]) == pytest.approx(
+            0.61 + float(row["max(F) ours"]) / 1e4, abs=1e-5
+        )
+    assert (quick_report / "table3_filtered_derivative.csv").is_file()
+
+
+def test_quick_trend_claims_that_reproduce(quick_report):
+    rows = read_csv(quick_report / "table3.csv")
+    peak = {(float(r["K_P0"]), float(r["K_I0"])): float(r["max(F) ours"]) for r in rows}
+    # Max F falls as K_I0 rises at a fixed K_P0 ...
+    assert peak[(100, 100)] > peak[(100, 150)] > peak[(100, 450)]
+    assert peak[(150, 100)] > peak[(150, 150)] > peak[(150, 300)]
+    assert peak[(300, 150)] > peak[(300, 300)] > peak[(300, 450)]
+    # ... and the paper's K_P0 trend does not reproduce: max F rises with K_P0 here.
+    assert peak[(150, 300)] < peak[(300, 300)] < peak[(450, 300)]
+    claims = {r["claim"]: r for r in read_csv(quick_report / "claims.csv")}
+    assert {r["verdict"] for r in claims.values()} <= VERDICTS
+    decided = [r for r in claims.values() if r["verdict"] != NOT_EVALUATED]
+    assert len(decided) >= 12
+    assert all(re.search(r"\d", r["our numbers"]) for r in decided)
+    for key in ("fig04_x2_tracking", "table3_force_vs_KI", "table3_KI_beats_KP",
+                "table3_torques", "fig10_smc2_chattering"):  # fmt: skip
+        assert claims[key]["verdict"] == REPRODUCED, claims[key]["our numbers"]
+    for key in ("table3_force_vs_KP", "fig09_unstable"):
+        assert claims[key]["verdict"] == NOT_REPRODUCED, claims[key]["our numbers"]
+    # The ERRATA readings decide these: each holds under one reading only.
+    for key, holding in (("fig06_overshoot", "Ḟ = k̂ẋ:"), ("fig07_overshoot", "x = FK(q) with L̂:")):
+        assert claims[key]["verdict"] == DEPENDS
+        part = next(p for p in claims[key]["our numbers"].split("; ") if p.startswith(holding))
+        assert part.endswith("(holds)")
+
+
+def test_bad_workers_is_one_line_and_exit_code_2(tmp_path, capsys):
+    assert main(["reproduce", "--quick", "--workers", "0", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--workers" in err and "at least 1" in err
+    assert not (tmp_path / "report.md").exists()
+
+
+def test_settling_times_shorten_with_never_settled_runs_ranked_first():
+    inf = math.inf
+    assert settling_times_shorten([inf, inf, 5.3, 2.5]) is True
+    assert settling_times_shorten([inf, 5.3, inf, 2.5]) is False
+    assert settling_times_shorten([6.0, 5.3, 5.4]) is False
+    assert settling_times_shorten([inf, inf, 2.5]) is None
+    assert settling_times_shorten([None, 3.0, 2.0]) is None

@@ -1,0 +1,266 @@
+"""The exported replay and the live view in a real browser: headless Chromium, software WebGL.
+
+Each page is shot three times (everything, robot hidden, surface hidden): the pixels that
+change when a node is hidden are where the browser drew it. Chromium comes from Debian's
+``chromium`` package (``.ci/run`` installs it); without it these tests skip and say why.
+"""
+
+from __future__ import annotations
+
+import os
+import pty
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+from viz_runs import SHORT_DURATION, SHORT_FRAMES, stretched_run
+
+from afsmc_pin.contacts import Plane
+from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.simulation.log import load_log
+from afsmc_pin.viz import export_html, load_run
+from afsmc_pin.viz.browser import CHROMIUM_NAMES, BrowserError, HeadlessChromium, find_chromium
+from afsmc_pin.viz.collada import NAMESPACE as COLLADA_NS
+from afsmc_pin.viz.meshcat_page import MeshcatPage, drawn_objects
+from afsmc_pin.viz.meshcat_server import meshcat_viewer
+from afsmc_pin.viz.pose_sink import LiveSink
+from afsmc_pin.viz.scene import Scene, SceneState
+
+pytestmark = pytest.mark.browser
+
+ROBOT = ["meshcat", "afsmc_pin", "robot"]
+SURFACE = ["meshcat", "afsmc_pin", "surface"]
+FORCE = ["meshcat", "afsmc_pin", "force"]
+#: A pixel belongs to a drawing if hiding it changes R + G + B by more than this.
+CHANGED = 30
+WINDOW = (1200, 900)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if find_chromium() is None:
+        pytest.skip(
+            f"no Chromium on PATH (looked for {', '.join(CHROMIUM_NAMES)}); .ci/run installs "
+            "Debian's chromium package"
+        )
+    try:
+        with HeadlessChromium(window=WINDOW) as chromium:
+            yield chromium
+    except BrowserError as error:
+        pytest.skip(f"headless Chromium cannot run here: {error}")
+
+
+def image(path: Path) -> np.ndarray:
+    return np.asarray(Image.open(path).convert("RGB"), dtype=int)
+
+
+def drawn_where(page: MeshcatPage, path: list[str], shots: Path, name: str) -> np.ndarray:
+    """Pixels that change when node ``path`` is hidden, (H, W) bool."""
+    full = image(page.screenshot(shots / f"{name}_full.png"))
+    page.set_visible(path, False)
+    hidden = image(page.screenshot(shots / f"{name}_without.png"))
+    page.set_visible(path, True)
+    return np.abs(full - hidden).sum(axis=2) > CHANGED
+
+
+def near(mask: np.ndarray, pixel: tuple[float, float], radius: int = 3) -> bool:
+    x, y = int(round(pixel[0])), int(round(pixel[1]))
+    return bool(
+        mask[max(y - radius, 0) : y + radius + 1, max(x - radius, 0) : x + radius + 1].any()
+    )
+
+
+def open_export(browser, html: Path) -> MeshcatPage:
+    return MeshcatPage(browser, html.resolve().as_uri(), drawn_objects(html.read_text("utf-8")))
+
+
+def test_two_link_replay_draws_robot_and_wall_and_plays_every_frame(
+    browser, two_link_run, tmp_path
+):
+    export = export_html(load_run(two_link_run), tmp_path / "two_link.html")
+    page = open_export(browser, export.path)
+    animation = page.animation()
+    assert animation.frame_counts == [SHORT_FRAMES] * 7  # 5 robot visuals, arrow, target
+    assert animation.duration == pytest.approx(SHORT_DURATION)
+
+    nodes = [ROBOT + ["visuals", name] for name in ("base_0", "link1_0", "link1_1", "link2_0")]
+    tip = ROBOT + ["visuals", "link2_1"]
+    page.show_time(0.0)
+    tip_at_start = page.pixel_of(tip)
+    page.show_time(animation.duration)
+    tip_at_end = page.pixel_of(tip)
+    # The tool climbs the wall by x2_d(0.5 s) = 0.5 (1 - e^-0.5) = 0.197 m: the browser moves it.
+    assert tip_at_end[1] < tip_at_start[1] - 20
+
+    robot = drawn_where(page, ROBOT, tmp_path, "robot")
+    wall = drawn_where(page, SURFACE, tmp_path, "wall")
+    assert robot.sum() > 5_000 and wall.sum() > 0.1 * wall.size
+    for node in [*nodes, tip]:  # every link, joint mass and the base is drawn where FK puts it
+        assert near(robot, page.pixel_of(node)), node
+    contact = page.pixel_of(FORCE, (0.0, 1.0, 0.0))  # the arrow's tip: the contact point
+    x, y = int(contact[0]), int(contact[1])
+    around = np.s_[y - 20 : y + 21, x - 20 : x + 21]
+    free = ~robot[around]
+    assert wall[around][free].mean() > 0.5  # around the contact point the wall is drawn
+    corner = np.s_[:40, :40]
+    assert not robot[corner].any() and not wall[corner].any()  # background stays background
+
+
+def test_panda_replay_draws_its_meshes(browser, panda_run, tmp_path):
+    export = export_html(load_run(panda_run), tmp_path / "panda.html")
+    assert export.size_bytes > 10e6  # the meshes are in the file
+    page = open_export(browser, export.path)
+    assert page.animation().frame_counts == [SHORT_FRAMES] * 13  # 11 links, arrow, target
+    page.show_time(SHORT_DURATION)
+    robot = drawn_where(page, ROBOT, tmp_path, "panda")
+    table = drawn_where(page, SURFACE, tmp_path, "table")
+    assert robot.sum() > 0.05 * robot.size and table.sum() > 0.1 * table.size
+    # Link frames inside their meshes (the DH frame of panda_link3 lies off it, at the elbow).
+    for link in ("panda_link0_0", "panda_link4_0", "panda_link5_0", "panda_hand_0"):
+        assert near(robot, page.pixel_of(ROBOT + ["visuals", link])), link
+
+
+def test_plain_chromium_plays_the_export_to_its_end(browser, two_link_run, tmp_path):
+    html = export_html(load_run(two_link_run), tmp_path / "replay.html").path
+    shot = tmp_path / "plain.png"
+    # Opened with no driver (headless Chromium's own screenshot, 800 x 600: larger windows make
+    # its virtual time crawl in software WebGL):
+    # the page must play its animation on its own and stop on the last frame.
+    subprocess.run(
+        [
+            find_chromium(),
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--use-gl=swiftshader",
+            "--enable-unsafe-swiftshader",
+            f"--user-data-dir={tmp_path / 'profile'}",
+            "--window-size=800,600",
+            f"--screenshot={shot}",
+            "--virtual-time-budget=8000",
+            html.resolve().as_uri(),
+        ],
+        capture_output=True,
+        timeout=60,
+        check=True,
+    )
+    plain = image(shot)
+    with HeadlessChromium(window=(800, 600)) as small:
+        page = open_export(small, html)
+        page.show_time(0.0)
+        start = image(page.screenshot(tmp_path / "start.png"))
+        page.show_time(SHORT_DURATION)
+        end = image(page.screenshot(tmp_path / "end.png"))
+    assert (np.abs(plain - end).sum(axis=2) > CHANGED).sum() < 50
+    assert (np.abs(plain - start).sum(axis=2) > CHANGED).sum() > 500
+
+
+def test_run_viz_shows_the_run_live(browser, tmp_path):
+    out = tmp_path / "live"
+    terminal, terminal_side = pty.openpty()  # from a terminal the run waits for Enter
+    process = subprocess.Popen(
+        [sys.executable, "-m", "afsmc_pin.cli", "run", "--viz", "--quiet", "--no-plots",
+         "--set", "simulation.duration=0.3", "--out", str(out)],
+        stdin=terminal_side, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    os.close(terminal_side)
+    try:
+        assert process.stdout is not None
+        lines = [process.stdout.readline() for _ in range(2)]
+        url = re.search(
+            r"live view at (http://127\.0\.0\.1:\d+/static/) \(at 1 x real time\)", lines[1]
+        )
+        assert url, lines
+        page = MeshcatPage(browser, url.group(1), objects=9)  # 5 visuals, wall, arrow (2), target
+        os.write(terminal, b"\n")
+        stdout, stderr = process.communicate(timeout=60)
+    finally:
+        os.close(terminal)
+        if process.poll() is None:
+            process.kill()
+    assert process.returncode == 0, stderr
+    assert "press Enter to start the run" in stdout and "results in" in stdout
+    # The page shows the run's last logged state.
+    arrays, _ = load_log(out / "log.npz")
+    matrix = browser.evaluate(
+        f"viewer.scene_tree.find({ROBOT + ['visuals', 'link2_1']!r}).object.matrix.elements"
+    )
+    np.testing.assert_allclose(matrix[12:15], arrays["position_world"][-1], atol=1e-6)
+    assert page.object_count() == 11  # and the two paths
+    robot = drawn_where(page, ROBOT, tmp_path, "live")
+    assert robot.sum() > 5_000
+
+
+def test_ten_second_export_loads_with_all_its_frames(browser, two_link_run, tmp_path):
+    ten_seconds = stretched_run(two_link_run, tmp_path / "ten", duration=10.0, period=2e-4)
+    export = export_html(load_run(ten_seconds), tmp_path / "ten.html")
+    page = open_export(browser, export.path)
+    animation = page.animation()
+    assert animation.frame_counts == [301] * 7 and animation.duration == pytest.approx(10.0)
+
+
+def cubes_collada(geometries: list[list[tuple[float, float, float]]], size: float) -> str:
+    """COLLADA document: one geometry (and node) per list, one material group per cube in it."""
+    corners = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)]) - 0.5
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    triangles = [(a, b, c) for a, b, c, d in quads] + [(a, c, d) for a, b, c, d in quads]
+    meshes, nodes = [], []
+    for g, centers in enumerate(geometries):
+        positions = np.vstack([np.asarray(center) + size * corners for center in centers])
+        values = " ".join(f"{value:g}" for value in positions.ravel())
+        groups = "".join(
+            f'<triangles material="m{g}{k}" count="{len(triangles)}"><input semantic="VERTEX" '
+            f'source="#v{g}" offset="0"/><p>{" ".join(str(8 * k + i) for t in triangles for i in t)}'
+            "</p></triangles>"
+            for k in range(len(centers))
+        )
+        meshes.append(
+            f'<geometry id="g{g}"><mesh><source id="p{g}"><float_array id="a{g}" '
+            f'count="{positions.size}">{values}</float_array><technique_common><accessor '
+            f'source="#a{g}" count="{len(positions)}" stride="3"><param name="X" type="float"/>'
+            '<param name="Y" type="float"/><param name="Z" type="float"/></accessor>'
+            f'</technique_common></source><vertices id="v{g}"><input semantic="POSITION" '
+            f'source="#p{g}"/></vertices>{groups}</mesh></geometry>'
+        )
+        nodes.append(f'<node id="n{g}"><instance_geometry url="#g{g}"/></node>')
+    return (
+        f'<?xml version="1.0" encoding="utf-8"?><COLLADA xmlns="{COLLADA_NS}" version="1.4.1">'
+        '<asset><unit name="meter" meter="1"/><up_axis>Z_UP</up_axis></asset>'
+        f"<library_geometries>{''.join(meshes)}</library_geometries>"
+        f'<library_visual_scenes><visual_scene id="s">{"".join(nodes)}</visual_scene>'
+        '</library_visual_scenes><scene><instance_visual_scene url="#s"/></scene></COLLADA>'
+    )
+
+
+def test_every_material_group_of_a_collada_mesh_is_drawn(browser, tmp_path):
+    # Two nodes, the first with two material groups: meshcat's viewer merges the nodes' meshes
+    # and, given the file as it is, loses the first node's cubes (afsmc_pin/viz/collada.py).
+    geometries = [[(0.0, 0.0, 0.0), (0.3, 0.0, 0.0)], [(0.0, 0.0, 0.3)]]
+    centers = [center for cubes in geometries for center in cubes]
+    (tmp_path / "cubes.dae").write_text(cubes_collada(geometries, 0.1), encoding="utf-8")
+    urdf = tmp_path / "cubes.urdf"
+    urdf.write_text(
+        '<robot name="cubes"><link name="base"/><link name="body"><visual><geometry>'
+        '<mesh filename="cubes.dae"/></geometry></visual></link><joint name="hinge" '
+        'type="revolute"><parent link="base"/><child link="body"/><axis xyz="0 0 1"/>'
+        '<limit effort="1" velocity="1" lower="-1" upper="1"/></joint></robot>',
+        encoding="utf-8",
+    )
+    robot = RobotModel.from_urdf(urdf)
+    q = np.zeros(1)
+    with meshcat_viewer() as viewer:
+        scene = Scene.framing(
+            viewer, robot, Plane([0, 0, -0.5], [0, 0, 1]), q[None], np.array(centers), 0.0
+        )
+        scene.place(LiveSink(viewer), SceneState(q, np.zeros(3), np.zeros(3), np.zeros(3)))
+        html = tmp_path / "cubes.html"
+        html.write_text(viewer.static_html(), encoding="utf-8")
+    page = open_export(browser, html)
+    robot_pixels = drawn_where(page, ROBOT, tmp_path, "cubes")
+    node = ["meshcat", *scene.robot_nodes[0].split("/")]
+    for center in centers:
+        assert near(robot_pixels, page.pixel_of(node, center)), center
