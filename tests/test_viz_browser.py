@@ -170,7 +170,10 @@ def test_run_viz_shows_the_run_live(browser, tmp_path):
     os.close(terminal_side)
     try:
         assert process.stdout is not None
-        lines = [process.stdout.readline() for _ in range(2)]
+        # Read up to the prompt line: communicate() below reads the pipe itself and would
+        # miss what readline() has buffered.
+        lines = [process.stdout.readline() for _ in range(3)]
+        assert "press Enter to start the run" in lines[2], lines
         url = re.search(
             r"live view at (http://127\.0\.0\.1:\d+/static/) \(at 1 x real time\)", lines[1]
         )
@@ -183,7 +186,7 @@ def test_run_viz_shows_the_run_live(browser, tmp_path):
         if process.poll() is None:
             process.kill()
     assert process.returncode == 0, stderr
-    assert "press Enter to start the run" in stdout and "results in" in stdout
+    assert "results in" in stdout
     # The page shows the run's last logged state.
     arrays, _ = load_log(out / "log.npz")
     matrix = browser.evaluate(

@@ -51,6 +51,11 @@ class Figure(NamedTuple):
     caption: str
 
 
+def plot_text(text: str) -> str:
+    """Text for matplotlib's fonts, which lack Ḟ and ẋ (drawn as F and x)."""
+    return text.replace("Ḟ = k̂ẋ", "dF/dt = k̂ dx/dt").replace("Ḟ", "dF/dt")
+
+
 def curve_label(result: CaseResult, curves: Sequence[str]) -> str:
     """The legend label of a case: its curve keys' values (``k̂ = 1.5k, L̂ = 1.1L``)."""
     parts = []
@@ -85,7 +90,7 @@ def _task_panels(
     all_readings = readings(rep, key)
     figure, axes = _panels(len(all_readings), 3, title)
     for row, reading in zip(axes, all_readings, strict=True):
-        row_title = reading_label(reading)
+        row_title = plot_text(reading_label(reading))
         reference_drawn = False
         for result in rep.cases(key, **{k.replace(".", "__"): v for k, v in reading.items()}):
             log = case_log(result)
@@ -118,7 +123,7 @@ def _fig05(rep: Reproduction, out_dir: Path) -> Figure:
     for row, reading in zip(axes, all_readings, strict=True):
         result = rep.case("fig04_05", **{k.replace(".", "__"): v for k, v in reading.items()})
         log = case_log(result)
-        name = reading_label(reading)
+        name = plot_text(reading_label(reading))
         if log:
             for j in range(log["q"].shape[1]):
                 row[0].plot(log["t"], log["q"][:, j], label=f"q{j + 1}")

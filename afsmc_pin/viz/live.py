@@ -153,7 +153,9 @@ def open_live_view(
         pace = "as fast as possible" if speed is None else f"at {speed:g} x real time"
         print(f"live view at {viewer.url()} ({pace})", flush=True)
         if wait_for_enter:
-            input("open it in a browser, then press Enter to start the run ")
+            # The prompt is a whole line, so that a reader of stdout sees it at once.
+            print("open it in a browser, then press Enter to start the run", flush=True)
+            input()
     except BaseException:
         stop_viewer(viewer)
         raise
