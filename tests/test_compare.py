@@ -119,3 +119,29 @@ def test_fig10_runs_every_controller_on_the_uncertain_model():
         assert experiment.environment_estimate.stiffness == pytest.approx(1.5e4)
     smc2 = build_experiment(config, base_dir, "smc2").controller_section
     assert smc2["switching"] == "tanh" and smc2["boundary_layer"] == 0.05
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("controllers.smc1.K_DD=5", r"^controllers.smc1.K_DD: unknown key .*K_D, K_p"),
+        ("controllers.smc1.boundary_layer=0.1", r"^controllers.smc1: .*not 'sign'"),
+        ("controllers.bogus.K_D=5", r"^controllers.bogus: unknown controller 'bogus'"),
+        ("controllers.narrow={type: smc3}", r"^controllers.narrow.type: unknown controller"),
+    ],
+)
+def test_run_checks_the_controller_entries_it_does_not_run(override, message):
+    # AFSMC runs; a bad smc1 entry must not pass unnoticed until compare reaches it.
+    config, base_dir = load_config(FIG10, [override])
+    with pytest.raises(ConfigError, match=message):
+        build_experiment(config, base_dir)
+
+
+def test_controller_keys_apply_only_to_the_entries_that_have_them():
+    # K_P0 is AFSMC's: the smc1/smc2/ideal entries of fig10 are still valid with it.
+    config, base_dir = load_config(FIG10, ["controller.K_P0=150"])
+    assert build_experiment(config, base_dir).controller_section["K_P0"] == 150
+    # A shared key that is bad for another entry is reported under 'controller'.
+    config, base_dir = load_config(FIG10, ["controller.type=smc1", "controller.K_D=-1"])
+    with pytest.raises(ConfigError, match=r"^controller.K_D: "):
+        build_experiment(config, base_dir)

@@ -317,3 +317,11 @@ def test_cli_run_rejects_a_bad_viz_speed(capsys, bad):
         f"invalid value '{bad}': give a number > 0 (1 = real time) or 'max'"
         in capsys.readouterr().err
     )
+
+
+def test_cli_run_rejects_a_viz_speed_without_viz(tmp_path, capsys):
+    # --viz-speed paces the live view only: given alone it would be silently ignored.
+    assert main(["run", "--viz-speed", "2", "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "--viz-speed: only applies with --viz" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()

@@ -9,6 +9,7 @@ from typing import Any
 
 from afsmc_pin.commands.common import add_config_arguments, format_metrics, progress_bar
 from afsmc_pin.commands.viz import speed_argument
+from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import load_config
 from afsmc_pin.experiments.run import simulate_experiment
@@ -38,7 +39,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     parser.add_argument(
         "--viz-speed",
         type=speed_argument,
-        default=1.0,
+        default=argparse.SUPPRESS,  # absent unless given: it needs --viz
         metavar="X",
         help="pace of the live view: simulated seconds per second (default 1: real time), "
         "or 'max' for as fast as possible",
@@ -48,6 +49,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run the experiment and print its metrics."""
+    if not args.viz and hasattr(args, "viz_speed"):
+        raise ConfigError("--viz-speed", "only applies with --viz (the live view)")
+    viz_speed = getattr(args, "viz_speed", 1.0)
     config, base_dir = load_config(args.config, args.overrides)
     experiment = build_experiment(config, base_dir)
     out_dir = args.out if args.out is not None else Path("runs") / config.name
@@ -59,7 +63,7 @@ def main(args: argparse.Namespace) -> int:
     if args.viz:
         from afsmc_pin.viz.live import open_live_view
 
-        view = open_live_view(experiment, args.viz_speed, wait_for_enter=sys.stdin.isatty())
+        view = open_live_view(experiment, viz_speed, wait_for_enter=sys.stdin.isatty())
     progress, bar = progress_bar(config.simulation.duration, config.name, not args.quiet)
     try:
         result = simulate_experiment(

@@ -117,6 +117,33 @@ def controller_section(config: ExperimentConfig, label: str | None = None) -> di
     return section
 
 
+def check_controller_entries(config: ExperimentConfig) -> None:
+    """Validate every ``controllers.<label>`` entry on its own, the ones not run included.
+
+    Otherwise a misspelt key in an entry that ``afsmc-pin run`` does not build would pass
+    unnoticed until ``afsmc-pin compare`` or ``--set controller.type=<label>`` reaches it.
+    Of the keys under ``controller`` only those the entry's controller has are merged in
+    (as :func:`controller_section` does); the others are checked against the controller
+    that runs (:func:`build_controller`).
+    """
+    for label, entry in config.controllers.items():
+        key = f"controllers.{label}"
+        type_key = f"{key}.type" if "type" in entry else key
+        cls = CONTROLLERS.get(str(entry.get("type", label)), type_key)
+        fields = cls.Params.model_fields
+        known = set(fields) | {f.alias for f in fields.values() if f.alias is not None}
+        section = {k: v for k, v in entry.items() if k != "type"}
+        shared = {k: v for k, v in config.controller.items() if k in known}
+        section.update(shared)
+        try:
+            validate(cls.Params, section, key)
+        except ConfigError as error:
+            leaf = error.key.removeprefix(key + ".")
+            if leaf not in shared:
+                raise
+            raise ConfigError(f"controller.{leaf}", f"{error.message} (in {key})") from None
+
+
 def build_controller(
     config: ExperimentConfig,
     robot: RobotModel,
@@ -274,6 +301,7 @@ def build_experiment(
     controller, section = build_controller(
         config, model_estimate, task_estimate, environment, references, controller_label
     )
+    check_controller_entries(config)
     plant = Plant(robot, task.frame_id, contact_model)
     simulator = Simulator(
         plant,
