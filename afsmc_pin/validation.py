@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
@@ -24,7 +25,14 @@ def config_error_from_pydantic(error: pydantic.ValidationError, prefix: str = ""
     errors = error.errors()
     # A misspelled key also makes its correct spelling "missing": report the misspelling.
     first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
-    path = ".".join(str(part) for part in first["loc"])
+    loc = first["loc"]
+    tag = next((i for i, part in enumerate(loc) if _is_union_tag(part)), None)
+    if tag is not None:
+        # A union (``float | dict[str, float]``) fails in every branch: report the branch
+        # that got furthest into the value, without pydantic's branch names in the key.
+        branches = [e for e in errors if e["loc"][:tag] == loc[:tag] and len(e["loc"]) > tag]
+        first = max(branches, key=lambda e: len(e["loc"]))
+    path = ".".join(str(part) for part in first["loc"] if not _is_union_tag(part))
     key = ".".join(part for part in (prefix, path) if part)
     if first["type"] == "extra_forbidden":
         message = "unknown key"
@@ -36,6 +44,14 @@ def config_error_from_pydantic(error: pydantic.ValidationError, prefix: str = ""
         value = first.get("input")
         message = f"{first['msg']} (got {value!r})" if "input" in first else first["msg"]
     return ConfigError(key, message)
+
+
+_UNION_TAG = re.compile(r"(float|int|str|bool|none|(list|dict|tuple|set)\[.*\])")
+
+
+def _is_union_tag(part: Any) -> bool:
+    """Whether ``part`` of a pydantic error location names a union branch, not a key."""
+    return isinstance(part, str) and _UNION_TAG.fullmatch(part) is not None
 
 
 def _fields_at(error: pydantic.ValidationError, loc: tuple[Any, ...]) -> list[str]:

@@ -82,6 +82,12 @@ PANDA = str(ARMS / "panda_table_circle.yaml")
         ("controller.K_I0=-1", r"controller.K_I0: gains must be >= 0"),
         ("robot.locked_joints=[elbow]", r"robot.locked_joints: 'elbow' is not a movable joint"),
         ("initial.q=[0, 0, 0]", r"initial.q: q has 3 entries, 7 needed"),
+        # Union-typed keys: the key names the bad entry, not pydantic's branch names.
+        ("robot.locked_joints={panda_finger_joint1: wide}",
+         r"robot.locked_joints.panda_finger_joint1: Input should be a valid number"),
+        ("robot.locked_joints=[1]", r"robot.locked_joints.0: Input should be a valid string"),
+        ("estimates.robot.mass_scale=heavy", r"estimates.robot.mass_scale: Input should be a "
+         r"valid number"),
     ],
 )  # fmt: skip
 def test_bad_arm_input_exits_2_with_one_line(override, message, capsys):

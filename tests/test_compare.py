@@ -80,6 +80,12 @@ def test_compare_cli_prints_the_table(tmp_path, capsys):
         (["--controllers", "smc1,smc1"], "--controllers: 'smc1' is listed twice"),
         (["--set", "controllers.smc2.K_q=1"], "controllers.smc2.K_q: unknown key"),
         (["--controllers", ","], "--controllers: no controller to compare"),
+        (
+            ["--controllers", "afsmc,smc1", "--set", "controller.K_P0=150"],
+            "controller.K_P0: unknown key (allowed in 'controller': period, lambda, "
+            "singular_threshold, max_damping, posture_term, K_D, K_p, switching, "
+            "boundary_layer), for 'smc1' (keys under 'controller' apply to every compared",
+        ),
     ],
 )
 def test_bad_comparisons_are_one_line_errors_before_anything_runs(tmp_path, capsys, args, message):
@@ -141,7 +147,26 @@ def test_controller_keys_apply_only_to_the_entries_that_have_them():
     # K_P0 is AFSMC's: the smc1/smc2/ideal entries of fig10 are still valid with it.
     config, base_dir = load_config(FIG10, ["controller.K_P0=150"])
     assert build_experiment(config, base_dir).controller_section["K_P0"] == 150
-    # A shared key that is bad for another entry is reported under 'controller'.
-    config, base_dir = load_config(FIG10, ["controller.type=smc1", "controller.K_D=-1"])
-    with pytest.raises(ConfigError, match=r"^controller.K_D: "):
-        build_experiment(config, base_dir)
+    # switching: sign is meant for smc1, which runs; fig10's smc2 entry (tanh only) is
+    # valid on its own and does not fail the run.
+    config, base_dir = load_config(FIG10, ["controller.type=smc1", "controller.switching=sign"])
+    assert build_experiment(config, base_dir).controller_section["switching"] == "sign"
+    # An entry that is valid only with a key under controller passes too.
+    config, base_dir = load_config(
+        FIG10,
+        [
+            "controllers.smc1.boundary_layer=0.1",
+            "controller.switching=tanh",
+            "controller.type=smc2",
+        ],
+    )
+    assert build_experiment(config, base_dir).controller_section["switching"] == "tanh"
+
+
+def test_an_output_path_that_is_a_file_is_a_one_line_error(tmp_path, capsys):
+    taken = tmp_path / "taken"
+    taken.write_text("")
+    args = ["compare", "--controllers", "hybrid_pid", "--out", str(taken), "--quiet"]
+    assert main([*args, "--set", "simulation.duration=0.01", "--no-plots"]) == 2
+    err = capsys.readouterr().err
+    assert f"afsmc-pin: error: '{taken}" in err and len(err.strip().splitlines()) == 1

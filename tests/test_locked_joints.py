@@ -46,3 +46,6 @@ def test_a_list_locks_at_zero_and_bad_joints_are_config_errors():
         ConfigError, match=r"joint2 = 4.0 is outside its limits \[-3.1416, 3.1416\]"
     ):
         lock_joints(xml, {"joint2": 4.0})
+    # Locking them all leaves no robot to control: say so, not "q has 3 entries, 0 needed".
+    with pytest.raises(ConfigError, match=r"locks every movable joint \(joint1, joint2, joint3\)"):
+        lock_joints(xml, {"joint1": 0.0, "joint2": 0.0, "joint3": 0.0})

@@ -148,6 +148,11 @@ def test_bad_paths_are_config_errors(pose_task):
             REFERENCES, {"type": "line", "direction": [0, 0, 2], "length": 0.1, "duration": 1.0},
             "references.position", **context,
         )  # fmt: skip
+    with pytest.raises(ConfigError, match=r"references.position.direction: .*has zero length"):
+        build_plugin(
+            REFERENCES, {"type": "circle", "direction": [0, 0, 0], "radius": 0.05, "period": 1},
+            "references.position", **context,
+        )  # fmt: skip
     with pytest.raises(ConfigError, match="references.position.radius"):
         build_plugin(
             REFERENCES, {"type": "circle", "direction": [1, 0, 0], "radius": -1, "period": 1},

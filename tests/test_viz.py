@@ -266,6 +266,10 @@ def test_cli_viz_rejects_a_directory_without_log_or_config(two_link_run, tmp_pat
     (tmp_path / "log.npz").write_bytes((two_link_run / "log.npz").read_bytes())
     assert main(["viz", str(tmp_path)]) == 2
     assert "no config at" in capsys.readouterr().err
+    (tmp_path / "config.yaml").write_bytes((two_link_run / "config.yaml").read_bytes())
+    (tmp_path / "log.npz").write_text("not a log")
+    assert main(["viz", str(tmp_path)]) == 2
+    assert "is not a readable log: not an .npz archive" in capsys.readouterr().err
 
 
 def test_cli_viz_rejects_hold_with_html(two_link_run, tmp_path, capsys):
@@ -325,3 +329,10 @@ def test_cli_run_rejects_a_viz_speed_without_viz(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "--viz-speed: only applies with --viz" in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "out").exists()
+
+
+def test_cli_viz_html_into_a_directory_is_a_one_line_error(two_link_run, tmp_path, capsys):
+    assert main(["viz", str(two_link_run), "--html", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert f"afsmc-pin: error: '{tmp_path}': Is a directory" in err
+    assert len(err.strip().splitlines()) == 1

@@ -118,13 +118,13 @@ def controller_section(config: ExperimentConfig, label: str | None = None) -> di
 
 
 def check_controller_entries(config: ExperimentConfig) -> None:
-    """Validate every ``controllers.<label>`` entry on its own, the ones not run included.
+    """Validate every ``controllers.<label>`` entry, the ones this run does not use included.
 
     Otherwise a misspelt key in an entry that ``afsmc-pin run`` does not build would pass
     unnoticed until ``afsmc-pin compare`` or ``--set controller.type=<label>`` reaches it.
-    Of the keys under ``controller`` only those the entry's controller has are merged in
-    (as :func:`controller_section` does); the others are checked against the controller
-    that runs (:func:`build_controller`).
+    An entry passes if it is valid on its own or with the keys under ``controller`` that its
+    controller has merged in (as :func:`controller_section` does): those keys are meant for
+    the controller that runs and are checked against it (:func:`build_controller`).
     """
     for label, entry in config.controllers.items():
         key = f"controllers.{label}"
@@ -134,14 +134,10 @@ def check_controller_entries(config: ExperimentConfig) -> None:
         known = set(fields) | {f.alias for f in fields.values() if f.alias is not None}
         section = {k: v for k, v in entry.items() if k != "type"}
         shared = {k: v for k, v in config.controller.items() if k in known}
-        section.update(shared)
         try:
+            validate(cls.Params, {**section, **shared}, key)
+        except ConfigError:
             validate(cls.Params, section, key)
-        except ConfigError as error:
-            leaf = error.key.removeprefix(key + ".")
-            if leaf not in shared:
-                raise
-            raise ConfigError(f"controller.{leaf}", f"{error.message} (in {key})") from None
 
 
 def build_controller(

@@ -27,6 +27,7 @@ from afsmc_pin.experiments.config import (
 )
 from afsmc_pin.experiments.metrics import TORQUE_TV_AFTER
 from afsmc_pin.experiments.sweep import CaseResult, Sweep, SweepTable, run_sweep
+from afsmc_pin.robot.task_space import ORIENTATION_AXES
 from afsmc_pin.simulation.log import load_log
 
 #: The metric that shows chattering.
@@ -180,7 +181,16 @@ def compare_controllers(
     config, base_dir = load_config(path, overrides)
     labels = check_labels(config, default_labels(config) if labels is None else labels)
     for label in labels:
-        build_experiment(config, base_dir, label)
+        try:
+            build_experiment(config, base_dir, label)
+        except ConfigError as error:
+            if not error.key.startswith("controller."):
+                raise
+            raise ConfigError(
+                error.key,
+                f"{error.message}, for '{label}' (keys under 'controller' apply to every "
+                f"compared controller; give it under 'controllers.<label>' instead)",
+            ) from None
     out_dir = Path(out_dir) if out_dir is not None else Path("runs") / f"{config.name}_compare"
     sweep = Sweep(
         path,
@@ -250,7 +260,7 @@ def plot_comparison(comparison: Comparison) -> list[Path]:
     for i, (axis, name) in enumerate(zip(panels, axes_names, strict=True)):
         overlay(axis, "x", i)
         axis.plot(reference["t"], reference["x_d"][:, i], "k--", label=f"{name}_d", linewidth=0.8)
-        axis.set_ylabel(f"{name} [m]")
+        axis.set_ylabel(f"{name} [{'rad' if name in ORIENTATION_AXES else 'm'}]")
     paths.append((figure, "position.png"))
     n = reference["tau"].shape[1]
     figure, panels = time_figure(n, f"Joint torques, t ≥ {TORQUE_TV_AFTER:g} s")

@@ -70,7 +70,12 @@ class SurfacePath(Reference):
         normal = np.asarray(normal, dtype=float) / np.linalg.norm(normal)
         direction = np.asarray(direction, dtype=float)
         in_plane = direction - np.dot(direction, normal) * normal
-        length = max(float(np.linalg.norm(direction)), 1e-300)
+        length = float(np.linalg.norm(direction))
+        if not (np.isfinite(length) and length > 0.0):
+            raise ConfigError(
+                config_key + ".direction",
+                f"{direction.tolist()} has zero length: give a direction along the surface",
+            )
         if not float(np.linalg.norm(in_plane)) > 1e-6 * length:
             raise ConfigError(
                 config_key + ".direction",

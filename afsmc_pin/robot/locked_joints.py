@@ -44,6 +44,8 @@ def lock_joints(xml: str, locked: Mapping[str, float]) -> str:
     root = ElementTree.fromstring(xml)
     joints = {str(joint.get("name")): joint for joint in root.iter("joint")}
     movable = [name for name, joint in joints.items() if joint.get("type") in _MOVABLE]
+    if movable and set(movable) <= set(locked):
+        raise ConfigError(KEY, f"locks every movable joint ({', '.join(movable)}): none left")
     for name, position in locked.items():
         if name not in movable:
             raise ConfigError(

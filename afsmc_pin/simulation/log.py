@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -77,6 +78,8 @@ def load_log(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     path = Path(path)
     if not path.is_file():
         raise RunDirectoryError(f"no log at '{path}'")
+    if not zipfile.is_zipfile(path):  # else np.load tries it as a pickle and says so
+        raise RunDirectoryError(f"'{path}' is not a readable log: not an .npz archive")
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {key: data[key] for key in data.files if key != "meta"}
