@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
 from afsmc_pin.experiments.metrics import (
+    compute_metrics,
     first_contact_time,
     force_overshoot_percent,
     settling_time,
@@ -51,3 +54,15 @@ def test_first_contact_time():
     t = np.arange(5) * 0.1
     assert first_contact_time(t, np.array([0, 0, 1, 1, 0], dtype=bool)) == pytest.approx(0.2)
     assert first_contact_time(t, np.zeros(5, dtype=bool)) is None
+
+
+def test_metrics_of_a_run_shorter_than_the_variation_window_are_strict_json():
+    """A run that diverges at 9 ms has no torque variation after 0.1 s: null, not NaN."""
+    t = np.arange(10) * 1e-3
+    arrays = {"t": t, "F": np.zeros((10, 1)), "F_d": np.zeros((10, 1)), "tau": np.ones((10, 2)),
+              "x": np.zeros((10, 2)), "x_d": np.zeros((10, 2)),
+              "in_contact": np.zeros(10, dtype=bool)}  # fmt: skip
+    metrics = compute_metrics(arrays, ["x", "z"], np.array([1.0, 0.0]), None, 0.1, "diverged")
+    json.dumps(metrics, allow_nan=False)  # raises on NaN
+    assert metrics["torque_total_variation_after_0.1s_Nm_per_s"] == [None, None]
+    assert metrics["force_overshoot_percent"] is None  # F_d(end) = 0: undefined

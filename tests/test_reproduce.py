@@ -10,6 +10,7 @@ import csv
 import math
 import re
 
+import numpy as np
 import pytest
 
 from afsmc_pin.cli import main
@@ -33,9 +34,12 @@ from afsmc_pin.reproduce.claims import (
     REPRODUCED,
     ClaimResult,
     Evidence,
+    exceeds,
+    overshoots_increase,
     settling_times_shorten,
 )
 from afsmc_pin.reproduce.paper_experiments import PAPER_CONFIG_DIR
+from afsmc_pin.reproduce.paper_metrics import paper_metrics
 from afsmc_pin.reproduce.results import metric
 
 VERDICTS = {REPRODUCED, NOT_REPRODUCED, DEPENDS, NOT_EVALUATED}
@@ -114,7 +118,11 @@ def test_verdict_combines_the_readings():
     assert verdict(False, False) == NOT_REPRODUCED
     assert verdict(True, False) == DEPENDS
     assert verdict(None, None) == NOT_EVALUATED
-    assert verdict(True, None) == REPRODUCED
+    # An undecided reading leaves "under every reading" and "under none" open ...
+    assert verdict(True, None) == NOT_EVALUATED
+    assert verdict(False, None) == NOT_EVALUATED
+    # ... but not "under one and not the other".
+    assert verdict(True, False, None) == DEPENDS
 
 
 def test_metric_reads_dotted_indexed_and_dotted_names():
@@ -186,18 +194,23 @@ def test_quick_trend_claims_that_reproduce(quick_report):
     claims = {r["claim"]: r for r in read_csv(quick_report / "claims.csv")}
     assert {r["verdict"] for r in claims.values()} <= VERDICTS
     decided = [r for r in claims.values() if r["verdict"] != NOT_EVALUATED]
-    assert len(decided) >= 12
+    assert len(decided) >= 10
     assert all(re.search(r"\d", r["our numbers"]) for r in decided)
     for key in ("fig04_x2_tracking", "table3_force_vs_KI", "table3_KI_beats_KP",
                 "table3_torques", "fig10_smc2_chattering"):  # fmt: skip
         assert claims[key]["verdict"] == REPRODUCED, claims[key]["our numbers"]
     for key in ("table3_force_vs_KP", "fig09_unstable"):
         assert claims[key]["verdict"] == NOT_REPRODUCED, claims[key]["our numbers"]
-    # The ERRATA readings decide these: each holds under one reading only.
-    for key, holding in (("fig06_overshoot", "Ḟ = k̂ẋ:"), ("fig07_overshoot", "x = FK(q) with L̂:")):
-        assert claims[key]["verdict"] == DEPENDS
-        part = next(p for p in claims[key]["our numbers"].split("; ") if p.startswith(holding))
-        assert part.endswith("(holds)")
+    # The ERRATA readings decide this one: it holds under one reading only.
+    assert claims["fig07_overshoot"]["verdict"] == DEPENDS
+    parts = claims["fig07_overshoot"]["our numbers"].split("; ")
+    assert next(p for p in parts if p.startswith("x = FK(q) with L̂:")).endswith("(holds)")
+    # In 3 s the force of k̂ = 1.5k, 2k with Ḟ = k̂ẋ is still rising: its overshoot is a
+    # lower bound (≥) and that reading is undecided, so the claim is not evaluated.
+    parts = claims["fig06_overshoot"]["our numbers"].split("; ")
+    model = next(p for p in parts if p.startswith("Ḟ = k̂ẋ:"))
+    assert "2→≥" in model and model.endswith("(undecided)")
+    assert claims["fig06_overshoot"]["verdict"] == NOT_EVALUATED
 
 
 def test_bad_workers_is_one_line_and_exit_code_2(tmp_path, capsys):
@@ -214,3 +227,55 @@ def test_settling_times_shorten_with_never_settled_runs_ranked_first():
     assert settling_times_shorten([6.0, 5.3, 5.4]) is False
     assert settling_times_shorten([inf, inf, 2.5]) is None
     assert settling_times_shorten([None, 3.0, 2.0]) is None
+
+
+def test_an_overshoot_still_rising_at_the_end_is_a_lower_bound():
+    # exceeds(a, a is a lower bound, b, b is a lower bound): is the true a above the true b?
+    assert exceeds(8.0, False, 7.0, False) is True
+    assert exceeds(8.0, True, 7.0, False) is True  # a can only be larger
+    assert exceeds(8.0, False, 7.0, True) is None  # b may still pass a
+    assert exceeds(7.0, False, 8.0, False) is False
+    assert exceeds(7.0, False, 8.0, True) is False  # b can only be larger
+    assert exceeds(7.0, True, 8.0, False) is None
+    assert exceeds(None, False, 1.0, False) is None
+    # Fig. 9 of the full run: λ = 0.1 has not peaked by 10 s; 0.5 → 1 → 2 still falls.
+    assert overshoots_increase([(0.0, True), (7.8, False), (7.3, False), (7.2, False)]) is False
+    assert overshoots_increase([(4.5, False), (7.3, False), (9.4, True), (9.8, True)]) is None
+    assert overshoots_increase([(4.5, False), (7.3, False), (9.4, False)]) is True
+
+
+def fig09_reproduction(overshoots):
+    """Fig. 9's cases, λ = 0.1 ... 128, with the given (overshoot, peak at end) per λ."""
+    sweep = load_sweep(paper_experiment("fig09"), FULL, PAPER_CONFIG_DIR)
+    results = []
+    for case in sweep.expand():
+        value, at_end = overshoots.get(case.overrides["controller.lambda"], (7.0, False))
+        metrics = {"force_overshoot_percent": value, "force_peak_at_end": at_end}
+        results.append(CaseResult(case, "completed", "", metrics, None))
+    return Reproduction(FULL, {"fig09": SweepTable(sweep, tuple(results))}, 0.0)
+
+
+def test_fig09_overshoot_claim_leaves_a_cut_peak_undecided():
+    def result(overshoots):
+        (claim,) = [r for r in evaluate_claims(fig09_reproduction(overshoots))
+                    if r.claim.key == "fig09_overshoot"]  # fmt: skip
+        return claim
+
+    rising = {0.1: (1.0, False), 0.5: (3.0, False), 1.0: (5.0, False), 2.0: (6.0, False)}
+    assert result(rising).verdict == REPRODUCED
+    cut = {**rising, 2.0: (4.0, True)}  # λ = 2 still rising at the end, below λ = 1 so far
+    assert result(cut).verdict == NOT_EVALUATED
+    assert "2→≥4 %" in result(cut).numbers
+    falling = {**rising, 0.1: (0.0, True), 1.0: (7.0, False), 2.0: (6.0, False)}
+    assert result(falling).verdict == NOT_REPRODUCED
+
+
+def test_paper_metrics_flag_a_force_still_rising_at_the_end():
+    t = np.linspace(0.0, 3.0, 301)
+    arrays = {"t": t, "x": np.zeros((301, 2)), "x_d": np.zeros((301, 2)),
+              "v": np.zeros((301, 2)), "tau": np.zeros((301, 2)), "F_d": np.full((301, 1), 20.0)}  # fmt: skip
+    meta = {"axes": ["x", "z"]}
+    rising = paper_metrics({**arrays, "F": (20.0 * t / 2.0)[:, None]}, meta)
+    peaked = paper_metrics({**arrays, "F": (20.0 + np.sin(t))[:, None]}, meta)
+    assert rising["force_peak_at_end"] is True
+    assert peaked["force_peak_at_end"] is False

@@ -133,4 +133,11 @@ def test_sweep_command_writes_results_and_reports_bad_input_in_one_line(tmp_path
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "lambdaa" in err
     assert main(["sweep", str(path), "--workers", "0", "--quiet"]) == 2
-    assert "--workers" in capsys.readouterr().err
+    out, err = capsys.readouterr()
+    assert "--workers" in err and err.strip().count("\n") == 0 and out == ""
+
+
+def test_missing_base_file_names_the_sweep_key(tmp_path):
+    path = write_sweep(tmp_path, base="nope.yaml")
+    with pytest.raises(ConfigError, match=r"sweep\.base: file 'nope.yaml' does not exist"):
+        Sweep.from_yaml(path)

@@ -79,7 +79,7 @@ def main(args: argparse.Namespace) -> int:
         f"results in {out_dir}/ (log.npz, metrics.json, config.yaml"
         f"{', plots' if not args.no_plots else ''})"
     )
-    if result.metrics["first_contact_time_s"] is None:
+    if result.status == "completed" and result.metrics["first_contact_time_s"] is None:
         print(
             "warning: the tool never touched the surface (check environment.surface, "
             "initial and references.position)",

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.sweep import STATUS_ERROR, Sweep, run_sweep, status_counts
 
 #: Columns printed per case (the full table is in results.csv).
@@ -47,6 +48,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run the sweep and print one line per case."""
+    if args.workers < 1:
+        raise ConfigError("--workers", f"must be at least 1 (got {args.workers})")
     sweep = Sweep.from_yaml(args.sweep, args.overrides)
     out_dir = args.out if args.out is not None else Path("runs") / "sweeps" / sweep.name
     cases = sweep.expand()

@@ -139,6 +139,11 @@ def first_contact_time(t: np.ndarray, in_contact: np.ndarray) -> float | None:
     return float(t[touching[0]]) if touching.size else None
 
 
+def _finite_or_none(value: float) -> float | None:
+    """A metric value for JSON: None where it is undefined (NaN), e.g. a run shorter than 0.1 s."""
+    return float(value) if np.isfinite(value) else None
+
+
 def compute_metrics(
     arrays: dict[str, np.ndarray],
     axes: list[str],
@@ -168,7 +173,7 @@ def compute_metrics(
     tv = torque_total_variation_rate(t, tau, TORQUE_TV_AFTER)
     return {
         "status": status,
-        "force_overshoot_percent": force_overshoot_percent(F, F_d),
+        "force_overshoot_percent": _finite_or_none(force_overshoot_percent(F, F_d)),
         "force_settling_time_s": settling_time(t, F, F_d),
         "force_steady_mean_abs_error_N": float(np.mean(np.abs(F - F_d)[steady])),
         "force_final_N": float(F[-1]),
@@ -178,7 +183,7 @@ def compute_metrics(
             for i, axis in enumerate(axes)
         },
         "torque_max_abs_Nm": [float(value) for value in np.max(np.abs(tau), axis=0)],
-        "torque_total_variation_after_0.1s_Nm_per_s": [float(value) for value in tv],
+        "torque_total_variation_after_0.1s_Nm_per_s": [_finite_or_none(value) for value in tv],
         "first_contact_time_s": first_contact_time(t, arrays["in_contact"]),
         "contact_loss_time_s": contact_loss_time,
         "wall_time_s": float(wall_time),

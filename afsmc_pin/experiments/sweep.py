@@ -164,6 +164,10 @@ class Sweep:
         overrides.update(parse_override(text) for text in extra_overrides)
         base = Path(spec.base).expanduser()
         base = base if base.is_absolute() else path.resolve().parent / base
+        if not base.is_file():
+            raise ConfigError(
+                "sweep.base", f"file '{spec.base}' does not exist (looked for '{base}')"
+            )
         return cls(
             base,
             grid=spec.grid,

@@ -4,8 +4,11 @@ A :class:`Claim` is one statement of the paper and a test of it, written out in
 ``test`` (the paper's words are qualitative: "slightly", "a few seconds"; the test says what
 we took them to mean). Where an ERRATA interpretation choice was run both ways the claim is
 tested under each reading; the verdict is *reproduced* if it holds under every reading,
-*not reproduced* if under none, *depends on interpretation* otherwise, and *not evaluated*
-when the runs cannot decide (a quick run's horizon is too short for settling times).
+*not reproduced* if under none, *depends on interpretation* if it holds under some and fails
+under others, and *not evaluated* when the runs cannot decide (a quick run's horizon is too
+short for settling times; a reading left undecided leaves "every" and "none" open). A force
+still rising when its run ends has an overshoot that is only a lower bound (shown ``≥``);
+a comparison it leaves open is undecided, not counted either way.
 """
 
 from __future__ import annotations
@@ -127,13 +130,11 @@ class ClaimResult(NamedTuple):
     def verdict(self) -> str:
         """One of ``REPRODUCED``, ``NOT_REPRODUCED``, ``DEPENDS``, ``NOT_EVALUATED``."""
         decided = [item.holds for item in self.evidence if item.holds is not None]
-        if not decided:
+        if any(decided) and not all(decided):
+            return DEPENDS
+        if not decided or len(decided) < len(self.evidence):
             return NOT_EVALUATED
-        if all(decided):
-            return REPRODUCED
-        if not any(decided):
-            return NOT_REPRODUCED
-        return DEPENDS
+        return REPRODUCED if all(decided) else NOT_REPRODUCED
 
     @property
     def numbers(self) -> str:
@@ -170,17 +171,6 @@ def _where(reading: dict[str, Any], **more: Any) -> dict[str, Any]:
     return where
 
 
-def _series(
-    reproduction: Reproduction, key: str, curve: str, name: str, reading: dict[str, Any]
-) -> list[tuple[Any, Any]]:
-    """(curve value, metric) for each case of the reading, in the sweep's order."""
-    return [
-        (result.case.overrides[curve], metric(result, name))
-        for result in reproduction.cases(key, **_where(reading))
-        if curve in result.case.overrides
-    ]
-
-
 def _settling(result: CaseResult, name: str = "force_settling_time_s") -> float | None:
     """A settling time, ∞ for a completed run that never settled, None for a failed run."""
     value = metric(result, name)
@@ -201,6 +191,65 @@ def _finite(values: Sequence[Any]) -> list[float] | None:
     if any(v is None or v == math.inf for v in values):
         return None
     return [float(v) for v in values]
+
+
+#: The chattering metric: torque total variation after 0.1 s, per joint [N·m/s].
+TORQUE_VARIATION = "torque_total_variation_after_0.1s_Nm_per_s"
+#: The metric the overshoot claims compare [% of F_d].
+OVERSHOOT = "force_overshoot_percent"
+
+
+def _overshoot(result: CaseResult) -> tuple[float | None, bool]:
+    """A case's force overshoot [%] and whether it is only a lower bound.
+
+    It is a lower bound when the force peak is the run's last sample: the force was still
+    rising when the run ended (a short horizon, or a slow loop such as λ = 0.1).
+    """
+    value = metric(result, OVERSHOOT)
+    return (None if value is None else float(value)), bool(metric(result, "force_peak_at_end"))
+
+
+def _exact_overshoot(result: CaseResult) -> float | None:
+    """The overshoot [%], None if it is missing or only a lower bound."""
+    value, lower_bound = _overshoot(result)
+    return None if lower_bound else value
+
+
+def exceeds(a: float | None, a_lower: bool, b: float | None, b_lower: bool) -> bool | None:
+    """Whether the true a exceeds the true b, each observed exactly or as a lower bound.
+
+    None when a value is missing or a lower bound leaves the comparison open.
+    """
+    if a is None or b is None:
+        return None
+    if a > b:
+        return None if b_lower else True
+    return None if a_lower else False
+
+
+def _conjunction(items: Iterable[bool | None]) -> bool | None:
+    """False if any item is False, else None if any is undecided, else True."""
+    items = list(items)
+    if False in items:
+        return False
+    return None if None in items else True
+
+
+def overshoots_increase(values: Sequence[tuple[float | None, bool]]) -> bool | None:
+    """Whether (overshoot, lower bound) pairs strictly increase along the sequence."""
+    return _conjunction(exceeds(*b, *a) for a, b in itertools.pairwise(values))
+
+
+def _fmt_bound(value: float | None, lower_bound: bool) -> str:
+    return ("≥" if lower_bound and value is not None else "") + _fmt(value)
+
+
+def _bounded_listing(xs: Iterable[Any], values: Iterable[tuple[float | None, bool]]) -> str:
+    """``x→≥y %`` pairs; ``≥`` marks an overshoot still rising when its run ended."""
+    return ", ".join(
+        f"{_fmt(x)}→{_fmt_bound(*value)}{'' if value[0] is None else ' %'}"
+        for x, value in zip(xs, values, strict=True)
+    )
 
 
 def _fmt(value: Any, digits: int = 3) -> str:
@@ -285,7 +334,7 @@ def _fig04_force(rep: Reproduction, reading: dict, cases: list[CaseResult]):
 def _fig05_joints(rep: Reproduction, reading: dict, cases: list[CaseResult]):
     (result,) = cases
     speed = metric(result, "joint_speed_final_max_rad_s")
-    tv = metric(result, "torque_total_variation_after_0.1s_Nm_per_s") or []
+    tv = [v for v in metric(result, TORQUE_VARIATION) or [] if v is not None]
     peak = metric(result, "torque_max_abs_after_kick_Nm") or []
     holds = None
     if speed is not None and tv:
@@ -299,15 +348,17 @@ def _fig05_joints(rep: Reproduction, reading: dict, cases: list[CaseResult]):
 
 
 # ---------------------------------------------------------------------- Figs. 6-8
-def _trend(curve: str, name: str, settling: bool = False) -> ReadingTest:
-    """The metric (or the settling time) strictly increases along ``curve``."""
+def _trend(curve: str, settling: bool = False) -> ReadingTest:
+    """The force overshoot (or the settling time) strictly increases along ``curve``."""
 
     def test(rep: Reproduction, reading: dict, cases: list[CaseResult]):
         cases = [r for r in cases if curve in r.case.overrides]
         xs = [r.case.overrides[curve] for r in cases]
-        ys = [_settling(r) if settling else metric(r, name) for r in cases]
-        unit = " s" if settling else " %"
-        return _strictly_increasing(ys), _listing(zip(xs, ys, strict=True), unit)
+        if settling:
+            ys = [_settling(r) for r in cases]
+            return _strictly_increasing(ys), _listing(zip(xs, ys, strict=True), " s")
+        overshoots = [_overshoot(r) for r in cases]
+        return overshoots_increase(overshoots), _bounded_listing(xs, overshoots)
 
     return test
 
@@ -337,10 +388,11 @@ def curve_label_of(result: CaseResult, name: str) -> str:
 
 
 def _fig07_overshoot(rep: Reproduction, reading: dict, cases: list[CaseResult]):
-    holds, numbers = _trend(LINK_LENGTH, "force_overshoot_percent")(rep, reading, cases)
+    holds, numbers = _trend(LINK_LENGTH)(rep, reading, cases)
     if holds:
-        ys = [metric(r, "force_overshoot_percent") for r in cases]
-        holds = ys[-1] - ys[0] <= SLIGHT_OVERSHOOT_PP
+        (first, _), (last, last_lower) = _overshoot(cases[0]), _overshoot(cases[-1])
+        slight = last is not None and first is not None and last - first <= SLIGHT_OVERSHOOT_PP
+        holds = None if slight and last_lower else slight
     return holds, numbers
 
 
@@ -390,16 +442,19 @@ def _fig08_more(settling: bool) -> ReadingTest:
             trio = (both, *_separate(rep, reading, k, L))
             if settling:
                 values = [_settling(r) for r in trio]
+                known = _finite(values)
+                holds_all.append(None if known is None else known[0] > max(known[1:]))
+                shown = [_fmt(value) for value in values]
             else:
-                values = [metric(r, "force_overshoot_percent") for r in trio]
-            numbers = _finite(values)
-            holds_all.append(None if numbers is None else numbers[0] > max(numbers[1:]))
+                bounds = [_overshoot(r) for r in trio]
+                holds_all.append(_conjunction(exceeds(*bounds[0], *other) for other in bounds[1:]))
+                shown = [_fmt_bound(*bound) for bound in bounds]
             unit = "s" if settling else "%"
             parts.append(
-                f"({_fmt(k)}k, {_fmt(L)}L) {_fmt(values[0])} {unit} vs k̂ alone "
-                f"{_fmt(values[1])}, L̂ alone {_fmt(values[2])}"
+                f"({_fmt(k)}k, {_fmt(L)}L) {shown[0]} {unit} vs k̂ alone {shown[1]}, "
+                f"L̂ alone {shown[2]}"
             )
-        holds = None if None in holds_all else all(holds_all)
+        holds = _conjunction(holds_all)
         return holds, "; ".join(parts)
 
     return test
@@ -417,7 +472,7 @@ def _k_worse_than_L(rep: Reproduction) -> list[Evidence]:
         wrong_k, wrong_L = _separate(rep, reading, k_max, L_max)
         changes: list[tuple[str, float | None, float | None]] = []
         for name, get in (
-            ("overshoot", lambda r: metric(r, "force_overshoot_percent")),
+            ("overshoot", _exact_overshoot),
             ("settling", _settling),
         ):
             values = _finite([get(r) for r in (nominal_k, wrong_k, nominal_L, wrong_L)])
@@ -438,10 +493,10 @@ def _k_worse_than_L(rep: Reproduction) -> list[Evidence]:
 
 def _force_more_than_position(rep: Reproduction, reading: dict, cases: list[CaseResult]):
     nominal = _separate(rep, reading, 1.0, 1.0)[0]
-    overshoots = _finite([metric(r, "force_overshoot_percent") for r in (nominal, *cases)])
+    overshoots = _finite([_exact_overshoot(r) for r in (nominal, *cases)])
     x2_errors = _finite([_x2_error(r) for r in (nominal, *cases)])
     if overshoots is None or x2_errors is None:
-        return None, "x2 error not available"
+        return None, "overshoot (force still rising at the end) or x2 error not available"
     force_change = max(abs(v - overshoots[0]) for v in overshoots[1:])  # % of F_d
     position_change = max(abs(v - x2_errors[0]) for v in x2_errors[1:]) / X2_STROKE * 100.0
     numbers = (
@@ -460,14 +515,12 @@ def _fig09_trend(settling: bool):
     def evaluate(rep: Reproduction) -> list[Evidence]:
         cases = [rep.case("fig09", **{"controller__lambda": lam}) for lam in FIG9_LAMBDAS]
         if settling:
-            ys = [_settling(r) for r in cases]
-            holds = settling_times_shorten(ys)
-            unit = " s"
-        else:
-            ys = [metric(r, "force_overshoot_percent") for r in cases]
-            holds = _strictly_increasing(ys)
-            unit = " %"
-        return [Evidence("", holds, _listing(zip(FIG9_LAMBDAS, ys, strict=True), unit))]
+            times = [_settling(r) for r in cases]
+            numbers = _listing(zip(FIG9_LAMBDAS, times, strict=True), " s")
+            return [Evidence("", settling_times_shorten(times), numbers)]
+        overshoots = [_overshoot(r) for r in cases]
+        numbers = _bounded_listing(FIG9_LAMBDAS, overshoots)
+        return [Evidence("", overshoots_increase(overshoots), numbers)]
 
     return evaluate
 
@@ -495,8 +548,10 @@ def _fig09_unstable(rep: Reproduction) -> list[Evidence]:
     else:
         numbers = f"first unstable λ = {_fmt(first)} (largest tried {_fmt(largest)})"
         holds = low <= first <= high
-    over = _series(rep, "fig09", LAMBDA, "force_overshoot_percent", {})
-    numbers += "; overshoot " + _listing(over, " %")
+    runs = [r for r in rep.tables["fig09"].results if LAMBDA in r.case.overrides]
+    numbers += "; overshoot " + _bounded_listing(
+        [r.case.overrides[LAMBDA] for r in runs], [_overshoot(r) for r in runs]
+    )
     return [Evidence("", holds, numbers)]
 
 
@@ -601,7 +656,9 @@ def _fig10_chattering(rep: Reproduction) -> list[Evidence]:
     if "smc1" not in cases or "smc2" not in cases:
         return [Evidence("", None, "SMC1 or SMC2 not run")]
     tv = {
-        label: max(metric(cases[label], "torque_total_variation_after_0.1s_Nm_per_s") or [math.nan])
+        label: max(
+            [v for v in metric(cases[label], TORQUE_VARIATION) or [] if v is not None] or [math.nan]
+        )
         for label in ("smc1", "smc2")
     }
     numbers = "max torque variation after 0.1 s: " + _listing(tv.items(), " N·m/s")
@@ -626,11 +683,11 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("fig06_overshoot", "fig06",
           "Increasing k̂ increases the force overshoot (Figs. 6a, 6c)",
           "overshoot strictly increasing over k̂ = 0.5k, k, 1.5k, 2k",
-          per_reading("fig06", _trend(STIFFNESS, "force_overshoot_percent"))),
+          per_reading("fig06", _trend(STIFFNESS))),
     Claim("fig06_settling", "fig06",
           "Increasing k̂ increases the force settling time (Figs. 6a, 6c)",
           "settling time (±2 %) strictly increasing over k̂",
-          per_reading("fig06", _trend(STIFFNESS, "", settling=True)),
+          per_reading("fig06", _trend(STIFFNESS, settling=True)),
           needs_full_horizon=True),
     Claim("fig06_x2", "fig06",
           "k̂ has an insignificant effect on x2 tracking (Fig. 6b)",

@@ -30,7 +30,8 @@ def paper_metrics(arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> dict[s
     ``joint_speed_final_max_rad_s`` max_j |q̇_j| at the end [rad/s];
     ``torque_max_abs_after_kick_Nm`` per joint max |τ| for t > 0.1 s [N·m] (after the
     initial kick); ``force_rise_time_s`` first time F reaches ``RISE_FRACTION``·F_d(end)
-    [s] (None if never).
+    [s] (None if never); ``force_peak_at_end`` whether max F is the last sample, i.e. the
+    force is still rising when the run ends and the overshoot is only a lower bound.
     """
     t, x, x_d = arrays["t"], arrays["x"], arrays["x_d"]
     axes = list(meta["axes"])
@@ -47,6 +48,7 @@ def paper_metrics(arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> dict[s
         "task_position_max_m": {axis: float(np.max(x[:, i])) for i, axis in enumerate(axes)},
         "position_settling_time_s": settling,
         "force_rise_time_s": float(t[risen[0]]) if risen.size else None,
+        "force_peak_at_end": bool(len(F) > 1 and int(np.argmax(F)) == len(F) - 1),
         "joint_speed_final_max_rad_s": float(np.max(np.abs(arrays["v"][-1]))),
         "torque_max_abs_after_kick_Nm": [
             float(value) for value in np.max(np.abs(tau[late]), axis=0, initial=0.0)

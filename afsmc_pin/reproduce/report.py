@@ -121,7 +121,8 @@ def _document(
         if mode.max_duration is None
         else f"quick: plant step {mode.step:g} s, control period {mode.period:g} s, horizons "
         f"cut to {mode.max_duration:g} s; claims about settling need the full run and are "
-        "not evaluated"
+        "not evaluated, and so is a comparison of overshoots where the force is still rising "
+        "when its run ends (marked ≥)"
     )
     blocks: list[Block] = [
         Heading("Reproduction of section 4 of the AFSMC paper", 1),
