@@ -26,6 +26,9 @@ from afsmc_pin.viz.scene import Scene, SceneState
 
 #: Wall-clock interval between redraws of the growing paths [s].
 PATH_REDRAW_INTERVAL = 0.5
+#: Time the meshcat server gets to send the last frame to the browsers before it stops [s].
+SERVER_FLUSH_TIME = 0.5
+
 #: Smallest force the arrow is scaled for [N] (a run whose force reference is zero).
 MIN_ARROW_FORCE = 1.0
 #: Samples of the references taken to frame the scene before the run.
@@ -120,9 +123,14 @@ class LiveView:
         self.frames_sent += 1
 
     def close(self) -> None:
-        """:meth:`finish`, then stop the meshcat server the view draws into."""
+        """:meth:`finish`, then stop the meshcat server the view draws into.
+
+        The server acknowledges a drawing command before its websocket has written it out, so
+        it is given :data:`SERVER_FLUSH_TIME` to deliver the last frame to open browsers.
+        """
         try:
             self.finish()
+            self._sleep(SERVER_FLUSH_TIME)
         finally:
             stop_viewer(self.scene.viewer)
 
