@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 from afsmc_pin.cli import main
+from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.simulation import LOG_FIELDS, load_log
 
 SHORT = ["--set", "simulation.duration=0.2", "--quiet"]
@@ -117,3 +118,18 @@ def test_a_run_that_never_touches_the_surface_warns(tmp_path, capsys):
     assert main(args + [item for o in overrides for item in ("--set", o)]) == 0
     assert "warning: the tool never touched the surface" in capsys.readouterr().err
     assert json.loads((tmp_path / "metrics.json").read_text())["first_contact_time_s"] is None
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["compare"],
+        ["reproduce", "--quick"],
+        ["sweep", str(PROJECT_ROOT / "configs" / "paper" / "fig06_stiffness.yaml")],
+    ],
+)
+def test_zero_workers_is_a_one_line_error(command, tmp_path, capsys):
+    assert main([*command, "--workers", "0", "--out", str(tmp_path)]) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert err.strip().splitlines() == ["afsmc-pin: error: --workers: must be at least 1 (got 0)"]

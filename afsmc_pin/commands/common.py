@@ -9,6 +9,8 @@ from typing import Any
 
 from tqdm import tqdm
 
+from afsmc_pin.exceptions import ConfigError
+
 
 def add_config_arguments(parser: argparse.ArgumentParser) -> None:
     """CONFIG positional (default: the paper's nominal experiment) and ``--set``."""
@@ -29,6 +31,18 @@ def add_override_argument(
     parser.add_argument(
         "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help=help
     )
+
+
+def add_workers_argument(parser: argparse.ArgumentParser) -> None:
+    """``--workers N``: worker processes of a sweep (default 1: this process)."""
+    parser.add_argument("--workers", type=int, default=1, help="worker processes (default: 1)")
+
+
+def checked_workers(workers: int) -> int:
+    """``workers`` if it is at least 1, else a :class:`ConfigError` naming ``--workers``."""
+    if workers < 1:
+        raise ConfigError("--workers", f"must be at least 1 (got {workers})")
+    return workers
 
 
 def progress_bar(

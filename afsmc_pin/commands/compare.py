@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.commands.common import add_config_arguments
+from afsmc_pin.commands.common import add_config_arguments, add_workers_argument, checked_workers
 from afsmc_pin.experiments.compare import compare_controllers
 from afsmc_pin.experiments.sweep import STATUS_ERROR
 
@@ -35,7 +35,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     parser.add_argument(
         "--out", type=Path, default=None, help="output directory (default: runs/NAME_compare)"
     )
-    parser.add_argument("--workers", type=int, default=1, help="worker processes (default: 1)")
+    add_workers_argument(parser)
     parser.add_argument("--no-plots", action="store_true", help="skip the overlay plots")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     return parser
@@ -51,7 +51,7 @@ def main(args: argparse.Namespace) -> int:
         args.overrides,
         labels,
         args.out,
-        workers=args.workers,
+        workers=checked_workers(args.workers),
         progress=not args.quiet,
         plots=not args.no_plots,
     )

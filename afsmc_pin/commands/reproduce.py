@@ -7,7 +7,7 @@ import shlex
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.commands.common import add_workers_argument, checked_workers
 from afsmc_pin.reproduce import FULL, QUICK, run_reproduction, write_report
 from afsmc_pin.reproduce.claims import NOT_REPRODUCED
 from afsmc_pin.reproduce.table3 import TABLE3_COLUMNS
@@ -31,15 +31,14 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         action="store_true",
         help="1 ms plant step and control period, horizons cut to 3 s (about a minute)",
     )
-    parser.add_argument("--workers", type=int, default=1, help="worker processes (default: 1)")
+    add_workers_argument(parser)
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     return parser
 
 
 def main(args: argparse.Namespace) -> int:
     """Run, write the report, print the headline numbers."""
-    if args.workers < 1:
-        raise ConfigError("--workers", f"must be at least 1 (got {args.workers})")
+    checked_workers(args.workers)
     mode = QUICK if args.quick else FULL
     out_dir = args.out if args.out is not None else Path("runs") / "reproduce"
     reproduction = run_reproduction(out_dir, mode, args.workers, progress=not args.quiet)

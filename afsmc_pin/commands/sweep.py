@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.commands.common import add_override_argument, add_workers_argument, checked_workers
 from afsmc_pin.experiments.sweep import STATUS_ERROR, Sweep, run_sweep, status_counts
 
 #: Columns printed per case (the full table is in results.csv).
@@ -30,17 +30,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "was built and run, 1 if some could not be built, 2 for bad input.",
     )
     parser.add_argument("sweep", type=Path, help="sweep YAML file")
-    parser.add_argument("--workers", type=int, default=1, help="worker processes (default: 1)")
+    add_workers_argument(parser)
     parser.add_argument(
         "--out", type=Path, default=None, help="output directory (default: runs/sweeps/NAME)"
     )
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a config value in every case, e.g. --set simulation.duration=2",
+    add_override_argument(
+        parser, help="override a config value in every case, e.g. --set simulation.duration=2"
     )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     return parser
@@ -48,8 +43,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run the sweep and print one line per case."""
-    if args.workers < 1:
-        raise ConfigError("--workers", f"must be at least 1 (got {args.workers})")
+    checked_workers(args.workers)
     sweep = Sweep.from_yaml(args.sweep, args.overrides)
     out_dir = args.out if args.out is not None else Path("runs") / "sweeps" / sweep.name
     cases = sweep.expand()
