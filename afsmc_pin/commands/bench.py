@@ -9,6 +9,7 @@ from afsmc_pin.commands.common import add_override_argument
 from afsmc_pin.experiments.benchmark import benchmark_experiment
 from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import load_config
+from afsmc_pin.experiments.markdown import markdown_table
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -34,11 +35,10 @@ def main(args: argparse.Namespace) -> int:
         rows.append(benchmark_experiment(build_experiment(config, base_dir), args.duration))
     columns = ("experiment", "n", "wall s / sim s", "controller step [µs]", "plant step [µs]",
                "RobotState [µs]")  # fmt: skip
-    print("| " + " | ".join(columns) + " |")
-    print("| --- | --- | --- | --- | --- | --- |")
-    for row in rows:
-        print(
-            f"| {row.name} | {row.n_joints} | {row.wall_time_per_simulated_second:.3f} | "
-            f"{row.controller_step_us:.1f} | {row.plant_step_us:.1f} | {row.robot_state_us:.1f} |"
-        )
+    cells = [
+        [row.name, row.n_joints, f"{row.wall_time_per_simulated_second:.3f}",
+         f"{row.controller_step_us:.1f}", f"{row.plant_step_us:.1f}", f"{row.robot_state_us:.1f}"]
+        for row in rows
+    ]  # fmt: skip
+    print("\n".join(markdown_table(columns, cells)))
     return 0

@@ -6,6 +6,7 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
+from afsmc_pin.controllers.gains import gain_vector
 from afsmc_pin.controllers.sliding_mode import (
     SlidingModeController,
     SlidingModeParams,
@@ -13,7 +14,6 @@ from afsmc_pin.controllers.sliding_mode import (
 )
 from afsmc_pin.controllers.tsk_fuzzy import MEMBERSHIP_PRESETS, MembershipFunction, TSKFuzzy
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.validation import as_vector
 
 
 class AFSMCParams(SlidingModeParams):
@@ -142,7 +142,7 @@ def _initial_gain(value: float | tuple[float, ...], n: int, key: str) -> np.ndar
     A light wrist joint needs a far smaller gain than a heavy shoulder: K_P Δt / M_jj must
     stay well below 2 for the discrete loop to be stable.
     """
-    gain = as_vector(value, n, key, key.rpartition(".")[2])
+    gain = gain_vector(value, n, key)
     if np.any(gain < 0):
         raise ConfigError(key, f"gains must be >= 0, got {gain.tolist()}")
     return gain

@@ -25,6 +25,7 @@ from afsmc_pin.experiments.config import (
     load_config,
     parse_override,
 )
+from afsmc_pin.experiments.markdown import markdown_table
 from afsmc_pin.experiments.metrics import TORQUE_TV_AFTER
 from afsmc_pin.experiments.sweep import CaseResult, Sweep, SweepTable, run_sweep
 from afsmc_pin.robot.task_space import ORIENTATION_AXES
@@ -130,17 +131,15 @@ class Comparison:
 
     def markdown(self) -> str:
         """The summary table (:data:`SUMMARY_COLUMNS`) in markdown, one row per controller."""
-        lines = [
-            "| controller | " + " | ".join(column.header for column in SUMMARY_COLUMNS) + " |",
-            "| --- " * (len(SUMMARY_COLUMNS) + 1) + "|",
-        ]
+        rows = []
         for label, result in self.results.items():
             if not result.metrics:
                 cells = [result.status] + ["—"] * (len(SUMMARY_COLUMNS) - 1)
             else:
                 cells = [_format_cell(column.value(result.metrics)) for column in SUMMARY_COLUMNS]
-            lines.append(f"| {label} | " + " | ".join(cells) + " |")
-        return "\n".join(lines)
+            rows.append([label, *cells])
+        header = ["controller", *(column.header for column in SUMMARY_COLUMNS)]
+        return "\n".join(markdown_table(header, rows))
 
 
 def _format_cell(value: Any) -> str:

@@ -13,6 +13,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NamedTuple
 
+from afsmc_pin.experiments.markdown import markdown_table
+
 
 class Heading(NamedTuple):
     """A section title (level 1 is the document's title)."""
@@ -59,10 +61,7 @@ def to_markdown(blocks: Sequence[Block], base_dir: Path) -> str:
         elif isinstance(block, Paragraph):
             lines += [block.text, ""]
         elif isinstance(block, Table):
-            lines.append("| " + " | ".join(_md_cell(c) for c in block.header) + " |")
-            lines.append("|" + "---|" * len(block.header))
-            lines += ["| " + " | ".join(_md_cell(c) for c in row) + " |" for row in block.rows]
-            lines.append("")
+            lines += [*markdown_table(block.header, block.rows), ""]
         elif isinstance(block, Image):
             relative = Path(block.path).resolve().relative_to(Path(base_dir).resolve())
             lines += [f"![{block.caption}]({relative.as_posix()})", "", f"*{block.caption}*", ""]
@@ -110,10 +109,6 @@ _STYLE = (
     "th{background:#f2f2f2}img{max-width:100%}figcaption{font-style:italic;color:#444}"
     "pre{background:#f6f6f6;padding:0.7em;overflow-x:auto}code{background:#f2f2f2}"
 )
-
-
-def _md_cell(text: str) -> str:
-    return str(text).replace("|", "\\|").replace("\n", " ")
 
 
 def _inline_code(text: str) -> str:
