@@ -72,3 +72,21 @@ class SimulationDiverged(AfsmcError):
 
 class RunDirectoryError(AfsmcError):
     """A run directory lacks the files or fields a command needs."""
+
+
+class AmbiguousFrame(AfsmcError):
+    """Several frames of the model share a name and nothing chooses one."""
+
+    def __init__(self, frame: str, kinds: Sequence[str], wanted: str | None = None) -> None:
+        self.frame = frame
+        self.kinds = list(kinds)
+        self.wanted = wanted
+        found = ", ".join(self.kinds)
+        if wanted is None:
+            message = (
+                f"frame '{frame}' names {len(self.kinds)} frames ({found}): choose one with "
+                f"robot.frame: {{name: {frame}, type: <one of {found}>}}"
+            )
+        else:
+            message = f"frame '{frame}' of type '{wanted}' is not unique or absent (types: {found})"
+        super().__init__(message)

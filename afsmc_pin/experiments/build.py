@@ -19,7 +19,7 @@ from afsmc_pin.controllers.controller import (
     ControllerParams,
 )
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
-from afsmc_pin.exceptions import ConfigError, DimensionError, FrameNotFound
+from afsmc_pin.exceptions import AmbiguousFrame, ConfigError, DimensionError, FrameNotFound
 from afsmc_pin.experiments.config import ExperimentConfig, RobotConfig, resolve_path
 from afsmc_pin.references.reference import REFERENCES, Reference
 from afsmc_pin.references.reference_set import ReferenceSet
@@ -272,15 +272,18 @@ def build_experiment(
     # Orientation task coordinates are measured from the frame's orientation at initial.q.
     q_seed = as_vector(config.initial.q, robot.nq, "initial.q", "q")
     try:
-        task = TaskSpace.at_configuration(robot, config.robot.frame, config.robot.task_axes, q_seed)
-    except FrameNotFound as error:
+        task = TaskSpace.at_configuration(
+            robot, config.robot.frame_name, config.robot.task_axes, q_seed, config.robot.frame_type
+        )
+    except (FrameNotFound, AmbiguousFrame) as error:
         raise ConfigError("robot.frame", str(error)) from None
     surface: Surface = build_plugin(SURFACES, config.environment.surface, "environment.surface")
     contact_model = build_contact_model(config.environment.contact, "environment.contact", surface)
     model_estimate = build_estimated_robot(config, robot, base_dir)
     task_estimate = TaskSpace.at_configuration(
-        model_estimate, config.robot.frame, config.robot.task_axes, q_seed
-    )
+        model_estimate, config.robot.frame_name, config.robot.task_axes, q_seed,
+        config.robot.frame_type,
+    )  # fmt: skip
     surface_section = config.estimates.surface or config.environment.surface
     surface_estimate: Surface = build_plugin(SURFACES, surface_section, "estimates.surface")
     environment = EnvironmentEstimate(surface_estimate, _estimated_stiffness(config, contact_model))

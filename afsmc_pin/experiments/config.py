@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import pydantic
 import yaml
@@ -21,20 +21,39 @@ DEFAULT_CONFIG = PROJECT_ROOT / "configs" / "paper" / "nominal.yaml"
 PluginSection = dict[str, Any]
 
 
+class FrameSelection(StrictModel):
+    """A task frame chosen by name and type, where several frames share the name."""
+
+    name: str
+    type: Literal["body", "joint", "fixed_joint", "op_frame", "sensor"]
+
+
 class RobotConfig(StrictModel):
     """The true robot: exactly one of ``urdf`` (a path) or ``example_robot_data`` (a name).
 
     ``locked_joints`` become fixed joints (e.g. a gripper's fingers): a list of names locked
-    at 0, or a mapping name → position [rad or m].
+    at 0, or a mapping name → position [rad or m]. ``frame`` is a frame name, or
+    ``{name, type}`` where a link and a joint share the name (a bare name means the link's
+    body frame then).
     """
 
     urdf: str | None = None
     example_robot_data: str | None = None
     package_dirs: list[str] = []
     locked_joints: list[str] | dict[str, float] = []
-    frame: str
+    frame: str | FrameSelection
     task_axes: list[str]
     gravity: tuple[float, float, float] | None = None
+
+    @property
+    def frame_name(self) -> str:
+        """Name of the task frame."""
+        return self.frame if isinstance(self.frame, str) else self.frame.name
+
+    @property
+    def frame_type(self) -> str | None:
+        """Type of the task frame, if the config chose one."""
+        return None if isinstance(self.frame, str) else self.frame.type
 
     @pydantic.model_validator(mode="after")
     def _one_source(self) -> RobotConfig:

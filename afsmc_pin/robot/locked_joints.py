@@ -42,7 +42,9 @@ def lock_joints(xml: str, locked: Mapping[str, float]) -> str:
         If a joint is not a movable joint of the URDF or the position is outside its limits.
     """
     root = ElementTree.fromstring(xml)
-    joints = {str(joint.get("name")): joint for joint in root.iter("joint")}
+    # Only the robot's own <joint> elements: a <transmission> names its joint in a child
+    # element also called <joint>, which is not a joint of the kinematic tree.
+    joints = {str(joint.get("name")): joint for joint in root.findall("joint")}
     movable = [name for name, joint in joints.items() if joint.get("type") in _MOVABLE]
     if movable and set(movable) <= set(locked):
         raise ConfigError(KEY, f"locks every movable joint ({', '.join(movable)}): none left")

@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from afsmc_pin.exceptions import FrameNotFound, RobotLoadError
+from afsmc_pin.exceptions import AmbiguousFrame, FrameNotFound, RobotLoadError
+from afsmc_pin.robot.joint_coordinates import JointCoordinates
 
 
 @dataclass(frozen=True)
@@ -30,6 +31,10 @@ class RobotSource:
 class RobotModel:
     """A fixed-base arm: Pinocchio model and data, its frames and limits.
 
+    Joint positions ``q`` are joint angles [rad] (or positions [m]), one per joint, everywhere
+    above this module (configs, controllers, logs); :meth:`configuration` turns them into
+    Pinocchio's configuration vector, where a continuous joint is (cos θ, sin θ).
+
     Parameters
     ----------
     model : Pinocchio model of the arm.
@@ -45,12 +50,8 @@ class RobotModel:
         source: RobotSource,
         gravity: np.ndarray | None = None,
     ) -> None:
-        if model.nq != model.nv:
-            raise RobotLoadError(
-                f"robot '{model.name}' has nq = {model.nq} != nv = {model.nv}: only arms with "
-                "revolute or prismatic joints are supported (no free-flyer or spherical joints)"
-            )
         self.model = model
+        self.joint_coordinates = JointCoordinates.of_model(model)
         if gravity is not None:
             self.model.gravity.linear = np.asarray(gravity, dtype=float)
         self.data = model.createData()
@@ -135,8 +136,19 @@ class RobotModel:
 
     @property
     def nq(self) -> int:
-        """Number of joints n."""
-        return int(self.model.nq)
+        """Number of joints n: joint angles and velocities (Pinocchio's nv)."""
+        return int(self.model.nv)
+
+    def configuration(self, q: np.ndarray) -> np.ndarray:
+        """Pinocchio's configuration vector of joint angles ``q`` [rad], shape (model.nq,).
+
+        ``q`` itself (no copy) when every joint has one coordinate.
+        """
+        return self.joint_coordinates.configuration(q)
+
+    def angles(self, configuration: np.ndarray) -> np.ndarray:
+        """Joint angles [rad], shape (n,), of a Pinocchio configuration vector."""
+        return self.joint_coordinates.angles(configuration)
 
     @property
     def frame_names(self) -> list[str]:
@@ -155,21 +167,52 @@ class RobotModel:
 
     @property
     def lower_position_limit(self) -> np.ndarray:
-        """Lower joint position limits [rad or m]."""
-        return np.array(self.model.lowerPositionLimit, dtype=float)
+        """Lower joint position limits [rad or m], shape (n,); −∞ for a continuous joint."""
+        return self.joint_coordinates.limits(self.model.lowerPositionLimit, -np.inf)
 
     @property
     def upper_position_limit(self) -> np.ndarray:
-        """Upper joint position limits [rad or m]."""
-        return np.array(self.model.upperPositionLimit, dtype=float)
+        """Upper joint position limits [rad or m], shape (n,); +∞ for a continuous joint."""
+        return self.joint_coordinates.limits(self.model.upperPositionLimit, np.inf)
 
-    def frame_id(self, name: str) -> int:
-        """Index of frame ``name``; raises :class:`FrameNotFound` listing the frames."""
-        if not self.model.existFrame(name):
+    def frame_id(self, name: str, frame_type: str | None = None) -> int:
+        """Index of frame ``name`` (of ``frame_type``, e.g. ``body`` or ``joint``, if given).
+
+        A name that several frames share (a link and a fixed joint, say) means the body
+        frame if one of them is a body frame, else ``frame_type`` must choose.
+
+        Raises
+        ------
+        FrameNotFound
+            If no frame has the name (the message lists the frames).
+        AmbiguousFrame
+            If several frames have it and the choice is not clear (lists the candidates).
+        """
+        candidates = [
+            (index, frame_kind(frame))
+            for index, frame in enumerate(self.model.frames)
+            if frame.name == name
+        ]
+        if not candidates:
             raise FrameNotFound(name, self.frame_names)
-        return int(self.model.getFrameId(name))
+        if frame_type is not None:
+            chosen = [index for index, kind in candidates if kind == frame_type]
+            if len(chosen) != 1:
+                raise AmbiguousFrame(name, [kind for _, kind in candidates], frame_type)
+            return chosen[0]
+        if len(candidates) == 1:
+            return candidates[0][0]
+        bodies = [index for index, kind in candidates if kind == "body"]
+        if len(bodies) == 1:
+            return bodies[0]
+        raise AmbiguousFrame(name, [kind for _, kind in candidates])
 
     def frame_position(self, q: np.ndarray, frame_id: int) -> np.ndarray:
-        """World position of a frame at configuration ``q`` [m]."""
-        pin.framesForwardKinematics(self.model, self.data, q)
+        """World position of a frame at joint angles ``q`` [m]."""
+        pin.framesForwardKinematics(self.model, self.data, self.configuration(q))
         return np.array(self.data.oMf[frame_id].translation)
+
+
+def frame_kind(frame: pin.Frame) -> str:
+    """A frame's type as a lower-case word: ``body``, ``joint``, ``fixed_joint``, ``op_frame``..."""
+    return str(frame.type).rpartition(".")[2].lower()

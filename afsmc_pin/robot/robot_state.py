@@ -23,7 +23,7 @@ class RobotState:
     ----------
     robot : the robot model (its Pinocchio data is used as scratch space).
     task : task frame and axes.
-    q : joint positions [rad or m], shape (n,).
+    q : joint angles [rad] or positions [m], shape (n,).
     v : joint velocities [rad/s or m/s], shape (n,).
     """
 
@@ -35,7 +35,9 @@ class RobotState:
         self.q.flags.writeable = False
         self.v.flags.writeable = False
         model, data = robot.model, robot.data
-        pin.forwardKinematics(model, data, self.q, self.v, np.zeros(model.nv))
+        #: Pinocchio's configuration vector of q (continuous joints as cos/sin)
+        self.configuration = robot.configuration(self.q)
+        pin.forwardKinematics(model, data, self.configuration, self.v, np.zeros(model.nv))
         pin.computeJointJacobians(model, data)
         placement = pin.updateFramePlacement(model, data, task.frame_id)
         #: world position of the task frame [m]
@@ -84,7 +86,7 @@ class RobotState:
     def jacobian_rate_world_aligned(self) -> np.ndarray:
         """Time derivative J̇ of :attr:`jacobian_world_aligned` at (q, q̇) [1/s], shape (6, n)."""
         model, data = self.robot.model, self.robot.data
-        pin.computeJointJacobiansTimeVariation(model, data, self.q, self.v)
+        pin.computeJointJacobiansTimeVariation(model, data, self.configuration, self.v)
         return np.array(pin.getFrameJacobianTimeVariation(model, data, self.task.frame_id, _LWA))
 
     @cached_property
@@ -96,17 +98,21 @@ class RobotState:
     @cached_property
     def M(self) -> np.ndarray:
         """Joint-space inertia matrix M(q) [kg·m^2], shape (n, n), symmetric."""
-        M = np.array(pin.crba(self.robot.model, self.robot.data, self.q))
+        M = np.array(pin.crba(self.robot.model, self.robot.data, self.configuration))
         return np.triu(M) + np.triu(M, 1).T
 
     @cached_property
     def C(self) -> np.ndarray:
         """Coriolis matrix C(q, q̇) with Ṁ − 2C skew-symmetric [kg·m^2/s], shape (n, n)."""
         return np.array(
-            pin.computeCoriolisMatrix(self.robot.model, self.robot.data, self.q, self.v)
+            pin.computeCoriolisMatrix(
+                self.robot.model, self.robot.data, self.configuration, self.v
+            )
         )
 
     @cached_property
     def G(self) -> np.ndarray:
         """Generalized gravity G(q) [N·m], shape (n,)."""
-        return np.array(pin.computeGeneralizedGravity(self.robot.model, self.robot.data, self.q))
+        return np.array(pin.computeGeneralizedGravity(
+                self.robot.model, self.robot.data, self.configuration
+            ))

@@ -75,6 +75,8 @@ class TaskSpace:
     axes : selected coordinates among ``x, y, z, rx, ry, rz`` (see the module docstring).
     orientation_origin : R_o, the rotation the orientation coordinates are measured from,
         shape (3, 3); identity if None.
+    frame_type : the frame's type (``body``, ``joint``...) where several frames share its
+        name (see :meth:`RobotModel.frame_id`).
     """
 
     def __init__(
@@ -83,6 +85,7 @@ class TaskSpace:
         frame: str,
         axes: Sequence[str],
         orientation_origin: np.ndarray | None = None,
+        frame_type: str | None = None,
     ) -> None:
         axes = list(axes)
         if not axes:
@@ -101,7 +104,8 @@ class TaskSpace:
                 f"{len(axes)} task axes exceed the robot's {robot.nq} joints",
             )
         self.frame = frame
-        self.frame_id = robot.frame_id(frame)
+        self.frame_type = frame_type
+        self.frame_id = robot.frame_id(frame, frame_type)
         self.axes = tuple(axes)
         self.rows = np.array([AXIS_ROWS[axis] for axis in axes], dtype=int)
         self.has_orientation = any(axis in ORIENTATION_AXES for axis in axes)
@@ -115,12 +119,19 @@ class TaskSpace:
 
     @classmethod
     def at_configuration(
-        cls, robot: RobotModel, frame: str, axes: Sequence[str], q: np.ndarray
+        cls,
+        robot: RobotModel,
+        frame: str,
+        axes: Sequence[str],
+        q: np.ndarray,
+        frame_type: str | None = None,
     ) -> TaskSpace:
         """Task space whose orientation origin is the frame's orientation at ``q`` [rad]."""
-        frame_id = robot.frame_id(frame)
-        pin.framesForwardKinematics(robot.model, robot.data, np.asarray(q, dtype=float))
-        return cls(robot, frame, axes, np.array(robot.data.oMf[frame_id].rotation))
+        frame_id = robot.frame_id(frame, frame_type)
+        configuration = robot.configuration(np.asarray(q, dtype=float))
+        pin.framesForwardKinematics(robot.model, robot.data, configuration)
+        rotation = np.array(robot.data.oMf[frame_id].rotation)
+        return cls(robot, frame, axes, rotation, frame_type)
 
     @property
     def m(self) -> int:

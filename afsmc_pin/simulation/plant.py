@@ -56,7 +56,7 @@ class Plant:
     def contact_state(self, q: np.ndarray, v: np.ndarray) -> ContactState:
         """Contact-frame kinematics and F̄ at (q, v)."""
         model, data = self.robot.model, self._data
-        pin.forwardKinematics(model, data, q, v)
+        pin.forwardKinematics(model, data, self.robot.configuration(q), v)
         pin.computeJointJacobians(model, data)
         placement = pin.updateFramePlacement(model, data, self.frame_id)
         jacobian = pin.getFrameJacobian(model, data, self.frame_id, _LWA)[:3]
@@ -79,5 +79,5 @@ class Plant:
         if contact is None:
             contact = self.contact_state(q, v)
         tau_total = tau - contact.jacobian_linear.T @ contact.contact.force_on_environment
-        a = pin.aba(self.robot.model, self._data, q, v, tau_total)
+        a = pin.aba(self.robot.model, self._data, self.robot.configuration(q), v, tau_total)
         return np.array(a), contact

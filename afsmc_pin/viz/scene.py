@@ -112,7 +112,7 @@ def frame_points(robot: RobotModel, configurations: np.ndarray) -> np.ndarray:
     model, data = robot.model, robot.model.createData()
     points: list[np.ndarray] = []
     for q in np.atleast_2d(configurations):
-        pin.framesForwardKinematics(model, data, q)
+        pin.framesForwardKinematics(model, data, robot.configuration(q))
         points.extend(np.array(placement.translation) for placement in data.oMf)
     return np.array(points)
 
@@ -229,7 +229,7 @@ class Scene:
         """Place the robot, the force arrow and the target marker for one frame."""
         model, data = self.robot.model, self._robot_view.data
         visual_data = self._robot_view.visual_data
-        pin.forwardKinematics(model, data, np.asarray(state.q, dtype=float))
+        pin.forwardKinematics(model, data, self.robot.configuration(np.asarray(state.q, dtype=float)))
         pin.updateGeometryPlacements(model, data, self.visual_model, visual_data)
         for index, geometry in enumerate(self.visual_model.geometryObjects):
             sink.place(
