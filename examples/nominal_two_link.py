@@ -50,7 +50,7 @@ def main(duration: float, out: Path) -> None:
     context = ControllerContext(
         model, model_task, EnvironmentEstimate(wall, 1e4), references, period, SensingOptions()
     )
-    controller = AFSMC(context, AFSMCParams(period=period))  # Table 2 defaults
+    controller = AFSMC(context, AFSMCParams.paper_table2(period=period))
 
     simulator = Simulator(
         Plant(robot, task.frame_id, environment),

@@ -32,7 +32,7 @@ def make_afsmc(robot, task, period=1e-3, **params):
     context = ControllerContext(
         robot, task, EnvironmentEstimate(WALL, 1e4), references, period, SensingOptions()
     )
-    return AFSMC(context, AFSMCParams(period=period, **params))
+    return AFSMC(context, AFSMCParams.paper_table2(period=period, **params))
 
 
 def test_torque_is_eq42_with_table2_initial_values(two_link, two_link_task):
@@ -101,7 +101,7 @@ def test_reset_restores_table2(two_link, two_link_task):
 
 
 def test_theta0_must_match_the_rule_count(two_link, two_link_task):
-    with pytest.raises(ConfigError, match="controller.theta0: has 3 entries but there are 6"):
+    with pytest.raises(ConfigError, match=r"controller.theta0: has shape \[2, 3\]: give 6 values"):
         make_afsmc(two_link, two_link_task, theta0=(1.0, 2.0, 3.0))
 
 

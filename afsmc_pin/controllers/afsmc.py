@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pydantic
 
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.gains import gain_vector
+from afsmc_pin.controllers.gains import Gain, gain_vector
+from afsmc_pin.controllers.model_gains import INTEGRAL_FRACTION, sliding_mode_rates, start_model
 from afsmc_pin.controllers.sliding_mode import (
     SlidingModeController,
     SlidingModeParams,
@@ -16,27 +19,51 @@ from afsmc_pin.controllers.tsk_fuzzy import MEMBERSHIP_PRESETS, MembershipFuncti
 from afsmc_pin.exceptions import ConfigError
 
 
+#: Table 2 of the paper: AFSMC's design on its 2-link arm (``configs/paper/nominal.yaml``).
+PAPER_TABLE2: dict[str, Any] = {
+    "lambda": 1.0,
+    "gamma": (1.0, 1.0, 1.0),
+    "K_P0": 1000.0,
+    "K_I0": 10000.0,
+    "e_hat0": 0.5,
+    "theta0": (-7.5, -5.0, -2.5, 0.0, 2.5, 5.0),
+}
+
+
 class AFSMCParams(SlidingModeParams):
-    """AFSMC design parameters; defaults are the paper's Table 2.
+    """AFSMC design parameters; the paper's Table 2 is ``configs/paper/nominal.yaml``.
 
     ``gamma`` = (γ_j1, γ_j2, γ_j3) of eq. (44), the same for every joint. ``membership`` is a
     preset name (``paper_steep``: eq. 56 read as MATLAB's sigmf with slope 50, the default;
     ``paper_as_printed``) or a list of membership functions. ``theta0`` has one entry per
-    membership function. ``sign`` = +1 is the stable law τ = −(θ̂ᵀW + K_P s + K_I ∫s);
-    −1 flips the overall sign (ERRATA: it diverges; kept to demonstrate the guard).
+    membership function (shared by every joint) or one such list per joint. ``sign`` = +1 is
+    the stable law τ = −(θ̂ᵀW + K_P s + K_I ∫s); −1 flips the overall sign (ERRATA: it
+    diverges; kept to demonstrate the guard).
+
+    Left out (None), the initial gains come from the estimated model at q0 (see
+    :mod:`~afsmc_pin.controllers.model_gains`): K_P0_j = κ m_j, the inner rate κ times the
+    inertia joint j feels, inside the sampled-loop bound; K_I0 = K_P0 κ/10 (the PI pair of
+    M ṡ = −K_P s − K_I∫s then has damping ratio ≈ 1.6); θ0_j = −τ_0j on every rule, with
+    τ_0 = Ĝ(q0) + J_linᵀ d̂ F_d(0), so that θ̂ᵀW = −τ_0 whatever s (ΣW = 1): the fuzzy system
+    starts as the torque that holds the arm and the first set-point, and adapts from there.
     """
 
     gamma: tuple[float, float, float] = (1.0, 1.0, 1.0)
-    K_P0: float | tuple[float, ...] = pydantic.Field(
-        1000.0, description="initial K_P [N·m·s/rad], one value or one per joint"
+    K_P0: Gain | None = pydantic.Field(
+        None, description="initial K_P [N·m·s/rad], one value or one per joint"
     )
-    K_I0: float | tuple[float, ...] = pydantic.Field(
-        10000.0, description="initial K_I [N·m/rad], one value or one per joint"
+    K_I0: Gain | None = pydantic.Field(
+        None, description="initial K_I [N·m/rad], one value or one per joint"
     )
     e_hat0: float = pydantic.Field(0.5, description="initial ê [N·m]")
-    theta0: tuple[float, ...] = (-7.5, -5.0, -2.5, 0.0, 2.5, 5.0)
+    theta0: tuple[float, ...] | tuple[tuple[float, ...], ...] | None = None
     membership: str | tuple[MembershipFunction, ...] = "paper_steep"
     sign: int = pydantic.Field(1, description="+1 (stable) or -1 (diverges)")
+
+    @classmethod
+    def paper_table2(cls, **overrides: Any) -> AFSMCParams:
+        """The paper's Table 2 design (λ = 1, K_P0 = 1000, K_I0 = 10⁴, θ0 = ±7.5 N·m...)."""
+        return cls.model_validate({**PAPER_TABLE2, **overrides})
 
     @pydantic.field_validator("gamma")
     @classmethod
@@ -71,33 +98,42 @@ class AFSMC(SlidingModeController):
 
     Params = AFSMCParams
 
+    params: AFSMCParams
+
     def __init__(self, context: ControllerContext, params: AFSMCParams) -> None:
         super().__init__(context, params)
-        self.params: AFSMCParams = params
-        if isinstance(params.membership, str):
-            if params.membership not in MEMBERSHIP_PRESETS:
-                raise ConfigError(
-                    "controller.membership",
-                    f"unknown preset '{params.membership}' "
-                    f"(known: {', '.join(MEMBERSHIP_PRESETS)} or a list of functions)",
-                )
-            functions: tuple[MembershipFunction, ...] = MEMBERSHIP_PRESETS[params.membership]
-        else:
-            functions = params.membership
-        self.fuzzy = TSKFuzzy(functions)
-        if len(params.theta0) != self.fuzzy.n_rules:
-            raise ConfigError(
-                "controller.theta0",
-                f"has {len(params.theta0)} entries but there are {self.fuzzy.n_rules} "
-                "membership functions",
-            )
+        params = self.params
+        self.fuzzy = TSKFuzzy(_membership_functions(params.membership))
+        self._theta0 = _initial_theta(params.theta0, self.robot.nq, self.fuzzy.n_rules)
         self.reset()
+
+    @classmethod
+    def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
+        """K_P0, K_I0 and θ0 left out: from the estimated model at q0 (class docstring)."""
+        params = super().with_model_gains(params, context)
+        if params.K_P0 is not None and params.K_I0 is not None and params.theta0 is not None:
+            return params
+        start = start_model(context)
+        rates = sliding_mode_rates(start, params.bandwidth, params.lam)
+        update: dict[str, Any] = {}
+        K_P0 = params.K_P0
+        if K_P0 is None:
+            K_P0 = update["K_P0"] = tuple(float(gain) for gain in rates.joint_gain)
+        if params.K_I0 is None:
+            K_P = gain_vector(K_P0, context.robot.nq, "controller.K_P0")
+            update["K_I0"] = tuple(float(g) for g in K_P * rates.inner * INTEGRAL_FRACTION)
+        if params.theta0 is None:
+            n_rules = len(_membership_functions(params.membership))
+            update["theta0"] = tuple(
+                (float(-torque),) * n_rules for torque in start.holding_torque
+            )
+        return params.model_copy(update=update)
 
     def reset(self) -> None:
         """Table 2 initial values for θ̂, ê, K_P, K_I; zero integrals."""
         super().reset()
         n = self.robot.nq
-        self.theta_hat = np.tile(np.asarray(self.params.theta0, dtype=float), (n, 1))
+        self.theta_hat = self._theta0.copy()
         self.e_hat = np.full(n, float(self.params.e_hat0))
         self.K_P = _initial_gain(self.params.K_P0, n, "controller.K_P0")
         self.K_I = _initial_gain(self.params.K_I0, n, "controller.K_I0")
@@ -134,6 +170,35 @@ class AFSMC(SlidingModeController):
             K_I=self.K_I.copy(),
         )
         return signals
+
+
+def _membership_functions(
+    membership: str | tuple[MembershipFunction, ...],
+) -> tuple[MembershipFunction, ...]:
+    """The membership functions of a preset name or an explicit list."""
+    if not isinstance(membership, str):
+        return membership
+    if membership not in MEMBERSHIP_PRESETS:
+        raise ConfigError(
+            "controller.membership",
+            f"unknown preset '{membership}' "
+            f"(known: {', '.join(MEMBERSHIP_PRESETS)} or a list of functions)",
+        )
+    return MEMBERSHIP_PRESETS[membership]
+
+
+def _initial_theta(theta0: Any, n: int, n_rules: int) -> np.ndarray:
+    """θ̂(0) of shape (n, n_rules) from one list of n_rules values (every joint) or n lists."""
+    theta = np.asarray(theta0, dtype=float)
+    if theta.ndim == 1:
+        theta = np.tile(theta, (n, 1))
+    if theta.shape != (n, n_rules):
+        raise ConfigError(
+            "controller.theta0",
+            f"has shape {list(theta.shape)}: give {n_rules} values (one per membership "
+            f"function) or {n} lists of {n_rules} (one per joint)",
+        )
+    return theta
 
 
 def _initial_gain(value: float | tuple[float, ...], n: int, key: str) -> np.ndarray:

@@ -30,6 +30,8 @@ class ControllerContext:
     references : desired force, position and posture trajectories.
     period : control period [s]; the torque is held between updates.
     sensing : how x and Ḟ are obtained.
+    initial_q : the measured joint angles at start [rad], (n,): gains a config leaves out are
+        derived from the estimated model there (:mod:`~afsmc_pin.controllers.model_gains`).
     """
 
     robot: RobotModel
@@ -38,6 +40,7 @@ class ControllerContext:
     references: ReferenceSet
     period: float
     sensing: SensingOptions
+    initial_q: np.ndarray | None = None
 
 
 class Controller(Plugin):
@@ -66,6 +69,16 @@ class Controller(Plugin):
         overrides this.
         """
         return cls(context["context"], params)  # type: ignore[call-arg]
+
+    @classmethod
+    def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
+        """``params`` with every gain left out (None) derived from the estimated model.
+
+        Called by the constructors of controllers whose gains have model-derived defaults;
+        a subclass fills its own fields after ``super().with_model_gains`` (see
+        :mod:`~afsmc_pin.controllers.model_gains`). The default derives nothing.
+        """
+        return params
 
     @abstractmethod
     def compute_torque(
@@ -103,9 +116,17 @@ class Controller(Plugin):
 
 
 class ControllerParams(StrictModel):
-    """Parameters every controller has: the control period [s]."""
+    """Parameters every controller has: the control period [s] and the task bandwidth.
+
+    ``bandwidth`` ω_b [1/s] (default 10) is the one knob of the gains a config leaves out:
+    force and position errors are meant to decay as e^(−ω_b t); every gain not given is
+    derived from it and the estimated model (:mod:`~afsmc_pin.controllers.model_gains`).
+    """
 
     period: float = pydantic.Field(1e-3, gt=0, description="control period [s]")
+    bandwidth: float = pydantic.Field(
+        10.0, gt=0, description="task bandwidth ω_b of the derived gains [1/s]"
+    )
 
 
 CONTROLLERS: Registry[type[Controller]] = Registry("controller", Controller)

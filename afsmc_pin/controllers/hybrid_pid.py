@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pydantic
 
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
+from afsmc_pin.controllers.model_gains import (
+    POSITION_BANDWIDTH_RATIO,
+    start_model,
+    task_space_gains,
+)
 from afsmc_pin.controllers.task_space_controller import (
     TaskSpaceController,
     TaskSpaceParams,
@@ -17,24 +24,31 @@ from afsmc_pin.references.reference import ReferenceSample
 
 
 class HybridPIDParams(TaskSpaceParams):
-    """Gains of the hybrid force/position baseline (our choice, tuned on the paper's arm).
+    """Gains of the hybrid force/position baseline.
 
-    Force loop along the constrained direction d̂: ``force_kp`` [-], default 5; ``force_ki``
-    [1/s], default 5; ``force_damping`` c_F [N·s/m], default 600 (active damping along d̂,
-    needed against a stiff surface). Position loop on the free directions:
-    ``position_stiffness`` K_P [N/m], default 2000, and ``position_damping`` K_D [N·s/m],
-    default 300, one value or one per task axis. The force gains are the lowest force
-    overshoot among those that settle (±2 %) within 2 s, on a grid force_kp ∈ {0.2, 1, 3,
-    5} × force_ki ∈ {5, 10} × c_F ∈ {400, 600, 1200}, nominal case at 1 ms (`afsmc-pin
-    sweep`): 6.7 % overshoot, settled at 0.88 s. Posture gains: see
+    Force loop along the constrained direction d̂: ``force_kp`` [-], default 1; ``force_ki``
+    [1/s]; ``force_damping`` c_F [N·s/m] (active damping along d̂, needed against a stiff
+    surface). Position loop on the free directions: ``position_stiffness`` K_P [N/m] and
+    ``position_damping`` K_D [N·s/m], one value or one per task axis.
+
+    Left out, they come from the estimated model at q0
+    (:mod:`~afsmc_pin.controllers.model_gains`): along d̂ the tool of inertia m_F on the
+    surface k̂ is the loop m_F ẍ + c_F ẋ + (1 + k_pF) k̂ x = …, critically damped by
+    c_F = 2 √(m_F k̂ (1 + k_pF)); the integral makes F̃ decay at min(ω_b, ω_f/5) with
+    ω_f = √((1 + k_pF) k̂ / m_F), so k_iF = (1 + k_pF) min(ω_b, ω_f/5); the free axes are
+    critically damped springs of natural frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on the
+    task inertia Λ_ii. One factor lowers ω_p and c_F if the period cannot hold them. The
+    paper configs give the gains tuned on the paper's arm (force_kp 5, force_ki 5,
+    force_damping 600, position 2000 N/m and 300 N·s/m: the lowest overshoot among those
+    that settle within 2 s on a grid, nominal case at 1 ms). Posture gains: see
     :class:`TaskSpaceParams`.
     """
 
-    force_kp: float = pydantic.Field(5.0, ge=0, description="[-]")
-    force_ki: float = pydantic.Field(5.0, ge=0, description="[1/s]")
-    force_damping: float = pydantic.Field(600.0, ge=0, description="[N·s/m]")
-    position_stiffness: Gain = pydantic.Field(2000.0, description="[N/m]")
-    position_damping: Gain = pydantic.Field(300.0, description="[N·s/m]")
+    force_kp: float = pydantic.Field(1.0, ge=0, description="[-]")
+    force_ki: float | None = pydantic.Field(None, ge=0, description="[1/s]")
+    force_damping: float | None = pydantic.Field(None, ge=0, description="[N·s/m]")
+    position_stiffness: Gain | None = pydantic.Field(None, description="[N/m]")
+    position_damping: Gain | None = pydantic.Field(None, description="[N·s/m]")
 
 
 @CONTROLLERS.register("hybrid_pid")
@@ -58,16 +72,45 @@ class HybridPID(TaskSpaceController):
 
     Params = HybridPIDParams
 
+    params: HybridPIDParams
+
     def __init__(self, context: ControllerContext, params: HybridPIDParams) -> None:
+        super().__init__(context, params)
         m = context.task.m
         self.position_stiffness = gain_vector(
-            params.position_stiffness, m, "controller.position_stiffness"
+            self.params.position_stiffness, m, "controller.position_stiffness"
         )
         self.position_damping = gain_vector(
-            params.position_damping, m, "controller.position_damping"
+            self.params.position_damping, m, "controller.position_damping"
         )
-        super().__init__(context, params)
-        self.params: HybridPIDParams = params
+
+    @classmethod
+    def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
+        """Force and position gains left out: from the model at q0 (class docstring)."""
+        params = super().with_model_gains(params, context)
+        names = ("force_ki", "force_damping", "position_stiffness", "position_damping")
+        if all(getattr(params, name) is not None for name in names):
+            return params
+        start = start_model(context)
+        stiffness = (1.0 + params.force_kp) * start.stiffness
+        force_frequency = float(np.sqrt(stiffness / start.force_direction_inertia))
+        damping = 2.0 * np.sqrt(start.force_direction_inertia * stiffness)
+        d = start.direction_task
+        gains = task_space_gains(
+            start,
+            POSITION_BANDWIDTH_RATIO * params.bandwidth,
+            damping if params.force_damping is None else params.force_damping,
+            np.eye(len(d)) - np.outer(d, d),
+        )
+        derived = {
+            "force_ki": (1.0 + params.force_kp) * min(params.bandwidth, force_frequency / 5),
+            "force_damping": gains.force_damping,
+            "position_stiffness": tuple(float(k) for k in gains.stiffness),
+            "position_damping": tuple(float(c) for c in gains.damping),
+        }
+        return params.model_copy(
+            update={name: derived[name] for name in names if getattr(params, name) is None}
+        )
 
     def task_force(
         self,

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pydantic
 
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains import Gain, gain_vector
+from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.reference_motion import ReferenceMotion, reference_motion
 from afsmc_pin.controllers.sliding_mode import (
     SlidingModeController,
@@ -18,15 +21,17 @@ from afsmc_pin.controllers.sliding_mode import (
 class IdealParams(SlidingModeParams):
     """Parameters of the ideal law of eq. (22).
 
-    ``K_D`` [N·m·s/rad], one value for every joint or one per joint: default 1000 (the
-    paper gives no value, ERRATA). With the exact model M ṡ + C s = −K_D s, so s decays
-    with time constants between M_min/K_D and M_max/K_D: M's eigenvalues lie between 0.75
-    and 12 kg·m² along the paper's path, so 0.75 ms to 12 ms. The discrete loop needs
-    K_D·period < 2 M_min (K_D < 1500 at a 1 ms period). λ (``lambda``, default 1 1/s) and
-    the J⁺ damping are those of every sliding-mode controller.
+    ``K_D`` [N·m·s/rad], one value for every joint or one per joint (the paper gives no
+    value, ERRATA). With the exact model M ṡ + C s = −K_D s, and the sampled loop needs
+    μ_max(K_D, M) Δt < 2. Left out, K_D_j = κ m_j, the inner rate κ times the inertia joint j
+    feels with the others free, inside a quarter of that bound
+    (:func:`~afsmc_pin.controllers.model_gains.sliding_mode_rates`); the paper configs give
+    K_D = 1000 (M's eigenvalues lie between 0.75 and 12 kg·m² on the paper's path, so s
+    decays within 0.75 ms to 12 ms). λ (``lambda``) and the J⁺ damping are those of every
+    sliding-mode controller.
     """
 
-    K_D: Gain = pydantic.Field(1000.0, description="[N·m·s/rad]")
+    K_D: Gain | None = pydantic.Field(None, description="[N·m·s/rad]")
 
 
 @CONTROLLERS.register("ideal")
@@ -48,12 +53,23 @@ class IdealSMC(SlidingModeController):
 
     Params = IdealParams
 
+    params: IdealParams
+
     def __init__(self, context: ControllerContext, params: IdealParams) -> None:
         super().__init__(context, params)
-        self.K_D = gain_vector(params.K_D, self.robot.nq, "controller.K_D")
+        self.K_D = gain_vector(self.params.K_D, self.robot.nq, "controller.K_D")
         self.motion: ReferenceMotion | None = None
         self.z_hat = np.zeros(self.robot.nq)
         self.tau_e = np.zeros(self.robot.nq)
+
+    @classmethod
+    def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
+        """K_D left out: κ m_j from the estimated model at q0 (class docstring)."""
+        params = super().with_model_gains(params, context)
+        if params.K_D is not None:
+            return params
+        rates = sliding_mode_rates(start_model(context), params.bandwidth, params.lam)
+        return params.model_copy(update={"K_D": tuple(float(g) for g in rates.joint_gain)})
 
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
         """Eq. (22): τ = τ_e + ẑ − K_D s."""

@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pydantic
 
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
+from afsmc_pin.controllers.model_gains import (
+    POSITION_BANDWIDTH_RATIO,
+    start_model,
+    task_space_gains,
+)
 from afsmc_pin.controllers.task_space_controller import (
     TaskSpaceController,
     TaskSpaceParams,
@@ -18,22 +25,25 @@ from afsmc_pin.robot.robot_state import RobotState
 
 
 class ImpedanceParams(TaskSpaceParams):
-    """Gains of the impedance baseline (our choice, tuned on the paper's arm).
+    """Gains of the impedance baseline.
 
-    ``stiffness`` K [N/m], default 3000, and ``damping`` D [N·s/m], default 800, one value or
-    one per task axis, act on every task axis, the constrained one included (the surface
-    lies between x_d and the arm, so the spring and the force loop act in parallel);
-    ``force_ki`` [1/s], default 2, is the gain of the integral force loop that removes the
-    spring's share of the contact force. The gains are the lowest force overshoot among
-    those that settle (±2 %) within 2 s, on grids K ∈ {1000, 3000} × D ∈ {400, 800} ×
-    force_ki ∈ {5, 20} and K = 3000 × D ∈ {800, 1600, 3200} × force_ki ∈ {2, 5}, nominal
-    case at 1 ms (`afsmc-pin sweep`): 9.3 % overshoot, settled at 1.58 s (force_ki = 5
-    settles in 0.99 s with 42 % overshoot). Posture gains: see :class:`TaskSpaceParams`.
+    ``stiffness`` K [N/m] and ``damping`` D [N·s/m], one value or one per task axis, act on
+    every task axis, the constrained one included (the surface lies between x_d and the arm,
+    so the spring and the force loop act in parallel); ``force_ki`` [1/s] is the gain of
+    the integral force loop that removes the spring's share of the contact force.
+
+    Left out, they come from the estimated model at q0
+    (:mod:`~afsmc_pin.controllers.model_gains`): critically damped springs of natural
+    frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on the task inertia Λ_ii (lowered if the
+    period cannot hold them), and force_ki = ω_b. The paper configs give the gains tuned on
+    the paper's arm (3000 N/m, 800 N·s/m, force_ki 2: the lowest overshoot among those that
+    settle within 2 s on a grid, nominal case at 1 ms). Posture gains: see
+    :class:`TaskSpaceParams`.
     """
 
-    stiffness: Gain = pydantic.Field(3000.0, description="[N/m]")
-    damping: Gain = pydantic.Field(800.0, description="[N·s/m]")
-    force_ki: float = pydantic.Field(2.0, ge=0, description="[1/s]")
+    stiffness: Gain | None = pydantic.Field(None, description="[N/m]")
+    damping: Gain | None = pydantic.Field(None, description="[N·s/m]")
+    force_ki: float | None = pydantic.Field(None, ge=0, description="[1/s]")
 
 
 @CONTROLLERS.register("impedance")
@@ -56,12 +66,30 @@ class Impedance(TaskSpaceController):
 
     Params = ImpedanceParams
 
+    params: ImpedanceParams
+
     def __init__(self, context: ControllerContext, params: ImpedanceParams) -> None:
-        m = context.task.m
-        self.stiffness = gain_vector(params.stiffness, m, "controller.stiffness")
-        self.damping = gain_vector(params.damping, m, "controller.damping")
         super().__init__(context, params)
-        self.params: ImpedanceParams = params
+        m = context.task.m
+        self.stiffness = gain_vector(self.params.stiffness, m, "controller.stiffness")
+        self.damping = gain_vector(self.params.damping, m, "controller.damping")
+
+    @classmethod
+    def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
+        """Stiffness, damping and force_ki left out: from the model at q0 (class docstring)."""
+        params = super().with_model_gains(params, context)
+        names = ("stiffness", "damping", "force_ki")
+        if all(getattr(params, name) is not None for name in names):
+            return params
+        gains = task_space_gains(start_model(context), POSITION_BANDWIDTH_RATIO * params.bandwidth)
+        derived = {
+            "stiffness": tuple(float(k) for k in gains.stiffness),
+            "damping": tuple(float(c) for c in gains.damping),
+            "force_ki": params.bandwidth,
+        }
+        return params.model_copy(
+            update={name: derived[name] for name in names if getattr(params, name) is None}
+        )
 
     def task_force(
         self,

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from abc import abstractmethod
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import pydantic
@@ -11,6 +11,7 @@ import pydantic
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.decomposition import Decomposition, decompose
 from afsmc_pin.controllers.feedback import measure_feedback
+from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import FilteredDerivative, TaskMeasurement
 from afsmc_pin.controllers.sliding_surface import SlidingSurface
 from afsmc_pin.references.reference import ReferenceSample
@@ -20,13 +21,16 @@ from afsmc_pin.robot.robot_state import RobotState
 class SlidingModeParams(ControllerParams):
     """Parameters shared by the sliding-mode controllers.
 
-    ``lambda`` is λ of eq. (13) [1/s]; ``singular_threshold`` and ``max_damping`` set the
+    ``lambda`` is λ of eq. (13) [1/s]; left out, it is the bandwidth ω_b, lowered if the
+    control period cannot give the inner loop LOOP_SEPARATION times that rate
+    (:func:`~afsmc_pin.controllers.model_gains.sliding_mode_rates`). ``singular_threshold``
+    and ``max_damping`` set the
     damping of J⁺ near singularities (see :func:`damped_pseudo_inverse`). ``posture_term``
     keeps the null-space term J⁻ s_q of eq. (16) (default); false drops it, leaving the
     self-motion of a redundant arm (n > m) uncontrolled (to show that the term matters).
     """
 
-    lam: float = pydantic.Field(1.0, gt=0, alias="lambda", description="λ [1/s]")
+    lam: float | None = pydantic.Field(None, gt=0, alias="lambda", description="λ [1/s]")
     singular_threshold: float = pydantic.Field(1e-3, gt=0)
     max_damping: float = pydantic.Field(1e-2, ge=0)
     posture_term: bool = pydantic.Field(True, description="keep J⁻ s_q in eq. (16)")
@@ -74,6 +78,7 @@ class SlidingModeController(Controller):
 
     def __init__(self, context: ControllerContext, params: SlidingModeParams) -> None:
         super().__init__(context)
+        params = type(self).with_model_gains(params, context)
         self.params = params
         n, m = self.robot.nq, self.task.m
         self.force_surface = SlidingSurface(1, params.lam)
@@ -83,6 +88,15 @@ class SlidingModeController(Controller):
             1, self.period, context.sensing.force_rate_cutoff
         )
         self.last: SlidingVariable | None = None
+
+    @classmethod
+    def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
+        """λ left out: the bandwidth, kept LOOP_SEPARATION times below the inner loop."""
+        params = super().with_model_gains(params, context)
+        if params.lam is not None:
+            return params
+        rates = sliding_mode_rates(start_model(context), params.bandwidth)
+        return params.model_copy(update={"lam": rates.lam})
 
     # ------------------------------------------------------------------ sliding variables
     def sliding_variable(

@@ -28,16 +28,19 @@ DEFAULT_BOUNDARY_LAYER = 0.05
 class SMCParams(IdealParams):
     """Parameters of SMC (eq. 25); the paper gives no values (ERRATA), these are ours.
 
-    ``K_D`` [N·m·s/rad]: as for the ideal law, default 1000. ``K_p`` [N·m]: the switching
-    gain, default 20 per joint; eq. (27) needs K_pj ≥ |Δz_j|, and on the paper's arm with
-    masses ×0.9 the gravity error alone is |ΔG| ≤ 11.4 N·m. ``switching``: φ = ``sign``
+    ``K_D`` [N·m·s/rad]: as for the ideal law. ``K_p`` [N·m]: the switching gain; eq. (27)
+    needs K_pj ≥ |Δz_j| (on the paper's arm with masses ×0.9 the gravity error alone is
+    |ΔG| ≤ 11.4 N·m; the paper configs give 20). Left out, K_p = ½ K_D w (w the boundary
+    layer, :data:`DEFAULT_BOUNDARY_LAYER` for ``sign``): inside the layer the switching term
+    then adds at most half of K_D to the loop gain, which keeps the sampled loop inside its
+    bound. ``switching``: φ = ``sign``
     (SMC1, the default here), ``tanh`` (φ = tanh(s/w), the sigmoid of SMC2; the logistic
     2/(1 + e^(−s/w)) − 1 equals tanh(s/2w)) or ``saturation`` (φ = sat(s/w), the classical
     boundary layer). ``boundary_layer`` w [rad/s] applies to ``tanh`` and ``saturation``
     only (default 0.05 there); with ``sign`` it must be left out (null).
     """
 
-    K_p: Gain = pydantic.Field(20.0, description="switching gain [N·m]")
+    K_p: Gain | None = pydantic.Field(None, description="switching gain [N·m]")
     switching: Literal["sign", "tanh", "saturation"] = "sign"
     boundary_layer: float | None = pydantic.Field(None, gt=0, description="width w [rad/s]")
 
@@ -82,11 +85,22 @@ class SMC(IdealSMC):
 
     Params = SMCParams
 
+    params: SMCParams
+
     def __init__(self, context: ControllerContext, params: SMCParams) -> None:
         super().__init__(context, params)
-        self.params: SMCParams = params
-        self.K_p = gain_vector(params.K_p, self.robot.nq, "controller.K_p")
-        self.switching = SWITCHING_FUNCTIONS[params.switching]
+        self.K_p = gain_vector(self.params.K_p, self.robot.nq, "controller.K_p")
+        self.switching = SWITCHING_FUNCTIONS[self.params.switching]
+
+    @classmethod
+    def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
+        """K_p left out: ½ K_D w (class docstring of :class:`SMCParams`)."""
+        params = super().with_model_gains(params, context)
+        if params.K_p is not None:
+            return params
+        width = DEFAULT_BOUNDARY_LAYER if params.boundary_layer is None else params.boundary_layer
+        K_D = gain_vector(params.K_D, context.robot.nq, "controller.K_D")
+        return params.model_copy(update={"K_p": tuple(float(g) for g in 0.5 * K_D * width)})
 
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
         """Eq. (25): the ideal law of eq. (22) minus K_p φ(s)."""

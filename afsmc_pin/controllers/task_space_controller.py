@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from abc import abstractmethod
-from typing import Literal, NamedTuple
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 import pydantic
@@ -12,6 +12,11 @@ from afsmc_pin.controllers.controller import Controller, ControllerContext, Cont
 from afsmc_pin.controllers.decomposition import damped_pseudo_inverse
 from afsmc_pin.controllers.feedback import Feedback, measure_feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
+from afsmc_pin.controllers.model_gains import (
+    POSITION_BANDWIDTH_RATIO,
+    sampled_rate_limit,
+    start_model,
+)
 from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.robot.robot_state import RobotState
@@ -23,13 +28,15 @@ class TaskSpaceParams(ControllerParams):
     For n > m joints the posture torque τ_0 = K_q (q_d − q) + D_q (q̇_d − q̇) acts through the
     null-space projector N = I − Jᵀ J̄ᵀ: ``null_space: dynamic`` (default) uses the
     dynamically consistent J̄ = M̂⁻¹Jᵀ(J M̂⁻¹ Jᵀ)⁻¹, ``kinematic`` uses J̄ = J⁺ (then N = J⁻).
-    ``posture_stiffness`` K_q [N·m/rad], default 20, and ``posture_damping`` D_q
-    [N·m·s/rad], default 5, one value or one per joint. For n = m (the paper's arm) the null
+    ``posture_stiffness`` K_q [N·m/rad] and ``posture_damping`` D_q [N·m·s/rad], one value
+    or one per joint; left out, K_q = m_j ω_p², D_q = 2 m_j ω_p (critically damped joint j
+    of inertia m_j = 1/(M̂⁻¹)_jj at q0, ω_p = POSITION_BANDWIDTH_RATIO ω_b inside the sampled
+    bound; :mod:`~afsmc_pin.controllers.model_gains`). For n = m (the paper's arm) the null
     space is empty and N = 0.
     """
 
-    posture_stiffness: Gain = pydantic.Field(20.0, description="[N·m/rad]")
-    posture_damping: Gain = pydantic.Field(5.0, description="[N·m·s/rad]")
+    posture_stiffness: Gain | None = pydantic.Field(None, description="[N·m/rad]")
+    posture_damping: Gain | None = pydantic.Field(None, description="[N·m·s/rad]")
     null_space: Literal["dynamic", "kinematic"] = "dynamic"
 
 
@@ -90,6 +97,7 @@ class TaskSpaceController(Controller):
 
     def __init__(self, context: ControllerContext, params: TaskSpaceParams) -> None:
         super().__init__(context)
+        params = type(self).with_model_gains(params, context)
         self.params = params
         n = self.robot.nq
         self.posture_stiffness = gain_vector(
@@ -98,6 +106,23 @@ class TaskSpaceController(Controller):
         self.posture_damping = gain_vector(params.posture_damping, n, "controller.posture_damping")
         self.force_error_integral = np.zeros(context.references.force.size)
         self.last: TaskSpaceStep | None = None
+
+    @classmethod
+    def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
+        """Posture gains left out: critically damped joints at ω_p (class docstring)."""
+        params = super().with_model_gains(params, context)
+        if params.posture_stiffness is not None and params.posture_damping is not None:
+            return params
+        start = start_model(context)
+        inertia = start.joint_inertia
+        limit = sampled_rate_limit(start.M, np.diag(inertia), start.period)
+        omega = min(POSITION_BANDWIDTH_RATIO * params.bandwidth, 0.5 * limit)
+        update = {}
+        if params.posture_stiffness is None:
+            update["posture_stiffness"] = tuple(float(m) for m in inertia * omega**2)
+        if params.posture_damping is None:
+            update["posture_damping"] = tuple(float(m) for m in 2.0 * inertia * omega)
+        return params.model_copy(update=update)
 
     def compute_torque(
         self,

@@ -147,11 +147,14 @@ def build_controller(
     environment: EnvironmentEstimate,
     references: ReferenceSet,
     label: str | None = None,
+    initial_q: np.ndarray | None = None,
 ) -> tuple[Controller, dict[str, Any]]:
     """Validate the section of controller ``label`` (see :func:`controller_section`), build it.
 
     A bad key that comes from the ``controllers.<label>`` entry is reported under that name.
-    Returns the controller and its section as run (every parameter, defaults filled in).
+    Gains the section leaves out are derived from the estimated model at ``initial_q``.
+    Returns the controller and its section as run (every parameter, defaults and derived
+    gains filled in).
     """
     params = controller_section(config, label)
     label = label if label is not None else str(config.controller["type"])
@@ -173,10 +176,12 @@ def build_controller(
             "controller.type", f"{cls.__name__}.Params must derive from ControllerParams"
         )
     context = ControllerContext(
-        robot, task, environment, references, validated.period, config.sensing
+        robot, task, environment, references, validated.period, config.sensing, initial_q
     )
-    section = {"type": type_name, **validated.model_dump(mode="json", by_alias=True)}
-    return cls.from_params(validated, context=context), section
+    controller = cls.from_params(validated, context=context)
+    as_run = getattr(controller, "params", validated)
+    section = {"type": type_name, **as_run.model_dump(mode="json", by_alias=True)}
+    return controller, section
 
 
 def build_references(
@@ -298,7 +303,7 @@ def build_experiment(
         task=task, surface=surface_estimate, position_world=state0.position_world,
     )  # fmt: skip
     controller, section = build_controller(
-        config, model_estimate, task_estimate, environment, references, controller_label
+        config, model_estimate, task_estimate, environment, references, controller_label, q0
     )
     check_controller_entries(config)
     plant = Plant(robot, task.frame_id, contact_model)

@@ -34,6 +34,26 @@ controllers:
     e_hat0: 0.5
     theta0: [-7.5, -5.0, -2.5, 0.0, 2.5, 5.0]
     membership: paper_steep
+  # The paper gives no gains for its baselines (ERRATA); these are ours, sized for its heavy
+  # arm. Left out, every controller derives its gains from its model at q0 (README, "Gains
+  # from the model"); here they are fixed so that the paper's comparisons stay as reported.
+  smc1: {lambda: 1.0, K_D: 1000.0, K_p: 20.0}
+  smc2: {lambda: 1.0, K_D: 1000.0, K_p: 20.0}
+  ideal: {lambda: 1.0, K_D: 1000.0}
+  hybrid_pid:
+    force_kp: 5.0
+    force_ki: 5.0
+    force_damping: 600.0
+    position_stiffness: 2000.0
+    position_damping: 300.0
+    posture_stiffness: 20.0
+    posture_damping: 5.0
+  impedance:
+    stiffness: 3000.0
+    damping: 800.0
+    force_ki: 2.0
+    posture_stiffness: 20.0
+    posture_damping: 5.0
 references:
   force: {type: constant, value: 20.0}
   position: {type: exponential, initial: [0.61, 0.0], final: [0.61, 0.5], time_constant: 1.0}

@@ -1,0 +1,253 @@
+"""Gains from the controller's estimated model at the initial state: the shared algebra.
+
+Every controller fills the gains a config leaves out (``None``) from what it knows before
+the first step (:class:`ControllerContext`): its estimated model at q0, the control period
+Δt, the estimated stiffness k̂ and the force direction d̂. One knob, the task bandwidth ω_b
+[1/s] (``controller.bandwidth``, default 10), sets how fast force and position
+errors are to decay; everything else follows from the model:
+
+- **Joint inertia felt by joint j** with the others free, m_j = 1 / (M̂⁻¹)_jj [kg·m²]: the
+  smallest inertia a torque on joint j meets (a light wrist gets a small gain).
+- **Sampled-loop bound.** A velocity loop τ = −D (q̇ − q̇_r) around M q̈ = τ, sampled every
+  Δt with a zero-order hold, is stable iff μ_max Δt < 2, μ_max the largest generalised
+  eigenvalue of (D, M̂) (eigenvalues of M̂⁻¹D). Derived gains keep
+  μ_max Δt ≤ :data:`SAMPLED_LOOP_MARGIN` = 0.5, a quarter of the bound (discrete pole at 0.5).
+- **Inner rate** κ [1/s] of the sliding-mode laws: D = κ diag(m_j) with
+  κ = min(:data:`LOOP_SEPARATION` ω_b, κ_max), κ_max from the bound above. The outer rate λ of
+  eq. (13) must stay well below the inner one: λ = min(ω_b, κ / :data:`LOOP_SEPARATION`).
+- **Task-space inertia** Λ = (J M̂⁻¹ Jᵀ)⁻¹ and the inertia along the force direction,
+  m_F = 1 / (d̂ᵀ J M̂⁻¹ Jᵀ d̂) [kg]; with k̂ they give the contact frequency
+  ω_c = √(k̂ / m_F), which the period must resolve (ω_c Δt ≤ :data:`CONTACT_RESOLUTION`).
+- **Initial torque** τ_0 = Ĝ(q0) + J_linᵀ d̂ F_d(0): holding the arm against gravity and
+  pressing with the initial set-point from the first step (no drop before an integrator
+  catches up).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from afsmc_pin.controllers.controller import ControllerContext
+from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.robot.robot_state import RobotState
+
+#: Largest μ_max Δt of a derived velocity loop (the sampled-loop bound is 2).
+SAMPLED_LOOP_MARGIN = 0.5
+#: Ratio of the inner (velocity-loop) rate to the outer (task-error) rate.
+LOOP_SEPARATION = 20.0
+#: Integral rate of the AFSMC PI term as a fraction of the inner rate: K_I = K_P κ / 10.
+INTEGRAL_FRACTION = 0.1
+#: Position-loop natural frequency of the task-space baselines, in units of ω_b.
+POSITION_BANDWIDTH_RATIO = 3.0
+#: Largest ω_c Δt before the period is too long to resolve the contact oscillation.
+CONTACT_RESOLUTION = 0.5
+
+
+class StartModel(NamedTuple):
+    """What the controller's estimated model says at the initial state (q0, q̇ = 0).
+
+    Shapes: n joints, m task coordinates.
+
+    Attributes
+    ----------
+    q : initial joint angles [rad], (n,).
+    M : joint-space inertia M̂(q0) [kg·m²], (n, n).
+    M_inv : M̂(q0)⁻¹, (n, n).
+    G : gravity torque Ĝ(q0) [N·m], (n,).
+    J : task Jacobian at q0, (m, n).
+    jacobian_linear : world-aligned linear Jacobian of the task frame, (3, n).
+    Lambda : task-space inertia (J M̂⁻¹ Jᵀ)⁻¹ (pseudo-inverse near a singularity), (m, m).
+    singular_values : σ of J, descending, (m,).
+    direction_task : unit force direction d̂ in task coordinates, (m,).
+    direction_world : unit force direction d̂ (into the material), world frame, (3,).
+    stiffness : k̂ [N/m].
+    force_initial : F_d(0) [N].
+    period : control period Δt [s].
+    """
+
+    q: np.ndarray
+    M: np.ndarray
+    M_inv: np.ndarray
+    G: np.ndarray
+    J: np.ndarray
+    jacobian_linear: np.ndarray
+    Lambda: np.ndarray
+    singular_values: np.ndarray
+    direction_task: np.ndarray
+    direction_world: np.ndarray
+    stiffness: float
+    force_initial: float
+    period: float
+
+    @property
+    def joint_inertia(self) -> np.ndarray:
+        """m_j = 1 / (M̂⁻¹)_jj, the inertia joint j feels with the others free [kg·m²], (n,)."""
+        return 1.0 / np.diag(self.M_inv)
+
+    @property
+    def force_direction_inertia(self) -> float:
+        """m_F = 1 / (d̂ᵀ J M̂⁻¹ Jᵀ d̂), the inertia the tool has along d̂ [kg]."""
+        d = self.direction_task
+        return float(1.0 / (d @ self.J @ self.M_inv @ self.J.T @ d))
+
+    @property
+    def contact_frequency(self) -> float:
+        """ω_c = √(k̂ / m_F) [rad/s], the tool bouncing on the estimated surface."""
+        return float(np.sqrt(self.stiffness / self.force_direction_inertia))
+
+    @property
+    def holding_torque(self) -> np.ndarray:
+        """τ_0 = Ĝ(q0) + J_linᵀ d̂ F_d(0) [N·m], (n,): holds the start and the first set-point."""
+        return self.G + self.jacobian_linear.T @ (self.direction_world * self.force_initial)
+
+
+def start_model(context: ControllerContext) -> StartModel:
+    """Evaluate the controller's estimated model at ``context.initial_q``.
+
+    Raises
+    ------
+    ConfigError
+        If the context has no initial configuration (gains cannot be derived).
+    """
+    if context.initial_q is None:
+        raise ConfigError(
+            "controller",
+            "gains left out must be derived from the model at the initial state, but the "
+            "controller context has no initial_q: give every gain or the initial joints",
+        )
+    robot, task = context.robot, context.task
+    q = np.asarray(context.initial_q, dtype=float)
+    state = RobotState(robot, task, q, np.zeros(robot.nq))
+    M = state.M
+    M_inv = np.linalg.inv(M)
+    J = state.J
+    singular_values = np.linalg.svd(J, compute_uv=False)
+    Lambda = np.linalg.pinv(J @ M_inv @ J.T, rcond=1e-9)
+    directions = context.environment.force_directions(state.position_world, task)
+    direction_task = directions.K_hat[0] / np.linalg.norm(directions.K_hat[0])
+    force_initial = float(context.references.force.sample(0.0).value[0])
+    return StartModel(
+        q, M, M_inv, state.G, J, state.jacobian_world_aligned[:3], Lambda, singular_values,
+        direction_task, directions.direction_world[0], context.environment.stiffness,
+        force_initial, float(context.period),
+    )  # fmt: skip
+
+
+def largest_rate(M: np.ndarray, D: np.ndarray) -> float:
+    """μ_max: the largest generalised eigenvalue of (D, M), D symmetric ≥ 0, M > 0 [1/s]."""
+    # M⁻¹D is similar to the symmetric L⁻¹ D L⁻ᵀ (M = L Lᵀ): real eigenvalues.
+    L = np.linalg.cholesky(M)
+    L_inv = np.linalg.inv(L)
+    return float(np.linalg.eigvalsh(L_inv @ D @ L_inv.T)[-1])
+
+
+def sampled_rate_limit(M: np.ndarray, D_shape: np.ndarray, period: float) -> float:
+    """The largest κ with κ μ_max(D_shape, M) Δt ≤ :data:`SAMPLED_LOOP_MARGIN` [1/s].
+
+    Parameters
+    ----------
+    M : joint-space inertia [kg·m²], (n, n).
+    D_shape : joint-space damping per unit rate [kg·m²], (n, n), symmetric ≥ 0.
+    period : control period Δt [s].
+    """
+    return SAMPLED_LOOP_MARGIN / (largest_rate(M, D_shape) * period)
+
+
+class SlidingModeRates(NamedTuple):
+    """Rates of the sliding-mode laws derived from the model.
+
+    Attributes
+    ----------
+    inner : κ [1/s], the velocity-loop rate: gains K = κ m_j.
+    lam : λ of eq. (13) [1/s].
+    joint_gain : κ m_j [N·m·s/rad], (n,).
+    """
+
+    inner: float
+    lam: float
+    joint_gain: np.ndarray
+
+
+def sliding_mode_rates(
+    start: StartModel, bandwidth: float, lam: float | None = None
+) -> SlidingModeRates:
+    """κ, λ and the per-joint gains κ m_j of a sliding-mode law (module docstring).
+
+    Parameters
+    ----------
+    start : the estimated model at q0.
+    bandwidth : ω_b [1/s].
+    lam : λ if the config gives it [1/s] (κ then aims at LOOP_SEPARATION max(ω_b, λ)).
+    """
+    target = bandwidth if lam is None else max(bandwidth, lam)
+    inertia = start.joint_inertia
+    inner_limit = sampled_rate_limit(start.M, np.diag(inertia), start.period)
+    inner = min(LOOP_SEPARATION * target, inner_limit)
+    derived_lam = min(bandwidth, inner / LOOP_SEPARATION) if lam is None else lam
+    return SlidingModeRates(inner, derived_lam, inner * inertia)
+
+
+def task_space_damping_limit(start: StartModel, damping_task: np.ndarray) -> float:
+    """Factor (≤ 1) that brings a task-space damping inside the sampled-loop bound.
+
+    Parameters
+    ----------
+    start : the estimated model at q0.
+    damping_task : task-space damping matrix D_x [N·s/m], (m, m); it acts in joint space as
+        Jᵀ D_x J.
+    """
+    D_joint = start.J.T @ damping_task @ start.J
+    rate = largest_rate(start.M, D_joint)
+    if rate <= 0:
+        return 1.0
+    return min(1.0, SAMPLED_LOOP_MARGIN / (rate * start.period))
+
+
+class TaskSpaceGains(NamedTuple):
+    """Critically damped task-space gains, inside the sampled-loop bound.
+
+    Attributes
+    ----------
+    stiffness : K_i = Λ_ii ω² f² per task axis [N/m, N·m/rad], (m,).
+    damping : D_i = 2 Λ_ii ω f per task axis [N·s/m, N·m·s/rad], (m,).
+    force_damping : the damping along the force direction, times f [N·s/m].
+    scale : f ≤ 1, the factor on ω the sampled-loop bound imposed [-].
+    """
+
+    stiffness: np.ndarray
+    damping: np.ndarray
+    force_damping: float
+    scale: float
+
+
+def task_space_gains(
+    start: StartModel,
+    omega: float,
+    force_damping: float = 0.0,
+    selection: np.ndarray | None = None,
+) -> TaskSpaceGains:
+    """Per-axis spring and damper of natural frequency ω on the task inertia Λ_ii.
+
+    With the damping acting through ``selection`` (the free directions of a hybrid law;
+    all axes if None) and ``force_damping`` along d̂, the joint-space damping
+    Jᵀ D_x J is kept inside the sampled-loop bound by scaling ω (and the force damping)
+    by one factor f ≤ 1.
+
+    Parameters
+    ----------
+    start : the estimated model at q0.
+    omega : natural frequency ω [rad/s].
+    force_damping : damping along the force direction d̂ [N·s/m].
+    selection : projector onto the axes the spring and damper act on, (m, m).
+    """
+    inertia = np.diag(start.Lambda).copy()
+    damping = 2.0 * inertia * omega
+    S = np.eye(len(inertia)) if selection is None else selection
+    d = start.direction_task
+    damping_task = S @ np.diag(damping) @ S.T + force_damping * np.outer(d, d)
+    scale = task_space_damping_limit(start, damping_task)
+    return TaskSpaceGains(
+        inertia * (omega * scale) ** 2, damping * scale, force_damping * scale, scale
+    )
