@@ -98,7 +98,11 @@ def test_bad_comparisons_are_one_line_errors_before_anything_runs(tmp_path, caps
 def test_controller_type_picks_the_labelled_section_and_controller_keys_win():
     config, _ = load_config(None, ["controller.type=smc2", "controllers.smc2.K_p=5"])
     assert controller_section(config) == {
-        "type": "smc2", "lambda": 1.0, "K_D": 1000.0, "K_p": 5, "period": 2e-4
+        "type": "smc2",
+        "lambda": 1.0,
+        "K_D": 1000.0,
+        "K_p": 5,
+        "period": 2e-4,
     }
     config, _ = load_config(None, ["controller.K_P0=150"])
     section = controller_section(config)

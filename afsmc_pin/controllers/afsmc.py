@@ -18,7 +18,6 @@ from afsmc_pin.controllers.sliding_mode import (
 from afsmc_pin.controllers.tsk_fuzzy import MEMBERSHIP_PRESETS, MembershipFunction, TSKFuzzy
 from afsmc_pin.exceptions import ConfigError
 
-
 #: Table 2 of the paper: AFSMC's design on its 2-link arm (``configs/paper/nominal.yaml``).
 PAPER_TABLE2: dict[str, Any] = {
     "lambda": 1.0,
@@ -124,9 +123,7 @@ class AFSMC(SlidingModeController):
             update["K_I0"] = tuple(float(g) for g in K_P * rates.inner * INTEGRAL_FRACTION)
         if params.theta0 is None:
             n_rules = len(_membership_functions(params.membership))
-            update["theta0"] = tuple(
-                (float(-torque),) * n_rules for torque in start.holding_torque
-            )
+            update["theta0"] = tuple((float(-torque),) * n_rules for torque in start.holding_torque)
         return params.model_copy(update=update)
 
     def reset(self) -> None:
