@@ -79,7 +79,7 @@ PANDA = str(ARMS / "panda_table_circle.yaml")
         ("estimates.surface={type: plane, point: [0, 0, 0.4], normal: [0, 0, 0]}",
          r"estimates.surface.normal: .*zero length"),
         ("controller.K_P0=[1, 2]", r"controller.K_P0: K_P0 has 2 entries, 7 needed"),
-        ("controller.K_I0=-1", r"controller.K_I0: gains must be >= 0"),
+        ("controller.K_I0=-1", r"controller.K_I0: .*gains must be finite and >= 0"),
         ("robot.locked_joints=[elbow]", r"robot.locked_joints: 'elbow' is not a movable joint"),
         ("initial.q=[0, 0, 0]", r"initial.q: q has 3 entries, 7 needed"),
         # Union-typed keys: the key names the bad entry, not pydantic's branch names.

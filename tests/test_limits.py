@@ -48,7 +48,8 @@ def test_the_run_command_warns_when_the_limits_act(tmp_path, capsys):
     assert main(args) == 0
     err = capsys.readouterr().err
     assert "warning: torque clipped at the URDF effort limits in " in err
-    assert "% of the control steps (joints: joint1" in err
+    assert "% of the control steps, more than simulation.max_saturated_fraction = 5 %" in err
+    assert "(joints: joint1" in err
     assert main([*args, "--set", "simulation.duration=0.002", "--set", "controller.K_P0=1"]) == 0
     assert "torque clipped" not in capsys.readouterr().err
 

@@ -62,8 +62,9 @@ def total_energy(robot, q, v):
 
 def test_free_motion_conserves_energy_with_rk4(two_link, two_link_task):
     simulator, _ = make_simulator(
-        two_link, two_link_task, FAR_WALL, lambda t, q, v: np.zeros(2), duration=1.0
-    )
+        two_link, two_link_task, FAR_WALL, lambda t, q, v: np.zeros(2), duration=1.0,
+        joint_limits="warn",  # the free swing passes the URDF's ±π range
+    )  # fmt: skip
     result = simulator.run(np.array([0.3, 0.5]), np.zeros(2))
     assert result.status == "completed"
     energies = [

@@ -74,27 +74,16 @@ def main(args: argparse.Namespace) -> int:
             bar.close()
         if view is not None:
             view.close()
-    print(format_metrics(result.metrics))
+    print(format_metrics({k: v for k, v in result.metrics.items() if k != "warnings"}))
     print(
         f"results in {out_dir}/ (log.npz, metrics.json, config.yaml"
         f"{', plots' if not args.no_plots else ''})"
     )
-    if result.status == "completed" and result.metrics["first_contact_time_s"] is None:
-        print(
-            "warning: the tool never touched the surface (check environment.surface, "
-            "initial and references.position)",
-            file=sys.stderr,
-        )
+    for warning in result.metrics["warnings"]:
+        print(f"warning: {warning}", file=sys.stderr)
     if result.meta["contact_loss_time"] is not None:
         print(
             f"warning: contact lost at t = {result.meta['contact_loss_time']:.4f} s",
-            file=sys.stderr,
-        )
-    if result.metrics.get("torque_saturated_joints"):
-        print(
-            "warning: torque clipped at the URDF effort limits in "
-            f"{100 * result.metrics['torque_saturated_fraction']:.3g} % of the control steps "
-            f"(joints: {', '.join(result.metrics['torque_saturated_joints'])})",
             file=sys.stderr,
         )
     if result.status != "completed":

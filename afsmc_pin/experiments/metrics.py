@@ -133,6 +133,43 @@ def arm_metrics(
     return metrics
 
 
+def run_warnings(metrics: dict[str, Any], max_saturated_fraction: float) -> list[str]:
+    """What a run's metrics say went wrong although it may have completed, one line each.
+
+    Parameters
+    ----------
+    metrics : the run's metrics (:func:`compute_metrics` and :func:`arm_metrics`).
+    max_saturated_fraction : the share of control steps with a clipped torque beyond which
+        a run is reported (``simulation.max_saturated_fraction``).
+    """
+    warnings = []
+    if metrics.get("first_contact_time_s", 0.0) is None:
+        warnings.append(
+            "the tool never touched the surface (check environment.surface, initial and "
+            "references.position)"
+        )
+    fraction = metrics.get("torque_saturated_fraction") or 0.0
+    if fraction > max_saturated_fraction:
+        warnings.append(
+            f"torque clipped at the URDF effort limits in {100 * fraction:.3g} % of the "
+            f"control steps, more than simulation.max_saturated_fraction = "
+            f"{100 * max_saturated_fraction:g} % (joints: "
+            f"{', '.join(metrics.get('torque_saturated_joints', []))}): the controller "
+            "asks for more than the arm has"
+        )
+    elif fraction > 0:
+        warnings.append(
+            f"torque clipped at the URDF effort limits in {100 * fraction:.3g} % of the "
+            f"control steps (joints: {', '.join(metrics.get('torque_saturated_joints', []))})"
+        )
+    if metrics.get("joint_limit_violations"):
+        warnings.append(
+            f"joints left their URDF range by up to {metrics['joint_limit_violation_max_rad']:.3g}"
+            f" rad: {', '.join(metrics['joint_limit_violations'])}"
+        )
+    return warnings
+
+
 def first_contact_time(t: np.ndarray, in_contact: np.ndarray) -> float | None:
     """The first logged time [s] with the environment pushing, or None if it never did."""
     touching = np.flatnonzero(in_contact)
@@ -167,14 +204,19 @@ def compute_metrics(
     F, F_d = arrays["F"][:, 0], arrays["F_d"][:, 0]
     tau = arrays["tau"]
     simulated = float(t[-1]) if t.size else 0.0
+    # A run that stopped early ends wherever its references were (a force ramp half-way):
+    # overshoot and settling relative to that are meaningless, so they are null.
+    finished = status == "completed"
     steady = t >= simulated - STEADY_WINDOW
     position_error = tangential_position_error(arrays["x"], arrays["x_d"], normal_task, axes)
     late = t >= POSITION_AFTER
     tv = torque_total_variation_rate(t, tau, TORQUE_TV_AFTER)
     return {
         "status": status,
-        "force_overshoot_percent": _finite_or_none(force_overshoot_percent(F, F_d)),
-        "force_settling_time_s": settling_time(t, F, F_d),
+        "force_overshoot_percent": (
+            _finite_or_none(force_overshoot_percent(F, F_d)) if finished else None
+        ),
+        "force_settling_time_s": settling_time(t, F, F_d) if finished else None,
         "force_steady_mean_abs_error_N": float(np.mean(np.abs(F - F_d)[steady])),
         "force_final_N": float(F[-1]),
         "force_max_N": float(np.max(F)),

@@ -14,7 +14,7 @@ import yaml
 
 from afsmc_pin.experiments.build import Experiment, build_experiment
 from afsmc_pin.experiments.config import ExperimentConfig
-from afsmc_pin.experiments.metrics import arm_metrics, compute_metrics
+from afsmc_pin.experiments.metrics import arm_metrics, compute_metrics, run_warnings
 from afsmc_pin.simulation.log import save_log
 
 
@@ -113,6 +113,7 @@ def simulate_experiment(
     )
     if result.arrays:
         metrics.update(arm_metrics(result.arrays, experiment.robot, experiment.task))
+    metrics["warnings"] = run_warnings(metrics, config.simulation.max_saturated_fraction)
     meta = {
         "name": config.name,
         "status": result.status,

@@ -167,13 +167,23 @@ class RobotModel:
 
     @property
     def lower_position_limit(self) -> np.ndarray:
-        """Lower joint position limits [rad or m], shape (n,); −∞ for a continuous joint."""
-        return self.joint_coordinates.limits(self.model.lowerPositionLimit, -np.inf)
+        """Lower joint position limits [rad or m], shape (n,).
+
+        −∞ for a continuous joint and for a joint whose URDF gives no range (lower ≥ upper).
+        """
+        return self._position_limits()[0]
 
     @property
     def upper_position_limit(self) -> np.ndarray:
-        """Upper joint position limits [rad or m], shape (n,); +∞ for a continuous joint."""
-        return self.joint_coordinates.limits(self.model.upperPositionLimit, np.inf)
+        """Upper joint position limits [rad or m], shape (n,); +∞ where there is no range."""
+        return self._position_limits()[1]
+
+    def _position_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        lower = self.joint_coordinates.limits(self.model.lowerPositionLimit, -np.inf)
+        upper = self.joint_coordinates.limits(self.model.upperPositionLimit, np.inf)
+        unbounded = ~(lower < upper)
+        lower[unbounded], upper[unbounded] = -np.inf, np.inf
+        return lower, upper
 
     def frame_id(self, name: str, frame_type: str | None = None) -> int:
         """Index of frame ``name`` (of ``frame_type``, e.g. ``body`` or ``joint``, if given).

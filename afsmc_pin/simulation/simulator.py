@@ -38,6 +38,11 @@ class Guards(StrictModel):
 class SimulationOptions(StrictModel):
     """Simulation settings.
 
+    ``joint_limits``: ``stop`` (default) ends the run as diverged when a joint leaves its
+    URDF range (log kept); ``warn`` lets it go on and reports it (metrics
+    ``joint_limit_violations``, a warning). ``max_saturated_fraction``: a run whose torque
+    is clipped at the effort limits in more than this fraction of the control steps is
+    reported (a warning in its metrics and from ``afsmc-pin run``).
     ``on_contact_loss``: after contact was established, if the environment exerts no force
     for ``contact_loss_debounce`` seconds, ``stop`` ends the run (log kept, status
     ``contact_lost``; the safe default: with the force loop open the arm would run away) and
@@ -51,6 +56,8 @@ class SimulationOptions(StrictModel):
     integrator: Literal["rk4", "semi_implicit_euler"] = "rk4"
     torque_limits: Literal["none", "urdf"] = "none"
     on_contact_loss: Literal["stop", "continue"] = "stop"
+    joint_limits: Literal["stop", "warn"] = "stop"
+    max_saturated_fraction: float = pydantic.Field(0.05, ge=0, le=1, description="[-]")
     contact_loss_debounce: float = pydantic.Field(0.05, ge=0, description="[s]")
     guards: Guards = Guards()
 
@@ -155,6 +162,10 @@ class Simulator:
                     f"'urdf' needs an effort limit > 0 for every joint; {missing} have none",
                 )
             self.torque_limit = limit
+        robot = plant.robot
+        #: joint range checked by ``joint_limits: stop`` [rad or m], (n,) each
+        self.joint_lower = robot.lower_position_limit
+        self.joint_upper = robot.upper_position_limit
 
     def run(
         self,
@@ -271,6 +282,8 @@ class Simulator:
         guards = self.options.guards
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
             raise SimulationDiverged(t, "non-finite joint state")
+        if self.options.joint_limits == "stop":
+            self._guard_joint_limits(t, q)
         speed = float(np.max(np.abs(v)))
         if speed > guards.max_joint_velocity:
             raise SimulationDiverged(
@@ -291,6 +304,18 @@ class Simulator:
                 f"task frame moved {distance:.3g} m from its start > guards.max_distance = "
                 f"{guards.max_distance}",
             )
+
+    def _guard_joint_limits(self, t: float, q: np.ndarray) -> None:
+        outside = np.flatnonzero((q < self.joint_lower) | (q > self.joint_upper))
+        if outside.size == 0:
+            return
+        j = int(outside[0])
+        name = self.plant.robot.joint_names[j]
+        raise SimulationDiverged(
+            t,
+            f"joint {name} at {q[j]:.4g} left its URDF range [{self.joint_lower[j]:.4g}, "
+            f"{self.joint_upper[j]:.4g}] (simulation.joint_limits = stop; 'warn' goes on)",
+        )
 
     def _guard_torque(self, t: float, tau: np.ndarray) -> None:
         if not np.all(np.isfinite(tau)):
