@@ -34,12 +34,15 @@ def right_pseudo_inverse(A: np.ndarray, damping: float = 0.0) -> np.ndarray:
 
 
 def damped_pseudo_inverse(
-    J: np.ndarray, singular_threshold: float = 1e-3, max_damping: float = 1e-2
+    J: np.ndarray, singular_threshold: float = 0.05, max_damping: float = 0.05
 ) -> np.ndarray:
     """Right pseudo-inverse Jᵀ(JJᵀ + μ²I)⁻¹, damped only near singularities.
 
-    μ² = max_damping² (1 − (σ_min/ε)²) when the smallest singular value σ_min < ε, else 0
-    (Nakamura's variable damping), so J⁺ is exact away from singularities.
+    μ² = max_damping² (1 − (σ_min/ε)²)² when the smallest singular value σ_min < ε, else 0:
+    Nakamura's variable damping with the factor squared, so that μ² and its slope are both
+    zero at σ_min = ε (no kink in J⁺ when σ_min crosses the threshold) and μ grows smoothly
+    to ``max_damping`` at σ_min = 0, where ‖J⁺‖ ≤ 1/(2 max_damping). J⁺ is exact away from
+    singularities.
 
     Parameters
     ----------
@@ -50,12 +53,12 @@ def damped_pseudo_inverse(
     sigma_min_squared = max(float(np.linalg.eigvalsh(J @ J.T)[0]), 0.0)
     damping = 0.0
     if sigma_min_squared < singular_threshold**2:
-        damping = max_damping**2 * (1.0 - sigma_min_squared / singular_threshold**2)
+        damping = max_damping**2 * (1.0 - sigma_min_squared / singular_threshold**2) ** 2
     return right_pseudo_inverse(J, damping)
 
 
 def decompose(
-    J: np.ndarray, K: np.ndarray, singular_threshold: float = 1e-3, max_damping: float = 1e-2
+    J: np.ndarray, K: np.ndarray, singular_threshold: float = 0.05, max_damping: float = 0.05
 ) -> Decomposition:
     """Eq. (6): pseudo-inverses and null-space projectors of J (m×n) and K (l×m).
 

@@ -37,8 +37,9 @@ from afsmc_pin.robot.robot_state import RobotState
 SAMPLED_LOOP_MARGIN = 0.5
 #: Ratio of the inner (velocity-loop) rate to the outer (task-error) rate.
 LOOP_SEPARATION = 20.0
-#: Integral rate of the AFSMC PI term as a fraction of the inner rate: K_I = K_P κ / 10.
-INTEGRAL_FRACTION = 0.1
+#: Integral rate of the AFSMC PI term as a fraction of the inner rate: K_I = K_P κ / 4
+#: (M ṡ = −K_P s − K_I ∫s critically damped for K_P = κ M).
+INTEGRAL_FRACTION = 0.25
 #: Position-loop natural frequency of the task-space baselines, in units of ω_b.
 POSITION_BANDWIDTH_RATIO = 3.0
 #: Largest ω_c Δt before the period is too long to resolve the contact oscillation.
@@ -181,10 +182,8 @@ def sliding_mode_rates(
     bandwidth : ω_b [1/s].
     lam : λ if the config gives it [1/s] (κ then aims at LOOP_SEPARATION max(ω_b, λ)).
     """
-    target = bandwidth if lam is None else max(bandwidth, lam)
     inertia = start.joint_inertia
-    inner_limit = sampled_rate_limit(start.M, np.diag(inertia), start.period)
-    inner = min(LOOP_SEPARATION * target, inner_limit)
+    inner = sampled_rate_limit(start.M, np.diag(inertia), start.period)
     derived_lam = min(bandwidth, inner / LOOP_SEPARATION) if lam is None else lam
     return SlidingModeRates(inner, derived_lam, inner * inertia)
 

@@ -31,8 +31,8 @@ class SlidingModeParams(ControllerParams):
     """
 
     lam: float | None = pydantic.Field(None, gt=0, alias="lambda", description="λ [1/s]")
-    singular_threshold: float = pydantic.Field(1e-3, gt=0)
-    max_damping: float = pydantic.Field(1e-2, ge=0)
+    singular_threshold: float = pydantic.Field(0.05, gt=0, description="ε [task units]")
+    max_damping: float = pydantic.Field(0.05, ge=0, description="μ at σ_min = 0")
     posture_term: bool = pydantic.Field(True, description="keep J⁻ s_q in eq. (16)")
 
 

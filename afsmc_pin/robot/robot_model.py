@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from os.path import join
 from pathlib import Path
 
 import numpy as np
@@ -109,7 +110,7 @@ class RobotModel:
         name : example-robot-data robot name.
         gravity : world gravity [m/s^2], or None for Pinocchio's default.
         """
-        from example_robot_data.robots_loader import ROBOTS
+        from example_robot_data.robots_loader import ROBOTS, getModelPath
 
         if name not in ROBOTS:
             raise RobotLoadError(
@@ -121,9 +122,14 @@ class RobotModel:
                 f"example-robot-data robot '{name}' has a floating base; only fixed-base arms "
                 "are supported"
             )
-        loader = loader_class()
-        urdf_path = Path(loader.df_path).resolve()
-        package_dirs = (Path(loader.model_path).resolve(),)
+        if not loader_class.urdf_filename:
+            raise RobotLoadError(f"example-robot-data robot '{name}' has no URDF (an SDF model)")
+        # The loader's own constructor also builds the visual and collision models (seconds
+        # per arm); the URDF's path is all that is needed here.
+        relative = join(loader_class.path, loader_class.urdf_subpath, loader_class.urdf_filename)
+        model_path = loader_class.model_path or getModelPath(relative)
+        urdf_path = Path(join(model_path, relative)).resolve()
+        package_dirs = (Path(model_path).resolve(),)
         robot = cls.from_urdf(urdf_path, package_dirs, gravity=gravity)
         robot.source = RobotSource(urdf_path, package_dirs, example_robot_data=name)
         return robot

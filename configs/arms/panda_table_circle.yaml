@@ -22,17 +22,8 @@ environment:
     friction: {coulomb: 0.2, viscous: 1.0, regularization_velocity: 1.0e-3}
 controller:
   type: afsmc
-  # 2 kHz: the gains below need it (K_P0 dt / inertia stays < ~1). At Panda's 1 kHz halve
-  # them (500 instead of 1000 below) and use lambda 6: the force then overshoots 83 %
-  # (README, "Arms, surfaces and contact models").
+  # No gains: derived from the controller's model at q0 (README, "Gains from the model").
   period: 5.0e-4
-controllers:
-  afsmc:
-    lambda: 10.0
-    # K_P0_j = 1000 1/s / (M^-1(q0))_jj (see planar3_wall.yaml), K_I0 = 10 K_P0, theta0 = 0.
-    K_P0: [90.6, 1040, 122, 352, 30.1, 29.0, 6.36]
-    K_I0: [906, 10400, 1220, 3520, 301, 290, 63.6]
-    theta0: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
 references:
   force: {type: minimum_jerk, final: 10.0, duration: 0.5}
   position:

@@ -18,16 +18,6 @@ environment:
 controller:
   type: afsmc
   period: 1.0e-3
-controllers:
-  afsmc:
-    lambda: 5.0
-    # Per-joint gains K_P0_j = 500 1/s / (M^-1(q0))_jj: the inertia joint j feels with the
-    # other joints free is (0.62, 0.20, 0.020) kg m^2, so one gain for all would make the
-    # light wrist unstable at 1 kHz. K_I0 = 10 K_P0 as in Table 2. The paper's theta0
-    # (+-7.5 N m) is sized for its heavy arm; on the wrist it chatters, so theta starts at 0.
-    K_P0: [569, 101, 9.92]
-    K_I0: [5690, 1010, 99.2]
-    theta0: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
 references:
   force: {type: constant, value: 20.0}
   position: {type: exponential, final: [0.6, 0.3], time_constant: 1.0}

@@ -27,13 +27,6 @@ estimates:
 controller:
   type: afsmc
   period: 1.0e-3
-controllers:
-  afsmc:
-    lambda: 6.0
-    # K_P0_j = 500 1/s / (M^-1(q0))_jj (see planar3_wall.yaml), K_I0 = 10 K_P0, theta0 = 0.
-    K_P0: [414, 786, 237, 84.1, 127, 8.39]
-    K_I0: [4140, 7860, 2370, 841, 1270, 83.9]
-    theta0: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
 references:
   force: {type: minimum_jerk, final: 10.0, duration: 0.5}
   position:

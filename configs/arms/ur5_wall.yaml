@@ -18,16 +18,6 @@ environment:
 controller:
   type: afsmc
   period: 1.0e-3
-controllers:
-  afsmc:
-    lambda: 3.0
-    # K_P0_j = 500 1/s / (M^-1(q0))_jj, the inertia joint j feels with the others free
-    # (see planar3_wall.yaml); K_I0 = 10 K_P0 as in Table 2.
-    K_P0: [501, 808, 209, 85.7, 101, 8.57]
-    K_I0: [5010, 8080, 2090, 857, 1010, 85.7]
-    # The paper's theta0 (+-7.5 N m) is sized for its heavy arm: on the 0.017 kg m^2 wrist it
-    # makes the fuzzy output switch by several N m as s crosses zero (chattering). Start at 0.
-    theta0: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
 references:
   force: {type: minimum_jerk, final: 15.0, duration: 0.5}
   position:

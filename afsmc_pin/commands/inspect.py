@@ -1,0 +1,122 @@
+"""``afsmc-pin inspect``: what a config will run, before it runs."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+
+from afsmc_pin.commands.common import add_config_arguments
+
+#: σ_min(J) below this is reported as near a singularity [task units].
+NEAR_SINGULAR = 0.05
+#: A joint closer than this fraction of its range to a limit is reported.
+NEAR_LIMIT_FRACTION = 0.05
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Register ``inspect``."""
+    parser = subparsers.add_parser(
+        "inspect",
+        help="print what an experiment will run: q0, task pose, Jacobian, derived gains",
+        description="Build the experiment of CONFIG (nothing is simulated) and print the "
+        "solved initial joints and task pose, the singular values of the controller's task "
+        "Jacobian, the inertia along the force direction and the contact frequency, the "
+        "controller's gains as they will run (derived from its model where the config gives "
+        "none), the torque and joint limits, and warnings: near a singularity, a joint near "
+        "its limit, a control period too long for the contact. Exit code 0, 2 for bad "
+        "input.",
+    )
+    add_config_arguments(parser)
+    return parser
+
+
+def _vector(values: Any) -> str:
+    return "[" + ", ".join(f"{value:.4g}" for value in np.atleast_1d(values)) + "]"
+
+
+def main(args: argparse.Namespace) -> int:
+    """Build the experiment and print its report."""
+    from afsmc_pin.controllers.model_gains import CONTACT_RESOLUTION, start_model
+    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.config import load_config
+
+    config, base_dir = load_config(args.config, args.overrides)
+    experiment = build_experiment(config, base_dir)
+    controller = experiment.controller
+    robot = experiment.robot
+    start = start_model(controller.context)
+    lines = [
+        f"experiment '{config.name}': robot '{robot.name}', n = {robot.nq} joints "
+        f"({', '.join(robot.joint_names)})",
+        f"  task frame '{experiment.task.frame}', axes {', '.join(experiment.task.axes)} "
+        f"(m = {experiment.task.m})",
+        f"  q0 [rad]                      {_vector(experiment.q0)}",
+        f"  task pose x0 [m, rad]         {_vector(experiment.task.coordinates(*_pose(experiment)))}",
+        f"  sigma(J) at q0                {_vector(start.singular_values)}",
+        f"  inertia along the force m_F   {start.force_direction_inertia:.4g} kg",
+        f"  estimated stiffness k_hat     {start.stiffness:.4g} N/m",
+        f"  contact frequency w_c         {start.contact_frequency:.4g} rad/s "
+        f"(w_c * period = {start.contact_frequency * start.period:.3g})",
+        f"  joint inertia m_j [kg m^2]    {_vector(start.joint_inertia)}",
+        f"  gravity torque G(q0) [N m]    {_vector(start.G)}",
+        f"  effort limits [N m]           {_vector(robot.effort_limit)}",
+        f"  joint limits [rad]            lower {_vector(robot.lower_position_limit)}",
+        f"                                upper {_vector(robot.upper_position_limit)}",
+        f"controller '{experiment.controller_label}' as it will run "
+        "(gains not in the config derived from the model at q0):",
+    ]
+    for key, value in experiment.controller_section.items():
+        lines.append(f"  {key:28s}  {_format(value)}")
+    warnings = []
+    sigma_min = float(start.singular_values[-1])
+    if sigma_min < NEAR_SINGULAR:
+        warnings.append(
+            f"near a singularity: sigma_min(J) = {sigma_min:.3g} < {NEAR_SINGULAR} (J+ is "
+            "damped there; the task may not be reachable in every direction)"
+        )
+    lower, upper = robot.lower_position_limit, robot.upper_position_limit
+    bounded = np.isfinite(lower) & np.isfinite(upper)
+    margin = NEAR_LIMIT_FRACTION * (upper - lower)
+    for j in np.flatnonzero(bounded):
+        q = experiment.q0[j]
+        if q < lower[j] + margin[j] or q > upper[j] - margin[j]:
+            warnings.append(
+                f"joint {robot.joint_names[j]} at {q:.4g} rad is within "
+                f"{100 * NEAR_LIMIT_FRACTION:g} % of its range [{lower[j]:.4g}, {upper[j]:.4g}]"
+            )
+    if start.contact_frequency * start.period > CONTACT_RESOLUTION:
+        warnings.append(
+            f"period {start.period:g} s is too long for the contact: w_c * period = "
+            f"{start.contact_frequency * start.period:.3g} > {CONTACT_RESOLUTION} (shorten "
+            "controller.period or lower estimates.stiffness)"
+        )
+    holding = np.abs(start.G) > robot.effort_limit
+    if np.any(holding & (robot.effort_limit > 0)):
+        warnings.append("gravity at q0 exceeds the effort limit of some joints")
+    lines.extend(f"warning: {warning}" for warning in warnings)
+    if not warnings:
+        lines.append("no warnings")
+    print("\n".join(lines))
+    return 0
+
+
+def _format(value: Any) -> str:
+    """A parameter for the report: numbers and (nested) lists of numbers compactly."""
+    if isinstance(value, (list, tuple)) and value and all(
+        isinstance(item, (list, tuple)) for item in value
+    ):
+        return "[" + ", ".join(_format(item) for item in value) + "]"
+    if isinstance(value, (list, tuple)) and all(
+        isinstance(item, (int, float)) and not isinstance(item, bool) for item in value
+    ):
+        return _vector(value)
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def _pose(experiment: Any) -> tuple[np.ndarray, np.ndarray]:
+    contact = experiment.plant.contact_state(experiment.q0, experiment.v0)
+    return contact.position_world, contact.rotation_world

@@ -1,0 +1,29 @@
+# panda_collision from example-robot-data, n = 7: presses 10 N along its tool axis on a plane
+# 0.1 mm beyond the tool's start point, then draws a 3 cm line, orientation held. No gains: every
+# controller derives its own from its model at q0 (README, "Gains from the model").
+name: panda_collision_press
+description: panda_collision (example-robot-data) pressing 10 N along its tool axis on a plane, 3 cm line,
+  no gains given
+robot:
+  example_robot_data: panda_collision
+  locked_joints: {panda_finger_joint1: 0.02, panda_finger_joint2: 0.02}
+  frame: panda_hand_tcp
+  task_axes: [x, y, z, rx, ry, rz]
+initial:
+  q: [-1.333557, -0.610844, 0.014341, -2.378107, 0.062635, 1.840215, 0.83566]
+environment:
+  surface:
+    type: plane
+    point: [0.105948, -0.36746, 0.441834]
+    normal: [-0.0686, 0.0581, 0.996]
+  contact: {type: kelvin_voigt, stiffness: 10000.0, damping: 20.0}
+controller: {type: afsmc, period: 0.001}
+references:
+  force: {type: minimum_jerk, final: 10.0, duration: 0.5}
+  position:
+    type: line
+    direction: [0.1811, -0.981, 0.0697]
+    length: 0.03
+    duration: 2.0
+    start_time: 1.0
+simulation: {duration: 6.0, step: 0.0005, torque_limits: urdf}

@@ -1,0 +1,28 @@
+# ur10_limited from example-robot-data, n = 6: presses 10 N along its tool axis on a plane
+# 0.1 mm beyond the tool's start point, then draws a 3 cm line, orientation held. No gains: every
+# controller derives its own from its model at q0 (README, "Gains from the model").
+name: ur10_limited_press
+description: ur10_limited (example-robot-data) pressing 10 N along its tool axis on a plane, 3 cm line,
+  no gains given
+robot:
+  example_robot_data: ur10_limited
+  frame: tool0
+  task_axes: [x, y, z, rx, ry, rz]
+initial:
+  q: [-1.573608, 0.655796, -1.856622, -0.416139, -1.423054, -1.077698]
+environment:
+  surface:
+    type: plane
+    point: [0.175245, -0.812271, 0.201828]
+    normal: [-0.1471, 0.0461, 0.9881]
+  contact: {type: kelvin_voigt, stiffness: 10000.0, damping: 20.0}
+controller: {type: afsmc, period: 0.001}
+references:
+  force: {type: minimum_jerk, final: 10.0, duration: 0.5}
+  position:
+    type: line
+    direction: [-0.4707, -0.8818, -0.029]
+    length: 0.03
+    duration: 2.0
+    start_time: 1.0
+simulation: {duration: 6.0, step: 0.0005, torque_limits: urdf}
