@@ -46,3 +46,21 @@ def test_damping_bounds_the_pseudo_inverse_at_a_singularity():
     J_plus = damped_pseudo_inverse(J, singular_threshold=1e-3, max_damping=1e-2)
     assert np.all(np.isfinite(J_plus))
     assert np.linalg.norm(J_plus) < 1e3
+
+
+def test_the_damping_of_j_plus_is_smooth_through_the_threshold():
+    """Through σ_min = ε, J⁺ changes in proportion to J (no jump, no kink), and is bounded."""
+    threshold, damping = 0.05, 0.05
+    sigmas = np.linspace(0.08, 0.0, 801)
+
+    def j_plus(sigma):
+        return damped_pseudo_inverse(np.diag([1.0, sigma]), threshold, damping)[1, 1]
+
+    values = np.array([j_plus(sigma) for sigma in sigmas])
+    steps = np.diff(values)  # per 1e-4 of σ
+    crossing = int(np.argmin(np.abs(sigmas - threshold)))
+    # The slope of J⁺(σ) is continuous at ε (C¹): neighbouring steps differ by < 2 %.
+    assert np.abs(np.diff(steps[crossing - 3 : crossing + 3])).max() < 0.02 * steps[crossing]
+    # Bounded through σ = 0 (measured 21.3 = 1.07/ε), where the undamped 1/σ is infinite.
+    assert values.max() < 1.1 / threshold and values[-1] == 0.0
+    assert j_plus(0.1) == pytest.approx(10.0, rel=1e-12)  # exact away from singularities

@@ -84,3 +84,29 @@ def test_arm_metrics_name_the_joints_that_left_their_limits():
     assert metrics["joint_limit_violations"] == ["joint2"]
     assert metrics["joint_limit_violation_max_rad"] == pytest.approx(3.3 - 3.1416)
     assert metrics["null_space_posture_error_final_rad"] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_joint_beyond_its_urdf_range_stops_the_run_as_diverged(tmp_path):
+    """simulation.joint_limits: stop (default); the log so far is kept. 'warn' goes on."""
+    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.config import load_config
+    from afsmc_pin.experiments.run import simulate_experiment
+
+    # The paper's arm at rest with the wall far away and no torque: it falls through -π.
+    overrides = [
+        "environment.surface.point=[5.0, 0.0, 0.0]", "initial.task_position=null",
+        "initial.q=[-3.0, 0.2]", "simulation.duration=2.0", "simulation.step=1e-3",
+        "controller.period=1e-3", "controllers.afsmc.K_P0=0", "controllers.afsmc.K_I0=0",
+        "controllers.afsmc.theta0=[0, 0, 0, 0, 0, 0]", "simulation.on_contact_loss=continue",
+    ]  # fmt: skip
+    config, base = load_config(None, overrides)
+    stopped = simulate_experiment(build_experiment(config, base), tmp_path / "stop")
+    assert stopped.status == "diverged"
+    assert "joint joint2 at -3.142 left its URDF range [-3.142, 3.142]" in stopped.message
+    assert (tmp_path / "stop" / "log.npz").is_file()
+    assert stopped.metrics["force_overshoot_percent"] is None  # stopped early: no overshoot
+    config, base = load_config(None, [*overrides, "simulation.joint_limits=warn"])
+    warned = simulate_experiment(build_experiment(config, base))
+    assert warned.status == "completed"
+    assert "joint2" in warned.metrics["joint_limit_violations"]
+    assert any("left their URDF range" in warning for warning in warned.metrics["warnings"])

@@ -49,3 +49,20 @@ def test_a_list_locks_at_zero_and_bad_joints_are_config_errors():
     # Locking them all leaves no robot to control: say so, not "q has 3 entries, 0 needed".
     with pytest.raises(ConfigError, match=r"locks every movable joint \(joint1, joint2, joint3\)"):
         lock_joints(xml, {"joint1": 0.0, "joint2": 0.0, "joint3": 0.0})
+
+
+def test_transmission_blocks_are_not_joints():
+    """UR5's URDF names each joint again inside <transmission>: those are not joints."""
+    from afsmc_pin.robot import RobotModel
+
+    ur5 = RobotModel.from_example_robot_data("ur5")
+    assert "<transmission" in ur5.urdf_xml
+    xml = lock_joints(ur5.urdf_xml, {"wrist_3_joint": 0.3})
+    locked = RobotModel.from_urdf_string(xml, ur5.source)
+    assert locked.joint_names == ur5.joint_names[:-1]
+    with pytest.raises(
+        ConfigError,
+        match="'bogus' is not a movable joint of the URDF "
+        r"\(joints: shoulder_pan_joint, shoulder_lift_joint",
+    ):
+        lock_joints(ur5.urdf_xml, {"bogus": 0.0})

@@ -42,3 +42,32 @@ def test_missing_urdf_file(tmp_path):
 def test_unknown_frame_lists_frames(two_link):
     with pytest.raises(FrameNotFound, match="'hand' is not in the model.*tool"):
         two_link.frame_id("hand")
+
+
+def test_a_name_shared_by_a_link_and_a_joint_means_the_link_or_is_chosen_by_type():
+    from afsmc_pin.exceptions import AmbiguousFrame
+
+    z1 = RobotModel.from_example_robot_data("z1")
+    body = z1.frame_id("gripperStator")
+    assert str(z1.model.frames[body].type) == "BODY"
+    joint = z1.frame_id("gripperStator", "fixed_joint")
+    assert joint != body and str(z1.model.frames[joint].type) == "FIXED_JOINT"
+    with pytest.raises(AmbiguousFrame, match="of type 'op_frame' is not unique or absent"):
+        z1.frame_id("gripperStator", "op_frame")
+
+
+def test_the_duplicate_frame_config_error_is_one_line(capsys):
+    from afsmc_pin.cli import main
+
+    config = "configs/arms/example_robot_data/z1.yaml"
+    args = ["inspect", config, "--set", "robot.frame={name: gripperStator, type: joint}"]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.splitlines() == [
+        "afsmc-pin: error: robot.frame: frame 'gripperStator' of type 'joint' is not unique "
+        "or absent (types: fixed_joint, body)"
+    ]
+    assert (
+        main(["inspect", config, "--set", "robot.frame={name: gripperStator, type: fixed_joint}"])
+        == 0
+    )

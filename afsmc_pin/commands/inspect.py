@@ -104,8 +104,10 @@ def main(args: argparse.Namespace) -> int:
 
 def _format(value: Any) -> str:
     """A parameter for the report: numbers and (nested) lists of numbers compactly."""
-    if isinstance(value, (list, tuple)) and value and all(
-        isinstance(item, (list, tuple)) for item in value
+    if (
+        isinstance(value, (list, tuple))
+        and value
+        and all(isinstance(item, (list, tuple)) for item in value)
     ):
         return "[" + ", ".join(_format(item) for item in value) + "]"
     if isinstance(value, (list, tuple)) and all(

@@ -41,7 +41,8 @@ def damped_pseudo_inverse(
     μ² = max_damping² (1 − (σ_min/ε)²)² when the smallest singular value σ_min < ε, else 0:
     Nakamura's variable damping with the factor squared, so that μ² and its slope are both
     zero at σ_min = ε (no kink in J⁺ when σ_min crosses the threshold) and μ grows smoothly
-    to ``max_damping`` at σ_min = 0, where ‖J⁺‖ ≤ 1/(2 max_damping). J⁺ is exact away from
+    to ``max_damping`` at σ_min = 0, so J⁺ stays bounded through a singularity (for
+    ε = max_damping its largest gain is 1.07/ε, at σ_min ≈ 0.7 ε). J⁺ is exact away from
     singularities.
 
     Parameters

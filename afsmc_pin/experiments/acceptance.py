@@ -52,7 +52,10 @@ def judge(result: CaseResult) -> Verdict:
     setpoint = max(final, 1e-9)
     error = float(metrics["force_steady_mean_abs_error_N"])
     force_error = 100.0 * error / setpoint
-    if metrics.get("contact_loss_time_s") is not None or metrics.get("first_contact_time_s") is None:
+    if (
+        metrics.get("contact_loss_time_s") is not None
+        or metrics.get("first_contact_time_s") is None
+    ):
         failures.append("lost contact")
     if force_error > 100.0 * FORCE_ERROR_FRACTION:
         failures.append(f"force error {force_error:.3g} %")
@@ -83,8 +86,7 @@ class AcceptanceTable(NamedTuple):
     def verdicts(self) -> list[tuple[str, list[Verdict]]]:
         """(experiment name, one verdict per controller) per experiment."""
         return [
-            (table.sweep.name, [judge(result) for result in table.results])
-            for table in self.tables
+            (table.sweep.name, [judge(result) for result in table.results]) for table in self.tables
         ]
 
     @property
@@ -149,7 +151,5 @@ def run_acceptance(
         for path in config_paths
     ]
     out_dirs = [None if out_dir is None else Path(out_dir) / sweep.name for sweep in sweeps]
-    tables = run_sweeps(
-        sweeps, workers, out_dirs, progress, log_selection=None, label="acceptance"
-    )
+    tables = run_sweeps(sweeps, workers, out_dirs, progress, log_selection=None, label="acceptance")
     return AcceptanceTable(tuple(controllers), tuple(tables))

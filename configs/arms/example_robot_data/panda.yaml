@@ -10,19 +10,19 @@ robot:
   frame: panda_hand_tcp
   task_axes: [x, y, z, rx, ry, rz]
 initial:
-  q: [-1.724682, 0.355386, -0.049849, -2.376002, 0.151742, 2.491653, -1.290374]
+  q: [-0.364455, -1.056517, 0.143716, -2.281709, -0.003407, 1.200774, -0.728546]
 environment:
   surface:
     type: plane
-    point: [-0.086347, -0.444007, 0.056268]
-    normal: [-0.1191, -0.2112, 0.9702]
+    point: [0.18259, -0.027103, 0.552951]
+    normal: [0.0646, 0.114, 0.9914]
   contact: {type: kelvin_voigt, stiffness: 10000.0, damping: 20.0}
 controller: {type: afsmc, period: 0.001}
 references:
   force: {type: minimum_jerk, final: 10.0, duration: 0.5}
   position:
     type: line
-    direction: [0.9762, 0.1532, 0.1532]
+    direction: [0.3417, 0.9309, -0.1293]
     length: 0.03
     duration: 2.0
     start_time: 1.0

@@ -10,19 +10,19 @@ robot:
   frame: panda_hand_tcp
   task_axes: [x, y, z, rx, ry, rz]
 initial:
-  q: [-1.333557, -0.610844, 0.014341, -2.378107, 0.062635, 1.840215, 0.83566]
+  q: [-0.392085, -1.046338, 0.206045, -2.228751, 0.390476, 1.169307, 0.827776]
 environment:
   surface:
     type: plane
-    point: [0.105948, -0.36746, 0.441834]
-    normal: [-0.0686, 0.0581, 0.996]
+    point: [0.202961, 0.075979, 0.567684]
+    normal: [-0.0048, -0.1854, 0.9826]
   contact: {type: kelvin_voigt, stiffness: 10000.0, damping: 20.0}
 controller: {type: afsmc, period: 0.001}
 references:
   force: {type: minimum_jerk, final: 10.0, duration: 0.5}
   position:
     type: line
-    direction: [0.1811, -0.981, 0.0697]
+    direction: [0.9831, -0.1806, -0.0293]
     length: 0.03
     duration: 2.0
     start_time: 1.0

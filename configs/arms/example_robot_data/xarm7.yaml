@@ -9,19 +9,19 @@ robot:
   frame: link_eef
   task_axes: [x, y, z, rx, ry, rz]
 initial:
-  q: [0.644043, 0.044134, -0.114073, 0.761906, -0.641414, 0.767571, 1.880985]
+  q: [1.803576, -0.804233, -0.198489, 0.688902, 0.082017, 1.011313, -1.20212]
 environment:
   surface:
     type: plane
-    point: [0.367981, 0.206726, 0.251436]
-    normal: [-0.2593, 0.3349, 0.9059]
+    point: [0.003259, 0.289166, 0.503301]
+    normal: [0.2367, -0.4345, 0.869]
   contact: {type: kelvin_voigt, stiffness: 10000.0, damping: 20.0}
 controller: {type: afsmc, period: 0.001}
 references:
   force: {type: minimum_jerk, final: 10.0, duration: 0.5}
   position:
     type: line
-    direction: [0.5867, -0.6904, 0.4232]
+    direction: [-0.8977, 0.2443, 0.3667]
     length: 0.03
     duration: 2.0
     start_time: 1.0
