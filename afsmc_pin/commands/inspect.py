@@ -47,13 +47,14 @@ def main(args: argparse.Namespace) -> int:
     controller = experiment.controller
     robot = experiment.robot
     start = start_model(controller.context)
+    pose = _pose(experiment)
     lines = [
         f"experiment '{config.name}': robot '{robot.name}', n = {robot.nq} joints "
         f"({', '.join(robot.joint_names)})",
         f"  task frame '{experiment.task.frame}', axes {', '.join(experiment.task.axes)} "
         f"(m = {experiment.task.m})",
         f"  q0 [rad]                      {_vector(experiment.q0)}",
-        f"  task pose x0 [m, rad]         {_vector(experiment.task.coordinates(*_pose(experiment)))}",
+        f"  task pose x0 [m, rad]         {_vector(experiment.task.coordinates(*pose))}",
         f"  sigma(J) at q0                {_vector(start.singular_values)}",
         f"  inertia along the force m_F   {start.force_direction_inertia:.4g} kg",
         f"  estimated stiffness k_hat     {start.stiffness:.4g} N/m",

@@ -1,7 +1,7 @@
-"""Acceptance of arms × controllers: does every controller do the task on every arm?
+"""Acceptance of arms × controllers: whether every controller does the task on every arm.
 
 For each experiment file and each controller, one run (a sweep over ``controller.type``, in
-worker processes) judged against :data:`CRITERIA`: it completes, keeps contact, holds the
+worker processes) judged by :func:`judge`: it completes, keeps contact, holds the
 force (mean |F − F_d| over the last 2 s ≤ 5 % of F_d), tracks the path (tangential error
 after 3 s ≤ 5 mm) and keeps every joint inside its URDF range. The result is a markdown
 table (one row per arm, one column per controller) and a CSV of every run's metrics.
