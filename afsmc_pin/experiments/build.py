@@ -30,7 +30,7 @@ from afsmc_pin.robot.locked_joints import lock_joints, locked_positions
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.robot_state import RobotState
 from afsmc_pin.robot.task_space import TaskSpace
-from afsmc_pin.simulation.plant import Plant
+from afsmc_pin.simulation.plant import PLANTS, Plant
 from afsmc_pin.simulation.simulator import Simulator
 from afsmc_pin.validation import as_vector, validate
 
@@ -298,7 +298,8 @@ def build_experiment(
         config, model_estimate, task_estimate, environment, references, controller_label
     )
     check_controller_entries(config)
-    plant = Plant(robot, task.frame_id, contact_model)
+    plant_class = PLANTS.get(config.simulation.plant, "simulation.plant")
+    plant = plant_class.from_options(robot, task.frame_id, contact_model, config.simulation)
     simulator = Simulator(
         plant,
         controller,

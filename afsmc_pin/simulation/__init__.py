@@ -2,15 +2,22 @@
 
 from afsmc_pin.simulation.integrators import INTEGRATORS, rk4_step, semi_implicit_euler_step
 from afsmc_pin.simulation.log import LOG_FIELDS, Log, load_log, save_log
-from afsmc_pin.simulation.plant import ContactState, Plant
+from afsmc_pin.simulation.mujoco_model import MujocoOptions
+from afsmc_pin.simulation.mujoco_plant import MujocoPlant
+from afsmc_pin.simulation.pinocchio_plant import PinocchioPlant
+from afsmc_pin.simulation.plant import PLANTS, ContactState, Plant
 from afsmc_pin.simulation.simulator import Guards, SimulationOptions, SimulationResult, Simulator
 
 __all__ = [
     "INTEGRATORS",
     "LOG_FIELDS",
+    "PLANTS",
     "ContactState",
     "Guards",
     "Log",
+    "MujocoOptions",
+    "MujocoPlant",
+    "PinocchioPlant",
     "Plant",
     "SimulationOptions",
     "SimulationResult",

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.simulation.plant import ContactState, Plant
+
+if TYPE_CHECKING:
+    from afsmc_pin.simulation.pinocchio_plant import PinocchioPlant as Plant
+    from afsmc_pin.simulation.plant import ContactState
 
 Integrator = Callable[..., tuple[np.ndarray, np.ndarray]]
 """``step(plant, q, v, tau, h, contact=None) -> (q_next, v_next)``; ``contact`` is the plant's

@@ -1,16 +1,24 @@
-"""The true robot in contact with the true environment: forward dynamics by Pinocchio ABA."""
+"""The plant interface: the true robot in contact with the true environment.
+
+The simulator only measures a plant (:meth:`Plant.contact_state`) and advances it
+(:meth:`Plant.step`); it does not know which physics engine is behind it. Plants register
+under a name (``simulation.plant``): ``pinocchio`` (ABA with the project's contact law) and
+``mujoco`` (MuJoCo's rigid-body dynamics, the project's or MuJoCo's own contact).
+"""
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from abc import ABC, abstractmethod
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
-import pinocchio as pin
 
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
+from afsmc_pin.registry import Registry
 from afsmc_pin.robot.robot_model import RobotModel
 
-_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+if TYPE_CHECKING:
+    from afsmc_pin.simulation.simulator import SimulationOptions
 
 
 class ContactState(NamedTuple):
@@ -32,52 +40,64 @@ class ContactState(NamedTuple):
     rotation_world: np.ndarray
 
 
-class Plant:
-    """Eq. (1): M q̈ + C q̇ + G = τ − Jᵀ F̄, with F̄ from the contact model at the tool frame.
+class Plant(ABC):
+    """Eq. (1): M q̈ + C q̇ + G = τ − Jᵀ F̄, advanced by some physics engine.
 
-    Parameters
+    The state is (q, q̇): joint angles [rad] and velocities [rad/s] of size n, in the order
+    of :attr:`RobotModel.joint_names`.
+
+    Attributes
     ----------
-    robot : the true robot.
-    contact_frame_id : frame at which the environment acts (the task frame).
+    robot : the true robot (its URDF is what the plant is built from).
+    frame_id : Pinocchio index of the frame at which the environment acts (the task frame).
     contact_model : the true environment.
     """
+
+    registered_name = ""
 
     def __init__(self, robot: RobotModel, contact_frame_id: int, contact_model: ContactModel):
         self.robot = robot
         self.frame_id = contact_frame_id
         self.contact_model = contact_model
-        self._data = robot.model.createData()
+
+    @classmethod
+    @abstractmethod
+    def from_options(
+        cls,
+        robot: RobotModel,
+        contact_frame_id: int,
+        contact_model: ContactModel,
+        options: SimulationOptions,
+    ) -> Plant:
+        """Build the plant from the ``simulation`` section of a config."""
 
     @property
     def nq(self) -> int:
         """Number of joints."""
         return self.robot.nq
 
+    @abstractmethod
     def contact_state(self, q: np.ndarray, v: np.ndarray) -> ContactState:
-        """Contact-frame kinematics and F̄ at (q, v)."""
-        model, data = self.robot.model, self._data
-        pin.forwardKinematics(model, data, q, v)
-        pin.computeJointJacobians(model, data)
-        placement = pin.updateFramePlacement(model, data, self.frame_id)
-        jacobian = pin.getFrameJacobian(model, data, self.frame_id, _LWA)[:3]
-        position = np.array(placement.translation)
-        velocity = jacobian @ v
-        contact = self.contact_model.contact_force(position, velocity)
-        return ContactState(position, velocity, jacobian, contact, np.array(placement.rotation))
+        """Contact-frame kinematics and the measured F̄ at (q [rad], q̇ [rad/s])."""
 
-    def acceleration(
-        self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact: ContactState | None = None
-    ) -> tuple[np.ndarray, ContactState]:
-        """Joint accelerations q̈ = ABA(q, q̇, τ − Jᵀ F̄) and the contact state used.
+    @abstractmethod
+    def step(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        tau: np.ndarray,
+        h: float,
+        contact: ContactState | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Advance one plant step of ``h`` [s] with ``tau`` [N·m] held; returns (q, q̇) after it.
 
         Parameters
         ----------
         q, v : joint state [rad], [rad/s].
-        tau : joint torques [N·m].
+        tau : joint torques [N·m], held over the step.
+        h : step [s].
         contact : the contact state at exactly (q, v) if already computed (reused, not redone).
         """
-        if contact is None:
-            contact = self.contact_state(q, v)
-        tau_total = tau - contact.jacobian_linear.T @ contact.contact.force_on_environment
-        a = pin.aba(self.robot.model, self._data, q, v, tau_total)
-        return np.array(a), contact
+
+
+PLANTS: Registry[type[Plant]] = Registry("plant", Plant)

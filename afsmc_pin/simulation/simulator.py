@@ -18,8 +18,8 @@ from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.exceptions import ConfigError, SimulationDiverged
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.robot.task_space import TaskSpace
-from afsmc_pin.simulation.integrators import get_integrator
 from afsmc_pin.simulation.log import Log
+from afsmc_pin.simulation.mujoco_model import MujocoOptions
 from afsmc_pin.simulation.plant import ContactState, Plant
 from afsmc_pin.validation import StrictModel
 
@@ -43,8 +43,11 @@ class SimulationOptions(StrictModel):
     ``contact_lost``; the safe default: with the force loop open the arm would run away) and
     ``continue`` only reports it. ``torque_limits``: ``urdf`` clips the commanded torque at
     the URDF effort limits before it reaches the plant (logged in ``saturated``); ``none``
-    applies it as commanded.
+    applies it as commanded. ``plant`` names the physics engine (``pinocchio``: ABA with
+    ``integrator``; ``mujoco``: MuJoCo with the ``mujoco`` section).
     """
+
+    plant: str = pydantic.Field("pinocchio", description="pinocchio | mujoco")
 
     duration: float = pydantic.Field(10.0, gt=0, description="simulated time [s]")
     step: float = pydantic.Field(2e-4, gt=0, description="plant integration step [s]")
@@ -53,6 +56,7 @@ class SimulationOptions(StrictModel):
     on_contact_loss: Literal["stop", "continue"] = "stop"
     contact_loss_debounce: float = pydantic.Field(0.05, ge=0, description="[s]")
     guards: Guards = Guards()
+    mujoco: MujocoOptions = MujocoOptions()
 
 
 class SimulationResult(NamedTuple):
@@ -139,7 +143,6 @@ class Simulator:
         self.options = options
         self.force_noise_std = float(force_noise_std)
         self.seed = int(seed)
-        self.integrate = get_integrator(options.integrator)
         #: effort limits applied to the commanded torque [N·m], or None
         self.torque_limit: np.ndarray | None = None
         if options.torque_limits == "urdf":
@@ -219,9 +222,9 @@ class Simulator:
             if k == n_steps:
                 break
             # The first substep starts from the state just measured: reuse its contact state.
-            q, v = self.integrate(self.plant, q, v, tau, h, contact)
+            q, v = self.plant.step(q, v, tau, h, contact)
             for _ in range(self.substeps - 1):
-                q, v = self.integrate(self.plant, q, v, tau, h)
+                q, v = self.plant.step(q, v, tau, h)
         return SimulationResult(log.arrays(), status, message, monitor.loss_time)
 
     def _saturate(self, tau_command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
