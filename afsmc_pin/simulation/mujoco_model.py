@@ -57,8 +57,8 @@ class MujocoOptions(StrictModel):
     )
     integrator: Literal["RK4", "implicitfast", "implicit", "Euler"] = "RK4"
     impedance: float = pydantic.Field(
-        0.01,
-        gt=0,
+        1e-3,
+        ge=1e-4,
         lt=1,
         description="constant solimp impedance d [-] (native); the contact adds a mass "
         "d/(1-d) times the effective mass along the normal",
@@ -107,7 +107,7 @@ def native_solref(
         f = K/((1−d) Â) · δ + B/((1−d) Â) · δ̇ + d/((1−d) Â) · δ̈,
 
     a spring k = K/((1−d) Â) and damper c = B/((1−d) Â) in series with the contact point, and
-    an added mass d/((1−d) Â) (≈ d times the effective mass 1/Â: 1 % for d = 0.01). Static
+    an added mass d/((1−d) Â) (≈ d times the effective mass 1/Â). Static
     penetration under a force F is exactly F/k, whatever the true effective mass, because R
     uses MuJoCo's own Â.
 
@@ -116,7 +116,7 @@ def native_solref(
     stiffness : k [N/m].
     damping : c [N·s/m].
     inverse_mass : Â [1/kg].
-    impedance : d [-], in (0, 1).
+    impedance : d [-], in [1e-4, 1) (MuJoCo clamps d at 1e-4).
     """
     scale = (1.0 - impedance) * inverse_mass
     solref = (-stiffness * scale, -damping * scale)

@@ -1,0 +1,194 @@
+"""The MuJoCo plant against the Pinocchio plant: free swing, energy, contact, stiffness map."""
+
+from __future__ import annotations
+
+import builtins
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import PAPER_URDF, run_nominal
+
+from afsmc_pin.cli import main
+from afsmc_pin.contacts import HuntCrossley, KelvinVoigt, LinearSpring, Plane
+from afsmc_pin.exceptions import ConfigError, RobotLoadError
+from afsmc_pin.experiments import load_config, run_experiment
+from afsmc_pin.experiments.config import PROJECT_ROOT
+from afsmc_pin.robot import RobotModel
+from afsmc_pin.simulation import MujocoOptions, PinocchioPlant
+from afsmc_pin.simulation.mujoco_model import native_solref
+
+mujoco = pytest.importorskip("mujoco")
+from afsmc_pin.simulation import MujocoPlant  # noqa: E402
+
+FAR_WALL = Plane(np.array([5.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0]))
+WALL = Plane(np.array([0.61, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0]))
+Q_WALL = np.array([-0.78694, 1.57387])
+STEP = 2e-4
+ARMS = PROJECT_ROOT / "configs" / "arms"
+
+
+def plants(contact_model, **options):
+    robot = RobotModel.from_urdf(PAPER_URDF)
+    frame = robot.frame_id("tool")
+    mujoco_plant = MujocoPlant(robot, frame, contact_model, MujocoOptions(**options), STEP)
+    return robot, PinocchioPlant(robot, frame, contact_model), mujoco_plant
+
+
+def test_free_swing_of_both_plants_agrees_within_1e_6_rad_over_half_a_second():
+    _, pinocchio_plant, mujoco_plant = plants(LinearSpring(FAR_WALL, 1e4))
+    q_pin = q_mj = np.array([0.3, 0.5])
+    v_pin = v_mj = np.array([0.0, -1.0])
+    worst = 0.0
+    for _ in range(int(round(0.5 / STEP))):
+        q_pin, v_pin = pinocchio_plant.step(q_pin, v_pin, np.zeros(2), STEP)
+        q_mj, v_mj = mujoco_plant.step(q_mj, v_mj, np.zeros(2), STEP)
+        worst = max(worst, float(np.max(np.abs(q_pin - q_mj))))
+    assert worst < 1e-6
+    assert np.max(np.abs(q_pin - np.array([0.3, 0.5]))) > 0.5  # it did swing
+
+
+def test_contact_frame_kinematics_of_both_plants_agree():
+    _, pinocchio_plant, mujoco_plant = plants(LinearSpring(WALL, 1e4))
+    q, v = np.array([-0.7, 1.5]), np.array([0.2, -0.3])
+    a, b = pinocchio_plant.contact_state(q, v), mujoco_plant.contact_state(q, v)
+    np.testing.assert_allclose(b.position_world, a.position_world, atol=1e-12)
+    np.testing.assert_allclose(b.jacobian_linear, a.jacobian_linear, atol=1e-12)
+    np.testing.assert_allclose(b.rotation_world, a.rotation_world, atol=1e-12)
+    np.testing.assert_allclose(
+        b.contact.force_on_environment, a.contact.force_on_environment, atol=1e-9
+    )
+
+
+@pytest.mark.parametrize("plant_name", ["pinocchio", "mujoco"])
+def test_free_pendulum_conserves_energy(plant_name):
+    robot, pinocchio_plant, mujoco_plant = plants(LinearSpring(FAR_WALL, 1e4))
+    plant = pinocchio_plant if plant_name == "pinocchio" else mujoco_plant
+    data = robot.model.createData()
+
+    def energy(q, v):
+        if plant_name == "mujoco":  # MuJoCo's own energy, from its own model
+            plant.data.qpos[:], plant.data.qvel[:] = q, v
+            mujoco.mj_forward(plant.model, plant.data)
+            mujoco.mj_energyPos(plant.model, plant.data)
+            mujoco.mj_energyVel(plant.model, plant.data)
+            return float(np.sum(plant.data.energy))
+        kinetic = pin.computeKineticEnergy(robot.model, data, q, v)
+        return kinetic + pin.computePotentialEnergy(robot.model, data, q)
+
+    q, v = np.array([0.3, 0.5]), np.zeros(2)
+    start = energy(q, v)
+    for _ in range(int(round(0.5 / STEP))):
+        q, v = plant.step(q, v, np.zeros(2), STEP)
+    kinetic_scale = 27 * 9.81 * 0.864  # m g L: the energy the swing exchanges [J]
+    assert abs(energy(q, v) - start) < 1e-6 * kinetic_scale
+    assert np.max(np.abs(v)) > 1.0
+
+
+def test_nominal_force_trajectories_of_both_plants_agree_within_1_percent_of_F_d():
+    runs = {
+        plant: run_nominal([f"simulation.plant={plant}", "simulation.duration=0.3"])
+        for plant in ("pinocchio", "mujoco")
+    }
+    a, b = runs["pinocchio"].arrays, runs["mujoco"].arrays
+    assert runs["mujoco"].status == "completed"
+    assert set(a) == set(b)
+    assert np.max(np.abs(a["F"] - b["F"])) < 0.01 * 20.0
+    assert b["in_contact"][10:].all() and b["F"][-1, 0] > 5.0
+
+
+def test_native_contact_static_force_per_penetration_matches_k_within_5_percent():
+    stiffness, damping, push = 1e4, 500.0, 20.0
+    robot, _, plant = plants(KelvinVoigt(WALL, stiffness, damping), contact="native")
+    data = robot.model.createData()
+    q, v = Q_WALL.copy(), np.zeros(2)
+    for _ in range(2000):  # 0.4 s: the contact mode (ζ ≈ 0.9) settles
+        state = plant.contact_state(q, v)
+        # Gravity compensation plus a known push of 20 N along the wall's inward normal.
+        tau = pin.computeGeneralizedGravity(robot.model, data, q)
+        tau = tau + state.jacobian_linear.T @ np.array([push, 0.0, 0.0])
+        q, v = plant.step(q, v, tau, STEP, state)
+    state = plant.contact_state(q, v)
+    force = state.contact.force_on_environment
+    # mj_contactForce in the log's convention: force on the environment, world frame.
+    np.testing.assert_allclose(force, [push, 0.0, 0.0], atol=0.01 * push)
+    penetration = state.contact.penetration
+    assert state.contact.in_contact and penetration > 0
+    assert abs(force[0] / penetration / stiffness - 1.0) < 0.05
+
+
+def test_native_solref_is_the_regulariser_scaled_stiffness():
+    parameters = native_solref(1e4, 20.0, inverse_mass=0.5, impedance=0.01)
+    np.testing.assert_allclose(parameters.solref, (-1e4 * 0.99 * 0.5, -20.0 * 0.99 * 0.5))
+    assert parameters.solimp[:2] == (0.01, 0.01)
+
+
+def test_native_contact_needs_a_linear_law():
+    wall_law = HuntCrossley(WALL, 2e5, 0.0, 1.5)
+    with pytest.raises(ConfigError, match=r"^simulation.mujoco.contact: 'native' needs"):
+        plants(wall_law, contact="native")
+
+
+def test_a_urdf_mujoco_rejects_is_one_line_naming_the_part(tmp_path, capsys):
+    xml = PAPER_URDF.read_text()
+    start = xml.index("<inertial>", xml.index('<link name="link2">'))
+    end = xml.index("</inertial>", start) + len("</inertial>")
+    urdf = tmp_path / "massless.urdf"
+    urdf.write_text(xml[:start] + xml[end:])
+    robot = RobotModel.from_urdf(urdf)
+    with pytest.raises(RobotLoadError, match="link2"):
+        MujocoPlant(robot, robot.frame_id("tool"), LinearSpring(WALL, 1e4))
+    code = main(["run", "--set", f"robot.urdf={urdf}", "--set", "simulation.plant=mujoco",
+                 "--quiet", "--no-plots", "--out", str(tmp_path / "run")])  # fmt: skip
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "MuJoCo cannot compile the URDF" in err and "link2" in err
+
+
+def test_unknown_plant_lists_the_known_ones(capsys):
+    assert main(["run", "--set", "simulation.plant=bullet", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "simulation.plant: unknown plant 'bullet' (known: mujoco, pinocchio" in err
+
+
+def test_missing_mujoco_extra_is_a_one_line_error(monkeypatch, capsys):
+    real_import = builtins.__import__
+
+    def no_mujoco(name, *args, **kwargs):
+        if name == "mujoco":
+            raise ImportError("No module named 'mujoco'")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_mujoco)
+    assert main(["run", "--set", "simulation.plant=mujoco", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "pip install -e '.[mujoco]'" in err
+
+
+ARM_CONFIGS = {  # config → (normal task axis, contact modes run)
+    "planar3_wall": (0, ("model", "native")),
+    "ur5_wall": (0, ("model", "native")),
+    "ur5_ball_circle": (2, ("model",)),  # Hunt-Crossley: no linear law for native
+    "panda_table_circle": (2, ("model", "native")),
+}
+
+
+@pytest.mark.parametrize(
+    ("name", "contact"),
+    [(name, contact) for name, (_, modes) in ARM_CONFIGS.items() for contact in modes],
+)
+def test_arm_configs_on_mujoco_stay_in_contact(name, contact):
+    config, base_dir = load_config(
+        ARMS / f"{name}.yaml",
+        ["simulation.plant=mujoco", f"simulation.mujoco.contact={contact}",
+         "simulation.duration=0.2"],
+    )  # fmt: skip
+    result = run_experiment(config, base_dir, None, plots=False)
+    arrays = result.arrays
+    assert result.status == "completed"
+    assert arrays["in_contact"][len(arrays["t"]) // 2 :].all()
+    assert 0.0 < np.max(arrays["F"]) < 3.0 * np.max(arrays["F_d"])
+    tangential = np.abs(arrays["x"] - arrays["x_d"])
+    tangential[:, ARM_CONFIGS[name][0]] = 0.0
+    assert np.max(tangential) < 0.01
