@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from afsmc_pin.exceptions import AfsmcError
 
 #: Sub-commands, in the order ``--help`` lists them.
-COMMANDS = ("run", "compare", "bench", "sweep", "reproduce", "viz")
+COMMANDS = ("run", "compare", "compare-plants", "bench", "sweep", "reproduce", "viz")
 
 EXIT_OK, EXIT_FAILED_RUN, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -36,7 +36,7 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True
     for name in COMMANDS:
-        module = importlib.import_module(f"afsmc_pin.commands.{name}")
+        module = importlib.import_module(f"afsmc_pin.commands.{name.replace('-', '_')}")
         sub = module.add_parser(subparsers)
         sub.set_defaults(handler=module.main)
     return parser

@@ -18,8 +18,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "bench",
         help="measure simulation speed",
         description="Time a short run of each CONFIG (default: the paper's nominal case) and "
-        "its per-step pieces: controller compute_torque, one plant integration step, one "
-        "RobotState. Prints a markdown table.",
+        "its per-step pieces: controller compute_torque, one step of the configured plant, "
+        "one RobotState, and one step of each plant (pinocchio, mujoco with the config's "
+        "simulation.mujoco; '—' without the mujoco extra). Prints a markdown table.",
     )
     parser.add_argument("configs", nargs="*", default=[None], metavar="CONFIG")
     parser.add_argument("--duration", type=float, default=2.0, help="timed horizon [s]")
@@ -33,11 +34,14 @@ def main(args: argparse.Namespace) -> int:
     for path in args.configs:
         config, base_dir = load_config(path, args.overrides)
         rows.append(benchmark_experiment(build_experiment(config, base_dir), args.duration))
+    plants = list(rows[0].plant_steps_us) if rows else []
     columns = ("experiment", "n", "wall s / sim s", "controller step [µs]", "plant step [µs]",
-               "RobotState [µs]")  # fmt: skip
+               "RobotState [µs]", *(f"{plant} step [µs]" for plant in plants))  # fmt: skip
     cells = [
         [row.name, row.n_joints, f"{row.wall_time_per_simulated_second:.3f}",
-         f"{row.controller_step_us:.1f}", f"{row.plant_step_us:.1f}", f"{row.robot_state_us:.1f}"]
+         f"{row.controller_step_us:.1f}", f"{row.plant_step_us:.1f}", f"{row.robot_state_us:.1f}",
+         *("—" if row.plant_steps_us[p] is None else f"{row.plant_steps_us[p]:.1f}"
+           for p in plants)]
         for row in rows
     ]  # fmt: skip
     print("\n".join(markdown_table(columns, cells)))

@@ -8,7 +8,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.build import Experiment
+from afsmc_pin.simulation.plant import PLANTS
 
 
 class BenchmarkResult(NamedTuple):
@@ -20,8 +22,11 @@ class BenchmarkResult(NamedTuple):
     n_joints : n.
     wall_time_per_simulated_second : whole loop [s/s].
     controller_step_us : one ``compute_torque`` call [µs] (median).
-    plant_step_us : one plant integration step [µs] (median).
+    plant_step_us : one step of the experiment's plant (``simulation.plant``) [µs] (median).
     robot_state_us : one controller-side RobotState (kinematics) [µs] (median).
+    plant_steps_us : one step of each registered plant built for this experiment [µs]
+        (median), by plant name; None for a plant that cannot be built here (the mujoco
+        extra missing).
     """
 
     name: str
@@ -30,6 +35,7 @@ class BenchmarkResult(NamedTuple):
     controller_step_us: float
     plant_step_us: float
     robot_state_us: float
+    plant_steps_us: dict[str, float | None]
 
 
 def _median_microseconds(call: Callable[[], object], repeats: int) -> float:
@@ -74,6 +80,19 @@ def benchmark_experiment(
     tau = np.zeros(experiment.robot.nq)
     step = options.step
     plant_us = _median_microseconds(lambda: experiment.plant.step(q, v, tau, step), repeats)
+    plant_steps_us: dict[str, float | None] = {}
+    for name in PLANTS.names():
+        try:
+            plant = PLANTS.get(name).from_options(
+                experiment.robot, experiment.task.frame_id, experiment.contact_model, options
+            )
+        except ConfigError:
+            plant_steps_us[name] = None
+            continue
+        plant.contact_state(q, v)  # a native contact measures with the last torque held
+        plant_steps_us[name] = _median_microseconds(
+            lambda plant=plant: plant.step(q, v, tau, step), repeats
+        )
     state_us = _median_microseconds(
         lambda: RobotState(experiment.estimated_robot, experiment.estimated_task, q, v), repeats
     )
@@ -84,4 +103,5 @@ def benchmark_experiment(
         controller_us,
         plant_us,
         state_us,
+        plant_steps_us,
     )
