@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import re
 
 from afsmc_pin.cli import main
@@ -15,17 +16,9 @@ def test_bench_prints_a_row_of_positive_timings(capsys):
     assert cells[:2] == ["paper_nominal", "2"]
     assert all(float(cell) > 0 for cell in cells[2:6])
     assert re.match(r"^\d+\.\d{3}$", cells[2])
-
-
-def test_bench_times_the_mujoco_plant_step_beside_the_pinocchio_one(capsys):
-    import importlib.util
-
-    assert main(["bench", "--duration", "0.02", "--set", "simulation.duration=0.02"]) == 0
-    header, _, row = capsys.readouterr().out.strip().splitlines()[:3]
-    names = [cell.strip() for cell in header.strip("|").split("|")]
-    cells = dict(zip(names, (cell.strip() for cell in row.strip("|").split("|")), strict=True))
-    assert float(cells["pinocchio step [µs]"]) > 0
-    if importlib.util.find_spec("mujoco") is None:
-        assert cells["mujoco step [µs]"] == "—"
-    else:
-        assert float(cells["mujoco step [µs]"]) > 0
+    # One step of each plant, the MuJoCo one beside the Pinocchio one.
+    plants = dict(zip(lines[0].strip("|").split("|")[6:], cells[6:], strict=True))
+    assert [name.strip() for name in plants] == ["mujoco step [µs]", "pinocchio step [µs]"]
+    missing = set() if importlib.util.find_spec("mujoco") else {"mujoco step [µs]"}
+    for name, cell in plants.items():
+        assert cell == "—" if name.strip() in missing else float(cell) > 0
