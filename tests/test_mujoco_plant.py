@@ -10,7 +10,7 @@ import pytest
 from conftest import PAPER_URDF, run_nominal
 
 from afsmc_pin.cli import main
-from afsmc_pin.contacts import HuntCrossley, KelvinVoigt, LinearSpring, Plane
+from afsmc_pin.contacts import Cylinder, HuntCrossley, KelvinVoigt, LinearSpring, Plane, Sphere
 from afsmc_pin.exceptions import ConfigError, RobotLoadError
 from afsmc_pin.experiments import load_config, run_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
@@ -192,3 +192,28 @@ def test_arm_configs_on_mujoco_stay_in_contact(name, contact):
     tangential = np.abs(arrays["x"] - arrays["x_d"])
     tangential[:, ARM_CONFIGS[name][0]] = 0.0
     assert np.max(tangential) < 0.01
+
+
+@pytest.mark.parametrize("shape", ["plane", "sphere", "cylinder"])
+def test_native_surface_geom_gives_the_projects_penetration(shape):
+    robot = RobotModel.from_urdf(PAPER_URDF)
+    frame = robot.frame_id("tool")
+    tool = (
+        PinocchioPlant(robot, frame, LinearSpring(WALL, 1e4))
+        .contact_state(Q_WALL, np.zeros(2))
+        .position_world
+    )
+    depth, radius, outward = 2e-3, 0.3, np.array([-1.0, 0.0, 0.0])
+    centre = tool - (radius - depth) * outward  # the tool point 2 mm inside the material
+    surface = {
+        "plane": Plane(tool + depth * outward, outward),
+        "sphere": Sphere(centre, radius),
+        "cylinder": Cylinder(centre, np.array([0.0, 1.0, 0.0]), radius),
+    }[shape]
+    plant = MujocoPlant(robot, frame, KelvinVoigt(surface, 1e4, 0.0),
+                        MujocoOptions(contact="native", tool_radius=0.02), STEP)  # fmt: skip
+    state = plant.contact_state(Q_WALL, np.zeros(2))
+    np.testing.assert_allclose(state.contact.penetration, depth, rtol=1e-9)
+    assert plant.data.ncon == 1
+    np.testing.assert_allclose(-plant.data.contact[0].dist, depth, rtol=1e-6)
+    assert state.contact.in_contact and state.contact.force_on_environment @ outward < 0
