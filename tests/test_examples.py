@@ -5,6 +5,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 from afsmc_pin.experiments.config import PROJECT_ROOT
 
 
@@ -18,3 +20,15 @@ def test_nominal_two_link_example_runs_and_plots(tmp_path):
     assert process.returncode == 0, process.stderr
     assert process.stdout.startswith("completed: F(end) = ")
     assert out.stat().st_size > 1000
+
+
+def test_mujoco_stiffness_example_measures_k_within_5_percent():
+    pytest.importorskip("mujoco")
+    script = PROJECT_ROOT / "examples" / "mujoco_stiffness_two_link.py"
+    process = subprocess.run(
+        [sys.executable, str(script), "--settle", "0.4", "--stiffness", "1e4", "--push", "20"],
+        capture_output=True, text=True, check=False,
+    )  # fmt: skip
+    assert process.returncode == 0, process.stderr
+    row = process.stdout.strip().splitlines()[-1].strip("|").split("|")
+    assert float(row[0]) == 1e4 and abs(float(row[-1])) < 5.0
