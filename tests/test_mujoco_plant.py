@@ -217,3 +217,31 @@ def test_native_surface_geom_gives_the_projects_penetration(shape):
     assert plant.data.ncon == 1
     np.testing.assert_allclose(-plant.data.contact[0].dist, depth, rtol=1e-6)
     assert state.contact.in_contact and state.contact.force_on_environment @ outward < 0
+
+
+def test_a_continuous_joint_is_one_angle_on_both_plants(tmp_path):
+    xml = PAPER_URDF.read_text()
+    start = xml.index('<joint name="joint2" type="revolute">')
+    limit = xml.index("<limit", start)
+    xml = (
+        xml[:start]
+        + xml[start:limit].replace("revolute", "continuous")
+        + ('<limit effort="2000" velocity="10"/>' + xml[xml.index("/>", limit) + 2 :])
+    )
+    urdf = tmp_path / "continuous.urdf"
+    urdf.write_text(xml)
+    try:
+        robot = RobotModel.from_urdf(urdf)
+    except RobotLoadError as error:
+        pytest.skip(f"RobotModel does not load continuous joints on this branch: {error}")
+    frame = robot.frame_id("tool")
+    far = LinearSpring(FAR_WALL, 1e4)
+    mujoco_plant = MujocoPlant(robot, frame, far, MujocoOptions(), STEP)
+    assert mujoco_plant.model.nq == 2 and not mujoco_plant.model.jnt_limited[1]
+    pinocchio_plant = PinocchioPlant(robot, frame, far)
+    q_pin = q_mj = np.array([0.3, 0.5])
+    v_pin = v_mj = np.zeros(2)
+    for _ in range(int(round(0.2 / STEP))):
+        q_pin, v_pin = pinocchio_plant.step(q_pin, v_pin, np.zeros(2), STEP)
+        q_mj, v_mj = mujoco_plant.step(q_mj, v_mj, np.zeros(2), STEP)
+    np.testing.assert_allclose(q_mj, q_pin, atol=1e-6)

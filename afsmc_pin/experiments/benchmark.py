@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable
 from typing import NamedTuple
@@ -91,7 +92,7 @@ def benchmark_experiment(
             continue
         plant.contact_state(q, v)  # a native contact measures with the last torque held
         plant_steps_us[name] = _median_microseconds(
-            lambda plant=plant: plant.step(q, v, tau, step), repeats
+            functools.partial(plant.step, q, v, tau, step), repeats
         )
     state_us = _median_microseconds(
         lambda: RobotState(experiment.estimated_robot, experiment.estimated_task, q, v), repeats

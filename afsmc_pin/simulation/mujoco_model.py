@@ -72,8 +72,8 @@ class NativeContactParameters(NamedTuple):
     ----------
     solref : (−k (1−d) Â, −c (1−d) Â) in MuJoCo's direct (negative) form.
     solimp : (d, d, width, 0.5, 2): a constant impedance d.
-    inverse_mass : Â, MuJoCo's approximation of the inverse effective mass along the
-        contact normal [1/kg] (``body_invweight0`` of the tool body).
+    inverse_mass : Â, MuJoCo's estimate of the inverse effective mass along the contact
+        normal [1/kg] (``body_invweight0`` of the tool body, which MuJoCo's regulariser uses).
     """
 
     solref: tuple[float, float]
@@ -314,9 +314,10 @@ def build_mujoco_model(
         joint = model.joint(name)
         qpos_index.append(int(joint.qposadr[0]))
         dof_index.append(int(joint.dofadr[0]))
-    if model.nv != robot.nq:
+    if model.nv != len(robot.joint_names):
         raise RobotLoadError(
-            f"MuJoCo's model of the URDF has {model.nv} degrees of freedom, Pinocchio's {robot.nq}"
+            f"MuJoCo's model of the URDF has {model.nv} degrees of freedom, Pinocchio's "
+            f"{len(robot.joint_names)} joints"
         )
     tool = model.geom("afsmc_tool").id if native else -1
     surface = model.geom("afsmc_surface").id if native else -1

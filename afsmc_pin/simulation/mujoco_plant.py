@@ -15,7 +15,7 @@ order: joint angles, as configs and logs speak (a continuous joint is one angle,
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -152,15 +152,3 @@ class MujocoPlant(Plant):
         self.model.opt.timestep = h
         self._mujoco.mj_step(self.model, self.data)
         return self.data.qpos[self._qpos_index].copy(), self.data.qvel[self._dof_index].copy()
-
-    def describe(self) -> dict[str, Any]:
-        """The MuJoCo settings of this plant (for logs and reports)."""
-        described: dict[str, Any] = {
-            "contact": self.options.contact,
-            "integrator": self.options.integrator,
-            "timestep": float(self.model.opt.timestep),
-        }
-        if self.mujoco_model.native is not None:
-            described["solref"] = list(self.mujoco_model.native.solref)
-            described["solimp"] = list(self.mujoco_model.native.solimp)
-        return described
