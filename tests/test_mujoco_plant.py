@@ -7,6 +7,7 @@ import builtins
 import numpy as np
 import pinocchio as pin
 import pytest
+import yaml
 from conftest import PAPER_URDF, run_nominal
 
 from afsmc_pin.cli import main
@@ -15,7 +16,7 @@ from afsmc_pin.exceptions import ConfigError, RobotLoadError
 from afsmc_pin.experiments import load_config, run_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.robot import RobotModel
-from afsmc_pin.simulation import MujocoOptions, PinocchioPlant
+from afsmc_pin.simulation import LOG_FIELDS, MujocoOptions, PinocchioPlant, load_log
 from afsmc_pin.simulation.mujoco_model import native_solref
 
 mujoco = pytest.importorskip("mujoco")
@@ -245,3 +246,18 @@ def test_a_continuous_joint_is_one_angle_on_both_plants(tmp_path):
         q_pin, v_pin = pinocchio_plant.step(q_pin, v_pin, np.zeros(2), STEP)
         q_mj, v_mj = mujoco_plant.step(q_mj, v_mj, np.zeros(2), STEP)
     np.testing.assert_allclose(q_mj, q_pin, atol=1e-6)
+
+
+def test_a_mujoco_run_from_the_cli_is_logged_like_any_run(tmp_path, capsys):
+    run_dir = tmp_path / "run"
+    code = main(["run", "--set", "simulation.plant=mujoco", "--set",
+                 "simulation.mujoco.contact=native", "--set", "simulation.duration=0.05",
+                 "--quiet", "--no-plots", "--out", str(run_dir)])  # fmt: skip
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "plant mujoco (contact native, RK4)" in out.splitlines()[0]
+    arrays, meta = load_log(run_dir / "log.npz")
+    assert set(LOG_FIELDS) <= set(arrays) and meta["status"] == "completed"
+    resolved = yaml.safe_load((run_dir / "config.yaml").read_text())
+    assert resolved["simulation"]["plant"] == "mujoco"
+    assert resolved["simulation"]["mujoco"]["contact"] == "native"

@@ -55,9 +55,13 @@ def main(args: argparse.Namespace) -> int:
     config, base_dir = load_config(args.config, args.overrides)
     experiment = build_experiment(config, base_dir)
     out_dir = args.out if args.out is not None else Path("runs") / config.name
+    simulation = config.simulation
+    plant = "" if simulation.plant == "pinocchio" else f", plant {simulation.plant}"
+    if simulation.plant == "mujoco":
+        plant += f" (contact {simulation.mujoco.contact}, {simulation.mujoco.integrator})"
     print(
         f"running '{config.name}': controller {config.controller.get('type')}, "
-        f"{config.simulation.duration:g} s simulated, step {config.simulation.step:g} s"
+        f"{simulation.duration:g} s simulated, step {simulation.step:g} s{plant}"
     )
     view = None
     if args.viz:
