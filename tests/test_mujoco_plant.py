@@ -261,3 +261,21 @@ def test_a_mujoco_run_from_the_cli_is_logged_like_any_run(tmp_path, capsys):
     resolved = yaml.safe_load((run_dir / "config.yaml").read_text())
     assert resolved["simulation"]["plant"] == "mujoco"
     assert resolved["simulation"]["mujoco"]["contact"] == "native"
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("simulation.mujoco.typo=1", "simulation.mujoco.typo: unknown key (allowed in"),
+        ("simulation.mujoco.contact=soft", "simulation.mujoco.contact: Input should be 'model'"),
+        ("simulation.mujoco.impedance=0", "simulation.mujoco.impedance: Input should be greater"),
+        ("environment.contact.unilateral=false",
+         "simulation.mujoco.contact: 'native' needs a unilateral linear contact law"),
+    ],
+)  # fmt: skip
+def test_bad_mujoco_input_exits_2_with_one_line(override, message, capsys):
+    args = ["run", "--set", "simulation.plant=mujoco", "--set", "simulation.mujoco.contact=native",
+            "--set", override, "--quiet"]  # fmt: skip
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and message in err
