@@ -15,7 +15,10 @@ from collections.abc import Sequence
 from afsmc_pin.exceptions import AfsmcError
 
 #: Sub-commands, in the order ``--help`` lists them.
-COMMANDS = ("run", "inspect", "compare", "acceptance", "bench", "sweep", "reproduce", "viz")
+COMMANDS = (
+    "run", "inspect", "compare", "compare-plants", "acceptance", "bench", "sweep", "reproduce",
+    "viz",
+)  # fmt: skip
 
 EXIT_OK, EXIT_FAILED_RUN, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -36,7 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True
     for name in COMMANDS:
-        module = importlib.import_module(f"afsmc_pin.commands.{name}")
+        module = importlib.import_module(f"afsmc_pin.commands.{name.replace('-', '_')}")
         sub = module.add_parser(subparsers)
         sub.set_defaults(handler=module.main)
     return parser
