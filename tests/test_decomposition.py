@@ -64,3 +64,25 @@ def test_the_damping_of_j_plus_is_smooth_through_the_threshold():
     # Bounded through σ = 0 (measured 21.3 = 1.07/ε), where the undamped 1/σ is infinite.
     assert values.max() < 1.1 / threshold and values[-1] == 0.0
     assert j_plus(0.1) == pytest.approx(10.0, rel=1e-12)  # exact away from singularities
+
+
+def test_a_run_at_a_wrist_singularity_has_smooth_torques_and_keeps_contact():
+    """TALOS arm at q = [0.17, 0, -1.57, 0, 0, 0] (σ_min(J) = 1e-16), 10 N on a wall, 5 cm line.
+
+    With J⁺ damped smoothly the torques change by less than 1 % of their peak per control
+    step, stay below the effort limits and the tool keeps the wall (the force itself is
+    slow along the nearly singular pressing direction: README, "Singularities").
+    """
+    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.config import PROJECT_ROOT, load_config
+    from afsmc_pin.experiments.run import simulate_experiment
+
+    path = PROJECT_ROOT / "tests" / "data" / "talos_singular_wall.yaml"
+    experiment = build_experiment(*load_config(path, ["simulation.duration=2.0"]))
+    result = simulate_experiment(experiment)
+    assert result.status == "completed", result.message
+    tau = result.arrays["tau"]
+    steps = np.abs(np.diff(tau, axis=0)).max(axis=0)
+    assert np.all(steps < 0.01 * np.abs(tau).max(axis=0) + 1e-6), steps
+    assert result.metrics["torque_saturated_fraction"] == 0.0
+    assert result.arrays["F"][-1, 0] > 5.0
