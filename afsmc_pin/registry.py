@@ -7,6 +7,7 @@ A plugin registers under a short name; a user's own class can be named in YAML a
 from __future__ import annotations
 
 import importlib
+import re
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping
 from typing import Any, ClassVar, Generic, TypeVar
@@ -15,6 +16,13 @@ from afsmc_pin.exceptions import ConfigError, UnknownPluginError
 from afsmc_pin.validation import StrictModel, validate
 
 T = TypeVar("T", bound=type)
+
+#: ``package.module:Class``: an absolute dotted module path and a class name (identifiers).
+PLUGIN_PATH = re.compile(r"[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*", re.ASCII)
+
+
+class PluginImportRefused(ConfigError):
+    """A config names a ``package.module:Class`` plugin where importing code is not allowed."""
 
 
 class Registry(Generic[T]):
@@ -47,23 +55,43 @@ class Registry(Generic[T]):
         """Names of the registered plugins, sorted."""
         return sorted(self._classes)
 
-    def get(self, name: str, key: str = "") -> T:
+    def get(self, name: str, key: str = "", allow_import: bool = True) -> T:
         """Return the class registered under ``name`` or importable as ``package.module:Class``.
+
+        Importing a module runs its code: a config that names ``package.module:Class`` runs
+        code as a Python file would. The name is checked to be an absolute dotted module
+        path and a class name (:data:`PLUGIN_PATH`) before anything is imported.
 
         Parameters
         ----------
         name : registered name, or ``package.module:Class``.
         key : config key the name came from, for the error message.
+        allow_import : if False, a ``package.module:Class`` name is refused
+            (:class:`PluginImportRefused`) without importing anything.
 
         Raises
         ------
         UnknownPluginError
             If the name is neither registered nor importable, or the class does not derive
             from the registry's base class.
+        ConfigError
+            If a name with ``:`` is not of the form ``package.module:Class``.
         """
         if name in self._classes:
             return self._classes[name]
         if ":" in name:
+            if PLUGIN_PATH.fullmatch(name) is None:
+                raise ConfigError(
+                    key or self.kind,
+                    f"'{name}' is not a plugin path: give 'package.module:Class' with an "
+                    "absolute module path of identifiers (no leading '.', no spaces)",
+                )
+            if not allow_import:
+                raise PluginImportRefused(
+                    key or self.kind,
+                    f"names the plugin '{name}', which would import and run code; pass "
+                    "--trust-plugins if you trust where this file came from",
+                )
             module_name, _, class_name = name.partition(":")
             try:
                 module = importlib.import_module(module_name)
@@ -96,7 +124,9 @@ class Plugin(ABC):
         """Build the plugin from its validated parameters and the experiment context."""
 
 
-def build_plugin(registry: Registry[Any], section: Any, key: str, **context: Any) -> Any:
+def build_plugin(
+    registry: Registry[Any], section: Any, key: str, allow_import: bool = True, **context: Any
+) -> Any:
     """Validate a ``{type: name, **params}`` section and build the plugin it names.
 
     Parameters
@@ -104,12 +134,14 @@ def build_plugin(registry: Registry[Any], section: Any, key: str, **context: Any
     registry : registry to look ``type`` up in.
     section : the config mapping.
     key : dotted config path of the section, for error messages.
+    allow_import : whether a ``package.module:Class`` type may be imported (see
+        :meth:`Registry.get`).
     context : objects the plugin needs (robot, surface, ...), passed to ``from_params``.
     """
     if not isinstance(section, Mapping) or "type" not in section:
         raise ConfigError(key, f"expected a mapping with a 'type' key, got {section!r}")
     params = dict(section)
     name = params.pop("type")
-    cls = registry.get(str(name), f"{key}.type")
+    cls = registry.get(str(name), f"{key}.type", allow_import)
     validated = validate(cls.Params, params, key)
     return cls.from_params(validated, **context)

@@ -15,9 +15,15 @@ ModelT = TypeVar("ModelT", bound=pydantic.BaseModel)
 
 
 class StrictModel(pydantic.BaseModel):
-    """Base of every config section: unknown keys are errors, values are not coerced silently."""
+    """Base of every config section: unknown keys are errors, values are not coerced silently.
 
-    model_config = pydantic.ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    Every float of every section must be finite: ``.inf`` and ``.nan`` are input errors
+    (``allow_inf_nan=False``), known before the first step.
+    """
+
+    model_config = pydantic.ConfigDict(
+        extra="forbid", frozen=True, populate_by_name=True, allow_inf_nan=False
+    )
 
 
 def config_error_from_pydantic(error: pydantic.ValidationError, prefix: str = "") -> ConfigError:

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from afsmc_pin.cli import main
+from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.experiments import load_config, run_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.simulation import load_log
@@ -28,7 +29,8 @@ def test_arm_config_runs_from_the_cli_and_stays_on_the_surface(name, tmp_path, c
     n, axes, horizon = CONFIGS[name]
     code = main(["run", str(ARMS / f"{name}.yaml"), "--set", f"simulation.duration={horizon}",
                  "--quiet", "--no-plots", "--out", str(tmp_path)])  # fmt: skip
-    assert code == 0, capsys.readouterr().err
+    # A horizon of a few tenths of a second is too short for the task: exit 3, task missed.
+    assert code == EXIT_TASK_MISSED, capsys.readouterr().err
     arrays, meta = load_log(tmp_path / "log.npz")
     assert meta["status"] == "completed" and meta["axes"] == axes
     assert arrays["q"].shape[1] == n and arrays["x"].shape[1] == len(axes)

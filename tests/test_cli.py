@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 from afsmc_pin.cli import main
+from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.simulation import LOG_FIELDS, load_log
 
@@ -18,7 +19,8 @@ SHORT = ["--set", "simulation.duration=0.2", "--quiet"]
 
 
 def test_run_writes_log_metrics_config_and_plots(tmp_path, capsys):
-    assert main(["run", *SHORT, "--out", str(tmp_path)]) == 0
+    # 0.2 s of a 20 N task: the force is still rising, so the task is missed (exit 3).
+    assert main(["run", *SHORT, "--out", str(tmp_path)]) == EXIT_TASK_MISSED
     out = capsys.readouterr().out
     assert "running 'paper_nominal'" in out
     assert "force_final_N" in out
@@ -47,9 +49,9 @@ def test_run_writes_log_metrics_config_and_plots(tmp_path, capsys):
 
 
 def test_resolved_config_reruns_to_the_same_log(tmp_path):
-    assert main(["run", *SHORT, "--no-plots", "--out", str(tmp_path / "a")]) == 0
+    assert main(["run", *SHORT, "--no-plots", "--out", str(tmp_path / "a")]) == EXIT_TASK_MISSED
     assert main(["run", str(tmp_path / "a" / "config.yaml"), "--quiet", "--no-plots",
-                 "--out", str(tmp_path / "b")]) == 0  # fmt: skip
+                 "--out", str(tmp_path / "b")]) == EXIT_TASK_MISSED  # fmt: skip
     first, _ = load_log(tmp_path / "a" / "log.npz")
     second, _ = load_log(tmp_path / "b" / "log.npz")
     for key in first:
@@ -115,7 +117,7 @@ def test_closed_output_pipe_stops_quietly(tmp_path):
 def test_a_run_that_never_touches_the_surface_warns(tmp_path, capsys):
     overrides = ["environment.surface.point=[1.5, 0, 0]", "simulation.duration=0.05"]
     args = ["run", "--out", str(tmp_path), "--quiet", "--no-plots"]
-    assert main(args + [item for o in overrides for item in ("--set", o)]) == 0
+    assert main(args + [item for o in overrides for item in ("--set", o)]) == EXIT_TASK_MISSED
     assert "warning: the tool never touched the surface" in capsys.readouterr().err
     assert json.loads((tmp_path / "metrics.json").read_text())["first_contact_time_s"] is None
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from afsmc_pin.cli import main
+from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments import load_config, run_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
@@ -45,11 +46,14 @@ def test_the_run_command_warns_when_the_limits_act(tmp_path, capsys):
     args = ["run", str(PLANAR3), "--quiet", "--no-plots", "--out", str(tmp_path)]
     for override in STIFF:
         args += ["--set", override]
-    assert main(args) == 0
+    assert main(args) == EXIT_TASK_MISSED  # 0.05 s: the force has not settled yet
     err = capsys.readouterr().err
     assert "warning: torque clipped at the URDF effort limits in " in err
     assert "% of the control steps (joints: joint1" in err
-    assert main([*args, "--set", "simulation.duration=0.002", "--set", "controller.K_P0=1"]) == 0
+    assert (
+        main([*args, "--set", "simulation.duration=0.002", "--set", "controller.K_P0=1"])
+        == EXIT_TASK_MISSED
+    )
     assert "torque clipped" not in capsys.readouterr().err
 
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from afsmc_pin.cli import main
+from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.controllers import SMC, SMC2, SWITCHING_FUNCTIONS, IdealSMC, SMCParams
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments import load_config, run_experiment
@@ -104,8 +105,9 @@ def test_smc1_chatters_and_smc2_and_afsmc_do_not():
 def test_smc_run_reruns_from_its_config_yaml_to_the_same_log(tmp_path):
     short = ["--set", "simulation.duration=0.1", "--quiet", "--no-plots"]
     first, second = tmp_path / "first", tmp_path / "second"
-    assert main(["run", "--set", "controller.type=smc1", *short, "--out", str(first)]) == 0
-    assert main(["run", str(first / "config.yaml"), *short, "--out", str(second)]) == 0
+    missed = EXIT_TASK_MISSED  # 0.1 s: the force has not reached its set-point
+    assert main(["run", "--set", "controller.type=smc1", *short, "--out", str(first)]) == missed
+    assert main(["run", str(first / "config.yaml"), *short, "--out", str(second)]) == missed
     a, meta = load_log(first / "log.npz")
     b, _ = load_log(second / "log.npz")
     assert meta["controller"] == "smc1"

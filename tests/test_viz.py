@@ -16,6 +16,7 @@ import pytest
 from viz_runs import SHORT_DURATION, SHORT_FRAMES, stretched_run
 
 from afsmc_pin.cli import main
+from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.contacts import Cylinder, Plane, Sphere
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.build import build_experiment
@@ -303,7 +304,8 @@ def test_cli_viz_rejects_a_bad_speed(two_link_run, capsys, bad):
 
 def test_cli_run_viz_prints_the_url_and_runs_as_fast_as_asked(tmp_path, capsys):
     args = ["run", "--viz", "--viz-speed", "max", "--quiet", "--no-plots"]
-    assert main([*args, "--set", "simulation.duration=0.1", "--out", str(tmp_path)]) == 0
+    code = main([*args, "--set", "simulation.duration=0.1", "--out", str(tmp_path)])
+    assert code == EXIT_TASK_MISSED  # 0.1 s: the force is still rising
     printed = capsys.readouterr().out
     assert re.search(
         r"live view at http://127\.0\.0\.1:\d+/static/ \(as fast as possible\)", printed

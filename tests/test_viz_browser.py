@@ -19,6 +19,7 @@ import pytest
 from PIL import Image
 from viz_runs import SHORT_DURATION, SHORT_FRAMES, stretched_run
 
+from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.contacts import Plane
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.simulation.log import load_log
@@ -185,7 +186,7 @@ def test_run_viz_shows_the_run_live(browser, tmp_path):
         os.close(terminal)
         if process.poll() is None:
             process.kill()
-    assert process.returncode == 0, stderr
+    assert process.returncode == EXIT_TASK_MISSED, stderr  # a short run: force still rising
     assert "results in" in stdout
     # The page shows the run's last logged state.
     arrays, _ = load_log(out / "log.npz")
@@ -247,7 +248,9 @@ def test_every_material_group_of_a_collada_mesh_is_drawn(browser, tmp_path):
     (tmp_path / "cubes.dae").write_text(cubes_collada(geometries, 0.1), encoding="utf-8")
     urdf = tmp_path / "cubes.urdf"
     urdf.write_text(
-        '<robot name="cubes"><link name="base"/><link name="body"><visual><geometry>'
+        '<robot name="cubes"><link name="base"/><link name="body"><inertial><mass value="1"/>'
+        '<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
+        "<visual><geometry>"
         '<mesh filename="cubes.dae"/></geometry></visual></link><joint name="hinge" '
         'type="revolute"><parent link="base"/><child link="body"/><axis xyz="0 0 1"/>'
         '<limit effort="1" velocity="1" lower="-1" upper="1"/></joint></robot>',

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from afsmc_pin.cli import main
+from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.simulation.log import load_log, save_log
 
 DATA = Path(__file__).parent / "data"
@@ -18,8 +19,13 @@ SHORT_FRAMES = 16
 
 
 def make_run(out_dir: Path, *args: str) -> Path:
-    """``afsmc-pin run ARGS --out OUT_DIR`` (no plots, no progress bar); the run must complete."""
-    assert main(["run", *args, "--out", str(out_dir), "--no-plots", "--quiet"]) == 0
+    """``afsmc-pin run ARGS --out OUT_DIR`` (no plots, no progress bar); the run must complete.
+
+    A short run usually misses its task (exit 3): the viewer tests only need its log.
+    """
+    code = main(["run", *args, "--out", str(out_dir), "--no-plots", "--quiet"])
+    assert code in (0, EXIT_TASK_MISSED)
+    assert load_log(out_dir / "log.npz")[1]["status"] == "completed"
     return out_dir
 
 

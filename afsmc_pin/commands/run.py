@@ -8,11 +8,16 @@ from pathlib import Path
 from typing import Any
 
 from afsmc_pin.commands.common import add_config_arguments, format_metrics, progress_bar
+from afsmc_pin.commands.interrupt import StopOnSignal
 from afsmc_pin.commands.viz import speed_argument
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import load_config
 from afsmc_pin.experiments.run import simulate_experiment
+from afsmc_pin.output_files import checked_output_dir, locked_output_dir
+
+#: Exit code of a run that completed but missed its task (see the config's ``task``).
+EXIT_TASK_MISSED = 3
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -21,8 +26,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "run",
         help="run one experiment (default: the paper's nominal case)",
         description="Run one experiment and write log.npz, metrics.json, config.yaml and "
-        "PNG plots into the output directory. Exit code 0 if the run completed, 1 if it "
-        "diverged or stopped on contact loss, 2 for bad input.",
+        "PNG plots into the output directory. Exit code 0 if the run completed and met its "
+        "task (the config's 'task' criteria), 3 if it completed but missed the task, 1 if it "
+        "diverged or stopped on contact loss, 2 for bad input, 130/143 if SIGINT/SIGTERM "
+        "interrupted it (the partial log is kept, marked 'partial' in its meta).",
     )
     add_config_arguments(parser)
     parser.add_argument(
@@ -53,8 +60,8 @@ def main(args: argparse.Namespace) -> int:
         raise ConfigError("--viz-speed", "only applies with --viz (the live view)")
     viz_speed = getattr(args, "viz_speed", 1.0)
     config, base_dir = load_config(args.config, args.overrides)
+    out_dir = checked_output_dir(args.out if args.out is not None else Path("runs") / config.name)
     experiment = build_experiment(config, base_dir)
-    out_dir = args.out if args.out is not None else Path("runs") / config.name
     print(
         f"running '{config.name}': controller {config.controller.get('type')}, "
         f"{config.simulation.duration:g} s simulated, step {config.simulation.step:g} s"
@@ -66,9 +73,10 @@ def main(args: argparse.Namespace) -> int:
         view = open_live_view(experiment, viz_speed, wait_for_enter=sys.stdin.isatty())
     progress, bar = progress_bar(config.simulation.duration, config.name, not args.quiet)
     try:
-        result = simulate_experiment(
-            experiment, out_dir, plots=not args.no_plots, progress=progress, on_step=view
-        )
+        with locked_output_dir(out_dir), StopOnSignal() as stop:
+            result = simulate_experiment(
+                experiment, out_dir, not args.no_plots, progress, on_step=view, stop=stop
+            )
     finally:
         if bar is not None:
             bar.close()
@@ -97,9 +105,21 @@ def main(args: argparse.Namespace) -> int:
             f"(joints: {', '.join(result.metrics['torque_saturated_joints'])})",
             file=sys.stderr,
         )
+    if stop():
+        print(
+            f"afsmc-pin: {stop.name}: {result.message} (partial log kept in {out_dir}/log.npz)",
+            file=sys.stderr,
+        )
+        return stop.exit_code
     if result.status != "completed":
         print(
             f"afsmc-pin: {result.message} (log so far kept in {out_dir}/log.npz)", file=sys.stderr
         )
         return 1
+    if result.metrics["task"] == "missed":
+        print(
+            f"afsmc-pin: task missed: {'; '.join(result.metrics['task_reasons'])}",
+            file=sys.stderr,
+        )
+        return EXIT_TASK_MISSED
     return 0

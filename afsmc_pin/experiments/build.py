@@ -231,10 +231,51 @@ def build_estimated_robot(
     gravity = np.array(robot.model.gravity.linear)
     if estimate.urdf is not None:
         path = resolve_path(estimate.urdf, base_dir, "estimates.robot.urdf")
-        return RobotModel.from_urdf(path, robot.source.package_dirs, gravity=gravity)
+        model = RobotModel.from_urdf(path, robot.source.package_dirs, gravity=gravity)
+        if model.nq != robot.nq:
+            raise ConfigError(
+                "estimates.robot.urdf",
+                f"'{estimate.urdf}' has {model.nq} joints ({', '.join(model.joint_names)}), "
+                f"the plant's robot has {robot.nq} ({', '.join(robot.joint_names)}): they must "
+                "be equal",
+            )
+        return model
     if estimate.link_length_scale == 1.0 and estimate.mass_scale == 1.0:
         return RobotModel.from_urdf_string(robot.urdf_xml, robot.source, gravity=gravity)
     return estimated_robot(robot, estimate.link_length_scale, estimate.mass_scale)
+
+
+def check_within_limits(q: np.ndarray, robot: RobotModel, key: str) -> None:
+    """Raise a :class:`ConfigError` naming ``key`` if ``q`` [rad or m] is outside the URDF limits.
+
+    Joints without limits (lower ≥ upper, or infinite bounds) are not checked.
+    """
+    lower, upper = robot.lower_position_limit, robot.upper_position_limit
+    tolerance = 1e-9
+    for name, value, low, high in zip(robot.joint_names, q, lower, upper, strict=True):
+        if low < high and not low - tolerance <= value <= high + tolerance:
+            raise ConfigError(
+                key,
+                f"joint '{name}' at {value:g} is outside its URDF limits [{low:g}, {high:g}]",
+            )
+
+
+def check_force_reference(config: ExperimentConfig, references: ReferenceSet, unilateral: bool):
+    """A unilateral contact only pushes: a negative desired force is an input error.
+
+    The force reference is sampled at 1001 instants over the run.
+    """
+    if not unilateral:
+        return
+    duration = config.simulation.duration
+    for t in np.linspace(0.0, duration, 1001):
+        value = float(references.force.sample(float(t)).value[0])
+        if value < 0:
+            raise ConfigError(
+                "references.force",
+                f"desires {value:g} N at t = {t:g} s; the contact is unilateral (the surface "
+                "only pushes, the tool cannot pull): give a force ≥ 0",
+            )
 
 
 def initial_state(
@@ -243,6 +284,7 @@ def initial_state(
     """q0 (optionally moved by IK onto ``initial.task_position``) and q̇0."""
     n = robot.nq
     q0 = as_vector(config.initial.q, n, "initial.q", "q")
+    check_within_limits(q0, robot, "initial.q")
     v0 = (
         np.zeros(n)
         if config.initial.v is None
@@ -294,6 +336,7 @@ def build_experiment(
         config, state0.x, q0, task.m, robot.nq,
         task=task, surface=surface_estimate, position_world=state0.position_world,
     )  # fmt: skip
+    check_force_reference(config, references, getattr(contact_model, "unilateral", True))
     controller, section = build_controller(
         config, model_estimate, task_estimate, environment, references, controller_label
     )

@@ -21,6 +21,62 @@ DEFAULT_CONFIG = PROJECT_ROOT / "configs" / "paper" / "nominal.yaml"
 PluginSection = dict[str, Any]
 
 
+class UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader (no Python objects) that rejects a key given twice in a mapping.
+
+    The plain loaders keep the last value silently: a duplicated ``stiffness`` would run with
+    whichever came last.
+    """
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        """A mapping; a duplicate key is a :class:`yaml.constructor.ConstructorError`."""
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            if isinstance(key, list | dict):
+                continue  # unhashable: the base loader reports it
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key '{key}'", key_node.start_mark
+                )
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+def load_yaml_text(text: str) -> Any:
+    """Parse YAML with :class:`UniqueKeyLoader` (safe: plain data only, unique keys)."""
+    return yaml.load(text, Loader=UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
+
+
+def check_output_name(value: str) -> str:
+    """A results directory name: one path component, not empty, not ``.`` or ``..``.
+
+    ``runs/<name>`` must stay inside ``runs/``: a name with a separator, an absolute name or
+    a NUL byte would write elsewhere (or not at all).
+    """
+    if value in ("", ".", "..") or any(char in value for char in "/\\\0"):
+        raise ValueError(
+            f"{value!r} cannot name a results directory under runs/: give one path component "
+            "(no '/', backslash or NUL; not '', '.' or '..')"
+        )
+    return value
+
+
+class TaskCriteria(StrictModel):
+    """When a run's task counts as met (the verdict ``task: met | missed``).
+
+    Judged on the window of the last ``window`` seconds of the run [s] (the whole run if it
+    is shorter), with the TRUE contact force (not the measured one) and the true task
+    position: the run completed, max |F − F_d| ≤ ``force_tolerance`` [N] (default: 5 % of
+    |F_d| at the end of the run, at least 0.5 N), and the largest tangential position error
+    ≤ ``position_tolerance`` [m] (position task axes only; orientation axes are not judged).
+    """
+
+    window: float = pydantic.Field(1.0, gt=0, description="[s]")
+    force_tolerance: float | None = pydantic.Field(None, gt=0, description="[N]")
+    position_tolerance: float = pydantic.Field(0.01, gt=0, description="[m]")
+
+
 class RobotConfig(StrictModel):
     """The true robot: exactly one of ``urdf`` (a path) or ``example_robot_data`` (a name).
 
@@ -102,7 +158,7 @@ class ExperimentConfig(StrictModel):
 
     name: str = "experiment"
     description: str = ""
-    seed: int = 0
+    seed: int = pydantic.Field(0, ge=0, lt=2**63, description="seed of the sensor noise")
     robot: RobotConfig
     initial: InitialConfig
     environment: EnvironmentConfig
@@ -112,6 +168,12 @@ class ExperimentConfig(StrictModel):
     references: ReferencesConfig
     simulation: SimulationOptions = SimulationOptions()
     sensing: SensingOptions = SensingOptions()
+    task: TaskCriteria = TaskCriteria()
+
+    @pydantic.field_validator("name")
+    @classmethod
+    def _safe_name(cls, value: str) -> str:
+        return check_output_name(value)
 
 
 def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> dict[str, Any]:
@@ -127,7 +189,7 @@ def parse_override(override: str) -> tuple[str, Any]:
     if not sep or not key:
         raise ConfigError("--set", f"'{override}' is not of the form dotted.key=value")
     try:
-        return key, yaml.safe_load(text)
+        return key, load_yaml_text(text)
     except yaml.YAMLError:
         raise ConfigError(key, f"value '{text}' is not valid YAML") from None
 
@@ -153,11 +215,19 @@ def read_yaml(path: Path) -> dict[str, Any]:
     if not path.is_file():
         raise ConfigError("config", f"file '{path}' does not exist")
     try:
-        data = yaml.safe_load(path.read_text())
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise ConfigError(
+            "config", f"'{path}' is not UTF-8 text (byte {error.start}): give a YAML file"
+        ) from None
+    try:
+        data = load_yaml_text(text)
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise ConfigError("config", f"'{path}' is not valid YAML{where}") from None
+        problem = getattr(error, "problem", None)
+        detail = f": {problem}" if problem and "duplicate" in problem else ""
+        raise ConfigError("config", f"'{path}' is not valid YAML{where}{detail}") from None
     if not isinstance(data, Mapping):
         raise ConfigError("config", f"'{path}' must hold a mapping, got {type(data).__name__}")
     return dict(data)

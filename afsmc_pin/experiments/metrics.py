@@ -6,6 +6,8 @@ from typing import Any
 
 import numpy as np
 
+from afsmc_pin.experiments.config import TaskCriteria
+from afsmc_pin.experiments.verdict import judge_task
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.robot_state import RobotState
 from afsmc_pin.robot.task_space import TaskSpace, task_error
@@ -151,8 +153,13 @@ def compute_metrics(
     contact_loss_time: float | None,
     wall_time: float,
     status: str,
+    criteria: TaskCriteria | None = None,
 ) -> dict[str, Any]:
-    """All metrics of a run, as JSON-ready values.
+    """All metrics of a run, as JSON-ready values, the task verdict first.
+
+    Force metrics use the TRUE contact force ``F``; the error of the force the controller
+    measured (``F_measured``: with sensor noise) is reported beside it
+    (``force_steady_mean_abs_error_measured_N``).
 
     Parameters
     ----------
@@ -162,6 +169,7 @@ def compute_metrics(
     contact_loss_time : time contact was lost [s] or None.
     wall_time : wall-clock duration of the simulation [s].
     status : how the run ended.
+    criteria : the task criteria of the verdict (default: :class:`TaskCriteria` ()).
     """
     t = arrays["t"]
     F, F_d = arrays["F"][:, 0], arrays["F_d"][:, 0]
@@ -171,11 +179,15 @@ def compute_metrics(
     position_error = tangential_position_error(arrays["x"], arrays["x_d"], normal_task, axes)
     late = t >= POSITION_AFTER
     tv = torque_total_variation_rate(t, tau, TORQUE_TV_AFTER)
+    verdict = judge_task(arrays, axes, position_error, status, criteria or TaskCriteria())
+    F_measured = arrays.get("F_measured", arrays["F"])[:, 0]
     return {
+        **verdict.as_metrics(),
         "status": status,
         "force_overshoot_percent": _finite_or_none(force_overshoot_percent(F, F_d)),
         "force_settling_time_s": settling_time(t, F, F_d),
         "force_steady_mean_abs_error_N": float(np.mean(np.abs(F - F_d)[steady])),
+        "force_steady_mean_abs_error_measured_N": float(np.mean(np.abs(F_measured - F_d)[steady])),
         "force_final_N": float(F[-1]),
         "force_max_N": float(np.max(F)),
         "position_max_abs_error_after_3s_m": {

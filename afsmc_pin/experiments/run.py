@@ -15,6 +15,7 @@ import yaml
 from afsmc_pin.experiments.build import Experiment, build_experiment
 from afsmc_pin.experiments.config import ExperimentConfig
 from afsmc_pin.experiments.metrics import arm_metrics, compute_metrics
+from afsmc_pin.output_files import atomic_write_text
 from afsmc_pin.simulation.log import save_log
 
 
@@ -37,7 +38,7 @@ class RunResult:
 
     @property
     def status(self) -> str:
-        """``completed``, ``contact_lost`` or ``diverged``."""
+        """``completed``, ``contact_lost``, ``diverged`` or ``interrupted``."""
         return str(self.meta["status"])
 
     @property
@@ -64,6 +65,7 @@ def run_experiment(
     plots: bool = True,
     progress: Callable[[float], None] | None = None,
     on_step: Callable[[dict[str, Any]], None] | None = None,
+    stop: Callable[[], bool] | None = None,
 ) -> RunResult:
     """Build and simulate an experiment; write its results into ``out_dir`` if given.
 
@@ -71,10 +73,10 @@ def run_experiment(
     ----------
     config : validated experiment config.
     base_dir : directory relative paths in the config are resolved against.
-    out_dir, plots, progress, on_step : see :func:`simulate_experiment`.
+    out_dir, plots, progress, on_step, stop : see :func:`simulate_experiment`.
     """
     experiment = build_experiment(config, base_dir)
-    return simulate_experiment(experiment, out_dir, plots, progress, on_step)
+    return simulate_experiment(experiment, out_dir, plots, progress, on_step, stop)
 
 
 def simulate_experiment(
@@ -83,10 +85,13 @@ def simulate_experiment(
     plots: bool = True,
     progress: Callable[[float], None] | None = None,
     on_step: Callable[[dict[str, Any]], None] | None = None,
+    stop: Callable[[], bool] | None = None,
 ) -> RunResult:
     """Simulate a built experiment; write its results into ``out_dir`` if given.
 
-    A run that diverges or loses contact still writes everything it logged.
+    A run that diverges, loses contact or is interrupted (``stop``) still writes everything
+    it logged; ``meta["partial"]`` is True when the run ended before its duration. Each file
+    is replaced atomically (a reader never sees half a file).
 
     Parameters
     ----------
@@ -95,10 +100,12 @@ def simulate_experiment(
     plots : write the PNG plots.
     progress : called with the simulated time [s] as the run advances.
     on_step : called with each logged row at each control instant (live viewers).
+    stop : asked before every control instant; True interrupts the run (status
+        ``interrupted``, the partial log written as usual).
     """
     config = experiment.config
     start = time.perf_counter()
-    result = experiment.simulator.run(experiment.q0, experiment.v0, progress, on_step)
+    result = experiment.simulator.run(experiment.q0, experiment.v0, progress, on_step, stop)
     wall_time = time.perf_counter() - start
     normal_in = -experiment.contact_model.surface.normal_at(
         experiment.plant.contact_state(experiment.q0, experiment.v0).position_world
@@ -110,12 +117,15 @@ def simulate_experiment(
         result.contact_loss_time,
         wall_time,
         result.status,
+        config.task,
     )
     if result.arrays:
         metrics.update(arm_metrics(result.arrays, experiment.robot, experiment.task))
     meta = {
         "name": config.name,
         "status": result.status,
+        "partial": result.status != "completed",
+        "task": metrics["task"],
         "message": result.message,
         "contact_loss_time": result.contact_loss_time,
         "axes": list(experiment.task.axes),
@@ -128,9 +138,9 @@ def simulate_experiment(
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
         save_log(out_dir / "log.npz", result.arrays, meta)
-        (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
-        (out_dir / "config.yaml").write_text(
-            yaml.safe_dump(resolved_config(experiment), sort_keys=False)
+        atomic_write_text(out_dir / "metrics.json", json.dumps(metrics, indent=2) + "\n")
+        atomic_write_text(
+            out_dir / "config.yaml", yaml.safe_dump(resolved_config(experiment), sort_keys=False)
         )
         if plots and result.arrays:
             from afsmc_pin.experiments.plots import plot_run

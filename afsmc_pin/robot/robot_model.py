@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 
 from afsmc_pin.exceptions import FrameNotFound, RobotLoadError
+from afsmc_pin.robot.inertial_check import check_inertial_parameters
 
 
 @dataclass(frozen=True)
@@ -50,6 +51,7 @@ class RobotModel:
                 f"robot '{model.name}' has nq = {model.nq} != nv = {model.nv}: only arms with "
                 "revolute or prismatic joints are supported (no free-flyer or spherical joints)"
             )
+        check_inertial_parameters(urdf_xml, model)
         self.model = model
         if gravity is not None:
             self.model.gravity.linear = np.asarray(gravity, dtype=float)

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import json
 import zipfile
+import zlib
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from afsmc_pin.exceptions import RunDirectoryError
+from afsmc_pin.output_files import atomic_open
 
 #: Fields every log has, with their meaning (shapes: N rows, n joints, m task axes, l = 1).
 LOG_FIELDS = {
@@ -21,7 +23,10 @@ LOG_FIELDS = {
     "x": "true task coordinates of the task frame [m, rad], (N, m)",
     "x_d": "desired task coordinates [m, rad], (N, m)",
     "q_d": "desired posture q_d of the J⁻ s_q term [rad], (N, n)",
-    "F": "measured contact force along the true inward surface normal [N], (N, l)",
+    "F": "true contact force along the true inward surface normal [N], (N, l): what the "
+    "task metrics judge",
+    "F_measured": "the force the controller measured along the same normal [N], (N, l): F "
+    "plus the sensor's noise (sensing.force_noise_std)",
     "F_d": "desired contact force [N], (N, l)",
     "s": "joint-space sliding variable of eq. (16) [rad/s], (N, n) (NaN if the controller "
     "has none)",
@@ -68,13 +73,24 @@ class Log:
 
 
 def save_log(path: Path, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None:
-    """Write ``log.npz``: the arrays and a JSON string ``meta`` (axes, names, status)."""
+    """Write ``log.npz``: the arrays and a JSON string ``meta`` (axes, names, status).
+
+    The file is replaced atomically: a reader or a kill never sees half an archive.
+    """
     fields: dict[str, Any] = {"meta": np.array(json.dumps(meta)), **arrays}
-    np.savez_compressed(path, **fields)
+    with atomic_open(Path(path), "wb") as handle:
+        np.savez_compressed(handle, **fields)
 
 
 def load_log(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-    """Read a ``log.npz`` written by :func:`save_log`."""
+    """Read a ``log.npz`` written by :func:`save_log`.
+
+    Raises
+    ------
+    RunDirectoryError
+        If the file is missing, not an .npz archive, corrupt (bad CRC, truncated), holds a
+        non-numeric field or a ``meta`` that is not a JSON object.
+    """
     path = Path(path)
     if not path.is_file():
         raise RunDirectoryError(f"no log at '{path}'")
@@ -84,6 +100,15 @@ def load_log(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         with np.load(path, allow_pickle=False) as data:
             arrays = {key: data[key] for key in data.files if key != "meta"}
             meta = json.loads(str(data["meta"])) if "meta" in data.files else {}
-    except (OSError, ValueError) as error:
-        raise RunDirectoryError(f"'{path}' is not a readable log: {error}") from None
+    except (OSError, ValueError, EOFError, KeyError, zlib.error, zipfile.BadZipFile) as error:
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise RunDirectoryError(f"'{path}' is not a readable log: {reason}") from None
+    if not isinstance(meta, dict):
+        raise RunDirectoryError(f"'{path}' is not a log of afsmc-pin: its meta is not a mapping")
+    for key, array in arrays.items():
+        if array.dtype.kind not in "biuf":
+            raise RunDirectoryError(
+                f"'{path}' is not a log of afsmc-pin: field '{key}' holds {array.dtype} "
+                "values, not numbers"
+            )
     return arrays, meta

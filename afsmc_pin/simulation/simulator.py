@@ -23,6 +23,12 @@ from afsmc_pin.simulation.log import Log
 from afsmc_pin.simulation.plant import ContactState, Plant
 from afsmc_pin.validation import StrictModel
 
+#: Most control steps (log rows) one run may have: 2000 s at the paper's 0.2 ms period, a
+#: log of about 1 GB for a 7-joint arm. Longer runs are split or run at a longer period.
+MAX_CONTROL_STEPS = 10_000_000
+#: Most plant steps per control period (``controller.period / simulation.step``).
+MAX_SUBSTEPS = 10_000
+
 
 class Guards(StrictModel):
     """Divergence guards: the run stops with a clear error when one fires."""
@@ -61,7 +67,7 @@ class SimulationResult(NamedTuple):
     Attributes
     ----------
     arrays : the log fields (see :data:`LOG_FIELDS`) and ``ctrl_*`` controller signals.
-    status : ``completed``, ``contact_lost`` or ``diverged``.
+    status : ``completed``, ``contact_lost``, ``diverged`` or ``interrupted``.
     message : human-readable reason for a status other than ``completed``.
     contact_loss_time : time contact was lost [s], or None.
     """
@@ -125,12 +131,27 @@ class Simulator:
         seed: int = 0,
     ) -> None:
         ratio = controller.period / options.step
+        if ratio > MAX_SUBSTEPS:
+            raise ConfigError(
+                "simulation.step",
+                f"{options.step:g} s gives {ratio:.3g} plant steps per control period of "
+                f"{controller.period:g} s; at most {MAX_SUBSTEPS} are allowed (make the step "
+                "longer)",
+            )
         self.substeps = int(round(ratio))
         if self.substeps < 1 or abs(self.substeps - ratio) > 1e-6:
             raise ConfigError(
                 "controller.period",
                 f"{controller.period} s must be a whole multiple of simulation.step = "
                 f"{options.step} s",
+            )
+        control_steps = options.duration / controller.period
+        if control_steps > MAX_CONTROL_STEPS:
+            raise ConfigError(
+                "simulation.duration",
+                f"{options.duration:g} s at a control period of {controller.period:g} s is "
+                f"{control_steps:.3g} control steps; at most {MAX_CONTROL_STEPS:.0e} are "
+                "allowed (the log keeps one row per step)",
             )
         self.plant = plant
         self.controller = controller
@@ -162,6 +183,7 @@ class Simulator:
         v0: np.ndarray,
         progress: Callable[[float], None] | None = None,
         on_step: Callable[[dict[str, Any]], None] | None = None,
+        stop: Callable[[], bool] | None = None,
     ) -> SimulationResult:
         """Simulate from (q0, q̇0); the log is kept whatever stops the run.
 
@@ -172,6 +194,8 @@ class Simulator:
         progress : called with the simulated time [s] about every 1 % of the run.
         on_step : called with the row just logged (field name -> value, the fields of
             ``log.npz``) at every control instant (live viewers).
+        stop : asked before every control instant; True ends the run there with status
+            ``interrupted`` and the rows logged so far (a signal handler sets it).
         """
         options, period = self.options, self.controller.period
         n_steps = int(round(options.duration / period))
@@ -185,6 +209,9 @@ class Simulator:
         report_every = max(n_steps // 100, 1)
         for k in range(n_steps + 1):
             t = k * period
+            if stop is not None and stop():
+                status, message = "interrupted", f"run interrupted at t = {t:.4f} s"
+                break
             try:
                 contact = self.plant.contact_state(q, v)
                 self._guard(t, q, v, contact, start)
@@ -253,7 +280,8 @@ class Simulator:
             "x": self.task.coordinates(contact.position_world, contact.rotation_world),
             "x_d": position_ref.value,
             "q_d": posture_ref.value,
-            "F": np.array([normal_in @ wrench]),
+            "F": np.array([normal_in @ contact.contact.force_on_environment]),
+            "F_measured": np.array([normal_in @ wrench]),
             "F_d": force_ref.value,
             "s": diagnostics.get("s", np.full(q.shape, np.nan)),
             "in_contact": contact.contact.in_contact,

@@ -1,0 +1,100 @@
+"""The task verdict of a run: ``met`` or ``missed``, against stated criteria.
+
+A run's status says whether the simulation reached its end; the verdict says whether the
+task was done: a run can complete with the force stuck far from its set-point.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from afsmc_pin.experiments.config import TaskCriteria
+from afsmc_pin.robot.task_space import POSITION_AXES
+
+#: Default force tolerance: this fraction of |F_d| at the end of the run ...
+FORCE_TOLERANCE_RELATIVE = 0.05
+#: ... but at least this much [N].
+FORCE_TOLERANCE_MIN = 0.5
+
+
+class TaskVerdict(NamedTuple):
+    """Whether a run met its task.
+
+    Attributes
+    ----------
+    met : True if every criterion holds.
+    reasons : one sentence per criterion that failed (empty if met).
+    force_error_max : max |F − F_d| over the judged window, true force [N] (None: no rows).
+    force_tolerance : the tolerance it was judged against [N].
+    position_error_max : largest tangential error of a position axis in the window [m]
+        (None: no position axis or no rows).
+    window_start : time the judged window starts [s].
+    """
+
+    met: bool
+    reasons: list[str]
+    force_error_max: float | None
+    force_tolerance: float
+    position_error_max: float | None
+    window_start: float
+
+    def as_metrics(self) -> dict[str, Any]:
+        """The verdict as JSON-ready metrics (``task`` is ``met`` or ``missed``)."""
+        return {
+            "task": "met" if self.met else "missed",
+            "task_reasons": list(self.reasons),
+            "task_window_start_s": self.window_start,
+            "task_force_error_max_N": self.force_error_max,
+            "task_force_tolerance_N": self.force_tolerance,
+            "task_position_error_max_m": self.position_error_max,
+        }
+
+
+def judge_task(
+    arrays: dict[str, np.ndarray],
+    axes: list[str],
+    position_error: np.ndarray,
+    status: str,
+    criteria: TaskCriteria,
+) -> TaskVerdict:
+    """Judge a run against ``criteria`` (see :class:`TaskCriteria`).
+
+    Parameters
+    ----------
+    arrays : the log; ``F`` is the true contact force.
+    axes : task axis names.
+    position_error : tangential task position error per row, shape (N, m) [m, rad].
+    status : how the run ended; anything but ``completed`` misses the task.
+    criteria : the config's ``task`` section.
+    """
+    reasons: list[str] = []
+    if status != "completed":
+        reasons.append(f"the run did not complete (status {status})")
+    t = arrays.get("t", np.zeros(0))
+    if t.size == 0:
+        reasons.append("nothing was logged")
+        return TaskVerdict(False, reasons, None, criteria.force_tolerance or 0.0, None, 0.0)
+    start = max(float(t[-1]) - criteria.window, float(t[0]))
+    window = t >= start
+    F, F_d = arrays["F"][window, 0], arrays["F_d"][window, 0]
+    tolerance = criteria.force_tolerance
+    if tolerance is None:
+        tolerance = max(FORCE_TOLERANCE_MIN, FORCE_TOLERANCE_RELATIVE * abs(float(F_d[-1])))
+    force_error = float(np.max(np.abs(F - F_d)))
+    if force_error > tolerance:
+        reasons.append(
+            f"|F - F_d| reached {force_error:.3g} N after t = {start:g} s "
+            f"(task.force_tolerance {tolerance:.3g} N)"
+        )
+    columns = [i for i, axis in enumerate(axes) if axis in POSITION_AXES]
+    position_max = None
+    if columns:
+        position_max = float(np.max(np.abs(position_error[np.ix_(window, columns)])))
+        if position_max > criteria.position_tolerance:
+            reasons.append(
+                f"tangential position error reached {position_max:.3g} m after t = {start:g} s "
+                f"(task.position_tolerance {criteria.position_tolerance:g} m)"
+            )
+    return TaskVerdict(not reasons, reasons, force_error, tolerance, position_max, start)
