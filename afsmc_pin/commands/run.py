@@ -9,7 +9,7 @@ from typing import Any
 
 from afsmc_pin.commands.common import add_config_arguments, format_metrics, progress_bar
 from afsmc_pin.commands.interrupt import StopOnSignal
-from afsmc_pin.commands.viz import speed_argument
+from afsmc_pin.commands.viz import add_host_argument, speed_argument
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import load_config
@@ -51,6 +51,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="pace of the live view: simulated seconds per second (default 1: real time), "
         "or 'max' for as fast as possible",
     )
+    add_host_argument(parser, "--viz-host")
     return parser
 
 
@@ -70,7 +71,9 @@ def main(args: argparse.Namespace) -> int:
     if args.viz:
         from afsmc_pin.viz.live import open_live_view
 
-        view = open_live_view(experiment, viz_speed, wait_for_enter=sys.stdin.isatty())
+        view = open_live_view(
+            experiment, viz_speed, wait_for_enter=sys.stdin.isatty(), host=args.viz_host
+        )
     progress, bar = progress_bar(config.simulation.duration, config.name, not args.quiet)
     try:
         with locked_output_dir(out_dir), StopOnSignal() as stop:

@@ -56,6 +56,17 @@ def speed_argument(text: str) -> float | None:
         ) from None
 
 
+def add_host_argument(parser: argparse.ArgumentParser, flag: str) -> None:
+    """``--host ADDR``: address the meshcat web server listens on (default 127.0.0.1)."""
+    parser.add_argument(
+        flag,
+        default="127.0.0.1",
+        metavar="ADDR",
+        help="address the meshcat server listens on (default 127.0.0.1: this machine only; "
+        "0.0.0.0 exposes the viewer to the network)",
+    )
+
+
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``viz``."""
     parser = subparsers.add_parser(
@@ -85,6 +96,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         default=DEFAULT_FPS,
         help=f"frames per simulated second (default {DEFAULT_FPS:g}; see Frames above)",
     )
+    add_host_argument(parser, "--host")
+    parser.add_argument(
+        "--trust-plugins",
+        action="store_true",
+        help="allow the run's config.yaml to import the 'package.module:Class' plugins it "
+        "names (this runs their code: only for run directories you trust)",
+    )
     parser.add_argument(
         "--hold",
         type=positive_number,
@@ -104,7 +122,7 @@ def main(args: argparse.Namespace) -> int:
 
     if args.html is not None and args.hold is not None:
         raise ConfigError("--hold", "only applies when serving; with --html nothing is served")
-    run = load_run(args.run_dir)
+    run = load_run(args.run_dir, trust_plugins=args.trust_plugins)
     if args.html is not None:
         export = export_html(run, args.html, args.fps, args.speed)
         frames = export.replay.frames
@@ -116,7 +134,7 @@ def main(args: argparse.Namespace) -> int:
         return 0
     # A terminated server command stops its meshcat server too (the finally blocks run).
     signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
-    with meshcat_viewer() as viewer:
+    with meshcat_viewer(args.host) as viewer:
         replay = show_run(viewer, run, args.fps, args.speed)
         print(
             f"replay of {args.run_dir} at {viewer.url()} ({len(replay.frames.indices)} frames, "

@@ -16,6 +16,8 @@ import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+from afsmc_pin.output_files import atomic_write_text
+
 NAMESPACE = "http://www.collada.org/2005/11/COLLADASchema"
 #: Primitive elements of a COLLADA <mesh>, each bound to one material.
 PRIMITIVES = {f"{{{NAMESPACE}}}{name}" for name in ("triangles", "polylist", "polygons")}
@@ -90,7 +92,7 @@ def drawable_mesh_path(path: str | Path) -> Path:
     target = CACHE_DIR / f"{path.stem}-{digest}.dae"
     if not target.is_file():
         CACHE_DIR.mkdir(parents=True, exist_ok=True)
-        partial = target.with_suffix(".tmp")
-        partial.write_text(rewritten, encoding="utf-8")
-        partial.replace(target)
+        # A unique temporary name: concurrent exports of the same mesh do not collide, and
+        # the rename makes the cached file appear whole.
+        atomic_write_text(target, rewritten)
     return target

@@ -18,7 +18,7 @@ import numpy as np
 
 from afsmc_pin.experiments.build import Experiment
 from afsmc_pin.viz.frames import DEFAULT_FPS
-from afsmc_pin.viz.meshcat_server import start_viewer, stop_viewer
+from afsmc_pin.viz.meshcat_server import DEFAULT_HOST, start_viewer, stop_viewer
 from afsmc_pin.viz.pose_sink import LiveSink
 from afsmc_pin.viz.replay import check_speed
 from afsmc_pin.viz.run_data import desired_world_positions
@@ -142,7 +142,10 @@ class LiveView:
 
 
 def open_live_view(
-    experiment: Experiment, speed: float | None, wait_for_enter: bool = False
+    experiment: Experiment,
+    speed: float | None,
+    wait_for_enter: bool = False,
+    host: str = DEFAULT_HOST,
 ) -> LiveView:
     """Start a meshcat server, draw ``experiment`` in it and print its URL.
 
@@ -152,10 +155,11 @@ def open_live_view(
     speed : simulated seconds per wall-clock second, or None for as fast as possible.
     wait_for_enter : return only once Enter is pressed on stdin, so that the run can be
         watched from its start (a browser opened later shows the current state).
+    host : address the meshcat server listens on (see :func:`start_viewer`).
 
     The server stops with :meth:`LiveView.close`.
     """
-    viewer = start_viewer()
+    viewer = start_viewer(host)
     try:
         view = LiveView(viewer, experiment, speed)
         pace = "as fast as possible" if speed is None else f"at {speed:g} x real time"

@@ -1,31 +1,65 @@
-"""Start and stop meshcat's local server (zmq + websocket on 127.0.0.1, nothing beyond)."""
+"""Start and stop meshcat's local server (zmq + websocket on 127.0.0.1 unless exposed)."""
 
 from __future__ import annotations
 
 import contextlib
 import io
+import os
+import subprocess
+import sys
 from collections.abc import Iterator
 
 import meshcat
 
 from afsmc_pin.exceptions import AfsmcError
 
+#: Address the viewer's web server listens on by default: this machine only.
+DEFAULT_HOST = "127.0.0.1"
+
 
 class ViewerError(AfsmcError):
     """The meshcat server could not be started."""
 
 
-def start_viewer() -> meshcat.Visualizer:
-    """A visualizer with its own meshcat server process, listening on localhost.
+def start_viewer(host: str = DEFAULT_HOST) -> meshcat.Visualizer:
+    """A visualizer with its own meshcat server process (:mod:`afsmc_pin.viz.meshcat_bridge`).
 
-    The server stops when this Python process exits (or on :func:`stop_viewer`).
+    Parameters
+    ----------
+    host : address the web server listens on: ``127.0.0.1`` (default) serves this machine
+        only; ``0.0.0.0`` exposes the viewer to the network (anyone who reaches the port
+        sees the scene).
+
+    The server stops on :func:`stop_viewer`, and by itself once this process is gone
+    (killed included).
     """
+    command = [sys.executable, "-u", "-m", "afsmc_pin.viz.meshcat_bridge"]
+    command += ["--host", host, "--parent-pid", str(os.getpid())]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    assert process.stdout is not None  # noqa: S101 (stdout=PIPE)
+    urls: dict[str, str] = {}
+    output: list[str] = []
+    while "web_url" not in urls:
+        line = process.stdout.readline()
+        if not line:
+            process.wait()
+            raise ViewerError(
+                f"cannot start the meshcat server on {host}: {''.join(output[-5:]).strip()}"
+            )
+        output.append(line)
+        key, sep, value = line.strip().partition("=")
+        if sep and key in ("zmq_url", "web_url"):
+            urls[key] = value
     quiet = io.StringIO()
     try:
         with contextlib.redirect_stdout(quiet):
-            return meshcat.Visualizer()
+            viewer = meshcat.Visualizer(zmq_url=urls["zmq_url"])
     except (RuntimeError, OSError) as error:
-        raise ViewerError(f"cannot start the meshcat server: {error} {quiet.getvalue()}") from None
+        process.kill()
+        raise ViewerError(f"cannot connect to the meshcat server: {error}") from None
+    viewer.window.server_proc = process
+    viewer.window.web_url = urls["web_url"]
+    return viewer
 
 
 def stop_viewer(viewer: meshcat.Visualizer) -> None:
@@ -38,9 +72,9 @@ def stop_viewer(viewer: meshcat.Visualizer) -> None:
 
 
 @contextlib.contextmanager
-def meshcat_viewer() -> Iterator[meshcat.Visualizer]:
-    """A visualizer whose server lives for the ``with`` block."""
-    viewer = start_viewer()
+def meshcat_viewer(host: str = DEFAULT_HOST) -> Iterator[meshcat.Visualizer]:
+    """A visualizer whose server lives for the ``with`` block (see :func:`start_viewer`)."""
+    viewer = start_viewer(host)
     try:
         yield viewer
     finally:

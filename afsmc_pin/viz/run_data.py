@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import json
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +45,7 @@ class RunData:
         :func:`desired_world_positions`).
     wrench : force the end effector exerts on the environment, world frame [N], shape (N, 3).
     meta : the log's metadata (status, axes, joint names...).
+    metrics : the run's ``metrics.json`` (empty if the directory has none).
     """
 
     run_dir: Path
@@ -56,6 +58,7 @@ class RunData:
     desired_world: np.ndarray
     wrench: np.ndarray
     meta: dict[str, Any]
+    metrics: dict[str, Any] = field(default_factory=dict)
 
     @property
     def duration(self) -> float:
@@ -112,12 +115,34 @@ def _check_fields(arrays: dict[str, np.ndarray], log_path: Path, nq: int, m: int
             )
 
 
-def load_run(run_dir: str | Path) -> RunData:
+def read_metrics(path: Path) -> dict[str, Any]:
+    """A run's ``metrics.json`` (a JSON object); {} if absent. Corrupt: RunDirectoryError."""
+    if not path.exists():
+        return {}
+    try:
+        metrics = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as error:
+        reason = str(error).splitlines()[0]
+        raise RunDirectoryError(f"'{path}' is not a readable metrics file: {reason}") from None
+    if not isinstance(metrics, dict):
+        raise RunDirectoryError(
+            f"'{path}' is not a metrics file of afsmc-pin: it holds a {type(metrics).__name__}, "
+            "not an object"
+        )
+    return metrics
+
+
+def load_run(run_dir: str | Path, trust_plugins: bool = False) -> RunData:
     """Read ``config.yaml`` and ``log.npz`` of a run directory written by ``afsmc-pin run``.
+
+    A run directory may come from someone else: its ``config.yaml`` may name
+    ``package.module:Class`` plugins, which are imported (their code runs) only with
+    ``trust_plugins``; otherwise such a name is a :class:`ConfigError`.
 
     Parameters
     ----------
     run_dir : the run directory.
+    trust_plugins : allow importing the plugins the config names.
 
     Raises
     ------
@@ -142,7 +167,10 @@ def load_run(run_dir: str | Path) -> RunData:
         )
     config = parse_config(read_yaml(config_path))
     robot = load_robot(config.robot, run_dir)
-    surface: Surface = build_plugin(SURFACES, config.environment.surface, "environment.surface")
+    metrics = read_metrics(run_dir / "metrics.json")
+    surface: Surface = build_plugin(
+        SURFACES, config.environment.surface, "environment.surface", allow_import=trust_plugins
+    )
     arrays, meta = load_log(log_path)
     axes = list(config.robot.task_axes)
     _check_fields(arrays, log_path, robot.nq, len(axes))
@@ -158,4 +186,5 @@ def load_run(run_dir: str | Path) -> RunData:
         desired_world=desired_world_positions(arrays["x_d"], axes, position_world),
         wrench=np.asarray(arrays["wrench"], dtype=float),
         meta=meta,
+        metrics=metrics,
     )

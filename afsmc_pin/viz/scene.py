@@ -28,6 +28,7 @@ from afsmc_pin.exceptions import RobotLoadError
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.viz.camera import SceneExtent, set_camera, view_direction
 from afsmc_pin.viz.collada import drawable_mesh_path
+from afsmc_pin.viz.mesh_files import check_mesh_size, check_package_uris
 from afsmc_pin.viz.pose_sink import PoseSink
 from afsmc_pin.viz.shapes import rotation_aiming_y, tube_mesh
 from afsmc_pin.viz.surface_drawing import draw_surface
@@ -86,9 +87,12 @@ def load_visual_model(robot: RobotModel) -> pin.GeometryModel:
     """The URDF's visual geometry attached to ``robot.model``.
 
     Joints locked in the model stay locked: the geometry follows the model the simulator used.
+    ``package://`` URIs must stay inside their package and meshes under a size limit
+    (:mod:`afsmc_pin.viz.mesh_files`).
     COLLADA meshes that meshcat would draw in part are replaced by rewritten copies
     (:mod:`afsmc_pin.viz.collada`).
     """
+    check_package_uris(robot.urdf_xml)
     try:
         visual_model = pin.buildGeomFromUrdfString(
             robot.model,
@@ -103,6 +107,7 @@ def load_visual_model(robot: RobotModel) -> pin.GeometryModel:
         ) from None
     for geometry in visual_model.geometryObjects:
         if geometry.meshPath:
+            check_mesh_size(geometry.meshPath)
             geometry.meshPath = str(drawable_mesh_path(geometry.meshPath))
     return visual_model
 
