@@ -79,6 +79,17 @@ def _number(element: ET.Element, name: str, link: str) -> float:
         ) from None
 
 
+def check_urdf_xml(urdf_xml: str) -> ET.Element:
+    """The parsed URDF document; :class:`RobotLoadError` (one line) if it is not XML.
+
+    Checked before Pinocchio parses it: Pinocchio's parser prints its own errors on stderr.
+    """
+    try:
+        return ET.fromstring(urdf_xml)
+    except ET.ParseError as error:
+        raise RobotLoadError(f"the URDF is not valid XML: {error}") from None
+
+
 def check_inertial_parameters(urdf_xml: str, model: pin.Model) -> None:
     """Check every URDF link's inertial block and that every moving body has mass.
 
@@ -93,10 +104,7 @@ def check_inertial_parameters(urdf_xml: str, model: pin.Model) -> None:
     InertialParameterError
         For the first link or body that is not physical.
     """
-    try:
-        root = ET.fromstring(urdf_xml)
-    except ET.ParseError as error:
-        raise RobotLoadError(f"the URDF is not valid XML: {error}") from None
+    root = check_urdf_xml(urdf_xml)
     for link in root.iter("link"):
         inertial = link.find("inertial")
         if inertial is None:

@@ -9,7 +9,7 @@ import numpy as np
 import pinocchio as pin
 
 from afsmc_pin.exceptions import FrameNotFound, RobotLoadError
-from afsmc_pin.robot.inertial_check import check_inertial_parameters
+from afsmc_pin.robot.inertial_check import check_inertial_parameters, check_urdf_xml
 
 
 @dataclass(frozen=True)
@@ -79,9 +79,12 @@ class RobotModel:
         if not path.is_file():
             raise RobotLoadError(f"URDF file '{path}' does not exist")
         xml = path.read_text()
-        return cls.from_urdf_string(
-            xml, RobotSource(path.resolve(), tuple(package_dirs)), gravity=gravity
-        )
+        try:
+            return cls.from_urdf_string(
+                xml, RobotSource(path.resolve(), tuple(package_dirs)), gravity=gravity
+            )
+        except RobotLoadError as error:
+            raise RobotLoadError(f"URDF '{path}': {error}") from None
 
     @classmethod
     def from_urdf_string(
@@ -95,6 +98,7 @@ class RobotModel:
         source : where the text came from (default: no file).
         gravity : world gravity [m/s^2], or None for Pinocchio's default.
         """
+        check_urdf_xml(xml)
         try:
             model = pin.buildModelFromXML(xml)
         except (RuntimeError, ValueError) as error:
