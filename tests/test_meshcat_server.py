@@ -13,7 +13,6 @@ from pathlib import Path
 import pytest
 
 from afsmc_pin.viz.meshcat_server import meshcat_viewer
-from tests.viz_runs import two_link_run  # noqa: F401 (fixture)
 
 pytestmark = pytest.mark.skipif(
     not Path("/proc/net/tcp").exists(), reason="reads the listening sockets from /proc"
@@ -47,7 +46,7 @@ def test_the_server_can_be_exposed_on_every_interface():
         assert listening_addresses(_port(viewer.url())) == {"0.0.0.0"}
 
 
-def test_a_killed_viz_leaves_no_server_running(two_link_run):  # noqa: F811
+def test_a_killed_viz_leaves_no_server_running(two_link_run):
     process = subprocess.Popen(
         [sys.executable, "-m", "afsmc_pin.cli", "viz", str(two_link_run)],
         stdout=subprocess.PIPE,

@@ -9,8 +9,9 @@ import pytest
 
 from afsmc_pin.cli import main
 from afsmc_pin.commands.run import EXIT_TASK_MISSED
-from afsmc_pin.experiments.config import TaskCriteria, load_config
+from afsmc_pin.experiments.config import DEFAULT_CONFIG, TaskCriteria, load_config
 from afsmc_pin.experiments.run import run_experiment
+from afsmc_pin.experiments.sweep import Sweep, run_sweep
 from afsmc_pin.experiments.verdict import judge_task
 
 #: The paper's arm stretched almost straight against a wall at x1 = 0.8635 m (issue 13).
@@ -102,3 +103,12 @@ def test_without_noise_the_true_and_measured_force_are_equal():
     config, base_dir = load_config(None, ["simulation.duration=0.05"])
     arrays = run_experiment(config, base_dir, plots=False).arrays
     np.testing.assert_array_equal(arrays["F"], arrays["F_measured"])
+
+
+def test_sweep_rows_carry_the_verdict(tmp_path):
+    overrides = {"simulation.duration": 0.02}
+    grid = {"task.force_tolerance": [1.0, 30.0]}  # 20 ms: the force is near 0 of 20 N
+    sweep = Sweep(DEFAULT_CONFIG, grid=grid, overrides=overrides)
+    table = run_sweep(sweep, workers=1, out_dir=tmp_path, progress=False, log_selection=None)
+    assert table.column("task") == ["missed", "met"]
+    assert "task" in (tmp_path / "results.csv").read_text().splitlines()[0].split(",")
