@@ -112,3 +112,12 @@ def test_sweep_rows_carry_the_verdict(tmp_path):
     table = run_sweep(sweep, workers=1, out_dir=tmp_path, progress=False, log_selection=None)
     assert table.column("task") == ["missed", "met"]
     assert "task" in (tmp_path / "results.csv").read_text().splitlines()[0].split(",")
+
+
+def test_a_run_stopped_before_its_first_row_misses_its_task_without_a_traceback(tmp_path, capsys):
+    overrides = ["simulation.guards.max_penetration=1e-6", "initial.task_position=[0.62, 0]"]
+    args = ["run", "--quiet", "--no-plots", "--out", str(tmp_path)]
+    assert main([*args, *(item for o in overrides for item in ("--set", o))]) == 1
+    assert "diverged at t = 0.0000 s" in capsys.readouterr().err
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["task"] == "missed" and "nothing was logged" in metrics["task_reasons"]

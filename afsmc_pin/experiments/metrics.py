@@ -171,6 +171,16 @@ def compute_metrics(
     status : how the run ended.
     criteria : the task criteria of the verdict (default: :class:`TaskCriteria` ()).
     """
+    criteria = criteria or TaskCriteria()
+    if "t" not in arrays or arrays["t"].size == 0:  # stopped before its first row was logged
+        verdict = judge_task({}, axes, np.zeros((0, len(axes))), status, criteria)
+        return {
+            **verdict.as_metrics(),
+            "status": status,
+            "contact_loss_time_s": contact_loss_time,
+            "wall_time_s": float(wall_time),
+            "simulated_time_s": 0.0,
+        }
     t = arrays["t"]
     F, F_d = arrays["F"][:, 0], arrays["F_d"][:, 0]
     tau = arrays["tau"]
@@ -179,7 +189,7 @@ def compute_metrics(
     position_error = tangential_position_error(arrays["x"], arrays["x_d"], normal_task, axes)
     late = t >= POSITION_AFTER
     tv = torque_total_variation_rate(t, tau, TORQUE_TV_AFTER)
-    verdict = judge_task(arrays, axes, position_error, status, criteria or TaskCriteria())
+    verdict = judge_task(arrays, axes, position_error, status, criteria)
     F_measured = arrays.get("F_measured", arrays["F"])[:, 0]
     return {
         **verdict.as_metrics(),

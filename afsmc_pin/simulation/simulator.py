@@ -194,7 +194,7 @@ class Simulator:
         progress : called with the simulated time [s] about every 1 % of the run.
         on_step : called with the row just logged (field name -> value, the fields of
             ``log.npz``) at every control instant (live viewers).
-        stop : asked before every control instant; True ends the run there with status
+        stop : asked after every logged row; True ends the run there with status
             ``interrupted`` and the rows logged so far (a signal handler sets it).
         """
         options, period = self.options, self.controller.period
@@ -209,9 +209,6 @@ class Simulator:
         report_every = max(n_steps // 100, 1)
         for k in range(n_steps + 1):
             t = k * period
-            if stop is not None and stop():
-                status, message = "interrupted", f"run interrupted at t = {t:.4f} s"
-                break
             try:
                 contact = self.plant.contact_state(q, v)
                 self._guard(t, q, v, contact, start)
@@ -244,6 +241,9 @@ class Simulator:
                 )
                 break
             if k == n_steps:
+                break
+            if stop is not None and stop():
+                status, message = "interrupted", f"run interrupted at t = {t:.4f} s"
                 break
             # The first substep starts from the state just measured: reuse its contact state.
             q, v = self.integrate(self.plant, q, v, tau, h, contact)
