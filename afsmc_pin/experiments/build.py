@@ -248,9 +248,12 @@ def build_estimated_robot(
 def check_within_limits(q: np.ndarray, robot: RobotModel, key: str) -> None:
     """Raise a :class:`ConfigError` naming ``key`` if ``q`` [rad or m] is outside the URDF limits.
 
-    Joints without limits (lower ≥ upper, or infinite bounds) are not checked.
+    Joints without limits (lower ≥ upper, or infinite bounds) are not checked; nor is a
+    model whose limit vectors are not one entry per joint angle (continuous joints).
     """
     lower, upper = robot.lower_position_limit, robot.upper_position_limit
+    if not len(lower) == len(upper) == len(q) == len(robot.joint_names):
+        return
     tolerance = 1e-9
     for name, value, low, high in zip(robot.joint_names, q, lower, upper, strict=True):
         if low < high and not low - tolerance <= value <= high + tolerance:
