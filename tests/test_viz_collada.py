@@ -5,7 +5,11 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import pytest
+
+from afsmc_pin.exceptions import RobotLoadError
 from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.viz import collada
 from afsmc_pin.viz.collada import NAMESPACE, drawable_mesh_path, split_material_groups
 from afsmc_pin.viz.scene import load_visual_model
 
@@ -74,3 +78,12 @@ def test_ur5_visuals_point_to_rewritten_copies_with_one_group_per_geometry():
         root = ET.parse(path).getroot()
         for geometry in root.iter(tag("geometry")):
             assert len(list(geometry.iter(tag("triangles")))) == 1, path
+
+
+def test_the_cache_directory_is_private_to_its_user(tmp_path, monkeypatch):
+    cache = tmp_path / "cache"
+    monkeypatch.setattr(collada, "CACHE_DIR", cache)
+    assert collada.cache_dir() == cache and cache.stat().st_mode & 0o777 == 0o700
+    cache.chmod(0o777)  # as if someone else had made it writable for all
+    with pytest.raises(RobotLoadError, match="is not a private directory"):
+        collada.cache_dir()

@@ -12,17 +12,20 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import os
 import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+from afsmc_pin.exceptions import RobotLoadError
 from afsmc_pin.output_files import atomic_write_text
 
 NAMESPACE = "http://www.collada.org/2005/11/COLLADASchema"
 #: Primitive elements of a COLLADA <mesh>, each bound to one material.
 PRIMITIVES = {f"{{{NAMESPACE}}}{name}" for name in ("triangles", "polylist", "polygons")}
-#: Where rewritten files are kept (one per source file content).
-CACHE_DIR = Path(tempfile.gettempdir()) / "afsmc_pin_collada"
+#: Where rewritten files are kept (one per source file content): one directory per user,
+#: private to them (see :func:`cache_dir`).
+CACHE_DIR = Path(tempfile.gettempdir()) / f"afsmc_pin_collada-{os.getuid()}"
 
 
 def _tag(name: str) -> str:
@@ -79,6 +82,22 @@ def split_material_groups(text: str) -> str | None:
     return ET.tostring(root, encoding="unicode", xml_declaration=True)
 
 
+def cache_dir() -> Path:
+    """:data:`CACHE_DIR`, created private (mode 0700); refused if another user owns it.
+
+    The shared temporary directory is writable by everyone: a cache directory someone else
+    created there could hold files they wrote, which an export would embed.
+    """
+    CACHE_DIR.mkdir(mode=0o700, parents=True, exist_ok=True)
+    status = CACHE_DIR.lstat()
+    if CACHE_DIR.is_symlink() or status.st_uid != os.getuid() or status.st_mode & 0o077:
+        raise RobotLoadError(
+            f"the mesh cache '{CACHE_DIR}' is not a private directory of this user (owner uid "
+            f"{status.st_uid}, mode {oct(status.st_mode & 0o777)}): remove it"
+        )
+    return CACHE_DIR
+
+
 def drawable_mesh_path(path: str | Path) -> Path:
     """``path``, or a rewritten copy of it if it is a COLLADA file meshcat would draw in part."""
     path = Path(path)
@@ -89,9 +108,8 @@ def drawable_mesh_path(path: str | Path) -> Path:
     if rewritten is None:
         return path
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
-    target = CACHE_DIR / f"{path.stem}-{digest}.dae"
+    target = cache_dir() / f"{path.stem}-{digest}.dae"
     if not target.is_file():
-        CACHE_DIR.mkdir(parents=True, exist_ok=True)
         # A unique temporary name: concurrent exports of the same mesh do not collide, and
         # the rename makes the cached file appear whole.
         atomic_write_text(target, rewritten)
