@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from afsmc_pin.cli import main
+from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.experiments import load_config, run_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.simulation import load_log
@@ -28,7 +29,9 @@ def test_arm_config_runs_from_the_cli_and_stays_on_the_surface(name, tmp_path, c
     n, axes, horizon = CONFIGS[name]
     code = main(["run", str(ARMS / f"{name}.yaml"), "--set", f"simulation.duration={horizon}",
                  "--quiet", "--no-plots", "--out", str(tmp_path)])  # fmt: skip
-    assert code == 0, capsys.readouterr().err
+    # A horizon of a few tenths of a second may be too short for the task (exit 3, task
+    # missed, with the force still rising) or not; the run itself completes either way.
+    assert code in (0, EXIT_TASK_MISSED), capsys.readouterr().err
     arrays, meta = load_log(tmp_path / "log.npz")
     assert meta["status"] == "completed" and meta["axes"] == axes
     assert arrays["q"].shape[1] == n and arrays["x"].shape[1] == len(axes)
@@ -55,7 +58,8 @@ def test_ur5_presses_15_n_on_the_wall_within_2_percent_after_2_s():
 def test_per_joint_initial_gains_reach_the_controller_and_a_scalar_is_broadcast():
     from afsmc_pin.experiments.build import build_experiment
 
-    experiment = build_experiment(*load_config(ARMS / "planar3_wall.yaml"))
+    gains = ["controller.K_P0=[569, 101, 9.92]", "controller.K_I0=[5690, 1010, 99.2]"]
+    experiment = build_experiment(*load_config(ARMS / "planar3_wall.yaml", gains))
     np.testing.assert_array_equal(experiment.controller.K_P, [569.0, 101.0, 9.92])
     np.testing.assert_array_equal(experiment.controller.K_I, [5690.0, 1010.0, 99.2])
     scalar = build_experiment(*load_config(ARMS / "planar3_wall.yaml", ["controller.K_P0=50"]))

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from example_robot_data.robots_loader import ROBOTS
 
+from afsmc_pin.exceptions import RobotLoadError
 from afsmc_pin.experiments.build import load_robot
 from afsmc_pin.experiments.config import RobotConfig
 from afsmc_pin.robot import RobotModel, RobotState, TaskSpace
@@ -28,8 +29,23 @@ def test_the_catalogue_covers_every_fixed_base_single_arm():
     assert set(EXAMPLE_ARMS) == set(FIXED_BASE) - others
 
 
+#: Fixed-base models whose URDF a simulation cannot use as shipped (one-line load errors).
+UNPHYSICAL = {
+    "alex_psyonic_hands": "LeftPsyonicAbilityBaseLink': principal moments",
+    "allegro_left_hand": "link_11.0': principal moments",
+    "allegro_right_hand": "link_3.0': principal moments",
+    "bravo7_gripper": "joint bravo_finger1_joint': the links this joint moves have a total mass "
+    r"of 0.0 kg: must be > 0 \(else M\(q\) is singular; a massless gripper finger can be locked",
+}
+
+
 @pytest.mark.parametrize("name", FIXED_BASE)
-def test_every_fixed_base_robot_loads_by_name(name):
+def test_every_fixed_base_robot_loads_by_name_or_says_what_is_unphysical(name):
+    if name in UNPHYSICAL:
+        with pytest.raises(RobotLoadError, match=UNPHYSICAL[name]) as error:
+            RobotModel.from_example_robot_data(name)
+        assert "\n" not in str(error.value)
+        return
     robot = RobotModel.from_example_robot_data(name)
     assert robot.nq == robot.model.nv and len(robot.joint_names) == robot.nq
     q = np.zeros(robot.nq)

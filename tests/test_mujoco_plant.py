@@ -11,6 +11,7 @@ import yaml
 from conftest import PAPER_URDF, run_nominal
 
 from afsmc_pin.cli import main
+from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.contacts import Cylinder, HuntCrossley, KelvinVoigt, LinearSpring, Plane, Sphere
 from afsmc_pin.exceptions import ConfigError, RobotLoadError
 from afsmc_pin.experiments import load_config, run_experiment
@@ -131,11 +132,12 @@ def test_native_contact_needs_a_linear_law():
 
 
 def test_a_urdf_mujoco_rejects_is_one_line_naming_the_part(tmp_path, capsys):
+    # A mass of 1e-20 kg is physical (> 0) for our checks, below MuJoCo's mjMINVAL for it.
     xml = PAPER_URDF.read_text()
-    start = xml.index("<inertial>", xml.index('<link name="link2">'))
-    end = xml.index("</inertial>", start) + len("</inertial>")
-    urdf = tmp_path / "massless.urdf"
-    urdf.write_text(xml[:start] + xml[end:])
+    start = xml.index("<mass", xml.index('<link name="link2">'))
+    end = xml.index("/>", start)
+    urdf = tmp_path / "tiny_mass.urdf"
+    urdf.write_text(xml[:start] + '<mass value="1e-20"' + xml[end:])
     robot = RobotModel.from_urdf(urdf)
     with pytest.raises(RobotLoadError, match="link2"):
         MujocoPlant(robot, robot.frame_id("tool"), LinearSpring(WALL, 1e4))
@@ -254,7 +256,7 @@ def test_a_mujoco_run_from_the_cli_is_logged_like_any_run(tmp_path, capsys):
                  "simulation.mujoco.contact=native", "--set", "simulation.duration=0.05",
                  "--quiet", "--no-plots", "--out", str(run_dir)])  # fmt: skip
     out = capsys.readouterr().out
-    assert code == 0
+    assert code == EXIT_TASK_MISSED  # 0.05 s of a 20 N task: completed, force still rising
     assert "plant mujoco (contact native, RK4)" in out.splitlines()[0]
     arrays, meta = load_log(run_dir / "log.npz")
     assert set(LOG_FIELDS) <= set(arrays) and meta["status"] == "completed"

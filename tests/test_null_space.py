@@ -19,10 +19,21 @@ from afsmc_pin.robot import RobotState
 
 ARMS = PROJECT_ROOT / "configs" / "arms"
 OFFSET = 0.2  # [rad] along the self-motion direction
+#: The derived θ0 holds gravity at q0 from the first step; starting AFSMC's fuzzy system at
+#: zero instead leaves gravity to the controller's loops, and the self-motion to J⁻ s_q alone.
+NO_GRAVITY_HOLD = "controller.theta0=[0, 0, 0, 0, 0, 0]"
 #: config, overrides (hold the start point), horizon [s]
 CASES = {
-    "planar3": (ARMS / "planar3_wall.yaml", ["references.position={type: constant}"], 1.0),
-    "panda": (ARMS / "panda_table_circle.yaml", ["references.position={type: constant}"], 1.0),
+    "planar3": (
+        ARMS / "planar3_wall.yaml",
+        ["references.position={type: constant}", NO_GRAVITY_HOLD],
+        1.0,
+    ),
+    "panda": (
+        ARMS / "panda_table_circle.yaml",
+        ["references.position={type: constant}", NO_GRAVITY_HOLD],
+        1.0,
+    ),
 }
 
 

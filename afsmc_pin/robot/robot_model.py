@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from os.path import join
 from pathlib import Path
@@ -10,7 +11,9 @@ import numpy as np
 import pinocchio as pin
 
 from afsmc_pin.exceptions import AmbiguousFrame, FrameNotFound, RobotLoadError
+from afsmc_pin.robot.inertial_check import check_inertial_parameters, check_urdf_xml
 from afsmc_pin.robot.joint_coordinates import JointCoordinates
+from afsmc_pin.robot.locked_joints import lock_joints
 
 
 @dataclass(frozen=True)
@@ -51,6 +54,7 @@ class RobotModel:
         source: RobotSource,
         gravity: np.ndarray | None = None,
     ) -> None:
+        check_inertial_parameters(urdf_xml, model)
         self.model = model
         self.joint_coordinates = JointCoordinates.of_model(model)
         if gravity is not None:
@@ -66,6 +70,7 @@ class RobotModel:
         path: str | Path,
         package_dirs: tuple[Path, ...] = (),
         gravity: np.ndarray | None = None,
+        locked_joints: Mapping[str, float] | None = None,
     ) -> RobotModel:
         """Load an arm from a URDF file.
 
@@ -74,14 +79,21 @@ class RobotModel:
         path : URDF file.
         package_dirs : directories searched for ``package://`` mesh URIs.
         gravity : world gravity [m/s^2], or None for Pinocchio's default (0, 0, -9.81).
+        locked_joints : joints made fixed before the model is built, name → position
+            [rad or m] (see :func:`~afsmc_pin.robot.locked_joints.lock_joints`).
         """
         path = Path(path)
         if not path.is_file():
             raise RobotLoadError(f"URDF file '{path}' does not exist")
         xml = path.read_text()
-        return cls.from_urdf_string(
-            xml, RobotSource(path.resolve(), tuple(package_dirs)), gravity=gravity
-        )
+        if locked_joints:
+            xml = lock_joints(xml, locked_joints)
+        try:
+            return cls.from_urdf_string(
+                xml, RobotSource(path.resolve(), tuple(package_dirs)), gravity=gravity
+            )
+        except RobotLoadError as error:
+            raise RobotLoadError(f"URDF '{path}': {error}") from None
 
     @classmethod
     def from_urdf_string(
@@ -95,6 +107,7 @@ class RobotModel:
         source : where the text came from (default: no file).
         gravity : world gravity [m/s^2], or None for Pinocchio's default.
         """
+        check_urdf_xml(xml)
         try:
             model = pin.buildModelFromXML(xml)
         except (RuntimeError, ValueError) as error:
@@ -102,13 +115,19 @@ class RobotModel:
         return cls(model, xml, source or RobotSource(None), gravity=gravity)
 
     @classmethod
-    def from_example_robot_data(cls, name: str, gravity: np.ndarray | None = None) -> RobotModel:
+    def from_example_robot_data(
+        cls,
+        name: str,
+        gravity: np.ndarray | None = None,
+        locked_joints: Mapping[str, float] | None = None,
+    ) -> RobotModel:
         """Load an arm shipped by example-robot-data, e.g. ``panda`` or ``ur5``.
 
         Parameters
         ----------
         name : example-robot-data robot name.
         gravity : world gravity [m/s^2], or None for Pinocchio's default.
+        locked_joints : joints made fixed (a gripper's fingers), name → position [rad or m].
         """
         from example_robot_data.robots_loader import ROBOTS, getModelPath
 
@@ -130,7 +149,7 @@ class RobotModel:
         model_path = loader_class.model_path or getModelPath(relative)
         urdf_path = Path(join(model_path, relative)).resolve()
         package_dirs = (Path(model_path).resolve(),)
-        robot = cls.from_urdf(urdf_path, package_dirs, gravity=gravity)
+        robot = cls.from_urdf(urdf_path, package_dirs, gravity, locked_joints)
         robot.source = RobotSource(urdf_path, package_dirs, example_robot_data=name)
         return robot
 
