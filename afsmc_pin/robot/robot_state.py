@@ -105,14 +105,12 @@ class RobotState:
     def C(self) -> np.ndarray:
         """Coriolis matrix C(q, q̇) with Ṁ − 2C skew-symmetric [kg·m^2/s], shape (n, n)."""
         return np.array(
-            pin.computeCoriolisMatrix(
-                self.robot.model, self.robot.data, self.configuration, self.v
-            )
+            pin.computeCoriolisMatrix(self.robot.model, self.robot.data, self.configuration, self.v)
         )
 
     @cached_property
     def G(self) -> np.ndarray:
         """Generalized gravity G(q) [N·m], shape (n,)."""
-        return np.array(pin.computeGeneralizedGravity(
-                self.robot.model, self.robot.data, self.configuration
-            ))
+        return np.array(
+            pin.computeGeneralizedGravity(self.robot.model, self.robot.data, self.configuration)
+        )

@@ -229,7 +229,9 @@ class Scene:
         """Place the robot, the force arrow and the target marker for one frame."""
         model, data = self.robot.model, self._robot_view.data
         visual_data = self._robot_view.visual_data
-        pin.forwardKinematics(model, data, self.robot.configuration(np.asarray(state.q, dtype=float)))
+        pin.forwardKinematics(
+            model, data, self.robot.configuration(np.asarray(state.q, dtype=float))
+        )
         pin.updateGeometryPlacements(model, data, self.visual_model, visual_data)
         for index, geometry in enumerate(self.visual_model.geometryObjects):
             sink.place(
