@@ -24,7 +24,7 @@ from afsmc_pin.controllers import (
 )
 from afsmc_pin.references import Constant, Exponential, ReferenceSet
 from afsmc_pin.robot import RobotModel, TaskSpace, estimated_robot, solve_position_ik
-from afsmc_pin.simulation import Plant, SimulationOptions, Simulator
+from afsmc_pin.simulation import PinocchioPlant, SimulationOptions, Simulator
 
 URDF = Path(__file__).resolve().parents[1] / "urdf" / "two_link_planar.urdf"
 
@@ -53,7 +53,7 @@ def main(duration: float, out: Path) -> None:
     controller = AFSMC(context, AFSMCParams(period=period))  # Table 2 defaults
 
     simulator = Simulator(
-        Plant(robot, task.frame_id, environment),
+        PinocchioPlant(robot, task.frame_id, environment),
         controller,
         references,
         task,

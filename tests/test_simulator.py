@@ -11,7 +11,7 @@ from afsmc_pin.contacts import LinearSpring, Plane
 from afsmc_pin.controllers import Controller, ControllerContext, EnvironmentEstimate, SensingOptions
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.references import Constant, ReferenceSet
-from afsmc_pin.simulation import Plant, SimulationOptions, Simulator
+from afsmc_pin.simulation import PinocchioPlant, SimulationOptions, Simulator
 
 FAR_WALL = Plane(np.array([5.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0]))
 WALL = Plane(np.array([0.61, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0]))
@@ -47,7 +47,7 @@ def make_simulator(robot, task, surface, torque_of, period=1e-3, **options):
         robot, task, EnvironmentEstimate(surface, 1e4), references, period, SensingOptions()
     )
     controller = ScriptedTorque(context, torque_of)
-    plant = Plant(robot, task.frame_id, LinearSpring(surface, 1e4))
+    plant = PinocchioPlant(robot, task.frame_id, LinearSpring(surface, 1e4))
     options.setdefault("step", 2e-4)
     simulator = Simulator(plant, controller, references, task, SimulationOptions(**options))
     return simulator, controller

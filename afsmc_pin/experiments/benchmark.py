@@ -73,9 +73,7 @@ def benchmark_experiment(
     experiment.controller.reset()
     tau = np.zeros(experiment.robot.nq)
     step = options.step
-    plant_us = _median_microseconds(
-        lambda: simulator.integrate(experiment.plant, q, v, tau, step), repeats
-    )
+    plant_us = _median_microseconds(lambda: experiment.plant.step(q, v, tau, step), repeats)
     state_us = _median_microseconds(
         lambda: RobotState(experiment.estimated_robot, experiment.estimated_task, q, v), repeats
     )

@@ -30,6 +30,7 @@ from afsmc_pin.robot.locked_joints import lock_joints, locked_positions
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.robot_state import RobotState
 from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.simulation.pinocchio_plant import PinocchioPlant
 from afsmc_pin.simulation.plant import Plant
 from afsmc_pin.simulation.simulator import Simulator
 from afsmc_pin.validation import as_vector, validate
@@ -301,7 +302,7 @@ def build_experiment(
         config, model_estimate, task_estimate, environment, references, controller_label
     )
     check_controller_entries(config)
-    plant = Plant(robot, task.frame_id, contact_model)
+    plant = PinocchioPlant(robot, task.frame_id, contact_model, config.simulation.integrator)
     simulator = Simulator(
         plant,
         controller,

@@ -2,6 +2,7 @@
 
 from afsmc_pin.simulation.integrators import INTEGRATORS, rk4_step, semi_implicit_euler_step
 from afsmc_pin.simulation.log import LOG_FIELDS, Log, load_log, save_log
+from afsmc_pin.simulation.pinocchio_plant import PinocchioPlant
 from afsmc_pin.simulation.plant import ContactState, Plant
 from afsmc_pin.simulation.simulator import Guards, SimulationOptions, SimulationResult, Simulator
 
@@ -11,6 +12,7 @@ __all__ = [
     "ContactState",
     "Guards",
     "Log",
+    "PinocchioPlant",
     "Plant",
     "SimulationOptions",
     "SimulationResult",

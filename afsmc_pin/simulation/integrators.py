@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.simulation.plant import ContactState, Plant
+from afsmc_pin.simulation.plant import ContactState
+
+if TYPE_CHECKING:
+    from afsmc_pin.simulation.pinocchio_plant import PinocchioPlant
 
 Integrator = Callable[..., tuple[np.ndarray, np.ndarray]]
 """``step(plant, q, v, tau, h, contact=None) -> (q_next, v_next)``; ``contact`` is the plant's
@@ -15,7 +19,7 @@ contact state at (q, v) when the caller already has it."""
 
 
 def rk4_step(
-    plant: Plant,
+    plant: PinocchioPlant,
     q: np.ndarray,
     v: np.ndarray,
     tau: np.ndarray,
@@ -39,7 +43,7 @@ def rk4_step(
 
 
 def semi_implicit_euler_step(
-    plant: Plant,
+    plant: PinocchioPlant,
     q: np.ndarray,
     v: np.ndarray,
     tau: np.ndarray,

@@ -1,16 +1,18 @@
-"""The true robot in contact with the true environment: forward dynamics by Pinocchio ABA."""
+"""The plant interface: the true robot in contact with the true environment.
+
+The simulator only measures a plant (:meth:`Plant.contact_state`) and advances it
+(:meth:`Plant.step`); it does not know which physics engine is behind it.
+"""
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from typing import NamedTuple
 
 import numpy as np
-import pinocchio as pin
 
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
 from afsmc_pin.robot.robot_model import RobotModel
-
-_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 class ContactState(NamedTuple):
@@ -32,8 +34,11 @@ class ContactState(NamedTuple):
     rotation_world: np.ndarray
 
 
-class Plant:
-    """Eq. (1): M q̈ + C q̇ + G = τ − Jᵀ F̄, with F̄ from the contact model at the tool frame.
+class Plant(ABC):
+    """Eq. (1): M q̈ + C q̇ + G = τ − Jᵀ F̄, advanced by some physics engine.
+
+    The state is (q, q̇): joint angles [rad] and velocities [rad/s] of size n, in the order
+    of :attr:`RobotModel.joint_names`.
 
     Parameters
     ----------
@@ -46,38 +51,31 @@ class Plant:
         self.robot = robot
         self.frame_id = contact_frame_id
         self.contact_model = contact_model
-        self._data = robot.model.createData()
 
     @property
     def nq(self) -> int:
         """Number of joints."""
         return self.robot.nq
 
+    @abstractmethod
     def contact_state(self, q: np.ndarray, v: np.ndarray) -> ContactState:
-        """Contact-frame kinematics and F̄ at (q, v)."""
-        model, data = self.robot.model, self._data
-        pin.forwardKinematics(model, data, self.robot.configuration(q), v)
-        pin.computeJointJacobians(model, data)
-        placement = pin.updateFramePlacement(model, data, self.frame_id)
-        jacobian = pin.getFrameJacobian(model, data, self.frame_id, _LWA)[:3]
-        position = np.array(placement.translation)
-        velocity = jacobian @ v
-        contact = self.contact_model.contact_force(position, velocity)
-        return ContactState(position, velocity, jacobian, contact, np.array(placement.rotation))
+        """Contact-frame kinematics and the measured F̄ at (q [rad], q̇ [rad/s])."""
 
-    def acceleration(
-        self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact: ContactState | None = None
-    ) -> tuple[np.ndarray, ContactState]:
-        """Joint accelerations q̈ = ABA(q, q̇, τ − Jᵀ F̄) and the contact state used.
+    @abstractmethod
+    def step(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        tau: np.ndarray,
+        h: float,
+        contact: ContactState | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Advance one plant step of ``h`` [s] with ``tau`` [N·m] held; returns (q, q̇) after it.
 
         Parameters
         ----------
         q, v : joint state [rad], [rad/s].
-        tau : joint torques [N·m].
+        tau : joint torques [N·m], held over the step.
+        h : step [s].
         contact : the contact state at exactly (q, v) if already computed (reused, not redone).
         """
-        if contact is None:
-            contact = self.contact_state(q, v)
-        tau_total = tau - contact.jacobian_linear.T @ contact.contact.force_on_environment
-        a = pin.aba(self.robot.model, self._data, self.robot.configuration(q), v, tau_total)
-        return np.array(a), contact

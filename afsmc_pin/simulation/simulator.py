@@ -18,7 +18,6 @@ from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.exceptions import ConfigError, SimulationDiverged
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.robot.task_space import TaskSpace
-from afsmc_pin.simulation.integrators import get_integrator
 from afsmc_pin.simulation.log import Log
 from afsmc_pin.simulation.plant import ContactState, Plant
 from afsmc_pin.validation import StrictModel
@@ -139,7 +138,6 @@ class Simulator:
         self.options = options
         self.force_noise_std = float(force_noise_std)
         self.seed = int(seed)
-        self.integrate = get_integrator(options.integrator)
         #: effort limits applied to the commanded torque [N·m], or None
         self.torque_limit: np.ndarray | None = None
         if options.torque_limits == "urdf":
@@ -219,9 +217,9 @@ class Simulator:
             if k == n_steps:
                 break
             # The first substep starts from the state just measured: reuse its contact state.
-            q, v = self.integrate(self.plant, q, v, tau, h, contact)
+            q, v = self.plant.step(q, v, tau, h, contact)
             for _ in range(self.substeps - 1):
-                q, v = self.integrate(self.plant, q, v, tau, h)
+                q, v = self.plant.step(q, v, tau, h)
         return SimulationResult(log.arrays(), status, message, monitor.loss_time)
 
     def _saturate(self, tau_command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,76 @@
+"""The Pinocchio plant: forward dynamics by ABA with the project's contact law."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from afsmc_pin.contacts.contact_model import ContactModel
+from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.simulation.integrators import get_integrator
+from afsmc_pin.simulation.plant import ContactState, Plant
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+class PinocchioPlant(Plant):
+    """Eq. (1): M q̈ + C q̇ + G = τ − Jᵀ F̄, with F̄ from the contact model at the tool frame.
+
+    Parameters
+    ----------
+    robot : the true robot.
+    contact_frame_id : frame at which the environment acts (the task frame).
+    contact_model : the true environment.
+    integrator : name of the fixed-step integrator (``simulation.integrator``).
+    """
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        contact_frame_id: int,
+        contact_model: ContactModel,
+        integrator: str = "rk4",
+    ):
+        super().__init__(robot, contact_frame_id, contact_model)
+        self.integrate = get_integrator(integrator)
+        self._data = robot.model.createData()
+
+    def contact_state(self, q: np.ndarray, v: np.ndarray) -> ContactState:
+        """Contact-frame kinematics and F̄ at (q, v)."""
+        model, data = self.robot.model, self._data
+        pin.forwardKinematics(model, data, self.robot.configuration(q), v)
+        pin.computeJointJacobians(model, data)
+        placement = pin.updateFramePlacement(model, data, self.frame_id)
+        jacobian = pin.getFrameJacobian(model, data, self.frame_id, _LWA)[:3]
+        position = np.array(placement.translation)
+        velocity = jacobian @ v
+        contact = self.contact_model.contact_force(position, velocity)
+        return ContactState(position, velocity, jacobian, contact, np.array(placement.rotation))
+
+    def acceleration(
+        self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact: ContactState | None = None
+    ) -> tuple[np.ndarray, ContactState]:
+        """Joint accelerations q̈ = ABA(q, q̇, τ − Jᵀ F̄) and the contact state used.
+
+        Parameters
+        ----------
+        q, v : joint state [rad], [rad/s].
+        tau : joint torques [N·m].
+        contact : the contact state at exactly (q, v) if already computed (reused, not redone).
+        """
+        if contact is None:
+            contact = self.contact_state(q, v)
+        tau_total = tau - contact.jacobian_linear.T @ contact.contact.force_on_environment
+        a = pin.aba(self.robot.model, self._data, self.robot.configuration(q), v, tau_total)
+        return np.array(a), contact
+
+    def step(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        tau: np.ndarray,
+        h: float,
+        contact: ContactState | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """One step of the configured integrator (see :mod:`afsmc_pin.simulation.integrators`)."""
+        return self.integrate(self, q, v, tau, h, contact)
