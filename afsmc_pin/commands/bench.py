@@ -6,10 +6,6 @@ import argparse
 from typing import Any
 
 from afsmc_pin.commands.common import add_override_argument
-from afsmc_pin.experiments.benchmark import benchmark_experiment
-from afsmc_pin.experiments.build import build_experiment
-from afsmc_pin.experiments.config import load_config
-from afsmc_pin.experiments.markdown import markdown_table
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -29,6 +25,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Benchmark each config and print the table."""
+    from afsmc_pin.experiments.benchmark import benchmark_experiment
+    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.config import load_config
+    from afsmc_pin.experiments.markdown import markdown_table
+
     rows = []
     for path in args.configs:
         config, base_dir = load_config(path, args.overrides)

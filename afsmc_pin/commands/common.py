@@ -7,8 +7,6 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
-from tqdm import tqdm
-
 from afsmc_pin.exceptions import ConfigError
 
 
@@ -51,6 +49,8 @@ def progress_bar(
     """A tqdm bar over simulated time, or (None, None) when disabled."""
     if not enabled:
         return None, None
+    from tqdm import tqdm
+
     bar = tqdm(
         total=duration,
         desc=label,

@@ -7,8 +7,6 @@ from pathlib import Path
 from typing import Any
 
 from afsmc_pin.commands.common import add_config_arguments, add_workers_argument, checked_workers
-from afsmc_pin.experiments.compare import compare_controllers
-from afsmc_pin.experiments.sweep import STATUS_ERROR
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -43,6 +41,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run the comparison and print its table."""
+    from afsmc_pin.experiments.compare import compare_controllers
+    from afsmc_pin.experiments.sweep import STATUS_ERROR
+
     labels = None
     if args.controllers is not None:
         labels = [label.strip() for label in args.controllers.split(",") if label.strip()]

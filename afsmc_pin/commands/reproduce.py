@@ -8,9 +8,6 @@ from pathlib import Path
 from typing import Any
 
 from afsmc_pin.commands.common import add_workers_argument, checked_workers
-from afsmc_pin.reproduce import FULL, QUICK, run_reproduction, write_report
-from afsmc_pin.reproduce.claims import NOT_REPRODUCED
-from afsmc_pin.reproduce.table3 import TABLE3_COLUMNS
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -38,6 +35,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run, write the report, print the headline numbers."""
+    from afsmc_pin.reproduce import FULL, QUICK, run_reproduction, write_report
+    from afsmc_pin.reproduce.claims import NOT_REPRODUCED
+    from afsmc_pin.reproduce.table3 import TABLE3_COLUMNS
+
     checked_workers(args.workers)
     mode = QUICK if args.quick else FULL
     out_dir = args.out if args.out is not None else Path("runs") / "reproduce"

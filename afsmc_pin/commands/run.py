@@ -10,9 +10,6 @@ from typing import Any
 from afsmc_pin.commands.common import add_config_arguments, format_metrics, progress_bar
 from afsmc_pin.commands.viz import speed_argument
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.build import build_experiment
-from afsmc_pin.experiments.config import load_config
-from afsmc_pin.experiments.run import simulate_experiment
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -49,6 +46,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run the experiment and print its metrics."""
+    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.config import load_config
+    from afsmc_pin.experiments.run import simulate_experiment
+
     if not args.viz and hasattr(args, "viz_speed"):
         raise ConfigError("--viz-speed", "only applies with --viz (the live view)")
     viz_speed = getattr(args, "viz_speed", 1.0)

@@ -7,7 +7,6 @@ from pathlib import Path
 from typing import Any
 
 from afsmc_pin.commands.common import add_override_argument, add_workers_argument, checked_workers
-from afsmc_pin.experiments.sweep import STATUS_ERROR, Sweep, run_sweep, status_counts
 
 #: Columns printed per case (the full table is in results.csv).
 SUMMARY_COLUMNS = (
@@ -43,6 +42,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run the sweep and print one line per case."""
+    from afsmc_pin.experiments.sweep import STATUS_ERROR, Sweep, run_sweep, status_counts
+
     checked_workers(args.workers)
     sweep = Sweep.from_yaml(args.sweep, args.overrides)
     out_dir = args.out if args.out is not None else Path("runs") / "sweeps" / sweep.name
