@@ -4,14 +4,38 @@ from __future__ import annotations
 
 import re
 
+import pytest
+
 from afsmc_pin.cli import main
 
 
-def test_bench_prints_a_row_of_positive_timings(capsys):
-    assert main(["bench", "--duration", "0.05", "--set", "simulation.duration=0.05"]) == 0
+def _table(lines: list[str], header: str) -> list[list[str]]:
+    start = next(i for i, line in enumerate(lines) if line.startswith(header))
+    rows = []
+    for line in lines[start + 2 :]:
+        if not line.startswith("|"):
+            break
+        rows.append([cell.strip() for cell in line.strip("|").split("|")])
+    return rows
+
+
+def test_bench_prints_positive_timings_ratios_and_jitter(capsys):
+    argv = ["bench", "--duration", "0.02", "--calls", "300", "--repeats", "50"]
+    assert main(argv) == 0
     lines = capsys.readouterr().out.strip().splitlines()
-    assert lines[0].startswith("| experiment | n | wall s / sim s")
-    cells = [cell.strip() for cell in lines[2].strip("|").split("|")]
+    assert lines[0].startswith("| experiment | n | wall s / sim s | controller step [µs]")
+    (cells,) = _table(lines, "| experiment | n |")
     assert cells[:2] == ["paper_nominal", "2"]
     assert all(float(cell) > 0 for cell in cells[2:])
     assert re.match(r"^\d+\.\d{3}$", cells[2])
+    # ratio = step / bare calls, to the printed digits
+    assert float(cells[5]) == pytest.approx(float(cells[3]) / float(cells[4]), rel=0.1)
+    (jitter,) = _table(lines, "| experiment | compute_torque calls |")
+    assert jitter[:2] == ["paper_nominal", "300"]
+    p50, p99, peak = map(float, jitter[2:])
+    assert 0 < p50 <= p99 <= peak
+
+
+def test_bench_rejects_a_non_positive_count(capsys):
+    assert main(["bench", "--calls", "0", "--no-startup"]) == 2
+    assert "--calls: must be > 0 (got 0)" in capsys.readouterr().err

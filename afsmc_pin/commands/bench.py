@@ -1,4 +1,4 @@
-"""``afsmc-pin bench``: wall time per simulated second and per-step costs of experiments."""
+"""``afsmc-pin bench``: where the time of a run goes (:mod:`afsmc_pin.experiments.benchmark`)."""
 
 from __future__ import annotations
 
@@ -14,32 +14,65 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "bench",
         help="measure simulation speed",
         description="Time a short run of each CONFIG (default: the paper's nominal case) and "
-        "its per-step pieces: controller compute_torque, one plant integration step, one "
-        "RobotState. Prints a markdown table.",
+        "its pieces: wall time per simulated second; controller compute_torque and one plant "
+        "step, each beside the bare Pinocchio calls it needs and the ratio; p50/p99/max of "
+        "compute_torque over --calls calls along the run's states; the start-up of a fresh "
+        "process to its first step. Prints two markdown tables (medians).",
     )
     parser.add_argument("configs", nargs="*", default=[None], metavar="CONFIG")
     parser.add_argument("--duration", type=float, default=2.0, help="timed horizon [s]")
+    parser.add_argument(
+        "--calls", type=int, default=100_000, help="compute_torque calls of p50/p99/max"
+    )
+    parser.add_argument("--repeats", type=int, default=2000, help="samples of each per-step median")
+    parser.add_argument(
+        "--no-startup", action="store_true", help="skip the fresh-process start-up timing"
+    )
     add_override_argument(parser, help="override applied to every config (repeatable)")
     return parser
 
 
 def main(args: argparse.Namespace) -> int:
-    """Benchmark each config and print the table."""
+    """Benchmark each config and print the tables."""
+    from afsmc_pin.exceptions import ConfigError
     from afsmc_pin.experiments.benchmark import benchmark_experiment
     from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import load_config
     from afsmc_pin.experiments.markdown import markdown_table
 
+    for key, value in (("--duration", args.duration), ("--calls", args.calls),
+                       ("--repeats", args.repeats)):  # fmt: skip
+        if not value > 0:
+            raise ConfigError(key, f"must be > 0 (got {value})")
     rows = []
     for path in args.configs:
         config, base_dir = load_config(path, args.overrides)
-        rows.append(benchmark_experiment(build_experiment(config, base_dir), args.duration))
-    columns = ("experiment", "n", "wall s / sim s", "controller step [µs]", "plant step [µs]",
-               "RobotState [µs]")  # fmt: skip
+        startup = None if args.no_startup else (path, list(args.overrides))
+        rows.append(
+            benchmark_experiment(
+                build_experiment(config, base_dir),
+                args.duration,
+                args.repeats,
+                args.calls,
+                startup,
+            )  # fmt: skip
+        )
+    columns = ("experiment", "n", "wall s / sim s", "controller step [µs]", "bare [µs]",
+               "ratio", "plant step [µs]", "bare [µs]", "ratio",
+               "start-up to first step [s]")  # fmt: skip
     cells = [
         [row.name, row.n_joints, f"{row.wall_time_per_simulated_second:.3f}",
-         f"{row.controller_step_us:.1f}", f"{row.plant_step_us:.1f}", f"{row.robot_state_us:.1f}"]
+         f"{row.controller_step_us:.1f}", f"{row.controller_bare_us:.1f}",
+         f"{row.controller_ratio:.1f}", f"{row.plant_step_us:.1f}", f"{row.plant_bare_us:.1f}",
+         f"{row.plant_ratio:.1f}", "-" if row.startup_s is None else f"{row.startup_s:.2f}"]
         for row in rows
     ]  # fmt: skip
     print("\n".join(markdown_table(columns, cells)))
+    print()
+    jitter_columns = ("experiment", "compute_torque calls", "p50 [µs]", "p99 [µs]", "max [µs]")
+    jitter = [
+        [row.name, row.calls, *(f"{value:.1f}" for value in row.torque_percentiles_us)]
+        for row in rows
+    ]
+    print("\n".join(markdown_table(jitter_columns, jitter)))
     return 0

@@ -1,48 +1,157 @@
-"""Speed of one experiment: wall time per simulated second and per-step costs."""
+"""Where the time of a run goes: loop, controller and plant steps, jitter, start-up.
+
+The controller and plant steps are timed beside the bare Pinocchio calls each needs, the
+jitter of ``compute_torque`` over many calls, and the start-up of a fresh process.
+
+The *bare calls* are a minimal Python loop of only the Pinocchio functions a step needs, on
+the same model: the floor any implementation on Pinocchio pays from Python.
+
+- controller step: ``computeAllTerms`` (FK, J, M, C, G), the frame Jacobian and the frame
+  classical acceleration J̇q̇, on the controller's estimated model;
+- plant step (RK4): four times forward kinematics, the contact frame's placement and
+  velocity, and ABA with the contact force as an external force (the plant's own calls).
+"""
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import time
 from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
+import pinocchio as pin
 
+from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.experiments.build import Experiment
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 class BenchmarkResult(NamedTuple):
-    """Timings of one experiment.
+    """Timings of one experiment (medians unless said otherwise).
 
     Attributes
     ----------
     name : experiment name.
     n_joints : n.
-    wall_time_per_simulated_second : whole loop [s/s].
-    controller_step_us : one ``compute_torque`` call [µs] (median).
-    plant_step_us : one plant integration step [µs] (median).
-    robot_state_us : one controller-side RobotState (kinematics) [µs] (median).
+    wall_time_per_simulated_second : the whole loop of a timed run [s/s].
+    controller_step_us : one ``compute_torque`` call [µs].
+    controller_bare_us : the bare Pinocchio calls a controller step needs [µs].
+    plant_step_us : one plant step (one RK4 step by default) [µs].
+    plant_bare_us : the bare Pinocchio calls of that plant step [µs].
+    torque_percentiles_us : p50, p99 and max of ``compute_torque`` over ``calls`` calls along
+        the logged states of the timed run [µs].
+    calls : number of ``compute_torque`` calls of the percentiles.
+    startup_s : a fresh process from launch to the end of the first control step [s], or
+        None when not measured.
     """
 
     name: str
     n_joints: int
     wall_time_per_simulated_second: float
     controller_step_us: float
+    controller_bare_us: float
     plant_step_us: float
-    robot_state_us: float
+    plant_bare_us: float
+    torque_percentiles_us: tuple[float, float, float]
+    calls: int
+    startup_s: float | None
+
+    @property
+    def controller_ratio(self) -> float:
+        """Controller step over its bare Pinocchio calls."""
+        return self.controller_step_us / self.controller_bare_us
+
+    @property
+    def plant_ratio(self) -> float:
+        """Plant step over its bare Pinocchio calls."""
+        return self.plant_step_us / self.plant_bare_us
+
+
+def _samples_seconds(call: Callable[[], object], repeats: int) -> np.ndarray:
+    samples = np.empty(repeats)
+    clock = time.perf_counter
+    for index in range(repeats):
+        start = clock()
+        call()
+        samples[index] = clock() - start
+    return samples
 
 
 def _median_microseconds(call: Callable[[], object], repeats: int) -> float:
-    samples = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        samples.append(time.perf_counter() - start)
-    return float(np.median(samples) * 1e6)
+    return float(np.median(_samples_seconds(call, repeats)) * 1e6)
+
+
+def controller_bare_calls(experiment: Experiment, q: np.ndarray, v: np.ndarray) -> Callable:
+    """The Pinocchio calls of one controller step at (q, v), as a callable."""
+    robot, frame_id = experiment.estimated_robot, experiment.estimated_task.frame_id
+    model, data = robot.model, robot.model.createData()
+    configuration = robot.configuration(q)
+
+    def calls() -> None:
+        pin.computeAllTerms(model, data, configuration, v)
+        pin.getFrameJacobian(model, data, frame_id, _LWA)
+        pin.getFrameClassicalAcceleration(model, data, frame_id, _LWA)
+
+    return calls
+
+
+def plant_bare_calls(experiment: Experiment, q: np.ndarray, v: np.ndarray) -> Callable:
+    """The Pinocchio calls of one RK4 plant step at (q, v), as a callable."""
+    robot, frame_id = experiment.robot, experiment.plant.frame_id
+    model, data = robot.model, robot.model.createData()
+    configuration = robot.configuration(q)
+    tau = np.zeros(model.nv)
+    fext = pin.StdVec_Force()
+    for _ in range(model.njoints):
+        fext.append(pin.Force.Zero())
+
+    def calls() -> None:
+        for _ in range(4):
+            pin.forwardKinematics(model, data, configuration, v)
+            pin.updateFramePlacement(model, data, frame_id)
+            pin.getFrameVelocity(model, data, frame_id, _LWA)
+            pin.aba(model, data, configuration, v, tau, fext)
+
+    return calls
+
+
+def startup_seconds(config: str | None, overrides: list[str]) -> float:
+    """Wall time of a fresh process from launch to the end of its first control step [s].
+
+    The process imports the package, loads ``config`` with ``overrides``, builds the
+    experiment and runs one controller step and one plant step (its exit is included).
+    """
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", _first_step_code(), config or "", *overrides], check=True)
+    return time.perf_counter() - start
+
+
+def _first_step_code() -> str:
+    return (
+        "import sys\n"
+        "from afsmc_pin.controllers.sensing import TaskMeasurement\n"
+        "from afsmc_pin.experiments import load_config\n"
+        "from afsmc_pin.experiments.build import build_experiment\n"
+        "config, base = load_config(sys.argv[1] or None, sys.argv[2:])\n"
+        "experiment = build_experiment(config, base)\n"
+        "q, v = experiment.q0, experiment.v0\n"
+        "contact = experiment.plant.contact_state(q, v)\n"
+        "measured = TaskMeasurement(contact.position_world, contact.velocity_world)\n"
+        "tau = experiment.controller.compute_torque(0.0, q, v, "
+        "contact.contact.force_on_environment, measured)\n"
+        "experiment.plant.step(q, v, tau, config.simulation.step, contact)\n"
+    )
 
 
 def benchmark_experiment(
-    experiment: Experiment, simulated_time: float, repeats: int = 2000
+    experiment: Experiment,
+    simulated_time: float,
+    repeats: int = 2000,
+    calls: int = 100_000,
+    startup: tuple[str | None, list[str]] | None = None,
 ) -> BenchmarkResult:
     """Time a short run of ``experiment`` and its per-step pieces.
 
@@ -50,38 +159,68 @@ def benchmark_experiment(
     ----------
     experiment : a built experiment (its controller state is reset before and after).
     simulated_time : horizon of the timed run [s].
-    repeats : samples of each per-step timing.
+    repeats : samples of each per-step median.
+    calls : ``compute_torque`` calls of the p50/p99/max (cycling over the logged states).
+    startup : (config path, overrides) to time a fresh process to its first step, or None.
     """
-    from afsmc_pin.robot.robot_state import RobotState
     from afsmc_pin.simulation.simulator import Simulator
 
     options = experiment.config.simulation.model_copy(update={"duration": simulated_time})
     simulator = Simulator(
         experiment.plant, experiment.controller, experiment.references, experiment.task, options
     )
-    experiment.controller.reset()
+    controller = experiment.controller
+    controller.reset()
     start = time.perf_counter()
-    simulator.run(experiment.q0, experiment.v0)
+    log = simulator.run(experiment.q0, experiment.v0).arrays
     wall = time.perf_counter() - start
 
     q, v = experiment.q0, experiment.v0 + 1e-3
-    wrench = experiment.plant.contact_state(q, v).contact.force_on_environment
-    experiment.controller.reset()
+    wrench, measured = _measurement(experiment, q, v)
+    controller.reset()
     controller_us = _median_microseconds(
-        lambda: experiment.controller.compute_torque(0.0, q, v, wrench), repeats
+        lambda: controller.compute_torque(0.0, q, v, wrench, measured), repeats
     )
-    experiment.controller.reset()
+    controller_bare_us = _median_microseconds(controller_bare_calls(experiment, q, v), repeats)
     tau = np.zeros(experiment.robot.nq)
     step = options.step
     plant_us = _median_microseconds(lambda: experiment.plant.step(q, v, tau, step), repeats)
-    state_us = _median_microseconds(
-        lambda: RobotState(experiment.estimated_robot, experiment.estimated_task, q, v), repeats
-    )
+    plant_bare_us = _median_microseconds(plant_bare_calls(experiment, q, v), repeats)
+    percentiles = _torque_percentiles(experiment, log, calls)
+    controller.reset()
+    startup_s = None if startup is None else startup_seconds(*startup)
     return BenchmarkResult(
-        experiment.config.name,
-        experiment.robot.nq,
-        wall / simulated_time,
-        controller_us,
-        plant_us,
-        state_us,
-    )
+        experiment.config.name, experiment.robot.nq, wall / simulated_time,
+        controller_us, controller_bare_us, plant_us, plant_bare_us,
+        percentiles, calls, startup_s,
+    )  # fmt: skip
+
+
+def _measurement(
+    experiment: Experiment, q: np.ndarray, v: np.ndarray
+) -> tuple[np.ndarray, TaskMeasurement]:
+    """What the simulator hands the controller at (q, v): F̄ and the task-frame measurement."""
+    contact = experiment.plant.contact_state(q, v)
+    measured = TaskMeasurement(contact.position_world, contact.velocity_world)
+    return contact.contact.force_on_environment, measured
+
+
+def _torque_percentiles(
+    experiment: Experiment, log: dict[str, np.ndarray], calls: int
+) -> tuple[float, float, float]:
+    """p50, p99, max [µs] of ``compute_torque`` replaying the logged (t, q, q̇) rows."""
+    controller = experiment.controller
+    t, q, v = log["t"], log["q"], log["v"]
+    measurements = [_measurement(experiment, q[row], v[row]) for row in range(len(t))]
+    samples = np.empty(calls)
+    clock = time.perf_counter
+    for index in range(calls):
+        row = index % len(t)
+        if row == 0:
+            controller.reset()
+        wrench, measured = measurements[row]
+        start = clock()
+        controller.compute_torque(t[row], q[row], v[row], wrench, measured)
+        samples[index] = clock() - start
+    p50, p99, peak = np.percentile(samples, [50, 99, 100]) * 1e6
+    return float(p50), float(p99), float(peak)
