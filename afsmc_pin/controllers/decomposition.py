@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import cache
 from typing import NamedTuple
 
 import numpy as np
@@ -24,13 +25,21 @@ class Decomposition(NamedTuple):
     K_minus: np.ndarray
 
 
+@cache
+def identity(size: int) -> np.ndarray:
+    """The read-only identity matrix of ``size`` (made once per size, shared)."""
+    eye = np.eye(size)
+    eye.flags.writeable = False
+    return eye
+
+
 def right_pseudo_inverse(A: np.ndarray, damping: float = 0.0) -> np.ndarray:
     """Aᵀ(AAᵀ + damping·I)⁻¹ for a full-row-rank A of shape (r, c), r ≤ c, as one solve."""
     rows = A.shape[0]
     gram = A @ A.T
     if rows == 1:
         return A.T / (gram[0, 0] + damping)
-    return np.linalg.solve(gram + damping * np.eye(rows), A).T
+    return np.linalg.solve(gram + damping * identity(rows), A).T
 
 
 def damped_pseudo_inverse(
@@ -69,7 +78,7 @@ def decompose(
     n = J.shape[1]
     m = J.shape[0]
     J_plus = damped_pseudo_inverse(J, singular_threshold, max_damping)
-    J_minus = np.eye(n) - J_plus @ J
+    J_minus = identity(n) - J_plus @ J
     K_plus = right_pseudo_inverse(K)
-    K_minus = np.eye(m) - K_plus @ K
+    K_minus = identity(m) - K_plus @ K
     return Decomposition(J_plus, J_minus, K_plus, K_minus)

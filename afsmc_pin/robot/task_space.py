@@ -50,8 +50,8 @@ def task_error(axes: Sequence[str], x: np.ndarray, x_desired: np.ndarray) -> np.
     x = np.asarray(x, dtype=float)
     x_desired = np.asarray(x_desired, dtype=float)
     error = x - x_desired
-    columns = [list(axes).index(axis) for axis in ORIENTATION_AXES if axis in axes]
-    if len(columns) < 3:
+    columns = rotation_columns(axes)
+    if columns is None:
         return error
     phi = x[..., columns].reshape(-1, 3)
     phi_desired = x_desired[..., columns].reshape(-1, 3)
@@ -63,6 +63,15 @@ def task_error(axes: Sequence[str], x: np.ndarray, x_desired: np.ndarray) -> np.
     )
     error[..., columns] = rotation_error.reshape(error[..., columns].shape)
     return error
+
+
+def rotation_columns(axes: Sequence[str]) -> list[int] | None:
+    """Columns of ``rx, ry, rz`` in ``axes`` when all three are selected, else None.
+
+    Only then is the orientation error the SO(3) log; otherwise it is x − x_d on every row.
+    """
+    columns = [list(axes).index(axis) for axis in ORIENTATION_AXES if axis in axes]
+    return columns if len(columns) == 3 else None
 
 
 class TaskSpace:
@@ -109,6 +118,10 @@ class TaskSpace:
         self.axes = tuple(axes)
         self.rows = np.array([AXIS_ROWS[axis] for axis in axes], dtype=int)
         self.has_orientation = any(axis in ORIENTATION_AXES for axis in axes)
+        self._log_error = rotation_columns(axes) is not None
+        #: task rows that select a linear (position) coordinate, for 3D world vectors
+        self._linear = self.rows < 3
+        self._linear_rows = self.rows[self._linear]
         origin = np.eye(3) if orientation_origin is None else np.array(orientation_origin)
         if origin.shape != (3, 3) or not np.allclose(origin @ origin.T, np.eye(3), atol=1e-9):
             raise ConfigError(
@@ -155,6 +168,10 @@ class TaskSpace:
         a velocity) whose angular part is zero.
         """
         vector_world = np.asarray(vector_world)
+        if vector_world.shape == (3,):
+            selected = np.zeros(self.m, dtype=vector_world.dtype)
+            selected[self._linear] = vector_world[self._linear_rows]
+            return selected
         if vector_world.shape[-1] == 3:
             vector_world = np.concatenate(
                 [vector_world, np.zeros((*vector_world.shape[:-1], 3))], axis=-1
@@ -166,6 +183,8 @@ class TaskSpace:
 
         Position rows x − x_d; orientation rows from the SO(3) log (see :func:`task_error`).
         """
+        if not self._log_error:  # every row is x − x_d (see task_error)
+            return np.asarray(x, dtype=float) - np.asarray(x_desired, dtype=float)
         return task_error(self.axes, x, x_desired)
 
     def to_world(self, vector_task: np.ndarray) -> np.ndarray:

@@ -30,13 +30,13 @@ def rk4_step(
 
     The contact force is re-evaluated at every stage.
     """
-    a1, _ = plant.acceleration(q, v, tau, contact)
+    a1 = plant.acceleration(q, v, tau, contact)
     q2, v2 = q + 0.5 * h * v, v + 0.5 * h * a1
-    a2, _ = plant.acceleration(q2, v2, tau)
+    a2 = plant.acceleration(q2, v2, tau)
     q3, v3 = q + 0.5 * h * v2, v + 0.5 * h * a2
-    a3, _ = plant.acceleration(q3, v3, tau)
+    a3 = plant.acceleration(q3, v3, tau)
     q4, v4 = q + h * v3, v + h * a3
-    a4, _ = plant.acceleration(q4, v4, tau)
+    a4 = plant.acceleration(q4, v4, tau)
     q_next = q + h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
     v_next = v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
     return q_next, v_next
@@ -51,7 +51,7 @@ def semi_implicit_euler_step(
     contact: ContactState | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Symplectic Euler: q̇ ← q̇ + h q̈(q, q̇), then q ← q + h q̇."""
-    a, _ = plant.acceleration(q, v, tau, contact)
+    a = plant.acceleration(q, v, tau, contact)
     v_next = v + h * a
     return q + h * v_next, v_next
 

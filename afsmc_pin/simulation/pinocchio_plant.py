@@ -37,20 +37,15 @@ class PinocchioPlant(Plant):
 
     def contact_state(self, q: np.ndarray, v: np.ndarray) -> ContactState:
         """Contact-frame kinematics and F̄ at (q, v)."""
-        model, data = self.robot.model, self._data
-        pin.forwardKinematics(model, data, self.robot.configuration(q), v)
-        pin.computeJointJacobians(model, data)
-        placement = pin.updateFramePlacement(model, data, self.frame_id)
-        jacobian = pin.getFrameJacobian(model, data, self.frame_id, _LWA)[:3]
+        placement, jacobian, velocity = self._frame_kinematics(self.robot.configuration(q), v)
         position = np.array(placement.translation)
-        velocity = jacobian @ v
         contact = self.contact_model.contact_force(position, velocity)
         return ContactState(position, velocity, jacobian, contact, np.array(placement.rotation))
 
     def acceleration(
         self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact: ContactState | None = None
-    ) -> tuple[np.ndarray, ContactState]:
-        """Joint accelerations q̈ = ABA(q, q̇, τ − Jᵀ F̄) and the contact state used.
+    ) -> np.ndarray:
+        """Joint accelerations q̈ = ABA(q, q̇, τ − Jᵀ F̄) [rad/s^2], eq. (1).
 
         Parameters
         ----------
@@ -58,11 +53,32 @@ class PinocchioPlant(Plant):
         tau : joint torques [N·m].
         contact : the contact state at exactly (q, v) if already computed (reused, not redone).
         """
+        configuration = self.robot.configuration(q)
         if contact is None:
-            contact = self.contact_state(q, v)
-        tau_total = tau - contact.jacobian_linear.T @ contact.contact.force_on_environment
-        a = pin.aba(self.robot.model, self._data, self.robot.configuration(q), v, tau_total)
-        return np.array(a), contact
+            placement, jacobian, velocity = self._frame_kinematics(configuration, v)
+            force = self.contact_model.contact_force(placement.translation, velocity)
+            force_on_environment = force.force_on_environment
+        else:
+            jacobian = contact.jacobian_linear
+            force_on_environment = contact.contact.force_on_environment
+        tau_total = tau - jacobian.T @ force_on_environment
+        # aba returns Pinocchio's own buffer (data.ddq), overwritten by the next call: copy.
+        return np.array(pin.aba(self.robot.model, self._data, configuration, v, tau_total))
+
+    def _frame_kinematics(
+        self, configuration: np.ndarray, v: np.ndarray
+    ) -> tuple[pin.SE3, np.ndarray, np.ndarray]:
+        """The contact frame at a configuration vector and q̇.
+
+        Returns its placement (Pinocchio's, not a copy), its world-aligned linear Jacobian
+        (3, n) and its linear velocity J q̇ [m/s].
+        """
+        model, data = self.robot.model, self._data
+        pin.forwardKinematics(model, data, configuration, v)
+        pin.computeJointJacobians(model, data)
+        placement = pin.updateFramePlacement(model, data, self.frame_id)
+        jacobian = pin.getFrameJacobian(model, data, self.frame_id, _LWA)[:3]
+        return placement, jacobian, jacobian @ v
 
     def step(
         self,
