@@ -43,7 +43,7 @@ class EnvironmentEstimate:
         """K̂ = k̂ d̂ᵀ with d̂ = −n̂(position) expressed in the task coordinates, l = 1."""
         direction = -self.surface.normal_at(position_world)
         direction_task = task.from_world(direction)
-        if np.linalg.norm(direction_task) < 1e-6:
+        if direction_task @ direction_task < 1e-12:  # |d̂ in task coordinates| < 1e-6
             raise DimensionError(
                 f"the surface normal {(-direction).tolist()} has no component along the task "
                 f"axes {list(task.axes)}: force cannot be controlled"

@@ -77,9 +77,10 @@ class TSKFuzzy:
 
     def memberships(self, s: np.ndarray) -> np.ndarray:
         """μ_r(s_j) for each joint j and rule r, shape (n, n_r)."""
-        s = np.atleast_1d(s)[:, None]
-        gaussian = np.exp(-(((s - self._center) / self._sigma) ** 2))
-        exponent = np.clip(-self._slope * (s - self._center), -700.0, 700.0)
+        offset = np.atleast_1d(s)[:, None] - self._center
+        gaussian = np.exp(-((offset / self._sigma) ** 2))
+        # exp(±700) stays finite (np.minimum/np.maximum: a clip without np.clip's overhead)
+        exponent = np.minimum(np.maximum(-self._slope * offset, -700.0), 700.0)
         sigmoid = 1.0 / (1.0 + np.exp(exponent))
         return np.where(self._is_gaussian, gaussian, sigmoid)
 
@@ -92,7 +93,7 @@ class TSKFuzzy:
         mu = self.memberships(s)
         total = mu.sum(axis=1, keepdims=True)
         empty = total[:, 0] < 1e-300
-        if np.any(empty):
+        if empty.any():
             nearest = np.argmin(np.abs(np.atleast_1d(s)[empty, None] - self._center), axis=1)
             mu[empty] = 0.0
             mu[np.flatnonzero(empty), nearest] = 1.0
@@ -102,4 +103,4 @@ class TSKFuzzy:
     @staticmethod
     def output(theta: np.ndarray, W: np.ndarray) -> np.ndarray:
         """τ_j = θ_jᵀ W_j for every joint, eq. (30); θ and W of shape (n, n_r)."""
-        return np.einsum("jr,jr->j", theta, W)
+        return (theta * W).sum(axis=1)

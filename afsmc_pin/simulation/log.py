@@ -58,9 +58,10 @@ class Log:
                 grown = np.zeros((self.capacity, *array.shape[1:]), dtype=array.dtype)
                 grown[: self.rows] = array[: self.rows]
                 self._arrays[key] = grown
+        arrays, index = self._arrays, self.rows
         for key, value in row.items():
-            self._arrays[key][self.rows] = value
-        self.rows += 1
+            arrays[key][index] = value
+        self.rows = index + 1
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The logged rows so far, one array per field."""

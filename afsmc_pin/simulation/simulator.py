@@ -6,6 +6,7 @@ guards against divergence and watches for contact loss.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Literal, NamedTuple
@@ -153,6 +154,12 @@ class Simulator:
                     f"'urdf' needs an effort limit > 0 for every joint; {missing} have none",
                 )
             self.torque_limit = limit
+        n = plant.robot.nq
+        # Constant log entries, made once (the log copies every row into its arrays).
+        self._none_saturated = np.zeros(n, dtype=bool)
+        self._no_sliding_variable = np.full(n, np.nan)
+        for constant in (self._none_saturated, self._no_sliding_variable):
+            constant.flags.writeable = False
 
     def run(
         self,
@@ -225,7 +232,7 @@ class Simulator:
     def _saturate(self, tau_command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Applied torque (clipped at the effort limits, if any) and which joints were clipped."""
         if self.torque_limit is None:
-            return tau_command, np.zeros(tau_command.shape, dtype=bool)
+            return tau_command, self._none_saturated
         tau = np.clip(tau_command, -self.torque_limit, self.torque_limit)
         return tau, np.abs(tau_command) > self.torque_limit
 
@@ -253,7 +260,7 @@ class Simulator:
             "q_d": posture_ref.value,
             "F": np.array([normal_in @ wrench]),
             "F_d": force_ref.value,
-            "s": diagnostics.get("s", np.full(q.shape, np.nan)),
+            "s": diagnostics.get("s", self._no_sliding_variable),
             "in_contact": contact.contact.in_contact,
             "position_world": contact.position_world,
             "wrench": contact.contact.force_on_environment,
@@ -267,9 +274,9 @@ class Simulator:
         self, t: float, q: np.ndarray, v: np.ndarray, contact: ContactState, start: np.ndarray
     ) -> None:
         guards = self.options.guards
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+        if not (np.isfinite(q).all() and np.isfinite(v).all()):
             raise SimulationDiverged(t, "non-finite joint state")
-        speed = float(np.max(np.abs(v)))
+        speed = float(np.abs(v).max())
         if speed > guards.max_joint_velocity:
             raise SimulationDiverged(
                 t,
@@ -282,7 +289,8 @@ class Simulator:
                 f"penetration {contact.contact.penetration:.3g} m > guards.max_penetration = "
                 f"{guards.max_penetration}",
             )
-        distance = float(np.linalg.norm(contact.position_world - start))
+        offset = contact.position_world - start
+        distance = math.sqrt(offset @ offset)
         if distance > guards.max_distance:
             raise SimulationDiverged(
                 t,
@@ -291,9 +299,9 @@ class Simulator:
             )
 
     def _guard_torque(self, t: float, tau: np.ndarray) -> None:
-        if not np.all(np.isfinite(tau)):
+        if not np.isfinite(tau).all():
             raise SimulationDiverged(t, "non-finite torque from the controller")
-        peak = float(np.max(np.abs(tau)))
+        peak = float(np.abs(tau).max())
         if peak > self.options.guards.max_torque:
             raise SimulationDiverged(
                 t, f"|τ| = {peak:.3g} N·m > guards.max_torque = {self.options.guards.max_torque}"
