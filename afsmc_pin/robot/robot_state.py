@@ -45,19 +45,21 @@ class RobotState:
         #: world orientation of the task frame
         self.rotation_world = np.array(placement.rotation)
         #: frame Jacobian, world-aligned [linear; angular], shape (6, n)
-        self.jacobian_world_aligned = np.array(
-            pin.getFrameJacobian(model, data, task.frame_id, _LWA)
-        )
-        twist = pin.getFrameVelocity(model, data, task.frame_id, _LWA)
+        self.jacobian_world_aligned = pin.getFrameJacobian(model, data, task.frame_id, _LWA)
+        #: world-aligned twist of the frame [linear m/s; angular rad/s], shape (6,)
+        self.twist_world = np.array(pin.getFrameVelocity(model, data, task.frame_id, _LWA).vector)
         #: world-aligned linear velocity of the frame origin [m/s]
-        self.velocity_world = np.array(twist.linear)
+        self.velocity_world = self.twist_world[:3]
         #: world angular velocity of the frame ω [rad/s]
-        self.angular_velocity_world = np.array(twist.angular)
-        acceleration = pin.getFrameClassicalAcceleration(model, data, task.frame_id, _LWA)
+        self.angular_velocity_world = self.twist_world[3:]
+        #: world-aligned J̇ q̇ of the frame [linear m/s^2; angular rad/s^2], shape (6,)
+        self.jdot_v_world_aligned = np.array(
+            pin.getFrameClassicalAcceleration(model, data, task.frame_id, _LWA).vector
+        )
         #: world-aligned J̇ q̇ of the frame origin [m/s^2]
-        self.jdot_v_world = np.array(acceleration.linear)
+        self.jdot_v_world = self.jdot_v_world_aligned[:3]
         #: angular part of J̇ q̇, world frame [rad/s^2]
-        self.angular_jdot_v_world = np.array(acceleration.angular)
+        self.angular_jdot_v_world = self.jdot_v_world_aligned[3:]
 
     # Task-space quantities (eq. 2 and eq. 9).
     @cached_property
@@ -68,9 +70,7 @@ class RobotState:
     @cached_property
     def xdot(self) -> np.ndarray:
         """Task velocity ẋ = J q̇ [m/s, rad/s], shape (m,) (eq. 2); ω on orientation rows."""
-        return self.task.from_world(
-            np.concatenate([self.velocity_world, self.angular_velocity_world])
-        )
+        return self.task.from_world(self.twist_world)
 
     @cached_property
     def J(self) -> np.ndarray:
@@ -80,7 +80,7 @@ class RobotState:
     @cached_property
     def Jdot_v(self) -> np.ndarray:
         """Drift term J̇ q̇ [m/s^2, rad/s^2], shape (m,) (eq. 9)."""
-        return self.task.from_world(np.concatenate([self.jdot_v_world, self.angular_jdot_v_world]))
+        return self.task.from_world(self.jdot_v_world_aligned)
 
     @cached_property
     def jacobian_rate_world_aligned(self) -> np.ndarray:
