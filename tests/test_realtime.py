@@ -1,0 +1,65 @@
+"""Real-time hygiene of ``compute_torque``: after the first calls, nothing accumulates.
+
+What is asserted: over 1000 calls after 1000 calls of warm-up, the memory traced by ``tracemalloc`` that
+is still held when the calls return (Python objects and NumPy array buffers) grows by less
+than 8 kB in all, i.e. by less than 8 bytes per call. A call that left one array behind (a
+growing history, a cache that fills) would keep at least ~100 bytes per call, 100 kB here;
+the tolerance is for the interpreter's own small-object bookkeeping. Temporaries that a
+call allocates and frees again are NOT asserted on (NumPy expressions allocate them): the
+test measures the largest, and the README's speed section reports it.
+"""
+
+from __future__ import annotations
+
+import gc
+import tracemalloc
+
+import numpy as np
+import pytest
+
+from afsmc_pin.experiments import load_config
+from afsmc_pin.experiments.build import build_experiment
+from afsmc_pin.experiments.config import DEFAULT_CONFIG
+
+CALLS = 1000
+TOLERANCE_BYTES = 8192
+
+
+def retained_and_transient_bytes(controller, q, v, wrench, period, calls=CALLS):
+    """Net traced bytes kept by ``calls`` calls, and the largest temporary of one call.
+
+    Tracing starts with ``calls`` calls of warm-up (tracemalloc's own first-time records,
+    lazy caches), then the growth over the next ``calls`` calls is measured.
+    """
+    tracemalloc.start()
+    try:
+        for k in range(calls):
+            controller.compute_torque(k * period, q, v, wrench)
+        gc.collect()
+        before = tracemalloc.get_traced_memory()[0]
+        transient = 0
+        for k in range(calls, 2 * calls):
+            tracemalloc.reset_peak()
+            start = tracemalloc.get_traced_memory()[0]
+            controller.compute_torque(k * period, q, v, wrench)
+            transient = max(transient, tracemalloc.get_traced_memory()[1] - start)
+        gc.collect()
+        retained = tracemalloc.get_traced_memory()[0] - before
+    finally:
+        tracemalloc.stop()
+    return retained, transient
+
+
+@pytest.mark.parametrize(
+    "controller_type", ["afsmc", "smc1", "smc2", "ideal", "hybrid_pid", "impedance"]
+)
+def test_compute_torque_keeps_no_memory_across_calls(controller_type):
+    config, base_dir = load_config(DEFAULT_CONFIG, [f"controller.type={controller_type}"])
+    experiment = build_experiment(config, base_dir)
+    q, v = experiment.q0, experiment.v0 + 1e-3
+    wrench = np.array([5.0, 0.0, 0.0])
+    retained, transient = retained_and_transient_bytes(
+        experiment.controller, q, v, wrench, experiment.controller.period
+    )
+    assert transient > 0  # the measurement sees the call's work
+    assert retained < TOLERANCE_BYTES, f"{retained} bytes kept after {CALLS} calls"
