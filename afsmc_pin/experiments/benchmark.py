@@ -37,6 +37,8 @@ class BenchmarkResult(NamedTuple):
     name : experiment name.
     n_joints : n.
     wall_time_per_simulated_second : the whole loop of a timed run [s/s].
+    cpu_time_per_simulated_second : CPU time of this process over the same run [s/s] (less
+        sensitive than the wall time to other work on a shared machine).
     controller_step_us : one ``compute_torque`` call [µs].
     controller_bare_us : the bare Pinocchio calls a controller step needs [µs].
     plant_step_us : one plant step (one RK4 step by default) [µs].
@@ -51,6 +53,7 @@ class BenchmarkResult(NamedTuple):
     name: str
     n_joints: int
     wall_time_per_simulated_second: float
+    cpu_time_per_simulated_second: float
     controller_step_us: float
     controller_bare_us: float
     plant_step_us: float
@@ -171,9 +174,9 @@ def benchmark_experiment(
     )
     controller = experiment.controller
     controller.reset()
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     log = simulator.run(experiment.q0, experiment.v0).arrays
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
 
     q, v = experiment.q0, experiment.v0 + 1e-3
     wrench, measured = _measurement(experiment, q, v)
@@ -190,7 +193,7 @@ def benchmark_experiment(
     controller.reset()
     startup_s = None if startup is None else startup_seconds(*startup)
     return BenchmarkResult(
-        experiment.config.name, experiment.robot.nq, wall / simulated_time,
+        experiment.config.name, experiment.robot.nq, wall / simulated_time, cpu / simulated_time,
         controller_us, controller_bare_us, plant_us, plant_bare_us,
         percentiles, calls, startup_s,
     )  # fmt: skip
