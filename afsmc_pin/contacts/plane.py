@@ -45,7 +45,7 @@ class Plane(Surface):
 
     def signed_distance(self, position_world: np.ndarray) -> float:
         """Signed distance to the plane [m], > 0 on the normal's side."""
-        return float(np.dot(np.asarray(position_world) - self.point, self.normal))
+        return float((np.asarray(position_world) - self.point) @ self.normal)
 
     def normal_at(self, position_world: np.ndarray) -> np.ndarray:
         """The plane's outward normal (the same everywhere)."""

@@ -39,6 +39,9 @@ class Exponential(Reference):
         self.initial = np.array(initial, dtype=float)
         self.final = np.array(final, dtype=float)
         self.time_constant = float(time_constant)
+        #: η1 − η0, fixed once the reference is built
+        self._step = self.final - self.initial
+        self._step.flags.writeable = False
 
     @classmethod
     def from_params(cls, params: Params, **context: Any) -> Exponential:
@@ -54,7 +57,7 @@ class Exponential(Reference):
     def sample(self, t: float) -> ReferenceSample:
         """η_d, η̇_d = Δ e^(−t/T)/T, η̈_d = −Δ e^(−t/T)/T²."""
         decay = np.exp(-t / self.time_constant)
-        step = self.final - self.initial
+        step = self._step
         return ReferenceSample(
             self.initial + step * (1.0 - decay),
             step * decay / self.time_constant,
