@@ -8,11 +8,12 @@ last row, so a 10 s run at the default 30 frames per second has 301 frames. Runs
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
-import numpy as np
+from typing import TYPE_CHECKING, NamedTuple
 
 from afsmc_pin.exceptions import ConfigError
+
+if TYPE_CHECKING:  # numpy is imported by select_frames: the CLI's parser reads the constants
+    import numpy as np
 
 #: Frames per simulated second of a replay, unless asked otherwise.
 DEFAULT_FPS = 30.0
@@ -47,6 +48,8 @@ def select_frames(
     max_frames : upper bound on the number of frames (>= 2); the frame rate is lowered to
         (max_frames - 1) / duration if needed.
     """
+    import numpy as np
+
     if not (np.isfinite(fps) and fps > 0):
         raise ConfigError("--fps", f"frames per second must be > 0 (got {fps})")
     if max_frames < 2:
