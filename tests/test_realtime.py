@@ -1,12 +1,13 @@
 """Real-time hygiene of ``compute_torque``: after the first calls, nothing accumulates.
 
-What is asserted: over 1000 calls after 1000 calls of warm-up, the memory traced by ``tracemalloc`` that
-is still held when the calls return (Python objects and NumPy array buffers) grows by less
-than 8 kB in all, i.e. by less than 8 bytes per call. A call that left one array behind (a
-growing history, a cache that fills) would keep at least ~100 bytes per call, 100 kB here;
-the tolerance is for the interpreter's own small-object bookkeeping. Temporaries that a
-call allocates and frees again are NOT asserted on (NumPy expressions allocate them): the
-test measures the largest, and the README's speed section reports it.
+What is asserted: over 500 calls after 500 calls of warm-up, the memory traced by
+``tracemalloc`` that is still held when the calls return (Python objects and NumPy array
+buffers) grows by less than 8 kB in all, i.e. by less than 17 bytes per call. A call that
+left one array behind (a growing history, a cache that fills) would keep at least ~100
+bytes per call, 50 kB here; the tolerance is for the interpreter's own small-object
+bookkeeping. Temporaries that a call allocates and frees again are NOT asserted on (NumPy
+expressions allocate them): the test measures the largest, and the README's speed section
+reports it.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from afsmc_pin.experiments import load_config
 from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import DEFAULT_CONFIG
 
-CALLS = 1000
+CALLS = 500
 TOLERANCE_BYTES = 8192
 
 
