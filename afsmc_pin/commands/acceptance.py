@@ -7,7 +7,6 @@ from pathlib import Path
 from typing import Any
 
 from afsmc_pin.commands.common import add_override_argument, add_workers_argument, checked_workers
-from afsmc_pin.experiments.config import PROJECT_ROOT, parse_override
 
 #: The arm configs judged by default: the shipped ones and one per example-robot-data arm.
 DEFAULT_GLOBS = ("configs/arms/*.yaml", "configs/arms/example_robot_data/*.yaml")
@@ -46,6 +45,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def main(args: argparse.Namespace) -> int:
     """Run, judge, print and write the table."""
     from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS, run_acceptance
+    from afsmc_pin.experiments.config import PROJECT_ROOT, parse_override
 
     checked_workers(args.workers)
     paths = [Path(path) for path in args.configs] or sorted(

@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-import numpy as np
-
 from afsmc_pin.commands.common import add_config_arguments
 
 #: σ_min(J) below this is reported as near a singularity [task units].
@@ -33,11 +31,15 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def _vector(values: Any) -> str:
+    import numpy as np
+
     return "[" + ", ".join(f"{value:.4g}" for value in np.atleast_1d(values)) + "]"
 
 
 def main(args: argparse.Namespace) -> int:
     """Build the experiment and print its report."""
+    import numpy as np
+
     from afsmc_pin.controllers.model_gains import CONTACT_RESOLUTION, start_model
     from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import load_config
@@ -120,6 +122,6 @@ def _format(value: Any) -> str:
     return str(value)
 
 
-def _pose(experiment: Any) -> tuple[np.ndarray, np.ndarray]:
+def _pose(experiment: Any) -> tuple[Any, Any]:
     contact = experiment.plant.contact_state(experiment.q0, experiment.v0)
     return contact.position_world, contact.rotation_world

@@ -11,10 +11,6 @@ from afsmc_pin.commands.common import add_config_arguments, format_metrics, prog
 from afsmc_pin.commands.interrupt import StopOnSignal
 from afsmc_pin.commands.viz import add_host_argument, speed_argument
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.build import build_experiment
-from afsmc_pin.experiments.config import load_config
-from afsmc_pin.experiments.run import simulate_experiment
-from afsmc_pin.output_files import checked_output_dir, locked_output_dir
 
 #: Exit code of a run that completed but missed its task (see the config's ``task``).
 EXIT_TASK_MISSED = 3
@@ -57,6 +53,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run the experiment and print its metrics."""
+    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.config import load_config
+    from afsmc_pin.experiments.run import simulate_experiment
+    from afsmc_pin.output_files import checked_output_dir, locked_output_dir
+
     if not args.viz and hasattr(args, "viz_speed"):
         raise ConfigError("--viz-speed", "only applies with --viz (the live view)")
     viz_speed = getattr(args, "viz_speed", 1.0)

@@ -86,8 +86,7 @@ def load_robot(config: RobotConfig, base_dir: Path) -> RobotModel:
     urdf = str(config.urdf)  # RobotConfig guarantees exactly one source
     path = resolve_path(urdf, base_dir, "robot.urdf")
     package_dirs = tuple(
-        resolve_path(directory, base_dir, "robot.package_dirs")
-        for directory in config.package_dirs
+        resolve_path(directory, base_dir, "robot.package_dirs") for directory in config.package_dirs
     )
     return RobotModel.from_urdf(path, package_dirs or (path.parent,), gravity, locked)
 
