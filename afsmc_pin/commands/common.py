@@ -5,11 +5,14 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from tqdm import tqdm
 
 from afsmc_pin.exceptions import ConfigError
+
+if TYPE_CHECKING:
+    from afsmc_pin.experiments.executor import Executor
 
 
 def add_config_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,8 +37,33 @@ def add_override_argument(
 
 
 def add_workers_argument(parser: argparse.ArgumentParser) -> None:
-    """``--workers N``: worker processes of a sweep (default 1: this process)."""
-    parser.add_argument("--workers", type=int, default=1, help="worker processes (default: 1)")
+    """``--workers N``, ``--dask`` and ``--scheduler ADDRESS``: where a study's runs go."""
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=1,
+        help="worker processes (default: 1, this process); a local process pool, or a dask "
+        "LocalCluster with --dask",
+    )
+    parser.add_argument(
+        "--dask",
+        action="store_true",
+        help="run on a dask.distributed LocalCluster of --workers processes",
+    )
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="run on an existing dask.distributed scheduler, e.g. tcp://host:8786",
+    )
+
+
+def executor_from_args(args: argparse.Namespace) -> Executor:
+    """The executor ``--workers``, ``--dask`` and ``--scheduler`` ask for (checked)."""
+    from afsmc_pin.experiments.executor import make_executor
+
+    checked_workers(args.workers)
+    return make_executor(args.workers, args.scheduler, args.dask)
 
 
 def checked_workers(workers: int) -> int:

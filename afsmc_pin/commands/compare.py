@@ -6,7 +6,11 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.commands.common import add_config_arguments, add_workers_argument, checked_workers
+from afsmc_pin.commands.common import (
+    add_config_arguments,
+    add_workers_argument,
+    executor_from_args,
+)
 from afsmc_pin.experiments.compare import compare_controllers
 from afsmc_pin.experiments.sweep import STATUS_ERROR
 
@@ -46,15 +50,16 @@ def main(args: argparse.Namespace) -> int:
     labels = None
     if args.controllers is not None:
         labels = [label.strip() for label in args.controllers.split(",") if label.strip()]
-    comparison = compare_controllers(
-        args.config,
-        args.overrides,
-        labels,
-        args.out,
-        workers=checked_workers(args.workers),
-        progress=not args.quiet,
-        plots=not args.no_plots,
-    )
+    with executor_from_args(args) as executor:
+        comparison = compare_controllers(
+            args.config,
+            args.overrides,
+            labels,
+            args.out,
+            progress=not args.quiet,
+            plots=not args.no_plots,
+            executor=executor,
+        )
     print(comparison.markdown())
     for label, result in comparison.results.items():
         if result.status != "completed":

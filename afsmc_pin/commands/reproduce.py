@@ -7,7 +7,7 @@ import shlex
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.commands.common import add_workers_argument, checked_workers
+from afsmc_pin.commands.common import add_workers_argument, executor_from_args
 from afsmc_pin.reproduce import FULL, QUICK, run_reproduction, write_report
 from afsmc_pin.reproduce.claims import NOT_REPRODUCED
 from afsmc_pin.reproduce.table3 import TABLE3_COLUMNS
@@ -38,10 +38,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run, write the report, print the headline numbers."""
-    checked_workers(args.workers)
     mode = QUICK if args.quick else FULL
     out_dir = args.out if args.out is not None else Path("runs") / "reproduce"
-    reproduction = run_reproduction(out_dir, mode, args.workers, progress=not args.quiet)
+    with executor_from_args(args) as executor:
+        reproduction = run_reproduction(out_dir, mode, progress=not args.quiet, executor=executor)
     command = "afsmc-pin reproduce" + "".join(
         f" {flag}"
         for flag, given in (

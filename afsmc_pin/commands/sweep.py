@@ -6,7 +6,11 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.commands.common import add_override_argument, add_workers_argument, checked_workers
+from afsmc_pin.commands.common import (
+    add_override_argument,
+    add_workers_argument,
+    executor_from_args,
+)
 from afsmc_pin.experiments.sweep import STATUS_ERROR, Sweep, run_sweep, status_counts
 
 #: Columns printed per case (the full table is in results.csv).
@@ -26,7 +30,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         description="Run every case of a sweep file (base experiment, common overrides, "
         "cases and/or a grid of dotted keys) in worker processes; write results.csv (one row "
         "per case: overrides, status, metrics), sweep.yaml and case_NNN/ directories. A case "
-        "that diverges or loses contact is a row with that status. Exit code 0 if every case "
+        "that diverges or loses contact is a row with that status. Results are written as "
+        "cases finish (results.jsonl, then results.csv, atomically); --resume continues an "
+        "interrupted sweep. Exit code 0 if every case "
         "was built and run, 1 if some could not be built, 2 for bad input.",
     )
     parser.add_argument("sweep", type=Path, help="sweep YAML file")
@@ -37,18 +43,26 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     add_override_argument(
         parser, help="override a config value in every case, e.g. --set simulation.duration=2"
     )
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue an interrupted sweep in --out: cases already finished (same config) "
+        "are kept, the others run",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     return parser
 
 
 def main(args: argparse.Namespace) -> int:
     """Run the sweep and print one line per case."""
-    checked_workers(args.workers)
     sweep = Sweep.from_yaml(args.sweep, args.overrides)
     out_dir = args.out if args.out is not None else Path("runs") / "sweeps" / sweep.name
     cases = sweep.expand()
-    print(f"sweep '{sweep.name}': {len(cases)} cases, {args.workers} worker(s)")
-    table = run_sweep(sweep, args.workers, out_dir, progress=not args.quiet)
+    with executor_from_args(args) as executor:
+        print(f"sweep '{sweep.name}': {len(cases)} cases on {executor.description}", flush=True)
+        table = run_sweep(
+            sweep, out_dir=out_dir, progress=not args.quiet, executor=executor, resume=args.resume
+        )
     for result in table.results:
         values = "  ".join(
             f"{name}={_format(result.metrics.get(name))}" for name in SUMMARY_COLUMNS

@@ -25,6 +25,7 @@ from afsmc_pin.experiments.config import (
     load_config,
     parse_override,
 )
+from afsmc_pin.experiments.executor import Executor
 from afsmc_pin.experiments.markdown import markdown_table
 from afsmc_pin.experiments.metrics import TORQUE_TV_AFTER
 from afsmc_pin.experiments.sweep import CaseResult, Sweep, SweepTable, run_sweep
@@ -158,6 +159,7 @@ def compare_controllers(
     workers: int = 1,
     progress: bool = True,
     plots: bool = True,
+    executor: Executor | None = None,
 ) -> Comparison:
     """Run each controller on the experiment of ``config_path``; write the comparison.
 
@@ -172,9 +174,10 @@ def compare_controllers(
         :func:`default_labels`).
     out_dir : results directory (default ``runs/NAME_compare``): ``results.csv``,
         ``comparison.md``, the overlay plots and one ``case_NNN/`` per controller.
-    workers : worker processes.
+    workers : worker processes (ignored if ``executor`` is given).
     progress : progress bar over the controllers (stderr).
     plots : write the overlay plots.
+    executor : where the runs go (default: local processes, see :func:`make_executor`).
     """
     path = Path(config_path) if config_path is not None else DEFAULT_CONFIG
     config, base_dir = load_config(path, overrides)
@@ -198,7 +201,7 @@ def compare_controllers(
         name=f"{config.name}_compare",
         description=f"controllers {', '.join(labels)} on '{config.name}'",
     )
-    table = run_sweep(sweep, workers, out_dir, progress)
+    table = run_sweep(sweep, workers, out_dir, progress, executor=executor)
     comparison = Comparison(tuple(labels), table, out_dir)
     (out_dir / "comparison.md").write_text(
         f"# {config.name}: {', '.join(labels)}\n\n{comparison.markdown()}\n\n"

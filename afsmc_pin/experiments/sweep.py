@@ -31,13 +31,15 @@ import csv
 import itertools
 import json
 import math
+import os
 import shutil
 import sys
+import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, TextIO
 
 import numpy as np
 import pydantic
@@ -53,6 +55,15 @@ from afsmc_pin.experiments.config import (
     parse_override,
     read_yaml,
     set_dotted,
+)
+from afsmc_pin.experiments.executor import Executor, Task, make_executor
+from afsmc_pin.experiments.journal import (
+    JOURNAL_NAME,
+    Journal,
+    replace_directory,
+    task_key,
+    write_atomically,
+    write_text_atomically,
 )
 from afsmc_pin.experiments.run import resolved_config, simulate_experiment
 from afsmc_pin.simulation.log import save_log
@@ -214,6 +225,11 @@ class Sweep:
             raise ConfigError(key, error.message) from None
 
     def _base_data(self) -> dict[str, Any]:
+        return copy.deepcopy(self._base_file_data)
+
+    @cached_property
+    def _base_file_data(self) -> dict[str, Any]:
+        """The base file, read once (a Monte Carlo study has thousands of cases)."""
         return read_yaml(self.base_config_path)
 
     @property
@@ -307,13 +323,17 @@ def run_case(
     if extra_metrics is not None and result.arrays:
         metrics.update(extra_metrics(result.arrays, result.meta))
     if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
-        (out_dir / "config.yaml").write_text(
+        # Written into a temporary directory, then renamed: a killed case leaves no half.
+        temporary = out_dir.with_name(f".{out_dir.name}.tmp-{os.getpid()}")
+        shutil.rmtree(temporary, ignore_errors=True)
+        temporary.mkdir(parents=True)
+        (temporary / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
+        (temporary / "config.yaml").write_text(
             yaml.safe_dump(resolved_config(experiment), sort_keys=False, allow_unicode=True)
         )
         if log_selection is not None and result.arrays:
-            save_log(out_dir / "log.npz", log_selection.apply(result.arrays), result.meta)
+            save_log(temporary / "log.npz", log_selection.apply(result.arrays), result.meta)
+        replace_directory(temporary, out_dir)
     return CaseResult(case, result.status, result.message, metrics, out_dir)
 
 
@@ -370,14 +390,17 @@ class SweepTable:
         return [row.get(name) for row in self.rows()]
 
     def write_csv(self, path: Path) -> Path:
-        """Write the table as CSV (a missing value is an empty cell); return the path."""
+        """Write the table as CSV atomically (a missing value is an empty cell); return it."""
         columns = self.columns
-        with Path(path).open("w", newline="") as stream:
+        rows = self.rows()
+
+        def write(stream: TextIO) -> None:
             writer = csv.DictWriter(stream, columns)
             writer.writeheader()
-            for row in self.rows():
+            for row in rows:
                 writer.writerow({key: _cell(row.get(key)) for key in columns})
-        return Path(path)
+
+        return write_atomically(Path(path), write)
 
 
 def run_sweep(
@@ -387,27 +410,44 @@ def run_sweep(
     progress: bool = True,
     log_selection: LogSelection | None = FULL_LOG,
     extra_metrics: MetricsFunction | None = None,
+    executor: Executor | None = None,
+    resume: bool = False,
 ) -> SweepTable:
     """Run every case of a sweep and collect the results.
 
     Parameters
     ----------
     sweep : the sweep.
-    workers : worker processes (1: run in this process).
-    out_dir : results directory: ``sweep.yaml``, ``results.csv`` and one ``case_NNN/``
-        per case (metrics.json, config.yaml, log.npz); None keeps results in memory only.
+    workers : worker processes (1: run in this process); ignored if ``executor`` is given.
+    out_dir : results directory: ``sweep.yaml``, ``results.jsonl`` (the journal),
+        ``results.csv`` and one ``case_NNN/`` per case (metrics.json, config.yaml, log.npz);
+        None keeps results in memory only.
     progress : show a progress bar over the cases (stderr).
     log_selection : the part of each log to write (None: no log files).
     extra_metrics : module-level function adding metrics from each case's full log.
+    executor : where the cases run (default: :func:`make_executor` of ``workers``).
+    resume : reuse the cases ``out_dir``'s journal holds (same config); run the others.
 
     Returns
     -------
     The results table, ordered by case whatever order the cases finished in.
     """
     (table,) = run_sweeps(
-        [sweep], workers, [out_dir], progress, log_selection, extra_metrics, sweep.name
+        [sweep],
+        workers,
+        [out_dir],
+        progress,
+        log_selection,
+        extra_metrics,
+        sweep.name,
+        executor=executor,
+        resume=resume,
     )
     return table
+
+
+#: Shortest interval between two rewrites of a study's ``results.csv`` while it runs [s].
+CSV_REWRITE_PERIOD = 1.0
 
 
 def run_sweeps(
@@ -418,21 +458,33 @@ def run_sweeps(
     log_selection: LogSelection | None = FULL_LOG,
     extra_metrics: MetricsFunction | None = None,
     label: str = "sweeps",
+    executor: Executor | None = None,
+    resume: bool = False,
+    case_dirs: Sequence[Path | None] | None = None,
+    failed: Callable[[CaseResult], bool] | None = None,
 ) -> list[SweepTable]:
-    """Run the cases of several sweeps in one pool of worker processes.
+    """Run the cases of several sweeps on one executor, writing results as cases finish.
 
     A case whose config is the same as an earlier one's (in this or another sweep) is run
     once; its results directory is copied. The cases are started longest first (by
-    simulated plant steps), so the workers finish together.
+    simulated plant steps), so the workers finish together. Each finished case is appended
+    to its sweep's journal (``results.jsonl``) at once, and ``results.csv`` is rewritten
+    atomically at most every :data:`CSV_REWRITE_PERIOD` and at the end, so a study killed
+    at any point keeps every finished case and ``resume`` runs only the others.
 
     Parameters
     ----------
     sweeps : the sweeps.
-    workers : worker processes (1: run in this process).
+    workers : worker processes (1: run in this process); ignored if ``executor`` is given.
     out_dirs : one results directory per sweep (see :func:`run_sweep`), or None entries.
-    progress : one progress bar over every distinct case (stderr).
+    progress : one progress bar over every distinct case (stderr): done, failures, time left.
     log_selection, extra_metrics : as for :func:`run_sweep`.
     label : the progress bar's label.
+    executor : where the cases run (default: :func:`make_executor` of ``workers``).
+    resume : reuse the finished cases of each results directory's journal.
+    case_dirs : where each sweep's ``case_NNN/`` directories go (default: its out_dir);
+        None entries write no case directories.
+    failed : which results the progress bar counts as failures (default: not completed).
 
     Returns
     -------
@@ -443,50 +495,117 @@ def run_sweeps(
     out_dirs = list(out_dirs) if out_dirs is not None else [None] * len(sweeps)
     if len(out_dirs) != len(sweeps):
         raise ValueError(f"{len(out_dirs)} output directories for {len(sweeps)} sweeps")
+    case_roots = list(case_dirs) if case_dirs is not None else out_dirs
+    failed = failed if failed is not None else (lambda result: result.status != "completed")
+    journals: list[Journal | None] = []
+    for sweep, out_dir in zip(sweeps, out_dirs, strict=True):
+        if out_dir is None:
+            journals.append(None)
+            continue
+        journals.append(Journal(Path(out_dir) / JOURNAL_NAME, resume))
+        write_text_atomically(Path(out_dir) / "sweep.yaml", sweep.to_yaml())
     # Every (sweep, case) slot, and the distinct jobs they map to.
     slots: list[tuple[int, SweepCase, Path | None, str]] = []
     jobs: dict[str, tuple[Any, ...]] = {}
     costs: dict[str, float] = {}
-    for number, (sweep, out_dir) in enumerate(zip(sweeps, out_dirs, strict=True)):
+    done: dict[str, CaseResult] = {}
+    results: list[dict[int, CaseResult]] = [{} for _ in sweeps]
+    for number, (sweep, root) in enumerate(zip(sweeps, case_roots, strict=True)):
+        journal = journals[number]
         for case in sweep.expand():
             data = sweep.case_data(case)
-            case_dir = None if out_dir is None else Path(out_dir) / case.directory
-            key = json.dumps([data, str(sweep.base_dir)], sort_keys=True, default=str)
+            case_dir = None if root is None else Path(root) / case.directory
+            key = task_key([data, str(sweep.base_dir)])
             slots.append((number, case, case_dir, key))
-            if key not in jobs or (jobs[key][3] is None and case_dir is not None):
+            record = journal.done(str(case.index), key) if journal is not None else None
+            if record is not None:
+                result = _result_from_record(case, record)
+                results[number][case.index] = result
+                done.setdefault(key, result)
+            elif key not in jobs or (jobs[key][3] is None and case_dir is not None):
                 jobs[key] = (data, sweep.base_dir, case, case_dir, log_selection, extra_metrics)
                 costs[key] = _plant_steps(sweep.case_config(case))
-    order = sorted(jobs, key=lambda key: -costs[key])  # stable: ties keep sweep order
-    done: dict[str, CaseResult] = {}
+    # A job another sweep already finished (a resumed reproduction) is not run again.
+    order = sorted((key for key in jobs if key not in done), key=lambda key: -costs[key])
+    waiting: dict[str, list[tuple[int, SweepCase, Path | None]]] = {}
+    for number, case, case_dir, key in slots:
+        if case.index not in results[number]:
+            waiting.setdefault(key, []).append((number, case, case_dir))
+    last_csv = [0.0] * len(sweeps)
+
+    def finish(key: str, result: CaseResult) -> None:
+        """Give a finished job's result to every slot waiting for it; journal it."""
+        for number, case, case_dir in waiting.pop(key, []):
+            if case_dir is not None and result.out_dir is not None and result.out_dir != case_dir:
+                shutil.copytree(result.out_dir, case_dir, dirs_exist_ok=True)
+            slot_result = result._replace(case=case, out_dir=case_dir or result.out_dir)
+            results[number][case.index] = slot_result
+            journal = journals[number]
+            if journal is not None:
+                journal.append(str(case.index), key, _record(slot_result))
+                if time.monotonic() - last_csv[number] >= CSV_REWRITE_PERIOD:
+                    _write_table(sweeps[number], results[number], out_dirs[number])
+                    last_csv[number] = time.monotonic()
+
+    for key in [key for key in waiting if key in done]:
+        finish(key, done[key])
+    previously = sum(len(found) for found in results)
     bar = tqdm(total=len(order), desc=label, unit="case", file=sys.stderr, disable=not progress)
+    failures = 0
+    own_executor = executor is None
+    if executor is None:
+        executor = make_executor(min(workers, max(len(order), 1)))
     try:
-        if workers == 1 or len(order) == 1:
-            for key in order:
-                done[key] = run_case(*jobs[key])
-                bar.update(1)
-        else:
-            with ProcessPoolExecutor(max_workers=min(workers, len(order))) as pool:
-                futures = {pool.submit(run_case, *jobs[key]): key for key in order}
-                for future in as_completed(futures):
-                    done[futures[future]] = future.result()
-                    bar.update(1)
+        tasks = [Task(run_case, jobs[key]) for key in order]
+        for position, result in executor.run(tasks):
+            finish(order[position], result)
+            failures += bool(failed(result))
+            bar.set_postfix_str(
+                f"{failures} failed" + (f", {previously} done earlier" if previously else ""),
+                refresh=False,
+            )
+            bar.update(1)
     finally:
         bar.close()
-    per_sweep: list[list[CaseResult]] = [[] for _ in sweeps]
-    for number, case, case_dir, key in slots:
-        result = done[key]
-        if case_dir is not None and result.out_dir is not None and result.out_dir != case_dir:
-            shutil.copytree(result.out_dir, case_dir, dirs_exist_ok=True)
-        per_sweep[number].append(result._replace(case=case, out_dir=case_dir or result.out_dir))
-    tables = []
-    for sweep, results, out_dir in zip(sweeps, per_sweep, out_dirs, strict=True):
-        table = SweepTable(sweep, tuple(sorted(results, key=lambda result: result.case.index)))
-        if out_dir is not None:
-            Path(out_dir).mkdir(parents=True, exist_ok=True)
-            (Path(out_dir) / "sweep.yaml").write_text(sweep.to_yaml())
-            table.write_csv(Path(out_dir) / "results.csv")
-        tables.append(table)
-    return tables
+        if own_executor:
+            executor.close()
+        for sweep, found, out_dir, journal in zip(sweeps, results, out_dirs, journals, strict=True):
+            if journal is not None:
+                journal.close()
+                _write_table(sweep, found, out_dir)
+    return [
+        SweepTable(sweep, tuple(found[index] for index in sorted(found)))
+        for sweep, found in zip(sweeps, results, strict=True)
+    ]
+
+
+def _write_table(sweep: Sweep, found: Mapping[int, CaseResult], out_dir: Path | None) -> None:
+    """Rewrite ``results.csv`` with the cases finished so far (atomically)."""
+    if out_dir is not None:
+        table = SweepTable(sweep, tuple(found[index] for index in sorted(found)))
+        table.write_csv(Path(out_dir) / "results.csv")
+
+
+def _record(result: CaseResult) -> dict[str, Any]:
+    """A result as a journal record (the case itself is the record's id)."""
+    out_dir = None if result.out_dir is None else str(result.out_dir)
+    return {
+        "status": result.status,
+        "message": result.message,
+        "metrics": result.metrics,
+        "out_dir": out_dir,
+    }
+
+
+def _result_from_record(case: SweepCase, record: Mapping[str, Any]) -> CaseResult:
+    out_dir = record.get("out_dir")
+    return CaseResult(
+        case,
+        str(record["status"]),
+        str(record.get("message", "")),
+        dict(record.get("metrics") or {}),
+        None if out_dir is None else Path(out_dir),
+    )
 
 
 def status_counts(results: Iterable[CaseResult]) -> dict[str, int]:

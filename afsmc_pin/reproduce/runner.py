@@ -6,6 +6,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from afsmc_pin.experiments.executor import Executor
 from afsmc_pin.experiments.sweep import LogSelection, run_sweeps
 from afsmc_pin.reproduce.paper_experiments import (
     FULL,
@@ -39,12 +40,15 @@ def run_reproduction(
     progress: bool = True,
     config_dir: Path = PAPER_CONFIG_DIR,
     experiments: Sequence[PaperExperiment] = PAPER_EXPERIMENTS,
+    executor: Executor | None = None,
 ) -> Reproduction:
     """Run the experiments whose files exist in ``config_dir``; results under ``out_dir/runs``.
 
     An experiment whose file is missing (Fig. 10 before the SMC baselines exist) is skipped
     and named in :attr:`Reproduction.skipped`. Identical cases across experiments (the
-    exact-model case appears in Figs. 4, 6, 7 and 9) run once.
+    exact-model case appears in Figs. 4, 6, 7 and 9) run once. ``executor`` says where
+    the runs go (default: ``workers`` local processes, see
+    :func:`~afsmc_pin.experiments.executor.make_executor`).
     """
     present = [e for e in experiments if (Path(config_dir) / e.sweep_file).is_file()]
     skipped = {
@@ -61,6 +65,7 @@ def run_reproduction(
         figure_log_selection(mode),
         paper_metrics,
         label=f"reproduce ({mode.name})",
+        executor=executor,
     )
     wall_time = time.perf_counter() - start
     return Reproduction(
