@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from afsmc_pin.exceptions import AfsmcError
 
 #: Sub-commands, in the order ``--help`` lists them.
-COMMANDS = ("run", "compare", "bench", "sweep", "reproduce", "viz")
+COMMANDS = ("run", "compare", "bench", "sweep", "montecarlo", "reproduce", "viz")
 
 EXIT_OK, EXIT_FAILED_RUN, EXIT_BAD_INPUT = 0, 1, 2
 

@@ -371,7 +371,7 @@ class SweepTable:
             row.update({key: result.case.overrides.get(key) for key in keys})
             row["status"] = result.status
             row["message"] = result.message
-            row.update(_flatten(result.metrics))
+            row.update(flatten_metrics(result.metrics))
             rows.append(row)
         return rows
 
@@ -628,12 +628,13 @@ def _plant_steps(config: ExperimentConfig) -> float:
     return config.simulation.duration / config.simulation.step
 
 
-def _flatten(metrics: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+def flatten_metrics(metrics: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Flat metric columns: a list gives ``name[1]``, ``name[2]``..., a mapping ``name.key``."""
     flat: dict[str, Any] = {}
     for key, value in metrics.items():
         name = f"{prefix}{key}"
         if isinstance(value, Mapping):
-            flat.update(_flatten(value, name + "."))
+            flat.update(flatten_metrics(value, name + "."))
         elif isinstance(value, (list, tuple)):
             for i, item in enumerate(value, start=1):
                 flat[f"{name}[{i}]"] = item

@@ -6,6 +6,16 @@ from collections import Counter
 from pathlib import Path
 from typing import Any, NamedTuple
 
+from afsmc_pin.experiments.document import (
+    Block,
+    Code,
+    Heading,
+    Image,
+    Paragraph,
+    Table,
+    to_html,
+    to_markdown,
+)
 from afsmc_pin.experiments.sweep import SweepTable
 from afsmc_pin.reproduce.claims import (
     DEPENDS,
@@ -17,16 +27,6 @@ from afsmc_pin.reproduce.claims import (
     instability_lambda,
     readings,
     write_claims_csv,
-)
-from afsmc_pin.reproduce.document import (
-    Block,
-    Code,
-    Heading,
-    Image,
-    Paragraph,
-    Table,
-    to_html,
-    to_markdown,
 )
 from afsmc_pin.reproduce.figures import curve_label, write_figures
 from afsmc_pin.reproduce.paper_experiments import FORCE_RATE, PAPER_EXPERIMENTS
