@@ -8,6 +8,7 @@ import shlex
 
 import pytest
 import yaml
+from afsmc_pin.experiments.process_executor import ProcessExecutor
 
 from afsmc_pin.cli import main
 from afsmc_pin.exceptions import ConfigError
@@ -15,7 +16,7 @@ from afsmc_pin.experiments import montecarlo
 from afsmc_pin.experiments import sweep as sweep_module
 from afsmc_pin.experiments.config import DEFAULT_CONFIG
 from afsmc_pin.experiments.criteria import Criterion
-from afsmc_pin.experiments.executor import ProcessExecutor, make_executor
+from afsmc_pin.experiments.executor import make_executor
 from afsmc_pin.experiments.journal import JOURNAL_NAME
 from afsmc_pin.experiments.montecarlo import MonteCarloStudy, run_study
 from afsmc_pin.experiments.study_report import binned_success
@@ -225,3 +226,12 @@ def test_command_writes_rows_summary_report_and_the_worst_case_reruns_exactly(tm
     metrics = json.loads((rerun / "metrics.json").read_text())
     worst = max(failed, key=lambda r: float(r["violation"]))
     assert metrics["force_max_N"] == pytest.approx(float(worst["force_max_N"]), rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["paper_robustness", "planar3_robustness"])
+def test_the_example_studies_are_valid(name):
+    from afsmc_pin.experiments.config import PROJECT_ROOT
+
+    study = MonteCarloStudy.from_yaml(PROJECT_ROOT / "configs" / "studies" / f"{name}.yaml", 2)
+    assert len(study.sweep.expand()) == 2 * len(study.controllers)
+    assert study.summary_metrics and all(c.metric for c in study.criteria)

@@ -279,3 +279,13 @@ def test_paper_metrics_flag_a_force_still_rising_at_the_end():
     peaked = paper_metrics({**arrays, "F": (20.0 + np.sin(t))[:, None]}, meta)
     assert rising["force_peak_at_end"] is True
     assert peaked["force_peak_at_end"] is False
+
+
+def test_a_resumed_reproduction_reruns_nothing_already_journaled(quick_report, monkeypatch):
+    from afsmc_pin.experiments import sweep as sweep_module
+
+    monkeypatch.setattr(sweep_module, "run_case", lambda *a: pytest.fail(f"reran {a[2]}"))
+    before = read_csv(quick_report / "table3.csv")
+    argv = ["reproduce", "--quick", "--resume", "--quiet", "--out", str(quick_report)]
+    assert main(argv) == 0
+    assert read_csv(quick_report / "table3.csv") == before

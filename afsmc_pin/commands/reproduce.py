@@ -32,6 +32,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="1 ms plant step and control period, horizons cut to 3 s (about a minute)",
     )
     add_workers_argument(parser)
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue an interrupted reproduction in --out (finished runs are kept)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     return parser
 

@@ -41,6 +41,7 @@ def run_reproduction(
     config_dir: Path = PAPER_CONFIG_DIR,
     experiments: Sequence[PaperExperiment] = PAPER_EXPERIMENTS,
     executor: Executor | None = None,
+    resume: bool = False,
 ) -> Reproduction:
     """Run the experiments whose files exist in ``config_dir``; results under ``out_dir/runs``.
 
@@ -48,7 +49,8 @@ def run_reproduction(
     and named in :attr:`Reproduction.skipped`. Identical cases across experiments (the
     exact-model case appears in Figs. 4, 6, 7 and 9) run once. ``executor`` says where
     the runs go (default: ``workers`` local processes, see
-    :func:`~afsmc_pin.experiments.executor.make_executor`).
+    :func:`~afsmc_pin.experiments.executor.make_executor`); with ``resume`` the runs an
+    interrupted reproduction journaled in ``out_dir/runs`` are kept.
     """
     present = [e for e in experiments if (Path(config_dir) / e.sweep_file).is_file()]
     skipped = {
@@ -66,6 +68,7 @@ def run_reproduction(
         paper_metrics,
         label=f"reproduce ({mode.name})",
         executor=executor,
+        resume=resume,
     )
     wall_time = time.perf_counter() - start
     return Reproduction(
