@@ -72,3 +72,17 @@ def test_bad_executor_arguments_are_config_errors():
         make_executor(0)
     with pytest.raises(ConfigError, match="--scheduler"):
         make_executor(1, scheduler="localhost")
+
+
+def test_tasks_go_to_an_existing_scheduler_which_outlives_the_executor():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster:
+        executor = make_executor(1, scheduler=cluster.scheduler_address)
+        assert cluster.scheduler_address in executor.description
+        with executor:
+            assert sorted(executor.run([Task(square, (i,)) for i in range(5)])) == [
+                (i, i * i) for i in range(5)
+            ]
+        assert cluster.status.name == "running"

@@ -20,7 +20,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "dotted keys, seed, success criteria, controllers compared on the same draws) on "
         "local worker processes or a dask.distributed cluster. Writes results.jsonl (as "
         "runs finish), rows.csv/rows.parquet (one row per sample and controller), "
-        "summary.json/summary.md (success rate, Wilson 95 %% interval, percentiles), plots/ "
+        "summary.json/summary.md (success rate, Wilson 95 % interval, percentiles), plots/ "
         "and report.md/report.html ending with the worst cases and the command that reruns "
         "each. Exit code 0 when the study ran, 2 for bad input.",
     )
