@@ -7,11 +7,11 @@ import signal
 import sys
 
 import pytest
-from afsmc_pin.experiments.process_executor import ProcessExecutor
-from afsmc_pin.experiments.serial_executor import SerialExecutor
 
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.executor import ExecutorError, Task, make_executor
+from afsmc_pin.experiments.process_executor import ProcessExecutor
+from afsmc_pin.experiments.serial_executor import SerialExecutor
 
 
 def square(x):

@@ -140,3 +140,32 @@ def test_a_sigkilled_sweep_leaves_no_workers_and_resumes_with_every_row_once(tmp
     assert csv_cases(out / "results.csv") == list(range(cases))
     ids = [json.loads(line)["id"] for line in journal.read_text().splitlines() if line.strip()]
     assert sorted(ids, key=int) == [str(i) for i in range(cases)]  # each case journaled once
+
+
+def test_ctrl_c_leaves_a_valid_results_file_that_resumes(tmp_path):
+    cases = 8
+    spec = {
+        "base": str(DEFAULT_CONFIG),
+        "overrides": {**SHORT, "simulation.duration": 0.3},
+        "grid": {"controller.K_P0": [100 + 10 * i for i in range(cases)]},
+    }
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump(spec))
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "afsmc_pin.cli", "sweep", str(path), "--out", str(out)]
+    command += ["--workers", "2", "--quiet"]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    process = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    journal = out / JOURNAL_NAME
+    deadline = time.monotonic() + 120
+    while not (journal.is_file() and journal.read_text().count("\n") >= 2):
+        assert process.poll() is None and time.monotonic() < deadline, "ended before Ctrl-C"
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, stderr.decode()
+    finished = csv_cases(out / "results.csv")
+    assert finished == sorted(finished) and 2 <= len(finished) <= cases
+    resumed = subprocess.run(command + ["--resume"], env=env, capture_output=True, text=True)
+    assert resumed.returncode == 0, resumed.stderr
+    assert csv_cases(out / "results.csv") == list(range(cases))

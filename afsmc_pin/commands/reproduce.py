@@ -46,7 +46,9 @@ def main(args: argparse.Namespace) -> int:
     mode = QUICK if args.quick else FULL
     out_dir = args.out if args.out is not None else Path("runs") / "reproduce"
     with executor_from_args(args) as executor:
-        reproduction = run_reproduction(out_dir, mode, progress=not args.quiet, executor=executor)
+        reproduction = run_reproduction(
+            out_dir, mode, progress=not args.quiet, executor=executor, resume=args.resume
+        )
     command = "afsmc-pin reproduce" + "".join(
         f" {flag}"
         for flag, given in (
