@@ -6,9 +6,9 @@ import csv
 import json
 import shlex
 
+import numpy as np
 import pytest
 import yaml
-from afsmc_pin.experiments.process_executor import ProcessExecutor
 
 from afsmc_pin.cli import main
 from afsmc_pin.exceptions import ConfigError
@@ -19,6 +19,7 @@ from afsmc_pin.experiments.criteria import Criterion
 from afsmc_pin.experiments.executor import make_executor
 from afsmc_pin.experiments.journal import JOURNAL_NAME
 from afsmc_pin.experiments.montecarlo import MonteCarloStudy, run_study
+from afsmc_pin.experiments.process_executor import ProcessExecutor
 from afsmc_pin.experiments.study_report import binned_success
 from afsmc_pin.experiments.study_summary import metric_summary, summarise, wilson_interval
 
@@ -100,6 +101,39 @@ def test_binned_success_rates_follow_the_parameter():
 
 
 # ---------------------------------------------------------------------- draws
+def test_each_distribution_draws_what_it_says():
+    from statistics import NormalDist
+
+    from afsmc_pin.experiments.distributions import (
+        Choice,
+        LogNormal,
+        Normal,
+        TruncatedNormal,
+        Uniform,
+    )  # fmt: skip
+
+    rng = np.random.default_rng(0)
+    n = 20000
+    values = np.array(LogNormal(distribution="lognormal", median=1e4, sigma=0.5).sample(rng, n))
+    assert np.median(values) == pytest.approx(1e4, rel=0.02)
+    assert np.std(np.log(values)) == pytest.approx(0.5, rel=0.02)
+    values = np.array(Normal(distribution="normal", mean=2.0, std=0.5).sample(rng, n))
+    assert (np.mean(values), np.std(values)) == pytest.approx((2.0, 0.5), rel=0.02)
+    values = np.array(Uniform(distribution="uniform", low=-1, high=3).sample(rng, n))
+    assert values.min() >= -1 and values.max() < 3 and np.mean(values) == pytest.approx(1, abs=0.03)
+    truncated = TruncatedNormal(distribution="truncated_normal", mean=0, std=1, low=-1, high=2)
+    values = np.array(truncated.sample(rng, n))
+    # Mean of N(0, 1) on [a, b]: (φ(a) − φ(b)) / (Φ(b) − Φ(a)) = 0.2296 for [-1, 2].
+    unit = NormalDist()
+    mean = (unit.pdf(-1) - unit.pdf(2)) / (unit.cdf(2) - unit.cdf(-1))
+    assert values.min() >= -1 and values.max() <= 2
+    assert np.mean(values) == pytest.approx(mean, abs=0.02) and mean == pytest.approx(
+        0.2296, abs=1e-4
+    )
+    chosen = Choice(distribution="choice", values=["a", "b"], weights=[1, 3]).sample(rng, n)
+    assert chosen.count("b") / n == pytest.approx(0.75, abs=0.01)
+
+
 def test_draws_depend_on_the_seed_and_sample_index_only(tmp_path):
     few = MonteCarloStudy.from_yaml(write_study(tmp_path), samples=2)
     many = MonteCarloStudy.from_yaml(write_study(tmp_path), samples=5)

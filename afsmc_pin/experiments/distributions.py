@@ -16,6 +16,7 @@ b = d, ``add`` sets b + d, ``scale`` sets b·d. A vector base value is drawn per
 from __future__ import annotations
 
 import math
+from abc import abstractmethod
 from statistics import NormalDist
 from typing import Annotated, Any, Literal
 
@@ -33,9 +34,9 @@ class DistributionBase(StrictModel):
     apply: Apply = "value"
     elements: list[pydantic.NonNegativeInt] | None = None
 
+    @abstractmethod
     def sample(self, rng: np.random.Generator, size: int) -> list[Any]:
         """``size`` independent draws."""
-        raise NotImplementedError
 
 
 class Uniform(DistributionBase):
@@ -92,9 +93,10 @@ class TruncatedNormal(DistributionBase):
         """U ~ U(Φ(a), Φ(b)), x = Φ⁻¹(u)."""
         normal = NormalDist(self.mean, self.std)
         lower, upper = normal.cdf(self.low), normal.cdf(self.high)
-        draws = rng.uniform(lower, upper, size)
-        return [min(max(normal.inv_cdf(min(max(u, 1e-300), 1 - 1e-16)), self.low), self.high)
-                for u in draws]  # fmt: skip
+        # Clipped inside (0, 1) for inv_cdf; the result is clipped to [low, high] against
+        # round-off at the bounds.
+        draws = np.clip(rng.uniform(lower, upper, size), 1e-300, 1.0 - 1e-16)
+        return [float(np.clip(normal.inv_cdf(float(u)), self.low, self.high)) for u in draws]
 
 
 class LogNormal(DistributionBase):
