@@ -16,8 +16,8 @@ from afsmc_pin.exceptions import AfsmcError
 
 #: Sub-commands, in the order ``--help`` lists them.
 COMMANDS = (
-    "run", "inspect", "compare", "compare-plants", "acceptance", "bench", "sweep", "reproduce",
-    "viz",
+    "run", "inspect", "compare", "compare-plants", "acceptance", "bench", "sweep",
+    "montecarlo", "reproduce", "viz",
 )  # fmt: skip
 
 EXIT_OK, EXIT_FAILED_RUN, EXIT_BAD_INPUT = 0, 1, 2

@@ -6,7 +6,11 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.commands.common import add_override_argument, add_workers_argument, checked_workers
+from afsmc_pin.commands.common import (
+    add_override_argument,
+    add_workers_argument,
+    executor_from_args,
+)
 
 #: The arm configs judged by default: the shipped ones and one per example-robot-data arm.
 DEFAULT_GLOBS = ("configs/arms/*.yaml", "configs/arms/example_robot_data/*.yaml")
@@ -47,7 +51,6 @@ def main(args: argparse.Namespace) -> int:
     from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS, run_acceptance
     from afsmc_pin.experiments.config import PROJECT_ROOT, parse_override
 
-    checked_workers(args.workers)
     paths = [Path(path) for path in args.configs] or sorted(
         path for pattern in DEFAULT_GLOBS for path in PROJECT_ROOT.glob(pattern)
     )
@@ -57,9 +60,10 @@ def main(args: argparse.Namespace) -> int:
         else tuple(name.strip() for name in args.controllers.split(",") if name.strip())
     )
     overrides = dict(parse_override(text) for text in args.overrides)
-    table = run_acceptance(
-        paths, controllers, args.workers, args.out, overrides, progress=not args.quiet
-    )
+    with executor_from_args(args) as executor:
+        table = run_acceptance(
+            paths, controllers, args.workers, args.out, overrides, not args.quiet, executor
+        )
     text = table.markdown()
     args.out.mkdir(parents=True, exist_ok=True)
     command = "afsmc-pin acceptance" + (f" --workers {args.workers}" if args.workers > 1 else "")

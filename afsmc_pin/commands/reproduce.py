@@ -7,7 +7,7 @@ import shlex
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.commands.common import add_workers_argument, checked_workers
+from afsmc_pin.commands.common import add_workers_argument, executor_from_args
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -29,6 +29,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="1 ms plant step and control period, horizons cut to 3 s (about a minute)",
     )
     add_workers_argument(parser)
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue an interrupted reproduction in --out (finished runs are kept)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     return parser
 
@@ -39,10 +44,12 @@ def main(args: argparse.Namespace) -> int:
     from afsmc_pin.reproduce.claims import NOT_REPRODUCED
     from afsmc_pin.reproduce.table3 import TABLE3_COLUMNS
 
-    checked_workers(args.workers)
     mode = QUICK if args.quick else FULL
     out_dir = args.out if args.out is not None else Path("runs") / "reproduce"
-    reproduction = run_reproduction(out_dir, mode, args.workers, progress=not args.quiet)
+    with executor_from_args(args) as executor:
+        reproduction = run_reproduction(
+            out_dir, mode, progress=not args.quiet, executor=executor, resume=args.resume
+        )
     command = "afsmc-pin reproduce" + "".join(
         f" {flag}"
         for flag, given in (

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
 
+from afsmc_pin.experiments.executor import Executor
 from afsmc_pin.experiments.sweep import CaseResult, Sweep, SweepTable, run_sweeps
 
 #: Mean |F − F_d| over the last 2 s, as a fraction of the final set-point.
@@ -129,6 +130,7 @@ def run_acceptance(
     out_dir: Path | None = None,
     overrides: dict[str, Any] | None = None,
     progress: bool = True,
+    executor: Executor | None = None,
 ) -> AcceptanceTable:
     """Run every controller on every experiment and judge each run.
 
@@ -136,10 +138,11 @@ def run_acceptance(
     ----------
     config_paths : experiment files.
     controllers : registered controller names (or labels of the configs' ``controllers``).
-    workers : worker processes.
+    workers : worker processes (when no ``executor`` is given).
     out_dir : where ``<experiment>/results.csv`` and the case directories go (None: memory).
     overrides : dotted keys applied to every run (e.g. a shorter duration).
     progress : a progress bar over every run.
+    executor : where the runs go (a local pool of ``workers`` by default, or dask).
     """
     sweeps = [
         Sweep(
