@@ -14,11 +14,14 @@ from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.hybrid_pid import HybridPID, HybridPIDParams
 from afsmc_pin.controllers.ideal import IdealParams, IdealSMC
 from afsmc_pin.controllers.impedance import Impedance, ImpedanceParams
+from afsmc_pin.controllers.online_environment_estimate import OnlineEnvironmentEstimate
+from afsmc_pin.controllers.online_estimator import ESTIMATORS, EnvironmentPrior, OnlineEstimator
 from afsmc_pin.controllers.reference_motion import (
     ReferenceMotion,
     pseudo_inverse_rate,
     reference_motion,
 )
+from afsmc_pin.controllers.rls_environment import RLSEnvironment
 from afsmc_pin.controllers.sensing import FilteredDerivative, SensingOptions, TaskMeasurement
 from afsmc_pin.controllers.sliding_mode import (
     SlidingModeController,
@@ -43,6 +46,11 @@ from afsmc_pin.controllers.tsk_fuzzy import (
 )
 
 __all__ = [
+    "ESTIMATORS",
+    "EnvironmentPrior",
+    "OnlineEnvironmentEstimate",
+    "OnlineEstimator",
+    "RLSEnvironment",
     "AFSMC",
     "CONTROLLERS",
     "MEMBERSHIP_PRESETS",

@@ -27,6 +27,10 @@ class ForceDirections(NamedTuple):
 class EnvironmentEstimate:
     """Estimated surface and stiffness; K̂ is built at the current contact point.
 
+    These beliefs are fixed: :meth:`observe` leaves them as they are. An
+    :class:`~afsmc_pin.controllers.online_environment_estimate.OnlineEnvironmentEstimate`
+    learns them from the measurements instead.
+
     Parameters
     ----------
     surface : the controller's estimate of the surface (may differ from the true one).
@@ -39,9 +43,28 @@ class EnvironmentEstimate:
         self.surface = surface
         self.stiffness = float(stiffness)
 
+    def observe(
+        self, position_world: np.ndarray, velocity_world: np.ndarray, wrench_world: np.ndarray
+    ) -> None:
+        """Take one measurement into account; fixed beliefs do not change.
+
+        Called by :func:`~afsmc_pin.controllers.feedback.measure_feedback` once per control
+        step, before :meth:`force_directions`.
+
+        Parameters
+        ----------
+        position_world : task frame position the controller believes [m], shape (3,).
+        velocity_world : its linear velocity [m/s], shape (3,).
+        wrench_world : measured force on the environment, world [N], shape (3,).
+        """
+
+    def inward_direction(self, position_world: np.ndarray) -> np.ndarray:
+        """Unit direction into the material d̂ = −n̂ at ``position_world``, world, (3,)."""
+        return -self.surface.normal_at(position_world)
+
     def force_directions(self, position_world: np.ndarray, task: TaskSpace) -> ForceDirections:
         """K̂ = k̂ d̂ᵀ with d̂ = −n̂(position) expressed in the task coordinates, l = 1."""
-        direction = -self.surface.normal_at(position_world)
+        direction = self.inward_direction(position_world)
         direction_task = task.from_world(direction)
         if np.linalg.norm(direction_task) < 1e-6:
             raise DimensionError(
@@ -49,3 +72,7 @@ class EnvironmentEstimate:
                 f"axes {list(task.axes)}: force cannot be controlled"
             )
         return ForceDirections(direction[None, :], self.stiffness * direction_task[None, :])
+
+    def log_fields(self) -> dict[str, np.ndarray | float]:
+        """Estimates to log each step (none: fixed beliefs are in the config)."""
+        return {}

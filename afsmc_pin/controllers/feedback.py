@@ -55,8 +55,9 @@ def measure_feedback(
     """Build the :class:`RobotState` of the estimated model and read x, ẋ, K̂ and F.
 
     x and ẋ come from forward kinematics of the estimated model (``sensing.position ==
-    'estimated_fk'``) or from the external measurement (``'measured'``); K̂ and d̂ from the
-    estimated surface at that position; F = d̂ · F̄_measured.
+    'estimated_fk'``) or from the external measurement (``'measured'``); the environment
+    estimate first observes (x, ẋ, F̄_measured) (an online estimate learns from it, once per
+    control step); K̂ and d̂ come from the estimate at that position; F = d̂ · F̄_measured.
 
     Parameters
     ----------
@@ -81,8 +82,10 @@ def measure_feedback(
         xdot = task.from_world(np.concatenate([linear, state.angular_velocity_world]))
     else:
         position_world, x, xdot = state.position_world, state.x, state.xdot
-    directions = environment.force_directions(position_world, task)
+        linear = state.velocity_world
     wrench = np.array(measured_wrench, dtype=float)
+    environment.observe(position_world, linear, wrench)
+    directions = environment.force_directions(position_world, task)
     force = directions.direction_world @ wrench
     return Feedback(
         state, position_world, x, xdot, directions.direction_world, directions.K_hat, force, wrench

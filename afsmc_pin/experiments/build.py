@@ -19,6 +19,8 @@ from afsmc_pin.controllers.controller import (
     ControllerParams,
 )
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
+from afsmc_pin.controllers.online_environment_estimate import OnlineEnvironmentEstimate
+from afsmc_pin.controllers.online_estimator import ESTIMATORS, EnvironmentPrior
 from afsmc_pin.exceptions import ConfigError, DimensionError, FrameNotFound
 from afsmc_pin.experiments.config import ExperimentConfig, RobotConfig, resolve_path
 from afsmc_pin.references.reference import REFERENCES, Reference
@@ -30,6 +32,7 @@ from afsmc_pin.robot.locked_joints import lock_joints, locked_positions
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.robot_state import RobotState
 from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.simulation.event_schedule import build_event_schedule
 from afsmc_pin.simulation.plant import Plant
 from afsmc_pin.simulation.simulator import Simulator
 from afsmc_pin.validation import as_vector, validate
@@ -223,6 +226,33 @@ def _estimated_stiffness(config: ExperimentConfig, contact_model: ContactModel) 
     return float(true_stiffness) * estimates.stiffness_scale
 
 
+def build_environment_estimate(
+    config: ExperimentConfig,
+    surface: Surface,
+    stiffness: float,
+    position_world: np.ndarray,
+    controller_label: str | None = None,
+) -> EnvironmentEstimate:
+    """The controller's belief: fixed, or learnt online when ``estimates.online`` is set.
+
+    The online estimator starts from the believed surface (its point closest to the start
+    position ``position_world`` [m] and the normal there) and k̂ [N/m], and is updated once
+    per control period (the period of the controller that runs).
+    """
+    if config.estimates.online is None:
+        return EnvironmentEstimate(surface, stiffness)
+    section = controller_section(config, controller_label)
+    default_period = ControllerParams.model_fields["period"].default
+    period = validate(
+        ControllerParams, {"period": section.get("period", default_period)}, "controller"
+    )
+    normal = surface.normal_at(position_world)
+    point = position_world - surface.signed_distance(position_world) * normal
+    prior = EnvironmentPrior(stiffness, point, normal, period.period)
+    estimator = build_plugin(ESTIMATORS, config.estimates.online, "estimates.online", prior=prior)
+    return OnlineEnvironmentEstimate(surface, estimator)
+
+
 def build_estimated_robot(
     config: ExperimentConfig, robot: RobotModel, base_dir: Path
 ) -> RobotModel:
@@ -283,9 +313,12 @@ def build_experiment(
     )
     surface_section = config.estimates.surface or config.environment.surface
     surface_estimate: Surface = build_plugin(SURFACES, surface_section, "estimates.surface")
-    environment = EnvironmentEstimate(surface_estimate, _estimated_stiffness(config, contact_model))
     q0, v0 = initial_state(config, robot, task)
     state0 = RobotState(robot, task, q0, v0)
+    environment = build_environment_estimate(
+        config, surface_estimate, _estimated_stiffness(config, contact_model),
+        state0.position_world, controller_label,
+    )  # fmt: skip
     try:
         environment.force_directions(state0.position_world, task_estimate)
     except DimensionError as error:
@@ -307,7 +340,11 @@ def build_experiment(
         config.simulation,
         force_noise_std=config.sensing.force_noise_std,
         seed=config.seed,
-    )
+        events=build_event_schedule(
+            config.events, config.simulation.duration, config.environment.contact,
+            config.environment.surface, robot, config.robot.frame, config.seed,
+        ),
+    )  # fmt: skip
     return Experiment(
         config, robot, task, contact_model, model_estimate, task_estimate, environment,
         references, controller, plant, simulator, q0, v0,

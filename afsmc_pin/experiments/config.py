@@ -70,13 +70,16 @@ class EstimatesConfig(StrictModel):
     """What the controller believes.
 
     ``stiffness`` [N/m] defaults to the true stiffness times ``stiffness_scale``; ``surface``
-    defaults to the true surface.
+    defaults to the true surface. ``online`` (off by default) names an online estimator
+    (``{type: rls, ...}``, see ``afsmc_pin.controllers.rls_environment``) that starts from
+    these beliefs and learns k̂, the surface point and normal from the measurements.
     """
 
     robot: RobotEstimateConfig = RobotEstimateConfig()
     stiffness: float | None = pydantic.Field(None, gt=0)
     stiffness_scale: float = pydantic.Field(1.0, gt=0)
     surface: PluginSection | None = None
+    online: PluginSection | None = None
 
 
 class ReferencesConfig(StrictModel):
@@ -97,7 +100,9 @@ class ExperimentConfig(StrictModel):
     ``controllers``); ``controllers`` (optional) maps a label to a controller section
     (``type`` defaults to the label). The section that runs is ``controllers.<label>``
     updated by the other keys of ``controller`` (``experiments.build.controller_section``);
-    ``afsmc-pin compare`` runs several labels on the same bench.
+    ``afsmc-pin compare`` runs several labels on the same bench. ``events`` lists
+    scheduled changes of the true environment, the force sensor and the plant
+    (``{type: kind, at: t, duration: Δt, ...}``, see ``afsmc_pin.simulation.event``).
     """
 
     name: str = "experiment"
@@ -112,6 +117,7 @@ class ExperimentConfig(StrictModel):
     references: ReferencesConfig
     simulation: SimulationOptions = SimulationOptions()
     sensing: SensingOptions = SensingOptions()
+    events: list[PluginSection] = []
 
 
 def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> dict[str, Any]:

@@ -1,11 +1,17 @@
 """Plant integration, the simulation loop, the log."""
 
+from afsmc_pin.simulation.event import EVENTS, Event
+from afsmc_pin.simulation.event_schedule import EventSchedule, build_event_schedule
 from afsmc_pin.simulation.integrators import INTEGRATORS, rk4_step, semi_implicit_euler_step
 from afsmc_pin.simulation.log import LOG_FIELDS, Log, load_log, save_log
 from afsmc_pin.simulation.plant import ContactState, Plant
 from afsmc_pin.simulation.simulator import Guards, SimulationOptions, SimulationResult, Simulator
 
 __all__ = [
+    "EVENTS",
+    "Event",
+    "EventSchedule",
+    "build_event_schedule",
     "INTEGRATORS",
     "LOG_FIELDS",
     "ContactState",

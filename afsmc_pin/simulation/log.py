@@ -22,6 +22,7 @@ LOG_FIELDS = {
     "x_d": "desired task coordinates [m, rad], (N, m)",
     "q_d": "desired posture q_d of the J⁻ s_q term [rad], (N, n)",
     "F": "measured contact force along the true inward surface normal [N], (N, l)",
+    "F_true": "true contact force along the true inward surface normal [N], (N, l)",
     "F_d": "desired contact force [N], (N, l)",
     "s": "joint-space sliding variable of eq. (16) [rad/s], (N, n) (NaN if the controller "
     "has none)",
@@ -31,6 +32,12 @@ LOG_FIELDS = {
     "penetration": "depth inside the surface [m], (N,) (< 0: free space)",
 }
 CONTROLLER_PREFIX = "ctrl_"
+#: Fields of a run whose controller learns the environment online (``estimates.online``).
+ESTIMATE_FIELDS = {
+    "est_stiffness": "online stiffness estimate k̂ [N/m], (N,)",
+    "est_surface_point": "estimated surface point, world [m], (N, 3)",
+    "est_normal": "estimated outward surface normal, world, (N, 3)",
+}
 
 
 class Log:

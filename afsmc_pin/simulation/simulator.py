@@ -18,6 +18,7 @@ from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.exceptions import ConfigError, SimulationDiverged
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.simulation.event_schedule import EventSchedule
 from afsmc_pin.simulation.integrators import get_integrator
 from afsmc_pin.simulation.log import Log
 from afsmc_pin.simulation.plant import ContactState, Plant
@@ -112,6 +113,7 @@ class Simulator:
     options : duration, step, integrator, contact-loss policy, guards.
     force_noise_std : white noise on each measured force component [N].
     seed : seed of the sensor noise.
+    events : scheduled events on the environment, the sensor and the plant (none by default).
     """
 
     def __init__(
@@ -123,6 +125,7 @@ class Simulator:
         options: SimulationOptions,
         force_noise_std: float = 0.0,
         seed: int = 0,
+        events: EventSchedule | None = None,
     ) -> None:
         ratio = controller.period / options.step
         self.substeps = int(round(ratio))
@@ -140,6 +143,7 @@ class Simulator:
         self.force_noise_std = float(force_noise_std)
         self.seed = int(seed)
         self.integrate = get_integrator(options.integrator)
+        self.events = events if events is not None else EventSchedule()
         #: effort limits applied to the commanded torque [N·m], or None
         self.torque_limit: np.ndarray | None = None
         if options.torque_limits == "urdf":
@@ -183,14 +187,18 @@ class Simulator:
         start = self.plant.contact_state(q, v).position_world
         status, message = "completed", ""
         report_every = max(n_steps // 100, 1)
+        self.events.reset()
         for k in range(n_steps + 1):
             t = k * period
             try:
+                if (environment := self.events.update(t)) is not None:  # events: environment
+                    self.plant.contact_model = environment
                 contact = self.plant.contact_state(q, v)
                 self._guard(t, q, v, contact, start)
                 wrench = contact.contact.force_on_environment
                 if self.force_noise_std > 0:
                     wrench = wrench + rng.normal(0.0, self.force_noise_std, 3)
+                wrench = self.events.measure(t, wrench)  # events: sensor faults
                 measured_task = TaskMeasurement(contact.position_world, contact.velocity_world)
                 tau_command = np.asarray(
                     self.controller.compute_torque(t, q, v, wrench, measured_task), dtype=float
@@ -218,10 +226,11 @@ class Simulator:
                 break
             if k == n_steps:
                 break
+            tau_plant = tau + self.events.external_torque(t, q)  # events: pushes
             # The first substep starts from the state just measured: reuse its contact state.
-            q, v = self.integrate(self.plant, q, v, tau, h, contact)
+            q, v = self.integrate(self.plant, q, v, tau_plant, h, contact)
             for _ in range(self.substeps - 1):
-                q, v = self.integrate(self.plant, q, v, tau, h)
+                q, v = self.integrate(self.plant, q, v, tau_plant, h)
         return SimulationResult(log.arrays(), status, message, monitor.loss_time)
 
     def _saturate(self, tau_command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -254,6 +263,7 @@ class Simulator:
             "x_d": position_ref.value,
             "q_d": posture_ref.value,
             "F": np.array([normal_in @ wrench]),
+            "F_true": np.array([normal_in @ contact.contact.force_on_environment]),
             "F_d": force_ref.value,
             "s": diagnostics.get("s", np.full(q.shape, np.nan)),
             "in_contact": contact.contact.in_contact,
@@ -263,6 +273,7 @@ class Simulator:
         }
         for name, value in diagnostics.items():
             row["ctrl_" + name] = value
+        row.update(self.controller.context.environment.log_fields())  # online estimates
         return row
 
     def _guard(

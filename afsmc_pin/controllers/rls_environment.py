@@ -1,0 +1,189 @@
+"""Recursive least squares on force vs. penetration; the normal from the force direction."""
+
+from __future__ import annotations
+
+import numpy as np
+import pydantic
+
+from afsmc_pin.controllers.online_estimator import ESTIMATORS, EnvironmentPrior, OnlineEstimator
+from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.validation import StrictModel
+
+
+@ESTIMATORS.register("rls")
+class RLSEnvironment(OnlineEstimator):
+    """k̂ and the surface offset by RLS with forgetting; n̂ from the friction-free force.
+
+    **Stiffness and surface position.** Along the estimated inward normal −n̂, the
+    penetration from the estimated plane through p_ref is δ = −(p − p_ref) · n̂, p_ref
+    sliding along that plane with the contact point (:meth:`_follow`). The model
+    F = k δ + b (F = d̂ · F̄ the measured normal force) has the regressor φ = [δ, 1] and
+    θ = [k, b]; the true surface lies at depth δ_0 = −b/k, i.e. at p_ref − δ_0 n̂.
+    RLS with forgetting factor λ:
+
+        K = P φ / (λ + φᵀ P φ),  θ ← θ + K (F − φᵀ θ),  P ← (P − K φᵀ P) / λ,
+
+    with P bounded by its initial value (no wind-up) and k̂ clipped to its bounds. At
+    contact onset (the first F > ``contact_force``) b is set so that the surface lies
+    where the prior k̂ puts zero force. **Excitation guard:** a sample updates the fit only
+    if its penetration differs from that of the last accepted sample by at least
+    ``excitation_force`` / k̂ — while the force (and the penetration) barely change, the
+    estimate is frozen.
+
+    **Normal.** In contact, the component of the measured force along the sliding
+    velocity v_t = v − (v·n̂) n̂ (friction acts along it) is removed: F̄_⊥ = F̄ − (F̄·v̂_t) v̂_t
+    for |v_t| ≥ ``sliding_speed``; n̂_meas = −F̄_⊥/|F̄_⊥| is low-passed (cut-off ``normal_cutoff``) and
+    n̂ turns by at most ``normal_rate`` per second.
+
+    Parameters
+    ----------
+    prior : the initial k̂, surface and period.
+    params : see :class:`RLSEnvironment.Params`.
+    """
+
+    class Params(StrictModel):
+        """RLS environment estimator parameters."""
+
+        stiffness: bool = pydantic.Field(True, description="estimate k")
+        surface_position: bool = pydantic.Field(True, description="estimate the offset b")
+        normal: bool = pydantic.Field(True, description="estimate the normal")
+        forgetting: float = pydantic.Field(0.95, gt=0.5, le=1.0, description="λ per update")
+        stiffness_min: float | None = pydantic.Field(
+            None, gt=0, allow_inf_nan=False, description="[N/m]; default prior k̂ / 10"
+        )
+        stiffness_max: float | None = pydantic.Field(
+            None, gt=0, allow_inf_nan=False, description="[N/m]; default 10 × prior k̂"
+        )
+        stiffness_std: float | None = pydantic.Field(
+            None, gt=0, allow_inf_nan=False, description="prior std of k [N/m]; default k̂"
+        )
+        position_std: float = pydantic.Field(
+            5e-3, gt=0, allow_inf_nan=False, description="prior std of the surface [m]"
+        )
+        force_std: float = pydantic.Field(
+            0.1, gt=0, allow_inf_nan=False, description="force measurement std [N]"
+        )
+        contact_force: float = pydantic.Field(
+            0.5, gt=0, allow_inf_nan=False, description="contact detection threshold [N]"
+        )
+        excitation_force: float = pydantic.Field(
+            0.05, gt=0, allow_inf_nan=False, description="PE guard: min change of k̂δ [N]"
+        )
+        normal_cutoff: float = pydantic.Field(
+            5.0, gt=0, allow_inf_nan=False, description="low-pass cut-off of n̂ [Hz]"
+        )
+        normal_rate: float = pydantic.Field(
+            1.0, gt=0, allow_inf_nan=False, description="max turn rate of n̂ [rad/s]"
+        )
+        sliding_speed: float = pydantic.Field(
+            1e-4, gt=0, allow_inf_nan=False, description="friction removal above [m/s]"
+        )
+
+    def __init__(self, prior: EnvironmentPrior, params: Params) -> None:
+        self.params = params
+        k0 = float(prior.stiffness)
+        self.stiffness_min = params.stiffness_min or k0 / 10.0
+        self.stiffness_max = params.stiffness_max or k0 * 10.0
+        if not self.stiffness_min < self.stiffness_max:
+            raise ConfigError(
+                "estimates.online.stiffness_min",
+                f"{self.stiffness_min} N/m must be < stiffness_max = {self.stiffness_max} N/m",
+            )
+        std_k = params.stiffness_std or k0
+        self.P0 = np.diag([std_k**2, (k0 * params.position_std) ** 2]) / params.force_std**2
+        time_constant = 1.0 / (2.0 * np.pi * params.normal_cutoff)
+        self.normal_gain = prior.period / (time_constant + prior.period)
+        self.max_turn = params.normal_rate * prior.period
+        super().__init__(prior)
+
+    def reset(self) -> None:
+        """Back to the prior: no contact seen, P = P0."""
+        super().reset()
+        self.reference_point = np.array(self.prior.surface_point, dtype=float)
+        self.theta = np.array([self.stiffness, 0.0])
+        self.P = self.P0.copy()
+        self.touched = False
+        self.last_penetration = 0.0  # of the last accepted sample [m]
+        #: accepted RLS updates so far
+        self.updates = 0
+
+    def penetration(self, position_world: np.ndarray) -> float:
+        """δ = −(p − p_ref) · n̂ from the estimated plane through p_ref [m]."""
+        return -float((position_world - self.reference_point) @ self.normal)
+
+    def _follow(self, position_world: np.ndarray, delta: float) -> None:
+        """Slide p_ref along the estimated plane to the foot of ``position_world``.
+
+        The plane stays the same, but a later change of n̂ turns it about a point next to
+        the contact instead of about the first contact point: sliding far along the
+        surface does not turn a small normal error into a large penetration error.
+        """
+        self.reference_point = position_world + delta * self.normal
+
+    def update(
+        self, position_world: np.ndarray, velocity_world: np.ndarray, wrench_world: np.ndarray
+    ) -> None:
+        """One step: normal, then the fit of F = k δ + b (see the class docstring)."""
+        params = self.params
+        magnitude = float(np.linalg.norm(wrench_world))
+        if magnitude < params.contact_force:
+            return
+        if params.normal:
+            self._update_normal(velocity_world, wrench_world)
+        force = -float(wrench_world @ self.normal)  # along the inward normal −n̂
+        delta = self.penetration(position_world)
+        self._follow(position_world, delta)
+        if not self.touched:
+            self.touched = True
+            if params.surface_position:
+                # Contact onset: the surface is where the prior k̂ gives zero force.
+                self.theta[1] = force - self.theta[0] * delta
+            self.last_penetration = delta
+            self._publish()
+            return
+        if abs(delta - self.last_penetration) * self.stiffness < params.excitation_force:
+            return  # persistence-of-excitation guard: frozen
+        self.last_penetration = delta
+        self._rls(np.array([delta, 1.0]), force)
+        self._publish()
+
+    def _rls(self, phi: np.ndarray, force: float) -> None:
+        params = self.params
+        mask = np.array([params.stiffness, params.surface_position], dtype=float)
+        P_phi = (self.P @ phi) * mask
+        gain = P_phi / (params.forgetting + phi @ P_phi)
+        self.theta = self.theta + gain * (force - phi @ self.theta)
+        self.P = (self.P - np.outer(gain, phi @ self.P)) / params.forgetting
+        # Bound the covariance by its prior (no wind-up under forgetting).
+        scale = max(1.0, float(np.max(np.diag(self.P) / np.diag(self.P0))))
+        self.P = 0.5 * (self.P + self.P.T) / scale
+        self.theta[0] = float(np.clip(self.theta[0], self.stiffness_min, self.stiffness_max))
+        self.updates += 1
+
+    def _update_normal(self, velocity_world: np.ndarray, wrench_world: np.ndarray) -> None:
+        params = self.params
+        wrench = np.asarray(wrench_world, dtype=float)
+        tangential = velocity_world - (velocity_world @ self.normal) * self.normal
+        speed = float(np.linalg.norm(tangential))
+        if speed >= params.sliding_speed:
+            sliding = tangential / speed
+            wrench = wrench - (wrench @ sliding) * sliding  # friction acts along v_t
+        norm = float(np.linalg.norm(wrench))
+        if norm < params.contact_force:
+            return
+        measured = -wrench / norm
+        target = self.normal + self.normal_gain * (measured - self.normal)
+        target /= np.linalg.norm(target)
+        angle = float(np.arccos(np.clip(target @ self.normal, -1.0, 1.0)))
+        if angle > self.max_turn:
+            # Turn by the bounded angle in the plane of the old and the new normal.
+            axis = target - (target @ self.normal) * self.normal
+            axis /= np.linalg.norm(axis)
+            target = np.cos(self.max_turn) * self.normal + np.sin(self.max_turn) * axis
+        self.normal = target / np.linalg.norm(target)
+
+    def _publish(self) -> None:
+        """k̂ and the surface point from θ."""
+        k, b = self.theta
+        self.stiffness = float(k)
+        self.surface_point = self.reference_point + (b / k) * self.normal
