@@ -18,6 +18,8 @@ STEADY_WINDOW = 2.0
 POSITION_AFTER = 3.0
 #: Torque total variation is measured after this time (skips the initial kick) [s].
 TORQUE_TV_AFTER = 0.1
+#: Band around F_d within which the force counts as recovered after an event, × |F_d|.
+RECOVERY_BAND = 0.05
 
 
 def force_overshoot_percent(F: np.ndarray, F_d: np.ndarray) -> float:
@@ -190,3 +192,51 @@ def compute_metrics(
         "simulated_time_s": simulated,
         "wall_time_per_simulated_second": float(wall_time / simulated) if simulated > 0 else None,
     }
+
+
+def event_metrics(
+    arrays: dict[str, np.ndarray], events: list[dict[str, Any]], band: float = RECOVERY_BAND
+) -> list[dict[str, Any]]:
+    """What each scheduled event did to the true force: error peak and recovery time.
+
+    The window of an event runs from its start to the start of the next event that starts
+    later (or the end of the run). In it, ``force_error_peak_N`` is max |F − F_d| and
+    ``recovery_time_s`` the time from the event's start after which |F − F_d| stays within
+    ``band`` · |F_d| up to the end of the window (None if it never does; 0 if it never
+    leaves the band). F is the true contact force (``F_true``; a sensor fault does not
+    change it), or the measured one in logs without it.
+
+    Parameters
+    ----------
+    arrays : the log.
+    events : the records of ``meta['events']`` (``type``, ``start``, ``end`` [s], ...).
+    band : recovery band relative to |F_d|.
+    """
+    t = arrays["t"]
+    F = arrays["F_true" if "F_true" in arrays else "F"][:, 0]
+    error = np.abs(F - arrays["F_d"][:, 0])
+    tolerance = band * np.abs(arrays["F_d"][:, 0])
+    starts = sorted({float(event["start"]) for event in events})
+    results = []
+    for event in events:
+        start = float(event["start"])
+        later = [s for s in starts if s > start]
+        stop = later[0] if later else np.inf
+        window = (t >= start - 1e-9) & (t < stop - 1e-9)
+        result: dict[str, Any] = {
+            "type": event["type"],
+            "start_s": start,
+            "end_s": event.get("end"),
+            "force_error_peak_N": None,
+            "recovery_time_s": None,
+        }
+        if window.any():
+            times, outside = t[window], error[window] > tolerance[window]
+            result["force_error_peak_N"] = float(np.max(error[window]))
+            if not outside.any():
+                result["recovery_time_s"] = 0.0
+            elif not outside[-1]:
+                last = int(np.flatnonzero(outside)[-1])
+                result["recovery_time_s"] = round(float(times[last + 1] - start), 9)
+        results.append(result)
+    return results

@@ -28,17 +28,58 @@ def save_time_figure(figure: Any, path: Path) -> Path:
     return path
 
 
-def plot_run(arrays: dict[str, np.ndarray], axes_names: list[str], out_dir: Path) -> list[Path]:
-    """Write the standard plots of a run into ``out_dir``; return their paths."""
+def mark_events(axis: Any, events: list[dict[str, Any]]) -> None:
+    """Mark scheduled events on a time panel: a line at each start, a band over intervals."""
+    for event in events:
+        start, end = float(event["start"]), event.get("end")
+        axis.axvline(start, color="tab:red", linewidth=0.8, alpha=0.6)
+        if end is not None:
+            axis.axvspan(start, float(end), color="tab:red", alpha=0.12)
+        axis.annotate(
+            event["type"], (start, 1.0), xycoords=("data", "axes fraction"),
+            fontsize=7, color="tab:red", rotation=90, va="top", ha="right",
+        )  # fmt: skip
+
+
+def plot_run(
+    arrays: dict[str, np.ndarray],
+    axes_names: list[str],
+    out_dir: Path,
+    events: list[dict[str, Any]] | None = None,
+) -> list[Path]:
+    """Write the standard plots of a run into ``out_dir``; return their paths.
+
+    ``events`` (the records of ``meta['events']``) are marked on the force plot; a run with
+    online estimates (``est_*`` fields) also gets ``estimates.png``.
+    """
     t = arrays["t"]
     paths = []
 
     figure, (force_axis,) = time_figure(1, "Contact force")
-    force_axis.plot(t, arrays["F"][:, 0], label="F")
+    force_axis.plot(t, arrays["F"][:, 0], label="F (measured)")
+    if "F_true" in arrays and events:
+        force_axis.plot(t, arrays["F_true"][:, 0], label="F (true)", linewidth=0.8)
     force_axis.plot(t, arrays["F_d"][:, 0], "--", label="F_d")
     force_axis.set_ylabel("F [N]")
     force_axis.legend()
+    mark_events(force_axis, events or [])
     paths.append(save_time_figure(figure, out_dir / "force.png"))
+
+    if "est_stiffness" in arrays:
+        figure, (k_axis, point_axis, normal_axis) = time_figure(3, "Online environment estimate")
+        k_axis.plot(t, arrays["est_stiffness"])
+        k_axis.set_ylabel("k̂ [N/m]")
+        for values, axis, unit in (
+            (arrays["est_surface_point"], point_axis, "surface point [m]"),
+            (arrays["est_normal"], normal_axis, "normal n̂"),
+        ):
+            for i, name in enumerate("xyz"):
+                axis.plot(t, values[:, i], label=name)
+            axis.set_ylabel(unit)
+            axis.legend()
+        for axis in (k_axis, point_axis, normal_axis):
+            mark_events(axis, events or [])
+        paths.append(save_time_figure(figure, out_dir / "estimates.png"))
 
     figure, position_axes = time_figure(len(axes_names), "Task position")
     for i, (axis, name) in enumerate(zip(position_axes, axes_names, strict=True)):

@@ -14,7 +14,7 @@ import yaml
 
 from afsmc_pin.experiments.build import Experiment, build_experiment
 from afsmc_pin.experiments.config import ExperimentConfig
-from afsmc_pin.experiments.metrics import arm_metrics, compute_metrics
+from afsmc_pin.experiments.metrics import arm_metrics, compute_metrics, event_metrics
 from afsmc_pin.simulation.log import save_log
 
 
@@ -111,8 +111,11 @@ def simulate_experiment(
         wall_time,
         result.status,
     )
+    events = experiment.simulator.events.records()
     if result.arrays:
         metrics.update(arm_metrics(result.arrays, experiment.robot, experiment.task))
+    if result.arrays and events:
+        metrics["events"] = event_metrics(result.arrays, events)
     meta = {
         "name": config.name,
         "status": result.status,
@@ -123,6 +126,7 @@ def simulate_experiment(
         "frame": experiment.task.frame,
         "controller": experiment.controller_label,
         "control_period": experiment.controller.period,
+        "events": events,
     }
     if out_dir is not None:
         out_dir = Path(out_dir)
@@ -135,5 +139,5 @@ def simulate_experiment(
         if plots and result.arrays:
             from afsmc_pin.experiments.plots import plot_run
 
-            plot_run(result.arrays, list(experiment.task.axes), out_dir)
+            plot_run(result.arrays, list(experiment.task.axes), out_dir, events)
     return RunResult(result.arrays, meta, metrics, out_dir)

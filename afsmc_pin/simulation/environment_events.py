@@ -8,6 +8,7 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.simulation.event import EVENTS, EnvironmentChange, EventTiming
 
 
@@ -49,6 +50,10 @@ class EnvironmentParameterChange(EnvironmentChange):
             sections[self.owner[name]][name] = value
         for name, factor in self.params.scale.items():
             section = sections[self.owner[name]]
+            if name not in section:
+                raise ConfigError(
+                    f"scale.{name}", "is not given in the config, so it cannot be scaled: use 'set'"
+                )
             section[name] = (np.asarray(section[name], dtype=float) * factor).tolist()
         if not contact["friction"]:
             del contact["friction"]
@@ -62,8 +67,6 @@ class EnvironmentParameterChange(EnvironmentChange):
         ConfigError
             For a name no section has, listing the known ones.
         """
-        from afsmc_pin.exceptions import ConfigError
-
         self.owner: dict[str, str] = {}
         for field in ("set", "scale"):
             for name in getattr(self.params, field):
