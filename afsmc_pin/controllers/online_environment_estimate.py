@@ -27,7 +27,6 @@ class OnlineEnvironmentEstimate(EnvironmentEstimate):
     def __init__(self, surface: Surface, estimator: OnlineEstimator) -> None:
         super().__init__(surface, estimator.stiffness)
         self.estimator = estimator
-        self.estimates_normal = bool(getattr(getattr(estimator, "params", None), "normal", True))
 
     def observe(
         self, position_world: np.ndarray, velocity_world: np.ndarray, wrench_world: np.ndarray
@@ -38,7 +37,7 @@ class OnlineEnvironmentEstimate(EnvironmentEstimate):
 
     def inward_direction(self, position_world: np.ndarray) -> np.ndarray:
         """d̂ = −n̂ of the estimate (or of the believed surface without normal estimation)."""
-        if self.estimates_normal:
+        if self.estimator.estimates_normal:
             return -self.estimator.normal
         return super().inward_direction(position_world)
 

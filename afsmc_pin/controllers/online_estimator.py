@@ -53,6 +53,11 @@ class OnlineEstimator(Plugin):
         """Build from validated parameters and ``context['prior']``."""
         return cls(context["prior"], params)  # type: ignore[call-arg]
 
+    @property
+    def estimates_normal(self) -> bool:
+        """Whether :attr:`normal` is learnt (else the believed surface's normal is used)."""
+        return False
+
     @abstractmethod
     def update(
         self, position_world: np.ndarray, velocity_world: np.ndarray, wrench_world: np.ndarray

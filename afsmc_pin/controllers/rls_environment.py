@@ -6,6 +6,7 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.controllers.online_estimator import ESTIMATORS, EnvironmentPrior, OnlineEstimator
+from afsmc_pin.controllers.sensing import FilteredDerivative
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.validation import StrictModel
 
@@ -31,9 +32,13 @@ class RLSEnvironment(OnlineEstimator):
     estimate is frozen.
 
     **Normal.** In contact, the component of the measured force along the sliding
-    velocity v_t = v − (v·n̂) n̂ (friction acts along it) is removed: F̄_⊥ = F̄ − (F̄·v̂_t) v̂_t
-    for |v_t| ≥ ``sliding_speed``; n̂_meas = −F̄_⊥/|F̄_⊥| is low-passed (cut-off ``normal_cutoff``) and
-    n̂ turns by at most ``normal_rate`` per second.
+    velocity (friction acts along it) is removed: v_t = v − δ̇ (−n̂) with the penetration
+    rate δ̇ = Ḟ/k̂ taken from the measured force (low-passed at ``rate_cutoff``), so that a
+    wrong n̂ does not tilt v_t (its error enters only through the small δ̇), and
+    F̄_⊥ = F̄ − (F̄·v̂_t) v̂_t for |v_t| ≥ ``sliding_speed``; n̂_meas = −F̄_⊥/|F̄_⊥| is
+    low-passed (cut-off ``normal_cutoff``) and n̂ turns by at most ``normal_rate`` per
+    second. Off by default (``normal: false``): while the point slides fast, a normal error
+    ε tilts the penetration increments by ε·|v_t|, which the stiffness fit then sees.
 
     Parameters
     ----------
@@ -46,7 +51,7 @@ class RLSEnvironment(OnlineEstimator):
 
         stiffness: bool = pydantic.Field(True, description="estimate k")
         surface_position: bool = pydantic.Field(True, description="estimate the offset b")
-        normal: bool = pydantic.Field(True, description="estimate the normal")
+        normal: bool = pydantic.Field(False, description="estimate the normal")
         forgetting: float = pydantic.Field(0.95, gt=0.5, le=1.0, description="λ per update")
         stiffness_min: float | None = pydantic.Field(
             None, gt=0, allow_inf_nan=False, description="[N/m]; default prior k̂ / 10"
@@ -78,6 +83,9 @@ class RLSEnvironment(OnlineEstimator):
         sliding_speed: float = pydantic.Field(
             1e-4, gt=0, allow_inf_nan=False, description="friction removal above [m/s]"
         )
+        rate_cutoff: float = pydantic.Field(
+            20.0, gt=0, allow_inf_nan=False, description="low-pass of Ḟ for δ̇ = Ḟ/k̂ [Hz]"
+        )
 
     def __init__(self, prior: EnvironmentPrior, params: Params) -> None:
         self.params = params
@@ -97,15 +105,22 @@ class RLSEnvironment(OnlineEstimator):
         super().__init__(prior)
 
     def reset(self) -> None:
-        """Back to the prior: no contact seen, P = P0."""
+        """Back to the prior (k̂ clipped to its bounds): no contact seen, P = P0."""
         super().reset()
+        self.stiffness = float(np.clip(self.stiffness, self.stiffness_min, self.stiffness_max))
         self.reference_point = np.array(self.prior.surface_point, dtype=float)
         self.theta = np.array([self.stiffness, 0.0])
         self.P = self.P0.copy()
         self.touched = False
+        self._force_rate = FilteredDerivative(1, self.prior.period, self.params.rate_cutoff)
         self.last_penetration = 0.0  # of the last accepted sample [m]
         #: accepted RLS updates so far
         self.updates = 0
+
+    @property
+    def estimates_normal(self) -> bool:
+        """The ``normal`` parameter."""
+        return self.params.normal
 
     def penetration(self, position_world: np.ndarray) -> float:
         """δ = −(p − p_ref) · n̂ from the estimated plane through p_ref [m]."""
@@ -163,7 +178,10 @@ class RLSEnvironment(OnlineEstimator):
     def _update_normal(self, velocity_world: np.ndarray, wrench_world: np.ndarray) -> None:
         params = self.params
         wrench = np.asarray(wrench_world, dtype=float)
-        tangential = velocity_world - (velocity_world @ self.normal) * self.normal
+        # δ̇ from the measured force (δ̇ = Ḟ/k̂): independent of the normal estimate.
+        normal_force = -float(wrench @ self.normal)
+        penetration_rate = self._force_rate.update(np.array([normal_force]))[0] / self.stiffness
+        tangential = velocity_world + penetration_rate * self.normal  # v_t = v − δ̇ (−n̂)
         speed = float(np.linalg.norm(tangential))
         if speed >= params.sliding_speed:
             sliding = tangential / speed

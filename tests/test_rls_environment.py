@@ -1,0 +1,110 @@
+"""RLS environment estimator: convergence, noise, excitation guard, normal without friction."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from afsmc_pin.controllers import ESTIMATORS, EnvironmentPrior, RLSEnvironment
+from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.registry import build_plugin
+
+K_TRUE = 1.0e4
+NORMAL = np.array([-1.0, 0.0, 0.0])  # outward normal of the paper's wall
+WALL = np.array([0.612, 0.0, 0.0])  # the true wall, 2 mm behind the believed one
+PERIOD = 1e-3
+
+
+def estimator(**params) -> RLSEnvironment:
+    prior = EnvironmentPrior(2.0 * K_TRUE, np.array([0.61, 0.0, 0.0]), NORMAL, PERIOD)
+    return build_plugin(ESTIMATORS, {"type": "rls", **params}, "estimates.online", prior=prior)
+
+
+def press(est: RLSEnvironment, depths, noise: float = 0.0, seed: int = 0, slide: float = 0.0):
+    """Feed points at ``depths`` [m] behind the true wall, sliding along z; F = k δ (+ noise)."""
+    rng = np.random.default_rng(seed)
+    history = []
+    for i, depth in enumerate(depths):
+        position = WALL + np.array([depth, 0.0, slide * i * PERIOD])
+        force = K_TRUE * max(depth, 0.0) + noise * rng.standard_normal()
+        est.update(position, np.array([0.0, 0.0, slide]), -force * NORMAL)
+        history.append(est.stiffness)
+    return np.array(history)
+
+
+def test_converges_to_the_true_stiffness_and_surface_on_a_clean_signal():
+    est = estimator()
+    press(est, np.linspace(0.0, 3e-3, 600), slide=0.05)
+    assert est.stiffness == pytest.approx(K_TRUE, rel=1e-6)
+    # The force-free offset of the fit puts the surface on the true wall.
+    assert (est.surface_point - WALL) @ NORMAL == pytest.approx(0.0, abs=1e-8)
+
+
+def test_stays_bounded_and_near_the_truth_under_noise():
+    est = estimator(force_std=0.5, excitation_force=2.0)
+    depths = 1.5e-3 + 1e-3 * np.sin(np.linspace(0.0, 6 * np.pi, 3000))
+    history = press(est, depths, noise=0.5, seed=3)
+    assert np.all((history >= est.stiffness_min) & (history <= est.stiffness_max))
+    assert est.stiffness == pytest.approx(K_TRUE, rel=0.1)
+
+
+def test_bounds_clip_the_estimate():
+    est = estimator(stiffness_max=1.5e4, stiffness_min=1.2e4)
+    history = press(est, np.linspace(0.0, 3e-3, 300))
+    assert history.max() <= 1.5e4 and est.stiffness == pytest.approx(1.2e4)
+
+
+def test_no_update_without_excitation():
+    est = estimator()
+    press(est, np.full(500, 2e-3), noise=0.0)
+    assert est.updates == 0 and est.stiffness == 2.0 * K_TRUE
+    # Force noise at a constant penetration is not excitation either.
+    est = estimator()
+    press(est, np.full(500, 2e-3), noise=0.5)
+    assert est.updates == 0 and est.stiffness == 2.0 * K_TRUE
+
+
+def test_tracks_a_stiffness_step():
+    est = estimator()
+    press(est, np.linspace(0.0, 2e-3, 300))
+    before = est.stiffness
+    global K_TRUE
+    try:
+        K_TRUE = 5.0e4
+        press(est, np.linspace(2e-3, 0.4e-3, 300))
+    finally:
+        K_TRUE = 1.0e4
+    assert before == pytest.approx(1.0e4, rel=1e-6) and est.stiffness == pytest.approx(
+        5e4, rel=1e-3
+    )
+
+
+def test_normal_estimate_removes_friction():
+    tilt = np.radians(10.0)
+    normal = np.array([-np.cos(tilt), 0.0, np.sin(tilt)])  # the true outward normal
+    tangent = np.array([np.sin(tilt), 0.0, np.cos(tilt)])  # sliding direction
+    mu, normal_force, speed = 0.3, 20.0, 0.05
+    # Force on the environment: into the material plus friction along the sliding velocity.
+    wrench = -normal_force * normal + mu * normal_force * tangent
+    raw_error = np.degrees(np.arccos(-wrench @ normal / np.linalg.norm(wrench)))
+    est = estimator(normal=True, normal_rate=2.0)
+    for i in range(3000):
+        est.update(
+            np.array([0.61, 0.0, 0.0]) + tangent * speed * i * PERIOD, speed * tangent, wrench
+        )
+    error = np.degrees(np.arccos(np.clip(est.normal @ normal, -1.0, 1.0)))
+    assert raw_error == pytest.approx(np.degrees(np.arctan(mu)), rel=1e-9)  # 16.7°
+    assert error < 0.01
+
+
+def test_normal_turns_at_a_bounded_rate():
+    est = estimator(normal=True, normal_rate=1.0, normal_cutoff=1000.0)
+    up = np.array([0.0, 0.0, 1.0])  # a force 90° away from the believed normal
+    est.update(np.zeros(3), np.zeros(3), -20.0 * up)
+    turned = np.degrees(np.arccos(est.normal @ NORMAL))
+    assert turned == pytest.approx(np.degrees(1.0 * PERIOD), rel=1e-6)
+
+
+def test_inconsistent_bounds_are_a_config_error():
+    with pytest.raises(ConfigError, match="stiffness_min"):
+        estimator(stiffness_min=5e4, stiffness_max=1e4)
