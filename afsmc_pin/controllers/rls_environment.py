@@ -98,7 +98,12 @@ class RLSEnvironment(OnlineEstimator):
                 f"{self.stiffness_min} N/m must be < stiffness_max = {self.stiffness_max} N/m",
             )
         std_k = params.stiffness_std or k0
-        self.P0 = np.diag([std_k**2, (k0 * params.position_std) ** 2]) / params.force_std**2
+        # A parameter that is not estimated has no prior variance: RLS leaves it alone.
+        variances = [
+            std_k**2 * params.stiffness,
+            (k0 * params.position_std) ** 2 * params.surface_position,
+        ]
+        self.P0 = np.diag(variances) / params.force_std**2
         time_constant = 1.0 / (2.0 * np.pi * params.normal_cutoff)
         self.normal_gain = prior.period / (time_constant + prior.period)
         self.max_turn = params.normal_rate * prior.period
@@ -164,15 +169,23 @@ class RLSEnvironment(OnlineEstimator):
 
     def _rls(self, phi: np.ndarray, force: float) -> None:
         params = self.params
-        mask = np.array([params.stiffness, params.surface_position], dtype=float)
-        P_phi = (self.P @ phi) * mask
-        gain = P_phi / (params.forgetting + phi @ P_phi)
-        self.theta = self.theta + gain * (force - phi @ self.theta)
-        self.P = (self.P - np.outer(gain, phi @ self.P)) / params.forgetting
+        P_phi = self.P @ phi
+        denominator = params.forgetting + phi @ P_phi
+        if not (np.isfinite(denominator) and denominator > 0.0):
+            self.P = self.P0.copy()  # lost positive definiteness: restart the covariance
+            return
+        gain = P_phi / denominator
+        theta = self.theta + gain * (force - phi @ self.theta)
+        P = (self.P - np.outer(gain, P_phi)) / params.forgetting
+        if not (np.all(np.isfinite(theta)) and np.all(np.isfinite(P))):
+            self.P = self.P0.copy()
+            return
         # Bound the covariance by its prior (no wind-up under forgetting).
-        scale = max(1.0, float(np.max(np.diag(self.P) / np.diag(self.P0))))
-        self.P = 0.5 * (self.P + self.P.T) / scale
-        self.theta[0] = float(np.clip(self.theta[0], self.stiffness_min, self.stiffness_max))
+        prior = np.diag(self.P0)
+        ratio = np.divide(np.diag(P), prior, out=np.zeros(2), where=prior > 0)
+        self.P = 0.5 * (P + P.T) / max(1.0, float(np.max(ratio)))
+        theta[0] = float(np.clip(theta[0], self.stiffness_min, self.stiffness_max))
+        self.theta = theta
         self.updates += 1
 
     def _update_normal(self, velocity_world: np.ndarray, wrench_world: np.ndarray) -> None:
