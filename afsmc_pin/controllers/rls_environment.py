@@ -24,12 +24,13 @@ class RLSEnvironment(OnlineEstimator):
 
         K = P φ / (λ + φᵀ P φ),  θ ← θ + K (F − φᵀ θ),  P ← (P − K φᵀ P) / λ,
 
-    with P bounded by its initial value (no wind-up) and k̂ clipped to its bounds. At
+    with P bounded by its initial value (no wind-up) and k̂ clipped to its bounds; an
+    update that would make θ or P non-finite restarts P at its prior instead. At
     contact onset (the first F > ``contact_force``) b is set so that the surface lies
     where the prior k̂ puts zero force. **Excitation guard:** a sample updates the fit only
     if its penetration differs from that of the last accepted sample by at least
-    ``excitation_force`` / k̂ — while the force (and the penetration) barely change, the
-    estimate is frozen.
+    ``excitation_force`` / k̂ — while the force (and the penetration) barely change, or
+    only the force noise moves, the estimate is frozen.
 
     **Normal.** In contact, the component of the measured force along the sliding
     velocity (friction acts along it) is removed: v_t = v − δ̇ (−n̂) with the penetration
@@ -37,7 +38,8 @@ class RLSEnvironment(OnlineEstimator):
     wrong n̂ does not tilt v_t (its error enters only through the small δ̇), and
     F̄_⊥ = F̄ − (F̄·v̂_t) v̂_t for |v_t| ≥ ``sliding_speed``; n̂_meas = −F̄_⊥/|F̄_⊥| is
     low-passed (cut-off ``normal_cutoff``) and n̂ turns by at most ``normal_rate`` per
-    second. Off by default (``normal: false``): while the point slides fast, a normal error
+    second. While n̂ turns faster than ``turning_freeze`` × ``normal_rate`` the fit is
+    frozen. Off by default (``normal: false``): while the point slides fast, a normal error
     ε tilts the penetration increments by ε·|v_t|, which the stiffness fit then sees.
 
     Parameters
@@ -83,6 +85,9 @@ class RLSEnvironment(OnlineEstimator):
         sliding_speed: float = pydantic.Field(
             1e-4, gt=0, allow_inf_nan=False, description="friction removal above [m/s]"
         )
+        turning_freeze: float = pydantic.Field(
+            0.1, gt=0, le=1, description="no k̂ update while n̂ turns faster than this × rate"
+        )
         rate_cutoff: float = pydantic.Field(
             20.0, gt=0, allow_inf_nan=False, description="low-pass of Ḟ for δ̇ = Ḟ/k̂ [Hz]"
         )
@@ -117,6 +122,7 @@ class RLSEnvironment(OnlineEstimator):
         self.theta = np.array([self.stiffness, 0.0])
         self.P = self.P0.copy()
         self.touched = False
+        self.turn = 0.0  # angle of the last normal update [rad]
         self._force_rate = FilteredDerivative(1, self.prior.period, self.params.rate_cutoff)
         self.last_penetration = 0.0  # of the last accepted sample [m]
         #: accepted RLS updates so far
@@ -163,6 +169,8 @@ class RLSEnvironment(OnlineEstimator):
             return
         if abs(delta - self.last_penetration) * self.stiffness < params.excitation_force:
             return  # persistence-of-excitation guard: frozen
+        if self.turn > params.turning_freeze * self.max_turn:
+            return  # the normal is still turning: δ is not yet measured along the right axis
         self.last_penetration = delta
         self._rls(np.array([delta, 1.0]), force)
         self._publish()
@@ -211,7 +219,9 @@ class RLSEnvironment(OnlineEstimator):
             axis = target - (target @ self.normal) * self.normal
             axis /= np.linalg.norm(axis)
             target = np.cos(self.max_turn) * self.normal + np.sin(self.max_turn) * axis
-        self.normal = target / np.linalg.norm(target)
+        new = target / np.linalg.norm(target)
+        self.turn = float(np.arccos(np.clip(new @ self.normal, -1.0, 1.0)))
+        self.normal = new
 
     def _publish(self) -> None:
         """k̂ and the surface point from θ."""

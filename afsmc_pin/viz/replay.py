@@ -15,6 +15,7 @@ import numpy as np
 from meshcat.animation import Animation
 
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.viz.event_marker import EventMarker
 from afsmc_pin.viz.frames import DEFAULT_FPS, FrameSelection, select_frames
 from afsmc_pin.viz.pose_sink import AnimationSink, LiveSink
 from afsmc_pin.viz.run_data import RunData
@@ -83,9 +84,14 @@ def show_run(
     )
     scene.draw_paths(run.desired_world[rows], run.position_world[rows])
     scene.place(LiveSink(viewer), run_state(run, int(rows[0])))
+    events = run.meta.get("events") or []
+    marker = EventMarker(viewer, events, scene.extent) if events else None  # scheduled events
     animation = Animation(default_framerate=frames.fps * speed)
     for row, time in zip(rows, frames.times, strict=True):
         key = (time - frames.times[0]) * frames.fps
-        scene.place(AnimationSink(animation, viewer, float(key)), run_state(run, int(row)))
+        sink = AnimationSink(animation, viewer, float(key))
+        scene.place(sink, run_state(run, int(row)))
+        if marker is not None:
+            marker.place(sink, float(time), run.position_world[row])
     viewer.set_animation(animation, play=play, repetitions=1)
     return Replay(scene, frames, speed)

@@ -1,8 +1,8 @@
 # The paper's nominal experiment (configs/paper/nominal.yaml) with three scheduled events,
 # applied by the simulator to the true world (the controller's beliefs stay as they are):
-#  - t = 4 s: the wall withdraws by 5 mm for 10 ms (the tool crosses a gap; contact opens),
-#  - t = 6 s: the stiffness steps ×5 (foam → wood) and stays,
-#  - t = 8 s: the force sensor drops out for 50 ms (it repeats its last value).
+#  - t = 3 s: the wall withdraws by 5 mm for 10 ms (the tool crosses a gap; contact opens),
+#  - t = 5 s: the force sensor drops out for 50 ms (it repeats its last value),
+#  - t = 7 s: the stiffness steps ×5 (foam → wood) and stays.
 # What happens per event is in metrics.json ("events") and in README "Scheduled events".
 name: paper_events
 description: "AFSMC on the paper's arm with scheduled faults - a 10 ms gap, a ×5 stiffness step, a 50 ms sensor dropout"
@@ -49,6 +49,6 @@ sensing:
   position: estimated_fk
   force_rate: model
 events:
-  - {type: gap, at: 4.0, duration: 0.01, depth: 0.005}
-  - {type: environment, at: 6.0, scale: {stiffness: 5.0}}
-  - {type: sensor_dropout, at: 8.0, duration: 0.05, hold: last}
+  - {type: gap, at: 3.0, duration: 0.01, depth: 0.005}
+  - {type: sensor_dropout, at: 5.0, duration: 0.05, hold: last}
+  - {type: environment, at: 7.0, scale: {stiffness: 5.0}}

@@ -1,5 +1,5 @@
 # Issue 14: the Panda wiping its table (configs/arms/panda_table_circle.yaml) when the
-# controller believes the table tilted by 10° about y: the exact normal, the tilted belief
+# controller believes the table tilted by 10° about y (through the contact point): the exact normal, the tilted belief
 # without online estimation, with k̂ only, and with k̂ and the normal learnt online.
 # Table: examples/online_estimation_two_link.py --panda.
 name: online_estimation_panda
@@ -7,8 +7,8 @@ description: Panda table circle, believed normal 10° off, without and with onli
 base: ../arms/panda_table_circle.yaml
 cases:
   - {}
-  - estimates.surface: {type: plane, point: [0.0, 0.0, 0.40], normal: [0.17365, 0.0, 0.98481]}
-  - estimates.surface: {type: plane, point: [0.0, 0.0, 0.40], normal: [0.17365, 0.0, 0.98481]}
+  - estimates.surface: {type: plane, point: [0.45, 0.0, 0.40], normal: [0.17365, 0.0, 0.98481]}
+  - estimates.surface: {type: plane, point: [0.45, 0.0, 0.40], normal: [0.17365, 0.0, 0.98481]}
     estimates.online: {type: rls}
-  - estimates.surface: {type: plane, point: [0.0, 0.0, 0.40], normal: [0.17365, 0.0, 0.98481]}
+  - estimates.surface: {type: plane, point: [0.45, 0.0, 0.40], normal: [0.17365, 0.0, 0.98481]}
     estimates.online: {type: rls, normal: true}
