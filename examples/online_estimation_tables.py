@@ -50,6 +50,24 @@ def step_metrics(arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> dict[st
     return metrics
 
 
+def online_label(section: Any) -> str:
+    """'no', 'k̂' or 'k̂, n̂' for an ``estimates.online`` value."""
+    if not section:
+        return "no"
+    return "k̂, n̂" if section.get("normal") else "k̂"
+
+
+def case_label(row: dict[str, Any]) -> str:
+    """What a case changes: k̂ = scale·k, the true wall position, the believed normal."""
+    if row.get("estimates.stiffness_scale") is not None:
+        return f"k̂ = {row['estimates.stiffness_scale']:g}k"
+    if row.get("environment.surface.point") is not None:
+        return f"wall at x = {row['environment.surface.point'][0]:g} m (believed 0.61)"
+    if row.get("estimates.surface") is not None:
+        return f"believed normal {row['estimates.surface']['normal']}"
+    return "exact"
+
+
 def cell(value: Any, digits: int = 3) -> str:
     """A number rounded for the table; '—' for none."""
     return "—" if value is None else f"{value:.{digits}g}"
@@ -62,20 +80,15 @@ def table(study: str, workers: int, overrides: list[str]) -> list[str]:
     results = run_sweep(sweep, workers, None, progress=False, extra_metrics=extra)
     rows = []
     for row in results.rows():
-        online = "yes" if row.get("estimates.online") else "no"
+        online = online_label(row.get("estimates.online"))
         if study == "step":
             rows.append([online, row["status"], cell(row["k_hat_within_5pct_s"]),
                          cell(row["force_within_10pct_s"]), cell(row["force_peak_after_step_N"]),
                          cell(row["force_steady_mean_abs_error_N"])])  # fmt: skip
             continue
-        case = ", ".join(
-            f"{key.removeprefix('estimates.').removeprefix('environment.')}={value}"
-            for key, value in row.items()
-            if key in ("estimates.stiffness_scale", "environment.surface.point",
-                       "estimates.surface") and value is not None
-        )  # fmt: skip
+        case = case_label(row)
         position = [value for key, value in row.items() if key.startswith("position_max_abs_error")]
-        rows.append([case or "exact", online, row["status"],
+        rows.append([case, online, row["status"],
                      cell(row["force_overshoot_percent"]), cell(row["force_settling_time_s"]),
                      cell(row["force_steady_mean_abs_error_N"]),
                      cell(max((v for v in position if v is not None), default=None))])  # fmt: skip
