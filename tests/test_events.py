@@ -135,3 +135,34 @@ def test_a_run_with_events_logs_them_and_shows_each_effect():
     # The measured force is the true one plus the bias, along the inward normal (+x).
     np.testing.assert_allclose(a["F"][biased] - a["F_true"][biased], 5.0, atol=1e-9)
     assert [e["type"] for e in result.metrics["events"]] == ["gap", "sensor_bias"]
+
+
+def test_a_reference_event_changes_the_set_point_from_its_time_on():
+    result = run_nominal(
+        [*FAST, "events=[{type: reference, at: 0.5, force: {type: constant, value: 30.0}}]"]
+    )
+    t, F_d = result.arrays["t"], result.arrays["F_d"][:, 0]
+    np.testing.assert_allclose(F_d[t < 0.5], 20.0)
+    np.testing.assert_allclose(F_d[t >= 0.5], 30.0)
+    # The controller follows the new set-point: the force rises past the old one.
+    assert result.arrays["F_true"][-1, 0] > 21.0
+    assert result.meta["events"][0]["force"] == {"type": "constant", "value": 30.0}
+
+
+def test_a_reference_event_has_no_duration_and_names_a_reference(two_link):
+    with pytest.raises(ConfigError, match="no 'duration'"):
+        schedule(two_link, {"type": "reference", "at": 0.5, "duration": 0.1,
+                            "force": {"type": "constant", "value": 3.0}})  # fmt: skip
+    with pytest.raises(ConfigError, match="give 'force'"):
+        schedule(two_link, {"type": "reference", "at": 0.5})
+
+
+def test_a_push_moves_the_arm_only_from_its_start():
+    quiet = run_nominal(FAST).arrays
+    pushed = run_nominal(
+        [*FAST, "events=[{type: push, at: 0.5, duration: 0.1, force: [0.0, 0.0, -50.0]}]"]
+    ).arrays
+    t = quiet["t"]
+    np.testing.assert_allclose(pushed["x"][t <= 0.5], quiet["x"][t <= 0.5], atol=1e-12)
+    # Pushed down (−z) while the reference rises along z: the arm lags behind.
+    assert np.max(quiet["x"][:, 1] - pushed["x"][:, 1]) > 1e-3

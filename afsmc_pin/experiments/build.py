@@ -34,6 +34,7 @@ from afsmc_pin.robot.robot_state import RobotState
 from afsmc_pin.robot.task_space import TaskSpace
 from afsmc_pin.simulation.event_schedule import build_event_schedule
 from afsmc_pin.simulation.plant import Plant
+from afsmc_pin.simulation.reference_change import switch_references
 from afsmc_pin.simulation.simulator import Simulator
 from afsmc_pin.validation import as_vector, validate
 
@@ -323,10 +324,11 @@ def build_experiment(
         environment.force_directions(state0.position_world, task_estimate)
     except DimensionError as error:
         raise ConfigError("estimates.surface", str(error)) from None
-    references = build_references(
-        config, state0.x, q0, task.m, robot.nq,
-        task=task, surface=surface_estimate, position_world=state0.position_world,
-    )  # fmt: skip
+    position_context = {
+        "task": task, "surface": surface_estimate, "position_world": state0.position_world
+    }  # fmt: skip
+    references = build_references(config, state0.x, q0, task.m, robot.nq, **position_context)
+    references = switch_references(references, config.events, **position_context)
     controller, section = build_controller(
         config, model_estimate, task_estimate, environment, references, controller_label
     )

@@ -13,7 +13,12 @@ from afsmc_pin.contacts.surface import SURFACES, Surface
 from afsmc_pin.exceptions import AfsmcError, ConfigError
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.robot.robot_model import RobotModel
-from afsmc_pin.simulation import environment_events, push, sensor_faults  # noqa: F401
+from afsmc_pin.simulation import (  # noqa: F401 (the modules register the event kinds)
+    environment_events,
+    push,
+    reference_change,
+    sensor_faults,
+)
 from afsmc_pin.simulation.environment_events import ContactGap, EnvironmentParameterChange
 from afsmc_pin.simulation.event import (
     EVENTS,
