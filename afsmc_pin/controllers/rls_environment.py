@@ -36,7 +36,9 @@ class RLSEnvironment(OnlineEstimator):
     velocity (friction acts along it) is removed: v_t = v − δ̇ (−n̂) with the penetration
     rate δ̇ = Ḟ/k̂ taken from the measured force (low-passed at ``rate_cutoff``), so that a
     wrong n̂ does not tilt v_t (its error enters only through the small δ̇), and
-    F̄_⊥ = F̄ − (F̄·v̂_t) v̂_t for |v_t| ≥ ``sliding_speed``; n̂_meas = −F̄_⊥/|F̄_⊥| is
+    F̄_⊥ = F̄ − (F̄·v̂_t) v̂_t for |v_t| ≥ ``sliding_speed``, frozen while the point presses
+    in faster than it slides (|δ̇| > ``max_pressing`` |v_t|: then v_t is uncertain);
+    n̂_meas = −F̄_⊥/|F̄_⊥| is
     low-passed (cut-off ``normal_cutoff``) and n̂ turns by at most ``normal_rate`` per
     second. While n̂ turns faster than ``turning_freeze`` × ``normal_rate`` the fit is
     frozen. Off by default (``normal: false``): while the point slides fast, a normal error
@@ -87,6 +89,9 @@ class RLSEnvironment(OnlineEstimator):
         )
         turning_freeze: float = pydantic.Field(
             0.1, gt=0, le=1, description="no k̂ update while n̂ turns faster than this × rate"
+        )
+        max_pressing: float = pydantic.Field(
+            0.2, gt=0, allow_inf_nan=False, description="n̂ frozen while |δ̇| > this × |v_t|"
         )
         rate_cutoff: float = pydantic.Field(
             20.0, gt=0, allow_inf_nan=False, description="low-pass of Ḟ for δ̇ = Ḟ/k̂ [Hz]"
@@ -205,6 +210,8 @@ class RLSEnvironment(OnlineEstimator):
         tangential = velocity_world + penetration_rate * self.normal  # v_t = v − δ̇ (−n̂)
         speed = float(np.linalg.norm(tangential))
         if speed >= params.sliding_speed:
+            if abs(penetration_rate) > params.max_pressing * speed:
+                return  # pressing in faster than sliding: v_t is uncertain, frozen
             sliding = tangential / speed
             wrench = wrench - (wrench @ sliding) * sliding  # friction acts along v_t
         norm = float(np.linalg.norm(wrench))
