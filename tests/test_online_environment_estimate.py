@@ -50,3 +50,13 @@ def test_online_estimation_is_off_by_default_and_bad_sections_are_config_errors(
     )
     with pytest.raises(ConfigError, match="estimates.online.forgetting"):
         build_experiment(config, base_dir)
+
+
+@pytest.mark.parametrize("controller", ["hybrid_pid", "smc2"])
+def test_every_controller_reads_the_online_estimate(controller):
+    result = run_nominal(
+        [*FAST, "simulation.duration=0.5", f"controller.type={controller}",
+         "estimates.stiffness_scale=2", ONLINE]
+    )  # fmt: skip
+    assert result.status == "completed"
+    assert result.arrays["est_stiffness"][-1] == pytest.approx(1.0e4, rel=0.02)

@@ -108,3 +108,12 @@ def test_normal_turns_at_a_bounded_rate():
 def test_inconsistent_bounds_are_a_config_error():
     with pytest.raises(ConfigError, match="stiffness_min"):
         estimator(stiffness_min=5e4, stiffness_max=1e4)
+
+
+def test_normal_is_frozen_while_the_point_presses_in_faster_than_it_slides():
+    est = estimator(normal=True, normal_rate=10.0)
+    tilted = np.array([-np.cos(0.2), 0.0, np.sin(0.2)])  # a force 11° off the prior normal
+    for i in range(200):  # the force rises 0.1 N per step (δ̇ = 10 mm/s), sliding 1 mm/s
+        force = 1.0 + 0.1 * i
+        est.update(np.array([0.61, 0.0, 1e-6 * i]), np.array([0.0, 0.0, 1e-3]), -force * tilted)
+    np.testing.assert_allclose(est.normal, NORMAL, atol=1e-12)
