@@ -1,7 +1,7 @@
 # Issue 14: the Panda wiping its table (configs/arms/panda_table_circle.yaml) when the
 # controller believes the table tilted by 10° about y (through the contact point): the exact
-# normal, the tilted belief
-# without online estimation, with k̂ only, and with k̂ and the normal learnt online.
+# normal, the tilted belief without online estimation, with k̂ only, and with k̂ and the
+# normal learnt online.
 # Table: examples/online_estimation_tables.py --study panda.
 name: online_estimation_panda
 description: Panda table circle, believed normal 10° off, without and with online estimation
