@@ -14,7 +14,7 @@ import yaml
 
 from afsmc_pin.experiments.build import Experiment, build_experiment
 from afsmc_pin.experiments.config import ExperimentConfig
-from afsmc_pin.experiments.metrics import arm_metrics, compute_metrics, run_warnings
+from afsmc_pin.experiments.metrics import arm_metrics, compute_metrics, event_metrics, run_warnings
 from afsmc_pin.output_files import atomic_write_text
 from afsmc_pin.simulation.log import save_log
 
@@ -119,8 +119,11 @@ def simulate_experiment(
         result.status,
         config.task,
     )
+    events = experiment.simulator.events.records()
     if result.arrays:
         metrics.update(arm_metrics(result.arrays, experiment.robot, experiment.task))
+    if result.arrays and events:
+        metrics["events"] = event_metrics(result.arrays, events)
     metrics["warnings"] = run_warnings(metrics, config.simulation.max_saturated_fraction)
     meta = {
         "name": config.name,
@@ -134,6 +137,7 @@ def simulate_experiment(
         "frame": experiment.task.frame,
         "controller": experiment.controller_label,
         "control_period": experiment.controller.period,
+        "events": events,
     }
     if out_dir is not None:
         out_dir = Path(out_dir)
@@ -146,5 +150,5 @@ def simulate_experiment(
         if plots and result.arrays:
             from afsmc_pin.experiments.plots import plot_run
 
-            plot_run(result.arrays, list(experiment.task.axes), out_dir)
+            plot_run(result.arrays, list(experiment.task.axes), out_dir, events)
     return RunResult(result.arrays, meta, metrics, out_dir)

@@ -36,6 +36,12 @@ LOG_FIELDS = {
     "penetration": "depth inside the surface [m], (N,) (< 0: free space)",
 }
 CONTROLLER_PREFIX = "ctrl_"
+#: Fields of a run whose controller learns the environment online (``estimates.online``).
+ESTIMATE_FIELDS = {
+    "est_stiffness": "online stiffness estimate k̂ [N/m], (N,)",
+    "est_surface_point": "estimated surface point, world [m], (N, 3)",
+    "est_normal": "estimated outward surface normal, world, (N, 3)",
+}
 
 
 class Log:
