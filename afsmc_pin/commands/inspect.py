@@ -9,6 +9,8 @@ from afsmc_pin.commands.common import add_config_arguments
 
 #: σ_min(J) below this is reported as near a singularity [task units].
 NEAR_SINGULAR = 0.05
+#: A tool deeper than this inside the surface at t = 0 is reported [m].
+START_PENETRATION = 1e-3
 #: A joint closer than this fraction of its range to a limit is reported.
 NEAR_LIMIT_FRACTION = 0.05
 
@@ -89,6 +91,13 @@ def main(args: argparse.Namespace) -> int:
                 f"joint {robot.joint_names[j]} at {q:.4g} rad is within "
                 f"{100 * NEAR_LIMIT_FRACTION:g} % of its range [{lower[j]:.4g}, {upper[j]:.4g}]"
             )
+    contact = experiment.plant.contact_state(experiment.q0, experiment.v0).contact
+    if contact.penetration > START_PENETRATION:
+        warnings.append(
+            f"the tool starts {1e3 * contact.penetration:.3g} mm inside the surface "
+            f"({float(np.linalg.norm(contact.force_on_environment)):.3g} N at t = 0): move "
+            "environment.surface to the tool (task pose x0 above) or set initial.task_position"
+        )
     if start.contact_frequency * start.period > CONTACT_RESOLUTION:
         warnings.append(
             f"period {start.period:g} s is too long for the contact: w_c * period = "

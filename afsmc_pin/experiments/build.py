@@ -311,17 +311,28 @@ def check_force_reference(config: ExperimentConfig, references: ReferenceSet, un
             )
 
 
+def joint_vector(value: Any, robot: RobotModel, key: str, name: str) -> np.ndarray:
+    """One value per joint of ``robot`` (a scalar is broadcast); a wrong length names the joints."""
+    try:
+        return as_vector(value, robot.nq, key, name)
+    except ConfigError as error:
+        if "needed" not in error.message:
+            raise
+        joints = ", ".join(robot.joint_names)
+        raise ConfigError(key, f"{error.message}; the joints, in order: {joints}") from None
+
+
 def initial_state(
     config: ExperimentConfig, robot: RobotModel, task: TaskSpace
 ) -> tuple[np.ndarray, np.ndarray]:
     """q0 (optionally moved by IK onto ``initial.task_position``) and q̇0."""
     n = robot.nq
-    q0 = as_vector(config.initial.q, n, "initial.q", "q")
+    q0 = joint_vector(config.initial.q, robot, "initial.q", "q")
     check_within_limits(q0, robot, "initial.q")
     v0 = (
         np.zeros(n)
         if config.initial.v is None
-        else as_vector(config.initial.v, n, "initial.v", "v")
+        else joint_vector(config.initial.v, robot, "initial.v", "v")
     )
     if config.initial.task_position is not None:
         target = as_vector(
@@ -345,7 +356,7 @@ def build_experiment(
     """
     robot = load_robot(config.robot, base_dir)
     # Orientation task coordinates are measured from the frame's orientation at initial.q.
-    q_seed = as_vector(config.initial.q, robot.nq, "initial.q", "q")
+    q_seed = joint_vector(config.initial.q, robot, "initial.q", "q")
     try:
         task = TaskSpace.at_configuration(
             robot, config.robot.frame_name, config.robot.task_axes, q_seed, config.robot.frame_type

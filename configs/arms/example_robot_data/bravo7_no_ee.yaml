@@ -9,19 +9,19 @@ robot:
   frame: contact_point
   task_axes: [x, y, z, rx, ry, rz]
 initial:
-  q: [-1.495808, 2.5056, 1.789493, 0.711221, 1.577568, 1.547547]
+  q: [1.731852, 0.936447, 0.794888, -0.734797, 1.839776, -0.868555]
 environment:
   surface:
     type: plane
-    point: [-0.215412, -0.273742, 0.060684]
-    normal: [0.6284, -0.3489, 0.6953]
+    point: [-0.189521, -0.004772, 0.165261]
+    normal: [0.6984, 0.2681, -0.6636]
   contact: {type: kelvin_voigt, stiffness: 10000.0, damping: 20.0}
 controller: {type: afsmc, period: 0.001}
 references:
   force: {type: minimum_jerk, final: 10.0, duration: 0.5}
   position:
     type: line
-    direction: [0.0456, 0.9088, 0.4148]
+    direction: [0.4831, -0.8607, 0.1607]
     length: 0.03
     duration: 2.0
     start_time: 1.0

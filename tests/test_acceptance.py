@@ -1,0 +1,50 @@
+"""Acceptance of arms × controllers: the criteria and the command."""
+
+from __future__ import annotations
+
+from afsmc_pin.cli import main
+from afsmc_pin.experiments.acceptance import judge
+from afsmc_pin.experiments.config import PROJECT_ROOT
+from afsmc_pin.experiments.sweep import CaseResult, SweepCase
+
+CASE = SweepCase(0, {"controller.type": "afsmc"})
+
+
+def metrics(**changes):
+    base = {
+        "force_final_N": 10.0,
+        "force_steady_mean_abs_error_N": 0.2,
+        "position_max_abs_error_after_3s_m": {"x": 1e-3, "y": 2e-3, "z": 0.0, "rx": 0.3},
+        "contact_loss_time_s": None,
+        "first_contact_time_s": 0.0,
+        "joint_limit_violations": [],
+    }
+    return {**base, **changes}
+
+
+def test_a_run_passes_with_2_percent_force_error_and_2_mm_path_error():
+    verdict = judge(CaseResult(CASE, "completed", "", metrics(), None))
+    assert verdict.passed and verdict.failures == ()
+    assert verdict.force_error_percent == 2.0 and verdict.tangential_error_mm == 2.0
+
+
+def test_each_criterion_fails_on_its_own():
+    assert judge(CaseResult(CASE, "completed", "", metrics(force_steady_mean_abs_error_N=0.6),
+                            None)).failures == ("force error 6 %",)  # fmt: skip
+    path = metrics(position_max_abs_error_after_3s_m={"x": 6e-3, "rx": 0.0})
+    assert judge(CaseResult(CASE, "completed", "", path, None)).failures == ("path error 6 mm",)
+    limits = metrics(joint_limit_violations=["joint2"])
+    assert judge(CaseResult(CASE, "completed", "", limits, None)).failures == ("joint limits",)
+    lost = judge(CaseResult(CASE, "contact_lost", "contact lost at t = 1 s", metrics(), None))
+    assert not lost.passed and lost.failures == ("contact_lost: contact lost at t = 1 s",)
+
+
+def test_the_command_writes_the_arm_by_controller_table(tmp_path, capsys):
+    config = PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "ur5.yaml"
+    argv = ["acceptance", str(config), "--controllers", "smc2", "--quiet", "--out",
+            str(tmp_path), "--set", "simulation.duration=3.2", "--set", "references.position=null"]
+    assert main(argv) == 0
+    table = (tmp_path / "acceptance.md").read_text()
+    assert "| experiment | smc2 |" in table and "| ur5 | ✓ " in table
+    assert "1 of 1 runs pass" in table
+    assert (tmp_path / "ur5" / "results.csv").is_file()

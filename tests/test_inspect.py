@@ -1,0 +1,32 @@
+"""``afsmc-pin inspect``: what a config will run, printed before anything runs."""
+
+from __future__ import annotations
+
+from afsmc_pin.cli import main
+from afsmc_pin.experiments.config import PROJECT_ROOT
+
+Z1 = str(PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "z1.yaml")
+
+
+def test_inspect_prints_the_start_the_model_and_the_derived_gains(capsys):
+    assert main(["inspect", Z1]) == 0
+    out = capsys.readouterr().out
+    for line in ("n = 6 joints", "sigma(J) at q0", "inertia along the force m_F",
+                 "contact frequency w_c", "K_P0", "K_I0", "theta0", "no warnings"):  # fmt: skip
+        assert line in out, line
+    assert "None" not in out  # every gain is filled in
+
+
+def test_inspect_warns_of_a_tool_inside_the_surface(capsys):
+    assert main(["inspect", Z1, "--set", "environment.surface.point=[0.18, 0.055, 0.07]"]) == 0
+    out = capsys.readouterr().out
+    assert "warning: the tool starts 7.22 mm inside the surface" in out
+
+
+def test_a_wrong_number_of_joints_names_the_joints(capsys):
+    assert main(["inspect", Z1, "--set", "initial.q=[0, 0]"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (
+        "afsmc-pin: error: initial.q: q has 2 entries, 6 needed (got [0.0, 0.0]); the joints, "
+        "in order: joint1, joint2, joint3, joint4, joint5, joint6"
+    )
