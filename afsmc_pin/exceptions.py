@@ -48,7 +48,13 @@ class FrameNotFound(AfsmcError):
     def __init__(self, frame: str, frames: Sequence[str]) -> None:
         self.frame = frame
         self.frames = list(frames)
-        super().__init__(f"frame '{frame}' is not in the model (frames: {', '.join(self.frames)})")
+        import difflib
+
+        close = difflib.get_close_matches(frame, self.frames, n=3, cutoff=0.6)
+        hint = f"did you mean {', '.join(close)}? " if close else ""
+        super().__init__(
+            f"frame '{frame}' is not in the model ({hint}frames: {', '.join(self.frames)})"
+        )
 
 
 class DimensionError(AfsmcError, ValueError):

@@ -40,6 +40,14 @@ def config_error_from_pydantic(error: pydantic.ValidationError, prefix: str = ""
         first = max(branches, key=lambda e: len(e["loc"]))
     path = ".".join(str(part) for part in first["loc"] if not _is_union_tag(part))
     key = ".".join(part for part in (prefix, path) if part)
+    if first["type"] == "missing" and first["loc"] and isinstance(first["loc"][-1], int):
+        # A fixed-length tuple given too few entries: pydantic reports each missing index.
+        parent_loc = first["loc"][:-1]
+        missing = [
+            e["loc"][-1] for e in errors if e["type"] == "missing" and e["loc"][:-1] == parent_loc
+        ]
+        given, needed = min(missing), max(missing) + 1
+        return ConfigError(key.rpartition(".")[0], f"has {given} entries, {needed} needed")
     if first["type"] == "extra_forbidden":
         message = "unknown key"
         parent = key.rpartition(".")[0]

@@ -98,3 +98,9 @@ def test_resolved_config_round_trips():
     text = dump_config(config)
     assert "lambda: 1.0" in text
     assert "duration: 10.0" in text
+
+
+def test_a_short_fixed_length_vector_says_how_many_entries_it_needs():
+    with pytest.raises(ConfigError) as error:
+        build_experiment(*load_config(None, ["environment.surface.normal=[-1.0, 0.0]"]))
+    assert str(error.value) == "environment.surface.normal: has 2 entries, 3 needed"
