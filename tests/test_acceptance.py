@@ -41,8 +41,19 @@ def test_each_criterion_fails_on_its_own():
 
 def test_the_command_writes_the_arm_by_controller_table(tmp_path, capsys):
     config = PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "ur5.yaml"
-    argv = ["acceptance", str(config), "--controllers", "smc2", "--quiet", "--out",
-            str(tmp_path), "--set", "simulation.duration=3.2", "--set", "references.position=null"]
+    argv = [
+        "acceptance",
+        str(config),
+        "--controllers",
+        "smc2",
+        "--quiet",
+        "--out",
+        str(tmp_path),
+        "--set",
+        "simulation.duration=3.2",
+        "--set",
+        "references.position=null",
+    ]
     assert main(argv) == 0
     table = (tmp_path / "acceptance.md").read_text()
     assert "| experiment | smc2 |" in table and "| ur5 | ✓ " in table

@@ -36,6 +36,7 @@ from afsmc_pin.experiments.document import (
 from afsmc_pin.experiments.journal import write_atomically, write_text_atomically
 from afsmc_pin.experiments.montecarlo import MonteCarloStudy
 from afsmc_pin.experiments.study_summary import PERCENTILES, ControllerSummary
+from afsmc_pin.experiments.sweep import csv_cell
 
 #: Bins of the success-rate-against-parameter plots (quantiles of the parameter).
 SUCCESS_BINS = 8
@@ -59,7 +60,7 @@ def write_rows(rows: Sequence[Mapping[str, Any]], out_dir: Path) -> list[Path]:
         writer = csv.DictWriter(stream, columns)
         writer.writeheader()
         for row in rows:
-            writer.writerow({key: _cell(row.get(key)) for key in columns})
+            writer.writerow({key: csv_cell(row.get(key)) for key in columns})
 
     paths = [write_atomically(out_dir / "rows.csv", write)]
     try:
@@ -328,14 +329,6 @@ def _save(plt: Any, figure: Any, path: Path) -> Path:
     figure.savefig(path, dpi=100)
     plt.close(figure)
     return path
-
-
-def _cell(value: Any) -> Any:
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return ""
-    if isinstance(value, (dict, list)):
-        return json.dumps(value)
-    return value
 
 
 def _arrow_column(pa: Any, values: list[Any]) -> Any:

@@ -398,7 +398,7 @@ class SweepTable:
             writer = csv.DictWriter(stream, columns)
             writer.writeheader()
             for row in rows:
-                writer.writerow({key: _cell(row.get(key)) for key in columns})
+                writer.writerow({key: csv_cell(row.get(key)) for key in columns})
 
         return write_atomically(Path(path), write)
 
@@ -643,7 +643,8 @@ def flatten_metrics(metrics: Mapping[str, Any], prefix: str = "") -> dict[str, A
     return flat
 
 
-def _cell(value: Any) -> Any:
+def csv_cell(value: Any) -> Any:
+    """A metric value as a CSV cell: empty for None/NaN, JSON for a list or mapping."""
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return ""
     if isinstance(value, (dict, list)):
