@@ -59,8 +59,14 @@ def test_compute_torque_keeps_no_memory_across_calls(controller_type):
     experiment = build_experiment(config, base_dir)
     q, v = experiment.q0, experiment.v0 + 1e-3
     wrench = np.array([5.0, 0.0, 0.0])
-    retained, transient = retained_and_transient_bytes(
-        experiment.controller, q, v, wrench, experiment.controller.period
-    )
-    assert transient > 0  # the measurement sees the call's work
+    # Two windows: a one-off allocation elsewhere in the process (a warnings registry entry,
+    # a cache of another module) can fall into one of them; a per-call leak is in both.
+    windows = [
+        retained_and_transient_bytes(
+            experiment.controller, q, v, wrench, experiment.controller.period
+        )
+        for _ in range(2)
+    ]
+    retained = min(window[0] for window in windows)
+    assert min(window[1] for window in windows) > 0  # the measurement sees the call's work
     assert retained < TOLERANCE_BYTES, f"{retained} bytes kept after {CALLS} calls"
