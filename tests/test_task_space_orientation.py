@@ -99,5 +99,8 @@ def test_more_axes_than_joints_is_an_error():
 
 
 def test_unknown_frame_lists_the_frames(ur5):
-    with pytest.raises(FrameNotFound, match=r"frame 'tool9' is not in the model \(did you mean tool0\? frames: .*tool0"):
+    with pytest.raises(
+        FrameNotFound,
+        match=r"frame 'tool9' is not in the model \(did you mean tool0\? frames: .*tool0",
+    ):
         TaskSpace(ur5, "tool9", ["x"])
