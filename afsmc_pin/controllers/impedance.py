@@ -34,8 +34,9 @@ class ImpedanceParams(TaskSpaceParams):
 
     Left out, they come from the estimated model at q0
     (:mod:`~afsmc_pin.controllers.model_gains`): critically damped springs of natural
-    frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on the task inertia Λ_ii (lowered if the
-    period cannot hold them), and force_ki = ω_b. The paper configs give the gains tuned on
+    frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on the task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii
+    (lowered if the period cannot hold them), the spring of axis i scaled by 1 − d̂_i² (along
+    the force direction the force loop, not a spring, sets the contact), and force_ki = ω_b. The paper configs give the gains tuned on
     the paper's arm (3000 N/m, 800 N·s/m, force_ki 2: the lowest overshoot among those that
     settle within 2 s on a grid, nominal case at 1 ms). Posture gains: see
     :class:`TaskSpaceParams`.
@@ -81,9 +82,13 @@ class Impedance(TaskSpaceController):
         names = ("stiffness", "damping", "force_ki")
         if all(getattr(params, name) is not None for name in names):
             return params
-        gains = task_space_gains(start_model(context), POSITION_BANDWIDTH_RATIO * params.bandwidth)
+        start = start_model(context)
+        gains = task_space_gains(start, POSITION_BANDWIDTH_RATIO * params.bandwidth)
+        # Along d̂ the force loop sets the contact; a spring there would only fight it (on a
+        # curved part x_d leaves the surface): the derived spring acts across d̂ only.
+        across = 1.0 - start.direction_task**2
         derived = {
-            "stiffness": tuple(float(k) for k in gains.stiffness),
+            "stiffness": tuple(float(k) for k in gains.stiffness * across),
             "damping": tuple(float(c) for c in gains.damping),
             "force_ki": params.bandwidth,
         }

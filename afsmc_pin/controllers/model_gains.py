@@ -88,6 +88,15 @@ class StartModel(NamedTuple):
         return 1.0 / np.diag(self.M_inv)
 
     @property
+    def task_axis_inertia(self) -> np.ndarray:
+        """1 / (J M̂⁻¹ Jᵀ)_ii, the inertia task axis i feels with the other axes free, (m,).
+
+        The task-space analogue of :attr:`joint_inertia`: a per-axis gain sized on it keeps
+        the coupled directions inside the sampled-loop bound (Λ_ii can be far larger).
+        """
+        return 1.0 / np.diag(self.J @ self.M_inv @ self.J.T)
+
+    @property
     def force_direction_inertia(self) -> float:
         """m_F = 1 / (d̂ᵀ J M̂⁻¹ Jᵀ d̂), the inertia the tool has along d̂ [kg]."""
         d = self.direction_task
@@ -209,8 +218,9 @@ class TaskSpaceGains(NamedTuple):
 
     Attributes
     ----------
-    stiffness : K_i = Λ_ii ω² f² per task axis [N/m, N·m/rad], (m,).
-    damping : D_i = 2 Λ_ii ω f per task axis [N·s/m, N·m·s/rad], (m,).
+    stiffness : K_i = m_i ω² f² per task axis [N/m, N·m/rad], (m,), m_i the task-axis
+        inertia :attr:`StartModel.task_axis_inertia`.
+    damping : D_i = 2 m_i ω f per task axis [N·s/m, N·m·s/rad], (m,).
     force_damping : the damping along the force direction, times f [N·s/m].
     scale : f ≤ 1, the factor on ω the sampled-loop bound imposed [-].
     """
@@ -227,7 +237,7 @@ def task_space_gains(
     force_damping: float = 0.0,
     selection: np.ndarray | None = None,
 ) -> TaskSpaceGains:
-    """Per-axis spring and damper of natural frequency ω on the task inertia Λ_ii.
+    """Per-axis spring and damper of natural frequency ω on the task-axis inertia m_i.
 
     With the damping acting through ``selection`` (the free directions of a hybrid law;
     all axes if None) and ``force_damping`` along d̂, the joint-space damping
@@ -241,7 +251,7 @@ def task_space_gains(
     force_damping : damping along the force direction d̂ [N·s/m].
     selection : projector onto the axes the spring and damper act on, (m, m).
     """
-    inertia = np.diag(start.Lambda).copy()
+    inertia = start.task_axis_inertia
     damping = 2.0 * inertia * omega
     S = np.eye(len(inertia)) if selection is None else selection
     d = start.direction_task
