@@ -37,10 +37,10 @@ class HybridPIDParams(TaskSpaceParams):
     c_F = 2 √(m_F k̂ (1 + k_pF)); the integral makes F̃ decay at min(ω_b, ω_f/5) with
     ω_f = √((1 + k_pF) k̂ / m_F), so k_iF = (1 + k_pF) min(ω_b, ω_f/5); the free axes are
     critically damped springs of natural frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on the
-    task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii. One factor lowers ω_p and c_F if the period cannot hold them. The
-    paper configs give the gains tuned on the paper's arm (force_kp 5, force_ki 5,
-    force_damping 600, position 2000 N/m and 300 N·s/m: the lowest overshoot among those
-    that settle within 2 s on a grid, nominal case at 1 ms). Posture gains: see
+    task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii. One factor lowers ω_p and c_F if the period cannot
+    hold them. The paper configs give the gains tuned on the paper's arm (force_kp 5,
+    force_ki 5, force_damping 600, position 2000 N/m and 300 N·s/m: the lowest overshoot
+    among those that settle within 2 s on a grid, nominal case at 1 ms). Posture gains: see
     :class:`TaskSpaceParams`.
     """
 

@@ -36,10 +36,10 @@ class ImpedanceParams(TaskSpaceParams):
     (:mod:`~afsmc_pin.controllers.model_gains`): critically damped springs of natural
     frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on the task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii
     (lowered if the period cannot hold them), the spring of axis i scaled by 1 − d̂_i² (along
-    the force direction the force loop, not a spring, sets the contact), and force_ki = ω_b. The paper configs give the gains tuned on
-    the paper's arm (3000 N/m, 800 N·s/m, force_ki 2: the lowest overshoot among those that
-    settle within 2 s on a grid, nominal case at 1 ms). Posture gains: see
-    :class:`TaskSpaceParams`.
+    the force direction the force loop, not a spring, sets the contact), and force_ki = ω_b.
+    The paper configs give the gains tuned on the paper's arm (3000 N/m, 800 N·s/m, force_ki
+    2: the lowest overshoot among those that settle within 2 s on a grid, nominal case at
+    1 ms). Posture gains: see :class:`TaskSpaceParams`.
     """
 
     stiffness: Gain | None = pydantic.Field(None, description="[N/m]")
