@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Sequence
 
 
@@ -48,8 +49,6 @@ class FrameNotFound(AfsmcError):
     def __init__(self, frame: str, frames: Sequence[str]) -> None:
         self.frame = frame
         self.frames = list(frames)
-        import difflib
-
         close = difflib.get_close_matches(frame, self.frames, n=3, cutoff=0.6)
         hint = f"did you mean {', '.join(close)}? " if close else ""
         super().__init__(

@@ -278,12 +278,10 @@ def build_estimated_robot(
 def check_within_limits(q: np.ndarray, robot: RobotModel, key: str) -> None:
     """Raise a :class:`ConfigError` naming ``key`` if ``q`` [rad or m] is outside the URDF limits.
 
-    Joints without limits (lower ≥ upper, or infinite bounds) are not checked; nor is a
-    model whose limit vectors are not one entry per joint angle (continuous joints).
+    Joints without limits (lower ≥ upper, or infinite bounds: continuous joints) are not
+    checked.
     """
     lower, upper = robot.lower_position_limit, robot.upper_position_limit
-    if not len(lower) == len(upper) == len(q) == len(robot.joint_names):
-        return
     tolerance = 1e-9
     for name, value, low, high in zip(robot.joint_names, q, lower, upper, strict=True):
         if low < high and not low - tolerance <= value <= high + tolerance:
@@ -339,6 +337,15 @@ def initial_state(
             config.initial.task_position, task.m, "initial.task_position", "task_position"
         )
         q0 = solve_position_ik(robot, task, target, q0)
+        try:
+            check_within_limits(q0, robot, "initial.task_position")
+        except ConfigError as error:
+            where = error.message.replace("is outside", "outside")
+            raise ConfigError(
+                error.key,
+                f"IK from initial.q reaches the target with {where}: give initial.q nearer a "
+                "posture that reaches it within the limits",
+            ) from None
     return q0, v0
 
 
