@@ -100,7 +100,7 @@ def test_push_maps_the_wrench_through_the_frame_jacobian(two_link, two_link_task
         ({"type": "environment", "at": 0.1}, "events.0", "give 'set'"),
         ({"type": "environment", "at": 0.1, "scale": {"coulomb": 2.0}}, "events.0", "use 'set'"),
         ({"type": "push", "at": 0.1, "duration": 0.1, "force": [1, 0, 0], "frame": "nope"},
-         "events.0.frame", "not a frame"),
+         "events.0.frame", "is not in the model"),
         ({"type": "sensor_noise", "at": 0.1, "std": float("nan")}, "events.0.std", ""),
     ],
 )  # fmt: skip
@@ -166,3 +166,19 @@ def test_a_push_moves_the_arm_only_from_its_start():
     np.testing.assert_allclose(pushed["x"][t <= 0.5], quiet["x"][t <= 0.5], atol=1e-12)
     # Pushed down (−z) while the reference rises along z: the arm lags behind.
     assert np.max(quiet["x"][:, 1] - pushed["x"][:, 1]) > 1e-3
+
+
+def test_a_push_works_on_arms_with_continuous_joints_and_shared_frame_names():
+    """Kinova: continuous joints (the Jacobian takes Pinocchio's configuration); Z1: its tool
+    frame name is shared by a link and a joint (the push acts at the link)."""
+    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.config import PROJECT_ROOT, load_config
+    from afsmc_pin.experiments.run import simulate_experiment
+
+    arms = PROJECT_ROOT / "configs" / "arms" / "example_robot_data"
+    push = "events=[{type: push, at: 0.02, duration: 0.02, force: [0.0, 0.0, -5.0]}]"
+    for name in ("kinova", "z1"):
+        config = load_config(arms / f"{name}.yaml", [push, "simulation.duration=0.06"])
+        result = simulate_experiment(build_experiment(*config))
+        assert result.status == "completed", (name, result.message)
+        assert [event["type"] for event in result.meta["events"]] == ["push"]

@@ -198,7 +198,7 @@ def _initial_theta(theta0: Any, n: int, n_rules: int) -> np.ndarray:
     return theta
 
 
-def _initial_gain(value: float | tuple[float, ...], n: int, key: str) -> np.ndarray:
+def _initial_gain(value: float | tuple[float, ...] | None, n: int, key: str) -> np.ndarray:
     """One initial gain per joint from a scalar (broadcast) or a list of n values, all ≥ 0.
 
     A light wrist joint needs a far smaller gain than a heavy shoulder: K_P Δt / M_jj must

@@ -7,6 +7,7 @@ from typing import Annotated, Any
 import numpy as np
 import pydantic
 
+from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.validation import as_vector
 
 
@@ -27,13 +28,15 @@ def _non_negative(value: Any) -> float | tuple[float, ...]:
 Gain = Annotated[float | tuple[float, ...], pydantic.BeforeValidator(_non_negative)]
 
 
-def gain_vector(value: float | tuple[float, ...], size: int, key: str) -> np.ndarray:
+def gain_vector(value: float | tuple[float, ...] | None, size: int, key: str) -> np.ndarray:
     """Return the gain as a vector of length ``size`` (a scalar is broadcast).
 
     Parameters
     ----------
-    value : validated :data:`Gain`.
+    value : validated :data:`Gain`; None (left out and not derived) is an error.
     size : number of joints or task axes the gain applies to.
     key : config key, for the error message if the length is wrong.
     """
+    if value is None:
+        raise ConfigError(key, "has no value: give one, or let the controller derive it")
     return as_vector(value, size, key, key.rpartition(".")[2])

@@ -81,9 +81,10 @@ class SlidingModeController(Controller):
         params = type(self).with_model_gains(params, context)
         self.params = params
         n, m = self.robot.nq, self.task.m
-        self.force_surface = SlidingSurface(1, params.lam)
-        self.position_surface = SlidingSurface(m, params.lam)
-        self.posture_surface = SlidingSurface(n, params.lam)
+        lam = float(params.lam)  # derived above when the config leaves it out
+        self.force_surface = SlidingSurface(1, lam)
+        self.position_surface = SlidingSurface(m, lam)
+        self.posture_surface = SlidingSurface(n, lam)
         self._force_rate_filter = FilteredDerivative(
             1, self.period, context.sensing.force_rate_cutoff
         )

@@ -411,7 +411,7 @@ def build_experiment(
         seed=config.seed,
         events=build_event_schedule(
             config.events, config.simulation.duration, config.environment.contact,
-            config.environment.surface, robot, config.robot.frame, config.seed,
+            config.environment.surface, robot, config.robot.frame_name, config.seed,
         ),
     )  # fmt: skip
     return Experiment(

@@ -8,7 +8,7 @@ import numpy as np
 import pinocchio as pin
 import pydantic
 
-from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.exceptions import AmbiguousFrame, ConfigError, FrameNotFound
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.simulation.event import EVENTS, Disturbance, EventTiming
 
@@ -37,18 +37,19 @@ class Push(Disturbance):
     def bind(self, robot: RobotModel, default_frame: str, key: str) -> None:
         """Attach the true robot and resolve the frame; an unknown frame lists the known ones."""
         frame = self.params.frame or default_frame
-        if not robot.model.existFrame(frame):
-            names = [f.name for f in robot.model.frames]
-            raise ConfigError(f"{key}.frame", f"'{frame}' is not a frame (frames: {names})")
+        try:
+            self.frame_id = robot.frame_id(frame)
+        except (FrameNotFound, AmbiguousFrame) as error:
+            raise ConfigError(f"{key}.frame", str(error)) from None
         self.robot = robot
-        self.frame_id = robot.model.getFrameId(frame)
         self._data = robot.model.createData()
         self.wrench = np.concatenate([self.params.force, self.params.torque])
 
     def joint_torque(self, q: np.ndarray) -> np.ndarray:
         """τ_ext = Jᵀ(q) [f; m] [N·m], shape (n,)."""
         model, data = self.robot.model, self._data
-        J = pin.computeFrameJacobian(model, data, q, self.frame_id, _LWA)
+        configuration = self.robot.configuration(q)
+        J = pin.computeFrameJacobian(model, data, configuration, self.frame_id, _LWA)
         return J.T @ self.wrench
 
     def record(self) -> dict[str, Any]:
