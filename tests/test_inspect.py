@@ -30,3 +30,14 @@ def test_a_wrong_number_of_joints_names_the_joints(capsys):
         "afsmc-pin: error: initial.q: q has 2 entries, 6 needed (got [0.0, 0.0]); the joints, "
         "in order: joint1, joint2, joint3, joint4, joint5, joint6"
     )
+
+
+def test_inspect_warns_of_a_slow_coupled_mode(capsys):
+    """The xArm 7 with joint 2 at 0.04 rad: joints 1 and 3 nearly aligned, a mode at 2.5 1/s."""
+    xarm7 = str(PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "xarm7.yaml")
+    aligned = "initial.q=[0.644043, 0.044134, -0.114073, 0.761906, -0.641414, 0.767571, 1.880985]"
+    assert main(["inspect", xarm7]) == 0
+    assert "slowest mode" not in capsys.readouterr().out
+    assert main(["inspect", xarm7, "--set", aligned]) == 0
+    out = capsys.readouterr().out
+    assert "warning: the slowest mode of the velocity loop is 2.5" in out

@@ -11,6 +11,10 @@ from afsmc_pin.commands.common import add_config_arguments
 NEAR_SINGULAR = 0.05
 #: A tool deeper than this inside the surface at t = 0 is reported [m].
 START_PENETRATION = 1e-3
+#: A velocity-loop mode slower than this many times λ is reported (measured: a mode at
+#: 0.25 λ made AFSMC's force oscillate off the table on an xArm 7; at ≥ 2.5 λ every arm
+#: config of ``configs/arms/`` passes its acceptance).
+SLOW_MODE_RATIO = 2.0
 #: A joint closer than this fraction of its range to a limit is reported.
 NEAR_LIMIT_FRACTION = 0.05
 
@@ -98,6 +102,15 @@ def main(args: argparse.Namespace) -> int:
             f"({float(np.linalg.norm(contact.force_on_environment)):.3g} N at t = 0): move "
             "environment.surface to the tool (task pose x0 above) or set initial.task_position"
         )
+    slowest = _slowest_velocity_mode(controller, start)
+    lam = getattr(getattr(controller, "params", None), "lam", None)
+    if slowest is not None and lam is not None and slowest < SLOW_MODE_RATIO * lam:
+        warnings.append(
+            f"the slowest mode of the velocity loop is {slowest:.3g} 1/s < {SLOW_MODE_RATIO:g} "
+            f"lambda = {SLOW_MODE_RATIO * lam:.3g} 1/s: per-joint gains barely move a "
+            "coupled mode (two joint axes nearly aligned?); lower controller.bandwidth or "
+            "start from another posture"
+        )
     if start.contact_frequency * start.period > CONTACT_RESOLUTION:
         warnings.append(
             f"period {start.period:g} s is too long for the contact: w_c * period = "
@@ -112,6 +125,18 @@ def main(args: argparse.Namespace) -> int:
         lines.append("no warnings")
     print("\n".join(lines))
     return 0
+
+
+def _slowest_velocity_mode(controller: Any, start: Any) -> float | None:
+    """Smallest eigenvalue of M̂⁻¹ diag(K) [1/s] of a sliding-mode law's gain K (K_P or K_D)."""
+    from afsmc_pin.controllers.model_gains import smallest_rate
+
+    gain = getattr(controller, "K_P", getattr(controller, "K_D", None))
+    if gain is None:
+        return None
+    import numpy as np
+
+    return smallest_rate(start.M, np.diag(np.asarray(gain, dtype=float)))
 
 
 def _format(value: Any) -> str:

@@ -145,12 +145,23 @@ def start_model(context: ControllerContext) -> StartModel:
     )  # fmt: skip
 
 
+def generalised_rates(M: np.ndarray, D: np.ndarray) -> np.ndarray:
+    """Generalised eigenvalues of (D, M), ascending [1/s]: the rates of M q̈ = −D q̇'s modes.
+
+    M⁻¹D is similar to the symmetric L⁻¹ D L⁻ᵀ (M = L Lᵀ), so they are real.
+    """
+    L_inv = np.linalg.inv(np.linalg.cholesky(M))
+    return np.linalg.eigvalsh(L_inv @ D @ L_inv.T)
+
+
 def largest_rate(M: np.ndarray, D: np.ndarray) -> float:
     """μ_max: the largest generalised eigenvalue of (D, M), D symmetric ≥ 0, M > 0 [1/s]."""
-    # M⁻¹D is similar to the symmetric L⁻¹ D L⁻ᵀ (M = L Lᵀ): real eigenvalues.
-    L = np.linalg.cholesky(M)
-    L_inv = np.linalg.inv(L)
-    return float(np.linalg.eigvalsh(L_inv @ D @ L_inv.T)[-1])
+    return float(generalised_rates(M, D)[-1])
+
+
+def smallest_rate(M: np.ndarray, D: np.ndarray) -> float:
+    """The slowest mode's rate: the smallest generalised eigenvalue of (D, M) [1/s]."""
+    return float(generalised_rates(M, D)[0])
 
 
 def sampled_rate_limit(M: np.ndarray, D_shape: np.ndarray, period: float) -> float:
