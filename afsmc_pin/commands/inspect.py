@@ -55,7 +55,8 @@ def main(args: argparse.Namespace) -> int:
     controller = experiment.controller
     robot = experiment.robot
     start = start_model(controller.context)
-    pose = _pose(experiment)
+    contact_state = experiment.plant.contact_state(experiment.q0, experiment.v0)
+    pose = (contact_state.position_world, contact_state.rotation_world)
     lines = [
         f"experiment '{config.name}': robot '{robot.name}', n = {robot.nq} joints "
         f"({', '.join(robot.joint_names)})",
@@ -95,7 +96,7 @@ def main(args: argparse.Namespace) -> int:
                 f"joint {robot.joint_names[j]} at {q:.4g} rad is within "
                 f"{100 * NEAR_LIMIT_FRACTION:g} % of its range [{lower[j]:.4g}, {upper[j]:.4g}]"
             )
-    contact = experiment.plant.contact_state(experiment.q0, experiment.v0).contact
+    contact = contact_state.contact
     if contact.penetration > START_PENETRATION:
         warnings.append(
             f"the tool starts {1e3 * contact.penetration:.3g} mm inside the surface "
@@ -154,8 +155,3 @@ def _format(value: Any) -> str:
     if isinstance(value, float):
         return f"{value:.4g}"
     return str(value)
-
-
-def _pose(experiment: Any) -> tuple[Any, Any]:
-    contact = experiment.plant.contact_state(experiment.q0, experiment.v0)
-    return contact.position_world, contact.rotation_world
