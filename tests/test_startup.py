@@ -7,7 +7,17 @@ import subprocess
 import sys
 
 #: Packages a command may need but the parser must not load.
-HEAVY = ("numpy", "matplotlib", "meshcat", "pinocchio", "pydantic", "yaml", "tqdm", "pandas")
+HEAVY = (
+    "numpy",
+    "numba",
+    "matplotlib",
+    "meshcat",
+    "pinocchio",
+    "pydantic",
+    "yaml",
+    "tqdm",
+    "pandas",
+)
 
 
 def test_building_the_parser_imports_no_heavy_package() -> None:

@@ -1,0 +1,25 @@
+"""The one way the hot path compiles a kernel: numba, cached on disk, NumPy's float rules.
+
+A kernel lives beside the equation it computes (``sliding_surface.py`` holds eq. 13's
+kernel, ``tsk_fuzzy.py`` eq. 31's...), and the Python API of that module calls the same
+kernel: there is no second, "fast" copy of an equation. ``cache=True`` writes the machine
+code next to the module (``__pycache__``), so only the very first run on a machine
+compiles; ``error_model='numpy'`` gives inf/NaN on a division by zero, as NumPy does, and
+no ``fastmath``, so that results match the NumPy expressions to the last bit or so.
+
+numba is imported when the first kernel module is, never by ``afsmc-pin --help``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+import numba
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def kernel(function: F) -> F:
+    """Compile ``function`` with numba in nopython mode, cached on disk."""
+    return numba.njit(cache=True, nogil=True, error_model="numpy")(function)  # type: ignore[no-any-return]
