@@ -1,23 +1,128 @@
-"""One RobotState per control step: kinematics and dynamics computed once and handed on."""
+"""One RobotState per controller: kinematics and dynamics at (q, v), computed once per step.
+
+The state owns its arrays (buffers made once); :meth:`RobotState.update` refills them in
+place at a new (q, q̇), so a control loop allocates nothing per step. Kinematics (x, ẋ, J)
+come from two Pinocchio calls (joint Jacobians with forward kinematics, the frame
+placement) and one compiled kernel, :func:`frame_kinematics`; J̇q̇, J̇, M, C and G are
+computed on first access after an update.
+"""
 
 from __future__ import annotations
 
-from functools import cached_property
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
+from afsmc_pin.compiled import kernel
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.task_space import TaskSpace
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
-class RobotState:
-    """Kinematics and dynamics of a robot at (q, v), each computed at most once.
+@kernel
+def kinematics_views(buffer, n, m):  # type: ignore[no-untyped-def]
+    """The named arrays of a kinematics buffer of n joints and m task coordinates.
 
-    Kinematics (x, ẋ, J, J̇q̇) are computed on construction; J̇, M, C, G on first access.
-    All arrays are copies: later Pinocchio calls on the same data do not change them.
+    Returns q (n), v (n), position (3), rotation (3, 3), rotation vector (3), world-aligned
+    frame Jacobian (6, n), world-aligned twist (6), task Jacobian J (m, n), x (m), ẋ (m):
+    views of ``buffer``, which holds ``kinematics_size(n, m)`` floats. The same function
+    lays the buffer out for Python (:class:`RobotState`) and for the kernels.
+    """
+    sizes = (n, n, 3, 9, 3, 6 * n, 6, m * n, m, m)
+    views = []
+    start = 0
+    for size in sizes:
+        views.append(buffer[start : start + size])
+        start += size
+    return (
+        views[0],
+        views[1],
+        views[2],
+        views[3].reshape((3, 3)),
+        views[4],
+        views[5].reshape((6, n)),
+        views[6],
+        views[7].reshape((m, n)),
+        views[8],
+        views[9],
+    )
+
+
+def kinematics_size(n: int, m: int) -> int:
+    """Floats in a kinematics buffer (see :func:`kinematics_views`)."""
+    return 2 * n + 15 + 6 * n + 6 + m * n + 2 * m
+
+
+@kernel
+def frame_kinematics(  # type: ignore[no-untyped-def]
+    buffer, q, v, joint_jacobians, frame_translation, frame_rotation, columns, rows
+):
+    """Fill a kinematics buffer from Pinocchio's joint Jacobians and frame placement.
+
+    The world-aligned Jacobian of a frame at world position p, from the world joint
+    Jacobians [v_O; ω] (the velocity of the point at the world origin and the angular
+    velocity per joint): J_lin = v_O − p × ω on the columns of the joints that move the
+    frame, J_ang = ω (eq. 2: ẋ = J q̇). The task rows are then selected: J, x (position
+    and the rotation vector already in the buffer), ẋ = J q̇.
+
+    Parameters
+    ----------
+    buffer : kinematics buffer (:func:`kinematics_views`); its rotation vector is set.
+    q, v : joint angles [rad] and velocities [rad/s], copied into the buffer.
+    joint_jacobians : Pinocchio's ``data.J`` after ``computeJointJacobians``, (6, n).
+    frame_translation, frame_rotation : the frame's world placement (``data.oMf``).
+    columns : velocity indices of the joints that move the frame.
+    rows : task rows of the 6 world-aligned coordinates [x, y, z, rx, ry, rz].
+    """
+    n, m = q.size, rows.size
+    q_out, v_out, position, rotation, rotation_vector, jacobian, twist, J, x, xdot = (
+        kinematics_views(buffer, n, m)
+    )
+    q_out[:] = q
+    v_out[:] = v
+    position[:] = frame_translation
+    rotation[:, :] = frame_rotation
+    jacobian[:, :] = 0.0
+    for column in columns:
+        linear = joint_jacobians[0:3, column]
+        angular = joint_jacobians[3:6, column]
+        jacobian[0, column] = linear[0] - (position[1] * angular[2] - position[2] * angular[1])
+        jacobian[1, column] = linear[1] - (position[2] * angular[0] - position[0] * angular[2])
+        jacobian[2, column] = linear[2] - (position[0] * angular[1] - position[1] * angular[0])
+        jacobian[3:6, column] = angular
+    for row in range(6):
+        total = 0.0
+        for column in range(n):
+            total += jacobian[row, column] * v[column]
+        twist[row] = total
+    for i in range(m):
+        row = rows[i]
+        J[i, :] = jacobian[row, :]
+        x[i] = position[row] if row < 3 else rotation_vector[row - 3]
+        xdot[i] = twist[row]
+
+
+def frame_columns(model: pin.Model, frame_id: int) -> np.ndarray:
+    """Velocity indices of the joints that move frame ``frame_id`` (its support)."""
+    parent = model.frames[frame_id].parentJoint
+    columns = [
+        model.joints[joint].idx_v + k
+        for joint in model.supports[parent]
+        if joint > 0
+        for k in range(model.joints[joint].nv)
+    ]
+    return np.array(sorted(columns), dtype=np.int64)
+
+
+class RobotState:
+    """Kinematics and dynamics of a robot at (q, v), each computed at most once per update.
+
+    Kinematics (x, ẋ, J) are computed by :meth:`update` (and on construction); J̇q̇, J̇, M,
+    C, G on first access after it. The arrays are the state's own buffers: the next
+    :meth:`update` overwrites them (copy what you keep); Pinocchio's data is only scratch.
 
     Parameters
     ----------
@@ -30,87 +135,137 @@ class RobotState:
     def __init__(self, robot: RobotModel, task: TaskSpace, q: np.ndarray, v: np.ndarray) -> None:
         self.robot = robot
         self.task = task
-        self.q = np.array(q, dtype=float)
-        self.v = np.array(v, dtype=float)
-        self.q.flags.writeable = False
-        self.v.flags.writeable = False
         model, data = robot.model, robot.data
-        #: Pinocchio's configuration vector of q (continuous joints as cos/sin)
-        self.configuration = robot.configuration(self.q)
-        pin.forwardKinematics(model, data, self.configuration, self.v, np.zeros(model.nv))
-        pin.computeJointJacobians(model, data)
-        placement = pin.updateFramePlacement(model, data, task.frame_id)
-        #: world position of the task frame [m]
-        self.position_world = np.array(placement.translation)
-        #: world orientation of the task frame
-        self.rotation_world = np.array(placement.rotation)
-        #: frame Jacobian, world-aligned [linear; angular], shape (6, n)
-        self.jacobian_world_aligned = pin.getFrameJacobian(model, data, task.frame_id, _LWA)
-        #: world-aligned twist of the frame [linear m/s; angular rad/s], shape (6,)
-        self.twist_world = np.array(pin.getFrameVelocity(model, data, task.frame_id, _LWA).vector)
-        #: world-aligned linear velocity of the frame origin [m/s]
+        n, m = robot.nq, task.m
+        #: the kinematics buffer, laid out by :func:`kinematics_views`
+        self.buffer = np.zeros(kinematics_size(n, m))
+        (
+            self.q,
+            self.v,
+            self.position_world,
+            self.rotation_world,
+            self._rotation_vector,
+            self.jacobian_world_aligned,
+            self.twist_world,
+            self.J,
+            self.x,
+            self.xdot,
+        ) = kinematics_views(self.buffer, n, m)
+        for view in (
+            self.q, self.v, self.position_world, self.rotation_world, self.jacobian_world_aligned,
+            self.twist_world, self.J, self.x, self.xdot,
+        ):  # fmt: skip
+            assert np.shares_memory(view, self.buffer)
+            view.flags.writeable = False  # written only by frame_kinematics, through buffer
+        #: world-aligned linear velocity of the frame origin [m/s] (a view of the twist)
         self.velocity_world = self.twist_world[:3]
         #: world angular velocity of the frame ω [rad/s]
         self.angular_velocity_world = self.twist_world[3:]
-        #: world-aligned J̇ q̇ of the frame [linear m/s^2; angular rad/s^2], shape (6,)
-        self.jdot_v_world_aligned = np.array(
-            pin.getFrameClassicalAcceleration(model, data, task.frame_id, _LWA).vector
+        self._columns = frame_columns(model, task.frame_id)
+        # Pinocchio's arrays, read in place after each call (they share its memory).
+        self._joint_jacobians = data.J
+        self._frame_translation = data.oMf[task.frame_id].translation
+        self._frame_rotation = data.oMf[task.frame_id].rotation
+        self._lazy: dict[str, np.ndarray] = {}
+        self.update(np.asarray(q, dtype=float), np.asarray(v, dtype=float))
+
+    def update(self, q: np.ndarray, v: np.ndarray) -> None:
+        """Recompute the kinematics at (q [rad], q̇ [rad/s]); forget M, C, G, J̇ of before."""
+        robot, task = self.robot, self.task
+        model, data = robot.model, robot.data
+        configuration = robot.configuration(q)
+        #: Pinocchio's configuration vector of q (continuous joints as cos/sin); the state's
+        #: own q when every joint has one coordinate
+        self.configuration = self.q if configuration is q else configuration
+        pin.computeJointJacobians(model, data, configuration)
+        pin.updateFramePlacement(model, data, task.frame_id)
+        if task.has_orientation:
+            self._rotation_vector[:] = task.rotation_vector(self._frame_rotation)
+        frame_kinematics(
+            self.buffer, q, v, self._joint_jacobians, self._frame_translation,
+            self._frame_rotation, self._columns, task.rows,
+        )  # fmt: skip
+        if self._lazy:
+            self._lazy.clear()
+
+    def _computed(self, name: str, compute: Callable[[], Any]) -> np.ndarray:
+        """``compute()`` once per update."""
+        value = self._lazy.get(name)
+        if value is None:
+            value = self._lazy[name] = compute()
+        return value
+
+    # Drift terms (eq. 9).
+    @property
+    def jdot_v_world_aligned(self) -> np.ndarray:
+        """World-aligned J̇ q̇ of the frame [linear m/s^2; angular rad/s^2], shape (6,)."""
+        return self._computed("jdot_v", self._classical_acceleration)
+
+    def _classical_acceleration(self) -> np.ndarray:
+        model, data = self.robot.model, self.robot.data
+        pin.forwardKinematics(model, data, self.configuration, self.v, np.zeros(model.nv))
+        return np.array(
+            pin.getFrameClassicalAcceleration(model, data, self.task.frame_id, _LWA).vector
         )
-        #: world-aligned J̇ q̇ of the frame origin [m/s^2]
-        self.jdot_v_world = self.jdot_v_world_aligned[:3]
-        #: angular part of J̇ q̇, world frame [rad/s^2]
-        self.angular_jdot_v_world = self.jdot_v_world_aligned[3:]
 
-    # Task-space quantities (eq. 2 and eq. 9).
-    @cached_property
-    def x(self) -> np.ndarray:
-        """Task coordinates x [m, rad], shape (m,) (orientation rows: see :mod:`task_space`)."""
-        return self.task.coordinates(self.position_world, self.rotation_world)
+    @property
+    def jdot_v_world(self) -> np.ndarray:
+        """World-aligned J̇ q̇ of the frame origin [m/s^2]."""
+        return self.jdot_v_world_aligned[:3]
 
-    @cached_property
-    def xdot(self) -> np.ndarray:
-        """Task velocity ẋ = J q̇ [m/s, rad/s], shape (m,) (eq. 2); ω on orientation rows."""
-        return self.task.from_world(self.twist_world)
+    @property
+    def angular_jdot_v_world(self) -> np.ndarray:
+        """Angular part of J̇ q̇, world frame [rad/s^2]."""
+        return self.jdot_v_world_aligned[3:]
 
-    @cached_property
-    def J(self) -> np.ndarray:
-        """Task Jacobian J [m/rad; -], shape (m, n): world-aligned linear and angular rows."""
-        return self.jacobian_world_aligned[self.task.rows]
-
-    @cached_property
+    @property
     def Jdot_v(self) -> np.ndarray:
         """Drift term J̇ q̇ [m/s^2, rad/s^2], shape (m,) (eq. 9)."""
-        return self.task.from_world(self.jdot_v_world_aligned)
+        return self._computed("Jdot_v", lambda: self.task.from_world(self.jdot_v_world_aligned))
 
-    @cached_property
+    @property
     def jacobian_rate_world_aligned(self) -> np.ndarray:
         """Time derivative J̇ of :attr:`jacobian_world_aligned` at (q, q̇) [1/s], shape (6, n)."""
+        return self._computed("Jdot_world", self._jacobian_rate)
+
+    def _jacobian_rate(self) -> np.ndarray:
         model, data = self.robot.model, self.robot.data
         pin.computeJointJacobiansTimeVariation(model, data, self.configuration, self.v)
         return np.array(pin.getFrameJacobianTimeVariation(model, data, self.task.frame_id, _LWA))
 
-    @cached_property
+    @property
     def Jdot(self) -> np.ndarray:
         """Time derivative of the task Jacobian J̇ [m/(rad·s)], shape (m, n)."""
-        return self.jacobian_rate_world_aligned[self.task.rows]
+        return self._computed("Jdot", lambda: self.jacobian_rate_world_aligned[self.task.rows])
 
     # Joint-space dynamics of eq. (1).
-    @cached_property
+    @property
     def M(self) -> np.ndarray:
         """Joint-space inertia matrix M(q) [kg·m^2], shape (n, n), symmetric."""
-        M = np.array(pin.crba(self.robot.model, self.robot.data, self.configuration))
+        return self._computed("M", self._inertia)
+
+    def _inertia(self) -> np.ndarray:
+        M = pin.crba(self.robot.model, self.robot.data, self.configuration)
         return np.triu(M) + np.triu(M, 1).T
 
-    @cached_property
+    @property
     def C(self) -> np.ndarray:
         """Coriolis matrix C(q, q̇) with Ṁ − 2C skew-symmetric [kg·m^2/s], shape (n, n)."""
-        return np.array(
-            pin.computeCoriolisMatrix(self.robot.model, self.robot.data, self.configuration, self.v)
+        return self._computed(
+            "C",
+            lambda: np.array(
+                pin.computeCoriolisMatrix(
+                    self.robot.model, self.robot.data, self.configuration, self.v
+                )
+            ),
         )
 
-    @cached_property
+    @property
     def G(self) -> np.ndarray:
         """Generalized gravity G(q) [N·m], shape (n,)."""
-        return np.array(
-            pin.computeGeneralizedGravity(self.robot.model, self.robot.data, self.configuration)
+        return self._computed(
+            "G",
+            lambda: np.array(
+                pin.computeGeneralizedGravity(self.robot.model, self.robot.data, self.configuration)
+            ),
         )

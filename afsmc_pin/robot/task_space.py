@@ -156,10 +156,14 @@ class TaskSpace:
         pose = np.empty(6)
         pose[:3] = position_world
         if self.has_orientation:
-            pose[3:] = pin.log3(np.asarray(rotation_world) @ self.orientation_origin.T)
+            pose[3:] = self.rotation_vector(rotation_world)
         else:
             pose[3:] = 0.0
         return pose[self.rows]
+
+    def rotation_vector(self, rotation_world: np.ndarray) -> np.ndarray:
+        """φ = log₃(R R_oᵀ) of a frame orientation R [rad], shape (3,) (module docstring)."""
+        return pin.log3(np.asarray(rotation_world) @ self.orientation_origin.T)
 
     def from_world(self, vector_world: np.ndarray) -> np.ndarray:
         """Select the task coordinates of a world vector.
