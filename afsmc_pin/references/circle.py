@@ -77,18 +77,23 @@ class CirclePath(SurfacePath):
         )  # fmt: skip
 
     def angle(self, t: float) -> tuple[float, float, float]:
-        """φ [rad], φ̇ [rad/s], φ̈ [rad/s²] at ``t`` [s] after the start."""
-        if t <= 0.0:
-            return 0.0, 0.0, 0.0
-        if t >= self.ramp_time:
-            return self.omega * (t - 0.5 * self.ramp_time), self.omega, 0.0
-        tau = t / self.ramp_time
+        """φ [rad], φ̇ [rad/s], φ̈ [rad/s²] at ``t`` [s] after the start (``t`` may be an array)."""
+        t = np.asarray(t, dtype=float)
+        ramp_time, omega = self.ramp_time, self.omega
+        tau = np.clip(t / ramp_time, 0.0, 1.0) if ramp_time > 0.0 else np.ones_like(t)
         profile = minimum_jerk_profile(tau)
         integral = tau**4 * (2.5 - 3.0 * tau + tau * tau)
+        turning = t >= ramp_time
+        at_rest = t <= 0.0
+        phi = np.where(turning, omega * (t - 0.5 * ramp_time), omega * ramp_time * integral)
+        rate = np.where(turning, omega, omega * profile.value)
+        acceleration = np.where(
+            turning, 0.0, omega * profile.rate / (ramp_time if ramp_time > 0.0 else 1.0)
+        )
         return (
-            self.omega * self.ramp_time * integral,
-            self.omega * profile.value,
-            self.omega * profile.rate / self.ramp_time,
+            np.where(at_rest, 0.0, phi),
+            np.where(at_rest, 0.0, rate),
+            np.where(at_rest, 0.0, acceleration),
         )
 
     def plane_sample(self, t: float) -> ReferenceSample:
@@ -97,12 +102,13 @@ class CirclePath(SurfacePath):
         cos, sin = np.cos(phi), np.sin(phi)
         r, sense = self.radius, self.sense
         return ReferenceSample(
-            np.array([r * (1.0 - cos), -sense * r * sin]),
-            np.array([r * sin * rate, -sense * r * cos * rate]),
-            np.array(
+            np.stack([r * (1.0 - cos), -sense * r * sin], axis=-1),
+            np.stack([r * sin * rate, -sense * r * cos * rate], axis=-1),
+            np.stack(
                 [
                     r * (cos * rate**2 + sin * acceleration),
                     -sense * r * (cos * acceleration - sin * rate**2),
-                ]
+                ],
+                axis=-1,
             ),
         )

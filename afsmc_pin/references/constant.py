@@ -36,7 +36,9 @@ class Constant(Reference):
         value = context["start"] if params.value is None else params.value
         return cls(as_vector(value, context["size"], context["config_key"] + ".value"))
 
+    vectorized = True
+
     def sample(self, t: float) -> ReferenceSample:
         """The constant value."""
-        zeros = np.zeros(self.size)
-        return ReferenceSample(self.value.copy(), zeros, zeros.copy())
+        zeros = np.zeros((*np.shape(t), self.size))
+        return ReferenceSample(zeros + self.value, zeros, zeros.copy())

@@ -54,9 +54,11 @@ class Exponential(Reference):
             params.time_constant,
         )
 
+    vectorized = True
+
     def sample(self, t: float) -> ReferenceSample:
         """η_d, η̇_d = Δ e^(−t/T)/T, η̈_d = −Δ e^(−t/T)/T²."""
-        decay = np.exp(-t / self.time_constant)
+        decay = np.exp(-np.asarray(t, dtype=float)[..., None] / self.time_constant)
         step = self._step
         return ReferenceSample(
             self.initial + step * (1.0 - decay),

@@ -26,14 +26,14 @@ class Profile(NamedTuple):
 def minimum_jerk_profile(tau: float) -> Profile:
     """s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on [0, 1], 0 before and 1 after; s′ = s″ = 0 at both ends.
 
+    The polynomial is exactly (0, 0, 0) at τ = 0 and (1, 0, 0) at τ = 1, so τ is clipped to
+    [0, 1]; ``tau`` may be an array.
+
     Parameters
     ----------
     tau : normalised time t/T [-].
     """
-    if tau <= 0.0:
-        return Profile(0.0, 0.0, 0.0)
-    if tau >= 1.0:
-        return Profile(1.0, 0.0, 0.0)
+    tau = np.clip(tau, 0.0, 1.0)
     tau2 = tau * tau
     return Profile(
         tau2 * tau * (10.0 - 15.0 * tau + 6.0 * tau2),
@@ -54,17 +54,18 @@ def minimum_jerk_through(waypoints: np.ndarray, durations: np.ndarray, t: float)
     durations : segment durations [s], shape (k,), each > 0.
     t : time since the start of the first segment [s].
     """
+    t = np.asarray(t, dtype=float)
     ends = np.cumsum(durations)
-    if t <= 0.0 or t >= ends[-1]:
-        value = waypoints[0] if t <= 0.0 else waypoints[-1]
-        zeros = np.zeros(waypoints.shape[1])
-        return ReferenceSample(value.copy(), zeros, zeros.copy())
-    segment = int(np.searchsorted(ends, t, side="right"))
-    duration = float(durations[segment])
-    profile = minimum_jerk_profile((t - (ends[segment] - duration)) / duration)
+    segment = np.minimum(np.searchsorted(ends, t, side="right"), len(durations) - 1)
+    duration = durations[segment][..., None]
+    profile = minimum_jerk_profile((t[..., None] - (ends[segment][..., None] - duration)) / duration)
     step = waypoints[segment + 1] - waypoints[segment]
+    value = waypoints[segment] + profile.value * step
+    # Held at the first and last waypoint exactly (not w_k + 1·(w_k+1 − w_k)).
+    value = np.where(t[..., None] <= 0.0, waypoints[0], value)
+    value = np.where(t[..., None] >= ends[-1], waypoints[-1], value)
     return ReferenceSample(
-        waypoints[segment] + profile.value * step,
+        value,
         profile.rate / duration * step,
         profile.acceleration / duration**2 * step,
     )

@@ -54,13 +54,17 @@ class Ramp(Reference):
             params.start_time,
         )
 
+    vectorized = True
+
     def sample(self, t: float) -> ReferenceSample:
         """Piecewise linear value; the acceleration is zero (impulses at the kinks omitted)."""
-        fraction = float(np.clip((t - self.start_time) / self.duration, 0.0, 1.0))
+        t = np.asarray(t, dtype=float)[..., None]
+        fraction = np.clip((t - self.start_time) / self.duration, 0.0, 1.0)
         slope = (self.final - self.initial) / self.duration
-        ramping = self.start_time <= t < self.start_time + self.duration
+        ramping = (self.start_time <= t) & (t < self.start_time + self.duration)
+        zeros = np.zeros((*t.shape[:-1], self.size))
         return ReferenceSample(
             self.initial + fraction * (self.final - self.initial),
-            slope if ramping else np.zeros(self.size),
-            np.zeros(self.size),
+            np.where(ramping, slope, zeros),
+            zeros,
         )

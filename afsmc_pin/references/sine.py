@@ -54,9 +54,11 @@ class Sine(Reference):
             as_vector(params.phase, size, key + ".phase"),
         )
 
+    vectorized = True
+
     def sample(self, t: float) -> ReferenceSample:
         """Value and its analytic derivatives."""
-        angle = self.omega * t + self.phase
+        angle = self.omega * np.asarray(t, dtype=float)[..., None] + self.phase
         return ReferenceSample(
             self.offset + self.amplitude * np.sin(angle),
             self.amplitude * self.omega * np.cos(angle),

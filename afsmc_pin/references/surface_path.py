@@ -114,6 +114,8 @@ class SurfacePath(Reference):
         normal = surface.normal_at(np.asarray(context["position_world"], dtype=float))
         return np.asarray(context["start"], dtype=float), task, normal
 
+    vectorized = True
+
     @abstractmethod
     def plane_sample(self, t: float) -> ReferenceSample:
         """Plane coordinates (a, b) [m] of the curve at ``t`` − ``start_time`` [s], shape (2,)."""
@@ -121,10 +123,11 @@ class SurfacePath(Reference):
     def sample(self, t: float) -> ReferenceSample:
         """x_d = x_0 + (a û + b ŵ) in task coordinates, with rate and acceleration."""
         plane = self.plane_sample(t - self.start_time)
+        to_world = self.basis.T
         return ReferenceSample(
-            self.start + self.task.from_world(self.basis @ plane.value),
-            self.task.from_world(self.basis @ plane.rate),
-            self.task.from_world(self.basis @ plane.acceleration),
+            self.start + self.task.from_world(plane.value @ to_world),
+            self.task.from_world(plane.rate @ to_world),
+            self.task.from_world(plane.acceleration @ to_world),
         )
 
     def world_point(self, t: float) -> np.ndarray:

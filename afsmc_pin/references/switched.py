@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from afsmc_pin.references.reference import Reference, ReferenceSample
 
 
@@ -31,8 +33,17 @@ class Switched(Reference):
         """Not configurable by itself: built from ``reference`` events."""
         raise TypeError("Switched is built from 'reference' events")
 
+    @property
+    def vectorized(self) -> bool:  # type: ignore[override]
+        """Whether both references broadcast over times."""
+        return self.before.vectorized and self.after.vectorized
+
     def sample(self, t: float) -> ReferenceSample:
         """The old reference before the switch, the new one (on its own clock) after."""
-        if t < self.at - 1e-9:
-            return self.before.sample(t)
-        return self.after.sample(t - self.at)
+        if np.ndim(t) == 0:
+            if t < self.at - 1e-9:
+                return self.before.sample(t)
+            return self.after.sample(t - self.at)
+        before = (np.asarray(t) < self.at - 1e-9)[:, None]
+        old, new = self.before.sample(t), self.after.sample(t - self.at)
+        return ReferenceSample(*(np.where(before, a, b) for a, b in zip(old, new, strict=True)))

@@ -1,0 +1,72 @@
+"""The references of a controller tabulated on its control grid, a block of rows at a time.
+
+A controller samples its references at t_k = k·Δt. Evaluating three references per step
+costs 5–15 µs of NumPy on small arrays, more than the rest of a control step. The grid
+evaluates them for :data:`BLOCK` instants at once (every built-in reference broadcasts over
+an array of times, :attr:`Reference.vectorized`), and a step reads one row. A time off the
+grid (a real-time loop's clock) is evaluated on its own into the spare last row.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from afsmc_pin.references.reference_set import ReferenceSet
+
+#: Control instants tabulated at once (0.2 s at the paper's 0.2 ms period).
+BLOCK = 1024
+#: A time within this fraction of a period of k·Δt is on the grid.
+ON_GRID_TOLERANCE = 1e-9
+
+
+class ReferenceGrid:
+    """F_d, x_d, q_d and their first two derivatives at the control instants.
+
+    Row layout (:attr:`table`): force value, rate, acceleration (l each), then position
+    (m each), then posture (n each); :meth:`columns` gives the slices.
+
+    Parameters
+    ----------
+    references : force (l), position (m) and posture (n) references.
+    period : control period Δt [s].
+    """
+
+    def __init__(self, references: ReferenceSet, period: float) -> None:
+        self.references = references
+        self.period = float(period)
+        self.sizes = (references.force.size, references.position.size, references.posture.size)
+        #: BLOCK rows on the grid plus one spare row for a time off the grid
+        self.table = np.zeros((BLOCK + 1, 3 * sum(self.sizes)))
+        self._first = -BLOCK - 1  # grid index of table row 0 (no block yet)
+
+    def columns(self) -> dict[str, slice]:
+        """Column slices of ``force``, ``force_rate``, ..., ``posture_acceleration``."""
+        slices, start = {}, 0
+        for name, size in zip(("force", "position", "posture"), self.sizes, strict=True):
+            for part in ("", "_rate", "_acceleration"):
+                slices[name + part] = slice(start, start + size)
+                start += size
+        return slices
+
+    def row(self, t: float) -> int:
+        """Index of the table row holding the references at ``t`` [s] (filled if needed)."""
+        steps = t / self.period
+        k = round(steps)
+        if abs(steps - k) <= ON_GRID_TOLERANCE * max(1.0, abs(steps)):
+            index = k - self._first
+            if not 0 <= index < BLOCK:
+                self._first = k
+                self._fill(0, (k + np.arange(BLOCK)) * self.period)
+                index = 0
+            return index
+        self._fill(BLOCK, np.array([t]))
+        return BLOCK
+
+    def _fill(self, start: int, times: np.ndarray) -> None:
+        """Write the references at ``times`` [s] into rows ``start``, ``start + 1``..."""
+        rows = self.table[start : start + len(times)]
+        column = 0
+        for reference in self.references:
+            for part in reference.sample_times(times):
+                rows[:, column : column + reference.size] = part
+                column += reference.size
