@@ -1,11 +1,17 @@
-"""Subspace decomposition of eqs. (5)-(6): J⁺, J⁻, K⁺, K⁻."""
+"""Subspace decomposition of eqs. (5)-(6): J⁺, J⁻, K⁺, K⁻.
+
+Each quantity is computed by one compiled kernel that writes into given arrays
+(:func:`decompose_into`), so a control step allocates nothing; :func:`decompose` and
+:func:`damped_pseudo_inverse` are the same kernels returning new arrays.
+"""
 
 from __future__ import annotations
 
-from functools import cache
 from typing import NamedTuple
 
 import numpy as np
+
+from afsmc_pin.compiled import kernel
 
 
 class Decomposition(NamedTuple):
@@ -25,21 +31,45 @@ class Decomposition(NamedTuple):
     K_minus: np.ndarray
 
 
-@cache
-def identity(size: int) -> np.ndarray:
-    """The read-only identity matrix of ``size`` (made once per size, shared)."""
-    eye = np.eye(size)
-    eye.flags.writeable = False
-    return eye
-
-
-def right_pseudo_inverse(A: np.ndarray, damping: float = 0.0) -> np.ndarray:
-    """Aᵀ(AAᵀ + damping·I)⁻¹ for a full-row-rank A of shape (r, c), r ≤ c, as one solve."""
+@kernel
+def right_pseudo_inverse_into(A, damping, out):  # type: ignore[no-untyped-def]
+    """out = Aᵀ(AAᵀ + damping·I)⁻¹ for a full-row-rank A of shape (r, c), r ≤ c; out (c, r)."""
     rows = A.shape[0]
     gram = A @ A.T
     if rows == 1:
-        return A.T / (gram[0, 0] + damping)
-    return np.linalg.solve(gram + damping * identity(rows), A).T
+        out[:, 0] = A[0] / (gram[0, 0] + damping)
+        return
+    for i in range(rows):
+        gram[i, i] += damping
+    out[:, :] = np.linalg.solve(gram, A).T
+
+
+@kernel
+def singular_damping(J, singular_threshold, max_damping):  # type: ignore[no-untyped-def]
+    """μ² of the damped J⁺: max_damping² (1 − (σ_min/ε)²)² when σ_min < ε, else 0.
+
+    Nakamura's variable damping with the factor squared, so that μ² and its slope are both
+    zero at σ_min = ε (no kink in J⁺ when σ_min crosses the threshold) and μ grows smoothly
+    to ``max_damping`` at σ_min = 0, so J⁺ stays bounded through a singularity (for
+    ε = max_damping its largest gain is 1.07/ε, at σ_min ≈ 0.7 ε).
+    """
+    sigma_min_squared = max(np.linalg.eigvalsh(J @ J.T)[0], 0.0)
+    if sigma_min_squared < singular_threshold**2:
+        return max_damping**2 * (1.0 - sigma_min_squared / singular_threshold**2) ** 2
+    return 0.0
+
+
+@kernel
+def decompose_into(  # type: ignore[no-untyped-def]
+    J, K, singular_threshold, max_damping, J_plus, J_minus, K_plus, K_minus
+):
+    """Eq. (6) into the given arrays: J⁺ (damped, :func:`singular_damping`), J⁻ = I − J⁺J,
+    K⁺ = Kᵀ(KKᵀ)⁻¹, K⁻ = I − K⁺K.
+    """
+    right_pseudo_inverse_into(J, singular_damping(J, singular_threshold, max_damping), J_plus)
+    J_minus[:, :] = np.eye(J.shape[1]) - J_plus @ J
+    right_pseudo_inverse_into(K, 0.0, K_plus)
+    K_minus[:, :] = np.eye(K.shape[1]) - K_plus @ K
 
 
 def damped_pseudo_inverse(
@@ -47,12 +77,7 @@ def damped_pseudo_inverse(
 ) -> np.ndarray:
     """Right pseudo-inverse Jᵀ(JJᵀ + μ²I)⁻¹, damped only near singularities.
 
-    μ² = max_damping² (1 − (σ_min/ε)²)² when the smallest singular value σ_min < ε, else 0:
-    Nakamura's variable damping with the factor squared, so that μ² and its slope are both
-    zero at σ_min = ε (no kink in J⁺ when σ_min crosses the threshold) and μ grows smoothly
-    to ``max_damping`` at σ_min = 0, so J⁺ stays bounded through a singularity (for
-    ε = max_damping its largest gain is 1.07/ε, at σ_min ≈ 0.7 ε). J⁺ is exact away from
-    singularities.
+    μ² from :func:`singular_damping`; J⁺ is exact away from singularities.
 
     Parameters
     ----------
@@ -60,11 +85,11 @@ def damped_pseudo_inverse(
     singular_threshold : ε, the singular value below which damping starts [same units as J].
     max_damping : μ at σ_min = 0 [same units as J].
     """
-    sigma_min_squared = max(float(np.linalg.eigvalsh(J @ J.T)[0]), 0.0)
-    damping = 0.0
-    if sigma_min_squared < singular_threshold**2:
-        damping = max_damping**2 * (1.0 - sigma_min_squared / singular_threshold**2) ** 2
-    return right_pseudo_inverse(J, damping)
+    J = np.ascontiguousarray(J, dtype=float)
+    out = np.empty((J.shape[1], J.shape[0]))
+    damping = singular_damping(J, float(singular_threshold), float(max_damping))
+    right_pseudo_inverse_into(J, damping, out)
+    return out
 
 
 def decompose(
@@ -76,13 +101,12 @@ def decompose(
     ----------
     J : task Jacobian, shape (m, n).
     K : environment stiffness estimate K̂, shape (l, m), full row rank.
-    singular_threshold : where the damping of J⁺ starts (see :func:`damped_pseudo_inverse`).
+    singular_threshold : where the damping of J⁺ starts (see :func:`singular_damping`).
     max_damping : damping of J⁺ at a singularity.
     """
-    n = J.shape[1]
-    m = J.shape[0]
-    J_plus = damped_pseudo_inverse(J, singular_threshold, max_damping)
-    J_minus = identity(n) - J_plus @ J
-    K_plus = right_pseudo_inverse(K)
-    K_minus = identity(m) - K_plus @ K
-    return Decomposition(J_plus, J_minus, K_plus, K_minus)
+    J = np.ascontiguousarray(J, dtype=float)
+    K = np.ascontiguousarray(K, dtype=float)
+    (m, n), l = J.shape, K.shape[0]
+    result = Decomposition(np.empty((n, m)), np.empty((n, n)), np.empty((m, l)), np.empty((m, m)))
+    decompose_into(J, K, float(singular_threshold), float(max_damping), *result)
+    return result

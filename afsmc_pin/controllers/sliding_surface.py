@@ -4,6 +4,23 @@ from __future__ import annotations
 
 import numpy as np
 
+from afsmc_pin.compiled import kernel
+
+
+@kernel
+def sliding_surface(error, error_rate, error_integral, lam, out):  # type: ignore[no-untyped-def]
+    """Eq. (13) into ``out``: s_η = η̃̇ + 2λη̃ + λ²∫η̃."""
+    two_lam, lam_squared = 2.0 * lam, lam**2
+    for i in range(out.size):
+        out[i] = error_rate[i] + two_lam * error[i] + lam_squared * error_integral[i]
+
+
+@kernel
+def advance_integral(error_integral, error, dt):  # type: ignore[no-untyped-def]
+    """∫η̃ ← ∫η̃ + η̃ dt in place (explicit Euler over one control period ``dt`` [s])."""
+    for i in range(error_integral.size):
+        error_integral[i] = error_integral[i] + error[i] * dt
+
 
 class SlidingSurface:
     """Sliding variable of one quantity η (force F, task position x or posture q).
@@ -25,11 +42,16 @@ class SlidingSurface:
 
     def reset(self) -> None:
         """Zero the error integral."""
-        self.error_integral = np.zeros(self.size)
+        self.error_integral[:] = 0.0
 
     def evaluate(self, error: np.ndarray, error_rate: np.ndarray) -> np.ndarray:
         """Eq. (13): s_η = η̃̇ + 2λη̃ + λ²∫η̃ with the current integral."""
-        return error_rate + 2.0 * self.lam * error + self.lam**2 * self.error_integral
+        out = np.empty(self.size)
+        sliding_surface(
+            np.asarray(error, dtype=float), np.asarray(error_rate, dtype=float),
+            self.error_integral, self.lam, out,
+        )  # fmt: skip
+        return out
 
     def reference_rate(self, rate_desired: np.ndarray, error: np.ndarray) -> np.ndarray:
         """η̇_r = η̇_d − 2λη̃ − λ²∫η̃, so that s_η = η̇ − η̇_r (eq. 17)."""
@@ -42,5 +64,5 @@ class SlidingSurface:
         return acceleration_desired - 2.0 * self.lam * error_rate - self.lam**2 * error
 
     def advance(self, error: np.ndarray, dt: float) -> None:
-        """∫η̃ ← ∫η̃ + η̃ dt (explicit Euler over one control period ``dt`` [s])."""
-        self.error_integral = self.error_integral + error * dt
+        """∫η̃ ← ∫η̃ + η̃ dt (explicit Euler over one control period ``dt`` [s]), in place."""
+        advance_integral(self.error_integral, np.asarray(error, dtype=float), float(dt))

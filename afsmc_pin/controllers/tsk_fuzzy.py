@@ -8,6 +8,7 @@ from typing import Literal
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import kernel
 from afsmc_pin.validation import StrictModel
 
 
@@ -54,6 +55,55 @@ PAPER_AS_PRINTED = (
 
 MEMBERSHIP_PRESETS = {"paper_steep": PAPER_STEEP, "paper_as_printed": PAPER_AS_PRINTED}
 
+#: Rows of a rule-base array (:attr:`TSKFuzzy.rules`): centre, width σ, slope, is-gaussian.
+CENTER, SIGMA, SLOPE, IS_GAUSSIAN = 0, 1, 2, 3
+
+
+@kernel
+def fuzzy_memberships(s, rules, out):  # type: ignore[no-untyped-def]
+    """μ_r(s_j) into ``out`` (n, n_r): gaussian exp(−((s − c)/σ)²) (eq. 28) or sigmoid.
+
+    The sigmoid is 1/(1 + exp(−a (s − c))), its exponent clipped to ±700 (exp stays finite).
+    """
+    for j in range(s.size):
+        for r in range(rules.shape[1]):
+            offset = s[j] - rules[CENTER, r]
+            if rules[IS_GAUSSIAN, r] != 0.0:
+                out[j, r] = np.exp(-((offset / rules[SIGMA, r]) ** 2))
+            else:
+                exponent = min(max(-rules[SLOPE, r] * offset, -700.0), 700.0)
+                out[j, r] = 1.0 / (1.0 + np.exp(exponent))
+
+
+@kernel
+def fuzzy_weights(s, rules, out):  # type: ignore[no-untyped-def]
+    """Eq. (31) into ``out`` (n, n_r): W_j^r = μ_r(s_j)/Σ_r μ_r(s_j).
+
+    Where every membership underflows (a rule base with gaps), the nearest rule takes the
+    whole weight.
+    """
+    fuzzy_memberships(s, rules, out)
+    for j in range(s.size):
+        total = 0.0
+        for r in range(rules.shape[1]):
+            total += out[j, r]
+        if total < 1e-300:
+            out[j, :] = 0.0
+            out[j, np.argmin(np.abs(s[j] - rules[CENTER]))] = 1.0
+            total = 1.0
+        for r in range(rules.shape[1]):
+            out[j, r] = out[j, r] / total
+
+
+@kernel
+def fuzzy_output(theta, W, out):  # type: ignore[no-untyped-def]
+    """Eq. (30) into ``out`` (n,): τ_j = θ_jᵀ W_j for every joint; θ, W of shape (n, n_r)."""
+    for j in range(out.size):
+        total = 0.0
+        for r in range(W.shape[1]):
+            total += theta[j, r] * W[j, r]
+        out[j] = total
+
 
 class TSKFuzzy:
     """Singleton fuzzifier, product inference, centre-average defuzzifier (eq. 29).
@@ -68,39 +118,35 @@ class TSKFuzzy:
     def __init__(self, membership_functions: Sequence[MembershipFunction]) -> None:
         if len(membership_functions) < 2:
             raise ValueError("a TSK rule base needs at least two membership functions")
-        kinds = np.array([mf.type == "gaussian" for mf in membership_functions])
         self.n_rules = len(membership_functions)
-        self._is_gaussian = kinds
-        self._center = np.array([mf.center for mf in membership_functions])
-        self._sigma = np.array([mf.sigma or 1.0 for mf in membership_functions])
-        self._slope = np.array([mf.slope or 0.0 for mf in membership_functions])
+        #: the rule base as rows centre, σ, slope, is-gaussian (CENTER, SIGMA, ...), (4, n_r)
+        self.rules = np.array(
+            [
+                [mf.center for mf in membership_functions],
+                [mf.sigma or 1.0 for mf in membership_functions],
+                [mf.slope or 0.0 for mf in membership_functions],
+                [float(mf.type == "gaussian") for mf in membership_functions],
+            ]
+        )
 
     def memberships(self, s: np.ndarray) -> np.ndarray:
         """μ_r(s_j) for each joint j and rule r, shape (n, n_r)."""
-        offset = np.atleast_1d(s)[:, None] - self._center
-        gaussian = np.exp(-((offset / self._sigma) ** 2))
-        # exp(±700) stays finite (np.minimum/np.maximum: a clip without np.clip's overhead)
-        exponent = np.minimum(np.maximum(-self._slope * offset, -700.0), 700.0)
-        sigmoid = 1.0 / (1.0 + np.exp(exponent))
-        return np.where(self._is_gaussian, gaussian, sigmoid)
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        out = np.empty((s.size, self.n_rules))
+        fuzzy_memberships(s, self.rules, out)
+        return out
 
     def weights(self, s: np.ndarray) -> np.ndarray:
-        """Normalised firing strengths W_j^r = μ_r(s_j)/Σ_r μ_r(s_j), eq. (31), shape (n, n_r).
-
-        Each row sums to 1. Where every membership underflows (a rule base with gaps), the
-        nearest rule takes the whole weight.
-        """
-        mu = self.memberships(s)
-        total = mu.sum(axis=1, keepdims=True)
-        empty = total[:, 0] < 1e-300
-        if empty.any():
-            nearest = np.argmin(np.abs(np.atleast_1d(s)[empty, None] - self._center), axis=1)
-            mu[empty] = 0.0
-            mu[np.flatnonzero(empty), nearest] = 1.0
-            total = mu.sum(axis=1, keepdims=True)
-        return mu / total
+        """Normalised firing strengths W_j^r, eq. (31), shape (n, n_r); rows sum to 1."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        out = np.empty((s.size, self.n_rules))
+        fuzzy_weights(s, self.rules, out)
+        return out
 
     @staticmethod
     def output(theta: np.ndarray, W: np.ndarray) -> np.ndarray:
         """τ_j = θ_jᵀ W_j for every joint, eq. (30); θ and W of shape (n, n_r)."""
-        return (theta * W).sum(axis=1)
+        theta, W = np.asarray(theta, dtype=float), np.asarray(W, dtype=float)
+        out = np.empty(W.shape[0])
+        fuzzy_output(theta, W, out)
+        return out
