@@ -92,7 +92,8 @@ def test_one_adaptation_step_matches_eq44_by_hand(two_link, two_link_task):
 
 def test_reset_restores_table2(two_link, two_link_task):
     controller = make_afsmc(two_link, two_link_task)
-    first = controller.compute_torque(0.0, Q0, np.zeros(2), np.zeros(3))
+    # compute_torque returns the controller's own buffer (overwritten by the next call).
+    first = controller.compute_torque(0.0, Q0, np.zeros(2), np.zeros(3)).copy()
     controller.compute_torque(1e-3, Q0, np.array([0.3, 0.1]), np.array([5.0, 0.0, 0.0]))
     controller.reset()
     np.testing.assert_array_equal(

@@ -21,6 +21,8 @@ class Plane(Surface):
     normal : outward normal (into free space), normalised on construction, shape (3,).
     """
 
+    constant_normal = True
+
     class Params(StrictModel):
         """Plane parameters."""
 

@@ -20,6 +20,9 @@ class Surface(Plugin):
     def signed_distance(self, position_world: np.ndarray) -> float:
         """Distance from the surface [m]: > 0 in free space, < 0 inside the material."""
 
+    #: whether :meth:`normal_at` is the same everywhere (a plane)
+    constant_normal = False
+
     @abstractmethod
     def normal_at(self, position_world: np.ndarray) -> np.ndarray:
         """Outward unit normal at the surface point closest to ``position_world``, shape (3,)."""

@@ -9,7 +9,7 @@ from afsmc_pin.controllers.controller import (
 )
 from afsmc_pin.controllers.decomposition import Decomposition, damped_pseudo_inverse, decompose
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate, ForceDirections
-from afsmc_pin.controllers.feedback import Feedback, measure_feedback
+from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.hybrid_pid import HybridPID, HybridPIDParams
 from afsmc_pin.controllers.ideal import IdealParams, IdealSMC
@@ -94,7 +94,6 @@ __all__ = [
     "decompose",
     "force_selection",
     "gain_vector",
-    "measure_feedback",
     "pseudo_inverse_rate",
     "reference_motion",
 ]

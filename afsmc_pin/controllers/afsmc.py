@@ -7,15 +7,26 @@ from typing import Any
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import INTEGRAL_FRACTION, sliding_mode_rates, start_model
+from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode import (
     SlidingModeController,
     SlidingModeParams,
     SlidingVariable,
+    advance_surfaces,
+    sliding_variable_into,
+    sliding_views,
 )
-from afsmc_pin.controllers.tsk_fuzzy import MEMBERSHIP_PRESETS, MembershipFunction, TSKFuzzy
+from afsmc_pin.controllers.tsk_fuzzy import (
+    MEMBERSHIP_PRESETS,
+    MembershipFunction,
+    TSKFuzzy,
+    fuzzy_output,
+    fuzzy_weights,
+)
 from afsmc_pin.exceptions import ConfigError
 
 #: Table 2 of the paper: AFSMC's design on its 2-link arm (``configs/paper/nominal.yaml``).
@@ -27,6 +38,74 @@ PAPER_TABLE2: dict[str, Any] = {
     "e_hat0": 0.5,
     "theta0": (-7.5, -5.0, -2.5, 0.0, 2.5, 5.0),
 }
+
+
+#: Entries of AFSMC's settings array (:attr:`AFSMC.law_settings`).
+PERIOD, SIGN, GAMMA1, GAMMA2, GAMMA3 = range(5)
+
+
+@kernel
+def afsmc_views(buffer, n, n_rules):  # type: ignore[no-untyped-def]
+    """θ̂ (n, n_r), W (n, n_r), ê, K_P, K_I, ∫s (n each): views of an AFSMC state buffer."""
+    block = n * n_rules
+    return (
+        buffer[0:block].reshape((n, n_rules)),
+        buffer[block : 2 * block].reshape((n, n_rules)),
+        buffer[2 * block : 2 * block + n],
+        buffer[2 * block + n : 2 * block + 2 * n],
+        buffer[2 * block + 2 * n : 2 * block + 3 * n],
+        buffer[2 * block + 3 * n : 2 * block + 4 * n],
+    )
+
+
+@kernel
+def afsmc_torque(s, rules, adapted, sign, tau):  # type: ignore[no-untyped-def]
+    """Eqs. (42)-(43) into ``tau``: τ = −sign (θ̂ᵀW(s) + K_P s + K_I ∫s); W (eq. 31) is kept."""
+    n = s.size
+    theta, W, _, K_P, K_I, s_integral = afsmc_views(adapted, n, rules.shape[1])
+    fuzzy_weights(s, rules, W)
+    fuzzy_output(theta, W, tau)  # eq. (37)
+    for j in range(n):
+        robust = K_P[j] * s[j] + K_I[j] * s_integral[j]  # eq. (43)
+        tau[j] = -sign * (tau[j] + robust)
+
+
+@kernel
+def afsmc_adapt(s, adapted, n_rules, settings):  # type: ignore[no-untyped-def]
+    """Eq. (44) over one period Δt with the W of the torque, then ∫s += s Δt.
+
+    θ̂_j += Δt γ1 s_j W_j;  ê_j += Δt γ2 |s_j|;  [K_Pj, K_Ij] += Δt γ3 s_j [s_j, ∫s_j].
+    """
+    theta, W, e_hat, K_P, K_I, s_integral = afsmc_views(adapted, s.size, n_rules)
+    dt = settings[PERIOD]
+    gamma1, gamma2, gamma3 = settings[GAMMA1], settings[GAMMA2], settings[GAMMA3]
+    for j in range(s.size):
+        for r in range(n_rules):
+            theta[j, r] = theta[j, r] + dt * gamma1 * s[j] * W[j, r]
+        e_hat[j] = e_hat[j] + dt * gamma2 * abs(s[j])
+        K_P_rate = gamma3 * s[j] * s[j]
+        K_I_rate = gamma3 * s[j] * s_integral[j]
+        K_P[j] = K_P[j] + dt * K_P_rate
+        K_I[j] = K_I[j] + dt * K_I_rate
+        s_integral[j] = s_integral[j] + dt * s[j]
+
+
+@kernel
+def afsmc_step(  # type: ignore[no-untyped-def]
+    sliding, J, x, xdot, q, v, force, K_hat, references, row, integrals, settings,
+    rules, adapted, law_settings, tau,
+):  # fmt: skip
+    """One AFSMC control step after the measurement: s (eqs. 13, 16), τ (eqs. 42-43), the
+    adaptation (eq. 44) and the surfaces' integrals, in one compiled call."""
+    sliding_variable_into(
+        sliding, J, x, xdot, q, v, force, K_hat, references, row, integrals, settings
+    )
+    l, m = K_hat.shape
+    n = q.size
+    s = sliding_views(sliding, n, m, l)[10]
+    afsmc_torque(s, rules, adapted, law_settings[SIGN], tau)
+    afsmc_adapt(s, adapted, rules.shape[1], law_settings)
+    advance_surfaces(integrals, sliding, n, m, l, law_settings[PERIOD])
 
 
 class AFSMCParams(SlidingModeParams):
@@ -129,33 +208,55 @@ class AFSMC(SlidingModeController):
     def reset(self) -> None:
         """Table 2 initial values for θ̂, ê, K_P, K_I; zero integrals."""
         super().reset()
-        n = self.robot.nq
-        self.theta_hat = self._theta0.copy()
-        self.e_hat = np.full(n, float(self.params.e_hat0))
-        self.K_P = _initial_gain(self.params.K_P0, n, "controller.K_P0")
-        self.K_I = _initial_gain(self.params.K_I0, n, "controller.K_I0")
-        self.s_integral = np.zeros(n)
-        self._W = np.zeros_like(self.theta_hat)
+        n, n_rules = self.robot.nq, self.fuzzy.n_rules
+        #: θ̂, W, ê, K_P, K_I, ∫s in one array (:func:`afsmc_views`)
+        self.adapted = np.zeros(2 * n * n_rules + 4 * n)
+        self.theta_hat, self._W, self.e_hat, self.K_P, self.K_I, self.s_integral = afsmc_views(
+            self.adapted, n, n_rules
+        )
+        self.theta_hat[:] = self._theta0
+        self.e_hat[:] = float(self.params.e_hat0)
+        self.K_P[:] = _initial_gain(self.params.K_P0, n, "controller.K_P0")
+        self.K_I[:] = _initial_gain(self.params.K_I0, n, "controller.K_I0")
+        self.law_settings = np.zeros(5)
+        self.law_settings[[PERIOD, SIGN]] = self.period, self.params.sign
+        self.law_settings[[GAMMA1, GAMMA2, GAMMA3]] = self.params.gamma
+        self._tau = np.zeros(n)
+
+    def compute_torque(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        measured_wrench: np.ndarray,
+        measured_task: TaskMeasurement | None = None,
+    ) -> np.ndarray:
+        """Measure, then s → τ → adaptation → integrals as one kernel (:func:`afsmc_step`).
+
+        The same kernels as :meth:`sliding_variable`, :meth:`control_law` and :meth:`adapt`;
+        the returned torque is the controller's buffer, overwritten by the next call.
+        """
+        sliding = self.measure(t, q, v, measured_wrench, measured_task)
+        feedback = sliding.feedback
+        state = feedback.state
+        afsmc_step(
+            sliding.buffer, state.J, feedback.x, feedback.xdot, state.q, state.v,
+            feedback.force, feedback.K_hat, self.references.table, sliding.row,
+            self.integrals, self.settings, self.fuzzy.rules, self.adapted, self.law_settings,
+            self._tau,
+        )  # fmt: skip
+        self.last = sliding
+        return self._tau
 
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
         """Eqs. (42)-(43): τ = −(θ̂ᵀW(s) + K_P s + K_I ∫s)."""
-        s = sliding.s
-        self._W = self.fuzzy.weights(s)
-        tau_fuzzy = self.fuzzy.output(self.theta_hat, self._W)  # eq. (37)
-        tau_robust = self.K_P * s + self.K_I * self.s_integral  # eq. (43)
-        return -self.params.sign * (tau_fuzzy + tau_robust)
+        tau = np.empty(self.robot.nq)
+        afsmc_torque(sliding.s, self.fuzzy.rules, self.adapted, float(self.params.sign), tau)
+        return tau
 
     def adapt(self, sliding: SlidingVariable) -> None:
         """Eq. (44) over one control period, then ∫s += s Δt."""
-        s, dt = sliding.s, self.period
-        gamma1, gamma2, gamma3 = self.params.gamma
-        self.theta_hat = self.theta_hat + dt * gamma1 * s[:, None] * self._W
-        self.e_hat = self.e_hat + dt * gamma2 * np.abs(s)
-        K_P_rate = gamma3 * s * s
-        K_I_rate = gamma3 * s * self.s_integral
-        self.K_P = self.K_P + dt * K_P_rate
-        self.K_I = self.K_I + dt * K_I_rate
-        self.s_integral = self.s_integral + dt * s
+        afsmc_adapt(sliding.s, self.adapted, self.fuzzy.n_rules, self.law_settings)
 
     def diagnostics(self) -> dict[str, np.ndarray]:
         """Sliding variables plus the adapted parameters θ̂, ê, K_P, K_I."""

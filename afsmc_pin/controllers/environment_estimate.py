@@ -42,13 +42,15 @@ class EnvironmentEstimate:
             raise DimensionError(f"estimated stiffness must be > 0 [N/m], got {stiffness}")
         self.surface = surface
         self.stiffness = float(stiffness)
+        #: K̂ and d̂ of a flat surface under beliefs that never change, made once
+        self._constant_directions: ForceDirections | None = None
 
     def observe(
         self, position_world: np.ndarray, velocity_world: np.ndarray, wrench_world: np.ndarray
     ) -> None:
         """Take one measurement into account; fixed beliefs do not change.
 
-        Called by :func:`~afsmc_pin.controllers.feedback.measure_feedback` once per control
+        Called by :meth:`~afsmc_pin.controllers.feedback.Feedback.measure` once per control
         step, before :meth:`force_directions`.
 
         Parameters
@@ -63,7 +65,22 @@ class EnvironmentEstimate:
         return -self.surface.normal_at(position_world)
 
     def force_directions(self, position_world: np.ndarray, task: TaskSpace) -> ForceDirections:
-        """K̂ = k̂ d̂ᵀ with d̂ = −n̂(position) expressed in the task coordinates, l = 1."""
+        """K̂ = k̂ d̂ᵀ with d̂ = −n̂(position) expressed in the task coordinates, l = 1.
+
+        Fixed beliefs (a class that does not override :meth:`observe`) about a surface with
+        one normal everywhere (``surface.constant_normal``) give the same K̂ at every
+        position: it is made once, read-only.
+        """
+        if self._constant_directions is not None:
+            return self._constant_directions
+        directions = self._directions_at(position_world, task)
+        if type(self).observe is EnvironmentEstimate.observe and self.surface.constant_normal:
+            for array in directions:
+                array.flags.writeable = False
+            self._constant_directions = directions
+        return directions
+
+    def _directions_at(self, position_world: np.ndarray, task: TaskSpace) -> ForceDirections:
         direction = self.inward_direction(position_world)
         direction_task = task.from_world(direction)
         if direction_task @ direction_task < 1e-12:  # |d̂ in task coordinates| < 1e-6

@@ -13,7 +13,7 @@ class OnlineEnvironmentEstimate(EnvironmentEstimate):
     """k̂, the surface point and n̂ read from an :class:`OnlineEstimator` at every step.
 
     Every controller that measures through
-    :func:`~afsmc_pin.controllers.feedback.measure_feedback` gets K̂ = k̂ d̂ᵀ (so K⁺, K⁻ of
+    :meth:`~afsmc_pin.controllers.feedback.Feedback.measure` gets K̂ = k̂ d̂ᵀ (so K⁺, K⁻ of
     eq. 6 and Ḟ = K̂ẋ of ``sensing.force_rate: model``) and the force direction d̂ = −n̂
     from the current estimate.
 

@@ -3,18 +3,20 @@
 from __future__ import annotations
 
 from abc import abstractmethod
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
-from afsmc_pin.controllers.decomposition import Decomposition, decompose
-from afsmc_pin.controllers.feedback import measure_feedback
+from afsmc_pin.controllers.decomposition import Decomposition, decompose_into
+from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import FilteredDerivative, TaskMeasurement
-from afsmc_pin.controllers.sliding_surface import SlidingSurface
+from afsmc_pin.controllers.sliding_surface import SlidingSurface, advance_integral, sliding_surface
 from afsmc_pin.references.reference import ReferenceSample
+from afsmc_pin.references.reference_grid import ReferenceGrid, reference_views
 from afsmc_pin.robot.robot_state import RobotState
 
 
@@ -36,35 +38,197 @@ class SlidingModeParams(ControllerParams):
     posture_term: bool = pydantic.Field(True, description="keep J⁻ s_q in eq. (16)")
 
 
-class SlidingVariable(NamedTuple):
+#: Entries of a sliding-mode settings array (:attr:`SlidingModeController.settings`).
+LAMBDA, SINGULAR_THRESHOLD, MAX_DAMPING, POSTURE_TERM, FORCE_RATE_GIVEN, POSITION_ERROR_GIVEN = (
+    range(6)
+)
+
+
+@kernel
+def sliding_views(buffer, n, m, l):  # type: ignore[no-untyped-def]
+    """The named arrays of a sliding-variable buffer (n joints, m task axes, l forces).
+
+    Returns F̃, F̃̇, Ḟ (l each), x̃, x̃̇ (m each), q̃, q̃̇ (n each), s_F (l), s_x (m), s_q (n),
+    s (n), J⁺ (n, m), J⁻ (n, n), K⁺ (m, l), K⁻ (m, m): views of ``buffer`` of
+    ``sliding_size(n, m, l)`` floats, for Python (:class:`SlidingVariable`) and kernels.
+    """
+    sizes = (l, l, l, m, m, n, n, l, m, n, n, n * m, n * n, m * l, m * m)
+    views = []
+    start = 0
+    for size in sizes:
+        views.append(buffer[start : start + size])
+        start += size
+    return (
+        views[0], views[1], views[2], views[3], views[4], views[5], views[6], views[7],
+        views[8], views[9], views[10], views[11].reshape((n, m)), views[12].reshape((n, n)),
+        views[13].reshape((m, l)), views[14].reshape((m, m)),
+    )  # fmt: skip
+
+
+def sliding_size(n: int, m: int, l: int) -> int:
+    """Floats in a sliding-variable buffer (see :func:`sliding_views`)."""
+    return 4 * l + 3 * m + 4 * n + n * m + n * n + m * l + m * m
+
+
+@kernel
+def matvec_add(A, x, out):  # type: ignore[no-untyped-def]
+    """out += A x."""
+    for i in range(A.shape[0]):
+        total = 0.0
+        for k in range(A.shape[1]):
+            total += A[i, k] * x[k]
+        out[i] += total
+
+
+@kernel
+def sliding_variable_into(  # type: ignore[no-untyped-def]
+    buffer, J, x, xdot, q, v, force, K_hat, references, row, integrals, settings
+):
+    """Eqs. (13), (6) and (16) into a sliding-variable buffer.
+
+    F̃ = F − F_d, Ḟ = K̂ ẋ (eq. 8; unless the buffer's Ḟ is given), x̃ = x − x_d (unless
+    given: the SO(3) log of a full orientation task), q̃ = q − q_d and their rates; s_η of
+    eq. (13) for η = F, x, q; J⁺, J⁻, K⁺, K⁻ (eq. 6); s = J⁺[K⁺ s_F + K⁻ s_x] + J⁻ s_q
+    (eq. 16, J⁻ s_q only with the posture term).
+
+    Parameters
+    ----------
+    buffer : sliding-variable buffer (:func:`sliding_views`).
+    J, x, xdot, q, v : the estimated model's task Jacobian (m, n), x, ẋ (m), q, q̇ (n).
+    force : measured F along d̂ [N], (l,).
+    K_hat : K̂ (l, m).
+    references, row : a reference-grid table and the row of this instant.
+    integrals : ∫F̃ (l), ∫x̃ (m), ∫q̃ (n) in one array.
+    settings : λ, ε, μ_max, posture term, Ḟ given, x̃ given (see the module constants).
+    """
+    l, m = K_hat.shape
+    n = q.size
+    (
+        force_error, force_error_rate, force_rate, position_error, position_error_rate,
+        posture_error, posture_error_rate, s_F, s_x, s_q, s, J_plus, J_minus, K_plus, K_minus,
+    ) = sliding_views(buffer, n, m, l)  # fmt: skip
+    F_d, F_d_rate, _, x_d, x_d_rate, _, q_d, q_d_rate, _ = reference_views(
+        references, row, l, m, n
+    )
+    if settings[FORCE_RATE_GIVEN] == 0.0:
+        force_rate[:] = 0.0
+        matvec_add(K_hat, xdot, force_rate)  # Ḟ = K̂ ẋ, eq. (8)
+    force_error[:] = force - F_d
+    force_error_rate[:] = force_rate - F_d_rate
+    if settings[POSITION_ERROR_GIVEN] == 0.0:
+        position_error[:] = x - x_d
+    position_error_rate[:] = xdot - x_d_rate
+    posture_error[:] = q - q_d
+    posture_error_rate[:] = v - q_d_rate
+    lam = settings[LAMBDA]
+    sliding_surface(force_error, force_error_rate, integrals[0:l], lam, s_F)
+    sliding_surface(position_error, position_error_rate, integrals[l : l + m], lam, s_x)
+    sliding_surface(posture_error, posture_error_rate, integrals[l + m :], lam, s_q)
+    decompose_into(
+        J, K_hat, settings[SINGULAR_THRESHOLD], settings[MAX_DAMPING],
+        J_plus, J_minus, K_plus, K_minus,
+    )  # fmt: skip
+    task_rate = np.zeros(m)
+    matvec_add(K_plus, s_F, task_rate)
+    matvec_add(K_minus, s_x, task_rate)
+    s[:] = 0.0
+    matvec_add(J_plus, task_rate, s)
+    if settings[POSTURE_TERM] != 0.0:
+        matvec_add(J_minus, s_q, s)
+
+
+@kernel
+def advance_surfaces(integrals, buffer, n, m, l, dt):  # type: ignore[no-untyped-def]
+    """∫F̃, ∫x̃, ∫q̃ += (F̃, x̃, q̃) dt, after the torque of the step."""
+    views = sliding_views(buffer, n, m, l)
+    force_error, position_error, posture_error = views[0], views[3], views[5]
+    advance_integral(integrals[0:l], force_error, dt)
+    advance_integral(integrals[l : l + m], position_error, dt)
+    advance_integral(integrals[l + m :], posture_error, dt)
+
+
+class SlidingVariable:
     """Everything computed from one measurement on the way to s (eq. 16).
 
-    Shapes: n joints, m task coordinates, l force directions.
+    One object per controller: its arrays are views of one buffer that the next control
+    step overwrites (copy what you keep). Shapes: n joints, m task coordinates, l force
+    directions.
+
+    Attributes
+    ----------
+    t : time of the measurement [s].
+    feedback : the measurement (its ``state``, x, ẋ, K̂, d̂, F and wrench).
+    force_error, force_error_rate, force_rate : F̃ = F − F_d, its rate, Ḟ [N, N/s], (l,).
+    position_error, position_error_rate : x̃, its rate [m, m/s], (m,).
+    posture_error, posture_error_rate : q̃ = q − q_d, its rate [rad, rad/s], (n,).
+    s_F, s_x, s_q : eq. (13) for η = F (l), x (m), q (n).
+    s : joint-space sliding vector of eq. (16) [rad/s], (n,).
+    decomposition : J⁺, J⁻, K⁺, K⁻ of eq. (6).
     """
 
-    t: float
-    state: RobotState
-    decomposition: Decomposition
-    K_hat: np.ndarray
-    force_direction_world: np.ndarray
-    force: np.ndarray
-    wrench_world: np.ndarray
-    force_rate: np.ndarray
-    x: np.ndarray
-    xdot: np.ndarray
-    force_reference: ReferenceSample
-    position_reference: ReferenceSample
-    posture_reference: ReferenceSample
-    force_error: np.ndarray
-    force_error_rate: np.ndarray
-    position_error: np.ndarray
-    position_error_rate: np.ndarray
-    posture_error: np.ndarray
-    posture_error_rate: np.ndarray
-    s_F: np.ndarray
-    s_x: np.ndarray
-    s_q: np.ndarray
-    s: np.ndarray
+    def __init__(self, feedback: Feedback, grid: ReferenceGrid) -> None:
+        self.feedback = feedback
+        self.grid = grid
+        self.t = 0.0
+        self.row = 0
+        l, m, n = grid.sizes
+        self.buffer = np.zeros(sliding_size(n, m, l))
+        (
+            self.force_error, self.force_error_rate, self.force_rate, self.position_error,
+            self.position_error_rate, self.posture_error, self.posture_error_rate,
+            self.s_F, self.s_x, self.s_q, self.s, *projectors,
+        ) = sliding_views(self.buffer, n, m, l)  # fmt: skip
+        self.decomposition = Decomposition(*projectors)
+
+    @property
+    def state(self) -> RobotState:
+        """Kinematics and dynamics of the estimated model at the measured (q, q̇)."""
+        return self.feedback.state
+
+    @property
+    def x(self) -> np.ndarray:
+        """Task coordinates the controller believes [m], (m,)."""
+        return self.feedback.x
+
+    @property
+    def xdot(self) -> np.ndarray:
+        """Task velocity [m/s], (m,)."""
+        return self.feedback.xdot
+
+    @property
+    def force(self) -> np.ndarray:
+        """Measured force along d̂ [N], (l,)."""
+        return self.feedback.force
+
+    @property
+    def K_hat(self) -> np.ndarray:
+        """K̂ = k̂ d̂ᵀ [N/m], (l, m)."""
+        return self.feedback.K_hat
+
+    @property
+    def force_direction_world(self) -> np.ndarray:
+        """Unit force directions d̂, world, (l, 3)."""
+        return self.feedback.force_direction_world
+
+    @property
+    def wrench_world(self) -> np.ndarray:
+        """Measured force on the environment, world [N], (3,)."""
+        return self.feedback.wrench_world
+
+    @property
+    def force_reference(self) -> ReferenceSample:
+        """F_d and its rates at t."""
+        return self.grid.samples(self.row)[0]
+
+    @property
+    def position_reference(self) -> ReferenceSample:
+        """x_d and its rates at t."""
+        return self.grid.samples(self.row)[1]
+
+    @property
+    def posture_reference(self) -> ReferenceSample:
+        """q_d and its rates at t."""
+        return self.grid.samples(self.row)[2]
 
 
 class SlidingModeController(Controller):
@@ -81,13 +245,26 @@ class SlidingModeController(Controller):
         params = type(self).with_model_gains(params, context)
         self.params = params
         n, m = self.robot.nq, self.task.m
+        l = context.references.force.size
         lam = float(params.lam)  # derived above when the config leaves it out
-        self.force_surface = SlidingSurface(1, lam)
-        self.position_surface = SlidingSurface(m, lam)
-        self.posture_surface = SlidingSurface(n, lam)
+        #: ∫F̃, ∫x̃, ∫q̃ of eq. (13) in one array; the surfaces hold views of it
+        self.integrals = np.zeros(l + m + n)
+        self.force_surface = SlidingSurface(l, lam, self.integrals[:l])
+        self.position_surface = SlidingSurface(m, lam, self.integrals[l : l + m])
+        self.posture_surface = SlidingSurface(n, lam, self.integrals[l + m :])
         self._force_rate_filter = FilteredDerivative(
             1, self.period, context.sensing.force_rate_cutoff
         )
+        self.feedback = Feedback(self.robot, self.task, context.environment, context.sensing)
+        self.references = ReferenceGrid(context.references, self.period)
+        self.sliding = SlidingVariable(self.feedback, self.references)
+        self.settings = np.zeros(6)
+        self.settings[[LAMBDA, SINGULAR_THRESHOLD, MAX_DAMPING]] = (
+            lam, params.singular_threshold, params.max_damping,
+        )  # fmt: skip
+        self.settings[POSTURE_TERM] = float(params.posture_term)
+        self.settings[FORCE_RATE_GIVEN] = float(context.sensing.force_rate != "model")
+        self.settings[POSITION_ERROR_GIVEN] = float(self.task.uses_log_error)
         self.last: SlidingVariable | None = None
 
     @classmethod
@@ -100,6 +277,27 @@ class SlidingModeController(Controller):
         return params.model_copy(update={"lam": rates.lam})
 
     # ------------------------------------------------------------------ sliding variables
+    def measure(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        measured_wrench: np.ndarray,
+        measured_task: TaskMeasurement | None = None,
+    ) -> SlidingVariable:
+        """Feedback, the reference row of t and what the kernel is not given: the sliding
+        variable before :func:`sliding_variable_into` fills it."""
+        feedback = self.feedback.measure(q, v, measured_wrench, measured_task)
+        sliding = self.sliding
+        sliding.t = t
+        sliding.row = row = self.references.row(t)
+        if self.settings[FORCE_RATE_GIVEN]:
+            sliding.force_rate[:] = self._force_rate_filter.update(feedback.force)
+        if self.settings[POSITION_ERROR_GIVEN]:
+            x_d = self.references.samples(row)[1].value
+            sliding.position_error[:] = self.task.error(feedback.x, x_d)
+        return sliding
+
     def sliding_variable(
         self,
         t: float,
@@ -109,41 +307,15 @@ class SlidingModeController(Controller):
         measured_task: TaskMeasurement | None = None,
     ) -> SlidingVariable:
         """Compute s and its parts from one measurement (eqs. 13, 16, 17)."""
-        context = self.context
-        feedback = measure_feedback(
-            self.robot, self.task, context.environment, context.sensing,
-            q, v, measured_wrench, measured_task,
+        sliding = self.measure(t, q, v, measured_wrench, measured_task)
+        feedback = sliding.feedback
+        state = feedback.state
+        sliding_variable_into(
+            sliding.buffer, state.J, feedback.x, feedback.xdot, state.q, state.v,
+            feedback.force, feedback.K_hat, self.references.table, sliding.row,
+            self.integrals, self.settings,
         )  # fmt: skip
-        state, x, xdot, K_hat, force = (
-            feedback.state, feedback.x, feedback.xdot, feedback.K_hat, feedback.force
-        )  # fmt: skip
-        if context.sensing.force_rate == "model":
-            force_rate = K_hat @ xdot  # Ḟ = K̂ ẋ, eq. (8)
-        else:
-            force_rate = self._force_rate_filter.update(force)
-        force_ref, position_ref, posture_ref = self.context.references.sample(t)
-        force_error = force - force_ref.value
-        force_error_rate = force_rate - force_ref.rate
-        position_error = self.task.error(x, position_ref.value)
-        position_error_rate = xdot - position_ref.rate
-        posture_error = state.q - posture_ref.value
-        posture_error_rate = state.v - posture_ref.rate
-        # Eq. (13) for η = F, x, q.
-        s_F = self.force_surface.evaluate(force_error, force_error_rate)
-        s_x = self.position_surface.evaluate(position_error, position_error_rate)
-        s_q = self.posture_surface.evaluate(posture_error, posture_error_rate)
-        dec = decompose(state.J, K_hat, self.params.singular_threshold, self.params.max_damping)
-        # Eq. (16): s = J+ [K+ s_F + K- s_x] + J- s_q
-        s = dec.J_plus @ (dec.K_plus @ s_F + dec.K_minus @ s_x)
-        if self.params.posture_term:
-            s = s + dec.J_minus @ s_q
-        return SlidingVariable(
-            t, state, dec, K_hat, feedback.force_direction_world, force, feedback.wrench_world,
-            force_rate, x, xdot,
-            force_ref, position_ref, posture_ref, force_error, force_error_rate,
-            position_error, position_error_rate, posture_error, posture_error_rate,
-            s_F, s_x, s_q, s,
-        )  # fmt: skip
+        return sliding
 
     # ------------------------------------------------------------------ control loop
     def compute_torque(
@@ -158,11 +330,14 @@ class SlidingModeController(Controller):
         sliding = self.sliding_variable(t, q, v, measured_wrench, measured_task)
         tau = self.control_law(sliding)
         self.adapt(sliding)
-        self.force_surface.advance(sliding.force_error, self.period)
-        self.position_surface.advance(sliding.position_error, self.period)
-        self.posture_surface.advance(sliding.posture_error, self.period)
+        self.advance_surfaces(sliding)
         self.last = sliding
         return tau
+
+    def advance_surfaces(self, sliding: SlidingVariable) -> None:
+        """∫F̃, ∫x̃, ∫q̃ += (F̃, x̃, q̃) Δt, after the torque."""
+        l, m, n = self.references.sizes
+        advance_surfaces(self.integrals, sliding.buffer, n, m, l, self.period)
 
     @abstractmethod
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
@@ -174,9 +349,7 @@ class SlidingModeController(Controller):
 
     def reset(self) -> None:
         """Zero the sliding-surface integrals and the force-rate filter."""
-        self.force_surface.reset()
-        self.position_surface.reset()
-        self.posture_surface.reset()
+        self.integrals[:] = 0.0
         self._force_rate_filter.reset()
         self.last = None
 

@@ -31,14 +31,16 @@ class SlidingSurface:
     ----------
     size : dimension of η.
     lam : λ > 0 [1/s].
+    error_integral : the array that holds ∫η̃ (a controller's shared buffer), or None for a
+        new one.
     """
 
-    def __init__(self, size: int, lam: float) -> None:
+    def __init__(self, size: int, lam: float, error_integral: np.ndarray | None = None) -> None:
         if not lam > 0:
             raise ValueError(f"lambda must be > 0, got {lam}")
         self.size = int(size)
         self.lam = float(lam)
-        self.error_integral = np.zeros(self.size)
+        self.error_integral = np.zeros(self.size) if error_integral is None else error_integral
 
     def reset(self) -> None:
         """Zero the error integral."""

@@ -10,7 +10,7 @@ import pydantic
 
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.decomposition import damped_pseudo_inverse
-from afsmc_pin.controllers.feedback import Feedback, measure_feedback
+from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import (
     POSITION_BANDWIDTH_RATIO,
@@ -19,6 +19,7 @@ from afsmc_pin.controllers.model_gains import (
 )
 from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.references.reference import ReferenceSample
+from afsmc_pin.references.reference_grid import ReferenceGrid
 from afsmc_pin.robot.robot_state import RobotState
 
 
@@ -105,6 +106,8 @@ class TaskSpaceController(Controller):
         )
         self.posture_damping = gain_vector(params.posture_damping, n, "controller.posture_damping")
         self.force_error_integral = np.zeros(context.references.force.size)
+        self.feedback = Feedback(self.robot, self.task, context.environment, context.sensing)
+        self.references = ReferenceGrid(context.references, self.period)
         self.last: TaskSpaceStep | None = None
 
     @classmethod
@@ -133,12 +136,8 @@ class TaskSpaceController(Controller):
         measured_task: TaskMeasurement | None = None,
     ) -> np.ndarray:
         """τ = Jᵀ F_task + τ_model + N τ_0, then ∫F̃ += F̃ Δt."""
-        context = self.context
-        feedback = measure_feedback(
-            self.robot, self.task, context.environment, context.sensing,
-            q, v, measured_wrench, measured_task,
-        )  # fmt: skip
-        force_ref, position_ref, posture_ref = context.references.sample(t)
+        feedback = self.feedback.measure(q, v, measured_wrench, measured_task)
+        force_ref, position_ref, posture_ref = self.references.samples(self.references.row(t))
         force_error = feedback.force - force_ref.value
         task_force = self.task_force(feedback, force_ref, position_ref, force_error)
         state = feedback.state

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from afsmc_pin.compiled import kernel
+from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_set import ReferenceSet
 
 #: Control instants tabulated at once (0.2 s at the paper's 0.2 ms period).
@@ -19,11 +21,33 @@ BLOCK = 1024
 ON_GRID_TOLERANCE = 1e-9
 
 
+@kernel
+def reference_views(table, row, l, m, n):  # type: ignore[no-untyped-def]
+    """One row of a grid table as F_d, Ḟ_d, F̈_d, x_d, ẋ_d, ẍ_d, q_d, q̇_d, q̈_d (views).
+
+    The row layout of :class:`ReferenceGrid`: value, rate, acceleration of the force (l
+    each), of the task position (m each), of the posture (n each).
+    """
+    values = table[row]
+    force, position, posture = 3 * l, 3 * l + 3 * m, 3 * l + 3 * m + 3 * n
+    return (
+        values[0:l],
+        values[l : 2 * l],
+        values[2 * l : force],
+        values[force : force + m],
+        values[force + m : force + 2 * m],
+        values[force + 2 * m : position],
+        values[position : position + n],
+        values[position + n : position + 2 * n],
+        values[position + 2 * n : posture],
+    )
+
+
 class ReferenceGrid:
     """F_d, x_d, q_d and their first two derivatives at the control instants.
 
     Row layout (:attr:`table`): force value, rate, acceleration (l each), then position
-    (m each), then posture (n each); :meth:`columns` gives the slices.
+    (m each), then posture (n each); :func:`reference_views` reads a row.
 
     Parameters
     ----------
@@ -39,14 +63,10 @@ class ReferenceGrid:
         self.table = np.zeros((BLOCK + 1, 3 * sum(self.sizes)))
         self._first = -BLOCK - 1  # grid index of table row 0 (no block yet)
 
-    def columns(self) -> dict[str, slice]:
-        """Column slices of ``force``, ``force_rate``, ..., ``posture_acceleration``."""
-        slices, start = {}, 0
-        for name, size in zip(("force", "position", "posture"), self.sizes, strict=True):
-            for part in ("", "_rate", "_acceleration"):
-                slices[name + part] = slice(start, start + size)
-                start += size
-        return slices
+    def samples(self, row: int) -> tuple[ReferenceSample, ReferenceSample, ReferenceSample]:
+        """Force, position and posture samples of a table row (views of the table)."""
+        parts = reference_views(self.table, row, *self.sizes)
+        return ReferenceSample(*parts[0:3]), ReferenceSample(*parts[3:6]), ReferenceSample(*parts[6:9])
 
     def row(self, t: float) -> int:
         """Index of the table row holding the references at ``t`` [s] (filled if needed)."""

@@ -118,7 +118,8 @@ class TaskSpace:
         self.axes = tuple(axes)
         self.rows = np.array([AXIS_ROWS[axis] for axis in axes], dtype=int)
         self.has_orientation = any(axis in ORIENTATION_AXES for axis in axes)
-        self._log_error = rotation_columns(axes) is not None
+        #: whether the orientation error is the SO(3) log (all of rx, ry, rz selected)
+        self.uses_log_error = rotation_columns(axes) is not None
         #: task rows that select a linear (position) coordinate, for 3D world vectors
         self._linear = self.rows < 3
         self._linear_rows = self.rows[self._linear]
@@ -187,7 +188,7 @@ class TaskSpace:
 
         Position rows x − x_d; orientation rows from the SO(3) log (see :func:`task_error`).
         """
-        if not self._log_error:  # every row is x − x_d (see task_error)
+        if not self.uses_log_error:  # every row is x − x_d (see task_error)
             return np.asarray(x, dtype=float) - np.asarray(x_desired, dtype=float)
         return task_error(self.axes, x, x_desired)
 
