@@ -23,3 +23,13 @@ F = TypeVar("F", bound=Callable[..., Any])
 def kernel(function: F) -> F:
     """Compile ``function`` with numba in nopython mode, cached on disk."""
     return numba.njit(cache=True, nogil=True, error_model="numpy")(function)  # type: ignore[no-any-return]
+
+
+def layout(function: F) -> F:
+    """A kernel that returns named views of a buffer, inlined into the kernels that call it.
+
+    Inlined, the views cost nothing; called from Python it gives the same views as NumPy
+    arrays (so one function lays a buffer out for both). Views are slices, never reshapes
+    (a reshape is a runtime call in numba): matrices live in 2-D buffers.
+    """
+    return numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")(function)  # type: ignore[no-any-return]

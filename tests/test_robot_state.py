@@ -64,13 +64,16 @@ def test_jdot_v_matches_finite_difference_of_j(two_link, two_link_task):
     np.testing.assert_allclose(RobotState(two_link, two_link_task, q, v).Jdot_v, jdot_v, atol=1e-6)
 
 
-def test_state_arrays_are_read_only_copies(two_link, two_link_task):
+def test_state_arrays_are_copies_refilled_by_update(two_link, two_link_task):
     q = np.array([0.1, 0.2])
     state = RobotState(two_link, two_link_task, q, np.zeros(2))
     q[0] = 5.0
     assert state.q[0] == 0.1
-    with pytest.raises(ValueError):
-        state.q[0] = 1.0
+    J = state.J
+    state.update(np.array([0.3, -0.4]), np.ones(2))
+    assert J is state.J  # the same buffer, refilled in place
+    np.testing.assert_array_equal(state.q, [0.3, -0.4])
+    np.testing.assert_allclose(state.xdot, state.J @ np.ones(2), atol=1e-15)
     # M is computed lazily from the state's own q, even after the shared data moved on.
     other = RobotState(two_link, two_link_task, np.array([1.0, -1.0]), np.ones(2))
     assert other.M.shape == (2, 2)

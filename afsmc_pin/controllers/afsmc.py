@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import kernel
+from afsmc_pin.compiled import kernel, layout
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import INTEGRAL_FRACTION, sliding_mode_rates, start_model
@@ -44,25 +44,26 @@ PAPER_TABLE2: dict[str, Any] = {
 PERIOD, SIGN, GAMMA1, GAMMA2, GAMMA3 = range(5)
 
 
-@kernel
-def afsmc_views(buffer, n, n_rules):  # type: ignore[no-untyped-def]
-    """θ̂ (n, n_r), W (n, n_r), ê, K_P, K_I, ∫s (n each): views of an AFSMC state buffer."""
-    block = n * n_rules
+@layout
+def afsmc_views(vectors, matrices, n_rules):  # type: ignore[no-untyped-def]
+    """θ̂, W (n, n_r) — views of ``matrices`` (n, 2 n_r) — and ê, K_P, K_I, ∫s (n each) —
+    views of ``vectors`` (4n): AFSMC's adapted state."""
+    n = matrices.shape[0]
     return (
-        buffer[0:block].reshape((n, n_rules)),
-        buffer[block : 2 * block].reshape((n, n_rules)),
-        buffer[2 * block : 2 * block + n],
-        buffer[2 * block + n : 2 * block + 2 * n],
-        buffer[2 * block + 2 * n : 2 * block + 3 * n],
-        buffer[2 * block + 3 * n : 2 * block + 4 * n],
+        matrices[:, 0:n_rules],
+        matrices[:, n_rules : 2 * n_rules],
+        vectors[0:n],
+        vectors[n : 2 * n],
+        vectors[2 * n : 3 * n],
+        vectors[3 * n : 4 * n],
     )
 
 
 @kernel
-def afsmc_torque(s, rules, adapted, sign, tau):  # type: ignore[no-untyped-def]
+def afsmc_torque(s, rules, adapted, adapted_matrices, sign, tau):  # type: ignore[no-untyped-def]
     """Eqs. (42)-(43) into ``tau``: τ = −sign (θ̂ᵀW(s) + K_P s + K_I ∫s); W (eq. 31) is kept."""
     n = s.size
-    theta, W, _, K_P, K_I, s_integral = afsmc_views(adapted, n, rules.shape[1])
+    theta, W, _, K_P, K_I, s_integral = afsmc_views(adapted, adapted_matrices, rules.shape[1])
     fuzzy_weights(s, rules, W)
     fuzzy_output(theta, W, tau)  # eq. (37)
     for j in range(n):
@@ -71,12 +72,12 @@ def afsmc_torque(s, rules, adapted, sign, tau):  # type: ignore[no-untyped-def]
 
 
 @kernel
-def afsmc_adapt(s, adapted, n_rules, settings):  # type: ignore[no-untyped-def]
+def afsmc_adapt(s, adapted, adapted_matrices, n_rules, settings):  # type: ignore[no-untyped-def]
     """Eq. (44) over one period Δt with the W of the torque, then ∫s += s Δt.
 
     θ̂_j += Δt γ1 s_j W_j;  ê_j += Δt γ2 |s_j|;  [K_Pj, K_Ij] += Δt γ3 s_j [s_j, ∫s_j].
     """
-    theta, W, e_hat, K_P, K_I, s_integral = afsmc_views(adapted, s.size, n_rules)
+    theta, W, e_hat, K_P, K_I, s_integral = afsmc_views(adapted, adapted_matrices, n_rules)
     dt = settings[PERIOD]
     gamma1, gamma2, gamma3 = settings[GAMMA1], settings[GAMMA2], settings[GAMMA3]
     for j in range(s.size):
@@ -92,20 +93,21 @@ def afsmc_adapt(s, adapted, n_rules, settings):  # type: ignore[no-untyped-def]
 
 @kernel
 def afsmc_step(  # type: ignore[no-untyped-def]
-    sliding, J, x, xdot, q, v, force, K_hat, references, row, integrals, settings,
-    rules, adapted, law_settings, tau,
+    sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
+    settings, rows, rules, adapted, adapted_matrices, law_settings, tau,
 ):  # fmt: skip
     """One AFSMC control step after the measurement: s (eqs. 13, 16), τ (eqs. 42-43), the
     adaptation (eq. 44) and the surfaces' integrals, in one compiled call."""
     sliding_variable_into(
-        sliding, J, x, xdot, q, v, force, K_hat, references, row, integrals, settings
-    )
+        sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row,
+        integrals, settings, rows,
+    )  # fmt: skip
     l, m = K_hat.shape
     n = q.size
-    s = sliding_views(sliding, n, m, l)[10]
-    afsmc_torque(s, rules, adapted, law_settings[SIGN], tau)
-    afsmc_adapt(s, adapted, rules.shape[1], law_settings)
-    advance_surfaces(integrals, sliding, n, m, l, law_settings[PERIOD])
+    s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
+    afsmc_torque(s, rules, adapted, adapted_matrices, law_settings[SIGN], tau)
+    afsmc_adapt(s, adapted, adapted_matrices, rules.shape[1], law_settings)
+    advance_surfaces(integrals, sliding, sliding_matrices, n, m, l, law_settings[PERIOD])
 
 
 class AFSMCParams(SlidingModeParams):
@@ -209,10 +211,11 @@ class AFSMC(SlidingModeController):
         """Table 2 initial values for θ̂, ê, K_P, K_I; zero integrals."""
         super().reset()
         n, n_rules = self.robot.nq, self.fuzzy.n_rules
-        #: θ̂, W, ê, K_P, K_I, ∫s in one array (:func:`afsmc_views`)
-        self.adapted = np.zeros(2 * n * n_rules + 4 * n)
+        #: ê, K_P, K_I, ∫s and θ̂, W in two arrays (:func:`afsmc_views`)
+        self.adapted = np.zeros(4 * n)
+        self.adapted_matrices = np.zeros((n, 2 * n_rules))
         self.theta_hat, self._W, self.e_hat, self.K_P, self.K_I, self.s_integral = afsmc_views(
-            self.adapted, n, n_rules
+            self.adapted, self.adapted_matrices, n_rules
         )
         self.theta_hat[:] = self._theta0
         self.e_hat[:] = float(self.params.e_hat0)
@@ -240,10 +243,10 @@ class AFSMC(SlidingModeController):
         feedback = sliding.feedback
         state = feedback.state
         afsmc_step(
-            sliding.buffer, state.J, feedback.x, feedback.xdot, state.q, state.v,
-            feedback.force, feedback.K_hat, self.references.table, sliding.row,
-            self.integrals, self.settings, self.fuzzy.rules, self.adapted, self.law_settings,
-            self._tau,
+            sliding.vectors, sliding.matrices, state.J, feedback.x, feedback.xdot, state.q,
+            state.v, feedback.force, feedback.K_hat, self.references.table, sliding.row,
+            self.integrals, self.settings, self.task.rows, self.fuzzy.rules, self.adapted,
+            self.adapted_matrices, self.law_settings, self._tau,
         )  # fmt: skip
         self.last = sliding
         return self._tau
@@ -251,12 +254,17 @@ class AFSMC(SlidingModeController):
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
         """Eqs. (42)-(43): τ = −(θ̂ᵀW(s) + K_P s + K_I ∫s)."""
         tau = np.empty(self.robot.nq)
-        afsmc_torque(sliding.s, self.fuzzy.rules, self.adapted, float(self.params.sign), tau)
+        afsmc_torque(
+            sliding.s, self.fuzzy.rules, self.adapted, self.adapted_matrices,
+            float(self.params.sign), tau,
+        )  # fmt: skip
         return tau
 
     def adapt(self, sliding: SlidingVariable) -> None:
         """Eq. (44) over one control period, then ∫s += s Δt."""
-        afsmc_adapt(sliding.s, self.adapted, self.fuzzy.n_rules, self.law_settings)
+        afsmc_adapt(
+            sliding.s, self.adapted, self.adapted_matrices, self.fuzzy.n_rules, self.law_settings
+        )
 
     def diagnostics(self) -> dict[str, np.ndarray]:
         """Sliding variables plus the adapted parameters θ̂, ê, K_P, K_I."""

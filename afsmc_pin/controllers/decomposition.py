@@ -12,6 +12,11 @@ from typing import NamedTuple
 import numpy as np
 
 from afsmc_pin.compiled import kernel
+from afsmc_pin.controllers.small_linalg import (
+    cholesky_solve_transposed,
+    gram_into,
+    smallest_eigenvalue,
+)
 
 
 class Decomposition(NamedTuple):
@@ -32,44 +37,69 @@ class Decomposition(NamedTuple):
 
 
 @kernel
-def right_pseudo_inverse_into(A, damping, out):  # type: ignore[no-untyped-def]
-    """out = Aᵀ(AAᵀ + damping·I)⁻¹ for a full-row-rank A of shape (r, c), r ≤ c; out (c, r)."""
+def right_pseudo_inverse_into(A, damping, out, scratch):  # type: ignore[no-untyped-def]
+    """out = Aᵀ(AAᵀ + damping·I)⁻¹ for a full-row-rank A of shape (r, c), r ≤ c; out (c, r).
+
+    One Cholesky solve of the (r, r) system (positive definite for a full-row-rank A or a
+    damping > 0); ``scratch`` is at least (r, 2r).
+    """
     rows = A.shape[0]
-    gram = A @ A.T
+    gram = scratch[0:rows, 0:rows]
+    gram_into(A, gram)
     if rows == 1:
-        out[:, 0] = A[0] / (gram[0, 0] + damping)
+        for k in range(A.shape[1]):
+            out[k, 0] = A[0, k] / (gram[0, 0] + damping)
         return
     for i in range(rows):
         gram[i, i] += damping
-    out[:, :] = np.linalg.solve(gram, A).T
+    factor = scratch[0:rows, rows : 2 * rows]
+    cholesky_solve_transposed(gram, A, factor, out)
 
 
 @kernel
-def singular_damping(J, singular_threshold, max_damping):  # type: ignore[no-untyped-def]
+def singular_damping(J, singular_threshold, max_damping, scratch):  # type: ignore[no-untyped-def]
     """μ² of the damped J⁺: max_damping² (1 − (σ_min/ε)²)² when σ_min < ε, else 0.
 
     Nakamura's variable damping with the factor squared, so that μ² and its slope are both
     zero at σ_min = ε (no kink in J⁺ when σ_min crosses the threshold) and μ grows smoothly
     to ``max_damping`` at σ_min = 0, so J⁺ stays bounded through a singularity (for
-    ε = max_damping its largest gain is 1.07/ε, at σ_min ≈ 0.7 ε).
+    ε = max_damping its largest gain is 1.07/ε, at σ_min ≈ 0.7 ε). σ_min² is the smallest
+    eigenvalue of JJᵀ; ``scratch`` is at least (m, 2m).
     """
-    sigma_min_squared = max(np.linalg.eigvalsh(J @ J.T)[0], 0.0)
+    rows = J.shape[0]
+    gram = scratch[0:rows, 0:rows]
+    gram_into(J, gram)
+    eigen_scratch = scratch[0:rows, rows : 2 * rows]
+    sigma_min_squared = max(smallest_eigenvalue(gram, eigen_scratch), 0.0)
     if sigma_min_squared < singular_threshold**2:
         return max_damping**2 * (1.0 - sigma_min_squared / singular_threshold**2) ** 2
     return 0.0
 
 
 @kernel
+def identity_minus_product(A, B, out):  # type: ignore[no-untyped-def]
+    """out = I − A B for A (k, r), B (r, k); out (k, k): a null-space projector (eq. 5)."""
+    k, r = A.shape
+    for i in range(k):
+        for j in range(k):
+            total = 0.0
+            for p in range(r):
+                total += A[i, p] * B[p, j]
+            out[i, j] = (1.0 if i == j else 0.0) - total
+
+
+@kernel
 def decompose_into(  # type: ignore[no-untyped-def]
-    J, K, singular_threshold, max_damping, J_plus, J_minus, K_plus, K_minus
+    J, K, singular_threshold, max_damping, J_plus, J_minus, K_plus, K_minus, scratch
 ):
     """Eq. (6) into the given arrays: J⁺ (damped, :func:`singular_damping`), J⁻ = I − J⁺J,
-    K⁺ = Kᵀ(KKᵀ)⁻¹, K⁻ = I − K⁺K.
+    K⁺ = Kᵀ(KKᵀ)⁻¹, K⁻ = I − K⁺K; ``scratch`` is at least (m, 2m).
     """
-    right_pseudo_inverse_into(J, singular_damping(J, singular_threshold, max_damping), J_plus)
-    J_minus[:, :] = np.eye(J.shape[1]) - J_plus @ J
-    right_pseudo_inverse_into(K, 0.0, K_plus)
-    K_minus[:, :] = np.eye(K.shape[1]) - K_plus @ K
+    damping = singular_damping(J, singular_threshold, max_damping, scratch)
+    right_pseudo_inverse_into(J, damping, J_plus, scratch)
+    identity_minus_product(J_plus, J, J_minus)
+    right_pseudo_inverse_into(K, 0.0, K_plus, scratch)
+    identity_minus_product(K_plus, K, K_minus)
 
 
 def damped_pseudo_inverse(
@@ -87,8 +117,9 @@ def damped_pseudo_inverse(
     """
     J = np.ascontiguousarray(J, dtype=float)
     out = np.empty((J.shape[1], J.shape[0]))
-    damping = singular_damping(J, float(singular_threshold), float(max_damping))
-    right_pseudo_inverse_into(J, damping, out)
+    scratch = np.empty((J.shape[0], 2 * J.shape[0]))
+    damping = singular_damping(J, float(singular_threshold), float(max_damping), scratch)
+    right_pseudo_inverse_into(J, damping, out, scratch)
     return out
 
 
@@ -108,5 +139,6 @@ def decompose(
     K = np.ascontiguousarray(K, dtype=float)
     (m, n), l = J.shape, K.shape[0]
     result = Decomposition(np.empty((n, m)), np.empty((n, n)), np.empty((m, l)), np.empty((m, m)))
-    decompose_into(J, K, float(singular_threshold), float(max_damping), *result)
+    scratch = np.empty((m, 2 * m))
+    decompose_into(J, K, float(singular_threshold), float(max_damping), *result, scratch)
     return result

@@ -69,14 +69,12 @@ class EnvironmentEstimate:
 
         Fixed beliefs (a class that does not override :meth:`observe`) about a surface with
         one normal everywhere (``surface.constant_normal``) give the same K̂ at every
-        position: it is made once, read-only.
+        position: it is made once (do not write into it).
         """
         if self._constant_directions is not None:
             return self._constant_directions
         directions = self._directions_at(position_world, task)
         if type(self).observe is EnvironmentEstimate.observe and self.surface.constant_normal:
-            for array in directions:
-                array.flags.writeable = False
             self._constant_directions = directions
         return directions
 

@@ -8,16 +8,18 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import kernel
+from afsmc_pin.compiled import kernel, layout
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.decomposition import Decomposition, decompose_into
 from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import FilteredDerivative, TaskMeasurement
+from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.controllers.sliding_surface import SlidingSurface, advance_integral, sliding_surface
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_grid import ReferenceGrid, reference_views
 from afsmc_pin.robot.robot_state import RobotState
+from afsmc_pin.robot.so3 import rotation_error_into
 
 
 class SlidingModeParams(ControllerParams):
@@ -39,96 +41,103 @@ class SlidingModeParams(ControllerParams):
 
 
 #: Entries of a sliding-mode settings array (:attr:`SlidingModeController.settings`).
-LAMBDA, SINGULAR_THRESHOLD, MAX_DAMPING, POSTURE_TERM, FORCE_RATE_GIVEN, POSITION_ERROR_GIVEN = (
-    range(6)
-)
+LAMBDA, SINGULAR_THRESHOLD, MAX_DAMPING, POSTURE_TERM, FORCE_RATE_GIVEN, LOG_ERROR = range(6)
 
 
-@kernel
-def sliding_views(buffer, n, m, l):  # type: ignore[no-untyped-def]
-    """The named arrays of a sliding-variable buffer (n joints, m task axes, l forces).
+@layout
+def sliding_views(vectors, matrices, n, m, l):  # type: ignore[no-untyped-def]
+    """The named arrays of a sliding-variable buffer pair (n joints, m task axes, l forces).
 
     Returns F̃, F̃̇, Ḟ (l each), x̃, x̃̇ (m each), q̃, q̃̇ (n each), s_F (l), s_x (m), s_q (n),
-    s (n), J⁺ (n, m), J⁻ (n, n), K⁺ (m, l), K⁻ (m, m): views of ``buffer`` of
-    ``sliding_size(n, m, l)`` floats, for Python (:class:`SlidingVariable`) and kernels.
+    s (n), a task-rate scratch (m) — views of ``vectors`` (``sliding_size(n, m, l)``) — and
+    J⁺ (n, m), J⁻ (n, n), K⁺ (m, l), K⁻ (m, m), a solver scratch (m, 2m + 9) — views of
+    ``matrices`` (n, 4m + n + l + 9), for Python (:class:`SlidingVariable`) and kernels.
     """
-    sizes = (l, l, l, m, m, n, n, l, m, n, n, n * m, n * n, m * l, m * m)
-    views = []
-    start = 0
-    for size in sizes:
-        views.append(buffer[start : start + size])
-        start += size
+    a = 3 * l  # F̃, F̃̇, Ḟ
+    b = a + 2 * m  # x̃, x̃̇
+    c = b + 2 * n  # q̃, q̃̇
+    d = c + l + m + 2 * n  # s_F, s_x, s_q, s
+    e = m + n  # J⁺, J⁻
     return (
-        views[0], views[1], views[2], views[3], views[4], views[5], views[6], views[7],
-        views[8], views[9], views[10], views[11].reshape((n, m)), views[12].reshape((n, n)),
-        views[13].reshape((m, l)), views[14].reshape((m, m)),
+        vectors[0:l], vectors[l : 2 * l], vectors[2 * l : a],
+        vectors[a : a + m], vectors[a + m : b],
+        vectors[b : b + n], vectors[b + n : c],
+        vectors[c : c + l], vectors[c + l : c + l + m], vectors[c + l + m : c + l + m + n],
+        vectors[c + l + m + n : d], vectors[d : d + m],
+        matrices[:, 0:m], matrices[:, m:e], matrices[0:m, e : e + l],
+        matrices[0:m, e + l : e + l + m], matrices[0:m, e + l + m : e + l + 3 * m + 9],
     )  # fmt: skip
 
 
 def sliding_size(n: int, m: int, l: int) -> int:
-    """Floats in a sliding-variable buffer (see :func:`sliding_views`)."""
-    return 4 * l + 3 * m + 4 * n + n * m + n * n + m * l + m * m
-
-
-@kernel
-def matvec_add(A, x, out):  # type: ignore[no-untyped-def]
-    """out += A x."""
-    for i in range(A.shape[0]):
-        total = 0.0
-        for k in range(A.shape[1]):
-            total += A[i, k] * x[k]
-        out[i] += total
+    """Floats in the vector buffer of a sliding variable (see :func:`sliding_views`)."""
+    return 4 * l + 4 * m + 4 * n
 
 
 @kernel
 def sliding_variable_into(  # type: ignore[no-untyped-def]
-    buffer, J, x, xdot, q, v, force, K_hat, references, row, integrals, settings
+    vectors, matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals, settings,
+    rows,
 ):
     """Eqs. (13), (6) and (16) into a sliding-variable buffer.
 
-    F̃ = F − F_d, Ḟ = K̂ ẋ (eq. 8; unless the buffer's Ḟ is given), x̃ = x − x_d (unless
-    given: the SO(3) log of a full orientation task), q̃ = q − q_d and their rates; s_η of
+    F̃ = F − F_d, Ḟ = K̂ ẋ (eq. 8; unless the buffer's Ḟ is given), x̃ = x − x_d (on the
+    orientation rows of a full orientation task the SO(3) log of R R_dᵀ, see
+    :mod:`~afsmc_pin.robot.task_space`), q̃ = q − q_d and their rates; s_η of
     eq. (13) for η = F, x, q; J⁺, J⁻, K⁺, K⁻ (eq. 6); s = J⁺[K⁺ s_F + K⁻ s_x] + J⁻ s_q
     (eq. 16, J⁻ s_q only with the posture term).
 
     Parameters
     ----------
-    buffer : sliding-variable buffer (:func:`sliding_views`).
+    vectors, matrices : sliding-variable buffers (:func:`sliding_views`).
     J, x, xdot, q, v : the estimated model's task Jacobian (m, n), x, ẋ (m), q, q̇ (n).
     force : measured F along d̂ [N], (l,).
     K_hat : K̂ (l, m).
     references, row : a reference-grid table and the row of this instant.
     integrals : ∫F̃ (l), ∫x̃ (m), ∫q̃ (n) in one array.
-    settings : λ, ε, μ_max, posture term, Ḟ given, x̃ given (see the module constants).
+    settings : λ, ε, μ_max, posture term, Ḟ given, SO(3)-log error (module constants).
+    rows : the task rows among the world-aligned [x, y, z, rx, ry, rz].
     """
     l, m = K_hat.shape
     n = q.size
     (
         force_error, force_error_rate, force_rate, position_error, position_error_rate,
-        posture_error, posture_error_rate, s_F, s_x, s_q, s, J_plus, J_minus, K_plus, K_minus,
-    ) = sliding_views(buffer, n, m, l)  # fmt: skip
+        posture_error, posture_error_rate, s_F, s_x, s_q, s, task_rate,
+        J_plus, J_minus, K_plus, K_minus, scratch,
+    ) = sliding_views(vectors, matrices, n, m, l)  # fmt: skip
     F_d, F_d_rate, _, x_d, x_d_rate, _, q_d, q_d_rate, _ = reference_views(
         references, row, l, m, n
     )
     if settings[FORCE_RATE_GIVEN] == 0.0:
         force_rate[:] = 0.0
         matvec_add(K_hat, xdot, force_rate)  # Ḟ = K̂ ẋ, eq. (8)
-    force_error[:] = force - F_d
-    force_error_rate[:] = force_rate - F_d_rate
-    if settings[POSITION_ERROR_GIVEN] == 0.0:
-        position_error[:] = x - x_d
-    position_error_rate[:] = xdot - x_d_rate
-    posture_error[:] = q - q_d
-    posture_error_rate[:] = v - q_d_rate
+    for i in range(l):
+        force_error[i] = force[i] - F_d[i]
+        force_error_rate[i] = force_rate[i] - F_d_rate[i]
+    for i in range(m):
+        position_error[i] = x[i] - x_d[i]
+        position_error_rate[i] = xdot[i] - x_d_rate[i]
+    if settings[LOG_ERROR] != 0.0:
+        phi, phi_desired, rotation_error = scratch[0, 0:3], scratch[1, 0:3], scratch[2, 0:3]
+        for i in range(m):
+            if rows[i] >= 3:
+                phi[rows[i] - 3], phi_desired[rows[i] - 3] = x[i], x_d[i]
+        rotation_error_into(phi, phi_desired, scratch[0:3, 3:12], rotation_error)
+        for i in range(m):
+            if rows[i] >= 3:
+                position_error[i] = rotation_error[rows[i] - 3]
+    for j in range(n):
+        posture_error[j] = q[j] - q_d[j]
+        posture_error_rate[j] = v[j] - q_d_rate[j]
     lam = settings[LAMBDA]
     sliding_surface(force_error, force_error_rate, integrals[0:l], lam, s_F)
     sliding_surface(position_error, position_error_rate, integrals[l : l + m], lam, s_x)
     sliding_surface(posture_error, posture_error_rate, integrals[l + m :], lam, s_q)
     decompose_into(
         J, K_hat, settings[SINGULAR_THRESHOLD], settings[MAX_DAMPING],
-        J_plus, J_minus, K_plus, K_minus,
+        J_plus, J_minus, K_plus, K_minus, scratch,
     )  # fmt: skip
-    task_rate = np.zeros(m)
+    task_rate[:] = 0.0
     matvec_add(K_plus, s_F, task_rate)
     matvec_add(K_minus, s_x, task_rate)
     s[:] = 0.0
@@ -138,9 +147,9 @@ def sliding_variable_into(  # type: ignore[no-untyped-def]
 
 
 @kernel
-def advance_surfaces(integrals, buffer, n, m, l, dt):  # type: ignore[no-untyped-def]
+def advance_surfaces(integrals, vectors, matrices, n, m, l, dt):  # type: ignore[no-untyped-def]
     """∫F̃, ∫x̃, ∫q̃ += (F̃, x̃, q̃) dt, after the torque of the step."""
-    views = sliding_views(buffer, n, m, l)
+    views = sliding_views(vectors, matrices, n, m, l)
     force_error, position_error, posture_error = views[0], views[3], views[5]
     advance_integral(integrals[0:l], force_error, dt)
     advance_integral(integrals[l : l + m], position_error, dt)
@@ -172,12 +181,13 @@ class SlidingVariable:
         self.t = 0.0
         self.row = 0
         l, m, n = grid.sizes
-        self.buffer = np.zeros(sliding_size(n, m, l))
+        self.vectors = np.zeros(sliding_size(n, m, l))
+        self.matrices = np.zeros((n, 4 * m + n + l + 9))
         (
             self.force_error, self.force_error_rate, self.force_rate, self.position_error,
             self.position_error_rate, self.posture_error, self.posture_error_rate,
-            self.s_F, self.s_x, self.s_q, self.s, *projectors,
-        ) = sliding_views(self.buffer, n, m, l)  # fmt: skip
+            self.s_F, self.s_x, self.s_q, self.s, _, *projectors, _,
+        ) = sliding_views(self.vectors, self.matrices, n, m, l)  # fmt: skip
         self.decomposition = Decomposition(*projectors)
 
     @property
@@ -264,7 +274,7 @@ class SlidingModeController(Controller):
         )  # fmt: skip
         self.settings[POSTURE_TERM] = float(params.posture_term)
         self.settings[FORCE_RATE_GIVEN] = float(context.sensing.force_rate != "model")
-        self.settings[POSITION_ERROR_GIVEN] = float(self.task.uses_log_error)
+        self.settings[LOG_ERROR] = float(self.task.uses_log_error)
         self.last: SlidingVariable | None = None
 
     @classmethod
@@ -293,9 +303,6 @@ class SlidingModeController(Controller):
         sliding.row = row = self.references.row(t)
         if self.settings[FORCE_RATE_GIVEN]:
             sliding.force_rate[:] = self._force_rate_filter.update(feedback.force)
-        if self.settings[POSITION_ERROR_GIVEN]:
-            x_d = self.references.samples(row)[1].value
-            sliding.position_error[:] = self.task.error(feedback.x, x_d)
         return sliding
 
     def sliding_variable(
@@ -311,9 +318,9 @@ class SlidingModeController(Controller):
         feedback = sliding.feedback
         state = feedback.state
         sliding_variable_into(
-            sliding.buffer, state.J, feedback.x, feedback.xdot, state.q, state.v,
+            sliding.vectors, sliding.matrices, state.J, feedback.x, feedback.xdot, state.q, state.v,
             feedback.force, feedback.K_hat, self.references.table, sliding.row,
-            self.integrals, self.settings,
+            self.integrals, self.settings, self.task.rows,
         )  # fmt: skip
         return sliding
 
@@ -337,7 +344,7 @@ class SlidingModeController(Controller):
     def advance_surfaces(self, sliding: SlidingVariable) -> None:
         """∫F̃, ∫x̃, ∫q̃ += (F̃, x̃, q̃) Δt, after the torque."""
         l, m, n = self.references.sizes
-        advance_surfaces(self.integrals, sliding.buffer, n, m, l, self.period)
+        advance_surfaces(self.integrals, sliding.vectors, sliding.matrices, n, m, l, self.period)
 
     @abstractmethod
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from afsmc_pin.compiled import kernel
+from afsmc_pin.compiled import layout
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_set import ReferenceSet
 
@@ -21,7 +21,7 @@ BLOCK = 1024
 ON_GRID_TOLERANCE = 1e-9
 
 
-@kernel
+@layout
 def reference_views(table, row, l, m, n):  # type: ignore[no-untyped-def]
     """One row of a grid table as F_d, Ḟ_d, F̈_d, x_d, ẋ_d, ẍ_d, q_d, q̇_d, q̈_d (views).
 

@@ -15,76 +15,73 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from afsmc_pin.compiled import kernel
+from afsmc_pin.compiled import kernel, layout
 from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.robot.so3 import rotation_vector_into
 from afsmc_pin.robot.task_space import TaskSpace
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
-@kernel
-def kinematics_views(buffer, n, m):  # type: ignore[no-untyped-def]
-    """The named arrays of a kinematics buffer of n joints and m task coordinates.
+@layout
+def kinematics_views(vectors, matrices, n, m):  # type: ignore[no-untyped-def]
+    """The named arrays of a kinematics buffer pair of n joints and m task coordinates.
 
-    Returns q (n), v (n), position (3), rotation (3, 3), rotation vector (3), world-aligned
-    frame Jacobian (6, n), world-aligned twist (6), task Jacobian J (m, n), x (m), ẋ (m):
-    views of ``buffer``, which holds ``kinematics_size(n, m)`` floats. The same function
-    lays the buffer out for Python (:class:`RobotState`) and for the kernels.
+    Returns q (n), v (n), position (3), rotation vector (3), world-aligned twist (6), x (m),
+    ẋ (m) — views of ``vectors`` (``2n + 12 + 2m`` floats) — and rotation (3, 3), a scratch
+    (3, 3), world-aligned frame Jacobian (6, n), task Jacobian J (m, n) — views of
+    ``matrices`` (6, 6 + 2n). The same function lays the buffers out for Python (:class:`RobotState`)
+    and for the kernels.
     """
-    sizes = (n, n, 3, 9, 3, 6 * n, 6, m * n, m, m)
-    views = []
-    start = 0
-    for size in sizes:
-        views.append(buffer[start : start + size])
-        start += size
+    a = 2 * n + 12
     return (
-        views[0],
-        views[1],
-        views[2],
-        views[3].reshape((3, 3)),
-        views[4],
-        views[5].reshape((6, n)),
-        views[6],
-        views[7].reshape((m, n)),
-        views[8],
-        views[9],
+        vectors[0:n],
+        vectors[n : 2 * n],
+        vectors[2 * n : 2 * n + 3],
+        vectors[2 * n + 3 : 2 * n + 6],
+        vectors[2 * n + 6 : a],
+        vectors[a : a + m],
+        vectors[a + m : a + 2 * m],
+        matrices[0:3, 0:3],
+        matrices[0:3, 3:6],
+        matrices[:, 6 : 6 + n],
+        matrices[0:m, 6 + n : 6 + 2 * n],
     )
-
-
-def kinematics_size(n: int, m: int) -> int:
-    """Floats in a kinematics buffer (see :func:`kinematics_views`)."""
-    return 2 * n + 15 + 6 * n + 6 + m * n + 2 * m
 
 
 @kernel
 def frame_kinematics(  # type: ignore[no-untyped-def]
-    buffer, q, v, joint_jacobians, frame_translation, frame_rotation, columns, rows
+    vectors, matrices, q, v, joint_jacobians, frame_translation, frame_rotation, columns, rows,
+    orientation_origin,
 ):
     """Fill a kinematics buffer from Pinocchio's joint Jacobians and frame placement.
 
     The world-aligned Jacobian of a frame at world position p, from the world joint
     Jacobians [v_O; ω] (the velocity of the point at the world origin and the angular
     velocity per joint): J_lin = v_O − p × ω on the columns of the joints that move the
-    frame, J_ang = ω (eq. 2: ẋ = J q̇). The task rows are then selected: J, x (position
-    and the rotation vector already in the buffer), ẋ = J q̇.
+    frame, J_ang = ω (eq. 2: ẋ = J q̇). The task rows are then selected: J, x (position,
+    and the rotation vector φ = log₃(R R_oᵀ) on orientation rows), ẋ = J q̇.
 
     Parameters
     ----------
-    buffer : kinematics buffer (:func:`kinematics_views`); its rotation vector is set.
+    vectors, matrices : kinematics buffers (:func:`kinematics_views`).
     q, v : joint angles [rad] and velocities [rad/s], copied into the buffer.
     joint_jacobians : Pinocchio's ``data.J`` after ``computeJointJacobians``, (6, n).
     frame_translation, frame_rotation : the frame's world placement (``data.oMf``).
     columns : velocity indices of the joints that move the frame.
     rows : task rows of the 6 world-aligned coordinates [x, y, z, rx, ry, rz].
+    orientation_origin : R_o of the orientation coordinates (3, 3).
     """
     n, m = q.size, rows.size
-    q_out, v_out, position, rotation, rotation_vector, jacobian, twist, J, x, xdot = (
-        kinematics_views(buffer, n, m)
+    q_out, v_out, position, rotation_vector, twist, x, xdot, rotation, scratch, jacobian, J = (
+        kinematics_views(vectors, matrices, n, m)
     )
     q_out[:] = q
     v_out[:] = v
     position[:] = frame_translation
     rotation[:, :] = frame_rotation
+    if rows.max() >= 3:  # an orientation coordinate
+        rotation_vector_into(rotation, orientation_origin, scratch, rotation_vector)
     jacobian[:, :] = 0.0
     for column in columns:
         linear = joint_jacobians[0:3, column]
@@ -137,26 +134,23 @@ class RobotState:
         self.task = task
         model, data = robot.model, robot.data
         n, m = robot.nq, task.m
-        #: the kinematics buffer, laid out by :func:`kinematics_views`
-        self.buffer = np.zeros(kinematics_size(n, m))
+        #: the kinematics buffers, laid out by :func:`kinematics_views`
+        self.vectors = np.zeros(2 * n + 12 + 2 * m)
+        self.matrices = np.zeros((6, 6 + 2 * n))
         (
             self.q,
             self.v,
             self.position_world,
-            self.rotation_world,
             self._rotation_vector,
-            self.jacobian_world_aligned,
             self.twist_world,
-            self.J,
             self.x,
             self.xdot,
-        ) = kinematics_views(self.buffer, n, m)
-        for view in (
-            self.q, self.v, self.position_world, self.rotation_world, self.jacobian_world_aligned,
-            self.twist_world, self.J, self.x, self.xdot,
-        ):  # fmt: skip
-            assert np.shares_memory(view, self.buffer)
-            view.flags.writeable = False  # written only by frame_kinematics, through buffer
+            self.rotation_world,
+            _,
+            self.jacobian_world_aligned,
+            self.J,
+        ) = kinematics_views(self.vectors, self.matrices, n, m)
+        # Left writeable: numba dispatches read-only arrays at twice the cost (measured).
         #: world-aligned linear velocity of the frame origin [m/s] (a view of the twist)
         self.velocity_world = self.twist_world[:3]
         #: world angular velocity of the frame ω [rad/s]
@@ -179,11 +173,9 @@ class RobotState:
         self.configuration = self.q if configuration is q else configuration
         pin.computeJointJacobians(model, data, configuration)
         pin.updateFramePlacement(model, data, task.frame_id)
-        if task.has_orientation:
-            self._rotation_vector[:] = task.rotation_vector(self._frame_rotation)
         frame_kinematics(
-            self.buffer, q, v, self._joint_jacobians, self._frame_translation,
-            self._frame_rotation, self._columns, task.rows,
+            self.vectors, self.matrices, q, v, self._joint_jacobians, self._frame_translation,
+            self._frame_rotation, self._columns, task.rows, task.orientation_origin,
         )  # fmt: skip
         if self._lazy:
             self._lazy.clear()

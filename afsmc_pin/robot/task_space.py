@@ -28,6 +28,7 @@ import pinocchio as pin
 
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.robot.so3 import rotation_error_into, rotation_vector_into
 
 #: Coordinate names and their row in a 6D world-aligned twist [linear; angular].
 AXIS_ROWS = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
@@ -53,14 +54,12 @@ def task_error(axes: Sequence[str], x: np.ndarray, x_desired: np.ndarray) -> np.
     columns = rotation_columns(axes)
     if columns is None:
         return error
-    phi = x[..., columns].reshape(-1, 3)
-    phi_desired = x_desired[..., columns].reshape(-1, 3)
-    rotation_error = np.array(
-        [
-            pin.log3(pin.exp3(actual) @ pin.exp3(desired).T)
-            for actual, desired in zip(phi, phi_desired, strict=True)
-        ]
-    )
+    phi = np.ascontiguousarray(x[..., columns].reshape(-1, 3))
+    phi_desired = np.ascontiguousarray(x_desired[..., columns].reshape(-1, 3))
+    rotation_error = np.empty_like(phi)
+    scratch = np.empty((3, 9))
+    for row in range(len(phi)):
+        rotation_error_into(phi[row], phi_desired[row], scratch, rotation_error[row])
     error[..., columns] = rotation_error.reshape(error[..., columns].shape)
     return error
 
@@ -129,7 +128,6 @@ class TaskSpace:
                 "robot.task_axes", f"orientation origin {origin.tolist()} is not a rotation"
             )
         self.orientation_origin = origin
-        self.orientation_origin.flags.writeable = False
 
     @classmethod
     def at_configuration(
@@ -164,7 +162,10 @@ class TaskSpace:
 
     def rotation_vector(self, rotation_world: np.ndarray) -> np.ndarray:
         """φ = log₃(R R_oᵀ) of a frame orientation R [rad], shape (3,) (module docstring)."""
-        return pin.log3(np.asarray(rotation_world) @ self.orientation_origin.T)
+        out = np.empty(3)
+        rotation = np.ascontiguousarray(rotation_world, dtype=float)
+        rotation_vector_into(rotation, self.orientation_origin, np.empty((3, 3)), out)
+        return out
 
     def from_world(self, vector_world: np.ndarray) -> np.ndarray:
         """Select the task coordinates of a world vector.
