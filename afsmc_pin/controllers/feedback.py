@@ -4,24 +4,73 @@ from __future__ import annotations
 
 import numpy as np
 
+from afsmc_pin.compiled import kernel, layout
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.exceptions import DimensionError
 from afsmc_pin.robot.robot_model import RobotModel
-from afsmc_pin.robot.robot_state import RobotState
+from afsmc_pin.robot.robot_state import RobotState, frame_kinematics, kinematics_views
 from afsmc_pin.robot.task_space import TaskSpace
+
+
+@layout
+def feedback_views(vectors, m):  # type: ignore[no-untyped-def]
+    """position (3), linear velocity (3), x (m), ẋ (m), measured wrench (3) and F (the rest):
+    views of a feedback buffer of ``9 + 2m + l`` floats (:class:`Feedback`)."""
+    return (
+        vectors[0:3],
+        vectors[3:6],
+        vectors[6 : 6 + m],
+        vectors[6 + m : 6 + 2 * m],
+        vectors[6 + 2 * m : 9 + 2 * m],
+        vectors[9 + 2 * m :],
+    )
+
+
+@kernel
+def project_force(direction, wrench, force):  # type: ignore[no-untyped-def]
+    """F = d̂ · F̄: the measured force along each unit direction into the material (l,)."""
+    for i in range(direction.shape[0]):
+        force[i] = direction[i, 0] * wrench[0] + direction[i, 1] * wrench[1] + direction[i, 2] * wrench[2]
+
+
+@kernel
+def measure_on_fixed_surface(  # type: ignore[no-untyped-def]
+    vectors, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
+    frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
+):  # fmt: skip
+    """A whole measurement when d̂ is known before it: the estimated model's kinematics
+    (:func:`frame_kinematics`), x and ẋ from them, the wrench and F = d̂ · F̄."""
+    frame_kinematics(
+        kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
+        frame_rotation, columns, rows, orientation_origin,
+    )  # fmt: skip
+    m = rows.size
+    _, _, position_fk, _, twist, x_fk, xdot_fk, _, _, _, _ = kinematics_views(
+        kinematics, kinematic_matrices, q.size, m
+    )
+    position, velocity, x, xdot, wrench, force = feedback_views(vectors, m)
+    position[:] = position_fk
+    velocity[:] = twist[0:3]
+    x[:] = x_fk
+    xdot[:] = xdot_fk
+    wrench[:] = measured_wrench
+    project_force(direction, wrench, force)
 
 
 class Feedback:
     """The controller's view of the task at one control instant, refilled by :meth:`measure`.
 
-    One object per controller: its arrays are overwritten at the next measurement (copy
-    what you keep). Shapes: n joints, m task coordinates, l force directions.
+    One object per controller: its arrays are views of one buffer that the next measurement
+    overwrites (copy what you keep). Shapes: n joints, m task coordinates, l force
+    directions.
 
     x and ẋ come from forward kinematics of the estimated model (``sensing.position ==
     'estimated_fk'``) or from the external measurement (``'measured'``); the environment
     estimate first observes (x, ẋ, F̄_measured) (an online estimate learns from it, once per
     control step); K̂ and d̂ come from the estimate at that position; F = d̂ · F̄_measured.
+    When d̂ cannot change (fixed beliefs about a flat surface, FK sensing) the measurement
+    is one kernel, :func:`measure_on_fixed_surface`.
 
     Parameters
     ----------
@@ -34,6 +83,7 @@ class Feedback:
     state : kinematics and dynamics of the controller's *estimated* model at the measured
         (q, q̇).
     position_world : task frame position the controller believes [m], shape (3,).
+    velocity_world : its linear velocity [m/s], shape (3,).
     x : task coordinates [m], shape (m,).
     xdot : task velocity [m/s], shape (m,).
     force_direction_world : unit force directions d̂ into the material, world frame, (l, 3).
@@ -54,15 +104,20 @@ class Feedback:
         self.sensing = sensing
         zeros = np.zeros(robot.nq)
         self.state = RobotState(robot, task, zeros, zeros)
-        self.wrench_world = np.zeros(3)
-        self.force = np.zeros(1)
+        directions = environment.force_directions(self.state.position_world, task)
+        self.force_direction_world, self.K_hat = directions.direction_world, directions.K_hat
+        m, l = task.m, self.K_hat.shape[0]
+        #: the feedback buffer, laid out by :func:`feedback_views`
+        self.vectors = np.zeros(9 + 2 * m + l)
+        (
+            self.position_world, self.velocity_world, self.x, self.xdot, self.wrench_world,
+            self.force,
+        ) = feedback_views(self.vectors, m)  # fmt: skip
         self._measured_position = sensing.position == "measured"
-        self._use_state_kinematics()
-
-    def _use_state_kinematics(self) -> None:
-        state = self.state
-        self.position_world, self.x, self.xdot = state.position_world, state.x, state.xdot
-        self.velocity_world = state.velocity_world
+        #: whether d̂ and K̂ are the same at every measurement (one kernel measures)
+        self.directions_fixed = not self._measured_position and (
+            environment.force_directions(self.state.position_world, task) is directions
+        )
 
     def measure(
         self,
@@ -82,6 +137,14 @@ class Feedback:
             'measured'``).
         """
         state = self.state
+        if self.directions_fixed:
+            state.update(q, v, kinematics=False)  # the kernel below does the kinematics
+            measure_on_fixed_surface(
+                self.vectors, state.vectors, state.matrices, q, v, *state.pinocchio_views,
+                self.task.rows, self.task.orientation_origin, measured_wrench,
+                self.force_direction_world,
+            )  # fmt: skip
+            return self
         state.update(q, v)
         if self._measured_position:
             if measured_task is None:
@@ -90,18 +153,22 @@ class Feedback:
                 )
             # The external measurement gives the frame's position; orientation rows (if any)
             # keep the estimated model's forward kinematics.
-            self.position_world = np.asarray(measured_task.position_world, dtype=float)
-            self.x = self.task.coordinates(self.position_world, state.rotation_world)
-            self.velocity_world = np.asarray(measured_task.velocity_world, dtype=float)
-            self.xdot = self.task.from_world(
+            self.position_world[:] = measured_task.position_world
+            self.x[:] = self.task.coordinates(self.position_world, state.rotation_world)
+            self.velocity_world[:] = measured_task.velocity_world
+            self.xdot[:] = self.task.from_world(
                 np.concatenate([self.velocity_world, state.angular_velocity_world])
             )
+        else:
+            self.position_world[:] = state.position_world
+            self.velocity_world[:] = state.velocity_world
+            self.x[:] = state.x
+            self.xdot[:] = state.xdot
         wrench = self.wrench_world
         wrench[:] = measured_wrench
         environment = self.environment
         environment.observe(self.position_world, self.velocity_world, wrench)
         directions = environment.force_directions(self.position_world, self.task)
         self.force_direction_world, self.K_hat = directions.direction_world, directions.K_hat
-        np.dot(self.force_direction_world, wrench, out=self.force)
+        project_force(self.force_direction_world, wrench, self.force)
         return self
-

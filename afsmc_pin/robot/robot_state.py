@@ -160,23 +160,42 @@ class RobotState:
         self._joint_jacobians = data.J
         self._frame_translation = data.oMf[task.frame_id].translation
         self._frame_rotation = data.oMf[task.frame_id].rotation
+        self._model, self._data, self._frame_id = model, data, task.frame_id
+        self._plain_joints = not robot.joint_coordinates.has_continuous
+        self._pinocchio_views = (
+            self._joint_jacobians, self._frame_translation, self._frame_rotation, self._columns
+        )
         self._lazy: dict[str, np.ndarray] = {}
         self.update(np.asarray(q, dtype=float), np.asarray(v, dtype=float))
 
-    def update(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Recompute the kinematics at (q [rad], q̇ [rad/s]); forget M, C, G, J̇ of before."""
-        robot, task = self.robot, self.task
-        model, data = robot.model, robot.data
-        configuration = robot.configuration(q)
-        #: Pinocchio's configuration vector of q (continuous joints as cos/sin); the state's
-        #: own q when every joint has one coordinate
-        self.configuration = self.q if configuration is q else configuration
+    @property
+    def pinocchio_views(self) -> tuple[np.ndarray, ...]:
+        """The joint Jacobians, frame translation and rotation that Pinocchio updated (its
+        own memory), and the frame's support columns: what :func:`frame_kinematics` reads."""
+        return self._pinocchio_views
+
+    def update(self, q: np.ndarray, v: np.ndarray, kinematics: bool = True) -> None:
+        """Recompute the kinematics at (q [rad], q̇ [rad/s]); forget M, C, G, J̇ of before.
+
+        ``kinematics=False`` makes only the Pinocchio calls: the caller runs
+        :func:`frame_kinematics` (inside its own kernel) on :attr:`pinocchio_views`.
+        """
+        task = self.task
+        model, data = self._model, self._data
+        if self._plain_joints:
+            configuration = q
+            #: Pinocchio's configuration vector of q (continuous joints as cos/sin); the
+            #: state's own q when every joint has one coordinate
+            self.configuration = self.q
+        else:
+            configuration = self.configuration = self.robot.configuration(q)
         pin.computeJointJacobians(model, data, configuration)
-        pin.updateFramePlacement(model, data, task.frame_id)
-        frame_kinematics(
-            self.vectors, self.matrices, q, v, self._joint_jacobians, self._frame_translation,
-            self._frame_rotation, self._columns, task.rows, task.orientation_origin,
-        )  # fmt: skip
+        pin.updateFramePlacement(model, data, self._frame_id)
+        if kinematics:
+            frame_kinematics(
+                self.vectors, self.matrices, q, v, *self._pinocchio_views, task.rows,
+                task.orientation_origin,
+            )  # fmt: skip
         if self._lazy:
             self._lazy.clear()
 
