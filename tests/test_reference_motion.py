@@ -36,7 +36,7 @@ def qdot_r_at(controller: IdealSMC, t: float, q: np.ndarray, v: np.ndarray, inte
         integrals,
         strict=True,
     ):
-        surface.error_integral = np.array(integral, dtype=float)
+        surface.error_integral[:] = integral  # a view of the controller's integrals
     sliding = controller.sliding_variable(t, q, v, wall_wrench(controller, q))
     motion = reference_motion(
         sliding, controller.force_surface, controller.position_surface, controller.posture_surface
@@ -70,7 +70,7 @@ def test_pseudo_inverse_rate_matches_finite_differences():
     integrals = ([0.0], [0.0, 0.0], [0.0, 0.0, 0.0])
     _, motion = qdot_r_at(controller, 0.0, q, v, integrals)
     J_plus = [
-        qdot_r_at(controller, 0.0, q + sign * h * v, v, integrals)[0].decomposition.J_plus
+        qdot_r_at(controller, 0.0, q + sign * h * v, v, integrals)[0].decomposition.J_plus.copy()
         for sign in (1.0, -1.0)
     ]
     np.testing.assert_allclose(motion.J_plus_rate, (J_plus[0] - J_plus[1]) / (2 * h), atol=1e-6)

@@ -40,7 +40,17 @@ class SlidingSurface:
             raise ValueError(f"lambda must be > 0, got {lam}")
         self.size = int(size)
         self.lam = float(lam)
-        self.error_integral = np.zeros(self.size) if error_integral is None else error_integral
+        self._error_integral = np.zeros(self.size) if error_integral is None else error_integral
+
+    @property
+    def error_integral(self) -> np.ndarray:
+        """∫η̃, the surface's state (a view of its controller's integrals, if it has one)."""
+        return self._error_integral
+
+    @error_integral.setter
+    def error_integral(self, value: np.ndarray) -> None:
+        """Set ∫η̃ in place (the controller's kernels read the same array)."""
+        self._error_integral[:] = value
 
     def reset(self) -> None:
         """Zero the error integral."""
