@@ -36,7 +36,10 @@ def first_time_within(t: np.ndarray, error: np.ndarray, tolerance: np.ndarray | 
 
 
 def step_metrics(arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> dict[str, Any]:
-    """Times after the step at which k̂ is within 5 % of 5k and F within 10 % of F_d [s]."""
+    """Times after the step at which k̂ is within 5 % of 5k and F within 10 % of F_d [s].
+
+    Also the largest and smallest force after the step [N].
+    """
     t, after = arrays["t"], arrays["t"] >= STEP_TIME
     metrics: dict[str, Any] = {"k_hat_within_5pct_s": None}
     if "est_stiffness" in arrays:
@@ -47,6 +50,7 @@ def step_metrics(arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> dict[st
     reached = first_time_within(t[after], F - F_d, F_BAND * np.abs(F_d))
     metrics["force_within_10pct_s"] = None if reached is None else reached - STEP_TIME
     metrics["force_peak_after_step_N"] = float(np.max(F))
+    metrics["force_min_after_step_N"] = float(np.min(F))
     return metrics
 
 
@@ -55,6 +59,11 @@ def online_label(section: Any) -> str:
     if not section:
         return "no"
     return "k̂, n̂" if section.get("normal") else "k̂"
+
+
+def gains_label(row: dict[str, Any]) -> str:
+    """'derived' for ``controllers.afsmc: {}`` (gains from the model), else 'Table 2'."""
+    return "derived" if row.get("controllers.afsmc") == {} else "Table 2"
 
 
 def case_label(row: dict[str, Any]) -> str:
@@ -82,8 +91,10 @@ def table(study: str, workers: int, overrides: list[str]) -> list[str]:
     for row in results.rows():
         online = online_label(row.get("estimates.online"))
         if study == "step":
-            rows.append([online, row["status"], cell(row["k_hat_within_5pct_s"]),
-                         cell(row["force_within_10pct_s"]), cell(row["force_peak_after_step_N"]),
+            rows.append([gains_label(row), online, row["status"],
+                         cell(row["k_hat_within_5pct_s"]), cell(row["force_within_10pct_s"]),
+                         cell(row["force_peak_after_step_N"]),
+                         cell(row["force_min_after_step_N"]),
                          cell(row["force_steady_mean_abs_error_N"])])  # fmt: skip
             continue
         case = case_label(row)
@@ -93,8 +104,9 @@ def table(study: str, workers: int, overrides: list[str]) -> list[str]:
                      cell(row["force_steady_mean_abs_error_N"]),
                      cell(max((v for v in position if v is not None), default=None))])  # fmt: skip
     if study == "step":
-        header = ["online", "status", "k̂ within 5 % of 5k after [s]", "F within 10 % after [s]",
-                  "F peak after the step [N]", "steady |F − F_d| [N]"]  # fmt: skip
+        header = ["gains", "online", "status", "k̂ within 5 % of 5k after [s]",
+                  "F within 10 % after [s]", "F max after the step [N]",
+                  "F min after the step [N]", "steady |F − F_d| [N]"]  # fmt: skip
     else:
         header = ["case", "online", "status", "overshoot [%]", "settling [s]",
                   "steady |F − F_d| [N]", "max tangential error after 3 s [m]"]  # fmt: skip

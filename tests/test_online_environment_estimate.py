@@ -27,14 +27,25 @@ def test_with_k_hat_2k_online_estimation_ends_closer_to_the_nominal_force():
     assert learnt["est_stiffness"][-1] == pytest.approx(1.0e4, rel=1e-3)
 
 
-def test_k_hat_follows_a_mid_run_stiffness_step_within_half_a_second():
+def test_a_mid_run_stiffness_step_is_followed_by_k_hat_and_the_force():
+    """Issue 14: k ×5 at 1 s; k̂ within 10 % by 0.5 s, F within 10 % of F_d after the transient.
+
+    Gains derived from the model (λ = 10 1/s): with the right k̂ the force error follows the
+    sliding surface (d/dt + λ)² ∫F̃ = 0 and is within 10 % of the 80 N step after 5.1/λ.
+    """
+    step, transient = 1.0, 0.6  # [s]
     result = run_nominal(
-        [*FAST, "simulation.duration=2.0", ONLINE,
-         "events=[{type: environment, at: 1.0, scale: {stiffness: 5.0}}]"]
+        [*FAST, "simulation.duration=3.0", ONLINE, "controllers.afsmc={}",
+         f"events=[{{type: environment, at: {step}, scale: {{stiffness: 5.0}}}}]"]
     )  # fmt: skip
     t, k_hat = result.arrays["t"], result.arrays["est_stiffness"]
-    assert k_hat[np.searchsorted(t, 0.99)] == pytest.approx(1.0e4, rel=1e-3)
-    assert k_hat[np.searchsorted(t, 1.5)] == pytest.approx(5.0e4, rel=0.02)
+    F, F_d = result.arrays["F"][:, 0], result.arrays["F_d"][:, 0]
+    assert result.status == "completed"
+    assert k_hat[np.searchsorted(t, step - 0.01)] == pytest.approx(1.0e4, rel=1e-3)
+    followed = t >= step + 0.5
+    np.testing.assert_allclose(k_hat[followed], 5.0e4, rtol=0.10)
+    settled = t >= step + transient
+    assert np.all(np.abs(F[settled] - F_d[settled]) <= 0.10 * np.abs(F_d[settled]))
     # The controller never sees the true environment: the log's belief and the plant differ.
     assert result.meta["events"][0]["scale"] == {"stiffness": 5.0}
 

@@ -20,13 +20,16 @@ def estimator(**params) -> RLSEnvironment:
     return build_plugin(ESTIMATORS, {"type": "rls", **params}, "estimates.online", prior=prior)
 
 
-def press(est: RLSEnvironment, depths, noise: float = 0.0, seed: int = 0, slide: float = 0.0):
-    """Feed points at ``depths`` [m] behind the true wall, sliding along z; F = k δ (+ noise)."""
+def press(est: RLSEnvironment, depths, noise=0.0, seed=0, slide=0.0, stiffness=K_TRUE, spikes=()):
+    """Feed points at ``depths`` [m] behind the true wall, sliding along z; F = k δ (+ noise).
+
+    ``spikes`` are the sample indices at which the sensor reads 50 N too much.
+    """
     rng = np.random.default_rng(seed)
     history = []
     for i, depth in enumerate(depths):
         position = WALL + np.array([depth, 0.0, slide * i * PERIOD])
-        force = K_TRUE * max(depth, 0.0) + noise * rng.standard_normal()
+        force = stiffness * max(depth, 0.0) + noise * rng.standard_normal() + 50.0 * (i in spikes)
         est.update(position, np.array([0.0, 0.0, slide]), -force * NORMAL)
         history.append(est.stiffness)
     return np.array(history)
@@ -68,15 +71,44 @@ def test_tracks_a_stiffness_step():
     est = estimator()
     press(est, np.linspace(0.0, 2e-3, 300))
     before = est.stiffness
-    global K_TRUE
-    try:
-        K_TRUE = 5.0e4
-        press(est, np.linspace(2e-3, 0.4e-3, 300))
-    finally:
-        K_TRUE = 1.0e4
+    press(est, np.linspace(2e-3, 0.4e-3, 300), stiffness=5.0 * K_TRUE)
     assert before == pytest.approx(1.0e4, rel=1e-6) and est.stiffness == pytest.approx(
         5e4, rel=1e-3
     )
+
+
+def test_a_force_step_at_a_constant_penetration_is_a_new_stiffness_at_the_same_surface():
+    est = estimator()
+    press(est, np.linspace(0.0, 2e-3, 300))
+    surface, updates = est.surface_point.copy(), est.updates
+    # The tool is on a 5× stiffer material: the force jumps, the penetration does not move.
+    history = press(est, np.full(200, 2e-3), stiffness=5.0 * K_TRUE)
+    n = est.params.change_samples
+    assert est.changes == 1 and est.updates == updates + 1
+    np.testing.assert_allclose(history[: n - 1], K_TRUE, rtol=1e-6)  # held out, unconfirmed
+    # One sample sets k̂ = F/(δ − δ_0) (up to the small variance b keeps), then it is frozen.
+    np.testing.assert_allclose(history[n - 1 :], 5.0 * K_TRUE, rtol=1e-3)
+    assert np.ptp(history[n - 1 :]) == 0.0
+    np.testing.assert_allclose(est.surface_point, surface, atol=1e-6)  # [m]
+
+
+def test_a_single_outlier_is_not_a_change_and_is_not_learnt():
+    est = estimator()
+    press(est, np.linspace(0.0, 2e-3, 300))
+    updates = est.updates
+    history = press(est, np.linspace(2e-3, 2.5e-3, 100), spikes=(50,))
+    # 100 samples: the first repeats the last depth (no excitation), one is the spike.
+    assert est.changes == 0 and est.updates == updates + 98
+    np.testing.assert_allclose(history, K_TRUE, rtol=1e-6)
+
+
+def test_without_change_detection_a_force_step_at_a_constant_penetration_is_not_learnt():
+    est = estimator(detect_change=False)
+    press(est, np.linspace(0.0, 2e-3, 300))
+    updates = est.updates
+    press(est, np.full(200, 2e-3), stiffness=5.0 * K_TRUE)
+    assert est.changes == 0 and est.updates == updates
+    assert est.stiffness == pytest.approx(K_TRUE, rel=1e-6)
 
 
 def test_normal_estimate_removes_friction():

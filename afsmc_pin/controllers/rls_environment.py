@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pydantic
 
@@ -31,6 +33,21 @@ class RLSEnvironment(OnlineEstimator):
     if its penetration differs from that of the last accepted sample by at least
     ``excitation_force`` / k̂ — while the force (and the penetration) barely change, or
     only the force noise moves, the estimate is frozen.
+
+    **Change test** (``detect_change``). The innovation r = F − φᵀθ of every contact sample
+    is compared with what the fit expects, σ_F (1 + φᵀPφ)^½ (σ_F = ``force_std``): a
+    sample with |r| above ``change_sigma`` times that *and* above ``change_fraction`` |F|
+    (model error such as contact damping is not a change) is held out; ``change_samples``
+    such samples in a row are a change of the material (a single one is an outlier and is
+    dropped). On a change the old data are forgotten along the one direction the change
+    is assumed to take, a new k at the same surface: P is restarted to the prior variance
+    of k along dθ = [1, −δ_0] (δ_0 = −b/k kept) plus the current variance of b, and the
+    sample that confirmed it updates the fit even though the penetration has not moved
+    (the force step at a known penetration is the excitation). With clean data this sets
+    k̂ = F / (δ − δ_0) at once; the transient that follows has the penetration moving and
+    refines k and b together. At one steady operating point k and b cannot be separated:
+    the guard keeps the fit frozen there, and right after a change only the k direction is
+    open, so a single point suffices for k (the surface is kept where the fit had it).
 
     **Normal.** In contact, the component of the measured force along the sliding
     velocity (friction acts along it) is removed: v_t = v − δ̇ (−n̂) with the penetration
@@ -96,6 +113,16 @@ class RLSEnvironment(OnlineEstimator):
         rate_cutoff: float = pydantic.Field(
             20.0, gt=0, allow_inf_nan=False, description="low-pass of Ḟ for δ̇ = Ḟ/k̂ [Hz]"
         )
+        detect_change: bool = pydantic.Field(True, description="innovation test for a new k")
+        change_sigma: float = pydantic.Field(
+            5.0, gt=0, allow_inf_nan=False, description="change: |r| > this × expected std"
+        )
+        change_fraction: float = pydantic.Field(
+            0.2, ge=0, allow_inf_nan=False, description="change: and |r| > this × |F|"
+        )
+        change_samples: int = pydantic.Field(
+            3, ge=1, description="change: this many such samples in a row (fewer: outliers)"
+        )
 
     def __init__(self, prior: EnvironmentPrior, params: Params) -> None:
         self.params = params
@@ -130,8 +157,11 @@ class RLSEnvironment(OnlineEstimator):
         self.turn = 0.0  # angle of the last normal update [rad]
         self._force_rate = FilteredDerivative(1, self.prior.period, self.params.rate_cutoff)
         self.last_penetration = 0.0  # of the last accepted sample [m]
+        self.suspect = 0  # samples in a row that failed the change test
         #: accepted RLS updates so far
         self.updates = 0
+        #: changes of the material detected so far
+        self.changes = 0
 
     @property
     def estimates_normal(self) -> bool:
@@ -158,6 +188,7 @@ class RLSEnvironment(OnlineEstimator):
         params = self.params
         magnitude = float(np.linalg.norm(wrench_world))
         if magnitude < params.contact_force:
+            self.suspect = 0
             return
         if params.normal:
             self._update_normal(velocity_world, wrench_world)
@@ -172,13 +203,40 @@ class RLSEnvironment(OnlineEstimator):
             self.last_penetration = delta
             self._publish()
             return
-        if abs(delta - self.last_penetration) * self.stiffness < params.excitation_force:
-            return  # persistence-of-excitation guard: frozen
         if self.turn > params.turning_freeze * self.max_turn:
             return  # the normal is still turning: δ is not yet measured along the right axis
+        if params.detect_change and self._suspicious(delta, force):
+            self.suspect += 1
+            if self.suspect < params.change_samples:
+                return  # held out: an outlier, or the first samples of a change
+            self._restart()
+        elif abs(delta - self.last_penetration) * self.stiffness < params.excitation_force:
+            self.suspect = 0
+            return  # persistence-of-excitation guard: frozen
+        self.suspect = 0
         self.last_penetration = delta
         self._rls(np.array([delta, 1.0]), force)
         self._publish()
+
+    def _suspicious(self, delta: float, force: float) -> bool:
+        """Whether the innovation r = F − φᵀθ fails the change test (class docstring)."""
+        params, P = self.params, self.P
+        k, b = self.theta
+        residual = abs(force - (k * delta + b))
+        spread = P[0, 0] * delta * delta + 2.0 * P[0, 1] * delta + P[1, 1]  # φᵀPφ
+        expected = params.force_std * math.sqrt(1.0 + max(float(spread), 0.0))
+        return residual > params.change_sigma * expected and residual > (
+            params.change_fraction * abs(force)
+        )
+
+    def _restart(self) -> None:
+        """A new material at the same surface: P along dθ = [1, −δ_0] (class docstring)."""
+        k, b = self.theta
+        direction = np.array([1.0, b / k])  # −δ_0 = b/k
+        offset_variance = self.P[1, 1] if self.params.stiffness else self.P0[1, 1]
+        self.P = self.P0[0, 0] * np.outer(direction, direction)
+        self.P[1, 1] += offset_variance
+        self.changes += 1
 
     def _rls(self, phi: np.ndarray, force: float) -> None:
         params = self.params
