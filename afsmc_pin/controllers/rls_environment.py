@@ -118,7 +118,7 @@ class RLSEnvironment(OnlineEstimator):
             5.0, gt=0, allow_inf_nan=False, description="change: |r| > this × expected std"
         )
         change_fraction: float = pydantic.Field(
-            0.2, ge=0, allow_inf_nan=False, description="change: and |r| > this × |F|"
+            0.02, ge=0, allow_inf_nan=False, description="change: and |r| > this × |F|"
         )
         change_samples: int = pydantic.Field(
             3, ge=1, description="change: this many such samples in a row (fewer: outliers)"

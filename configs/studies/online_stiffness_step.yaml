@@ -8,7 +8,7 @@ base: ../paper/nominal.yaml
 overrides:
   controller.period: 1.0e-3
   simulation.step: 1.0e-3
-  simulation.duration: 12.0
+  simulation.duration: 16.0
   events: [{type: environment, at: 5.0, scale: {stiffness: 5.0}}]
 cases:
   - {}
