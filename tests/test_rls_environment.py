@@ -15,8 +15,8 @@ WALL = np.array([0.612, 0.0, 0.0])  # the true wall, 2 mm behind the believed on
 PERIOD = 1e-3
 
 
-def estimator(**params) -> RLSEnvironment:
-    prior = EnvironmentPrior(2.0 * K_TRUE, np.array([0.61, 0.0, 0.0]), NORMAL, PERIOD)
+def estimator(prior_stiffness: float = 2.0 * K_TRUE, **params) -> RLSEnvironment:
+    prior = EnvironmentPrior(prior_stiffness, np.array([0.61, 0.0, 0.0]), NORMAL, PERIOD)
     return build_plugin(ESTIMATORS, {"type": "rls", **params}, "estimates.online", prior=prior)
 
 
@@ -100,6 +100,17 @@ def test_a_single_outlier_is_not_a_change_and_is_not_learnt():
     # 100 samples: the first repeats the last depth (no excitation), one is the spike.
     assert est.changes == 0 and est.updates == updates + 98
     np.testing.assert_allclose(history, K_TRUE, rtol=1e-6)
+
+
+def test_with_the_stiffness_fixed_a_change_moves_the_surface():
+    est = estimator(prior_stiffness=K_TRUE, stiffness=False)
+    press(est, np.linspace(0.0, 2e-3, 300))
+    np.testing.assert_allclose(est.surface_point, WALL, atol=1e-9)
+    # The force rises by 5 N at an unmoved tool: with k known, the wall came 0.5 mm closer.
+    for _ in range(6):
+        est.update(WALL + [2e-3, 0.0, 0.0], np.zeros(3), -25.0 * NORMAL)
+    assert est.changes == 1 and est.stiffness == K_TRUE
+    np.testing.assert_allclose(est.surface_point, WALL - [5e-4, 0.0, 0.0], atol=1e-6)
 
 
 def test_without_change_detection_a_force_step_at_a_constant_penetration_is_not_learnt():

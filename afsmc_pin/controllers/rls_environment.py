@@ -38,10 +38,11 @@ class RLSEnvironment(OnlineEstimator):
     is compared with what the fit expects, σ_F (1 + φᵀPφ)^½ (σ_F = ``force_std``): a
     sample with |r| above ``change_sigma`` times that *and* above ``change_fraction`` |F|
     (model error such as contact damping is not a change) is held out; ``change_samples``
-    such samples in a row are a change of the material (a single one is an outlier and is
-    dropped). On a change the old data are forgotten along the one direction the change
+    such samples in a row are a change of the material (fewer in a row are outliers and
+    are dropped). On a change the old data are forgotten along the one direction the change
     is assumed to take, a new k at the same surface: P is restarted to the prior variance
-    of k along dθ = [1, −δ_0] (δ_0 = −b/k kept) plus the current variance of b, and the
+    of k along dθ = [1, −δ_0] (δ_0 = −b/k kept) plus the current variance of b (with
+    ``stiffness: false``, to the prior variance of b: a moved surface), and the
     sample that confirmed it updates the fit even though the penetration has not moved
     (the force step at a known penetration is the excitation). With clean data this sets
     k̂ = F / (δ − δ_0) at once; the transient that follows has the penetration moving and
