@@ -20,9 +20,19 @@ import numba
 F = TypeVar("F", bound=Callable[..., Any])
 
 
-def kernel(function: F) -> F:
-    """Compile ``function`` with numba in nopython mode, cached on disk."""
-    return numba.njit(cache=True, nogil=True, error_model="numpy")(function)  # type: ignore[no-any-return]
+def kernel(function: F | None = None, *, inline: bool = False) -> Any:
+    """Compile ``function`` with numba in nopython mode, cached on disk.
+
+    ``@kernel(inline=True)`` inlines a small kernel into the kernels that call it (numba IR
+    inlining: the array views it is called with then cost nothing; measured 0.79 → 0.26 µs
+    for eq. 6 on the 2-link arm); it still runs on its own from Python.
+    """
+    options = {"cache": True, "nogil": True, "error_model": "numpy"}
+    if inline:
+        options["inline"] = "always"
+    if function is None:
+        return lambda function: numba.njit(**options)(function)
+    return numba.njit(**options)(function)
 
 
 def layout(function: F) -> F:
@@ -33,3 +43,26 @@ def layout(function: F) -> F:
     (a reshape is a runtime call in numba): matrices live in 2-D buffers.
     """
     return numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")(function)  # type: ignore[no-any-return]
+
+
+@layout
+def copy_vector(destination, source):  # type: ignore[no-untyped-def]
+    """destination[i] = source[i]; in a kernel, ``a[:] = b`` checks for overlap (measured
+    ~35 ns for three floats) where this loop costs ~1 ns."""
+    for i in range(source.shape[0]):
+        destination[i] = source[i]
+
+
+@layout
+def copy_matrix(destination, source):  # type: ignore[no-untyped-def]
+    """destination[i, j] = source[i, j] (see :func:`copy_vector`)."""
+    for i in range(source.shape[0]):
+        for j in range(source.shape[1]):
+            destination[i, j] = source[i, j]
+
+
+@layout
+def fill_vector(destination, value):  # type: ignore[no-untyped-def]
+    """Every entry of a vector set to ``value``."""
+    for i in range(destination.shape[0]):
+        destination[i] = value

@@ -59,7 +59,7 @@ def afsmc_views(vectors, matrices, n_rules):  # type: ignore[no-untyped-def]
     )
 
 
-@kernel
+@kernel(inline=True)
 def afsmc_torque(s, rules, adapted, adapted_matrices, sign, tau):  # type: ignore[no-untyped-def]
     """Eqs. (42)-(43) into ``tau``: τ = −sign (θ̂ᵀW(s) + K_P s + K_I ∫s); W (eq. 31) is kept."""
     n = s.size
@@ -71,7 +71,7 @@ def afsmc_torque(s, rules, adapted, adapted_matrices, sign, tau):  # type: ignor
         tau[j] = -sign * (tau[j] + robust)
 
 
-@kernel
+@kernel(inline=True)
 def afsmc_adapt(s, adapted, adapted_matrices, n_rules, settings):  # type: ignore[no-untyped-def]
     """Eq. (44) over one period Δt with the W of the torque, then ∫s += s Δt.
 

@@ -36,7 +36,7 @@ class Decomposition(NamedTuple):
     K_minus: np.ndarray
 
 
-@kernel
+@kernel(inline=True)
 def right_pseudo_inverse_into(A, damping, out, scratch):  # type: ignore[no-untyped-def]
     """out = Aᵀ(AAᵀ + damping·I)⁻¹ for a full-row-rank A of shape (r, c), r ≤ c; out (c, r).
 
@@ -56,7 +56,7 @@ def right_pseudo_inverse_into(A, damping, out, scratch):  # type: ignore[no-unty
     cholesky_solve_transposed(gram, A, factor, out)
 
 
-@kernel
+@kernel(inline=True)
 def singular_damping(J, singular_threshold, max_damping, scratch):  # type: ignore[no-untyped-def]
     """μ² of the damped J⁺: max_damping² (1 − (σ_min/ε)²)² when σ_min < ε, else 0.
 
@@ -76,7 +76,7 @@ def singular_damping(J, singular_threshold, max_damping, scratch):  # type: igno
     return 0.0
 
 
-@kernel
+@kernel(inline=True)
 def identity_minus_product(A, B, out):  # type: ignore[no-untyped-def]
     """out = I − A B for A (k, r), B (r, k); out (k, k): a null-space projector (eq. 5)."""
     k, r = A.shape

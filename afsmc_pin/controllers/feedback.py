@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from afsmc_pin.compiled import kernel, layout
+from afsmc_pin.compiled import copy_vector, kernel, layout
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.exceptions import DimensionError
@@ -27,7 +27,7 @@ def feedback_views(vectors, m):  # type: ignore[no-untyped-def]
     )
 
 
-@kernel
+@kernel(inline=True)
 def project_force(direction, wrench, force):  # type: ignore[no-untyped-def]
     """F = d̂ · F̄: the measured force along each unit direction into the material (l,)."""
     for i in range(direction.shape[0]):
@@ -50,11 +50,11 @@ def measure_on_fixed_surface(  # type: ignore[no-untyped-def]
         kinematics, kinematic_matrices, q.size, m
     )
     position, velocity, x, xdot, wrench, force = feedback_views(vectors, m)
-    position[:] = position_fk
-    velocity[:] = twist[0:3]
-    x[:] = x_fk
-    xdot[:] = xdot_fk
-    wrench[:] = measured_wrench
+    copy_vector(position, position_fk)
+    copy_vector(velocity, twist[0:3])
+    copy_vector(x, x_fk)
+    copy_vector(xdot, xdot_fk)
+    copy_vector(wrench, measured_wrench)
     project_force(direction, wrench, force)
 
 

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import kernel, layout
+from afsmc_pin.compiled import fill_vector, kernel, layout
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.decomposition import Decomposition, decompose_into
 from afsmc_pin.controllers.feedback import Feedback
@@ -109,7 +109,7 @@ def sliding_variable_into(  # type: ignore[no-untyped-def]
         references, row, l, m, n
     )
     if settings[FORCE_RATE_GIVEN] == 0.0:
-        force_rate[:] = 0.0
+        fill_vector(force_rate, 0.0)
         matvec_add(K_hat, xdot, force_rate)  # Ḟ = K̂ ẋ, eq. (8)
     for i in range(l):
         force_error[i] = force[i] - F_d[i]
@@ -137,16 +137,16 @@ def sliding_variable_into(  # type: ignore[no-untyped-def]
         J, K_hat, settings[SINGULAR_THRESHOLD], settings[MAX_DAMPING],
         J_plus, J_minus, K_plus, K_minus, scratch,
     )  # fmt: skip
-    task_rate[:] = 0.0
+    fill_vector(task_rate, 0.0)
     matvec_add(K_plus, s_F, task_rate)
     matvec_add(K_minus, s_x, task_rate)
-    s[:] = 0.0
+    fill_vector(s, 0.0)
     matvec_add(J_plus, task_rate, s)
     if settings[POSTURE_TERM] != 0.0:
         matvec_add(J_minus, s_q, s)
 
 
-@kernel
+@kernel(inline=True)
 def advance_surfaces(integrals, vectors, matrices, n, m, l, dt):  # type: ignore[no-untyped-def]
     """∫F̃, ∫x̃, ∫q̃ += (F̃, x̃, q̃) dt, after the torque of the step."""
     views = sliding_views(vectors, matrices, n, m, l)

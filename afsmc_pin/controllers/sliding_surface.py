@@ -7,7 +7,7 @@ import numpy as np
 from afsmc_pin.compiled import kernel
 
 
-@kernel
+@kernel(inline=True)
 def sliding_surface(error, error_rate, error_integral, lam, out):  # type: ignore[no-untyped-def]
     """Eq. (13) into ``out``: s_η = η̃̇ + 2λη̃ + λ²∫η̃."""
     two_lam, lam_squared = 2.0 * lam, lam**2
@@ -15,7 +15,7 @@ def sliding_surface(error, error_rate, error_integral, lam, out):  # type: ignor
         out[i] = error_rate[i] + two_lam * error[i] + lam_squared * error_integral[i]
 
 
-@kernel
+@kernel(inline=True)
 def advance_integral(error_integral, error, dt):  # type: ignore[no-untyped-def]
     """∫η̃ ← ∫η̃ + η̃ dt in place (explicit Euler over one control period ``dt`` [s])."""
     for i in range(error_integral.size):

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import math
 
-from afsmc_pin.compiled import kernel
+from afsmc_pin.compiled import copy_matrix, kernel
 
 
-@kernel
+@kernel(inline=True)
 def matvec_add(A, x, out):  # type: ignore[no-untyped-def]
     """out += A x for A (r, c), x (c,), out (r,)."""
     for i in range(A.shape[0]):
@@ -21,7 +21,7 @@ def matvec_add(A, x, out):  # type: ignore[no-untyped-def]
         out[i] += total
 
 
-@kernel
+@kernel(inline=True)
 def gram_into(A, out):  # type: ignore[no-untyped-def]
     """out = A Aᵀ for A (r, c); out (r, r)."""
     rows, columns = A.shape
@@ -34,7 +34,7 @@ def gram_into(A, out):  # type: ignore[no-untyped-def]
             out[j, i] = total
 
 
-@kernel
+@kernel(inline=True)
 def smallest_eigenvalue(S, scratch):  # type: ignore[no-untyped-def]
     """Smallest eigenvalue of a symmetric S (k, k); ``scratch`` (k, k) is overwritten.
 
@@ -50,7 +50,7 @@ def smallest_eigenvalue(S, scratch):  # type: ignore[no-untyped-def]
         if largest <= 0.0:
             return 0.5 * (a + c) - math.hypot(0.5 * (a - c), b)
         return (a * c - b * b) / largest
-    scratch[:, :] = S
+    copy_matrix(scratch, S)
     norm = 0.0
     for i in range(k):
         for j in range(k):
@@ -85,7 +85,7 @@ def smallest_eigenvalue(S, scratch):  # type: ignore[no-untyped-def]
     return smallest
 
 
-@kernel
+@kernel(inline=True)
 def cholesky_solve_transposed(S, B, factor, out):  # type: ignore[no-untyped-def]
     """out = (S⁻¹ B)ᵀ for a symmetric positive definite S (k, k) and B (k, c); out (c, k).
 

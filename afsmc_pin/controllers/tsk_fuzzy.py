@@ -59,7 +59,7 @@ MEMBERSHIP_PRESETS = {"paper_steep": PAPER_STEEP, "paper_as_printed": PAPER_AS_P
 CENTER, SIGMA, SLOPE, IS_GAUSSIAN = 0, 1, 2, 3
 
 
-@kernel
+@kernel(inline=True)
 def fuzzy_memberships(s, rules, out):  # type: ignore[no-untyped-def]
     """μ_r(s_j) into ``out`` (n, n_r): gaussian exp(−((s − c)/σ)²) (eq. 28) or sigmoid.
 
@@ -75,7 +75,7 @@ def fuzzy_memberships(s, rules, out):  # type: ignore[no-untyped-def]
                 out[j, r] = 1.0 / (1.0 + np.exp(exponent))
 
 
-@kernel
+@kernel(inline=True)
 def fuzzy_weights(s, rules, out):  # type: ignore[no-untyped-def]
     """Eq. (31) into ``out`` (n, n_r): W_j^r = μ_r(s_j)/Σ_r μ_r(s_j).
 
@@ -95,7 +95,7 @@ def fuzzy_weights(s, rules, out):  # type: ignore[no-untyped-def]
             out[j, r] = out[j, r] / total
 
 
-@kernel
+@kernel(inline=True)
 def fuzzy_output(theta, W, out):  # type: ignore[no-untyped-def]
     """Eq. (30) into ``out`` (n,): τ_j = θ_jᵀ W_j for every joint; θ, W of shape (n, n_r)."""
     for j in range(out.size):

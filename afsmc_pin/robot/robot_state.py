@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from afsmc_pin.compiled import kernel, layout
+from afsmc_pin.compiled import copy_matrix, copy_vector, fill_vector, kernel, layout
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.so3 import rotation_vector_into
 from afsmc_pin.robot.task_space import TaskSpace
@@ -76,20 +76,24 @@ def frame_kinematics(  # type: ignore[no-untyped-def]
     q_out, v_out, position, rotation_vector, twist, x, xdot, rotation, scratch, jacobian, J = (
         kinematics_views(vectors, matrices, n, m)
     )
-    q_out[:] = q
-    v_out[:] = v
-    position[:] = frame_translation
-    rotation[:, :] = frame_rotation
-    if rows.max() >= 3:  # an orientation coordinate
-        rotation_vector_into(rotation, orientation_origin, scratch, rotation_vector)
-    jacobian[:, :] = 0.0
+    copy_vector(q_out, q)
+    copy_vector(v_out, v)
+    copy_vector(position, frame_translation)
+    copy_matrix(rotation, frame_rotation)
+    for i in range(m):
+        if rows[i] >= 3:  # an orientation coordinate
+            rotation_vector_into(rotation, orientation_origin, scratch, rotation_vector)
+            break
+    for row in range(6):
+        fill_vector(jacobian[row], 0.0)
     for column in columns:
         linear = joint_jacobians[0:3, column]
         angular = joint_jacobians[3:6, column]
         jacobian[0, column] = linear[0] - (position[1] * angular[2] - position[2] * angular[1])
         jacobian[1, column] = linear[1] - (position[2] * angular[0] - position[0] * angular[2])
         jacobian[2, column] = linear[2] - (position[0] * angular[1] - position[1] * angular[0])
-        jacobian[3:6, column] = angular
+        for k in range(3):
+            jacobian[3 + k, column] = angular[k]
     for row in range(6):
         total = 0.0
         for column in range(n):
@@ -97,7 +101,7 @@ def frame_kinematics(  # type: ignore[no-untyped-def]
         twist[row] = total
     for i in range(m):
         row = rows[i]
-        J[i, :] = jacobian[row, :]
+        copy_vector(J[i], jacobian[row])
         x[i] = position[row] if row < 3 else rotation_vector[row - 3]
         xdot[i] = twist[row]
 
