@@ -1,4 +1,11 @@
-"""The Pinocchio plant: forward dynamics by ABA with the project's contact law."""
+"""The Pinocchio plant: forward dynamics by ABA with the project's contact law.
+
+The environment's force enters ABA as an external force on the contact frame's parent
+joint (``pin.aba(model, data, q, q̇, τ, fext)``): ABA with f_ext = −F̄ at the contact point is
+eq. (1), M q̈ + C q̇ + G = τ − Jᵀ F̄, without the Jacobian. One plant evaluation (one RK4
+stage) is four Pinocchio calls (forward kinematics, the frame placement, the frame velocity,
+ABA), the contact law, and one compiled kernel that expresses −F̄ in the joint frame.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +14,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
-from afsmc_pin.contacts.contact_model import ContactModel
+from afsmc_pin.compiled import kernel
+from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.simulation.integrators import get_integrator
 from afsmc_pin.simulation.plant import PLANTS, ContactState, Plant
@@ -16,6 +24,46 @@ if TYPE_CHECKING:
     from afsmc_pin.simulation.simulator import SimulationOptions
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+@kernel
+def contact_wrench_on_joint(
+    rotation_world: np.ndarray,
+    force_on_environment: np.ndarray,
+    frame_in_joint: np.ndarray,
+    wrench_out: np.ndarray,
+) -> None:
+    """The robot's share of eq. (1), −F̄ at the contact point, as a wrench in the joint frame.
+
+    With R the contact frame's world orientation, (R_j, p_j) its placement in the parent
+    joint: f = R_j Rᵀ (−F̄) [N] and τ = p_j × f [N·m] about the joint origin (the contact
+    point is the frame origin). ABA with this f_ext at the joint gives the same q̈ as
+    τ − Jᵀ F̄ (``tests/test_pinocchio_plant.py`` checks it).
+
+    Parameters
+    ----------
+    rotation_world : R, contact frame orientation in the world, shape (3, 3).
+    force_on_environment : F̄ [N], world frame, shape (3,).
+    frame_in_joint : [R_j | p_j], the frame's placement in the parent joint, shape (3, 4).
+    wrench_out : (f, τ) in the joint frame, written in place, shape (6,).
+    """
+    # −F̄ in the contact frame: Rᵀ (−F̄).
+    local = np.empty(3)
+    for i in range(3):
+        local[i] = -(
+            rotation_world[0, i] * force_on_environment[0]
+            + rotation_world[1, i] * force_on_environment[1]
+            + rotation_world[2, i] * force_on_environment[2]
+        )
+    for i in range(3):
+        wrench_out[i] = (
+            frame_in_joint[i, 0] * local[0]
+            + frame_in_joint[i, 1] * local[1]
+            + frame_in_joint[i, 2] * local[2]
+        )
+    wrench_out[3] = frame_in_joint[1, 3] * wrench_out[2] - frame_in_joint[2, 3] * wrench_out[1]
+    wrench_out[4] = frame_in_joint[2, 3] * wrench_out[0] - frame_in_joint[0, 3] * wrench_out[2]
+    wrench_out[5] = frame_in_joint[0, 3] * wrench_out[1] - frame_in_joint[1, 3] * wrench_out[0]
 
 
 @PLANTS.register("pinocchio")
@@ -39,7 +87,24 @@ class PinocchioPlant(Plant):
     ):
         super().__init__(robot, contact_frame_id, contact_model)
         self.integrate = get_integrator(integrator)
-        self._data = robot.model.createData()
+        model = robot.model
+        self._model = model
+        self._data = data = model.createData()
+        frame = model.frames[contact_frame_id]
+        self._parent_joint = frame.parentJoint
+        #: [R_j | p_j]: the contact frame's placement in its parent joint, (3, 4)
+        self._frame_in_joint = np.array(frame.placement.homogeneous[:3])
+        # External forces of ABA (joint frames), zero except at the contact frame's joint.
+        self._fext = pin.StdVec_Force()
+        for _ in range(model.njoints):
+            self._fext.append(pin.Force.Zero())
+        # Views into Pinocchio's memory, taken once (each access to data.oMf[...] costs a
+        # Python object): they follow every forwardKinematics / updateFramePlacement / aba.
+        self._contact_wrench = self._fext[self._parent_joint].vector
+        self._frame_position = data.oMf[contact_frame_id].translation
+        self._frame_rotation = data.oMf[contact_frame_id].rotation
+        for view in (self._frame_position, self._frame_rotation):
+            view.flags.writeable = False
 
     @classmethod
     def from_options(
@@ -54,15 +119,22 @@ class PinocchioPlant(Plant):
 
     def contact_state(self, q: np.ndarray, v: np.ndarray) -> ContactState:
         """Contact-frame kinematics and F̄ at (q, v)."""
-        placement, jacobian, velocity = self._frame_kinematics(self.robot.configuration(q), v)
-        position = np.array(placement.translation)
-        contact = self.contact_model.contact_force(position, velocity)
-        return ContactState(position, velocity, jacobian, contact, np.array(placement.rotation))
+        configuration = self.robot.configuration(q)
+        velocity, contact = self._frame_contact(configuration, v)
+        model, data = self._model, self._data
+        pin.computeJointJacobians(model, data)
+        jacobian = pin.getFrameJacobian(model, data, self.frame_id, _LWA)[:3]
+        return ContactState(
+            self._frame_position.copy(), velocity, jacobian, contact, self._frame_rotation.copy()
+        )
 
     def acceleration(
         self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact: ContactState | None = None
     ) -> np.ndarray:
-        """Joint accelerations q̈ = ABA(q, q̇, τ − Jᵀ F̄) [rad/s^2], eq. (1).
+        """Joint accelerations q̈ = ABA(q, q̇, τ, f_ext = −F̄) [rad/s^2], eq. (1).
+
+        Returns Pinocchio's own buffer (``data.ddq``), overwritten by the next call of this
+        plant: copy it to keep it.
 
         Parameters
         ----------
@@ -72,30 +144,27 @@ class PinocchioPlant(Plant):
         """
         configuration = self.robot.configuration(q)
         if contact is None:
-            placement, jacobian, velocity = self._frame_kinematics(configuration, v)
-            force = self.contact_model.contact_force(placement.translation, velocity)
-            force_on_environment = force.force_on_environment
+            force = self._frame_contact(configuration, v)[1].force_on_environment
+            rotation = self._frame_rotation
         else:
-            jacobian = contact.jacobian_linear
-            force_on_environment = contact.contact.force_on_environment
-        tau_total = tau - jacobian.T @ force_on_environment
-        # aba returns Pinocchio's own buffer (data.ddq), overwritten by the next call: copy.
-        return np.array(pin.aba(self.robot.model, self._data, configuration, v, tau_total))
+            force = contact.contact.force_on_environment
+            rotation = contact.rotation_world
+        contact_wrench_on_joint(rotation, force, self._frame_in_joint, self._contact_wrench)
+        return pin.aba(self._model, self._data, configuration, v, tau, self._fext)
 
-    def _frame_kinematics(
+    def _frame_contact(
         self, configuration: np.ndarray, v: np.ndarray
-    ) -> tuple[pin.SE3, np.ndarray, np.ndarray]:
-        """The contact frame at a configuration vector and q̇.
+    ) -> tuple[np.ndarray, ContactForce]:
+        """Kinematics of the contact frame at a configuration vector and q̇, and F̄ there.
 
-        Returns its placement (Pinocchio's, not a copy), its world-aligned linear Jacobian
-        (3, n) and its linear velocity J q̇ [m/s].
+        Leaves the frame's placement in ``self._frame_position`` / ``self._frame_rotation``;
+        returns its world linear velocity [m/s] and the contact model's force.
         """
-        model, data = self.robot.model, self._data
+        model, data = self._model, self._data
         pin.forwardKinematics(model, data, configuration, v)
-        pin.computeJointJacobians(model, data)
-        placement = pin.updateFramePlacement(model, data, self.frame_id)
-        jacobian = pin.getFrameJacobian(model, data, self.frame_id, _LWA)[:3]
-        return placement, jacobian, jacobian @ v
+        pin.updateFramePlacement(model, data, self.frame_id)
+        velocity = pin.getFrameVelocity(model, data, self.frame_id, _LWA).linear
+        return velocity, self.contact_model.contact_force(self._frame_position, velocity)
 
     def step(
         self,
