@@ -10,6 +10,7 @@ takes the normal part of its force and adds the tangential part. In a config it 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -17,7 +18,7 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.contacts.contact_model import CONTACT_MODELS, ContactForce, ContactModel
-from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.contacts.surface import Surface, components
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.validation import StrictModel, validate
@@ -77,26 +78,41 @@ class FrictionalContact(ContactModel):
         self, normal: np.ndarray, normal_force: float, velocity_world: np.ndarray
     ) -> np.ndarray:
         """F̄_t [N], shape (3,), for outward normal n̂, F_n [N] and contact velocity [m/s]."""
-        velocity_world = np.asarray(velocity_world, dtype=float)
-        tangential = velocity_world - np.dot(normal, velocity_world) * normal
-        speed = float(np.linalg.norm(tangential))
-        v_s = self.friction.regularization_velocity
+        return np.array(
+            self._tangential(components(normal), normal_force, components(velocity_world))
+        )
+
+    def _tangential(
+        self,
+        normal: tuple[float, float, float],
+        normal_force: float,
+        velocity: tuple[float, float, float],
+    ) -> tuple[float, float, float]:
+        """F̄_t [N] of n̂, F_n [N] and the contact velocity [m/s], as three floats."""
+        nx, ny, nz = normal
+        vx, vy, vz = velocity
+        along = nx * vx + ny * vy + nz * vz
+        tx, ty, tz = vx - along * nx, vy - along * ny, vz - along * nz  # v_t
+        speed = math.sqrt(tx * tx + ty * ty + tz * tz)
+        friction = self.friction
+        v_s = friction.regularization_velocity
         # μ F_n tanh(|v_t|/v_s)/|v_t|, continued by its limit μ F_n / v_s at |v_t| → 0.
-        ratio = np.tanh(speed / v_s) / speed if speed > 1e-12 * v_s else 1.0 / v_s
-        return (self.friction.coulomb * normal_force * ratio + self.friction.viscous) * tangential
+        ratio = math.tanh(speed / v_s) / speed if speed > 1e-12 * v_s else 1.0 / v_s
+        gain = friction.coulomb * normal_force * ratio + friction.viscous
+        return gain * tx, gain * ty, gain * tz
 
     def contact_force(self, position_world: np.ndarray, velocity_world: np.ndarray) -> ContactForce:
         """Add F̄_t to the wrapped model's force; penetration and contact flag unchanged."""
         inner = self.contact.contact_force(position_world, velocity_world)
         if not inner.in_contact:
             return inner
-        normal = self.surface.normal_at(position_world)
-        normal_force = -float(np.dot(normal, inner.force_on_environment))
+        normal = components(self.surface.normal_at(position_world))
+        fx, fy, fz = components(inner.force_on_environment)
+        normal_force = -(normal[0] * fx + normal[1] * fy + normal[2] * fz)
         if normal_force <= 0.0:
             return inner
-        force = inner.force_on_environment + self.tangential_force(
-            normal, normal_force, velocity_world
-        )
+        tx, ty, tz = self._tangential(normal, normal_force, components(velocity_world))
+        force = np.array((fx + tx, fy + ty, fz + tz))
         return ContactForce(force, inner.penetration, inner.in_contact)
 
 

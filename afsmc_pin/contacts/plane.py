@@ -7,7 +7,13 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import SURFACES, Surface, nonzero_direction, unit_vector
+from afsmc_pin.contacts.surface import (
+    SURFACES,
+    Surface,
+    components,
+    nonzero_direction,
+    unit_vector,
+)
 from afsmc_pin.validation import StrictModel
 
 
@@ -37,6 +43,10 @@ class Plane(Surface):
     def __init__(self, point: np.ndarray, normal: np.ndarray) -> None:
         self.point = np.array(point, dtype=float)
         self.normal = unit_vector(normal, "environment.surface.normal")
+        self.point.flags.writeable = False
+        self.normal.flags.writeable = False
+        self._point_xyz = components(self.point)
+        self._normal_xyz = components(self.normal)
 
     @classmethod
     def from_params(cls, params: Params, **context: Any) -> Plane:
@@ -45,7 +55,10 @@ class Plane(Surface):
 
     def signed_distance(self, position_world: np.ndarray) -> float:
         """Signed distance to the plane [m], > 0 on the normal's side."""
-        return float((np.asarray(position_world) - self.point) @ self.normal)
+        x, y, z = components(position_world)
+        px, py, pz = self._point_xyz
+        nx, ny, nz = self._normal_xyz
+        return (x - px) * nx + (y - py) * ny + (z - pz) * nz
 
     def normal_at(self, position_world: np.ndarray) -> np.ndarray:
         """The plane's outward normal (the same everywhere)."""

@@ -32,6 +32,19 @@ class Surface(Plugin):
 SURFACES: Registry[type[Surface]] = Registry("surface", Surface)
 
 
+def components(vector: np.ndarray) -> tuple[float, float, float]:
+    """The three entries of a 3-vector as Python floats.
+
+    The contact laws run at every plant stage on 3-vectors, where plain float arithmetic
+    costs less than the per-call overhead of NumPy (about 0.3 µs an operation).
+    """
+    try:
+        x, y, z = vector.tolist()
+    except AttributeError:  # a list or tuple
+        x, y, z = map(float, vector)
+    return x, y, z
+
+
 def nonzero_direction(vector: tuple[float, float, float], name: str) -> tuple[float, float, float]:
     """Config validator: reject a direction (a normal, an axis) of zero length."""
     if not float(np.linalg.norm(vector)) > 1e-12:

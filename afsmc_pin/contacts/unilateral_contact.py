@@ -7,6 +7,7 @@ from abc import abstractmethod
 import numpy as np
 
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
+from afsmc_pin.contacts.surface import components
 
 
 class UnilateralContact(ContactModel):
@@ -28,6 +29,9 @@ class UnilateralContact(ContactModel):
         if penetration <= 0.0:
             return ContactForce(np.zeros(3), penetration, False)
         normal = self.surface.normal_at(position_world)
-        penetration_rate = -float(np.dot(normal, velocity_world))
+        nx, ny, nz = components(normal)
+        vx, vy, vz = components(velocity_world)
+        penetration_rate = -(nx * vx + ny * vy + nz * vz)
         magnitude = max(self.normal_force(penetration, penetration_rate), 0.0)
-        return ContactForce(-magnitude * normal, penetration, magnitude > 0.0)
+        force = np.array((-magnitude * nx, -magnitude * ny, -magnitude * nz))
+        return ContactForce(force, penetration, magnitude > 0.0)

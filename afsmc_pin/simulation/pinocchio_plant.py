@@ -90,6 +90,8 @@ class PinocchioPlant(Plant):
         model = robot.model
         self._model = model
         self._data = data = model.createData()
+        #: whether q must be turned into Pinocchio's configuration vector (continuous joints)
+        self._continuous = robot.joint_coordinates.has_continuous
         frame = model.frames[contact_frame_id]
         self._parent_joint = frame.parentJoint
         #: [R_j | p_j]: the contact frame's placement in its parent joint, (3, 4)
@@ -142,7 +144,7 @@ class PinocchioPlant(Plant):
         tau : joint torques [N·m].
         contact : the contact state at exactly (q, v) if already computed (reused, not redone).
         """
-        configuration = self.robot.configuration(q)
+        configuration = self.robot.configuration(q) if self._continuous else q
         if contact is None:
             force = self._frame_contact(configuration, v)[1].force_on_environment
             rotation = self._frame_rotation
