@@ -27,6 +27,45 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 @kernel
+def contact_frame_kinematics(
+    joint_rotation: np.ndarray,
+    joint_translation: np.ndarray,
+    joint_linear_velocity: np.ndarray,
+    joint_angular_velocity: np.ndarray,
+    frame_in_joint: np.ndarray,
+    frame_out: np.ndarray,
+) -> None:
+    """World placement and linear velocity of the contact frame from its parent joint's.
+
+    With (R_i, p_i) the joint's world placement, (v_i, ω_i) its spatial velocity in its own
+    frame and (R_j, p_j) the frame's placement in the joint: R = R_i R_j, x = R_i p_j + p_i,
+    ẋ = R_i (v_i + ω_i × p_j) (what ``updateFramePlacement`` and ``getFrameVelocity`` in
+    ``LOCAL_WORLD_ALIGNED`` give, in one call).
+
+    Parameters
+    ----------
+    joint_rotation, joint_translation : R_i, shape (3, 3), and p_i [m], shape (3,).
+    joint_linear_velocity, joint_angular_velocity : v_i [m/s] and ω_i [rad/s], shape (3,).
+    frame_in_joint : [R_j | p_j], shape (3, 4).
+    frame_out : rows x, ẋ, then R, written in place, shape (5, 3).
+    """
+    wx, wy, wz = joint_angular_velocity[0], joint_angular_velocity[1], joint_angular_velocity[2]
+    px, py, pz = frame_in_joint[0, 3], frame_in_joint[1, 3], frame_in_joint[2, 3]
+    # v_i + ω_i × p_j, the frame origin's velocity in the joint frame.
+    local_x = joint_linear_velocity[0] + (wy * pz - wz * py)
+    local_y = joint_linear_velocity[1] + (wz * px - wx * pz)
+    local_z = joint_linear_velocity[2] + (wx * py - wy * px)
+    for i in range(3):
+        r0, r1, r2 = joint_rotation[i, 0], joint_rotation[i, 1], joint_rotation[i, 2]
+        frame_out[0, i] = r0 * px + r1 * py + r2 * pz + joint_translation[i]
+        frame_out[1, i] = r0 * local_x + r1 * local_y + r2 * local_z
+        for j in range(3):
+            frame_out[2 + i, j] = (
+                r0 * frame_in_joint[0, j] + r1 * frame_in_joint[1, j] + r2 * frame_in_joint[2, j]
+            )
+
+
+@kernel
 def contact_wrench_on_joint(
     rotation_world: np.ndarray,
     force_on_environment: np.ndarray,
@@ -100,12 +139,21 @@ class PinocchioPlant(Plant):
         self._fext = pin.StdVec_Force()
         for _ in range(model.njoints):
             self._fext.append(pin.Force.Zero())
-        # Views into Pinocchio's memory, taken once (each access to data.oMf[...] costs a
-        # Python object): they follow every forwardKinematics / updateFramePlacement / aba.
+        # Views into Pinocchio's memory, taken once (each access to data.oMi[...] costs a
+        # Python object): they follow every forwardKinematics and aba.
         self._contact_wrench = self._fext[self._parent_joint].vector
-        self._frame_position = data.oMf[contact_frame_id].translation
-        self._frame_rotation = data.oMf[contact_frame_id].rotation
-        for view in (self._frame_position, self._frame_rotation):
+        joint_placement, joint_velocity = data.oMi[self._parent_joint], data.v[self._parent_joint]
+        self._joint_kinematics = (
+            joint_placement.rotation,
+            joint_placement.translation,
+            joint_velocity.linear,
+            joint_velocity.angular,
+        )
+        #: rows x [m], ẋ [m/s], R of the contact frame (see contact_frame_kinematics)
+        self._frame = np.zeros((5, 3))
+        self._frame_position, self._frame_velocity = self._frame[0], self._frame[1]
+        self._frame_rotation = self._frame[2:]
+        for view in (self._frame_position, self._frame_velocity, self._frame_rotation):
             view.flags.writeable = False
 
     @classmethod
@@ -122,12 +170,16 @@ class PinocchioPlant(Plant):
     def contact_state(self, q: np.ndarray, v: np.ndarray) -> ContactState:
         """Contact-frame kinematics and F̄ at (q, v)."""
         configuration = self.robot.configuration(q)
-        velocity, contact = self._frame_contact(configuration, v)
+        contact = self._frame_contact(configuration, v)
         model, data = self._model, self._data
         pin.computeJointJacobians(model, data)
         jacobian = pin.getFrameJacobian(model, data, self.frame_id, _LWA)[:3]
         return ContactState(
-            self._frame_position.copy(), velocity, jacobian, contact, self._frame_rotation.copy()
+            self._frame_position.copy(),
+            self._frame_velocity.copy(),
+            jacobian,
+            contact,
+            self._frame_rotation.copy(),
         )
 
     def acceleration(
@@ -146,7 +198,7 @@ class PinocchioPlant(Plant):
         """
         configuration = self.robot.configuration(q) if self._continuous else q
         if contact is None:
-            force = self._frame_contact(configuration, v)[1].force_on_environment
+            force = self._frame_contact(configuration, v).force_on_environment
             rotation = self._frame_rotation
         else:
             force = contact.contact.force_on_environment
@@ -154,19 +206,14 @@ class PinocchioPlant(Plant):
         contact_wrench_on_joint(rotation, force, self._frame_in_joint, self._contact_wrench)
         return pin.aba(self._model, self._data, configuration, v, tau, self._fext)
 
-    def _frame_contact(
-        self, configuration: np.ndarray, v: np.ndarray
-    ) -> tuple[np.ndarray, ContactForce]:
-        """Kinematics of the contact frame at a configuration vector and q̇, and F̄ there.
+    def _frame_contact(self, configuration: np.ndarray, v: np.ndarray) -> ContactForce:
+        """F̄ at a configuration vector and q̇, from the contact frame's kinematics.
 
-        Leaves the frame's placement in ``self._frame_position`` / ``self._frame_rotation``;
-        returns its world linear velocity [m/s] and the contact model's force.
+        Leaves the frame's position, velocity and orientation in ``self._frame``.
         """
-        model, data = self._model, self._data
-        pin.forwardKinematics(model, data, configuration, v)
-        pin.updateFramePlacement(model, data, self.frame_id)
-        velocity = pin.getFrameVelocity(model, data, self.frame_id, _LWA).linear
-        return velocity, self.contact_model.contact_force(self._frame_position, velocity)
+        pin.forwardKinematics(self._model, self._data, configuration, v)
+        contact_frame_kinematics(*self._joint_kinematics, self._frame_in_joint, self._frame)
+        return self.contact_model.contact_force(self._frame_position, self._frame_velocity)
 
     def step(
         self,
