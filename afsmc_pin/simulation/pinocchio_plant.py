@@ -153,7 +153,7 @@ class PinocchioPlant(Plant):
         self._frame = np.zeros((5, 3))
         self._frame_position, self._frame_velocity = self._frame[0], self._frame[1]
         self._frame_rotation = self._frame[2:]
-        for view in (self._frame_position, self._frame_velocity, self._frame_rotation):
+        for view in (self._frame_position, self._frame_velocity):  # handed to the contact law
             view.flags.writeable = False
 
     @classmethod
