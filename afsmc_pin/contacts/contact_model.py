@@ -40,7 +40,11 @@ class ContactModel(Plugin):
 
     @abstractmethod
     def contact_force(self, position_world: np.ndarray, velocity_world: np.ndarray) -> ContactForce:
-        """Force on a contact point at ``position_world`` [m], velocity ``velocity_world`` [m/s]."""
+        """Force on a contact point at ``position_world`` [m], velocity ``velocity_world`` [m/s].
+
+        Called at every plant stage. The plant may pass read-only views of its own buffers,
+        valid during the call: copy them to keep them.
+        """
 
 
 CONTACT_MODELS: Registry[type[ContactModel]] = Registry("contact model", ContactModel)

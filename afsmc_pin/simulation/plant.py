@@ -46,9 +46,6 @@ class Plant(ABC):
     The state is (q, q̇): joint angles [rad] and velocities [rad/s] of size n, in the order
     of :attr:`RobotModel.joint_names`.
 
-    The state is (q, q̇): joint angles [rad] and velocities [rad/s] of size n, in the order
-    of :attr:`RobotModel.joint_names`.
-
     Attributes
     ----------
     robot : the true robot (its URDF is what the plant is built from).
