@@ -160,14 +160,19 @@ def test_rk4_step_is_the_classical_formula_and_reuses_the_measured_contact(arm):
     assert not np.shares_memory(q_again, q_next)
 
 
-def test_contact_state_returns_copies_that_later_stages_do_not_overwrite(two_link, two_link_task):
+def test_contact_state_is_of_its_own_state_after_the_plant_moved_on(two_link, two_link_task):
+    """Copies, and a Jacobian deferred to its first read that is still the one at (q, v)."""
     wall = Plane(np.array([0.61, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0]))
     plant = PinocchioPlant(two_link, two_link_task.frame_id, LinearSpring(wall, 1e4))
     q, v = np.array([-0.78694, 1.57387]), np.array([0.2, -0.1])
     state = plant.contact_state(q, v)
     kept = [state.position_world.copy(), state.velocity_world.copy(), state.rotation_world.copy()]
     plant.step(q, v, np.zeros(2), 1e-3)
-    plant.contact_state(q + 0.3, v)
+    later = plant.contact_state(q + 0.3, v)
+    expected = _frame_reference(two_link, two_link_task.frame_id, q, v)[3]
+    np.testing.assert_allclose(state.jacobian_linear, expected, rtol=0, atol=1e-14)
+    assert state.jacobian_linear is state.jacobian_linear  # computed once
+    assert not np.allclose(later.jacobian_linear, expected)
     for array, before in zip(
         (state.position_world, state.velocity_world, state.rotation_world), kept, strict=True
     ):

@@ -9,6 +9,7 @@ ABA), the contact law, and one compiled kernel that expresses −F̄ in the join
 
 from __future__ import annotations
 
+import functools
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -129,6 +130,7 @@ class PinocchioPlant(Plant):
         model = robot.model
         self._model = model
         self._data = data = model.createData()
+        self._jacobian_data: pin.Data | None = None  # for contact_jacobian, made on first use
         #: whether q must be turned into Pinocchio's configuration vector (continuous joints)
         self._continuous = robot.joint_coordinates.has_continuous
         frame = model.frames[contact_frame_id]
@@ -171,16 +173,25 @@ class PinocchioPlant(Plant):
         """Contact-frame kinematics and F̄ at (q, v)."""
         configuration = self.robot.configuration(q)
         contact = self._frame_contact(configuration, v)
-        model, data = self._model, self._data
-        pin.computeJointJacobians(model, data)
-        jacobian = pin.getFrameJacobian(model, data, self.frame_id, _LWA)[:3]
         return ContactState(
             self._frame_position.copy(),
             self._frame_velocity.copy(),
-            jacobian,
+            functools.partial(self.contact_jacobian, configuration.copy()),
             contact,
             self._frame_rotation.copy(),
         )
+
+    def contact_jacobian(self, configuration: np.ndarray) -> np.ndarray:
+        """World-aligned linear Jacobian of the contact frame at a configuration vector, (3, n).
+
+        Computed on its own Pinocchio data: the contact state defers it to its first read,
+        when the plant's data may hold a later state.
+        """
+        if self._jacobian_data is None:
+            self._jacobian_data = self._model.createData()
+        return pin.computeFrameJacobian(
+            self._model, self._jacobian_data, configuration, self.frame_id, _LWA
+        )[:3]
 
     def acceleration(
         self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact: ContactState | None = None

@@ -9,7 +9,8 @@ under a name (``simulation.plant``): ``pinocchio`` (ABA with the project's conta
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import TYPE_CHECKING, NamedTuple
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -21,7 +22,7 @@ if TYPE_CHECKING:
     from afsmc_pin.simulation.simulator import SimulationOptions
 
 
-class ContactState(NamedTuple):
+class ContactState:
     """Contact point kinematics and the environment's force at one plant state.
 
     Attributes
@@ -31,13 +32,43 @@ class ContactState(NamedTuple):
     jacobian_linear : world-aligned linear Jacobian of the contact frame, shape (3, n).
     contact : the contact model's force F̄ and penetration.
     rotation_world : contact frame orientation, shape (3, 3).
+
+    Parameters
+    ----------
+    jacobian_linear : the Jacobian, or a function without arguments that computes it: the
+        simulator measures a contact state at every control step and never reads it, so a
+        plant may defer it to the first read (computed once).
     """
 
-    position_world: np.ndarray
-    velocity_world: np.ndarray
-    jacobian_linear: np.ndarray
-    contact: ContactForce
-    rotation_world: np.ndarray
+    __slots__ = ("_jacobian", "contact", "position_world", "rotation_world", "velocity_world")
+
+    def __init__(
+        self,
+        position_world: np.ndarray,
+        velocity_world: np.ndarray,
+        jacobian_linear: np.ndarray | Callable[[], np.ndarray],
+        contact: ContactForce,
+        rotation_world: np.ndarray,
+    ) -> None:
+        self.position_world = position_world
+        self.velocity_world = velocity_world
+        self._jacobian = jacobian_linear
+        self.contact = contact
+        self.rotation_world = rotation_world
+
+    @property
+    def jacobian_linear(self) -> np.ndarray:
+        """World-aligned linear Jacobian of the contact frame, shape (3, n)."""
+        if callable(self._jacobian):
+            self._jacobian = self._jacobian()
+        return self._jacobian
+
+    def __repr__(self) -> str:
+        """Position, velocity and force (the Jacobian is not computed for it)."""
+        return (
+            f"ContactState(position_world={self.position_world!r}, "
+            f"velocity_world={self.velocity_world!r}, contact={self.contact!r})"
+        )
 
 
 class Plant(ABC):
