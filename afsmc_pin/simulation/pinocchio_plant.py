@@ -3,8 +3,8 @@
 The environment's force enters ABA as an external force on the contact frame's parent
 joint (``pin.aba(model, data, q, q̇, τ, fext)``): ABA with f_ext = −F̄ at the contact point is
 eq. (1), M q̈ + C q̇ + G = τ − Jᵀ F̄, without the Jacobian. One plant evaluation (one RK4
-stage) is four Pinocchio calls (forward kinematics, the frame placement, the frame velocity,
-ABA), the contact law, and one compiled kernel that expresses −F̄ in the joint frame.
+stage) is two Pinocchio calls (forward kinematics, ABA), the contact law, and two compiled
+kernels: the contact frame's kinematics from its parent joint's, and −F̄ in the joint frame.
 """
 
 from __future__ import annotations
