@@ -1,13 +1,22 @@
-"""The Pinocchio plant: forward dynamics by ABA with the project's contact law."""
+"""The Pinocchio plant: forward dynamics by ABA with the project's contact law.
+
+The environment's force enters ABA as an external force on the contact frame's parent
+joint (``pin.aba(model, data, q, q̇, τ, fext)``): ABA with f_ext = −F̄ at the contact point is
+eq. (1), M q̈ + C q̇ + G = τ − Jᵀ F̄, without the Jacobian. One plant evaluation (one RK4
+stage) is two Pinocchio calls (forward kinematics, ABA), the contact law, and two compiled
+kernels: the contact frame's kinematics from its parent joint's, and −F̄ in the joint frame.
+"""
 
 from __future__ import annotations
 
+import functools
 from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
-from afsmc_pin.contacts.contact_model import ContactModel
+from afsmc_pin.compiled import kernel
+from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.simulation.integrators import get_integrator
 from afsmc_pin.simulation.plant import PLANTS, ContactState, Plant
@@ -16,6 +25,85 @@ if TYPE_CHECKING:
     from afsmc_pin.simulation.simulator import SimulationOptions
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+@kernel
+def contact_frame_kinematics(
+    joint_rotation: np.ndarray,
+    joint_translation: np.ndarray,
+    joint_linear_velocity: np.ndarray,
+    joint_angular_velocity: np.ndarray,
+    frame_in_joint: np.ndarray,
+    frame_out: np.ndarray,
+) -> None:
+    """World placement and linear velocity of the contact frame from its parent joint's.
+
+    With (R_i, p_i) the joint's world placement, (v_i, ω_i) its spatial velocity in its own
+    frame and (R_j, p_j) the frame's placement in the joint: R = R_i R_j, x = R_i p_j + p_i,
+    ẋ = R_i (v_i + ω_i × p_j) (what ``updateFramePlacement`` and ``getFrameVelocity`` in
+    ``LOCAL_WORLD_ALIGNED`` give, in one call).
+
+    Parameters
+    ----------
+    joint_rotation, joint_translation : R_i, shape (3, 3), and p_i [m], shape (3,).
+    joint_linear_velocity, joint_angular_velocity : v_i [m/s] and ω_i [rad/s], shape (3,).
+    frame_in_joint : [R_j | p_j], shape (3, 4).
+    frame_out : rows x, ẋ, then R, written in place, shape (5, 3).
+    """
+    wx, wy, wz = joint_angular_velocity[0], joint_angular_velocity[1], joint_angular_velocity[2]
+    px, py, pz = frame_in_joint[0, 3], frame_in_joint[1, 3], frame_in_joint[2, 3]
+    # v_i + ω_i × p_j, the frame origin's velocity in the joint frame.
+    local_x = joint_linear_velocity[0] + (wy * pz - wz * py)
+    local_y = joint_linear_velocity[1] + (wz * px - wx * pz)
+    local_z = joint_linear_velocity[2] + (wx * py - wy * px)
+    for i in range(3):
+        r0, r1, r2 = joint_rotation[i, 0], joint_rotation[i, 1], joint_rotation[i, 2]
+        frame_out[0, i] = r0 * px + r1 * py + r2 * pz + joint_translation[i]
+        frame_out[1, i] = r0 * local_x + r1 * local_y + r2 * local_z
+        for j in range(3):
+            frame_out[2 + i, j] = (
+                r0 * frame_in_joint[0, j] + r1 * frame_in_joint[1, j] + r2 * frame_in_joint[2, j]
+            )
+
+
+@kernel
+def contact_wrench_on_joint(
+    rotation_world: np.ndarray,
+    force_on_environment: np.ndarray,
+    frame_in_joint: np.ndarray,
+    wrench_out: np.ndarray,
+) -> None:
+    """The robot's share of eq. (1), −F̄ at the contact point, as a wrench in the joint frame.
+
+    With R the contact frame's world orientation, (R_j, p_j) its placement in the parent
+    joint: f = R_j Rᵀ (−F̄) [N] and τ = p_j × f [N·m] about the joint origin (the contact
+    point is the frame origin). ABA with this f_ext at the joint gives the same q̈ as
+    τ − Jᵀ F̄ (``tests/test_pinocchio_plant.py`` checks it).
+
+    Parameters
+    ----------
+    rotation_world : R, contact frame orientation in the world, shape (3, 3).
+    force_on_environment : F̄ [N], world frame, shape (3,).
+    frame_in_joint : [R_j | p_j], the frame's placement in the parent joint, shape (3, 4).
+    wrench_out : (f, τ) in the joint frame, written in place, shape (6,).
+    """
+    # −F̄ in the contact frame: Rᵀ (−F̄).
+    local = np.empty(3)
+    for i in range(3):
+        local[i] = -(
+            rotation_world[0, i] * force_on_environment[0]
+            + rotation_world[1, i] * force_on_environment[1]
+            + rotation_world[2, i] * force_on_environment[2]
+        )
+    for i in range(3):
+        wrench_out[i] = (
+            frame_in_joint[i, 0] * local[0]
+            + frame_in_joint[i, 1] * local[1]
+            + frame_in_joint[i, 2] * local[2]
+        )
+    wrench_out[3] = frame_in_joint[1, 3] * wrench_out[2] - frame_in_joint[2, 3] * wrench_out[1]
+    wrench_out[4] = frame_in_joint[2, 3] * wrench_out[0] - frame_in_joint[0, 3] * wrench_out[2]
+    wrench_out[5] = frame_in_joint[0, 3] * wrench_out[1] - frame_in_joint[1, 3] * wrench_out[0]
 
 
 @PLANTS.register("pinocchio")
@@ -39,7 +127,36 @@ class PinocchioPlant(Plant):
     ):
         super().__init__(robot, contact_frame_id, contact_model)
         self.integrate = get_integrator(integrator)
-        self._data = robot.model.createData()
+        model = robot.model
+        self._model = model
+        self._data = data = model.createData()
+        self._jacobian_data: pin.Data | None = None  # for contact_jacobian, made on first use
+        #: whether q must be turned into Pinocchio's configuration vector (continuous joints)
+        self._continuous = robot.joint_coordinates.has_continuous
+        frame = model.frames[contact_frame_id]
+        self._parent_joint = frame.parentJoint
+        #: [R_j | p_j]: the contact frame's placement in its parent joint, (3, 4)
+        self._frame_in_joint = np.array(frame.placement.homogeneous[:3])
+        # External forces of ABA (joint frames), zero except at the contact frame's joint.
+        self._fext = pin.StdVec_Force()
+        for _ in range(model.njoints):
+            self._fext.append(pin.Force.Zero())
+        # Views into Pinocchio's memory, taken once (each access to data.oMi[...] costs a
+        # Python object): they follow every forwardKinematics and aba.
+        self._contact_wrench = self._fext[self._parent_joint].vector
+        joint_placement, joint_velocity = data.oMi[self._parent_joint], data.v[self._parent_joint]
+        self._joint_kinematics = (
+            joint_placement.rotation,
+            joint_placement.translation,
+            joint_velocity.linear,
+            joint_velocity.angular,
+        )
+        #: rows x [m], ẋ [m/s], R of the contact frame (see contact_frame_kinematics)
+        self._frame = np.zeros((5, 3))
+        self._frame_position, self._frame_velocity = self._frame[0], self._frame[1]
+        self._frame_rotation = self._frame[2:]
+        for view in (self._frame_position, self._frame_velocity):  # handed to the contact law
+            view.flags.writeable = False
 
     @classmethod
     def from_options(
@@ -54,15 +171,35 @@ class PinocchioPlant(Plant):
 
     def contact_state(self, q: np.ndarray, v: np.ndarray) -> ContactState:
         """Contact-frame kinematics and F̄ at (q, v)."""
-        placement, jacobian, velocity = self._frame_kinematics(self.robot.configuration(q), v)
-        position = np.array(placement.translation)
-        contact = self.contact_model.contact_force(position, velocity)
-        return ContactState(position, velocity, jacobian, contact, np.array(placement.rotation))
+        configuration = self.robot.configuration(q)
+        contact = self._frame_contact(configuration, v)
+        return ContactState(
+            self._frame_position.copy(),
+            self._frame_velocity.copy(),
+            functools.partial(self.contact_jacobian, configuration.copy()),
+            contact,
+            self._frame_rotation.copy(),
+        )
+
+    def contact_jacobian(self, configuration: np.ndarray) -> np.ndarray:
+        """World-aligned linear Jacobian of the contact frame at a configuration vector, (3, n).
+
+        Computed on its own Pinocchio data: the contact state defers it to its first read,
+        when the plant's data may hold a later state.
+        """
+        if self._jacobian_data is None:
+            self._jacobian_data = self._model.createData()
+        return pin.computeFrameJacobian(
+            self._model, self._jacobian_data, configuration, self.frame_id, _LWA
+        )[:3]
 
     def acceleration(
         self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact: ContactState | None = None
     ) -> np.ndarray:
-        """Joint accelerations q̈ = ABA(q, q̇, τ − Jᵀ F̄) [rad/s^2], eq. (1).
+        """Joint accelerations q̈ = ABA(q, q̇, τ, f_ext = −F̄) [rad/s^2], eq. (1).
+
+        Returns Pinocchio's own buffer (``data.ddq``), overwritten by the next call of this
+        plant: copy it to keep it.
 
         Parameters
         ----------
@@ -70,32 +207,24 @@ class PinocchioPlant(Plant):
         tau : joint torques [N·m].
         contact : the contact state at exactly (q, v) if already computed (reused, not redone).
         """
-        configuration = self.robot.configuration(q)
+        configuration = self.robot.configuration(q) if self._continuous else q
         if contact is None:
-            placement, jacobian, velocity = self._frame_kinematics(configuration, v)
-            force = self.contact_model.contact_force(placement.translation, velocity)
-            force_on_environment = force.force_on_environment
+            force = self._frame_contact(configuration, v).force_on_environment
+            rotation = self._frame_rotation
         else:
-            jacobian = contact.jacobian_linear
-            force_on_environment = contact.contact.force_on_environment
-        tau_total = tau - jacobian.T @ force_on_environment
-        # aba returns Pinocchio's own buffer (data.ddq), overwritten by the next call: copy.
-        return np.array(pin.aba(self.robot.model, self._data, configuration, v, tau_total))
+            force = contact.contact.force_on_environment
+            rotation = contact.rotation_world
+        contact_wrench_on_joint(rotation, force, self._frame_in_joint, self._contact_wrench)
+        return pin.aba(self._model, self._data, configuration, v, tau, self._fext)
 
-    def _frame_kinematics(
-        self, configuration: np.ndarray, v: np.ndarray
-    ) -> tuple[pin.SE3, np.ndarray, np.ndarray]:
-        """The contact frame at a configuration vector and q̇.
+    def _frame_contact(self, configuration: np.ndarray, v: np.ndarray) -> ContactForce:
+        """F̄ at a configuration vector and q̇, from the contact frame's kinematics.
 
-        Returns its placement (Pinocchio's, not a copy), its world-aligned linear Jacobian
-        (3, n) and its linear velocity J q̇ [m/s].
+        Leaves the frame's position, velocity and orientation in ``self._frame``.
         """
-        model, data = self.robot.model, self._data
-        pin.forwardKinematics(model, data, configuration, v)
-        pin.computeJointJacobians(model, data)
-        placement = pin.updateFramePlacement(model, data, self.frame_id)
-        jacobian = pin.getFrameJacobian(model, data, self.frame_id, _LWA)[:3]
-        return placement, jacobian, jacobian @ v
+        pin.forwardKinematics(self._model, self._data, configuration, v)
+        contact_frame_kinematics(*self._joint_kinematics, self._frame_in_joint, self._frame)
+        return self.contact_model.contact_force(self._frame_position, self._frame_velocity)
 
     def step(
         self,
