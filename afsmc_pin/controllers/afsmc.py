@@ -9,6 +9,7 @@ import pydantic
 
 from afsmc_pin.compiled import kernel, layout
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
+from afsmc_pin.controllers.feedback import feedback_views, measure_on_fixed_surface
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import INTEGRAL_FRACTION, sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import TaskMeasurement
@@ -28,6 +29,7 @@ from afsmc_pin.controllers.tsk_fuzzy import (
     fuzzy_weights,
 )
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.robot.robot_state import kinematics_views
 
 #: Table 2 of the paper: AFSMC's design on its 2-link arm (``configs/paper/nominal.yaml``).
 PAPER_TABLE2: dict[str, Any] = {
@@ -108,6 +110,28 @@ def afsmc_step(  # type: ignore[no-untyped-def]
     afsmc_torque(s, rules, adapted, adapted_matrices, law_settings[SIGN], tau)
     afsmc_adapt(s, adapted, adapted_matrices, rules.shape[1], law_settings)
     advance_surfaces(integrals, sliding, sliding_matrices, n, m, l, law_settings[PERIOD])
+
+
+@kernel
+def afsmc_step_on_fixed_surface(  # type: ignore[no-untyped-def]
+    q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
+    frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
+    sliding, sliding_matrices, references, integrals, settings, rules, adapted,
+    adapted_matrices, law_settings, tau,
+):  # fmt: skip
+    """The measurement (:func:`measure_on_fixed_surface`) and :func:`afsmc_step` in one
+    compiled call, when d̂ and K̂ are known before the measurement."""
+    measure_on_fixed_surface(
+        feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
+        frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
+    )  # fmt: skip
+    n, m = q.size, rows.size
+    own_q, own_v, _, _, _, _, _, _, _, _, J = kinematics_views(kinematics, kinematic_matrices, n, m)
+    _, _, x, xdot, _, force = feedback_views(feedback, m)
+    afsmc_step(
+        sliding, sliding_matrices, J, x, xdot, own_q, own_v, force, K_hat, references, row,
+        integrals, settings, rows, rules, adapted, adapted_matrices, law_settings, tau,
+    )  # fmt: skip
 
 
 class AFSMCParams(SlidingModeParams):
@@ -225,6 +249,16 @@ class AFSMC(SlidingModeController):
         self.law_settings[[PERIOD, SIGN]] = self.period, self.params.sign
         self.law_settings[[GAMMA1, GAMMA2, GAMMA3]] = self.params.gamma
         self._tau = np.zeros(n)
+        feedback, state, sliding, task = self.feedback, self.feedback.state, self.sliding, self.task
+        #: the arrays of :func:`afsmc_step_on_fixed_surface` after (q, v, wrench, row), or
+        #: None when the measurement must come first (online estimates, curved surfaces)
+        self._fixed_surface_step = None if not feedback.directions_fixed else (
+            feedback.vectors, state.vectors, state.matrices, *state.pinocchio_views, task.rows,
+            task.orientation_origin, feedback.force_direction_world, feedback.K_hat,
+            sliding.vectors, sliding.matrices, self.references.table, self.integrals,
+            self.settings, self.fuzzy.rules, self.adapted, self.adapted_matrices,
+            self.law_settings, self._tau,
+        )  # fmt: skip
 
     def compute_torque(
         self,
@@ -239,6 +273,15 @@ class AFSMC(SlidingModeController):
         The same kernels as :meth:`sliding_variable`, :meth:`control_law` and :meth:`adapt`;
         the returned torque is the controller's buffer, overwritten by the next call.
         """
+        if self._fixed_surface_step is not None:  # d̂, K̂ fixed: one kernel measures too
+            self.feedback.state.update(q, v, kinematics=False)
+            sliding = self.sliding
+            sliding.t, sliding.row = t, self.references.row(t)
+            afsmc_step_on_fixed_surface(
+                q, v, measured_wrench, sliding.row, *self._fixed_surface_step
+            )
+            self.last = sliding
+            return self._tau
         sliding = self.measure(t, q, v, measured_wrench, measured_task)
         feedback = sliding.feedback
         state = feedback.state

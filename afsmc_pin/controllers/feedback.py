@@ -31,7 +31,9 @@ def feedback_views(vectors, m):  # type: ignore[no-untyped-def]
 def project_force(direction, wrench, force):  # type: ignore[no-untyped-def]
     """F = d̂ · F̄: the measured force along each unit direction into the material (l,)."""
     for i in range(direction.shape[0]):
-        force[i] = direction[i, 0] * wrench[0] + direction[i, 1] * wrench[1] + direction[i, 2] * wrench[2]
+        force[i] = (
+            direction[i, 0] * wrench[0] + direction[i, 1] * wrench[1] + direction[i, 2] * wrench[2]
+        )
 
 
 @kernel

@@ -76,7 +76,19 @@ def sliding_size(n: int, m: int, l: int) -> int:
 
 @kernel
 def sliding_variable_into(  # type: ignore[no-untyped-def]
-    vectors, matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals, settings,
+    vectors,
+    matrices,
+    J,
+    x,
+    xdot,
+    q,
+    v,
+    force,
+    K_hat,
+    references,
+    row,
+    integrals,
+    settings,
     rows,
 ):
     """Eqs. (13), (6) and (16) into a sliding-variable buffer.
@@ -105,9 +117,7 @@ def sliding_variable_into(  # type: ignore[no-untyped-def]
         posture_error, posture_error_rate, s_F, s_x, s_q, s, task_rate,
         J_plus, J_minus, K_plus, K_minus, scratch,
     ) = sliding_views(vectors, matrices, n, m, l)  # fmt: skip
-    F_d, F_d_rate, _, x_d, x_d_rate, _, q_d, q_d_rate, _ = reference_views(
-        references, row, l, m, n
-    )
+    F_d, F_d_rate, _, x_d, x_d_rate, _, q_d, q_d_rate, _ = reference_views(references, row, l, m, n)
     if settings[FORCE_RATE_GIVEN] == 0.0:
         fill_vector(force_rate, 0.0)
         matvec_add(K_hat, xdot, force_rate)  # Ḟ = K̂ ẋ, eq. (8)

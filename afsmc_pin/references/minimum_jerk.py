@@ -58,7 +58,9 @@ def minimum_jerk_through(waypoints: np.ndarray, durations: np.ndarray, t: float)
     ends = np.cumsum(durations)
     segment = np.minimum(np.searchsorted(ends, t, side="right"), len(durations) - 1)
     duration = durations[segment][..., None]
-    profile = minimum_jerk_profile((t[..., None] - (ends[segment][..., None] - duration)) / duration)
+    profile = minimum_jerk_profile(
+        (t[..., None] - (ends[segment][..., None] - duration)) / duration
+    )
     step = waypoints[segment + 1] - waypoints[segment]
     value = waypoints[segment] + profile.value * step
     # Held at the first and last waypoint exactly (not w_k + 1·(w_k+1 − w_k)).

@@ -66,7 +66,11 @@ class ReferenceGrid:
     def samples(self, row: int) -> tuple[ReferenceSample, ReferenceSample, ReferenceSample]:
         """Force, position and posture samples of a table row (views of the table)."""
         parts = reference_views(self.table, row, *self.sizes)
-        return ReferenceSample(*parts[0:3]), ReferenceSample(*parts[3:6]), ReferenceSample(*parts[6:9])
+        return (
+            ReferenceSample(*parts[0:3]),
+            ReferenceSample(*parts[3:6]),
+            ReferenceSample(*parts[6:9]),
+        )
 
     def row(self, t: float) -> int:
         """Index of the table row holding the references at ``t`` [s] (filled if needed)."""

@@ -51,7 +51,15 @@ def kinematics_views(vectors, matrices, n, m):  # type: ignore[no-untyped-def]
 
 @kernel
 def frame_kinematics(  # type: ignore[no-untyped-def]
-    vectors, matrices, q, v, joint_jacobians, frame_translation, frame_rotation, columns, rows,
+    vectors,
+    matrices,
+    q,
+    v,
+    joint_jacobians,
+    frame_translation,
+    frame_rotation,
+    columns,
+    rows,
     orientation_origin,
 ):
     """Fill a kinematics buffer from Pinocchio's joint Jacobians and frame placement.
@@ -167,7 +175,10 @@ class RobotState:
         self._model, self._data, self._frame_id = model, data, task.frame_id
         self._plain_joints = not robot.joint_coordinates.has_continuous
         self._pinocchio_views = (
-            self._joint_jacobians, self._frame_translation, self._frame_rotation, self._columns
+            self._joint_jacobians,
+            self._frame_translation,
+            self._frame_rotation,
+            self._columns,
         )
         self._lazy: dict[str, np.ndarray] = {}
         self.update(np.asarray(q, dtype=float), np.asarray(v, dtype=float))
