@@ -190,6 +190,7 @@ class SlidingVariable:
         self.grid = grid
         self.t = 0.0
         self.row = 0
+        self._samples_row = -1
         l, m, n = grid.sizes
         self.vectors = np.zeros(sliding_size(n, m, l))
         self.matrices = np.zeros((n, 4 * m + n + l + 9))
@@ -235,20 +236,25 @@ class SlidingVariable:
         """Measured force on the environment, world [N], (3,)."""
         return self.feedback.wrench_world
 
+    def _references(self) -> tuple[ReferenceSample, ReferenceSample, ReferenceSample]:
+        if self._samples_row != self.row:  # views of the grid row, made once per row
+            self._samples, self._samples_row = self.grid.samples(self.row), self.row
+        return self._samples
+
     @property
     def force_reference(self) -> ReferenceSample:
         """F_d and its rates at t."""
-        return self.grid.samples(self.row)[0]
+        return self._references()[0]
 
     @property
     def position_reference(self) -> ReferenceSample:
         """x_d and its rates at t."""
-        return self.grid.samples(self.row)[1]
+        return self._references()[1]
 
     @property
     def posture_reference(self) -> ReferenceSample:
         """q_d and its rates at t."""
-        return self.grid.samples(self.row)[2]
+        return self._references()[2]
 
 
 class SlidingModeController(Controller):

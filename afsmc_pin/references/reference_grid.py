@@ -62,10 +62,18 @@ class ReferenceGrid:
         #: BLOCK rows on the grid plus one spare row for a time off the grid
         self.table = np.zeros((BLOCK + 1, 3 * sum(self.sizes)))
         self._first = -BLOCK - 1  # grid index of table row 0 (no block yet)
+        # The column slices of reference_views, read off one row of column numbers (NumPy
+        # slicing is cheaper from Python than returning nine numba views).
+        columns = np.arange(self.table.shape[1], dtype=float)[None, :]
+        self._slices = [
+            slice(int(part[0]), int(part[-1]) + 1) if part.size else slice(0, 0)
+            for part in reference_views(columns, 0, *self.sizes)
+        ]
 
     def samples(self, row: int) -> tuple[ReferenceSample, ReferenceSample, ReferenceSample]:
         """Force, position and posture samples of a table row (views of the table)."""
-        parts = reference_views(self.table, row, *self.sizes)
+        values = self.table[row]
+        parts = [values[part] for part in self._slices]
         return (
             ReferenceSample(*parts[0:3]),
             ReferenceSample(*parts[3:6]),
