@@ -47,8 +47,11 @@ def layout(function: F) -> F:
 
 @layout
 def copy_vector(destination, source):  # type: ignore[no-untyped-def]
-    """destination[i] = source[i]; in a kernel, ``a[:] = b`` checks for overlap (measured
-    ~35 ns for three floats) where this loop costs ~1 ns."""
+    """destination[i] = source[i].
+
+    In a kernel ``a[:] = b`` checks for overlap (measured ~35 ns for three floats); this
+    loop costs ~1 ns.
+    """
     for i in range(source.shape[0]):
         destination[i] = source[i]
 

@@ -48,8 +48,10 @@ PERIOD, SIGN, GAMMA1, GAMMA2, GAMMA3 = range(5)
 
 @layout
 def afsmc_views(vectors, matrices, n_rules):  # type: ignore[no-untyped-def]
-    """θ̂, W (n, n_r) — views of ``matrices`` (n, 2 n_r) — and ê, K_P, K_I, ∫s (n each) —
-    views of ``vectors`` (4n): AFSMC's adapted state."""
+    """AFSMC's adapted state as views.
+
+    θ̂, W (n, n_r) of ``matrices`` (n, 2 n_r); ê, K_P, K_I, ∫s (n each) of ``vectors`` (4n).
+    """
     n = matrices.shape[0]
     return (
         matrices[:, 0:n_rules],
@@ -98,8 +100,10 @@ def afsmc_step(  # type: ignore[no-untyped-def]
     sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
     settings, rows, rules, adapted, adapted_matrices, law_settings, tau,
 ):  # fmt: skip
-    """One AFSMC control step after the measurement: s (eqs. 13, 16), τ (eqs. 42-43), the
-    adaptation (eq. 44) and the surfaces' integrals, in one compiled call."""
+    """One AFSMC control step after the measurement, in one compiled call.
+
+    s (eqs. 13, 16), τ (eqs. 42-43), the adaptation (eq. 44) and the surfaces' integrals.
+    """
     sliding_variable_into(
         sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row,
         integrals, settings, rows,
@@ -119,8 +123,10 @@ def afsmc_step_on_fixed_surface(  # type: ignore[no-untyped-def]
     sliding, sliding_matrices, references, integrals, settings, rules, adapted,
     adapted_matrices, law_settings, tau,
 ):  # fmt: skip
-    """The measurement (:func:`measure_on_fixed_surface`) and :func:`afsmc_step` in one
-    compiled call, when d̂ and K̂ are known before the measurement."""
+    """Measurement and control step in one compiled call (d̂, K̂ known before it).
+
+    :func:`measure_on_fixed_surface`, then :func:`afsmc_step`.
+    """
     measure_on_fixed_surface(
         feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
         frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,

@@ -38,7 +38,7 @@ class Decomposition(NamedTuple):
 
 @kernel(inline=True)
 def right_pseudo_inverse_into(A, damping, out, scratch):  # type: ignore[no-untyped-def]
-    """out = Aᵀ(AAᵀ + damping·I)⁻¹ for a full-row-rank A of shape (r, c), r ≤ c; out (c, r).
+    """Out = Aᵀ(AAᵀ + damping·I)⁻¹ for a full-row-rank A of shape (r, c), r ≤ c; out (c, r).
 
     One Cholesky solve of the (r, r) system (positive definite for a full-row-rank A or a
     damping > 0); ``scratch`` is at least (r, 2r).
@@ -78,7 +78,7 @@ def singular_damping(J, singular_threshold, max_damping, scratch):  # type: igno
 
 @kernel(inline=True)
 def identity_minus_product(A, B, out):  # type: ignore[no-untyped-def]
-    """out = I − A B for A (k, r), B (r, k); out (k, k): a null-space projector (eq. 5)."""
+    """Out = I − A B for A (k, r), B (r, k); out (k, k): a null-space projector (eq. 5)."""
     k, r = A.shape
     for i in range(k):
         for j in range(k):
@@ -92,8 +92,9 @@ def identity_minus_product(A, B, out):  # type: ignore[no-untyped-def]
 def decompose_into(  # type: ignore[no-untyped-def]
     J, K, singular_threshold, max_damping, J_plus, J_minus, K_plus, K_minus, scratch
 ):
-    """Eq. (6) into the given arrays: J⁺ (damped, :func:`singular_damping`), J⁻ = I − J⁺J,
-    K⁺ = Kᵀ(KKᵀ)⁻¹, K⁻ = I − K⁺K; ``scratch`` is at least (m, 2m).
+    """Eq. (6) into the given arrays; ``scratch`` is at least (m, 2m).
+
+    J⁺ (damped, :func:`singular_damping`), J⁻ = I − J⁺J, K⁺ = Kᵀ(KKᵀ)⁻¹, K⁻ = I − K⁺K.
     """
     damping = singular_damping(J, singular_threshold, max_damping, scratch)
     right_pseudo_inverse_into(J, damping, J_plus, scratch)

@@ -15,8 +15,10 @@ from afsmc_pin.robot.task_space import TaskSpace
 
 @layout
 def feedback_views(vectors, m):  # type: ignore[no-untyped-def]
-    """position (3), linear velocity (3), x (m), ẋ (m), measured wrench (3) and F (the rest):
-    views of a feedback buffer of ``9 + 2m + l`` floats (:class:`Feedback`)."""
+    """The named arrays of a feedback buffer of ``9 + 2m + l`` floats (:class:`Feedback`).
+
+    Position (3), linear velocity (3), x (m), ẋ (m), measured wrench (3) and F (the rest).
+    """
     return (
         vectors[0:3],
         vectors[3:6],
@@ -41,8 +43,11 @@ def measure_on_fixed_surface(  # type: ignore[no-untyped-def]
     vectors, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
     frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
 ):  # fmt: skip
-    """A whole measurement when d̂ is known before it: the estimated model's kinematics
-    (:func:`frame_kinematics`), x and ẋ from them, the wrench and F = d̂ · F̄."""
+    """A whole measurement when d̂ is known before it.
+
+    The estimated model's kinematics (:func:`frame_kinematics`), x and ẋ from them, the
+    wrench and F = d̂ · F̄.
+    """
     frame_kinematics(
         kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
         frame_rotation, columns, rows, orientation_origin,

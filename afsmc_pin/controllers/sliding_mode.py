@@ -14,8 +14,8 @@ from afsmc_pin.controllers.decomposition import Decomposition, decompose_into
 from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import FilteredDerivative, TaskMeasurement
-from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.controllers.sliding_surface import SlidingSurface, advance_integral, sliding_surface
+from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_grid import ReferenceGrid, reference_views
 from afsmc_pin.robot.robot_state import RobotState
@@ -311,12 +311,14 @@ class SlidingModeController(Controller):
         measured_wrench: np.ndarray,
         measured_task: TaskMeasurement | None = None,
     ) -> SlidingVariable:
-        """Feedback, the reference row of t and what the kernel is not given: the sliding
-        variable before :func:`sliding_variable_into` fills it."""
+        """The sliding variable before :func:`sliding_variable_into` fills it.
+
+        Feedback, the reference row of t and what the kernel is not given (a filtered Ḟ).
+        """
         feedback = self.feedback.measure(q, v, measured_wrench, measured_task)
         sliding = self.sliding
         sliding.t = t
-        sliding.row = row = self.references.row(t)
+        sliding.row = self.references.row(t)
         if self.settings[FORCE_RATE_GIVEN]:
             sliding.force_rate[:] = self._force_rate_filter.update(feedback.force)
         return sliding

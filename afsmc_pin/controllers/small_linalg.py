@@ -13,7 +13,7 @@ from afsmc_pin.compiled import copy_matrix, kernel
 
 @kernel(inline=True)
 def matvec_add(A, x, out):  # type: ignore[no-untyped-def]
-    """out += A x for A (r, c), x (c,), out (r,)."""
+    """Out += A x for A (r, c), x (c,), out (r,)."""
     for i in range(A.shape[0]):
         total = 0.0
         for k in range(A.shape[1]):
@@ -23,7 +23,7 @@ def matvec_add(A, x, out):  # type: ignore[no-untyped-def]
 
 @kernel(inline=True)
 def gram_into(A, out):  # type: ignore[no-untyped-def]
-    """out = A Aᵀ for A (r, c); out (r, r)."""
+    """Out = A Aᵀ for A (r, c); out (r, r)."""
     rows, columns = A.shape
     for i in range(rows):
         for j in range(i + 1):
@@ -87,7 +87,7 @@ def smallest_eigenvalue(S, scratch):  # type: ignore[no-untyped-def]
 
 @kernel(inline=True)
 def cholesky_solve_transposed(S, B, factor, out):  # type: ignore[no-untyped-def]
-    """out = (S⁻¹ B)ᵀ for a symmetric positive definite S (k, k) and B (k, c); out (c, k).
+    """Out = (S⁻¹ B)ᵀ for a symmetric positive definite S (k, k) and B (k, c); out (c, k).
 
     ``factor`` (k, k) receives the Cholesky factor L (S = L Lᵀ).
     """

@@ -30,8 +30,8 @@ def kinematics_views(vectors, matrices, n, m):  # type: ignore[no-untyped-def]
     Returns q (n), v (n), position (3), rotation vector (3), world-aligned twist (6), x (m),
     ẋ (m) — views of ``vectors`` (``2n + 12 + 2m`` floats) — and rotation (3, 3), a scratch
     (3, 3), world-aligned frame Jacobian (6, n), task Jacobian J (m, n) — views of
-    ``matrices`` (6, 6 + 2n). The same function lays the buffers out for Python (:class:`RobotState`)
-    and for the kernels.
+    ``matrices`` (6, 6 + 2n). The same function lays the buffers out for Python
+    (:class:`RobotState`) and for the kernels.
     """
     a = 2 * n + 12
     return (
@@ -185,8 +185,11 @@ class RobotState:
 
     @property
     def pinocchio_views(self) -> tuple[np.ndarray, ...]:
-        """The joint Jacobians, frame translation and rotation that Pinocchio updated (its
-        own memory), and the frame's support columns: what :func:`frame_kinematics` reads."""
+        """What :func:`frame_kinematics` reads.
+
+        The joint Jacobians, frame translation and rotation that Pinocchio updated (its own
+        memory), and the frame's support columns.
+        """
         return self._pinocchio_views
 
     def update(self, q: np.ndarray, v: np.ndarray, kinematics: bool = True) -> None:

@@ -81,7 +81,7 @@ def exp3_into(phi, out):  # type: ignore[no-untyped-def]
 
 @kernel
 def multiply_transposed(A, B, out):  # type: ignore[no-untyped-def]
-    """out = A Bᵀ for 3×3 A, B."""
+    """Out = A Bᵀ for 3×3 A, B."""
     for i in range(3):
         for j in range(3):
             out[i, j] = A[i, 0] * B[j, 0] + A[i, 1] * B[j, 1] + A[i, 2] * B[j, 2]
