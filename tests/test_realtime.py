@@ -70,3 +70,64 @@ def test_compute_torque_keeps_no_memory_across_calls(controller_type):
     retained = min(window[0] for window in windows)
     assert min(window[1] for window in windows) > 0  # the measurement sees the call's work
     assert retained < TOLERANCE_BYTES, f"{retained} bytes kept after {CALLS} calls"
+
+
+def _median_transient_bytes(call, calls=600):
+    """Median over ``calls`` of the traced bytes a call allocates and frees again."""
+    for _ in range(50):
+        call()
+    sizes = []
+    tracemalloc.start()
+    try:
+        for _ in range(calls):
+            tracemalloc.reset_peak()
+            start = tracemalloc.get_traced_memory()[0]
+            call()
+            sizes.append(tracemalloc.get_traced_memory()[1] - start)
+    finally:
+        tracemalloc.stop()
+    return float(np.median(sizes))
+
+
+@pytest.mark.parametrize(
+    "path", [DEFAULT_CONFIG, "configs/arms/panda_table_circle.yaml"], ids=["nominal", "panda"]
+)
+def test_afsmc_step_calls_no_numpy(path):
+    """AFSMC's step works in its own buffers: besides its Pinocchio calls and its one
+    compiled kernel it calls no NumPy function (so creates no array), and it returns the
+    same torque buffer every call. (Pinocchio's bindings return copies of data.J and of the
+    frame placement; numba's dispatch keeps per-argument bookkeeping: neither is ours.)"""
+    import sys
+
+    loaded, base_dir = load_config(path, [])
+    experiment = build_experiment(loaded, base_dir)
+    controller = experiment.controller
+    q, v, wrench = experiment.q0, experiment.v0 + 1e-3, np.array([0.0, 0.0, 5.0])
+    tau = controller.compute_torque(0.0, q, v, wrench)
+    calls: set[str] = set()
+
+    def record(frame, event, arg):
+        if event == "c_call":
+            calls.add(f"{getattr(arg, '__module__', None)}.{arg.__name__}")
+        elif event == "call":
+            calls.add(f"{frame.f_code.co_filename.rpartition('/')[2]}:{frame.f_code.co_name}")
+
+    sys.setprofile(record)
+    try:
+        result = controller.compute_torque(controller.period, q, v, wrench)
+    finally:
+        sys.setprofile(None)
+    assert result is tau
+    assert not {call for call in calls if "numpy" in call}, calls
+    allowed = {
+        "sys.setprofile",
+        "afsmc.py:compute_torque",
+        "afsmc.py:afsmc_step_on_fixed_surface",  # the kernel (numba's dispatch)
+        "robot_state.py:update",
+        "reference_grid.py:row",
+        "builtins.round",
+        "builtins.abs",
+        "builtins.max",
+    }
+    ours = {call for call in calls if "pinocchio" not in call and "numba" not in call}
+    assert ours <= allowed, ours
