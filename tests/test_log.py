@@ -1,4 +1,4 @@
-"""The log: growth, save and load."""
+"""The log: preallocated columns, save and load."""
 
 from __future__ import annotations
 
@@ -9,17 +9,37 @@ from afsmc_pin.exceptions import RunDirectoryError
 from afsmc_pin.simulation import Log, load_log, save_log
 
 
-def test_log_grows_and_round_trips(tmp_path):
-    log = Log(capacity=2)
-    for k in range(5):
-        log.append({"t": 0.1 * k, "q": np.array([k, -k]), "in_contact": k % 2 == 0})
+def test_log_columns_are_written_in_place_and_round_trip(tmp_path):
+    log = Log(capacity=5)
+    assert log.arrays() == {}  # no row yet
+    t, q = log.add("t", 0.0), log.add("q", np.zeros(2))
+    in_contact = log.add("in_contact", False)
+    scratch = log.add("scratch", np.zeros(3), saved=False)
+    for k in range(4):
+        t[k], q[k], in_contact[k], scratch[k] = 0.1 * k, [k, -k], k % 2 == 0, k
+        log.count_row()
+    row = log.row(3)
+    assert list(row) == ["t", "q", "in_contact"] and row["t"] == 0.1 * 3 and not row["in_contact"]
+    np.testing.assert_array_equal(row["q"], [3, -3])
     arrays = log.arrays()
-    assert arrays["q"].shape == (5, 2)
-    np.testing.assert_array_equal(arrays["in_contact"], [True, False, True, False, True])
+    assert list(arrays) == ["t", "q", "in_contact"]  # scratch columns are not saved
+    assert arrays["q"].shape == (4, 2) and arrays["in_contact"].dtype == bool
+    np.testing.assert_array_equal(arrays["in_contact"], [True, False, True, False])
     save_log(tmp_path / "log.npz", arrays, {"axes": ["x", "z"], "status": "completed"})
     loaded, meta = load_log(tmp_path / "log.npz")
     np.testing.assert_array_equal(loaded["t"], arrays["t"])
     assert meta == {"axes": ["x", "z"], "status": "completed"}
+
+
+def test_a_full_log_hands_out_its_columns_and_fill_values_stay():
+    log = Log(capacity=2)
+    s = log.add("s", np.zeros(2), fill=np.nan)
+    s[0] = [1.0, 2.0]
+    log.count_row()
+    log.count_row()
+    arrays = log.arrays()
+    assert arrays["s"] is s  # no copy of a full log
+    np.testing.assert_array_equal(arrays["s"], [[1.0, 2.0], [np.nan, np.nan]])
 
 
 def test_missing_or_broken_log_is_a_run_directory_error(tmp_path):

@@ -10,6 +10,8 @@ from conftest import run_nominal
 from afsmc_pin.contacts import LinearSpring, Plane
 from afsmc_pin.controllers import Controller, ControllerContext, EnvironmentEstimate, SensingOptions
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.experiments import load_config, run_experiment
+from afsmc_pin.experiments.config import DEFAULT_CONFIG
 from afsmc_pin.references import Constant, ReferenceSet
 from afsmc_pin.simulation import PinocchioPlant, SimulationOptions, Simulator
 
@@ -136,3 +138,89 @@ def test_semi_implicit_euler_agrees_with_rk4_on_the_nominal_force():
     rk4 = run_nominal(["simulation.duration=1.0"])
     euler = run_nominal(["simulation.duration=1.0", "simulation.integrator=semi_implicit_euler"])
     np.testing.assert_allclose(euler.arrays["F"][-1], rk4.arrays["F"][-1], rtol=0.02)
+
+
+def test_a_live_viewer_gets_each_logged_row_and_the_log_is_unchanged():
+    overrides = ["simulation.duration=0.05", "sensing.force_noise_std=0.5"]
+    rows = []
+    config, base_dir = load_config(DEFAULT_CONFIG, overrides)
+    watched = run_experiment(config, base_dir, plots=False, on_step=lambda row: rows.append(row))
+    plain = run_nominal(overrides)
+    assert len(rows) == len(plain.arrays["t"]) == 251
+    for key, array in plain.arrays.items():
+        np.testing.assert_array_equal(watched.arrays[key], array, err_msg=key)
+        np.testing.assert_array_equal(np.array([row[key] for row in rows]), array, err_msg=key)
+    assert set(rows[0]) == set(plain.arrays)
+
+
+class BufferedDiagnostics(ScriptedTorque):
+    """Hands out views of one buffer that every step overwrites (a preallocated controller)."""
+
+    def __init__(self, context, torque_of):
+        super().__init__(context, torque_of)
+        self.buffer = np.zeros(2)
+
+    def compute_torque(self, t, q, v, measured_wrench, measured_task=None):
+        self.buffer[:] = [t, -t]
+        return super().compute_torque(t, q, v, measured_wrench, measured_task)
+
+    def diagnostics(self):
+        return {"s": self.buffer, "last": self.buffer[:1]}
+
+
+def test_diagnostics_are_copied_into_the_log_at_each_row(two_link, two_link_task):
+    simulator, controller = make_simulator(
+        two_link, two_link_task, FAR_WALL, lambda t, q, v: np.zeros(2), duration=0.01
+    )
+    simulator.controller = BufferedDiagnostics(controller.context, controller.torque_of)
+    arrays = simulator.run(Q0, np.zeros(2)).arrays
+    t = arrays["t"]
+    np.testing.assert_array_equal(arrays["ctrl_s"], np.stack([t, -t], axis=1))
+    np.testing.assert_array_equal(arrays["s"], arrays["ctrl_s"])
+    np.testing.assert_array_equal(arrays["ctrl_last"][:, 0], t)
+
+
+def test_a_controller_without_a_sliding_variable_logs_nan_and_no_saturation(
+    two_link, two_link_task
+):
+    simulator, _ = make_simulator(
+        two_link, two_link_task, WALL, lambda t, q, v: np.zeros(2), duration=0.01
+    )
+    arrays = simulator.run(Q0, np.zeros(2)).arrays
+    assert np.isnan(arrays["s"]).all() and arrays["s"].shape == (11, 2)
+    assert not arrays["saturated"].any() and arrays["saturated"].dtype == bool
+
+
+@pytest.mark.parametrize(
+    ("torque", "guards", "message", "rows"),
+    [
+        (100.0, {"max_torque": 50.0}, "t = 0.0000 s: |τ| = 100 N·m > guards.max_torque = 50.0", 1),
+        (np.nan, {}, "t = 0.0000 s: non-finite torque from the controller", 1),
+        (200.0, {"max_joint_velocity": 0.5}, "rad/s > guards.max_joint_velocity = 0.5", None),
+        (200.0, {"max_penetration": 1e-4}, "m > guards.max_penetration = 0.0001", None),
+        (-200.0, {"max_distance": 0.01}, "m from its start > guards.max_distance = 0.01", None),
+    ],
+)
+def test_each_guard_stops_the_run_with_its_message(
+    two_link, two_link_task, torque, guards, message, rows
+):
+    simulator, _ = make_simulator(
+        two_link, two_link_task, WALL, lambda t, q, v: np.array([torque, 0.0]),
+        duration=0.5, guards=guards,
+    )  # fmt: skip
+    result = simulator.run(Q0, np.zeros(2))
+    assert result.status == "diverged"
+    assert result.message.startswith("simulation diverged at t = ") and message in result.message
+    if rows is not None:  # the torque guard keeps the row of the torque it rejects
+        assert len(result.arrays["t"]) == rows
+    else:  # a state guard fires before the row of the state it rejects
+        assert 1 < len(result.arrays["t"]) < 501
+
+
+def test_a_non_finite_state_stops_the_run_before_its_first_row(two_link, two_link_task):
+    simulator, _ = make_simulator(
+        two_link, two_link_task, WALL, lambda t, q, v: np.zeros(2), duration=0.01
+    )
+    result = simulator.run(np.array([np.nan, 1.5]), np.zeros(2))
+    assert result.status == "diverged" and "non-finite joint state" in result.message
+    assert result.arrays == {}

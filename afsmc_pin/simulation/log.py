@@ -45,38 +45,61 @@ ESTIMATE_FIELDS = {
 
 
 class Log:
-    """Preallocated log rows, grown on demand.
+    """Preallocated log columns, one row per control step, written in place.
+
+    A writer allocates each field once (:meth:`add`), fills row :attr:`rows` of the columns
+    it writes, then counts the row (:meth:`count_row`); no dictionary is built per row.
+    Columns may be *scratch* (``saved=False``): kept while the run goes, not returned by
+    :meth:`arrays` (values the saved fields are derived from).
 
     Parameters
     ----------
-    capacity : expected number of rows.
+    capacity : most rows.
     """
 
     def __init__(self, capacity: int) -> None:
         self.capacity = max(int(capacity), 1)
+        #: rows written so far
         self.rows = 0
-        self._arrays: dict[str, np.ndarray] = {}
+        self.columns: dict[str, np.ndarray] = {}
+        self._saved: list[str] = []
 
-    def append(self, row: dict[str, Any]) -> None:
-        """Add one row; every row must have the same keys and shapes as the first."""
-        if not self._arrays:
-            for key, value in row.items():
-                value = np.asarray(value)
-                self._arrays[key] = np.zeros((self.capacity, *value.shape), dtype=value.dtype)
-        elif self.rows == self.capacity:
-            self.capacity *= 2
-            for key, array in self._arrays.items():
-                grown = np.zeros((self.capacity, *array.shape[1:]), dtype=array.dtype)
-                grown[: self.rows] = array[: self.rows]
-                self._arrays[key] = grown
-        arrays, index = self._arrays, self.rows
-        for key, value in row.items():
-            arrays[key][index] = value
-        self.rows = index + 1
+    def add(
+        self,
+        name: str,
+        like: Any,
+        saved: bool = True,
+        fill: float | bool = 0,
+    ) -> np.ndarray:
+        """Allocate the column ``name`` for values of the shape and dtype of ``like``.
+
+        Returns the column, shape (capacity, *shape of like), filled with ``fill``; its
+        rows are written in place.
+        """
+        value = np.asarray(like)
+        column = np.zeros((self.capacity, *value.shape), dtype=value.dtype)  # lazily mapped
+        if fill:
+            column[...] = fill
+        self.columns[name] = column
+        if saved:
+            self._saved.append(name)
+        return column
+
+    def count_row(self) -> None:
+        """Count the row just written (row :attr:`rows` of every column)."""
+        self.rows += 1
+
+    def row(self, index: int) -> dict[str, Any]:
+        """One row of the saved fields (field name -> value, views of the columns)."""
+        return {name: self.columns[name][index] for name in self._saved}
 
     def arrays(self) -> dict[str, np.ndarray]:
-        """The logged rows so far, one array per field."""
-        return {key: array[: self.rows].copy() for key, array in self._arrays.items()}
+        """The saved fields of the rows written so far ({} before the first row)."""
+        if self.rows == 0:
+            return {}
+        if self.rows == self.capacity:
+            return {name: self.columns[name] for name in self._saved}
+        return {name: self.columns[name][: self.rows].copy() for name in self._saved}
 
 
 def save_log(path: Path, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None:

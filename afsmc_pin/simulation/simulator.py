@@ -14,6 +14,7 @@ from typing import Any, Literal, NamedTuple
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import Controller
 from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.exceptions import ConfigError, SimulationDiverged
@@ -21,6 +22,7 @@ from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.robot.task_space import TaskSpace
 from afsmc_pin.simulation.event_schedule import EventSchedule
 from afsmc_pin.simulation.log import Log
+from afsmc_pin.simulation.log_writer import LogWriter
 from afsmc_pin.simulation.mujoco_model import MujocoOptions
 from afsmc_pin.simulation.plant import ContactState, Plant
 from afsmc_pin.validation import StrictModel
@@ -190,17 +192,18 @@ class Simulator:
                     "simulation.torque_limits",
                     f"'urdf' needs an effort limit > 0 for every joint; {missing} have none",
                 )
-            self.torque_limit = limit
+            self.torque_limit = np.array(limit, dtype=float)
+        self._tau_applied = np.zeros(plant.robot.nq)
+        self._saturated = np.zeros(plant.robot.nq, dtype=bool)
         robot = plant.robot
         #: joint range checked by ``joint_limits: stop`` [rad or m], (n,) each
         self.joint_lower = robot.lower_position_limit
         self.joint_upper = robot.upper_position_limit
-        n = plant.robot.nq
-        # Constant log entries, made once (the log copies every row into its arrays).
-        self._none_saturated = np.zeros(n, dtype=bool)
-        self._no_sliding_variable = np.full(n, np.nan)
-        for constant in (self._none_saturated, self._no_sliding_variable):
-            constant.flags.writeable = False
+        # The range the state guard checks: none with ``joint_limits: warn``.
+        checked = options.joint_limits == "stop"
+        unbounded = np.full(robot.nq, np.inf)
+        self._guard_lower = np.array(self.joint_lower if checked else -unbounded, dtype=float)
+        self._guard_upper = np.array(self.joint_upper if checked else unbounded, dtype=float)
 
     def run(
         self,
@@ -222,35 +225,49 @@ class Simulator:
         stop : asked after every logged row; True ends the run there with status
             ``interrupted`` and the rows logged so far (a signal handler sets it).
         """
-        options, period = self.options, self.controller.period
+        options, period, events = self.options, self.controller.period, self.events
         n_steps = int(round(options.duration / period))
         h = period / self.substeps
         rng = np.random.default_rng(self.seed)
         log = Log(n_steps + 1)
+        writer = LogWriter(log, self.task, self.references, self.controller, period)
         monitor = _ContactMonitor(options.contact_loss_debounce)
         q, v = np.array(q0, dtype=float), np.array(v0, dtype=float)
         start = self.plant.contact_state(q, v).position_world
         status, message = "completed", ""
         report_every = max(n_steps // 100, 1)
-        self.events.reset()
+        events.reset()
+        # What this run does at each instant, decided once (the no-event case costs nothing).
+        environment_events, sensor_faults = (
+            bool(events.environment_events),
+            bool(events.sensor_faults),
+        )
+        pushes, noise = bool(events.disturbances), self.force_noise_std > 0
+        measures_task = self.controller.context.sensing.position == "measured"
         for k in range(n_steps + 1):
             t = k * period
             try:
-                if (environment := self.events.update(t)) is not None:  # events: environment
+                if environment_events and (environment := events.update(t)) is not None:
                     self.plant.contact_model = environment
                 contact = self.plant.contact_state(q, v)
                 self._guard(t, q, v, contact, start)
                 wrench = contact.contact.force_on_environment
-                if self.force_noise_std > 0:
+                if noise:
                     wrench = wrench + rng.normal(0.0, self.force_noise_std, 3)
-                wrench = self.events.measure(t, wrench)  # events: sensor faults
-                measured_task = TaskMeasurement(contact.position_world, contact.velocity_world)
+                if sensor_faults:
+                    wrench = events.measure(t, wrench)
+                # The external measurement of the task frame, made only if the controller uses it.
+                measured_task = (
+                    TaskMeasurement(contact.position_world, contact.velocity_world)
+                    if measures_task
+                    else None
+                )
                 tau_command = np.asarray(
                     self.controller.compute_torque(t, q, v, wrench, measured_task), dtype=float
                 )
                 tau, saturated = self._saturate(tau_command)
-                row = self._row(t, q, v, tau, saturated, wrench, contact)
-                log.append(row)
+                surface = self.plant.contact_model.surface
+                writer.write(t, q, v, tau, saturated, wrench, contact, surface)
                 self._guard_torque(t, tau_command)
             except SimulationDiverged as diverged:
                 status, message = "diverged", str(diverged)
@@ -259,7 +276,8 @@ class Simulator:
                 status, message = "diverged", f"simulation diverged at t = {t:.4f} s: {error}"
                 break
             if on_step is not None:
-                on_step(row)
+                writer.derive(k, k + 1)
+                on_step(log.row(k))
             if progress is not None and k % report_every == 0:
                 progress(t)
             if monitor.update(t, contact.contact.in_contact) and options.on_contact_loss == "stop":
@@ -274,103 +292,144 @@ class Simulator:
             if stop is not None and stop():
                 status, message = "interrupted", f"run interrupted at t = {t:.4f} s"
                 break
-            tau_plant = tau + self.events.external_torque(t, q)  # events: pushes
+            tau_plant = tau + events.external_torque(t, q) if pushes else tau  # events: pushes
             # The first substep starts from the state just measured: reuse its contact state.
             q, v = self.plant.step(q, v, tau_plant, h, contact)
             for _ in range(self.substeps - 1):
                 q, v = self.plant.step(q, v, tau_plant, h)
+        writer.derive(0, log.rows)
         return SimulationResult(log.arrays(), status, message, monitor.loss_time)
 
-    def _saturate(self, tau_command: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Applied torque (clipped at the effort limits, if any) and which joints were clipped."""
-        if self.torque_limit is None:
-            return tau_command, self._none_saturated
-        tau = np.clip(tau_command, -self.torque_limit, self.torque_limit)
-        return tau, np.abs(tau_command) > self.torque_limit
+    def _saturate(self, tau_command: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """Applied torque (clipped at the effort limits, if any) and which joints were clipped.
 
-    def _row(
-        self,
-        t: float,
-        q: np.ndarray,
-        v: np.ndarray,
-        tau: np.ndarray,
-        saturated: np.ndarray,
-        wrench: np.ndarray,
-        contact: ContactState,
-    ) -> dict[str, np.ndarray | float | bool]:
-        force_ref, position_ref, posture_ref = self.references.sample(t)
-        normal_in = -self.plant.contact_model.surface.normal_at(contact.position_world)
-        diagnostics = self.controller.diagnostics()
-        row: dict[str, np.ndarray | float | bool] = {
-            "t": t,
-            "q": q,
-            "v": v,
-            "tau": tau,
-            "saturated": saturated,
-            "x": self.task.coordinates(contact.position_world, contact.rotation_world),
-            "x_d": position_ref.value,
-            "q_d": posture_ref.value,
-            "F": np.array([normal_in @ contact.contact.force_on_environment]),
-            "F_measured": np.array([normal_in @ wrench]),
-            "F_d": force_ref.value,
-            "s": diagnostics.get("s", self._no_sliding_variable),
-            "in_contact": contact.contact.in_contact,
-            "position_world": contact.position_world,
-            "wrench": contact.contact.force_on_environment,
-            "penetration": contact.contact.penetration,
-        }
-        for name, value in diagnostics.items():
-            row["ctrl_" + name] = value
-        row.update(self.controller.context.environment.log_fields())  # online estimates
-        return row
+        Without limits the torque is applied as commanded and no joint is clipped (None).
+        With limits both are written into the simulator's buffers, valid until the next call.
+        """
+        if self.torque_limit is None:
+            return tau_command, None
+        _clip_torque(tau_command, self.torque_limit, self._tau_applied, self._saturated)
+        return self._tau_applied, self._saturated
 
     def _guard(
         self, t: float, q: np.ndarray, v: np.ndarray, contact: ContactState, start: np.ndarray
     ) -> None:
+        """Raise :class:`SimulationDiverged` for the first guard the state breaks, if any."""
         guards = self.options.guards
-        if not (np.isfinite(q).all() and np.isfinite(v).all()):
+        penetration = contact.contact.penetration
+        broken = _first_broken_state_guard(
+            q, v, self._guard_lower, self._guard_upper, guards.max_joint_velocity,
+            penetration, guards.max_penetration,
+            contact.position_world, start, guards.max_distance,
+        )  # fmt: skip
+        if broken == _OK:
+            return
+        if broken == _NOT_FINITE:
             raise SimulationDiverged(t, "non-finite joint state")
-        if self.options.joint_limits == "stop":
-            self._guard_joint_limits(t, q)
-        speed = float(np.abs(v).max())
-        if speed > guards.max_joint_velocity:
+        if broken == _JOINT_LIMIT:
+            j = int(np.flatnonzero((q < self.joint_lower) | (q > self.joint_upper))[0])
+            name = self.plant.robot.joint_names[j]
             raise SimulationDiverged(
                 t,
-                f"|q̇| = {speed:.3g} rad/s > guards.max_joint_velocity = "
+                f"joint {name} at {q[j]:.4g} left its URDF range [{self.joint_lower[j]:.4g}, "
+                f"{self.joint_upper[j]:.4g}] (simulation.joint_limits = stop; 'warn' goes on)",
+            )
+        if broken == _SPEED:
+            raise SimulationDiverged(
+                t,
+                f"|q̇| = {float(np.abs(v).max()):.3g} rad/s > guards.max_joint_velocity = "
                 f"{guards.max_joint_velocity}",
             )
-        if contact.contact.penetration > guards.max_penetration:
+        if broken == _PENETRATION:
             raise SimulationDiverged(
                 t,
-                f"penetration {contact.contact.penetration:.3g} m > guards.max_penetration = "
+                f"penetration {penetration:.3g} m > guards.max_penetration = "
                 f"{guards.max_penetration}",
             )
         offset = contact.position_world - start
-        distance = math.sqrt(offset @ offset)
-        if distance > guards.max_distance:
-            raise SimulationDiverged(
-                t,
-                f"task frame moved {distance:.3g} m from its start > guards.max_distance = "
-                f"{guards.max_distance}",
-            )
-
-    def _guard_joint_limits(self, t: float, q: np.ndarray) -> None:
-        outside = np.flatnonzero((q < self.joint_lower) | (q > self.joint_upper))
-        if outside.size == 0:
-            return
-        j = int(outside[0])
-        name = self.plant.robot.joint_names[j]
         raise SimulationDiverged(
             t,
-            f"joint {name} at {q[j]:.4g} left its URDF range [{self.joint_lower[j]:.4g}, "
-            f"{self.joint_upper[j]:.4g}] (simulation.joint_limits = stop; 'warn' goes on)",
+            f"task frame moved {math.sqrt(offset @ offset):.3g} m from its start > "
+            f"guards.max_distance = {guards.max_distance}",
         )
 
     def _guard_torque(self, t: float, tau: np.ndarray) -> None:
-        if not np.isfinite(tau).all():
+        """Raise :class:`SimulationDiverged` for a non-finite or too large commanded torque."""
+        max_torque = self.options.guards.max_torque
+        broken = _first_broken_torque_guard(tau, max_torque)
+        if broken == _NOT_FINITE:
             raise SimulationDiverged(t, "non-finite torque from the controller")
-        peak = float(np.abs(tau).max())
-        if peak > self.options.guards.max_torque:
+        if broken == _TORQUE:
             raise SimulationDiverged(
-                t, f"|τ| = {peak:.3g} N·m > guards.max_torque = {self.options.guards.max_torque}"
+                t, f"|τ| = {float(np.abs(tau).max()):.3g} N·m > guards.max_torque = {max_torque}"
             )
+
+
+#: Which guard a state or a torque breaks (the first, in the order they are checked).
+_OK, _NOT_FINITE, _JOINT_LIMIT, _SPEED, _PENETRATION, _DISTANCE, _TORQUE = range(7)
+
+
+@kernel
+def _first_broken_state_guard(
+    q: np.ndarray,
+    v: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    max_speed: float,
+    penetration: float,
+    max_penetration: float,
+    position: np.ndarray,
+    start: np.ndarray,
+    max_distance: float,
+) -> int:
+    """The first guard (q, q̇) and its contact point break, or ``_OK``.
+
+    In order: q and q̇ finite, lower ≤ q ≤ upper, |q̇_i| ≤ max_speed, the penetration ≤
+    max_penetration, the distance of the contact point from ``start`` ≤ max_distance.
+    """
+    n = q.shape[0]
+    for i in range(n):
+        if not (np.isfinite(q[i]) and np.isfinite(v[i])):
+            return _NOT_FINITE
+    for i in range(n):
+        if q[i] < lower[i] or q[i] > upper[i]:
+            return _JOINT_LIMIT
+    for i in range(n):
+        if abs(v[i]) > max_speed:
+            return _SPEED
+    if penetration > max_penetration:
+        return _PENETRATION
+    squared = 0.0
+    for i in range(3):
+        squared += (position[i] - start[i]) ** 2
+    if math.sqrt(squared) > max_distance:
+        return _DISTANCE
+    return _OK
+
+
+@kernel
+def _first_broken_torque_guard(tau: np.ndarray, max_torque: float) -> int:
+    """``_NOT_FINITE`` or ``_TORQUE`` (some |τ_i| > max_torque) for a commanded τ, or ``_OK``."""
+    for i in range(tau.shape[0]):
+        if not np.isfinite(tau[i]):
+            return _NOT_FINITE
+    for i in range(tau.shape[0]):
+        if abs(tau[i]) > max_torque:
+            return _TORQUE
+    return _OK
+
+
+@kernel
+def _clip_torque(
+    tau_command: np.ndarray, limit: np.ndarray, tau: np.ndarray, saturated: np.ndarray
+) -> None:
+    """τ = clip(τ_c, −limit, limit) and saturated = |τ_c| > limit, written in place."""
+    for i in range(tau_command.shape[0]):
+        command = tau_command[i]
+        saturated[i] = abs(command) > limit[i]
+        if command > limit[i]:
+            tau[i] = limit[i]
+        elif command < -limit[i]:
+            tau[i] = -limit[i]
+        else:
+            tau[i] = command  # NaN too, as np.clip
