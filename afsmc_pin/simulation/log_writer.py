@@ -1,12 +1,13 @@
 """What the simulator logs at each control instant, written in place into a :class:`Log`.
 
 At each control instant :meth:`LogWriter.write` copies what was measured and computed (q,
-q̇, τ, the contact state, the measured wrench, the references, the controller's signals)
-into the log's preallocated columns: the values are copied at once, so a controller may
-hand out views of buffers its next step overwrites. The fields that are functions of those
-(t, x of a position task, F and F_measured along the surface normal, s) are derived for a
-block of rows at once by :meth:`LogWriter.derive`: after the run, or row by row when a live
-viewer wants each row as it is logged. The fields are those of :data:`LOG_FIELDS`.
+q̇, τ, the contact state, the measured wrench, the controller's signals) into the log's
+preallocated columns; the values are copied at once, so a controller may hand out views of
+buffers its next step overwrites. The fields that are functions of those or of the time
+alone (t, the references F_d, x_d, q_d, x of a position task, F and F_measured along the
+surface normal, s) are derived for a block of rows at once by :meth:`LogWriter.derive`:
+after the run, or row by row when a live viewer takes each row as it is logged. The fields
+are those of :data:`~afsmc_pin.simulation.log.LOG_FIELDS`.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import numpy as np
 
 from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.controllers.controller import Controller
+from afsmc_pin.references.reference import Reference
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.robot.task_space import TaskSpace
 from afsmc_pin.simulation.log import CONTROLLER_PREFIX, Log
@@ -57,7 +59,6 @@ class LogWriter:
 
     def write(
         self,
-        t: float,
         q: np.ndarray,
         v: np.ndarray,
         tau: np.ndarray,
@@ -66,11 +67,10 @@ class LogWriter:
         contact: ContactState,
         surface: Surface,
     ) -> None:
-        """Write the row of control instant ``t`` [s] and count it.
+        """Write the next row (control instant k = ``log.rows``) and count it.
 
         Parameters
         ----------
-        t : time [s].
         q, v : joint state [rad], [rad/s].
         tau : applied torque [N·m].
         saturated : joints whose torque was clipped, or None when there are no limits.
@@ -79,7 +79,7 @@ class LogWriter:
         surface : the true surface (its normal at the contact point gives F).
         """
         if self._diagnostic_columns is None:
-            self._allocate(t, q, v, tau, wrench, contact)
+            self._allocate(q, v, tau, wrench, contact)
         k, force = self.log.rows, contact.contact
         self._q[k] = q
         self._v[k] = v
@@ -94,10 +94,6 @@ class LogWriter:
         self._in_contact[k] = force.in_contact
         self._wrench_measured[k] = wrench
         self._normal[k] = surface.normal_at(contact.position_world)
-        force_ref, position_ref, posture_ref = self.references.sample(t)
-        self._F_d[k] = force_ref.value
-        self._x_d[k] = position_ref.value
-        self._q_d[k] = posture_ref.value
         diagnostics = self.controller.diagnostics()
         for name, column in self._diagnostic_columns:
             column[k] = diagnostics[name]
@@ -108,11 +104,17 @@ class LogWriter:
         self.log.count_row()
 
     def derive(self, start: int, stop: int) -> None:
-        """Fill the derived fields of rows [start, stop): t, x (position task), F, F_measured, s."""
+        """Fill the derived fields of rows [start, stop).
+
+        t, the references F_d, x_d, q_d at t, x of a position task, F and F_measured, s.
+        """
         if self._diagnostic_columns is None:  # no row written
             return
         rows = slice(start, stop)
-        self._t[rows] = np.arange(start, stop) * self.period
+        t = self._t[rows] = np.arange(start, stop) * self.period
+        sample_values(self.references.force, t, self._F_d[rows])
+        sample_values(self.references.position, t, self._x_d[rows])
+        sample_values(self.references.posture, t, self._q_d[rows])
         if not self.x_per_row:  # x selects world position coordinates
             self._x[rows] = self.task.from_world(self._position_world[rows])
         # Along the true inward normal: row by row n_in · F̄, as a (1, 3) @ (3, 1) product.
@@ -124,7 +126,6 @@ class LogWriter:
 
     def _allocate(
         self,
-        t: float,
         q: np.ndarray,
         v: np.ndarray,
         tau: np.ndarray,
@@ -132,21 +133,20 @@ class LogWriter:
         contact: ContactState,
     ) -> None:
         """Allocate every column, in the order of ``log.npz``, from the first row's values."""
-        add, n = self.log.add, len(q)
-        force_ref, position_ref, posture_ref = self.references.sample(t)
+        add, n, references = self.log.add, len(q), self.references
         diagnostics = self.controller.diagnostics()
         estimates = self.controller.context.environment.log_fields()
         self._t = add("t", 0.0)
         self._q = add("q", q)
         self._v = add("v", v)
-        self._tau = add("tau", np.asarray(tau, dtype=float))
+        self._tau = add("tau", tau)
         self._saturated = add("saturated", np.zeros(n, dtype=bool))
         self._x = add("x", np.zeros(self.task.m))
-        self._x_d = add("x_d", position_ref.value)
-        self._q_d = add("q_d", posture_ref.value)
+        self._x_d = add("x_d", np.zeros(references.position.size))
+        self._q_d = add("q_d", np.zeros(references.posture.size))
         self._F = add("F", np.zeros(1))
         self._F_measured = add("F_measured", np.zeros(1))
-        self._F_d = add("F_d", force_ref.value)
+        self._F_d = add("F_d", np.zeros(references.force.size))
         self._s = add("s", np.zeros(n), fill=np.nan)  # NaN if the controller has none
         self._in_contact = add("in_contact", contact.contact.in_contact)
         self._position_world = add("position_world", contact.position_world)
@@ -160,3 +160,9 @@ class LogWriter:
         # Scratch, not saved: what F and F_measured are derived from.
         self._wrench_measured = add("wrench_measured", wrench, saved=False)
         self._normal = add("normal", np.zeros(3), saved=False)
+
+
+def sample_values(reference: Reference, times: np.ndarray, out: np.ndarray) -> None:
+    """Write η_d of ``reference`` at N times [s] into ``out``, shape (N, d)."""
+    for row, t in enumerate(times.tolist()):
+        out[row] = reference.sample(t).value

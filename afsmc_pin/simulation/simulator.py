@@ -267,7 +267,7 @@ class Simulator:
                 )
                 tau, saturated = self._saturate(tau_command)
                 surface = self.plant.contact_model.surface
-                writer.write(t, q, v, tau, saturated, wrench, contact, surface)
+                writer.write(q, v, tau, saturated, wrench, contact, surface)
                 self._guard_torque(t, tau_command)
             except SimulationDiverged as diverged:
                 status, message = "diverged", str(diverged)
