@@ -233,17 +233,19 @@ class Simulator:
         writer = LogWriter(log, self.task, self.references, self.controller, period)
         monitor = _ContactMonitor(options.contact_loss_debounce)
         q, v = np.array(q0, dtype=float), np.array(v0, dtype=float)
-        start = self.plant.contact_state(q, v).position_world
+        # A copy: a plant may hand out views of buffers its next call overwrites.
+        start = np.array(self.plant.contact_state(q, v).position_world)
         status, message = "completed", ""
         report_every = max(n_steps // 100, 1)
         events.reset()
-        # What this run does at each instant, decided once (the no-event case costs nothing).
-        environment_events, sensor_faults = (
-            bool(events.environment_events),
-            bool(events.sensor_faults),
-        )
-        pushes, noise = bool(events.disturbances), self.force_noise_std > 0
+        # What this run does at each instant, decided once: a run without events, noise or
+        # motion capture pays nothing for them.
+        environment_events = bool(events.environment_events)
+        sensor_faults = bool(events.sensor_faults)
+        pushes = bool(events.disturbances)
+        noise = self.force_noise_std > 0
         measures_task = self.controller.context.sensing.position == "measured"
+        later_substeps = range(self.substeps - 1)
         for k in range(n_steps + 1):
             t = k * period
             try:
@@ -256,7 +258,7 @@ class Simulator:
                     wrench = wrench + rng.normal(0.0, self.force_noise_std, 3)
                 if sensor_faults:
                     wrench = events.measure(t, wrench)
-                # The external measurement of the task frame, made only if the controller uses it.
+                # The task frame measured from outside (motion capture), if the controller uses it.
                 measured_task = (
                     TaskMeasurement(contact.position_world, contact.velocity_world)
                     if measures_task
@@ -295,7 +297,7 @@ class Simulator:
             tau_plant = tau + events.external_torque(t, q) if pushes else tau  # events: pushes
             # The first substep starts from the state just measured: reuse its contact state.
             q, v = self.plant.step(q, v, tau_plant, h, contact)
-            for _ in range(self.substeps - 1):
+            for _ in later_substeps:
                 q, v = self.plant.step(q, v, tau_plant, h)
         writer.derive(0, log.rows)
         return SimulationResult(log.arrays(), status, message, monitor.loss_time)
