@@ -147,7 +147,8 @@ class LogWriter:
         self._F = add("F", np.zeros(1))
         self._F_measured = add("F_measured", np.zeros(1))
         self._F_d = add("F_d", np.zeros(references.force.size))
-        self._s = add("s", np.zeros(n), fill=np.nan)  # NaN if the controller has none
+        # s is the controller's (derived from ctrl_s), NaN if it has none.
+        self._s = add("s", np.zeros(n), fill=0.0 if "s" in diagnostics else np.nan)
         self._in_contact = add("in_contact", contact.contact.in_contact)
         self._position_world = add("position_world", contact.position_world)
         self._wrench = add("wrench", contact.contact.force_on_environment)
