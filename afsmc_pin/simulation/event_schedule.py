@@ -70,6 +70,7 @@ class EventSchedule:
     def reset(self) -> None:
         """Back to the start of a run: no event active, the faults' generator reseeded."""
         self._active: tuple[int, ...] | None = None  # None: rebuild at the first update
+        self._next_change = -np.inf  # time [s] from which the active environment events differ
         self._previous: np.ndarray | None = None
         self.rng = np.random.default_rng(self.seed)
 
@@ -88,10 +89,24 @@ class EventSchedule:
         return model, contact, surface_section
 
     def update(self, t: float) -> ContactModel | None:
-        """The true contact model from time ``t`` [s] on if events started or ended, else None."""
-        if not self.environment_events:
+        """The true contact model from time ``t`` [s] on if events started or ended, else None.
+
+        Times increase from one call to the next (:meth:`reset` starts again); between the
+        start or end of two events nothing is evaluated.
+        """
+        if not self.environment_events or t < self._next_change:
             return None
         active = tuple(i for i, e in enumerate(self.environment_events) if e.active(t))
+        # The set changes only where an event starts or ends (times increase over a run).
+        self._next_change = min(
+            (
+                edge - TIME_TOLERANCE
+                for e in self.environment_events
+                for edge in (e.start, e.end)
+                if edge - TIME_TOLERANCE > t
+            ),
+            default=np.inf,
+        )
         if active == self._active:
             return None
         self._active = active
