@@ -164,6 +164,8 @@ class LogWriter:
 
 
 def sample_values(reference: Reference, times: np.ndarray, out: np.ndarray) -> None:
-    """Write η_d of ``reference`` at N times [s] into ``out``, shape (N, d)."""
-    for row, t in enumerate(times.tolist()):
-        out[row] = reference.sample(t).value
+    """Write η_d of ``reference`` at N times [s] into ``out``, shape (N, d).
+
+    One vectorised call for the built-in references (:meth:`Reference.sample_times`).
+    """
+    out[...] = reference.sample_times(times).value
