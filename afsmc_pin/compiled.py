@@ -8,16 +8,48 @@ compiles; ``error_model='numpy'`` gives inf/NaN on a division by zero, as NumPy 
 no ``fastmath``, so that results match the NumPy expressions to the last bit or so.
 
 numba is imported when the first kernel module is, never by ``afsmc-pin --help``.
+
+numba's disk cache notices an edit of a kernel's own file, not of the kernels it calls in
+other files (an edited ``sliding_surface`` would leave ``afsmc_step`` running its old
+machine code). So the cache lives in a directory named by a hash of every kernel module's
+source (:func:`cache_directory`): any edit of any of them compiles everything afresh.
 """
 
 from __future__ import annotations
 
+import hashlib
+import os
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any, TypeVar
 
 import numba
 
 F = TypeVar("F", bound=Callable[..., Any])
+
+PACKAGE = Path(__file__).resolve().parent
+#: Marks a module whose source is part of the cache key.
+KERNEL_MARKERS = (b"@kernel", b"@layout")
+
+
+def cache_directory(package: Path = PACKAGE) -> Path:
+    """Where compiled kernels are cached: one directory per version of the kernels' source.
+
+    Under ``$NUMBA_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/afsmc_pin`` (``~/.cache``),
+    named by the SHA-256 of every package module that defines a kernel.
+    """
+    digest = hashlib.sha256()
+    for path in sorted(package.rglob("*.py")):
+        source = path.read_bytes()
+        if any(marker in source for marker in KERNEL_MARKERS):
+            digest.update(str(path.relative_to(package)).encode() + b"\0" + source)
+    root = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "afsmc_pin"
+    )
+    return Path(root) / f"kernels-{digest.hexdigest()[:16]}"
+
+
+numba.config.CACHE_DIR = str(cache_directory())
 
 
 def kernel(function: F | None = None, *, inline: bool = False) -> Any:
