@@ -34,3 +34,26 @@ def test_both_force_rate_options_reach_the_force_set_point():
         assert result.status == "completed"
         assert abs(result.arrays["F"][-1, 0] - 20.0) < 2.0
     assert not np.allclose(model.arrays["F"], filtered.arrays["F"])
+
+
+def test_filtered_force_rate_reaches_the_sliding_variable():
+    """With ``force_rate: filtered_derivative`` the controller's Ḟ is the filter's output
+    (not K̂ ẋ, not zero), for every sliding-mode controller on the one-kernel path too."""
+    from afsmc_pin.experiments import load_config
+    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.config import DEFAULT_CONFIG
+
+    for controller_type in ("afsmc", "smc2"):
+        config, base_dir = load_config(
+            DEFAULT_CONFIG,
+            ["sensing.force_rate=filtered_derivative", f"controller.type={controller_type}"],
+        )
+        controller = build_experiment(config, base_dir).controller
+        reference = FilteredDerivative(1, controller.period, config.sensing.force_rate_cutoff)
+        q, v = np.array([-0.787, 1.574]), np.array([0.1, 0.0])
+        for k in range(5):
+            force = 2.0 * k
+            controller.compute_torque(k * controller.period, q, v, np.array([force, 0.0, 0.0]))
+            expected = reference.update(np.array([force]))
+            np.testing.assert_allclose(controller.last.force_rate, expected, rtol=1e-12)
+        assert controller.last.force_rate[0] > 1000.0

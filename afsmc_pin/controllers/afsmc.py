@@ -14,6 +14,7 @@ from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import INTEGRAL_FRACTION, sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode import (
+    FORCE_RATE_GIVEN,
     SlidingModeController,
     SlidingModeParams,
     SlidingVariable,
@@ -257,8 +258,10 @@ class AFSMC(SlidingModeController):
         self._tau = np.zeros(n)
         feedback, state, sliding, task = self.feedback, self.feedback.state, self.sliding, self.task
         #: the arrays of :func:`afsmc_step_on_fixed_surface` after (q, v, wrench, row), or
-        #: None when the measurement must come first (online estimates, curved surfaces)
-        self._fixed_surface_step = None if not feedback.directions_fixed else (
+        #: None when the measurement must come first (online estimates, curved surfaces,
+        #: an external position measurement, Ḟ from the filtered force derivative)
+        one_kernel = feedback.directions_fixed and not self.settings[FORCE_RATE_GIVEN]
+        self._fixed_surface_step = None if not one_kernel else (
             feedback.vectors, state.vectors, state.matrices, *state.pinocchio_views, task.rows,
             task.orientation_origin, feedback.force_direction_world, feedback.K_hat,
             sliding.vectors, sliding.matrices, self.references.table, self.integrals,
