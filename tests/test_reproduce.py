@@ -289,3 +289,19 @@ def test_a_resumed_reproduction_reruns_nothing_already_journaled(quick_report, m
     argv = ["reproduce", "--quick", "--resume", "--quiet", "--out", str(quick_report)]
     assert main(argv) == 0
     assert read_csv(quick_report / "table3.csv") == before
+
+
+@pytest.mark.parametrize("name", ["nominal.yaml", "fig10_comparison.yaml"])
+def test_paper_configs_run_afsmc_with_table2(name):
+    """The paper's experiments keep Table 2 written out: a left-out θ0 or gain would be
+    derived from the model (issue 9) and silently change the reproduced figures."""
+    from afsmc_pin.controllers.afsmc import PAPER_TABLE2
+    from afsmc_pin.experiments import load_config
+    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.config import PROJECT_ROOT
+
+    config, base_dir = load_config(PROJECT_ROOT / "configs" / "paper" / name, [])
+    params = build_experiment(config, base_dir).controller.params
+    for key, value in PAPER_TABLE2.items():
+        field = "lam" if key == "lambda" else key
+        np.testing.assert_allclose(np.asarray(getattr(params, field), dtype=float), value)

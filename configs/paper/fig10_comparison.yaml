@@ -27,7 +27,14 @@ controller:
   type: afsmc
   period: 2.0e-4
 controllers:
-  afsmc: {lambda: 1.0, gamma: [1.0, 1.0, 1.0], K_P0: 1000.0, K_I0: 10000.0}  # Table 2
+  afsmc:  # Table 2, written out: left out, θ0 and the gains would come from the model
+    lambda: 1.0
+    gamma: [1.0, 1.0, 1.0]
+    K_P0: 1000.0
+    K_I0: 10000.0
+    e_hat0: 0.5
+    theta0: [-7.5, -5.0, -2.5, 0.0, 2.5, 5.0]
+    membership: paper_steep
   smc1: {lambda: 1.0, K_D: 1000.0, K_p: 20.0, switching: sign}  # eq. (25), φ = sign
   smc2: {lambda: 1.0, K_D: 1000.0, K_p: 20.0, switching: tanh, boundary_layer: 0.05}
   ideal: {lambda: 1.0, K_D: 1000.0}  # eq. (22): SMC with K_p = 0
