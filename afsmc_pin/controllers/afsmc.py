@@ -256,6 +256,7 @@ class AFSMC(SlidingModeController):
         self.law_settings[[PERIOD, SIGN]] = self.period, self.params.sign
         self.law_settings[[GAMMA1, GAMMA2, GAMMA3]] = self.params.gamma
         self._tau = np.zeros(n)
+        self._diagnostics: dict[str, np.ndarray] | None = None
         feedback, state, sliding, task = self.feedback, self.feedback.state, self.sliding, self.task
         #: the arrays of :func:`afsmc_step_on_fixed_surface` after (q, v, wrench, row), or
         #: None when the measurement must come first (online estimates, curved surfaces,
@@ -319,15 +320,18 @@ class AFSMC(SlidingModeController):
         )
 
     def diagnostics(self) -> dict[str, np.ndarray]:
-        """Sliding variables plus the adapted parameters θ̂, ê, K_P, K_I."""
-        signals = super().diagnostics()
-        signals.update(
-            theta_hat=self.theta_hat.copy(),
-            e_hat=self.e_hat.copy(),
-            K_P=self.K_P.copy(),
-            K_I=self.K_I.copy(),
-        )
-        return signals
+        """Sliding variables plus the adapted parameters θ̂, ê, K_P, K_I.
+
+        Views of the controller's buffers (the next step overwrites them; copy to keep).
+        """
+        if self.last is None:
+            return {}
+        if self._diagnostics is None:  # the same views every step
+            self._diagnostics = super().diagnostics()
+            self._diagnostics.update(
+                theta_hat=self.theta_hat, e_hat=self.e_hat, K_P=self.K_P, K_I=self.K_I
+            )
+        return self._diagnostics
 
 
 def _membership_functions(

@@ -112,7 +112,11 @@ class Controller(Plugin):
 
     @abstractmethod
     def diagnostics(self) -> dict[str, np.ndarray]:
-        """Internal signals of the last step (sliding variables, adapted parameters) to log."""
+        """Internal signals of the last step (sliding variables, adapted parameters) to log.
+
+        The arrays may be views of the controller's buffers, overwritten by the next
+        :meth:`compute_torque`: copy what you keep.
+        """
 
 
 class ControllerParams(StrictModel):
