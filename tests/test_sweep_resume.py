@@ -143,10 +143,11 @@ def test_a_sigkilled_sweep_leaves_no_workers_and_resumes_with_every_row_once(tmp
 
 
 def test_ctrl_c_leaves_a_valid_results_file_that_resumes(tmp_path):
-    cases = 8
+    # Long enough (≈ 0.1 s a case, 40 cases) that Ctrl-C lands mid-sweep on a fast machine.
+    cases = 40
     spec = {
         "base": str(DEFAULT_CONFIG),
-        "overrides": {**SHORT, "simulation.duration": 0.3},
+        "overrides": {**SHORT, "simulation.duration": 2.0},
         "grid": {"controller.K_P0": [100 + 10 * i for i in range(cases)]},
     }
     path = tmp_path / "s.yaml"
