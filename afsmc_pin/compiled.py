@@ -49,7 +49,7 @@ def cache_directory(package: Path = PACKAGE) -> Path:
     return Path(root) / f"kernels-{digest.hexdigest()[:16]}"
 
 
-numba.config.CACHE_DIR = str(cache_directory())
+numba.config.CACHE_DIR = str(cache_directory())  # type: ignore[attr-defined]
 
 
 def kernel(function: F | None = None, *, inline: bool = False) -> Any:
@@ -59,12 +59,11 @@ def kernel(function: F | None = None, *, inline: bool = False) -> Any:
     inlining: the array views it is called with then cost nothing; measured 0.79 → 0.26 µs
     for eq. 6 on the 2-link arm); it still runs on its own from Python.
     """
-    options = {"cache": True, "nogil": True, "error_model": "numpy"}
+    options: dict[str, Any] = {"cache": True, "nogil": True, "error_model": "numpy"}
     if inline:
         options["inline"] = "always"
-    if function is None:
-        return lambda function: numba.njit(**options)(function)
-    return numba.njit(**options)(function)
+    compile_: Any = numba.njit(**options)
+    return compile_ if function is None else compile_(function)
 
 
 def layout(function: F) -> F:
@@ -74,11 +73,12 @@ def layout(function: F) -> F:
     arrays (so one function lays a buffer out for both). Views are slices, never reshapes
     (a reshape is a runtime call in numba): matrices live in 2-D buffers.
     """
-    return numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")(function)  # type: ignore[no-any-return]
+    compile_: Any = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+    return compile_(function)
 
 
 @layout
-def copy_vector(destination, source):  # type: ignore[no-untyped-def]
+def copy_vector(destination, source):
     """destination[i] = source[i].
 
     In a kernel ``a[:] = b`` checks for overlap (measured ~35 ns for three floats); this
@@ -89,7 +89,7 @@ def copy_vector(destination, source):  # type: ignore[no-untyped-def]
 
 
 @layout
-def copy_matrix(destination, source):  # type: ignore[no-untyped-def]
+def copy_matrix(destination, source):
     """destination[i, j] = source[i, j] (see :func:`copy_vector`)."""
     for i in range(source.shape[0]):
         for j in range(source.shape[1]):
@@ -97,7 +97,7 @@ def copy_matrix(destination, source):  # type: ignore[no-untyped-def]
 
 
 @layout
-def fill_vector(destination, value):  # type: ignore[no-untyped-def]
+def fill_vector(destination, value):
     """Every entry of a vector set to ``value``."""
     for i in range(destination.shape[0]):
         destination[i] = value

@@ -48,7 +48,7 @@ PERIOD, SIGN, GAMMA1, GAMMA2, GAMMA3 = range(5)
 
 
 @layout
-def afsmc_views(vectors, matrices, n_rules):  # type: ignore[no-untyped-def]
+def afsmc_views(vectors, matrices, n_rules):
     """AFSMC's adapted state as views.
 
     θ̂, W (n, n_r) of ``matrices`` (n, 2 n_r); ê, K_P, K_I, ∫s (n each) of ``vectors`` (4n).
@@ -65,7 +65,7 @@ def afsmc_views(vectors, matrices, n_rules):  # type: ignore[no-untyped-def]
 
 
 @kernel(inline=True)
-def afsmc_torque(s, rules, adapted, adapted_matrices, sign, tau):  # type: ignore[no-untyped-def]
+def afsmc_torque(s, rules, adapted, adapted_matrices, sign, tau):
     """Eqs. (42)-(43) into ``tau``: τ = −sign (θ̂ᵀW(s) + K_P s + K_I ∫s); W (eq. 31) is kept."""
     n = s.size
     theta, W, _, K_P, K_I, s_integral = afsmc_views(adapted, adapted_matrices, rules.shape[1])
@@ -77,7 +77,7 @@ def afsmc_torque(s, rules, adapted, adapted_matrices, sign, tau):  # type: ignor
 
 
 @kernel(inline=True)
-def afsmc_adapt(s, adapted, adapted_matrices, n_rules, settings):  # type: ignore[no-untyped-def]
+def afsmc_adapt(s, adapted, adapted_matrices, n_rules, settings):
     """Eq. (44) over one period Δt with the W of the torque, then ∫s += s Δt.
 
     θ̂_j += Δt γ1 s_j W_j;  ê_j += Δt γ2 |s_j|;  [K_Pj, K_Ij] += Δt γ3 s_j [s_j, ∫s_j].
@@ -97,7 +97,7 @@ def afsmc_adapt(s, adapted, adapted_matrices, n_rules, settings):  # type: ignor
 
 
 @kernel
-def afsmc_step(  # type: ignore[no-untyped-def]
+def afsmc_step(
     sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
     settings, rows, rules, adapted, adapted_matrices, law_settings, tau,
 ):  # fmt: skip
@@ -118,7 +118,7 @@ def afsmc_step(  # type: ignore[no-untyped-def]
 
 
 @kernel
-def afsmc_step_on_fixed_surface(  # type: ignore[no-untyped-def]
+def afsmc_step_on_fixed_surface(
     q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
     frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
     sliding, sliding_matrices, references, integrals, settings, rules, adapted,

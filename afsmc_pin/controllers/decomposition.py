@@ -37,7 +37,7 @@ class Decomposition(NamedTuple):
 
 
 @kernel(inline=True)
-def right_pseudo_inverse_into(A, damping, out, scratch):  # type: ignore[no-untyped-def]
+def right_pseudo_inverse_into(A, damping, out, scratch):
     """Out = Aᵀ(AAᵀ + damping·I)⁻¹ for a full-row-rank A of shape (r, c), r ≤ c; out (c, r).
 
     One Cholesky solve of the (r, r) system (positive definite for a full-row-rank A or a
@@ -57,7 +57,7 @@ def right_pseudo_inverse_into(A, damping, out, scratch):  # type: ignore[no-unty
 
 
 @kernel(inline=True)
-def singular_damping(J, singular_threshold, max_damping, scratch):  # type: ignore[no-untyped-def]
+def singular_damping(J, singular_threshold, max_damping, scratch):
     """μ² of the damped J⁺: max_damping² (1 − (σ_min/ε)²)² when σ_min < ε, else 0.
 
     Nakamura's variable damping with the factor squared, so that μ² and its slope are both
@@ -77,7 +77,7 @@ def singular_damping(J, singular_threshold, max_damping, scratch):  # type: igno
 
 
 @kernel(inline=True)
-def identity_minus_product(A, B, out):  # type: ignore[no-untyped-def]
+def identity_minus_product(A, B, out):
     """Out = I − A B for A (k, r), B (r, k); out (k, k): a null-space projector (eq. 5)."""
     k, r = A.shape
     for i in range(k):
@@ -89,7 +89,7 @@ def identity_minus_product(A, B, out):  # type: ignore[no-untyped-def]
 
 
 @kernel
-def decompose_into(  # type: ignore[no-untyped-def]
+def decompose_into(
     J, K, singular_threshold, max_damping, J_plus, J_minus, K_plus, K_minus, scratch
 ):
     """Eq. (6) into the given arrays; ``scratch`` is at least (m, 2m).

@@ -14,7 +14,7 @@ from afsmc_pin.robot.task_space import TaskSpace
 
 
 @layout
-def feedback_views(vectors, m):  # type: ignore[no-untyped-def]
+def feedback_views(vectors, m):
     """The named arrays of a feedback buffer of ``9 + 2m + l`` floats (:class:`Feedback`).
 
     Position (3), linear velocity (3), x (m), ẋ (m), measured wrench (3) and F (the rest).
@@ -30,7 +30,7 @@ def feedback_views(vectors, m):  # type: ignore[no-untyped-def]
 
 
 @kernel(inline=True)
-def project_force(direction, wrench, force):  # type: ignore[no-untyped-def]
+def project_force(direction, wrench, force):
     """F = d̂ · F̄: the measured force along each unit direction into the material (l,)."""
     for i in range(direction.shape[0]):
         force[i] = (
@@ -39,7 +39,7 @@ def project_force(direction, wrench, force):  # type: ignore[no-untyped-def]
 
 
 @kernel
-def measure_on_fixed_surface(  # type: ignore[no-untyped-def]
+def measure_on_fixed_surface(
     vectors, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
     frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
 ):  # fmt: skip

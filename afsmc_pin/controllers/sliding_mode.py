@@ -45,7 +45,7 @@ LAMBDA, SINGULAR_THRESHOLD, MAX_DAMPING, POSTURE_TERM, FORCE_RATE_GIVEN, LOG_ERR
 
 
 @layout
-def sliding_views(vectors, matrices, n, m, l):  # type: ignore[no-untyped-def]
+def sliding_views(vectors, matrices, n, m, l):
     """The named arrays of a sliding-variable buffer pair (n joints, m task axes, l forces).
 
     Returns F̃, F̃̇, Ḟ (l each), x̃, x̃̇ (m each), q̃, q̃̇ (n each), s_F (l), s_x (m), s_q (n),
@@ -75,7 +75,7 @@ def sliding_size(n: int, m: int, l: int) -> int:
 
 
 @kernel
-def sliding_variable_into(  # type: ignore[no-untyped-def]
+def sliding_variable_into(
     vectors,
     matrices,
     J,
@@ -157,7 +157,7 @@ def sliding_variable_into(  # type: ignore[no-untyped-def]
 
 
 @kernel(inline=True)
-def advance_surfaces(integrals, vectors, matrices, n, m, l, dt):  # type: ignore[no-untyped-def]
+def advance_surfaces(integrals, vectors, matrices, n, m, l, dt):
     """∫F̃, ∫x̃, ∫q̃ += (F̃, x̃, q̃) dt, after the torque of the step."""
     views = sliding_views(vectors, matrices, n, m, l)
     force_error, position_error, posture_error = views[0], views[3], views[5]

@@ -8,7 +8,7 @@ from afsmc_pin.compiled import kernel
 
 
 @kernel(inline=True)
-def sliding_surface(error, error_rate, error_integral, lam, out):  # type: ignore[no-untyped-def]
+def sliding_surface(error, error_rate, error_integral, lam, out):
     """Eq. (13) into ``out``: s_η = η̃̇ + 2λη̃ + λ²∫η̃."""
     two_lam, lam_squared = 2.0 * lam, lam**2
     for i in range(out.size):
@@ -16,7 +16,7 @@ def sliding_surface(error, error_rate, error_integral, lam, out):  # type: ignor
 
 
 @kernel(inline=True)
-def advance_integral(error_integral, error, dt):  # type: ignore[no-untyped-def]
+def advance_integral(error_integral, error, dt):
     """∫η̃ ← ∫η̃ + η̃ dt in place (explicit Euler over one control period ``dt`` [s])."""
     for i in range(error_integral.size):
         error_integral[i] = error_integral[i] + error[i] * dt

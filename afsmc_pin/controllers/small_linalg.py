@@ -12,7 +12,7 @@ from afsmc_pin.compiled import copy_matrix, kernel
 
 
 @kernel(inline=True)
-def matvec_add(A, x, out):  # type: ignore[no-untyped-def]
+def matvec_add(A, x, out):
     """Out += A x for A (r, c), x (c,), out (r,)."""
     for i in range(A.shape[0]):
         total = 0.0
@@ -22,7 +22,7 @@ def matvec_add(A, x, out):  # type: ignore[no-untyped-def]
 
 
 @kernel(inline=True)
-def gram_into(A, out):  # type: ignore[no-untyped-def]
+def gram_into(A, out):
     """Out = A Aᵀ for A (r, c); out (r, r)."""
     rows, columns = A.shape
     for i in range(rows):
@@ -35,7 +35,7 @@ def gram_into(A, out):  # type: ignore[no-untyped-def]
 
 
 @kernel(inline=True)
-def smallest_eigenvalue(S, scratch):  # type: ignore[no-untyped-def]
+def smallest_eigenvalue(S, scratch):
     """Smallest eigenvalue of a symmetric S (k, k); ``scratch`` (k, k) is overwritten.
 
     k = 1, 2 in closed form (λ_min = det/λ_max, no cancellation); larger k by cyclic Jacobi
@@ -86,7 +86,7 @@ def smallest_eigenvalue(S, scratch):  # type: ignore[no-untyped-def]
 
 
 @kernel(inline=True)
-def cholesky_solve_transposed(S, B, factor, out):  # type: ignore[no-untyped-def]
+def cholesky_solve_transposed(S, B, factor, out):
     """Out = (S⁻¹ B)ᵀ for a symmetric positive definite S (k, k) and B (k, c); out (c, k).
 
     ``factor`` (k, k) receives the Cholesky factor L (S = L Lᵀ).

@@ -60,7 +60,7 @@ CENTER, SIGMA, SLOPE, IS_GAUSSIAN = 0, 1, 2, 3
 
 
 @kernel(inline=True)
-def fuzzy_memberships(s, rules, out):  # type: ignore[no-untyped-def]
+def fuzzy_memberships(s, rules, out):
     """μ_r(s_j) into ``out`` (n, n_r): gaussian exp(−((s − c)/σ)²) (eq. 28) or sigmoid.
 
     The sigmoid is 1/(1 + exp(−a (s − c))), its exponent clipped to ±700 (exp stays finite).
@@ -76,7 +76,7 @@ def fuzzy_memberships(s, rules, out):  # type: ignore[no-untyped-def]
 
 
 @kernel(inline=True)
-def fuzzy_weights(s, rules, out):  # type: ignore[no-untyped-def]
+def fuzzy_weights(s, rules, out):
     """Eq. (31) into ``out`` (n, n_r): W_j^r = μ_r(s_j)/Σ_r μ_r(s_j).
 
     Where every membership underflows (a rule base with gaps), the nearest rule takes the
@@ -96,7 +96,7 @@ def fuzzy_weights(s, rules, out):  # type: ignore[no-untyped-def]
 
 
 @kernel(inline=True)
-def fuzzy_output(theta, W, out):  # type: ignore[no-untyped-def]
+def fuzzy_output(theta, W, out):
     """Eq. (30) into ``out`` (n,): τ_j = θ_jᵀ W_j for every joint; θ, W of shape (n, n_r)."""
     for j in range(out.size):
         total = 0.0

@@ -22,7 +22,7 @@ ON_GRID_TOLERANCE = 1e-9
 
 
 @layout
-def reference_views(table, row, l, m, n):  # type: ignore[no-untyped-def]
+def reference_views(table, row, l, m, n):
     """One row of a grid table as F_d, Ḟ_d, F̈_d, x_d, ẋ_d, ẍ_d, q_d, q̇_d, q̈_d (views).
 
     The row layout of :class:`ReferenceGrid`: value, rate, acceleration of the force (l

@@ -24,7 +24,7 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 @layout
-def kinematics_views(vectors, matrices, n, m):  # type: ignore[no-untyped-def]
+def kinematics_views(vectors, matrices, n, m):
     """The named arrays of a kinematics buffer pair of n joints and m task coordinates.
 
     Returns q (n), v (n), position (3), rotation vector (3), world-aligned twist (6), x (m),
@@ -50,7 +50,7 @@ def kinematics_views(vectors, matrices, n, m):  # type: ignore[no-untyped-def]
 
 
 @kernel
-def frame_kinematics(  # type: ignore[no-untyped-def]
+def frame_kinematics(
     vectors,
     matrices,
     q,

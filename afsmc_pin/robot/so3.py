@@ -16,7 +16,7 @@ SMALL_ANGLE = 1e-4
 
 
 @kernel
-def log3_into(R, out):  # type: ignore[no-untyped-def]
+def log3_into(R, out):
     """φ = log₃(R) into ``out`` (3,) for a rotation matrix R (3, 3), |φ| ≤ π.
 
     θ = atan2(|vee(R − Rᵀ)|/2, (tr R − 1)/2) (well conditioned at 0, unlike acos);
@@ -57,7 +57,7 @@ def log3_into(R, out):  # type: ignore[no-untyped-def]
 
 
 @kernel
-def exp3_into(phi, out):  # type: ignore[no-untyped-def]
+def exp3_into(phi, out):
     """R = exp₃(φ) into ``out`` (3, 3): Rodrigues, I + (sin θ/θ)[φ]ₓ + ((1 − cos θ)/θ²)[φ]ₓ²."""
     theta_squared = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2]
     theta = math.sqrt(theta_squared)
@@ -80,7 +80,7 @@ def exp3_into(phi, out):  # type: ignore[no-untyped-def]
 
 
 @kernel
-def multiply_transposed(A, B, out):  # type: ignore[no-untyped-def]
+def multiply_transposed(A, B, out):
     """Out = A Bᵀ for 3×3 A, B."""
     for i in range(3):
         for j in range(3):
@@ -88,7 +88,7 @@ def multiply_transposed(A, B, out):  # type: ignore[no-untyped-def]
 
 
 @kernel
-def rotation_vector_into(R, origin, scratch, out):  # type: ignore[no-untyped-def]
+def rotation_vector_into(R, origin, scratch, out):
     """φ = log₃(R R_oᵀ) into ``out`` (3,): the orientation R relative to R_o.
 
     ``scratch`` is at least (3, 3).
@@ -99,7 +99,7 @@ def rotation_vector_into(R, origin, scratch, out):  # type: ignore[no-untyped-de
 
 
 @kernel
-def rotation_error_into(phi, phi_desired, scratch, out):  # type: ignore[no-untyped-def]
+def rotation_error_into(phi, phi_desired, scratch, out):
     """log₃(exp₃(φ) exp₃(φ_d)ᵀ) into ``out`` (3,): the rotation from R_d to R, world frame.
 
     ``scratch`` is at least (3, 9).
