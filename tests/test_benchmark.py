@@ -24,13 +24,18 @@ def test_bench_prints_positive_timings_ratios_and_jitter(capsys):
     argv = ["bench", "--duration", "0.02", "--calls", "300", "--repeats", "50"]
     assert main(argv) == 0
     lines = capsys.readouterr().out.strip().splitlines()
-    assert lines[0].startswith("| experiment | n | wall s / sim s | CPU s / sim s | controller")
+    assert lines[0].startswith(
+        "| experiment | n | wall s / sim s | CPU s / sim s | bare calls s / sim s | controller"
+    )
     (cells,) = _table(lines, "| experiment | n |")
     assert cells[:2] == ["paper_nominal", "2"]
     assert all(float(cell) > 0 for cell in cells[2:])
     assert re.match(r"^\d+\.\d{3}$", cells[2])
     # ratio = step / bare calls, to the printed digits
-    assert float(cells[6]) == pytest.approx(float(cells[4]) / float(cells[5]), rel=0.1)
+    assert float(cells[7]) == pytest.approx(float(cells[5]) / float(cells[6]), rel=0.1)
+    # the bare calls of a simulated second: (controller + one plant step) / 0.2 ms
+    bare = (float(cells[6]) + float(cells[9])) * 1e-6 / 2e-4
+    assert float(cells[4]) == pytest.approx(bare, rel=0.1, abs=2e-3)
     (jitter,) = _table(lines, "| experiment | compute_torque calls |")
     assert jitter[:2] == ["paper_nominal", "300"]
     p50, p99, peak = map(float, jitter[2:])

@@ -59,12 +59,13 @@ def main(args: argparse.Namespace) -> int:
                 startup,
             )  # fmt: skip
         )
-    columns = ("experiment", "n", "wall s / sim s", "CPU s / sim s", "controller step [µs]",
+    columns = ("experiment", "n", "wall s / sim s", "CPU s / sim s", "bare calls s / sim s",
+               "controller step [µs]",
                "bare [µs]", "ratio", "plant step [µs]", "bare [µs]", "ratio",
                "start-up to first step [s]")  # fmt: skip
     cells = [
         [row.name, row.n_joints, f"{row.wall_time_per_simulated_second:.3f}",
-         f"{row.cpu_time_per_simulated_second:.3f}",
+         f"{row.cpu_time_per_simulated_second:.3f}", f"{row.bare_per_simulated_second:.3f}",
          f"{row.controller_step_us:.1f}", f"{row.controller_bare_us:.1f}",
          f"{row.controller_ratio:.1f}", f"{row.plant_step_us:.1f}", f"{row.plant_bare_us:.1f}",
          f"{row.plant_ratio:.1f}", "-" if row.startup_s is None else f"{row.startup_s:.2f}"]

@@ -52,6 +52,8 @@ class BenchmarkResult(NamedTuple):
         None when not measured.
     plant_steps_us : one step of each registered plant built for this experiment [µs], by
         plant name; None for a plant that cannot be built here (the mujoco extra missing).
+    control_period : the controller's period [s].
+    substeps : plant steps per control period.
     """
 
     name: str
@@ -66,6 +68,14 @@ class BenchmarkResult(NamedTuple):
     calls: int
     startup_s: float | None
     plant_steps_us: dict[str, float | None]
+    control_period: float
+    substeps: int
+
+    @property
+    def bare_per_simulated_second(self) -> float:
+        """The bare Pinocchio calls alone of one simulated second [s/s]: the floor of a run."""
+        per_step_us = self.controller_bare_us + self.substeps * self.plant_bare_us
+        return per_step_us * 1e-6 / self.control_period
 
     @property
     def controller_ratio(self) -> float:
@@ -201,6 +211,7 @@ def benchmark_experiment(
         experiment.config.name, experiment.robot.nq, wall / simulated_time, cpu / simulated_time,
         controller_us, controller_bare_us, plant_us, plant_bare_us,
         percentiles, calls, startup_s, _plant_steps_us(experiment, q, v, tau, repeats),
+        controller.period, simulator.substeps,
     )  # fmt: skip
 
 
