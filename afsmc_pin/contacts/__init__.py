@@ -1,5 +1,7 @@
 """Contact models (plugins registered by name) and surface geometry."""
 
+from afsmc_pin.contacts.compiled_contact import contact_response
+from afsmc_pin.contacts.compiled_law import CompiledLawContact
 from afsmc_pin.contacts.contact_model import CONTACT_MODELS, ContactForce, ContactModel
 from afsmc_pin.contacts.cylinder import Cylinder
 from afsmc_pin.contacts.friction import FrictionalContact, FrictionParams, build_contact_model
@@ -13,6 +15,7 @@ from afsmc_pin.contacts.unilateral_contact import UnilateralContact
 
 __all__ = [
     "CONTACT_MODELS",
+    "CompiledLawContact",
     "SURFACES",
     "ContactForce",
     "ContactModel",
@@ -27,4 +30,5 @@ __all__ = [
     "Surface",
     "UnilateralContact",
     "build_contact_model",
+    "contact_response",
 ]

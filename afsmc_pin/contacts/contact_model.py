@@ -46,5 +46,12 @@ class ContactModel(Plugin):
         valid during the call: copy them to keep them.
         """
 
+    def compiled_law(self) -> np.ndarray | None:
+        """Parameters of this model's compiled law, or None: a plugin's law runs in Python.
+
+        The built-in models have one (:mod:`afsmc_pin.contacts.compiled_law`).
+        """
+        return None
+
 
 CONTACT_MODELS: Registry[type[ContactModel]] = Registry("contact model", ContactModel)

@@ -17,11 +17,52 @@ from typing import Any
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import kernel
+from afsmc_pin.contacts.compiled_law import FRICTION, FRICTION_PARAMS
 from afsmc_pin.contacts.contact_model import CONTACT_MODELS, ContactForce, ContactModel
-from afsmc_pin.contacts.surface import Surface, components
+from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.validation import StrictModel, validate
+
+
+@kernel(inline=True)
+def tangential_friction(
+    parameters: np.ndarray, normal: np.ndarray, normal_force: float, velocity: np.ndarray
+) -> tuple[float, float, float]:
+    """F̄_t [N] of n̂, F_n [N] and the contact velocity [m/s] (see :class:`FrictionalContact`).
+
+    Parameters
+    ----------
+    parameters : μ [-], b [N·s/m], v_s [m/s], shape (3,).
+    normal : outward unit normal n̂, shape (3,).
+    normal_force : F_n [N], > 0.
+    velocity : contact point velocity, world frame [m/s], shape (3,).
+    """
+    nx, ny, nz = normal[0], normal[1], normal[2]
+    vx, vy, vz = velocity[0], velocity[1], velocity[2]
+    along = nx * vx + ny * vy + nz * vz
+    tx, ty, tz = vx - along * nx, vy - along * ny, vz - along * nz  # v_t
+    speed = math.sqrt(tx * tx + ty * ty + tz * tz)
+    coulomb, viscous, v_s = parameters[0], parameters[1], parameters[2]
+    # μ F_n tanh(|v_t|/v_s)/|v_t|, continued by its limit μ F_n / v_s at |v_t| → 0.
+    ratio = math.tanh(speed / v_s) / speed if speed > 1e-12 * v_s else 1.0 / v_s
+    gain = coulomb * normal_force * ratio + viscous
+    return gain * tx, gain * ty, gain * tz
+
+
+@kernel(inline=True)
+def add_friction(
+    parameters: np.ndarray, normal: np.ndarray, velocity: np.ndarray, force: np.ndarray
+) -> None:
+    """F̄ += F̄_t while the normal force F_n = −n̂ · F̄ > 0, in place (:func:`tangential_friction`)."""
+    normal_force = -(normal[0] * force[0] + normal[1] * force[1] + normal[2] * force[2])
+    if normal_force <= 0.0:
+        return
+    tx, ty, tz = tangential_friction(parameters, normal, normal_force, velocity)
+    force[0] += tx
+    force[1] += ty
+    force[2] += tz
 
 
 class FrictionParams(StrictModel):
@@ -74,45 +115,44 @@ class FrictionalContact(ContactModel):
             raise AttributeError(name)
         return getattr(self.contact, name)
 
+    def _friction_values(self) -> np.ndarray:
+        """(μ, b, v_s), the parameters of :func:`tangential_friction`."""
+        friction = self.friction
+        return np.array((friction.coulomb, friction.viscous, friction.regularization_velocity))
+
     def tangential_force(
         self, normal: np.ndarray, normal_force: float, velocity_world: np.ndarray
     ) -> np.ndarray:
         """F̄_t [N], shape (3,), for outward normal n̂, F_n [N] and contact velocity [m/s]."""
         return np.array(
-            self._tangential(components(normal), normal_force, components(velocity_world))
+            tangential_friction(
+                self._friction_values(),
+                np.asarray(normal, dtype=float),
+                float(normal_force),
+                np.asarray(velocity_world, dtype=float),
+            )
         )
 
-    def _tangential(
-        self,
-        normal: tuple[float, float, float],
-        normal_force: float,
-        velocity: tuple[float, float, float],
-    ) -> tuple[float, float, float]:
-        """F̄_t [N] of n̂, F_n [N] and the contact velocity [m/s], as three floats."""
-        nx, ny, nz = normal
-        vx, vy, vz = velocity
-        along = nx * vx + ny * vy + nz * vz
-        tx, ty, tz = vx - along * nx, vy - along * ny, vz - along * nz  # v_t
-        speed = math.sqrt(tx * tx + ty * ty + tz * tz)
-        friction = self.friction
-        v_s = friction.regularization_velocity
-        # μ F_n tanh(|v_t|/v_s)/|v_t|, continued by its limit μ F_n / v_s at |v_t| → 0.
-        ratio = math.tanh(speed / v_s) / speed if speed > 1e-12 * v_s else 1.0 / v_s
-        gain = friction.coulomb * normal_force * ratio + friction.viscous
-        return gain * tx, gain * ty, gain * tz
+    def compiled_law(self) -> np.ndarray | None:
+        """The wrapped model's compiled law with friction on, or None if it has none."""
+        parameters = self.contact.compiled_law()
+        if parameters is None:
+            return None
+        parameters = parameters.copy()
+        parameters[FRICTION] = 1.0
+        parameters[FRICTION_PARAMS : FRICTION_PARAMS + 3] = self._friction_values()
+        return parameters
 
     def contact_force(self, position_world: np.ndarray, velocity_world: np.ndarray) -> ContactForce:
-        """Add F̄_t to the wrapped model's force; penetration and contact flag unchanged."""
+        """Add F̄_t to the wrapped model's force (:func:`add_friction`); δ and the flag unchanged."""
         inner = self.contact.contact_force(position_world, velocity_world)
         if not inner.in_contact:
             return inner
-        normal = components(self.surface.normal_at(position_world))
-        fx, fy, fz = components(inner.force_on_environment)
-        normal_force = -(normal[0] * fx + normal[1] * fy + normal[2] * fz)
-        if normal_force <= 0.0:
-            return inner
-        tx, ty, tz = self._tangential(normal, normal_force, components(velocity_world))
-        force = np.array((fx + tx, fy + ty, fz + tz))
+        force = np.array(inner.force_on_environment, dtype=float)
+        normal = np.asarray(self.surface.normal_at(position_world), dtype=float)
+        add_friction(
+            self._friction_values(), normal, np.asarray(velocity_world, dtype=float), force
+        )
         return ContactForce(force, inner.penetration, inner.in_contact)
 
 

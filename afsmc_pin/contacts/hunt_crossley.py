@@ -4,12 +4,21 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import kernel
+from afsmc_pin.contacts.compiled_law import HUNT_CROSSLEY, law_parameters
 from afsmc_pin.contacts.contact_model import CONTACT_MODELS
 from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.contacts.unilateral_contact import UnilateralContact
 from afsmc_pin.validation import StrictModel
+
+
+@kernel(inline=True)
+def hunt_crossley_law(parameters: np.ndarray, penetration: float, penetration_rate: float) -> float:
+    """F_n = δⁿ (k + λ δ̇) [N]; ``parameters`` (k [N/mⁿ], λ [N·s/mⁿ⁺¹], n [-])."""
+    return penetration ** parameters[2] * (parameters[0] + parameters[1] * penetration_rate)
 
 
 @CONTACT_MODELS.register("hunt_crossley")
@@ -51,11 +60,16 @@ class HuntCrossley(UnilateralContact):
         """Build from validated parameters; ``context['surface']`` is the geometry."""
         return cls(context["surface"], params.stiffness, params.damping, params.exponent)
 
+    def _law_values(self) -> tuple[float, float, float]:
+        return self.stiffness_coefficient, self.damping, self.exponent
+
+    def compiled_law(self) -> np.ndarray:
+        """:func:`hunt_crossley_law` with (k, λ, n), unilateral."""
+        return law_parameters(HUNT_CROSSLEY, self._law_values())
+
     def normal_force(self, penetration: float, penetration_rate: float) -> float:
-        """F_n = δⁿ (k + λ δ̇) [N]."""
-        return penetration**self.exponent * (
-            self.stiffness_coefficient + self.damping * penetration_rate
-        )
+        """F_n = δⁿ (k + λ δ̇) [N] (:func:`hunt_crossley_law`)."""
+        return hunt_crossley_law(np.array(self._law_values()), penetration, penetration_rate)  # type: ignore[no-any-return]
 
     def local_stiffness(self, force: float) -> float:
         """Slope dF_n/dδ = n k δⁿ⁻¹ at rest with normal force ``force`` [N], in [N/m]."""

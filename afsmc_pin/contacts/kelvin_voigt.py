@@ -4,12 +4,21 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import kernel
+from afsmc_pin.contacts.compiled_law import KELVIN_VOIGT, law_parameters
 from afsmc_pin.contacts.contact_model import CONTACT_MODELS
 from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.contacts.unilateral_contact import UnilateralContact
 from afsmc_pin.validation import StrictModel
+
+
+@kernel(inline=True)
+def kelvin_voigt_law(parameters: np.ndarray, penetration: float, penetration_rate: float) -> float:
+    """F_n = k δ + c δ̇ [N]; ``parameters`` (k [N/m], c [N·s/m])."""
+    return parameters[0] * penetration + parameters[1] * penetration_rate
 
 
 @CONTACT_MODELS.register("kelvin_voigt")
@@ -42,6 +51,11 @@ class KelvinVoigt(UnilateralContact):
         """Build from validated parameters; ``context['surface']`` is the geometry."""
         return cls(context["surface"], params.stiffness, params.damping)
 
+    def compiled_law(self) -> np.ndarray:
+        """:func:`kelvin_voigt_law` with (k, c), unilateral."""
+        return law_parameters(KELVIN_VOIGT, (self.stiffness, self.damping))
+
     def normal_force(self, penetration: float, penetration_rate: float) -> float:
-        """F_n = k δ + c δ̇ [N]."""
-        return self.stiffness * penetration + self.damping * penetration_rate
+        """F_n = k δ + c δ̇ [N] (:func:`kelvin_voigt_law`)."""
+        parameters = np.array((self.stiffness, self.damping))
+        return kelvin_voigt_law(parameters, penetration, penetration_rate)  # type: ignore[no-any-return]

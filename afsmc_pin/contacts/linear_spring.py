@@ -7,13 +7,21 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.contact_model import CONTACT_MODELS, ContactForce, ContactModel
+from afsmc_pin.compiled import kernel
+from afsmc_pin.contacts.compiled_law import LINEAR_SPRING, CompiledLawContact, law_parameters
+from afsmc_pin.contacts.contact_model import CONTACT_MODELS
 from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.validation import StrictModel
 
 
+@kernel(inline=True)
+def linear_spring_law(parameters: np.ndarray, penetration: float, penetration_rate: float) -> float:
+    """Eq. (3) along the normal: F_n = k δ [N]; ``parameters`` (k [N/m],)."""
+    return parameters[0] * penetration
+
+
 @CONTACT_MODELS.register("linear_spring")
-class LinearSpring(ContactModel):
+class LinearSpring(CompiledLawContact):
     """Frictionless spring along the outward normal n̂: F̄ = k δ (−n̂), δ the penetration.
 
     Parameters
@@ -40,11 +48,6 @@ class LinearSpring(ContactModel):
         """Build from validated parameters; ``context['surface']`` is the geometry."""
         return cls(context["surface"], params.stiffness, params.unilateral)
 
-    def contact_force(self, position_world: np.ndarray, velocity_world: np.ndarray) -> ContactForce:
-        """Eq. (3) along the normal: F̄ = k δ (−n̂), clipped at δ ≤ 0 when unilateral."""
-        penetration = self.surface.penetration(position_world)
-        if self.unilateral and penetration <= 0.0:
-            return ContactForce(np.zeros(3), penetration, False)
-        normal = self.surface.normal_at(position_world)
-        force = -self.stiffness * penetration * normal
-        return ContactForce(force, penetration, penetration > 0.0 or not self.unilateral)
+    def compiled_law(self) -> np.ndarray:
+        """:func:`linear_spring_law` with (k,); F̄ = k δ (−n̂), clipped at δ ≤ 0 when unilateral."""
+        return law_parameters(LINEAR_SPRING, (self.stiffness,), self.unilateral)

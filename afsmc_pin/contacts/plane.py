@@ -7,14 +7,25 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import (
-    SURFACES,
-    Surface,
-    components,
-    nonzero_direction,
-    unit_vector,
-)
+from afsmc_pin.compiled import kernel
+from afsmc_pin.contacts.surface import SURFACES, Surface, nonzero_direction, unit_vector
 from afsmc_pin.validation import StrictModel
+
+
+@kernel(inline=True)
+def plane_signed_distance(parameters: np.ndarray, position: np.ndarray) -> float:
+    """(x − p) · n̂ [m], > 0 on the normal's side.
+
+    Parameters
+    ----------
+    parameters : p [m] then n̂, shape (6,) (:meth:`Plane.compiled_geometry`).
+    position : x, world frame [m], shape (3,).
+    """
+    return (
+        (position[0] - parameters[0]) * parameters[3]
+        + (position[1] - parameters[1]) * parameters[4]
+        + (position[2] - parameters[2]) * parameters[5]
+    )
 
 
 @SURFACES.register("plane")
@@ -47,8 +58,9 @@ class Plane(Surface):
         self.normal = unit_vector(normal, "environment.surface.normal")
         self.point.flags.writeable = False
         self.normal.flags.writeable = False
-        self._point_xyz = components(self.point)
-        self._normal_xyz = components(self.normal)
+        #: (p, n̂), what :func:`plane_signed_distance` reads (writeable: numba passes
+        #: read-only arrays slower)
+        self._geometry = np.concatenate((self.point, self.normal))
 
     @classmethod
     def from_params(cls, params: Params, **context: Any) -> Plane:
@@ -57,11 +69,12 @@ class Plane(Surface):
 
     def signed_distance(self, position_world: np.ndarray) -> float:
         """Signed distance to the plane [m], > 0 on the normal's side."""
-        x, y, z = components(position_world)
-        px, py, pz = self._point_xyz
-        nx, ny, nz = self._normal_xyz
-        return (x - px) * nx + (y - py) * ny + (z - pz) * nz
+        return plane_signed_distance(self._geometry, np.asarray(position_world, dtype=float))
 
     def normal_at(self, position_world: np.ndarray) -> np.ndarray:
         """The plane's outward normal (the same everywhere)."""
         return self.normal
+
+    def compiled_geometry(self) -> np.ndarray:
+        """(p, n̂), shape (6,): the parameters of :func:`plane_signed_distance`."""
+        return self._geometry

@@ -27,6 +27,14 @@ class Surface(Plugin):
     def normal_at(self, position_world: np.ndarray) -> np.ndarray:
         """Outward unit normal at the surface point closest to ``position_world``, shape (3,)."""
 
+    def compiled_geometry(self) -> np.ndarray | None:
+        """Parameters of this surface's compiled distance kernel, or None (none: a plugin).
+
+        Only :class:`~afsmc_pin.contacts.plane.Plane` has one (``plane_signed_distance``);
+        a plant composes it with a compiled law (:mod:`afsmc_pin.contacts.compiled_contact`).
+        """
+        return None
+
     def penetration(self, position_world: np.ndarray) -> float:
         """Depth of ``position_world`` inside the material [m] (negative in free space)."""
         return -self.signed_distance(position_world)

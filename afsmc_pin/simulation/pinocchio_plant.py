@@ -3,8 +3,12 @@
 The environment's force enters ABA as an external force on the contact frame's parent
 joint (``pin.aba(model, data, q, q̇, τ, fext)``): ABA with f_ext = −F̄ at the contact point is
 eq. (1), M q̈ + C q̇ + G = τ − Jᵀ F̄, without the Jacobian. One plant evaluation (one RK4
-stage) is two Pinocchio calls (forward kinematics, ABA), the contact law, and two compiled
-kernels: the contact frame's kinematics from its parent joint's, and −F̄ in the joint frame.
+stage) is two Pinocchio calls (forward kinematics, ABA) around one compiled kernel,
+:func:`contact_stage`: the contact frame's kinematics from its parent joint's, the contact
+law, and −F̄ in the joint frame. That needs a built-in law on a plane
+(:func:`~afsmc_pin.contacts.compiled_contact.plane_contact`); any other contact model (a
+user plugin, a sphere, a withdrawn plane) is called through its Python ``contact_force``
+between the frame and wrench kernels.
 """
 
 from __future__ import annotations
@@ -16,6 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from afsmc_pin.compiled import kernel
+from afsmc_pin.contacts.compiled_contact import plane_contact, plane_contact_parameters
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.simulation.integrators import get_integrator
@@ -27,7 +32,7 @@ if TYPE_CHECKING:
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
-@kernel
+@kernel(inline=True)
 def contact_frame_kinematics(
     joint_rotation: np.ndarray,
     joint_translation: np.ndarray,
@@ -66,7 +71,7 @@ def contact_frame_kinematics(
             )
 
 
-@kernel
+@kernel(inline=True)
 def contact_wrench_on_joint(
     rotation_world: np.ndarray,
     force_on_environment: np.ndarray,
@@ -87,23 +92,57 @@ def contact_wrench_on_joint(
     frame_in_joint : [R_j | p_j], the frame's placement in the parent joint, shape (3, 4).
     wrench_out : (f, τ) in the joint frame, written in place, shape (6,).
     """
+    fx, fy, fz = force_on_environment[0], force_on_environment[1], force_on_environment[2]
     # −F̄ in the contact frame: Rᵀ (−F̄).
-    local = np.empty(3)
-    for i in range(3):
-        local[i] = -(
-            rotation_world[0, i] * force_on_environment[0]
-            + rotation_world[1, i] * force_on_environment[1]
-            + rotation_world[2, i] * force_on_environment[2]
-        )
+    local_x = -(rotation_world[0, 0] * fx + rotation_world[1, 0] * fy + rotation_world[2, 0] * fz)
+    local_y = -(rotation_world[0, 1] * fx + rotation_world[1, 1] * fy + rotation_world[2, 1] * fz)
+    local_z = -(rotation_world[0, 2] * fx + rotation_world[1, 2] * fy + rotation_world[2, 2] * fz)
     for i in range(3):
         wrench_out[i] = (
-            frame_in_joint[i, 0] * local[0]
-            + frame_in_joint[i, 1] * local[1]
-            + frame_in_joint[i, 2] * local[2]
+            frame_in_joint[i, 0] * local_x
+            + frame_in_joint[i, 1] * local_y
+            + frame_in_joint[i, 2] * local_z
         )
     wrench_out[3] = frame_in_joint[1, 3] * wrench_out[2] - frame_in_joint[2, 3] * wrench_out[1]
     wrench_out[4] = frame_in_joint[2, 3] * wrench_out[0] - frame_in_joint[0, 3] * wrench_out[2]
     wrench_out[5] = frame_in_joint[0, 3] * wrench_out[1] - frame_in_joint[1, 3] * wrench_out[0]
+
+
+@kernel
+def contact_stage(
+    joint_rotation: np.ndarray,
+    joint_translation: np.ndarray,
+    joint_linear_velocity: np.ndarray,
+    joint_angular_velocity: np.ndarray,
+    frame_in_joint: np.ndarray,
+    contact_parameters: np.ndarray,
+    frame_out: np.ndarray,
+    wrench_out: np.ndarray,
+) -> None:
+    """One stage's contact: frame kinematics, F̄ of a built-in law on a plane, −F̄ on the joint.
+
+    :func:`contact_frame_kinematics`, then
+    :func:`~afsmc_pin.contacts.compiled_contact.plane_contact`, then
+    :func:`contact_wrench_on_joint`, in one compiled call.
+
+    Parameters
+    ----------
+    joint_rotation, ..., frame_in_joint : as in :func:`contact_frame_kinematics`.
+    contact_parameters : the plane and the law (``plane_contact_parameters``).
+    frame_out : rows x, ẋ, R (3 rows), F̄ [N], then (δ [m], in contact 1/0, 0), written in
+        place, shape (7, 3).
+    wrench_out : as in :func:`contact_wrench_on_joint`.
+    """
+    contact_frame_kinematics(
+        joint_rotation,
+        joint_translation,
+        joint_linear_velocity,
+        joint_angular_velocity,
+        frame_in_joint,
+        frame_out,
+    )
+    plane_contact(contact_parameters, frame_out[0], frame_out[1], frame_out[5], frame_out[6])
+    contact_wrench_on_joint(frame_out[2:5], frame_out[5], frame_in_joint, wrench_out)
 
 
 @PLANTS.register("pinocchio")
@@ -151,12 +190,55 @@ class PinocchioPlant(Plant):
             joint_velocity.linear,
             joint_velocity.angular,
         )
-        #: rows x [m], ẋ [m/s], R of the contact frame (see contact_frame_kinematics)
-        self._frame = np.zeros((5, 3))
+        #: rows x [m], ẋ [m/s], R, F̄ [N], (δ [m], in contact 1/0, 0): see contact_stage
+        self._frame = np.zeros((7, 3))
         self._frame_position, self._frame_velocity = self._frame[0], self._frame[1]
-        self._frame_rotation = self._frame[2:]
+        self._frame_rotation = self._frame[2:5]
         for view in (self._frame_position, self._frame_velocity):  # handed to the contact law
             view.flags.writeable = False
+        self._bind(contact_model)
+
+    @property
+    def contact_model(self) -> ContactModel:
+        """The true environment; setting it (an environment event) re-binds the stage kernel."""
+        return self._contact_model
+
+    @contact_model.setter
+    def contact_model(self, model: ContactModel) -> None:
+        self._contact_model = model
+        if hasattr(self, "_frame"):  # not during Plant.__init__: bound at the end of ours
+            self._bind(model)
+
+    def _bind(self, model: ContactModel) -> None:
+        """Choose the stage: one kernel for a built-in law on a plane, else the Python law.
+
+        The law's parameters are read here, once: a changed environment is a new model.
+        """
+        parameters = plane_contact_parameters(model)
+        self._compiled = parameters is not None
+        if parameters is None:
+            self._stage, self._stage_arguments = self._python_stage, ()
+        else:
+            self._stage = contact_stage
+            self._stage_arguments = (
+                *self._joint_kinematics,
+                self._frame_in_joint,
+                parameters,
+                self._frame,
+                self._contact_wrench,
+            )
+        self._python_contact: ContactForce | None = None
+
+    def _python_stage(self) -> None:
+        """:func:`contact_stage` with the model's Python ``contact_force`` as the law."""
+        frame = self._frame
+        contact_frame_kinematics(*self._joint_kinematics, self._frame_in_joint, frame)
+        contact = self.contact_model.contact_force(self._frame_position, self._frame_velocity)
+        self._python_contact = contact
+        frame[5] = contact.force_on_environment
+        contact_wrench_on_joint(
+            self._frame_rotation, frame[5], self._frame_in_joint, self._contact_wrench
+        )
 
     @classmethod
     def from_options(
@@ -209,22 +291,29 @@ class PinocchioPlant(Plant):
         """
         configuration = self.robot.configuration(q) if self._continuous else q
         if contact is None:
-            force = self._frame_contact(configuration, v).force_on_environment
-            rotation = self._frame_rotation
+            pin.forwardKinematics(self._model, self._data, configuration, v)
+            self._stage(*self._stage_arguments)
         else:
-            force = contact.contact.force_on_environment
-            rotation = contact.rotation_world
-        contact_wrench_on_joint(rotation, force, self._frame_in_joint, self._contact_wrench)
+            contact_wrench_on_joint(
+                contact.rotation_world,
+                contact.contact.force_on_environment,
+                self._frame_in_joint,
+                self._contact_wrench,
+            )
         return pin.aba(self._model, self._data, configuration, v, tau, self._fext)
 
     def _frame_contact(self, configuration: np.ndarray, v: np.ndarray) -> ContactForce:
         """F̄ at a configuration vector and q̇, from the contact frame's kinematics.
 
-        Leaves the frame's position, velocity and orientation in ``self._frame``.
+        Leaves the frame's position, velocity, orientation and F̄ in ``self._frame`` (and
+        −F̄ in the external forces of ABA).
         """
         pin.forwardKinematics(self._model, self._data, configuration, v)
-        contact_frame_kinematics(*self._joint_kinematics, self._frame_in_joint, self._frame)
-        return self.contact_model.contact_force(self._frame_position, self._frame_velocity)
+        self._stage(*self._stage_arguments)
+        if self._python_contact is not None:
+            return self._python_contact
+        frame = self._frame
+        return ContactForce(frame[5].copy(), float(frame[6, 0]), bool(frame[6, 1]))
 
     def step(
         self,
