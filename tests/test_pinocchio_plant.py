@@ -17,6 +17,7 @@ from afsmc_pin.contacts import (
     ContactModel,
     FrictionalContact,
     FrictionParams,
+    HuntCrossley,
     KelvinVoigt,
     LinearSpring,
     Plane,
@@ -177,3 +178,137 @@ def test_contact_state_is_of_its_own_state_after_the_plant_moved_on(two_link, tw
         (state.position_world, state.velocity_world, state.rotation_world), kept, strict=True
     ):
         np.testing.assert_array_equal(array, before)
+
+
+def _built_in_laws(plane):
+    """Every built-in normal law on ``plane``, bare and with friction."""
+    friction = FrictionParams(coulomb=0.3, viscous=2.0, regularization_velocity=1e-3)
+    laws = {
+        "linear_spring": LinearSpring(plane, 1e4),
+        "bilateral_linear_spring": LinearSpring(plane, 1e4, unilateral=False),
+        "kelvin_voigt": KelvinVoigt(plane, 1e4, 300.0),
+        "hunt_crossley": HuntCrossley(plane, 1e6, 1e7, 1.5),
+    }
+    for name in ("kelvin_voigt", "hunt_crossley", "linear_spring"):
+        laws[f"{name}_friction"] = FrictionalContact(laws[name], friction)
+    return laws
+
+
+@pytest.mark.parametrize(
+    "law",
+    [
+        "linear_spring",
+        "bilateral_linear_spring",
+        "kelvin_voigt",
+        "hunt_crossley",
+        "kelvin_voigt_friction",
+        "hunt_crossley_friction",
+        "linear_spring_friction",
+    ],
+)
+@pytest.mark.parametrize(
+    ("depth", "approach"), [(1e-3, 1.0), (1e-3, -1.0), (-1e-3, 1.0)], ids=["in", "out", "free"]
+)
+def test_compiled_stage_law_is_the_python_contact_force(arm, law, depth, approach):
+    """The stage kernel's F̄, δ and contact flag equal ``contact_force``'s, and so does q̈.
+
+    The plane lies ``depth`` below the contact point, its normal tilted off the frame's
+    velocity, so the point moves into it (``approach`` 1) or out of it (−1) while sliding:
+    every branch (clipping, no pull, friction) is reached across the cases.
+    """
+    robot, frame, q, v = arm
+    frame_id = TaskSpace(robot, frame, ["x", "y", "z"]).frame_id
+    position, _, velocity, jacobian = _frame_reference(robot, frame_id, q, v)
+    direction = -approach * velocity / np.linalg.norm(velocity) + np.array([0.3, -0.2, 0.1])
+    normal = direction / np.linalg.norm(direction)
+    plane = Plane(position + depth * normal, normal)
+    contact_model = _built_in_laws(plane)[law]
+    expected = contact_model.contact_force(position, velocity)
+    plant = PinocchioPlant(robot, frame_id, contact_model)
+    assert plant.compiled_contact
+    measured = plant.contact_state(q, v).contact
+    scale = max(1.0, float(np.max(np.abs(expected.force_on_environment))))
+    np.testing.assert_allclose(
+        measured.force_on_environment, expected.force_on_environment, rtol=0, atol=1e-12 * scale
+    )
+    assert measured.penetration == pytest.approx(expected.penetration, rel=0, abs=1e-15)
+    assert measured.in_contact == expected.in_contact
+    tau = np.random.default_rng(2).uniform(-5.0, 5.0, robot.nq)
+    reference = pin.aba(
+        robot.model,
+        robot.model.createData(),
+        robot.configuration(q),
+        v,
+        tau - jacobian.T @ expected.force_on_environment,
+    )
+    accelerations = plant.acceleration(q, v, tau)
+    atol = 1e-12 * np.max(np.abs(reference))
+    np.testing.assert_allclose(accelerations, reference, rtol=0, atol=atol)
+
+
+def test_the_in_contact_case_reaches_friction_and_the_withdrawing_one_clips(arm):
+    """The cases above are not vacuous: friction adds a tangential force, withdrawal clips."""
+    robot, frame, q, v = arm
+    frame_id = TaskSpace(robot, frame, ["x", "y", "z"]).frame_id
+    position, _, velocity, _ = _frame_reference(robot, frame_id, q, v)
+    speed = np.linalg.norm(velocity)
+    for approach, expect_contact in ((1.0, True), (-1.0, False)):
+        direction = -approach * velocity / speed + np.array([0.3, -0.2, 0.1])
+        normal = direction / np.linalg.norm(direction)
+        laws = _built_in_laws(Plane(position + 1e-3 * normal, normal))
+        plant = PinocchioPlant(robot, frame_id, laws["kelvin_voigt_friction"])
+        contact = plant.contact_state(q, v).contact
+        assert contact.in_contact is expect_contact
+        if expect_contact:  # a tangential part: F̄ is not along n̂
+            force = contact.force_on_environment
+            assert np.linalg.norm(force - (force @ normal) * normal) > 1.0
+
+
+def test_a_user_plugin_law_runs_through_its_contact_force_with_friction(arm):
+    """A plugin has no compiled law: the plant calls it (and friction on it) in Python."""
+    robot, frame, q, v = arm
+    frame_id = TaskSpace(robot, frame, ["x", "y", "z"]).frame_id
+    position, _, velocity, jacobian = _frame_reference(robot, frame_id, q, v)
+    table = Plane(position, np.array([0.0, 0.0, 1.0]))
+    friction = FrictionParams(coulomb=0.3, viscous=2.0, regularization_velocity=1e-3)
+    push = np.array([3.0, -2.0, -7.0])  # into the table: F_n = 7 N
+    contact_model = FrictionalContact(ConstantPush(table, push), friction)
+    plant = PinocchioPlant(robot, frame_id, contact_model)
+    assert not plant.compiled_contact
+    tangential = velocity - velocity[2] * np.array([0.0, 0.0, 1.0])
+    speed = np.linalg.norm(tangential)
+    gain = 0.3 * 7.0 * np.tanh(speed / 1e-3) / speed + 2.0
+    expected = push + gain * tangential
+    measured = plant.contact_state(q, v).contact
+    np.testing.assert_allclose(measured.force_on_environment, expected, rtol=1e-12)
+    tau = np.zeros(robot.nq)
+    reference = pin.aba(
+        robot.model,
+        robot.model.createData(),
+        robot.configuration(q),
+        v,
+        tau - jacobian.T @ expected,
+    )
+    atol = 1e-12 * np.max(np.abs(reference))
+    np.testing.assert_allclose(plant.acceleration(q, v, tau), reference, rtol=0, atol=atol)
+
+
+def test_a_replaced_contact_model_takes_effect(two_link, two_link_task):
+    """Setting ``plant.contact_model`` (an environment event) re-binds the stage kernel."""
+    wall = Plane(np.array([0.61, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0]))
+    plant = PinocchioPlant(two_link, two_link_task.frame_id, LinearSpring(wall, 1e4))
+    q, v = np.array([-0.78, 1.57]), np.zeros(2)
+    first = plant.contact_state(q, v).contact
+    assert first.in_contact and plant.compiled_contact
+    plant.contact_model = LinearSpring(wall, 2e4)
+    np.testing.assert_allclose(
+        plant.contact_state(q, v).contact.force_on_environment, 2.0 * first.force_on_environment
+    )
+    plant.contact_model = ConstantPush(wall, [1.0, 2.0, 3.0])
+    assert not plant.compiled_contact
+    np.testing.assert_array_equal(plant.contact_state(q, v).contact.force_on_environment, [1, 2, 3])
+    plant.contact_model = LinearSpring(wall, 1e4)
+    assert plant.compiled_contact
+    np.testing.assert_array_equal(
+        plant.contact_state(q, v).contact.force_on_environment, first.force_on_environment
+    )

@@ -209,6 +209,11 @@ class PinocchioPlant(Plant):
         if hasattr(self, "_frame"):  # not during Plant.__init__: bound at the end of ours
             self._bind(model)
 
+    @property
+    def compiled_contact(self) -> bool:
+        """Whether :func:`contact_stage` evaluates the law (a built-in law on a plane)."""
+        return self._compiled
+
     def _bind(self, model: ContactModel) -> None:
         """Choose the stage: one kernel for a built-in law on a plane, else the Python law.
 
