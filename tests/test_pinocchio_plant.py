@@ -22,6 +22,7 @@ from afsmc_pin.contacts import (
     LinearSpring,
     Plane,
     Sphere,
+    UnilateralContact,
 )
 from afsmc_pin.robot import RobotModel, TaskSpace
 from afsmc_pin.simulation import PinocchioPlant
@@ -42,6 +43,21 @@ class ConstantPush(ContactModel):
 
     def contact_force(self, position_world, velocity_world):
         return ContactForce(self.force.copy(), 0.0, True)
+
+
+class QuadraticPush(UnilateralContact):
+    """A user plugin that gives only the normal law, F_n = k δ² + c δ̇ (clipped by the base)."""
+
+    def __init__(self, surface, stiffness, damping):
+        super().__init__(surface)
+        self.stiffness, self.damping = stiffness, damping
+
+    @classmethod
+    def from_params(cls, params, **context):
+        raise NotImplementedError("built directly in tests")
+
+    def normal_force(self, penetration, penetration_rate):
+        return self.stiffness * penetration**2 + self.damping * penetration_rate
 
 
 @pytest.fixture(scope="module", params=["panda", "kinova"])
@@ -312,3 +328,23 @@ def test_a_replaced_contact_model_takes_effect(two_link, two_link_task):
     np.testing.assert_array_equal(
         plant.contact_state(q, v).contact.force_on_environment, first.force_on_environment
     )
+
+
+@pytest.mark.parametrize("approach", [1.0, -1.0], ids=["in", "out"])
+def test_a_user_plugin_normal_law_is_clipped_like_the_built_in_ones(arm, approach):
+    """A ``UnilateralContact`` plugin with only ``normal_force``: the plant runs it in Python."""
+    robot, frame, q, v = arm
+    frame_id = TaskSpace(robot, frame, ["x", "y", "z"]).frame_id
+    position, _, velocity, _ = _frame_reference(robot, frame_id, q, v)
+    direction = -approach * velocity / np.linalg.norm(velocity) + np.array([0.3, -0.2, 0.1])
+    normal = direction / np.linalg.norm(direction)
+    contact_model = QuadraticPush(Plane(position + 1e-2 * normal, normal), 1e6, 1e4)
+    plant = PinocchioPlant(robot, frame_id, contact_model)
+    assert not plant.compiled_contact
+    rate = -float(normal @ velocity)
+    magnitude = max(1e6 * 1e-4 + 1e4 * rate, 0.0)
+    assert (magnitude > 0.0) == (approach > 0.0)  # pushing in, clipped while withdrawing
+    measured = plant.contact_state(q, v).contact
+    np.testing.assert_allclose(measured.force_on_environment, -magnitude * normal, atol=1e-9)
+    assert measured.in_contact == (magnitude > 0.0)
+    assert measured.penetration == pytest.approx(1e-2, abs=1e-15)

@@ -8,6 +8,8 @@ The parameters vector is laid out in :mod:`afsmc_pin.contacts.compiled_law`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from afsmc_pin.compiled import kernel
@@ -18,7 +20,9 @@ from afsmc_pin.contacts.compiled_law import (
     KELVIN_VOIGT,
     KIND,
     LAW_PARAMS,
+    PRESCRIBED,
     UNILATERAL,
+    law_parameters,
 )
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
 from afsmc_pin.contacts.friction import add_friction
@@ -41,6 +45,8 @@ def normal_force(law: np.ndarray, penetration: float, penetration_rate: float) -
         return kelvin_voigt_law(parameters, penetration, penetration_rate)  # type: ignore[no-any-return]
     if kind == HUNT_CROSSLEY:
         return hunt_crossley_law(parameters, penetration, penetration_rate)  # type: ignore[no-any-return]
+    if kind == PRESCRIBED:
+        return parameters[0]  # type: ignore[no-any-return]
     return linear_spring_law(parameters, penetration, penetration_rate)  # type: ignore[no-any-return]
 
 
@@ -127,14 +133,30 @@ def plane_contact_parameters(model: ContactModel) -> np.ndarray | None:
 
 
 def evaluate(
-    law: np.ndarray, surface: Surface, position_world: np.ndarray, velocity_world: np.ndarray
+    law: np.ndarray | None,
+    surface: Surface,
+    position_world: np.ndarray,
+    velocity_world: np.ndarray,
+    normal_force: Callable[[float, float], float] | None = None,
 ) -> ContactForce:
-    """:func:`contact_response` at a point of any surface: a built-in model's ``contact_force``."""
+    """:func:`contact_response` at a point of any surface: a built-in model's ``contact_force``.
+
+    With ``law`` None, the unilateral law of a plugin's Python ``normal_force(δ, δ̇)``
+    (a ``UnilateralContact`` subclass without a compiled law), clipped by the same kernel.
+    """
     position = np.asarray(position_world, dtype=float)
+    velocity = np.asarray(velocity_world, dtype=float)
     penetration = surface.penetration(position)
     normal = np.asarray(surface.normal_at(position), dtype=float)
+    if law is None:
+        if normal_force is None:
+            raise TypeError("evaluate needs a compiled law or a normal_force")
+        value = 0.0
+        if penetration > 0.0:
+            nx, ny, nz = normal.tolist()
+            vx, vy, vz = velocity.tolist()
+            value = float(normal_force(penetration, -(nx * vx + ny * vy + nz * vz)))
+        law = law_parameters(PRESCRIBED, (value,))
     force = np.empty(3)
-    in_contact = contact_response(
-        law, penetration, normal, np.asarray(velocity_world, dtype=float), force
-    )
+    in_contact = contact_response(law, penetration, normal, velocity, force)
     return ContactForce(force, penetration, bool(in_contact))

@@ -10,7 +10,7 @@ its :meth:`~ContactModel.compiled_law` is None and the plant calls it.
 Layout of the parameters vector (float64):
 
 ====================  ==========================================================
-``[KIND]``            the normal law (``LINEAR_SPRING``, ``KELVIN_VOIGT``, ``HUNT_CROSSLEY``)
+``[KIND]``            the normal law (``LINEAR_SPRING``, ``KELVIN_VOIGT``, ...)
 ``[UNILATERAL]``      1: F̄ = 0 for δ ≤ 0 and F_n clipped at 0 (never pulls); 0: bilateral
 ``[FRICTION]``        1: tangential friction on (``FrictionalContact``)
 ``[FRICTION_PARAMS]`` μ [-], b [N·s/m], v_s [m/s] (3 entries)
@@ -31,8 +31,9 @@ KIND, UNILATERAL, FRICTION, FRICTION_PARAMS, LAW_PARAMS = 0, 1, 2, 3, 6
 #: entries of the parameters vector
 SIZE = 9
 
-#: the normal laws (``[KIND]``)
-LINEAR_SPRING, KELVIN_VOIGT, HUNT_CROSSLEY = 0, 1, 2
+#: the normal laws (``[KIND]``); ``PRESCRIBED``: F_n given as ``[LAW_PARAMS]`` (a plugin's
+#: ``normal_force``, evaluated in Python)
+LINEAR_SPRING, KELVIN_VOIGT, HUNT_CROSSLEY, PRESCRIBED = 0, 1, 2, 3
 
 
 def law_parameters(kind: int, values: Sequence[float], unilateral: bool = True) -> np.ndarray:
@@ -48,7 +49,7 @@ class CompiledLawContact(ContactModel):
     """A contact model whose force law is a compiled kernel (see the module docstring)."""
 
     @abstractmethod
-    def compiled_law(self) -> np.ndarray:
+    def compiled_law(self) -> np.ndarray | None:
         """The parameters vector of this model's law, shape (SIZE,), read from its attributes."""
 
     def contact_force(self, position_world: np.ndarray, velocity_world: np.ndarray) -> ContactForce:
