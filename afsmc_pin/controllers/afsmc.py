@@ -96,7 +96,7 @@ def afsmc_adapt(s, adapted, adapted_matrices, n_rules, settings):
         s_integral[j] = s_integral[j] + dt * s[j]
 
 
-@kernel
+@kernel(inline=True)
 def afsmc_step(
     sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
     settings, rows, rules, adapted, adapted_matrices, law_settings, tau,

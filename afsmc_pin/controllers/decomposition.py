@@ -88,7 +88,7 @@ def identity_minus_product(A, B, out):
             out[i, j] = (1.0 if i == j else 0.0) - total
 
 
-@kernel
+@kernel(inline=True)
 def decompose_into(
     J, K, singular_threshold, max_damping, J_plus, J_minus, K_plus, K_minus, scratch
 ):

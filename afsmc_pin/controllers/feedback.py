@@ -38,7 +38,7 @@ def project_force(direction, wrench, force):
         )
 
 
-@kernel
+@kernel(inline=True)
 def measure_on_fixed_surface(
     vectors, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
     frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,

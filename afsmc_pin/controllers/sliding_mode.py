@@ -74,7 +74,7 @@ def sliding_size(n: int, m: int, l: int) -> int:
     return 4 * l + 4 * m + 4 * n
 
 
-@kernel
+@kernel(inline=True)
 def sliding_variable_into(
     vectors,
     matrices,

@@ -49,7 +49,7 @@ def kinematics_views(vectors, matrices, n, m):
     )
 
 
-@kernel
+@kernel(inline=True)
 def frame_kinematics(
     vectors,
     matrices,
