@@ -7,15 +7,142 @@ from typing import Any
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import kernel, layout
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
+from afsmc_pin.controllers.feedback import feedback_views, measure_on_fixed_surface
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
-from afsmc_pin.controllers.reference_motion import ReferenceMotion, reference_motion
+from afsmc_pin.controllers.reference_motion import (
+    ReferenceMotion,
+    motion_of,
+    motion_size,
+    motion_views,
+    reference_motion,
+    reference_motion_into,
+)
+from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode import (
+    FORCE_RATE_GIVEN,
+    LAMBDA,
     SlidingModeController,
     SlidingModeParams,
     SlidingVariable,
+    advance_surfaces,
+    sliding_variable_into,
+    sliding_views,
 )
+from afsmc_pin.robot.robot_state import frame_jacobian_rate, kinematics_views, rate_views
+
+#: Entries after K_D (n) and K_p (n) of a model-based law's gains (:func:`gain_views`).
+PERIOD, SWITCHING, WIDTH = range(3)
+
+
+@layout
+def gain_views(gains, n):  # type: ignore[no-untyped-def]
+    """K_D (n), K_p (n) and the settings Δt, switching kind, width w of a gains array."""
+    return gains[0:n], gains[n : 2 * n], gains[2 * n :]
+
+
+@layout
+def equivalent_views(vectors, n):  # type: ignore[no-untyped-def]
+    """ẑ and τ_e (n each) of an equivalent-torque buffer (2n)."""
+    return vectors[0:n], vectors[n : 2 * n]
+
+
+@kernel(inline=True)
+def equivalent_torque_into(  # type: ignore[no-untyped-def]
+    M, C, G, qdot_r, qddot_r, jacobian_linear, wrench, z_hat, tau_e
+):
+    """Eq. (20) into ``z_hat`` and ``tau_e``: ẑ = M q̈_r + C q̇_r + G (ERRATA), τ_e = Jᵀ F̄.
+
+    M is read from its upper triangle (what Pinocchio's ``crba`` fills); ``jacobian_linear``
+    is the world-aligned linear Jacobian (3, n), ``wrench`` F̄ the measured force, world.
+    """
+    n = G.size
+    for i in range(n):
+        inertial = 0.0
+        for j in range(n):
+            inertial += (M[i, j] if j >= i else M[j, i]) * qddot_r[j]
+        coriolis = 0.0
+        for j in range(n):
+            coriolis += C[i, j] * qdot_r[j]
+        z_hat[i] = inertial + coriolis + G[i]
+        tau_e[i] = (
+            jacobian_linear[0, i] * wrench[0]
+            + jacobian_linear[1, i] * wrench[1]
+            + jacobian_linear[2, i] * wrench[2]
+        )
+
+
+@kernel(inline=True)
+def ideal_torque_into(tau_e, z_hat, s, K_D, tau):  # type: ignore[no-untyped-def]
+    """Eq. (22) into ``tau``: τ = τ_e + ẑ − K_D s."""
+    for j in range(s.size):
+        tau[j] = (tau_e[j] + z_hat[j]) - K_D[j] * s[j]
+
+
+@kernel
+def ideal_step(  # type: ignore[no-untyped-def]
+    sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
+    settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns, wrench, M, C, G,
+    joint_jacobian_rates, rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+):  # fmt: skip
+    """One step of the ideal law after the measurement, in one compiled call.
+
+    s (eqs. 13, 16), J̇ (:func:`frame_jacobian_rate`), q̇_r and q̈_r
+    (:func:`reference_motion_into`), ẑ and τ_e (eq. 20), τ (eq. 22), then the surfaces'
+    integrals. M, C, G and Pinocchio's joint-Jacobian rates are those of the same (q, q̇).
+    """
+    sliding_variable_into(
+        sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row,
+        integrals, settings, rows,
+    )  # fmt: skip
+    l, m = K_hat.shape
+    n = q.size
+    frame_jacobian_rate(
+        rate_matrices, kinematics, kinematic_matrices, joint_jacobians, joint_jacobian_rates,
+        columns, rows,
+    )  # fmt: skip
+    Jdot = rate_views(rate_matrices, m)[1]
+    reference_motion_into(
+        sliding, sliding_matrices, J, Jdot, references, row, integrals, settings[LAMBDA],
+        motion, motion_matrices,
+    )  # fmt: skip
+    motion_arrays = motion_views(motion, motion_matrices, n, m, l)
+    qdot_r, qddot_r = motion_arrays[0], motion_arrays[1]
+    jacobian_world = kinematics_views(kinematics, kinematic_matrices, n, m)[9]
+    z_hat, tau_e = equivalent_views(equivalent, n)
+    equivalent_torque_into(M, C, G, qdot_r, qddot_r, jacobian_world[0:3], wrench, z_hat, tau_e)
+    K_D, _, law_settings = gain_views(gains, n)
+    s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
+    ideal_torque_into(tau_e, z_hat, s, K_D, tau)
+    advance_surfaces(integrals, sliding, sliding_matrices, n, m, l, law_settings[PERIOD])
+
+
+@kernel
+def ideal_step_on_fixed_surface(  # type: ignore[no-untyped-def]
+    q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
+    frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
+    sliding, sliding_matrices, references, integrals, settings, M, C, G, joint_jacobian_rates,
+    rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+):  # fmt: skip
+    """Measurement and ideal-law step in one compiled call (d̂, K̂ known before it).
+
+    :func:`measure_on_fixed_surface`, then :func:`ideal_step`.
+    """
+    measure_on_fixed_surface(
+        feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
+        frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
+    )  # fmt: skip
+    n, m = q.size, rows.size
+    own_q, own_v, _, _, _, _, _, _, _, _, J = kinematics_views(kinematics, kinematic_matrices, n, m)
+    _, _, x, xdot, wrench, force = feedback_views(feedback, m)
+    ideal_step(
+        sliding, sliding_matrices, J, x, xdot, own_q, own_v, force, K_hat, references, row,
+        integrals, settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns,
+        wrench, M, C, G, joint_jacobian_rates, rate_matrices, motion, motion_matrices,
+        equivalent, gains, tau,
+    )  # fmt: skip
 
 
 class IdealParams(SlidingModeParams):
@@ -55,12 +182,46 @@ class IdealSMC(SlidingModeController):
 
     params: IdealParams
 
+    #: the compiled steps (:class:`~afsmc_pin.controllers.smc.SMC` adds its switching term)
+    step = staticmethod(ideal_step)
+    step_on_fixed_surface = staticmethod(ideal_step_on_fixed_surface)
+
     def __init__(self, context: ControllerContext, params: IdealParams) -> None:
         super().__init__(context, params)
-        self.K_D = gain_vector(self.params.K_D, self.robot.nq, "controller.K_D")
+        n, m, l = self.robot.nq, self.task.m, context.references.force.size
+        #: K_D, K_p and the law's settings in one array (:func:`gain_views`)
+        self.gains = np.zeros(2 * n + 3)
+        self.K_D, self.K_p, law_settings = gain_views(self.gains, n)
+        self.K_D[:] = gain_vector(self.params.K_D, n, "controller.K_D")
+        law_settings[PERIOD] = self.period
         self.motion: ReferenceMotion | None = None
-        self.z_hat = np.zeros(self.robot.nq)
-        self.tau_e = np.zeros(self.robot.nq)
+        #: q̇_r, q̈_r and the projector rates of the compiled step (:func:`motion_views`)
+        self.motion_vectors = np.zeros(motion_size(n, m, l))
+        self.motion_matrices = np.zeros((n, 4 * m + 2 * n))
+        self._step_motion = motion_of(self.motion_vectors, self.motion_matrices, n, m, l)
+        self.equivalent = np.zeros(2 * n)
+        self.z_hat, self.tau_e = equivalent_views(self.equivalent, n)
+        self._tau = np.zeros(n)
+        feedback, state, sliding, task = self.feedback, self.feedback.state, self.sliding, self.task
+        state.prefetch({"M", "C", "G", "Jdot"})
+        joint_jacobians, _, _, columns = state.pinocchio_views
+        #: what the compiled step reads after the measurement's own arrays
+        self._step_arguments = (
+            self.integrals, self.settings, task.rows, state.vectors, state.matrices,
+            joint_jacobians, columns, feedback.wrench_world, *state.dynamics_views,
+            state.rate_matrices, self.motion_vectors, self.motion_matrices, self.equivalent,
+            self.gains, self._tau,
+        )  # fmt: skip
+        #: the arrays of the step on a fixed surface after (q, v, wrench, row), or None when
+        #: the measurement must come first (online estimates, curved surfaces, filtered Ḟ)
+        fixed = feedback.directions_fixed and not self.settings[FORCE_RATE_GIVEN]
+        self._fixed_surface_arguments = None if not fixed else (
+            feedback.vectors, state.vectors, state.matrices, *state.pinocchio_views, task.rows,
+            task.orientation_origin, feedback.force_direction_world, feedback.K_hat,
+            sliding.vectors, sliding.matrices, self.references.table, self.integrals,
+            self.settings, *state.dynamics_views, state.rate_matrices, self.motion_vectors,
+            self.motion_matrices, self.equivalent, self.gains, self._tau,
+        )  # fmt: skip
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -71,20 +232,59 @@ class IdealSMC(SlidingModeController):
         rates = sliding_mode_rates(start_model(context), params.bandwidth, params.lam)
         return params.model_copy(update={"K_D": tuple(float(g) for g in rates.joint_gain)})
 
+    def compute_torque(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        measured_wrench: np.ndarray,
+        measured_task: TaskMeasurement | None = None,
+    ) -> np.ndarray:
+        """Measure, then s → q̇_r, q̈_r → τ → integrals as one kernel (:attr:`step`).
+
+        The same kernels as :meth:`sliding_variable`, :meth:`control_law` and
+        :func:`~afsmc_pin.controllers.reference_motion.reference_motion`; the returned
+        torque is the controller's buffer, overwritten by the next call.
+        """
+        sliding = self.sliding
+        if self._fixed_surface_arguments is not None:  # d̂, K̂ fixed: one kernel measures too
+            self.feedback.state.update(q, v, kinematics=False)
+            sliding.t, sliding.row = t, self.references.row(t)
+            self.step_on_fixed_surface(
+                q, v, measured_wrench, sliding.row, *self._fixed_surface_arguments
+            )
+        else:
+            sliding = self.measure(t, q, v, measured_wrench, measured_task)
+            feedback = sliding.feedback
+            state = feedback.state
+            self.step(
+                sliding.vectors, sliding.matrices, state.J, feedback.x, feedback.xdot, state.q,
+                state.v, feedback.force, feedback.K_hat, self.references.table, sliding.row,
+                *self._step_arguments,
+            )  # fmt: skip
+        self.last, self.motion = sliding, self._step_motion
+        return self._tau
+
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
         """Eq. (22): τ = τ_e + ẑ − K_D s."""
-        return self.equivalent_torque(sliding) - self.K_D * sliding.s
+        self.equivalent_torque(sliding)
+        tau = np.empty(self.robot.nq)
+        ideal_torque_into(self.tau_e, self.z_hat, sliding.s, self.K_D, tau)
+        return tau
 
     def equivalent_torque(self, sliding: SlidingVariable) -> np.ndarray:
-        """−τ^eq = τ_e + ẑ of eq. (21) from the estimated model [N·m], shape (n,)."""
+        """−τ^eq = τ_e + ẑ of eq. (21) from the estimated model [N·m], shape (n,).
+
+        ẑ and τ_e (eq. 20) by the step's kernel, into :attr:`z_hat` and :attr:`tau_e`.
+        """
         state = sliding.state
         motion = reference_motion(
             sliding, self.force_surface, self.position_surface, self.posture_surface
         )
-        # Eq. (20), ERRATA: z = M q̈_r + C q̇_r + G.
-        self.z_hat = state.M @ motion.qddot_r + state.C @ motion.qdot_r + state.G
-        # Eq. (20): τ_e = Jᵀ F̄, the measured force through the linear Jacobian.
-        self.tau_e = state.jacobian_world_aligned[:3].T @ sliding.wrench_world
+        equivalent_torque_into(
+            state.M, state.C, state.G, motion.qdot_r, motion.qddot_r,
+            state.jacobian_world_aligned[:3], sliding.wrench_world, self.z_hat, self.tau_e,
+        )  # fmt: skip
         self.motion = motion
         return self.tau_e + self.z_hat
 

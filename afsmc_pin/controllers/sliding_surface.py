@@ -16,6 +16,24 @@ def sliding_surface(error, error_rate, error_integral, lam, out):  # type: ignor
 
 
 @kernel(inline=True)
+def reference_rate_into(rate_desired, error, error_integral, lam, out):  # type: ignore[no-untyped-def]
+    """Eq. (17) into ``out``: η̇_r = η̇_d − 2λη̃ − λ²∫η̃, so that s_η = η̇ − η̇_r."""
+    two_lam, lam_squared = 2.0 * lam, lam**2
+    for i in range(out.size):
+        out[i] = rate_desired[i] - two_lam * error[i] - lam_squared * error_integral[i]
+
+
+@kernel(inline=True)
+def reference_acceleration_into(  # type: ignore[no-untyped-def]
+    acceleration_desired, error, error_rate, lam, out
+):
+    """The time derivative of eq. (17) into ``out``: η̈_r = η̈_d − 2λη̃̇ − λ²η̃."""
+    two_lam, lam_squared = 2.0 * lam, lam**2
+    for i in range(out.size):
+        out[i] = acceleration_desired[i] - two_lam * error_rate[i] - lam_squared * error[i]
+
+
+@kernel(inline=True)
 def advance_integral(error_integral, error, dt):  # type: ignore[no-untyped-def]
     """∫η̃ ← ∫η̃ + η̃ dt in place (explicit Euler over one control period ``dt`` [s])."""
     for i in range(error_integral.size):
@@ -67,13 +85,23 @@ class SlidingSurface:
 
     def reference_rate(self, rate_desired: np.ndarray, error: np.ndarray) -> np.ndarray:
         """η̇_r = η̇_d − 2λη̃ − λ²∫η̃, so that s_η = η̇ − η̇_r (eq. 17)."""
-        return rate_desired - 2.0 * self.lam * error - self.lam**2 * self.error_integral
+        out = np.empty(self.size)
+        reference_rate_into(
+            np.asarray(rate_desired, dtype=float), np.asarray(error, dtype=float),
+            self.error_integral, self.lam, out,
+        )  # fmt: skip
+        return out
 
     def reference_acceleration(
         self, acceleration_desired: np.ndarray, error: np.ndarray, error_rate: np.ndarray
     ) -> np.ndarray:
         """η̈_r = η̈_d − 2λη̃̇ − λ²η̃, the time derivative of :meth:`reference_rate`."""
-        return acceleration_desired - 2.0 * self.lam * error_rate - self.lam**2 * error
+        out = np.empty(self.size)
+        reference_acceleration_into(
+            np.asarray(acceleration_desired, dtype=float), np.asarray(error, dtype=float),
+            np.asarray(error_rate, dtype=float), self.lam, out,
+        )  # fmt: skip
+        return out
 
     def advance(self, error: np.ndarray, dt: float) -> None:
         """∫η̃ ← ∫η̃ + η̃ dt (explicit Euler over one control period ``dt`` [s]), in place."""

@@ -2,23 +2,113 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
+from functools import partial
 from typing import Any, Literal
 
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains import Gain, gain_vector
-from afsmc_pin.controllers.ideal import IdealParams, IdealSMC
-from afsmc_pin.controllers.sliding_mode import SlidingVariable
+from afsmc_pin.controllers.ideal import (
+    SWITCHING,
+    WIDTH,
+    IdealParams,
+    IdealSMC,
+    gain_views,
+    ideal_step,
+    ideal_step_on_fixed_surface,
+)
+from afsmc_pin.controllers.sliding_mode import SlidingVariable, sliding_views
+
+#: Codes of the switching functions φ in a gains array (:func:`switching_value`).
+SWITCHING_KINDS: dict[str, int] = {"sign": 0, "tanh": 1, "saturation": 2}
+
+
+@kernel(inline=True)
+def switching_value(s, kind, width):  # type: ignore[no-untyped-def]
+    """φ(s; w) of eq. (25), in [−1, 1]: sign(s) (kind 0), tanh(s/w) (1) or sat(s/w) (2)."""
+    if kind == 0.0:
+        if s > 0.0:
+            return 1.0
+        if s < 0.0:
+            return -1.0
+        return s * 0.0  # 0, or NaN for NaN as np.sign
+    if kind == 1.0:
+        return math.tanh(s / width)
+    return min(max(s / width, -1.0), 1.0)
+
+
+@kernel(inline=True)
+def subtract_switching(s, K_p, kind, width, tau):  # type: ignore[no-untyped-def]
+    """Eq. (25): τ ← τ − K_p φ(s), on the ideal law's τ of eq. (22)."""
+    for j in range(s.size):
+        tau[j] = tau[j] - K_p[j] * switching_value(s[j], kind, width)
+
+
+@kernel
+def switching_into(s, kind, width, out):  # type: ignore[no-untyped-def]
+    """φ(s; w) elementwise into ``out`` (:func:`switching_value`)."""
+    for j in range(s.size):
+        out[j] = switching_value(s[j], kind, width)
+
+
+def _switching(name: str, s: np.ndarray, width: float) -> np.ndarray:
+    s = np.asarray(s, dtype=float)
+    out = np.empty(s.shape)
+    switching_into(s, float(SWITCHING_KINDS[name]), float(width), out)
+    return out
+
 
 #: φ(s; width) of eq. (25), elementwise, each with values in [−1, 1].
 SWITCHING_FUNCTIONS: dict[str, Callable[[np.ndarray, float], np.ndarray]] = {
-    "sign": lambda s, width: np.sign(s),
-    "tanh": lambda s, width: np.tanh(s / width),
-    "saturation": lambda s, width: np.clip(s / width, -1.0, 1.0),
+    name: partial(_switching, name) for name in SWITCHING_KINDS
 }
+
+
+@kernel
+def smc_step(  # type: ignore[no-untyped-def]
+    sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
+    settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns, wrench, M, C, G,
+    joint_jacobian_rates, rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+):  # fmt: skip
+    """One SMC step after the measurement in one compiled call.
+
+    :func:`~afsmc_pin.controllers.ideal.ideal_step`, then eq. (25)'s switching term.
+    """
+    ideal_step(
+        sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
+        settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns, wrench, M, C,
+        G, joint_jacobian_rates, rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+    )  # fmt: skip
+    l, m = K_hat.shape
+    n = q.size
+    _, K_p, law_settings = gain_views(gains, n)
+    s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
+    subtract_switching(s, K_p, law_settings[SWITCHING], law_settings[WIDTH], tau)
+
+
+@kernel
+def smc_step_on_fixed_surface(  # type: ignore[no-untyped-def]
+    q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
+    frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
+    sliding, sliding_matrices, references, integrals, settings, M, C, G, joint_jacobian_rates,
+    rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+):  # fmt: skip
+    """Measurement and SMC step in one compiled call (d̂, K̂ known before it)."""
+    ideal_step_on_fixed_surface(
+        q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
+        frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
+        sliding, sliding_matrices, references, integrals, settings, M, C, G,
+        joint_jacobian_rates, rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+    )  # fmt: skip
+    n, m, l = q.size, rows.size, K_hat.shape[0]
+    _, K_p, law_settings = gain_views(gains, n)
+    s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
+    subtract_switching(s, K_p, law_settings[SWITCHING], law_settings[WIDTH], tau)
 
 
 #: Default width w of the boundary layer of SMC2 [rad/s].
@@ -87,10 +177,16 @@ class SMC(IdealSMC):
 
     params: SMCParams
 
+    step = staticmethod(smc_step)
+    step_on_fixed_surface = staticmethod(smc_step_on_fixed_surface)
+
     def __init__(self, context: ControllerContext, params: SMCParams) -> None:
         super().__init__(context, params)
-        self.K_p = gain_vector(self.params.K_p, self.robot.nq, "controller.K_p")
+        self.K_p[:] = gain_vector(self.params.K_p, self.robot.nq, "controller.K_p")
         self.switching = SWITCHING_FUNCTIONS[self.params.switching]
+        law_settings = gain_views(self.gains, self.robot.nq)[2]
+        law_settings[SWITCHING] = SWITCHING_KINDS[self.params.switching]
+        law_settings[WIDTH] = self.params.width
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -104,8 +200,10 @@ class SMC(IdealSMC):
 
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
         """Eq. (25): the ideal law of eq. (22) minus K_p φ(s)."""
-        s = sliding.s
-        return super().control_law(sliding) - self.K_p * self.switching(s, self.params.width)
+        tau = super().control_law(sliding)
+        law_settings = gain_views(self.gains, self.robot.nq)[2]
+        subtract_switching(sliding.s, self.K_p, law_settings[SWITCHING], law_settings[WIDTH], tau)
+        return tau
 
 
 class SMC2Params(SMCParams):

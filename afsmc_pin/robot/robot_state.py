@@ -4,7 +4,10 @@ The state owns its arrays (buffers made once); :meth:`RobotState.update` refills
 place at a new (q, q̇), so a control loop allocates nothing per step. Kinematics (x, ẋ, J)
 come from two Pinocchio calls (joint Jacobians with forward kinematics, the frame
 placement) and one compiled kernel, :func:`frame_kinematics`; J̇q̇, J̇, M, C and G are
-computed on first access after an update.
+computed on first access after an update. A controller whose every step needs M, C, G or J̇
+asks for them once (:meth:`RobotState.prefetch`): each update then makes those Pinocchio
+calls, and its kernels read Pinocchio's arrays through :attr:`RobotState.dynamics_views`
+(J̇ by :func:`frame_jacobian_rate`).
 """
 
 from __future__ import annotations
@@ -114,6 +117,78 @@ def frame_kinematics(  # type: ignore[no-untyped-def]
         xdot[i] = twist[row]
 
 
+@layout
+def rate_views(matrices, m):  # type: ignore[no-untyped-def]
+    """J̇ world-aligned (6, n) and J̇ of the task rows (m, n): views of a (6, 2n) buffer."""
+    n = matrices.shape[1] // 2
+    return matrices[:, 0:n], matrices[0:m, n : 2 * n]
+
+
+@kernel(inline=True)
+def frame_jacobian_rate(  # type: ignore[no-untyped-def]
+    rate_matrices, kinematics, kinematic_matrices, joint_jacobians, joint_jacobian_rates,
+    columns, rows,
+):  # fmt: skip
+    """J̇ of the frame, world-aligned and on the task rows, into ``rate_matrices``.
+
+    The time derivative of the columns of :func:`frame_kinematics`: with Pinocchio's
+    ``data.dJ`` = d/dt [v_O; ω] per joint (after ``computeCoriolisMatrix`` or
+    ``computeJointJacobiansTimeVariation``), the frame's position p and velocity ṗ,
+    J̇_lin = v̇_O − ṗ × ω − p × ω̇ and J̇_ang = ω̇ (what ``getFrameJacobianTimeVariation``
+    gives in LOCAL_WORLD_ALIGNED).
+
+    Parameters
+    ----------
+    rate_matrices : J̇ buffer (:func:`rate_views`), (6, 2n).
+    kinematics, kinematic_matrices : kinematics buffers filled at the same (q, q̇)
+        (:func:`kinematics_views`).
+    joint_jacobians, joint_jacobian_rates : Pinocchio's ``data.J`` and ``data.dJ``, (6, n).
+    columns, rows : the frame's support columns and the task rows.
+    """
+    n, m = joint_jacobians.shape[1], rows.size
+    _, _, position, _, twist, _, _, _, _, _, _ = kinematics_views(
+        kinematics, kinematic_matrices, n, m
+    )
+    rate, task_rate = rate_views(rate_matrices, m)
+    for row in range(6):
+        fill_vector(rate[row], 0.0)
+    for column in columns:
+        angular = joint_jacobians[3:6, column]
+        linear_rate = joint_jacobian_rates[0:3, column]
+        angular_rate = joint_jacobian_rates[3:6, column]
+        rate[0, column] = (
+            linear_rate[0]
+            - (twist[1] * angular[2] - twist[2] * angular[1])
+            - (position[1] * angular_rate[2] - position[2] * angular_rate[1])
+        )
+        rate[1, column] = (
+            linear_rate[1]
+            - (twist[2] * angular[0] - twist[0] * angular[2])
+            - (position[2] * angular_rate[0] - position[0] * angular_rate[2])
+        )
+        rate[2, column] = (
+            linear_rate[2]
+            - (twist[0] * angular[1] - twist[1] * angular[0])
+            - (position[0] * angular_rate[1] - position[1] * angular_rate[0])
+        )
+        for k in range(3):
+            rate[3 + k, column] = angular_rate[k]
+    for i in range(m):
+        copy_vector(task_rate[i], rate[rows[i]])
+
+
+@kernel
+def jacobian_rate_into(  # type: ignore[no-untyped-def]
+    rate_matrices, kinematics, kinematic_matrices, joint_jacobians, joint_jacobian_rates,
+    columns, rows,
+):  # fmt: skip
+    """:func:`frame_jacobian_rate` called from Python."""
+    frame_jacobian_rate(
+        rate_matrices, kinematics, kinematic_matrices, joint_jacobians, joint_jacobian_rates,
+        columns, rows,
+    )  # fmt: skip
+
+
 def frame_columns(model: pin.Model, frame_id: int) -> np.ndarray:
     """Velocity indices of the joints that move frame ``frame_id`` (its support)."""
     parent = model.frames[frame_id].parentJoint
@@ -180,8 +255,36 @@ class RobotState:
             self._frame_rotation,
             self._columns,
         )
+        #: J̇ world-aligned and on the task rows, laid out by :func:`rate_views`
+        self.rate_matrices = np.zeros((6, 2 * n))
+        self._dynamics_views = (data.M, data.C, data.g, data.dJ)
+        self._inertia_each_update = self._gravity_each_update = False
+        self._rates_each_update = False
         self._lazy: dict[str, np.ndarray] = {}
         self.update(np.asarray(q, dtype=float), np.asarray(v, dtype=float))
+
+    def prefetch(self, terms: set[str]) -> None:
+        """Make the Pinocchio calls of ``terms`` ⊂ {'M', 'C', 'G', 'Jdot'} at every update.
+
+        For a controller whose every step needs them: after :meth:`update` its kernels read
+        :attr:`dynamics_views`. ``computeCoriolisMatrix`` (C) also fills the joint Jacobians
+        and their rates (J̇), so with C or J̇ it replaces ``computeJointJacobians``.
+        """
+        unknown = set(terms) - {"M", "C", "G", "Jdot"}
+        if unknown:
+            raise ValueError(f"unknown dynamics terms {sorted(unknown)}")
+        self._inertia_each_update = "M" in terms
+        self._gravity_each_update = "G" in terms
+        self._rates_each_update = "C" in terms or "Jdot" in terms
+
+    @property
+    def dynamics_views(self) -> tuple[np.ndarray, ...]:
+        """Pinocchio's ``data.M`` (upper triangle), ``data.C``, ``data.g``, ``data.dJ``.
+
+        Its own memory, taken once: valid after an :meth:`update` that made the calls
+        (:meth:`prefetch`).
+        """
+        return self._dynamics_views
 
     @property
     def pinocchio_views(self) -> tuple[np.ndarray, ...]:
@@ -207,7 +310,14 @@ class RobotState:
             self.configuration = self.q
         else:
             configuration = self.configuration = self.robot.configuration(q)
-        pin.computeJointJacobians(model, data, configuration)
+        if self._inertia_each_update:
+            pin.crba(model, data, configuration)
+        if self._gravity_each_update:
+            pin.computeGeneralizedGravity(model, data, configuration)
+        if self._rates_each_update:  # C, and the joint Jacobians with their rates
+            pin.computeCoriolisMatrix(model, data, configuration, v)
+        else:
+            pin.computeJointJacobians(model, data, configuration)
         pin.updateFramePlacement(model, data, self._frame_id)
         if kinematics:
             frame_kinematics(
@@ -260,12 +370,24 @@ class RobotState:
     def _jacobian_rate(self) -> np.ndarray:
         model, data = self.robot.model, self.robot.data
         pin.computeJointJacobiansTimeVariation(model, data, self.configuration, self.v)
-        return np.array(pin.getFrameJacobianTimeVariation(model, data, self.task.frame_id, _LWA))
+        jacobian_rate_into(
+            self.rate_matrices, self.vectors, self.matrices, data.J, data.dJ, self._columns,
+            self.task.rows,
+        )  # fmt: skip
+        return rate_views(self.rate_matrices, self.task.m)[0]
 
     @property
     def Jdot(self) -> np.ndarray:
-        """Time derivative of the task Jacobian J̇ [m/(rad·s)], shape (m, n)."""
-        return self._computed("Jdot", lambda: self.jacobian_rate_world_aligned[self.task.rows])
+        """Time derivative of the task Jacobian J̇ [m/(rad·s)], shape (m, n).
+
+        A view of the state's buffer (:func:`frame_jacobian_rate`), as are the world-aligned
+        rates.
+        """
+        return self._computed("Jdot", self._task_jacobian_rate)
+
+    def _task_jacobian_rate(self) -> np.ndarray:
+        self.jacobian_rate_world_aligned  # fills the buffer  # noqa: B018
+        return rate_views(self.rate_matrices, self.task.m)[1]
 
     # Joint-space dynamics of eq. (1).
     @property
