@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import copy_vector, kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
@@ -19,8 +20,70 @@ from afsmc_pin.controllers.task_space_controller import (
     TaskSpaceController,
     TaskSpaceParams,
     force_selection,
+    joint_torque_into,
+    law_views,
+    step_views,
+    task_space_errors,
 )
 from afsmc_pin.references.reference import ReferenceSample
+from afsmc_pin.references.reference_grid import reference_views
+
+#: Scalars of the hybrid law's gains after K_P, K_D (:func:`law_views`).
+FORCE_KP, FORCE_KI, FORCE_DAMPING = range(3)
+
+
+@kernel(inline=True)
+def hybrid_task_force_into(  # type: ignore[no-untyped-def]
+    directions, S_force, S_position, F_d, force_error, integral, xdot, position_error,
+    position_error_rate, gains, command, out,
+):  # fmt: skip
+    """F_task of the selection-matrix law (:class:`HybridPID`) into ``out`` [N], (m,).
+
+    ``gains``: K_P, K_D (m each), k_pF, k_iF, c_F (:func:`law_views`); ``command`` (m + l)
+    is scratch.
+    """
+    l, m = directions.shape
+    K_P, K_D, scalars = law_views(gains, m)
+    force_command, position_command = command[0:l], command[l : l + m]
+    for i in range(l):
+        force_command[i] = (
+            F_d[i] - scalars[FORCE_KP] * force_error[i] - scalars[FORCE_KI] * integral[i]
+        )
+    for i in range(m):
+        position_command[i] = -(K_P[i] * position_error[i] + K_D[i] * position_error_rate[i])
+    for i in range(m):
+        commanded = 0.0
+        for k in range(l):
+            commanded += directions[k, i] * force_command[k]
+        damping = 0.0
+        for k in range(m):
+            damping += S_force[i, k] * xdot[k]
+        position = 0.0
+        for k in range(m):
+            position += S_position[i, k] * position_command[k]
+        out[i] = (commanded - scalars[FORCE_DAMPING] * damping) + position
+
+
+@kernel
+def hybrid_step(  # type: ignore[no-untyped-def]
+    x, xdot, force, K_hat, J, q, v, row, references, rows, settings, gains, M, C, G, integral,
+    vectors, matrices, tau,
+):  # fmt: skip
+    """One hybrid PID step after the measurement: F̃, x̃, the selection, F_task, τ, ∫F̃."""
+    l, m = K_hat.shape
+    n = q.size
+    task_space_errors(x, xdot, force, K_hat, references, row, rows, settings, vectors, matrices, n)
+    (
+        force_error, position_error, position_error_rate, task_force, model_torque, _, _,
+        command, _, _, _, directions, S_force, S_position, _, _, _, _, _, _, _, _,
+    ) = step_views(vectors, matrices, n, m, l)  # fmt: skip
+    F_d = reference_views(references, row, l, m, n)[0]
+    hybrid_task_force_into(
+        directions, S_force, S_position, F_d, force_error, integral, xdot, position_error,
+        position_error_rate, gains, command, task_force,
+    )  # fmt: skip
+    copy_vector(model_torque, G)  # τ_model = Ĝ
+    joint_torque_into(J, q, v, M, references, row, integral, settings, vectors, matrices, tau)
 
 
 class HybridPIDParams(TaskSpaceParams):
@@ -74,15 +137,22 @@ class HybridPID(TaskSpaceController):
 
     params: HybridPIDParams
 
+    LAW_SCALARS = 3
+    step = staticmethod(hybrid_step)
+
     def __init__(self, context: ControllerContext, params: HybridPIDParams) -> None:
         super().__init__(context, params)
         m = context.task.m
-        self.position_stiffness = gain_vector(
+        self.position_stiffness, self.position_damping, scalars = law_views(self.law_gains, m)
+        self.position_stiffness[:] = gain_vector(
             self.params.position_stiffness, m, "controller.position_stiffness"
         )
-        self.position_damping = gain_vector(
+        self.position_damping[:] = gain_vector(
             self.params.position_damping, m, "controller.position_damping"
         )
+        scalars[FORCE_KP] = self.params.force_kp
+        scalars[FORCE_KI] = self.params.force_ki
+        scalars[FORCE_DAMPING] = self.params.force_damping
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -119,18 +189,15 @@ class HybridPID(TaskSpaceController):
         position_reference: ReferenceSample,
         force_error: np.ndarray,
     ) -> np.ndarray:
-        """F_task of the selection-matrix law [N], shape (m,)."""
-        p = self.params
+        """F_task of the selection-matrix law [N], shape (m,), by :func:`hybrid_task_force_into`."""
         selection = force_selection(feedback.K_hat)
-        integral = self.force_error_integral
-        force_command = force_reference.value - p.force_kp * force_error - p.force_ki * integral
         position_error = self.task.error(feedback.x, position_reference.value)
         position_error_rate = feedback.xdot - position_reference.rate
-        position_command = -(
-            self.position_stiffness * position_error + self.position_damping * position_error_rate
-        )
-        return (
-            selection.directions.T @ force_command
-            - p.force_damping * (selection.S_force @ feedback.xdot)
-            + selection.S_position @ position_command
-        )
+        m, l = self.task.m, selection.directions.shape[0]
+        out = np.empty(m)
+        hybrid_task_force_into(
+            *selection, np.asarray(force_reference.value, dtype=float),
+            np.asarray(force_error, dtype=float), self.force_error_integral, feedback.xdot,
+            position_error, position_error_rate, self.law_gains, np.empty(m + l), out,
+        )  # fmt: skip
+        return out

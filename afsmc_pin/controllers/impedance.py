@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
@@ -19,9 +20,65 @@ from afsmc_pin.controllers.task_space_controller import (
     TaskSpaceController,
     TaskSpaceParams,
     force_selection,
+    joint_torque_into,
+    law_views,
+    step_views,
+    task_space_errors,
 )
 from afsmc_pin.references.reference import ReferenceSample
+from afsmc_pin.references.reference_grid import reference_views
 from afsmc_pin.robot.robot_state import RobotState
+
+#: The scalar of the impedance law's gains after K, D (:func:`law_views`).
+FORCE_KI = 0
+
+
+@kernel(inline=True)
+def impedance_task_force_into(  # type: ignore[no-untyped-def]
+    directions, F_d, integral, position_error, position_error_rate, gains, out
+):
+    """F_task = −K x̃ − D x̃̇ + d̂ᵀ (F_d − k_iF ∫F̃) (:class:`Impedance`) into ``out`` [N].
+
+    ``gains``: K, D (m each) and k_iF (:func:`law_views`).
+    """
+    l, m = directions.shape
+    K, D, scalars = law_views(gains, m)
+    for i in range(m):
+        commanded = 0.0
+        for k in range(l):
+            commanded += directions[k, i] * (F_d[k] - scalars[FORCE_KI] * integral[k])
+        out[i] = -(K[i] * position_error[i] + D[i] * position_error_rate[i]) + commanded
+
+
+@kernel(inline=True)
+def coriolis_gravity_into(G, C, v, out):  # type: ignore[no-untyped-def]
+    """Out = Ĝ(q) + Ĉ(q, q̇) q̇ [N·m], (n,)."""
+    for i in range(G.size):
+        total = 0.0
+        for j in range(v.size):
+            total += C[i, j] * v[j]
+        out[i] = G[i] + total
+
+
+@kernel
+def impedance_step(  # type: ignore[no-untyped-def]
+    x, xdot, force, K_hat, J, q, v, row, references, rows, settings, gains, M, C, G, integral,
+    vectors, matrices, tau,
+):  # fmt: skip
+    """One impedance step after the measurement: F̃, x̃, d̂, F_task, Ĝ + Ĉq̇, τ, ∫F̃."""
+    l, m = K_hat.shape
+    n = q.size
+    task_space_errors(x, xdot, force, K_hat, references, row, rows, settings, vectors, matrices, n)
+    (
+        _, position_error, position_error_rate, task_force, model_torque, _, _, _, _, _, _,
+        directions, _, _, _, _, _, _, _, _, _, _,
+    ) = step_views(vectors, matrices, n, m, l)  # fmt: skip
+    F_d = reference_views(references, row, l, m, n)[0]
+    impedance_task_force_into(
+        directions, F_d, integral, position_error, position_error_rate, gains, task_force
+    )
+    coriolis_gravity_into(G, C, v, model_torque)
+    joint_torque_into(J, q, v, M, references, row, integral, settings, vectors, matrices, tau)
 
 
 class ImpedanceParams(TaskSpaceParams):
@@ -69,11 +126,17 @@ class Impedance(TaskSpaceController):
 
     params: ImpedanceParams
 
+    LAW_SCALARS = 1
+    MODEL_TERMS = frozenset({"G", "C"})
+    step = staticmethod(impedance_step)
+
     def __init__(self, context: ControllerContext, params: ImpedanceParams) -> None:
         super().__init__(context, params)
         m = context.task.m
-        self.stiffness = gain_vector(self.params.stiffness, m, "controller.stiffness")
-        self.damping = gain_vector(self.params.damping, m, "controller.damping")
+        self.stiffness, self.damping, scalars = law_views(self.law_gains, m)
+        self.stiffness[:] = gain_vector(self.params.stiffness, m, "controller.stiffness")
+        self.damping[:] = gain_vector(self.params.damping, m, "controller.damping")
+        scalars[FORCE_KI] = self.params.force_ki
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -103,16 +166,22 @@ class Impedance(TaskSpaceController):
         position_reference: ReferenceSample,
         force_error: np.ndarray,
     ) -> np.ndarray:
-        """F_task of the impedance law with force feed-forward and integral [N], shape (m,)."""
+        """F_task of the impedance law with force feed-forward and integral [N], shape (m,).
+
+        By the step's kernel, :func:`impedance_task_force_into`.
+        """
         selection = force_selection(feedback.K_hat)
         position_error = self.task.error(feedback.x, position_reference.value)
         position_error_rate = feedback.xdot - position_reference.rate
-        force_command = force_reference.value - self.params.force_ki * self.force_error_integral
-        return (
-            -(self.stiffness * position_error + self.damping * position_error_rate)
-            + selection.directions.T @ force_command
-        )
+        out = np.empty(self.task.m)
+        impedance_task_force_into(
+            selection.directions, np.asarray(force_reference.value, dtype=float),
+            self.force_error_integral, position_error, position_error_rate, self.law_gains, out,
+        )  # fmt: skip
+        return out
 
     def model_compensation(self, state: RobotState) -> np.ndarray:
         """Ĝ(q) + Ĉ(q, q̇) q̇ from the estimated model [N·m], shape (n,)."""
-        return state.G + state.C @ state.v
+        out = np.empty(self.robot.nq)
+        coriolis_gravity_into(state.G, state.C, state.v, out)
+        return out

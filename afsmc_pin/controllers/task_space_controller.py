@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import math
 from abc import abstractmethod
 from typing import Any, Literal, NamedTuple
 
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import fill_vector, kernel, layout
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
-from afsmc_pin.controllers.decomposition import damped_pseudo_inverse
+from afsmc_pin.controllers.decomposition import right_pseudo_inverse_into, singular_damping
 from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import (
@@ -18,9 +20,203 @@ from afsmc_pin.controllers.model_gains import (
     start_model,
 )
 from afsmc_pin.controllers.sensing import TaskMeasurement
+from afsmc_pin.controllers.sliding_surface import advance_integral
+from afsmc_pin.controllers.small_linalg import cholesky_solve_transposed, gram_into
 from afsmc_pin.references.reference import ReferenceSample
-from afsmc_pin.references.reference_grid import ReferenceGrid
+from afsmc_pin.references.reference_grid import ReferenceGrid, reference_views
 from afsmc_pin.robot.robot_state import RobotState
+from afsmc_pin.robot.so3 import rotation_error_into
+
+#: Entries of a task-space controller's settings after K_q (n), D_q (n) (:func:`posture_views`).
+PERIOD, DYNAMIC_NULL_SPACE, LOG_ERROR = range(3)
+
+#: J⁺ damping of the kinematic null space (the defaults of ``damped_pseudo_inverse``).
+_SINGULAR_THRESHOLD = _MAX_DAMPING = 0.05
+
+
+@layout
+def step_views(vectors, matrices, n, m, l):  # type: ignore[no-untyped-def]
+    """The named arrays of a task-space step buffer pair (n joints, m task axes, l forces).
+
+    Returns F̃ (l), x̃, x̃̇, F_task (m each), τ_model, N τ_0, τ_0 (n each), a command
+    scratch (m + l) and φ, φ_d, log₃ scratch (3 each) — views of ``vectors``
+    (:func:`step_size`) — and d̂ (l, m), S_force, S_position (m, m), the selection's Gram
+    matrix, factor (l, l) and solve (m, l), J M⁻¹ (m, n), J̄ (n, m), J M⁻¹ Jᵀ beside its factor
+    (m, 2m), the factor of M (n, n) and an SO(3) scratch (3, 9) — views of
+    ``matrices`` (n, 7m + 3l + 2n + 9).
+    """
+    a = l + 3 * m
+    b = a + 3 * n
+    c = b + m + l
+    vector_views = (
+        vectors[0:l], vectors[l : l + m], vectors[l + m : l + 2 * m], vectors[l + 2 * m : a],
+        vectors[a : a + n], vectors[a + n : a + 2 * n], vectors[a + 2 * n : b],
+        vectors[b:c], vectors[c : c + 3], vectors[c + 3 : c + 6], vectors[c + 6 : c + 9],
+    )  # fmt: skip
+    d = 3 * m + 2 * l
+    e = d + l + m
+    f = e + n + m
+    matrix_views = (
+        matrices[0:l, 0:m], matrices[0:m, m : 2 * m], matrices[0:m, 2 * m : 3 * m],
+        matrices[0:l, 3 * m : 3 * m + l], matrices[0:l, 3 * m + l : d],
+        matrices[0:m, d : d + l], matrices[0:m, e : e + n], matrices[:, e + n : f],
+        matrices[0:m, f : f + 2 * m], matrices[:, f + 2 * m : f + 2 * m + n],
+        matrices[0:3, f + 2 * m + n : f + 2 * m + n + 9],
+    )  # fmt: skip
+    return vector_views + matrix_views
+
+
+def step_size(n: int, m: int, l: int) -> tuple[int, tuple[int, int]]:
+    """Sizes of the vector and matrix buffers of a task-space step (:func:`step_views`)."""
+    return 2 * l + 4 * m + 3 * n + 9, (max(n, 3), 7 * m + 3 * l + 2 * n + 9)
+
+
+@layout
+def law_views(gains, m):  # type: ignore[no-untyped-def]
+    """A law's two task-axis gains (m each) and its scalars: views of its gains array."""
+    return gains[0:m], gains[m : 2 * m], gains[2 * m :]
+
+
+@layout
+def posture_views(settings, n):  # type: ignore[no-untyped-def]
+    """K_q, D_q (n each) and the scalar settings (module constants) of a settings array."""
+    return settings[0:n], settings[n : 2 * n], settings[2 * n :]
+
+
+@kernel(inline=True)
+def force_selection_into(  # type: ignore[no-untyped-def]
+    K_hat, directions, S_force, S_position, gram, factor, solved
+):
+    """d̂ = K̂ rows / their norms, S_force = d̂ᵀ(d̂d̂ᵀ)⁻¹d̂ = K⁺K̂, S_position = I − S_force.
+
+    ``gram``, ``factor`` (l, l) and ``solved`` (m, l) are scratch.
+    """
+    l, m = K_hat.shape
+    for i in range(l):
+        total = 0.0
+        for k in range(m):
+            total += K_hat[i, k] * K_hat[i, k]
+        norm = math.sqrt(total)
+        for k in range(m):
+            directions[i, k] = K_hat[i, k] / norm
+    gram_into(directions, gram)
+    cholesky_solve_transposed(gram, directions, factor, solved)  # ((d̂d̂ᵀ)⁻¹d̂)ᵀ
+    for i in range(m):
+        for j in range(m):
+            total = 0.0
+            for k in range(l):
+                total += directions[k, i] * solved[j, k]
+            S_force[i, j] = total
+            S_position[i, j] = (1.0 if i == j else 0.0) - total
+
+
+@kernel(inline=True)
+def task_error_into(  # type: ignore[no-untyped-def]
+    x, x_d, rows, log_error, phi, phi_desired, rotation_error, scratch, out
+):
+    """x̃ = x − x_d, on the orientation rows of a full orientation task the SO(3) log.
+
+    The kernel form of :meth:`~afsmc_pin.robot.task_space.TaskSpace.error` (as in
+    :func:`~afsmc_pin.controllers.sliding_mode.sliding_variable_into`).
+    """
+    m = x.size
+    for i in range(m):
+        out[i] = x[i] - x_d[i]
+    if log_error != 0.0:
+        for i in range(m):
+            if rows[i] >= 3:
+                phi[rows[i] - 3], phi_desired[rows[i] - 3] = x[i], x_d[i]
+        rotation_error_into(phi, phi_desired, scratch, rotation_error)
+        for i in range(m):
+            if rows[i] >= 3:
+                out[i] = rotation_error[rows[i] - 3]
+
+
+@kernel(inline=True)
+def posture_torque_into(  # type: ignore[no-untyped-def]
+    J, M, q, v, q_d, q_d_rate, settings, tau_0, J_M_inv, J_bar, pair, factor, out
+):
+    """N τ_0 into ``out``: τ_0 = K_q (q_d − q) + D_q (q̇_d − q̇), N = I − Jᵀ J̄ᵀ; 0 if n = m.
+
+    Dynamic null space: J̄ = M⁻¹Jᵀ(J M⁻¹ Jᵀ)⁻¹ (Khatib), M read from its upper triangle
+    (Cholesky of Mᵀ's lower one); kinematic: J̄ = J⁺ (damped, N = J⁻ᵀ). ``J_M_inv`` (m, n),
+    ``J_bar`` (n, m), ``pair`` (m, 2m: J M⁻¹ Jᵀ and its factor) and ``factor`` (n, n) are
+    scratch.
+    """
+    m, n = J.shape
+    if n == m:
+        fill_vector(out, 0.0)
+        return
+    K_q, D_q, scalars = posture_views(settings, n)
+    for j in range(n):
+        tau_0[j] = K_q[j] * (q_d[j] - q[j]) + D_q[j] * (q_d_rate[j] - v[j])
+    if scalars[DYNAMIC_NULL_SPACE] != 0.0:
+        cholesky_solve_transposed(M.T, J.T, factor, J_M_inv)  # (M⁻¹Jᵀ)ᵀ
+        Lambda_inv = pair[:, 0:m]
+        for i in range(m):
+            for j in range(m):
+                total = 0.0
+                for k in range(n):
+                    total += J_M_inv[i, k] * J[j, k]
+                Lambda_inv[i, j] = total
+        cholesky_solve_transposed(Lambda_inv, J_M_inv, pair[:, m : 2 * m], J_bar)
+    else:
+        damping = singular_damping(J, _SINGULAR_THRESHOLD, _MAX_DAMPING, pair)
+        right_pseudo_inverse_into(J, damping, J_bar, pair)
+    for j in range(n):
+        out[j] = tau_0[j]
+    for i in range(m):
+        total = 0.0  # (J̄ᵀ τ_0)_i
+        for j in range(n):
+            total += J_bar[j, i] * tau_0[j]
+        for j in range(n):
+            out[j] -= J[i, j] * total
+
+
+@kernel(inline=True)
+def task_space_errors(  # type: ignore[no-untyped-def]
+    x, xdot, force, K_hat, references, row, rows, settings, vectors, matrices, n
+):
+    """F̃ = F − F_d, x̃ (:func:`task_error_into`), x̃̇ = ẋ − ẋ_d and the selection of K̂."""
+    l, m = K_hat.shape
+    (
+        force_error, position_error, position_error_rate, _, _, _, _, _, phi, phi_desired,
+        rotation_error, directions, S_force, S_position, gram, factor, solved, _, _, _, _,
+        rotation_scratch,
+    ) = step_views(vectors, matrices, n, m, l)  # fmt: skip
+    F_d, _, _, x_d, x_d_rate, _, _, _, _ = reference_views(references, row, l, m, n)
+    for i in range(l):
+        force_error[i] = force[i] - F_d[i]
+    task_error_into(
+        x, x_d, rows, posture_views(settings, n)[2][LOG_ERROR], phi, phi_desired,
+        rotation_error, rotation_scratch, position_error,
+    )  # fmt: skip
+    for i in range(m):
+        position_error_rate[i] = xdot[i] - x_d_rate[i]
+    force_selection_into(K_hat, directions, S_force, S_position, gram, factor, solved)
+
+
+@kernel(inline=True)
+def joint_torque_into(  # type: ignore[no-untyped-def]
+    J, q, v, M, references, row, integral, settings, vectors, matrices, tau
+):
+    """τ = Jᵀ F_task + τ_model + N τ_0 from the step buffers, then ∫F̃ += F̃ Δt."""
+    m, n = J.shape
+    l = integral.size
+    (
+        force_error, _, _, task_force, model_torque, posture, tau_0, _, _, _, _, _, _, _, _,
+        _, _, J_M_inv, J_bar, pair, factor, _,
+    ) = step_views(vectors, matrices, n, m, l)  # fmt: skip
+    _, _, _, _, _, _, q_d, q_d_rate, _ = reference_views(references, row, l, m, n)
+    posture_torque_into(
+        J, M, q, v, q_d, q_d_rate, settings, tau_0, J_M_inv, J_bar, pair, factor, posture
+    )
+    for j in range(n):
+        total = 0.0
+        for i in range(m):
+            total += J[i, j] * task_force[i]
+        tau[j] = (total + model_torque[j]) + posture[j]
+    advance_integral(integral, force_error, posture_views(settings, n)[2][PERIOD])
 
 
 class TaskSpaceParams(ControllerParams):
@@ -76,10 +272,15 @@ class TaskSpaceStep(NamedTuple):
 
 
 def force_selection(K_hat: np.ndarray) -> ForceSelection:
-    """Unit directions and the projectors K⁺K̂, K⁻ of a full-row-rank K̂ (l, m)."""
-    directions = K_hat / np.linalg.norm(K_hat, axis=1, keepdims=True)
-    S_force = directions.T @ np.linalg.solve(directions @ directions.T, directions)
-    return ForceSelection(directions, S_force, np.eye(K_hat.shape[1]) - S_force)
+    """Unit directions and the projectors K⁺K̂, K⁻ of a full-row-rank K̂ (l, m).
+
+    New arrays from the step's kernel, :func:`force_selection_into`.
+    """
+    K_hat = np.ascontiguousarray(K_hat, dtype=float)
+    l, m = K_hat.shape
+    selection = ForceSelection(np.empty((l, m)), np.empty((m, m)), np.empty((m, m)))
+    force_selection_into(K_hat, *selection, np.empty((l, l)), np.empty((l, l)), np.empty((m, l)))
+    return selection
 
 
 class TaskSpaceController(Controller):
@@ -96,18 +297,46 @@ class TaskSpaceController(Controller):
     params : posture gains and null-space kind.
     """
 
+    #: scalars of the law after its two task-axis gains (:func:`law_views`)
+    LAW_SCALARS = 0
+    #: the model terms τ_model needs at every step (:meth:`RobotState.prefetch`)
+    MODEL_TERMS: frozenset[str] = frozenset({"G"})
+
     def __init__(self, context: ControllerContext, params: TaskSpaceParams) -> None:
         super().__init__(context)
         params = type(self).with_model_gains(params, context)
         self.params = params
-        n = self.robot.nq
-        self.posture_stiffness = gain_vector(
+        n, m, l = self.robot.nq, self.task.m, context.references.force.size
+        #: K_q, D_q and the scalar settings (module constants), read by the kernels
+        self.settings = np.zeros(2 * n + 3)
+        self.posture_stiffness, self.posture_damping, scalars = posture_views(self.settings, n)
+        self.posture_stiffness[:] = gain_vector(
             params.posture_stiffness, n, "controller.posture_stiffness"
         )
-        self.posture_damping = gain_vector(params.posture_damping, n, "controller.posture_damping")
-        self.force_error_integral = np.zeros(context.references.force.size)
+        self.posture_damping[:] = gain_vector(
+            params.posture_damping, n, "controller.posture_damping"
+        )
+        dynamic = params.null_space == "dynamic"
+        scalars[PERIOD], scalars[DYNAMIC_NULL_SPACE] = self.period, float(dynamic)
+        scalars[LOG_ERROR] = float(self.task.uses_log_error)
+        #: the law's two task-axis gains and its scalars (:func:`law_views`), set by a subclass
+        self.law_gains = np.zeros(2 * m + self.LAW_SCALARS)
+        self.force_error_integral = np.zeros(l)
         self.feedback = Feedback(self.robot, self.task, context.environment, context.sensing)
         self.references = ReferenceGrid(context.references, self.period)
+        state = self.feedback.state
+        state.prefetch(self.MODEL_TERMS | ({"M"} if dynamic and n > m else set()))
+        size, shape = step_size(n, m, l)
+        self.step_vectors, self.step_matrices = np.zeros(size), np.zeros(shape)
+        views = step_views(self.step_vectors, self.step_matrices, n, m, l)
+        self._tau = np.zeros(n)
+        #: what the compiled step reads after the measurement's arrays and the row
+        self._step_arguments = (
+            self.references.table, self.task.rows, self.settings, self.law_gains,
+            *state.dynamics_views[0:3], self.force_error_integral, self.step_vectors,
+            self.step_matrices, self._tau,
+        )  # fmt: skip
+        self._step = TaskSpaceStep(self.feedback, views[0], views[3], views[5])
         self.last: TaskSpaceStep | None = None
 
     @classmethod
@@ -135,17 +364,28 @@ class TaskSpaceController(Controller):
         measured_wrench: np.ndarray,
         measured_task: TaskMeasurement | None = None,
     ) -> np.ndarray:
-        """τ = Jᵀ F_task + τ_model + N τ_0, then ∫F̃ += F̃ Δt."""
+        """τ = Jᵀ F_task + τ_model + N τ_0, then ∫F̃ += F̃ Δt: one kernel after the measurement.
+
+        The subclass's :attr:`step` (the kernels of :meth:`task_force`,
+        :meth:`model_compensation` and :meth:`posture_torque`); the returned torque is the
+        controller's buffer, overwritten by the next call.
+        """
         feedback = self.feedback.measure(q, v, measured_wrench, measured_task)
-        force_ref, position_ref, posture_ref = self.references.samples(self.references.row(t))
-        force_error = feedback.force - force_ref.value
-        task_force = self.task_force(feedback, force_ref, position_ref, force_error)
         state = feedback.state
-        posture = self.posture_torque(state, posture_ref)
-        tau = state.J.T @ task_force + self.model_compensation(state) + posture
-        self.force_error_integral = self.force_error_integral + force_error * self.period
-        self.last = TaskSpaceStep(feedback, force_error, task_force, posture)
-        return tau
+        self.step(
+            feedback.x, feedback.xdot, feedback.force, feedback.K_hat, state.J, state.q,
+            state.v, self.references.row(t), *self._step_arguments,
+        )  # fmt: skip
+        self.last = self._step
+        return self._tau
+
+    @staticmethod
+    @abstractmethod
+    def step(*arrays: Any) -> None:
+        """The compiled step of the law (errors, F_task, τ_model, τ; see :func:`joint_torque_into`).
+
+        Arguments: x, ẋ, F, K̂, J, q, q̇, the reference row, then the controller's arrays.
+        """
 
     @abstractmethod
     def task_force(
@@ -170,25 +410,25 @@ class TaskSpaceController(Controller):
         return state.G
 
     def posture_torque(self, state: RobotState, posture_reference: ReferenceSample) -> np.ndarray:
-        """N τ_0 with τ_0 = K_q (q_d − q) + D_q (q̇_d − q̇) [N·m]; zero when n = m."""
+        """N τ_0 with τ_0 = K_q (q_d − q) + D_q (q̇_d − q̇) [N·m]; zero when n = m.
+
+        New arrays, from the step's kernel :func:`posture_torque_into`.
+        """
         J = state.J
-        n, m = J.shape[1], J.shape[0]
-        if n == m:
-            return np.zeros(n)
-        tau_0 = self.posture_stiffness * (posture_reference.value - state.q) + (
-            self.posture_damping * (posture_reference.rate - state.v)
-        )
-        if self.params.null_space == "dynamic":
-            M_inv_Jt = np.linalg.solve(state.M, J.T)
-            # J̄ᵀ = (J M⁻¹ Jᵀ)⁻¹ J M⁻¹, the dynamically consistent inverse (Khatib).
-            J_bar_T = np.linalg.solve(J @ M_inv_Jt, M_inv_Jt.T)
-        else:
-            J_bar_T = damped_pseudo_inverse(J).T  # N = I − Jᵀ J⁺ᵀ = J⁻ᵀ
-        return tau_0 - J.T @ (J_bar_T @ tau_0)
+        m, n = J.shape
+        dynamic = self.params.null_space == "dynamic" and n > m
+        M = state.M if dynamic else np.zeros((n, n))
+        out = np.empty(n)
+        posture_torque_into(
+            J, M, state.q, state.v, np.asarray(posture_reference.value, dtype=float),
+            np.asarray(posture_reference.rate, dtype=float), self.settings, np.empty(n),
+            np.empty((m, n)), np.empty((n, m)), np.empty((m, 2 * m)), np.empty((n, n)), out,
+        )  # fmt: skip
+        return out
 
     def reset(self) -> None:
         """Zero the force-error integral."""
-        self.force_error_integral = np.zeros(self.context.references.force.size)
+        self.force_error_integral[:] = 0.0
         self.last = None
 
     def diagnostics(self) -> dict[str, np.ndarray]:
