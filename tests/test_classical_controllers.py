@@ -113,3 +113,29 @@ def test_hybrid_reaches_the_set_point_under_a_wrong_stiffness_estimate():
     )
     assert result.status == "completed"
     assert abs(result.metrics["force_final_N"] - 20.0) < 0.05
+
+
+def test_compiled_step_is_the_python_methods_on_a_redundant_arm():
+    # compute_torque is one kernel; task_force, model_compensation and posture_torque call
+    # the same kernels: Jᵀ F_task + τ_model + N τ_0 from them is the step's torque.
+    q, v, wrench, t = np.array([-0.9, 1.4, 0.6]), np.array([0.1, -0.2, 0.3]), WRENCH, 0.4
+    for law in ("hybrid_pid", "impedance"):
+        for null_space in ("dynamic", "kinematic"):
+            controller = build(
+                f"controller={{type: {law}, null_space: {null_space}}}", path=PLANAR3
+            )
+            controller.force_error_integral[:] = 0.3
+            feedback = controller.feedback.measure(q, v, wrench)
+            force_ref, position_ref, posture_ref = controller.references.samples(
+                controller.references.row(t)
+            )
+            force_error = feedback.force - force_ref.value
+            state = feedback.state
+            expected = (
+                state.J.T @ controller.task_force(feedback, force_ref, position_ref, force_error)
+                + controller.model_compensation(state)
+                + controller.posture_torque(state, posture_ref)
+            )
+            tau = controller.compute_torque(t, q, v, wrench)
+            np.testing.assert_allclose(tau, expected, rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(controller.force_error_integral, 0.3 + force_error * 1e-3)

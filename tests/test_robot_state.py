@@ -78,3 +78,40 @@ def test_state_arrays_are_copies_refilled_by_update(two_link, two_link_task):
     other = RobotState(two_link, two_link_task, np.array([1.0, -1.0]), np.ones(2))
     assert other.M.shape == (2, 2)
     np.testing.assert_allclose(state.M, closed_form_dynamics(state.q, state.v)[0], atol=1e-9)
+
+
+@pytest.mark.parametrize("arm", ["panda_table_circle", "planar3_wall"])
+def test_jacobian_rate_kernel_is_pinocchios_and_prefetched_terms_are_the_lazy_ones(arm):
+    import pinocchio as pin
+
+    from afsmc_pin.experiments import load_config
+    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.config import PROJECT_ROOT
+
+    config, base_dir = load_config(PROJECT_ROOT / "configs" / "arms" / f"{arm}.yaml", [])
+    experiment = build_experiment(config, base_dir)
+    robot, task = experiment.estimated_robot, experiment.estimated_task
+    rng = np.random.default_rng(11)
+    q = experiment.q0 + 0.2 * rng.standard_normal(robot.nq)
+    v = rng.standard_normal(robot.nq)
+    state = RobotState(robot, task, q, v)
+    model, data = robot.model, robot.model.createData()
+    pin.computeJointJacobiansTimeVariation(model, data, state.configuration, v)
+    expected = pin.getFrameJacobianTimeVariation(
+        model, data, task.frame_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    )
+    assert np.abs(expected).max() > 0.1  # not a trivially zero rate
+    np.testing.assert_allclose(state.jacobian_rate_world_aligned, expected, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(state.Jdot, expected[task.rows], rtol=0, atol=1e-12)
+    # With the terms prefetched, one update fills Pinocchio's arrays that the kernels read.
+    lazy = {"M": state.M.copy(), "C": state.C.copy(), "G": state.G.copy()}
+    prefetching = RobotState(robot, task, np.zeros(robot.nq), np.zeros(robot.nq))
+    prefetching.prefetch({"M", "C", "G", "Jdot"})
+    prefetching.update(q, v)
+    M, C, G, joint_jacobian_rates = prefetching.dynamics_views
+    np.testing.assert_array_equal(np.triu(M), np.triu(lazy["M"]))
+    np.testing.assert_array_equal(C, lazy["C"])
+    np.testing.assert_array_equal(G, lazy["G"])
+    np.testing.assert_array_equal(joint_jacobian_rates, data.dJ)
+    with pytest.raises(ValueError, match="unknown dynamics terms"):
+        prefetching.prefetch({"Mdot"})
