@@ -33,20 +33,20 @@ from afsmc_pin.controllers.sliding_mode import (
 )
 from afsmc_pin.robot.robot_state import frame_jacobian_rate, kinematics_views, rate_views
 
-#: Entries after K_D (n) and K_p (n) of a model-based law's gains (:func:`gain_views`).
+#: Entries after the five n-vectors of a model-based law's buffer (:func:`law_views`).
 PERIOD, SWITCHING, WIDTH = range(3)
 
 
 @layout
-def gain_views(gains, n):  # type: ignore[no-untyped-def]
-    """K_D (n), K_p (n) and the settings Δt, switching kind, width w of a gains array."""
-    return gains[0:n], gains[n : 2 * n], gains[2 * n :]
+def law_views(law, n):  # type: ignore[no-untyped-def]
+    """K_D, K_p, ẑ, τ_e, τ (n each) and the settings Δt, switching kind, width w of a buffer.
 
-
-@layout
-def equivalent_views(vectors, n):  # type: ignore[no-untyped-def]
-    """ẑ and τ_e (n each) of an equivalent-torque buffer (2n)."""
-    return vectors[0:n], vectors[n : 2 * n]
+    One array for the gains and outputs of eqs. (20), (22) and (25) (5n + 3 floats).
+    """
+    return (
+        law[0:n], law[n : 2 * n], law[2 * n : 3 * n], law[3 * n : 4 * n], law[4 * n : 5 * n],
+        law[5 * n :],
+    )  # fmt: skip
 
 
 @kernel(inline=True)
@@ -85,7 +85,7 @@ def ideal_torque_into(tau_e, z_hat, s, K_D, tau):  # type: ignore[no-untyped-def
 def ideal_step(  # type: ignore[no-untyped-def]
     sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
     settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns, wrench, M, C, G,
-    joint_jacobian_rates, rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+    joint_jacobian_rates, rate_matrices, motion, motion_matrices, law,
 ):  # fmt: skip
     """One step of the ideal law after the measurement, in one compiled call.
 
@@ -111,9 +111,8 @@ def ideal_step(  # type: ignore[no-untyped-def]
     motion_arrays = motion_views(motion, motion_matrices, n, m, l)
     qdot_r, qddot_r = motion_arrays[0], motion_arrays[1]
     jacobian_world = kinematics_views(kinematics, kinematic_matrices, n, m)[9]
-    z_hat, tau_e = equivalent_views(equivalent, n)
+    K_D, _, z_hat, tau_e, tau, law_settings = law_views(law, n)
     equivalent_torque_into(M, C, G, qdot_r, qddot_r, jacobian_world[0:3], wrench, z_hat, tau_e)
-    K_D, _, law_settings = gain_views(gains, n)
     s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
     ideal_torque_into(tau_e, z_hat, s, K_D, tau)
     advance_surfaces(integrals, sliding, sliding_matrices, n, m, l, law_settings[PERIOD])
@@ -124,7 +123,7 @@ def ideal_step_on_fixed_surface(  # type: ignore[no-untyped-def]
     q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
     frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
     sliding, sliding_matrices, references, integrals, settings, M, C, G, joint_jacobian_rates,
-    rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+    rate_matrices, motion, motion_matrices, law,
 ):  # fmt: skip
     """Measurement and ideal-law step in one compiled call (d̂, K̂ known before it).
 
@@ -141,7 +140,7 @@ def ideal_step_on_fixed_surface(  # type: ignore[no-untyped-def]
         sliding, sliding_matrices, J, x, xdot, own_q, own_v, force, K_hat, references, row,
         integrals, settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns,
         wrench, M, C, G, joint_jacobian_rates, rate_matrices, motion, motion_matrices,
-        equivalent, gains, tau,
+        law,
     )  # fmt: skip
 
 
@@ -189,9 +188,9 @@ class IdealSMC(SlidingModeController):
     def __init__(self, context: ControllerContext, params: IdealParams) -> None:
         super().__init__(context, params)
         n, m, l = self.robot.nq, self.task.m, context.references.force.size
-        #: K_D, K_p and the law's settings in one array (:func:`gain_views`)
-        self.gains = np.zeros(2 * n + 3)
-        self.K_D, self.K_p, law_settings = gain_views(self.gains, n)
+        #: K_D, K_p, ẑ, τ_e, τ and the law's settings in one array (:func:`law_views`)
+        self.law = np.zeros(5 * n + 3)
+        self.K_D, self.K_p, self.z_hat, self.tau_e, self._tau, law_settings = law_views(self.law, n)
         self.K_D[:] = gain_vector(self.params.K_D, n, "controller.K_D")
         law_settings[PERIOD] = self.period
         self.motion: ReferenceMotion | None = None
@@ -199,9 +198,6 @@ class IdealSMC(SlidingModeController):
         self.motion_vectors = np.zeros(motion_size(n, m, l))
         self.motion_matrices = np.zeros((n, 4 * m + 2 * n))
         self._step_motion = motion_of(self.motion_vectors, self.motion_matrices, n, m, l)
-        self.equivalent = np.zeros(2 * n)
-        self.z_hat, self.tau_e = equivalent_views(self.equivalent, n)
-        self._tau = np.zeros(n)
         feedback, state, sliding, task = self.feedback, self.feedback.state, self.sliding, self.task
         state.prefetch({"M", "C", "G", "Jdot"})
         joint_jacobians, _, _, columns = state.pinocchio_views
@@ -209,8 +205,7 @@ class IdealSMC(SlidingModeController):
         self._step_arguments = (
             self.integrals, self.settings, task.rows, state.vectors, state.matrices,
             joint_jacobians, columns, feedback.wrench_world, *state.dynamics_views,
-            state.rate_matrices, self.motion_vectors, self.motion_matrices, self.equivalent,
-            self.gains, self._tau,
+            state.rate_matrices, self.motion_vectors, self.motion_matrices, self.law,
         )  # fmt: skip
         #: the arrays of the step on a fixed surface after (q, v, wrench, row), or None when
         #: the measurement must come first (online estimates, curved surfaces, filtered Ḟ)
@@ -220,7 +215,7 @@ class IdealSMC(SlidingModeController):
             task.orientation_origin, feedback.force_direction_world, feedback.K_hat,
             sliding.vectors, sliding.matrices, self.references.table, self.integrals,
             self.settings, *state.dynamics_views, state.rate_matrices, self.motion_vectors,
-            self.motion_matrices, self.equivalent, self.gains, self._tau,
+            self.motion_matrices, self.law,
         )  # fmt: skip
 
     @classmethod

@@ -18,13 +18,13 @@ from afsmc_pin.controllers.ideal import (
     WIDTH,
     IdealParams,
     IdealSMC,
-    gain_views,
     ideal_step,
     ideal_step_on_fixed_surface,
+    law_views,
 )
 from afsmc_pin.controllers.sliding_mode import SlidingVariable, sliding_views
 
-#: Codes of the switching functions φ in a gains array (:func:`switching_value`).
+#: Codes of the switching functions φ in a law buffer (:func:`switching_value`).
 SWITCHING_KINDS: dict[str, int] = {"sign": 0, "tanh": 1, "saturation": 2}
 
 
@@ -73,7 +73,7 @@ SWITCHING_FUNCTIONS: dict[str, Callable[[np.ndarray, float], np.ndarray]] = {
 def smc_step(  # type: ignore[no-untyped-def]
     sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
     settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns, wrench, M, C, G,
-    joint_jacobian_rates, rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+    joint_jacobian_rates, rate_matrices, motion, motion_matrices, law,
 ):  # fmt: skip
     """One SMC step after the measurement in one compiled call.
 
@@ -82,11 +82,11 @@ def smc_step(  # type: ignore[no-untyped-def]
     ideal_step(
         sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
         settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns, wrench, M, C,
-        G, joint_jacobian_rates, rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+        G, joint_jacobian_rates, rate_matrices, motion, motion_matrices, law,
     )  # fmt: skip
     l, m = K_hat.shape
     n = q.size
-    _, K_p, law_settings = gain_views(gains, n)
+    _, K_p, _, _, tau, law_settings = law_views(law, n)
     s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
     subtract_switching(s, K_p, law_settings[SWITCHING], law_settings[WIDTH], tau)
 
@@ -96,17 +96,17 @@ def smc_step_on_fixed_surface(  # type: ignore[no-untyped-def]
     q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
     frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
     sliding, sliding_matrices, references, integrals, settings, M, C, G, joint_jacobian_rates,
-    rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+    rate_matrices, motion, motion_matrices, law,
 ):  # fmt: skip
     """Measurement and SMC step in one compiled call (d̂, K̂ known before it)."""
     ideal_step_on_fixed_surface(
         q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
         frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
         sliding, sliding_matrices, references, integrals, settings, M, C, G,
-        joint_jacobian_rates, rate_matrices, motion, motion_matrices, equivalent, gains, tau,
+        joint_jacobian_rates, rate_matrices, motion, motion_matrices, law,
     )  # fmt: skip
     n, m, l = q.size, rows.size, K_hat.shape[0]
-    _, K_p, law_settings = gain_views(gains, n)
+    _, K_p, _, _, tau, law_settings = law_views(law, n)
     s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
     subtract_switching(s, K_p, law_settings[SWITCHING], law_settings[WIDTH], tau)
 
@@ -184,7 +184,7 @@ class SMC(IdealSMC):
         super().__init__(context, params)
         self.K_p[:] = gain_vector(self.params.K_p, self.robot.nq, "controller.K_p")
         self.switching = SWITCHING_FUNCTIONS[self.params.switching]
-        law_settings = gain_views(self.gains, self.robot.nq)[2]
+        law_settings = law_views(self.law, self.robot.nq)[5]
         law_settings[SWITCHING] = SWITCHING_KINDS[self.params.switching]
         law_settings[WIDTH] = self.params.width
 
@@ -201,7 +201,7 @@ class SMC(IdealSMC):
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
         """Eq. (25): the ideal law of eq. (22) minus K_p φ(s)."""
         tau = super().control_law(sliding)
-        law_settings = gain_views(self.gains, self.robot.nq)[2]
+        law_settings = law_views(self.law, self.robot.nq)[5]
         subtract_switching(sliding.s, self.K_p, law_settings[SWITCHING], law_settings[WIDTH], tau)
         return tau
 
