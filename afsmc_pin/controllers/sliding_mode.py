@@ -19,7 +19,7 @@ from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_grid import ReferenceGrid, reference_views
 from afsmc_pin.robot.robot_state import RobotState
-from afsmc_pin.robot.so3 import rotation_error_into
+from afsmc_pin.robot.task_space import task_error_into
 
 
 class SlidingModeParams(ControllerParams):
@@ -124,18 +124,12 @@ def sliding_variable_into(
     for i in range(l):
         force_error[i] = force[i] - F_d[i]
         force_error_rate[i] = force_rate[i] - F_d_rate[i]
+    task_error_into(
+        x, x_d, rows, settings[LOG_ERROR], scratch[0, 0:3], scratch[1, 0:3], scratch[2, 0:3],
+        scratch[0:3, 3:12], position_error,
+    )  # fmt: skip
     for i in range(m):
-        position_error[i] = x[i] - x_d[i]
         position_error_rate[i] = xdot[i] - x_d_rate[i]
-    if settings[LOG_ERROR] != 0.0:
-        phi, phi_desired, rotation_error = scratch[0, 0:3], scratch[1, 0:3], scratch[2, 0:3]
-        for i in range(m):
-            if rows[i] >= 3:
-                phi[rows[i] - 3], phi_desired[rows[i] - 3] = x[i], x_d[i]
-        rotation_error_into(phi, phi_desired, scratch[0:3, 3:12], rotation_error)
-        for i in range(m):
-            if rows[i] >= 3:
-                position_error[i] = rotation_error[rows[i] - 3]
     for j in range(n):
         posture_error[j] = q[j] - q_d[j]
         posture_error_rate[j] = v[j] - q_d_rate[j]

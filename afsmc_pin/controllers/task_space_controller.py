@@ -25,7 +25,7 @@ from afsmc_pin.controllers.small_linalg import cholesky_solve_transposed, gram_i
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_grid import ReferenceGrid, reference_views
 from afsmc_pin.robot.robot_state import RobotState
-from afsmc_pin.robot.so3 import rotation_error_into
+from afsmc_pin.robot.task_space import task_error_into
 
 #: Entries of a task-space controller's settings after K_q (n), D_q (n) (:func:`posture_views`).
 PERIOD, DYNAMIC_NULL_SPACE, LOG_ERROR = range(3)
@@ -106,26 +106,6 @@ def force_selection_into(K_hat, directions, S_force, S_position, gram, factor, s
                 total += directions[k, i] * solved[j, k]
             S_force[i, j] = total
             S_position[i, j] = (1.0 if i == j else 0.0) - total
-
-
-@kernel(inline=True)
-def task_error_into(x, x_d, rows, log_error, phi, phi_desired, rotation_error, scratch, out):
-    """x̃ = x − x_d, on the orientation rows of a full orientation task the SO(3) log.
-
-    The kernel form of :meth:`~afsmc_pin.robot.task_space.TaskSpace.error` (as in
-    :func:`~afsmc_pin.controllers.sliding_mode.sliding_variable_into`).
-    """
-    m = x.size
-    for i in range(m):
-        out[i] = x[i] - x_d[i]
-    if log_error != 0.0:
-        for i in range(m):
-            if rows[i] >= 3:
-                phi[rows[i] - 3], phi_desired[rows[i] - 3] = x[i], x_d[i]
-        rotation_error_into(phi, phi_desired, scratch, rotation_error)
-        for i in range(m):
-            if rows[i] >= 3:
-                out[i] = rotation_error[rows[i] - 3]
 
 
 @kernel(inline=True)

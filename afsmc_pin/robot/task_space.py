@@ -26,6 +26,7 @@ from collections.abc import Sequence
 import numpy as np
 import pinocchio as pin
 
+from afsmc_pin.compiled import kernel
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.so3 import rotation_error_into, rotation_vector_into
@@ -71,6 +72,26 @@ def rotation_columns(axes: Sequence[str]) -> list[int] | None:
     """
     columns = [list(axes).index(axis) for axis in ORIENTATION_AXES if axis in axes]
     return columns if len(columns) == 3 else None
+
+
+@kernel(inline=True)
+def task_error_into(x, x_d, rows, log_error, phi, phi_desired, rotation_error, scratch, out):
+    """x̃ = x − x_d, on the orientation rows of a full orientation task the SO(3) log.
+
+    The kernel form of :meth:`TaskSpace.error`, which every controller's step uses;
+    ``phi``, ``phi_desired``, ``rotation_error`` (3 each) and ``scratch`` (3, 9) are scratch.
+    """
+    m = x.size
+    for i in range(m):
+        out[i] = x[i] - x_d[i]
+    if log_error != 0.0:
+        for i in range(m):
+            if rows[i] >= 3:
+                phi[rows[i] - 3], phi_desired[rows[i] - 3] = x[i], x_d[i]
+        rotation_error_into(phi, phi_desired, scratch, rotation_error)
+        for i in range(m):
+            if rows[i] >= 3:
+                out[i] = rotation_error[rows[i] - 3]
 
 
 class TaskSpace:
