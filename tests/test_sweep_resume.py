@@ -156,7 +156,12 @@ def test_ctrl_c_leaves_a_valid_results_file_that_resumes(tmp_path):
     command = [sys.executable, "-m", "afsmc_pin.cli", "sweep", str(path), "--out", str(out)]
     command += ["--workers", "2", "--quiet"]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    process = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    # Ctrl-C as from a terminal: a shell's background job (`cmd &`) inherits SIGINT
+    # ignored, and Python then keeps it ignored; restore the default in the child.
+    process = subprocess.Popen(
+        command, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )  # fmt: skip
     journal = out / JOURNAL_NAME
     deadline = time.monotonic() + 120
     while not (journal.is_file() and journal.read_text().count("\n") >= 2):
