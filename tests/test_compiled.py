@@ -19,3 +19,15 @@ def test_editing_any_kernel_module_changes_the_cache_directory(tmp_path):
     callee = package / "controllers" / "sliding_surface.py"
     callee.write_text(callee.read_text().replace("2.0 * lam", "2.0 * lam * 1.0"))
     assert cache_directory(package) != before
+
+
+def test_an_empty_cache_is_reported(tmp_path, monkeypatch):
+    import numba
+
+    from afsmc_pin.compiled import cache_is_empty
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "kernels-x"))
+    assert cache_is_empty()
+    (tmp_path / "kernels-x" / "controllers").mkdir(parents=True)
+    (tmp_path / "kernels-x" / "controllers" / "afsmc.afsmc_step-1.py311.nbi").write_bytes(b"")
+    assert not cache_is_empty()

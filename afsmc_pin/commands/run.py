@@ -63,6 +63,15 @@ def main(args: argparse.Namespace) -> int:
     viz_speed = getattr(args, "viz_speed", 1.0)
     config, base_dir = load_config(args.config, args.overrides)
     out_dir = checked_output_dir(args.out if args.out is not None else Path("runs") / config.name)
+    from afsmc_pin.compiled import cache_is_empty
+
+    if cache_is_empty():
+        print(
+            "compiling the control and plant kernels for this machine: once, about a "
+            "minute; later runs load them from the disk cache",
+            file=sys.stderr,
+            flush=True,
+        )
     experiment = build_experiment(config, base_dir)
     simulation = config.simulation
     plant = "" if simulation.plant == "pinocchio" else f", plant {simulation.plant}"
