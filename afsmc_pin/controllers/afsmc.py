@@ -257,6 +257,7 @@ class AFSMC(SlidingModeController):
         self.law_settings[[GAMMA1, GAMMA2, GAMMA3]] = self.params.gamma
         self._tau = np.zeros(n)
         self._diagnostics: dict[str, np.ndarray] | None = None
+        self._update_state, self._grid_row = self.feedback.state.update, self.references.row
         feedback, state, sliding, task = self.feedback, self.feedback.state, self.sliding, self.task
         #: the arrays of :func:`afsmc_step_on_fixed_surface` after (q, v, wrench, row), or
         #: None when the measurement must come first (online estimates, curved surfaces,
@@ -284,13 +285,12 @@ class AFSMC(SlidingModeController):
         the returned torque is the controller's buffer, overwritten by the next call.
         """
         if self._fixed_surface_step is not None:  # d̂, K̂ fixed: one kernel measures too
-            self.feedback.state.update(q, v, kinematics=False)
-            sliding = self.sliding
-            sliding.t, sliding.row = t, self.references.row(t)
+            self._update_state(q, v, False)  # the Pinocchio calls; the kernel does the rest
+            sliding = self.last = self.sliding
+            sliding.t, sliding.row = t, self._grid_row(t)
             afsmc_step_on_fixed_surface(
                 q, v, measured_wrench, sliding.row, *self._fixed_surface_step
             )
-            self.last = sliding
             return self._tau
         sliding = self.measure(t, q, v, measured_wrench, measured_task)
         feedback = sliding.feedback

@@ -84,7 +84,10 @@ class ReferenceGrid:
         """Index of the table row holding the references at ``t`` [s] (filled if needed)."""
         steps = t / self.period
         k = round(steps)
-        if abs(steps - k) <= ON_GRID_TOLERANCE * max(1.0, abs(steps)):
+        offset = steps - k if steps >= k else k - steps
+        if offset <= ON_GRID_TOLERANCE * (
+            steps if steps > 1.0 else 1.0 if steps > -1.0 else -steps
+        ):
             index = k - self._first
             if not 0 <= index < BLOCK:
                 self._first = k
