@@ -9,12 +9,11 @@ import pydantic
 
 from afsmc_pin.compiled import kernel, layout
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.feedback import feedback_views, measure_on_fixed_surface
+from afsmc_pin.controllers.feedback import measure_on_fixed_surface, measured_views
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import INTEGRAL_FRACTION, sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode import (
-    FORCE_RATE_GIVEN,
     SlidingModeController,
     SlidingModeParams,
     SlidingVariable,
@@ -30,7 +29,6 @@ from afsmc_pin.controllers.tsk_fuzzy import (
     fuzzy_weights,
 )
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.robot.robot_state import kinematics_views
 
 #: Table 2 of the paper: AFSMC's design on its 2-link arm (``configs/paper/nominal.yaml``).
 PAPER_TABLE2: dict[str, Any] = {
@@ -133,8 +131,9 @@ def afsmc_step_on_fixed_surface(
         frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
     )  # fmt: skip
     n, m = q.size, rows.size
-    own_q, own_v, _, _, _, _, _, _, _, _, J = kinematics_views(kinematics, kinematic_matrices, n, m)
-    _, _, x, xdot, _, force = feedback_views(feedback, m)
+    own_q, own_v, J, x, xdot, _, force = measured_views(
+        feedback, kinematics, kinematic_matrices, n, m
+    )
     afsmc_step(
         sliding, sliding_matrices, J, x, xdot, own_q, own_v, force, K_hat, references, row,
         integrals, settings, rows, rules, adapted, adapted_matrices, law_settings, tau,
@@ -262,8 +261,7 @@ class AFSMC(SlidingModeController):
         #: the arrays of :func:`afsmc_step_on_fixed_surface` after (q, v, wrench, row), or
         #: None when the measurement must come first (online estimates, curved surfaces,
         #: an external position measurement, Ḟ from the filtered force derivative)
-        one_kernel = feedback.directions_fixed and not self.settings[FORCE_RATE_GIVEN]
-        self._fixed_surface_step = None if not one_kernel else (
+        self._fixed_surface_step = None if not self.measures_in_kernel else (
             feedback.vectors, state.vectors, state.matrices, *state.pinocchio_views, task.rows,
             task.orientation_origin, feedback.force_direction_world, feedback.K_hat,
             sliding.vectors, sliding.matrices, self.references.table, self.integrals,

@@ -11,10 +11,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from afsmc_pin.compiled import kernel
+from afsmc_pin.compiled import fill_vector, kernel
 from afsmc_pin.controllers.small_linalg import (
     cholesky_solve_transposed,
     gram_into,
+    matvec_add,
     smallest_eigenvalue,
 )
 
@@ -101,6 +102,21 @@ def decompose_into(
     identity_minus_product(J_plus, J, J_minus)
     right_pseudo_inverse_into(K, 0.0, K_plus, scratch)
     identity_minus_product(K_plus, K, K_minus)
+
+
+@kernel(inline=True)
+def recombine_into(J_plus, J_minus, K_plus, K_minus, force, position, posture, task, out):
+    """The form of eq. (16): out = J⁺[K⁺ force + K⁻ position] + J⁻ posture.
+
+    ``task`` (m,) receives K⁺ force + K⁻ position; a ``posture`` of size 0 drops the J⁻ term.
+    """
+    fill_vector(task, 0.0)
+    matvec_add(K_plus, force, task)
+    matvec_add(K_minus, position, task)
+    fill_vector(out, 0.0)
+    matvec_add(J_plus, task, out)
+    if posture.size:
+        matvec_add(J_minus, posture, out)
 
 
 def damped_pseudo_inverse(

@@ -65,6 +65,17 @@ def measure_on_fixed_surface(
     project_force(direction, wrench, force)
 
 
+@layout
+def measured_views(vectors, kinematics, kinematic_matrices, n, m):
+    """What a step kernel reads of a measurement, as views of its two buffers.
+
+    The state's q, q̇, J and the feedback's x, ẋ, wrench and F.
+    """
+    own_q, own_v, _, _, _, _, _, _, _, _, J = kinematics_views(kinematics, kinematic_matrices, n, m)
+    _, _, x, xdot, wrench, force = feedback_views(vectors, m)
+    return own_q, own_v, J, x, xdot, wrench, force
+
+
 class Feedback:
     """The controller's view of the task at one control instant, refilled by :meth:`measure`.
 

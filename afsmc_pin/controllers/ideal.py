@@ -9,7 +9,7 @@ import pydantic
 
 from afsmc_pin.compiled import kernel, layout
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.feedback import feedback_views, measure_on_fixed_surface
+from afsmc_pin.controllers.feedback import measure_on_fixed_surface, measured_views
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.reference_motion import (
@@ -22,7 +22,6 @@ from afsmc_pin.controllers.reference_motion import (
 )
 from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode import (
-    FORCE_RATE_GIVEN,
     LAMBDA,
     SlidingModeController,
     SlidingModeParams,
@@ -132,8 +131,9 @@ def ideal_step_on_fixed_surface(
         frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
     )  # fmt: skip
     n, m = q.size, rows.size
-    own_q, own_v, _, _, _, _, _, _, _, _, J = kinematics_views(kinematics, kinematic_matrices, n, m)
-    _, _, x, xdot, wrench, force = feedback_views(feedback, m)
+    own_q, own_v, J, x, xdot, wrench, force = measured_views(
+        feedback, kinematics, kinematic_matrices, n, m
+    )
     ideal_step(
         sliding, sliding_matrices, J, x, xdot, own_q, own_v, force, K_hat, references, row,
         integrals, settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns,
@@ -207,8 +207,7 @@ class IdealSMC(SlidingModeController):
         )  # fmt: skip
         #: the arrays of the step on a fixed surface after (q, v, wrench, row), or None when
         #: the measurement must come first (online estimates, curved surfaces, filtered Ḟ)
-        fixed = feedback.directions_fixed and not self.settings[FORCE_RATE_GIVEN]
-        self._fixed_surface_arguments = None if not fixed else (
+        self._fixed_surface_arguments = None if not self.measures_in_kernel else (
             feedback.vectors, state.vectors, state.matrices, *state.pinocchio_views, task.rows,
             task.orientation_origin, feedback.force_direction_world, feedback.K_hat,
             sliding.vectors, sliding.matrices, self.references.table, self.integrals,

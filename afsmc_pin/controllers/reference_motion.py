@@ -20,6 +20,7 @@ from typing import NamedTuple
 import numpy as np
 
 from afsmc_pin.compiled import fill_vector, kernel, layout
+from afsmc_pin.controllers.decomposition import recombine_into
 from afsmc_pin.controllers.sliding_mode import SlidingVariable, sliding_views
 from afsmc_pin.controllers.sliding_surface import (
     SlidingSurface,
@@ -176,10 +177,12 @@ def reference_motion_into(
     reference_acceleration_into(
         q_d_acceleration, posture_error, posture_error_rate, lam, posture_acceleration_r
     )
-    # Task-space reference velocity and acceleration: K⁺Ḟ_r + K⁻ẋ_r and K⁺F̈_r + K⁻ẍ_r.
-    fill_vector(task_rate_r, 0.0)
-    matvec_add(K_plus, force_rate_r, task_rate_r)
-    matvec_add(K_minus, position_rate_r, task_rate_r)
+    # Task-space reference velocity K⁺Ḟ_r + K⁻ẋ_r, and q̇_r = J⁺(K⁺Ḟ_r + K⁻ẋ_r) + J⁻ q̇_r,q in
+    # the form of eq. (16); the task-space reference acceleration K⁺F̈_r + K⁻ẍ_r.
+    recombine_into(
+        J_plus, J_minus, K_plus, K_minus, force_rate_r, position_rate_r, posture_rate_r,
+        task_rate_r, qdot_r,
+    )  # fmt: skip
     fill_vector(task_acceleration_r, 0.0)
     matvec_add(K_plus, force_acceleration_r, task_acceleration_r)
     matvec_add(K_minus, position_acceleration_r, task_acceleration_r)
@@ -189,9 +192,6 @@ def reference_motion_into(
     for i in range(n):  # d/dt (I − J⁺J) = −(d(J⁺)/dt J + J⁺ J̇)
         for j in range(n):
             J_minus_rate[i, j] = -(J_minus_rate[i, j] + J_plus_Jdot[i, j])
-    fill_vector(qdot_r, 0.0)
-    matvec_add(J_plus, task_rate_r, qdot_r)
-    matvec_add(J_minus, posture_rate_r, qdot_r)
     fill_vector(qddot_r, 0.0)
     matvec_add(J_plus_rate, task_rate_r, qddot_r)
     matvec_add(J_plus, task_acceleration_r, qddot_r)

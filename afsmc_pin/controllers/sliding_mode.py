@@ -10,7 +10,7 @@ import pydantic
 
 from afsmc_pin.compiled import fill_vector, kernel, layout
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
-from afsmc_pin.controllers.decomposition import Decomposition, decompose_into
+from afsmc_pin.controllers.decomposition import Decomposition, decompose_into, recombine_into
 from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import FilteredDerivative, TaskMeasurement
@@ -141,13 +141,8 @@ def sliding_variable_into(
         J, K_hat, settings[SINGULAR_THRESHOLD], settings[MAX_DAMPING],
         J_plus, J_minus, K_plus, K_minus, scratch,
     )  # fmt: skip
-    fill_vector(task_rate, 0.0)
-    matvec_add(K_plus, s_F, task_rate)
-    matvec_add(K_minus, s_x, task_rate)
-    fill_vector(s, 0.0)
-    matvec_add(J_plus, task_rate, s)
-    if settings[POSTURE_TERM] != 0.0:
-        matvec_add(J_minus, s_q, s)
+    posture = s_q if settings[POSTURE_TERM] != 0.0 else s_q[0:0]
+    recombine_into(J_plus, J_minus, K_plus, K_minus, s_F, s_x, posture, task_rate, s)  # eq. (16)
 
 
 @kernel(inline=True)
@@ -285,6 +280,11 @@ class SlidingModeController(Controller):
         self.settings[POSTURE_TERM] = float(params.posture_term)
         self.settings[FORCE_RATE_GIVEN] = float(context.sensing.force_rate != "model")
         self.settings[LOG_ERROR] = float(self.task.uses_log_error)
+        #: whether a step kernel may measure too: d̂ and K̂ known before the measurement and
+        #: Ḟ = K̂ ẋ (a filtered Ḟ is fed by Python before the kernel)
+        self.measures_in_kernel = (
+            self.feedback.directions_fixed and not self.settings[FORCE_RATE_GIVEN]
+        )
         self.last: SlidingVariable | None = None
 
     @classmethod
