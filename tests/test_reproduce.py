@@ -305,3 +305,23 @@ def test_paper_configs_run_afsmc_with_table2(name):
     for key, value in PAPER_TABLE2.items():
         field = "lam" if key == "lambda" else key
         np.testing.assert_allclose(np.asarray(getattr(params, field), dtype=float), value)
+
+
+def test_figures_drawn_in_two_processes_are_those_drawn_in_one(quick_report, tmp_path):
+    from afsmc_pin.reproduce import run_reproduction
+    from afsmc_pin.reproduce.figures import write_figures
+
+    reproduction = run_reproduction(quick_report, QUICK, progress=False, resume=True)
+    serial = write_figures(reproduction, tmp_path / "one", workers=1)
+    parallel = write_figures(reproduction, tmp_path / "two", workers=2)
+    names = [[f.path.name for f in figures] for figures in serial.values()]
+    assert sum(names, []) == [
+        "fig04.png", "fig05.png", "fig06.png", "fig07.png", "fig08.png", "fig09.png",
+        "table3.png", "fig10.png",
+    ]  # fmt: skip
+    assert [[f.path.name for f in figures] for figures in parallel.values()] == names
+    for one, two in zip(sum(serial.values(), []), sum(parallel.values(), []), strict=True):
+        assert (one.caption, one.path.parent.name, two.path.parent.name) == (
+            two.caption, "one", "two"
+        )  # fmt: skip
+        assert one.path.read_bytes() == two.path.read_bytes(), one.path.name

@@ -59,7 +59,7 @@ def main(args: argparse.Namespace) -> int:
         )
         if given
     )
-    files = write_report(reproduction, out_dir, command)
+    files = write_report(reproduction, out_dir, command, args.workers)
     print(f"reproduction ({mode.name}): {reproduction.wall_time_s:.1f} s of runs")
     for table in files.tables3:
         errors = ", ".join(

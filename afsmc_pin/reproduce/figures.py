@@ -7,7 +7,10 @@ drawn lower than its true peak; the tables use the peaks of every control step.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import multiprocessing
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from functools import partial
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -231,23 +234,50 @@ def _number(value: Any) -> float:
     return float(value) if isinstance(value, (int, float)) else float("nan")
 
 
-def write_figures(rep: Reproduction, out_dir: Path) -> dict[str, list[Figure]]:
-    """Write every figure whose experiment was run; return them by experiment key."""
+def _figure_jobs(rep: Reproduction) -> list[tuple[str, Callable[..., Figure]]]:
+    """(experiment key, ``draw(rep, out_dir=...)``) of every figure to draw, in order."""
+    jobs: list[tuple[str, Callable[..., Figure]]] = []
+    if rep.has("fig04_05"):
+        jobs.append(("fig04_05", partial(_task_panels, key="fig04_05", file_name="fig04")))
+        jobs.append(("fig04_05", _fig05))
+    jobs += [(key, partial(_task_panels, key=key)) for key in ("fig06", "fig07", "fig08")]
+    jobs += [("fig09", _fig09), ("table3", _table3), ("fig10", _fig10)]
+    return [(key, draw) for key, draw in jobs if rep.has(key)]
+
+
+#: The reproduction that forked drawing processes read (set in the parent before the fork).
+_SHARED: Reproduction | None = None
+
+
+def _draw_shared(draw: Callable[..., Figure], out_dir: Path) -> Figure:
+    """Draw one figure of :data:`_SHARED`, in a forked process."""
+    assert _SHARED is not None
+    return draw(_SHARED, out_dir=out_dir)
+
+
+def write_figures(rep: Reproduction, out_dir: Path, workers: int = 1) -> dict[str, list[Figure]]:
+    """Write every figure whose experiment was run; return them by experiment key.
+
+    With ``workers`` > 1 (and ``fork``, as on Linux) the figures are drawn in that many
+    forked processes, which read the reproduction from the parent's memory: each figure is
+    independent, and drawing them is most of a report's time.
+    """
+    global _SHARED
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    jobs = _figure_jobs(rep)
+    processes = min(workers, len(jobs))
+    if processes > 1 and "fork" in multiprocessing.get_all_start_methods():
+        _SHARED = rep
+        try:
+            context = multiprocessing.get_context("fork")
+            with ProcessPoolExecutor(processes, mp_context=context) as pool:
+                drawn = list(pool.map(_draw_shared, [d for _, d in jobs], [out_dir] * len(jobs)))
+        finally:
+            _SHARED = None
+    else:
+        drawn = [draw(rep, out_dir=out_dir) for _, draw in jobs]
     figures: dict[str, list[Figure]] = {}
-    if rep.has("fig04_05"):
-        figures["fig04_05"] = [
-            _task_panels(rep, "fig04_05", out_dir, "fig04"),
-            _fig05(rep, out_dir),
-        ]
-    for key in ("fig06", "fig07", "fig08"):
-        if rep.has(key):
-            figures[key] = [_task_panels(rep, key, out_dir)]
-    if rep.has("fig09"):
-        figures["fig09"] = [_fig09(rep, out_dir)]
-    if rep.has("table3"):
-        figures["table3"] = [_table3(rep, out_dir)]
-    if rep.has("fig10"):
-        figures["fig10"] = [_fig10(rep, out_dir)]
+    for (key, _), figure in zip(jobs, drawn, strict=True):
+        figures.setdefault(key, []).append(figure)
     return figures

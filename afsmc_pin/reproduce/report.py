@@ -74,7 +74,9 @@ class ReportFiles(NamedTuple):
     tables3: list[Table3]
 
 
-def write_report(reproduction: Reproduction, out_dir: Path, command: str) -> ReportFiles:
+def write_report(
+    reproduction: Reproduction, out_dir: Path, command: str, workers: int = 1
+) -> ReportFiles:
     """Write every output file of a reproduction into ``out_dir``.
 
     Parameters
@@ -82,6 +84,7 @@ def write_report(reproduction: Reproduction, out_dir: Path, command: str) -> Rep
     reproduction : the runs.
     out_dir : the report directory (``runs/`` inside it holds the sweeps).
     command : the command line that made it (quoted in the report).
+    workers : processes that draw the figures (:func:`write_figures`).
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -96,7 +99,7 @@ def write_report(reproduction: Reproduction, out_dir: Path, command: str) -> Rep
             name = "table3.csv" if force_rate == "model" else f"table3_{force_rate}.csv"
             table3_csvs.append(write_table3_csv(table, out_dir / name))
             tables3.append(table)
-    figures = write_figures(reproduction, out_dir / "figures")
+    figures = write_figures(reproduction, out_dir / "figures", workers)
     blocks = _document(reproduction, claims, tables3, figures, command)
     title = f"afsmc_pin: reproduction of the paper's section 4 ({reproduction.mode.name})"
     markdown = out_dir / "report.md"
