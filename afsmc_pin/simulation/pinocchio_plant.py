@@ -14,6 +14,7 @@ between the frame and wrench kernels.
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -23,8 +24,18 @@ from afsmc_pin.compiled import kernel
 from afsmc_pin.contacts.compiled_contact import plane_contact, plane_contact_parameters
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
 from afsmc_pin.robot.robot_model import RobotModel
-from afsmc_pin.simulation.integrators import get_integrator
-from afsmc_pin.simulation.plant import PLANTS, ContactState, Plant
+from afsmc_pin.simulation.integrators import RK4_WORK_ROWS, get_integrator
+from afsmc_pin.simulation.plant import (
+    FORCE,
+    FRAME_ROWS,
+    PLANTS,
+    POSITION,
+    ROTATION,
+    STATUS,
+    VELOCITY,
+    ContactState,
+    Plant,
+)
 
 if TYPE_CHECKING:
     from afsmc_pin.simulation.simulator import SimulationOptions
@@ -34,10 +45,8 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 @kernel(inline=True)
 def contact_frame_kinematics(
-    joint_rotation: np.ndarray,
-    joint_translation: np.ndarray,
-    joint_linear_velocity: np.ndarray,
-    joint_angular_velocity: np.ndarray,
+    joint_placement: np.ndarray,
+    joint_velocity: np.ndarray,
     frame_in_joint: np.ndarray,
     frame_out: np.ndarray,
 ) -> None:
@@ -50,24 +59,25 @@ def contact_frame_kinematics(
 
     Parameters
     ----------
-    joint_rotation, joint_translation : R_i, shape (3, 3), and p_i [m], shape (3,).
-    joint_linear_velocity, joint_angular_velocity : v_i [m/s] and ω_i [rad/s], shape (3,).
-    frame_in_joint : [R_j | p_j], shape (3, 4).
+    joint_placement : rows the columns of R_i, then p_i [m], shape (4, 3) (Pinocchio's
+        ``SE3`` memory: R column-major, then p).
+    joint_velocity : rows v_i [m/s] and ω_i [rad/s], shape (2, 3) (Pinocchio's ``Motion``).
+    frame_in_joint : [R_j | p_j] row by row, shape (12,).
     frame_out : rows x, ẋ, then R, written in place, shape (5, 3).
     """
-    wx, wy, wz = joint_angular_velocity[0], joint_angular_velocity[1], joint_angular_velocity[2]
-    px, py, pz = frame_in_joint[0, 3], frame_in_joint[1, 3], frame_in_joint[2, 3]
+    wx, wy, wz = joint_velocity[1, 0], joint_velocity[1, 1], joint_velocity[1, 2]
+    px, py, pz = frame_in_joint[3], frame_in_joint[7], frame_in_joint[11]
     # v_i + ω_i × p_j, the frame origin's velocity in the joint frame.
-    local_x = joint_linear_velocity[0] + (wy * pz - wz * py)
-    local_y = joint_linear_velocity[1] + (wz * px - wx * pz)
-    local_z = joint_linear_velocity[2] + (wx * py - wy * px)
+    local_x = joint_velocity[0, 0] + (wy * pz - wz * py)
+    local_y = joint_velocity[0, 1] + (wz * px - wx * pz)
+    local_z = joint_velocity[0, 2] + (wx * py - wy * px)
     for i in range(3):
-        r0, r1, r2 = joint_rotation[i, 0], joint_rotation[i, 1], joint_rotation[i, 2]
-        frame_out[0, i] = r0 * px + r1 * py + r2 * pz + joint_translation[i]
+        r0, r1, r2 = joint_placement[0, i], joint_placement[1, i], joint_placement[2, i]
+        frame_out[0, i] = r0 * px + r1 * py + r2 * pz + joint_placement[3, i]
         frame_out[1, i] = r0 * local_x + r1 * local_y + r2 * local_z
         for j in range(3):
             frame_out[2 + i, j] = (
-                r0 * frame_in_joint[0, j] + r1 * frame_in_joint[1, j] + r2 * frame_in_joint[2, j]
+                r0 * frame_in_joint[j] + r1 * frame_in_joint[4 + j] + r2 * frame_in_joint[8 + j]
             )
 
 
@@ -89,7 +99,8 @@ def contact_wrench_on_joint(
     ----------
     rotation_world : R, contact frame orientation in the world, shape (3, 3).
     force_on_environment : F̄ [N], world frame, shape (3,).
-    frame_in_joint : [R_j | p_j], the frame's placement in the parent joint, shape (3, 4).
+    frame_in_joint : [R_j | p_j] row by row, the frame's placement in the parent joint,
+        shape (12,).
     wrench_out : (f, τ) in the joint frame, written in place, shape (6,).
     """
     fx, fy, fz = force_on_environment[0], force_on_environment[1], force_on_environment[2]
@@ -99,23 +110,33 @@ def contact_wrench_on_joint(
     local_z = -(rotation_world[0, 2] * fx + rotation_world[1, 2] * fy + rotation_world[2, 2] * fz)
     for i in range(3):
         wrench_out[i] = (
-            frame_in_joint[i, 0] * local_x
-            + frame_in_joint[i, 1] * local_y
-            + frame_in_joint[i, 2] * local_z
+            frame_in_joint[4 * i] * local_x
+            + frame_in_joint[4 * i + 1] * local_y
+            + frame_in_joint[4 * i + 2] * local_z
         )
-    wrench_out[3] = frame_in_joint[1, 3] * wrench_out[2] - frame_in_joint[2, 3] * wrench_out[1]
-    wrench_out[4] = frame_in_joint[2, 3] * wrench_out[0] - frame_in_joint[0, 3] * wrench_out[2]
-    wrench_out[5] = frame_in_joint[0, 3] * wrench_out[1] - frame_in_joint[1, 3] * wrench_out[0]
+    px, py, pz = frame_in_joint[3], frame_in_joint[7], frame_in_joint[11]
+    wrench_out[3] = py * wrench_out[2] - pz * wrench_out[1]
+    wrench_out[4] = pz * wrench_out[0] - px * wrench_out[2]
+    wrench_out[5] = px * wrench_out[1] - py * wrench_out[0]
+
+
+@kernel
+def frame_wrench_on_joint(
+    frame: np.ndarray, frame_in_joint: np.ndarray, wrench_out: np.ndarray
+) -> None:
+    """:func:`contact_wrench_on_joint` of a contact state's frame (R and F̄ rows), shape (7, 3)."""
+    contact_wrench_on_joint(frame[2:5], frame[5], frame_in_joint, wrench_out)
+
+
+#: entries of the frame's placement in its joint ahead of the contact in a stage's constants
+FRAME_IN_JOINT_SIZE = 12
 
 
 @kernel
 def contact_stage(
-    joint_rotation: np.ndarray,
-    joint_translation: np.ndarray,
-    joint_linear_velocity: np.ndarray,
-    joint_angular_velocity: np.ndarray,
-    frame_in_joint: np.ndarray,
-    contact_parameters: np.ndarray,
+    joint_placement: np.ndarray,
+    joint_velocity: np.ndarray,
+    constants: np.ndarray,
     frame_out: np.ndarray,
     wrench_out: np.ndarray,
 ) -> None:
@@ -127,22 +148,42 @@ def contact_stage(
 
     Parameters
     ----------
-    joint_rotation, ..., frame_in_joint : as in :func:`contact_frame_kinematics`.
-    contact_parameters : the plane and the law (``plane_contact_parameters``).
-    frame_out : rows x, ẋ, R (3 rows), F̄ [N], then (δ [m], in contact 1/0, 0), written in
-        place, shape (7, 3).
+    joint_placement, joint_velocity : as in :func:`contact_frame_kinematics`.
+    constants : [R_j | p_j] row by row (12 entries), then the plane and the law
+        (``plane_contact_parameters``).
+    frame_out : the contact state's frame (:data:`~afsmc_pin.simulation.plant.FRAME_ROWS`:
+        x, ẋ, R (3 rows), F̄ [N], then (δ [m], in contact 1/0, 0)), written in place,
+        shape (7, 3).
     wrench_out : as in :func:`contact_wrench_on_joint`.
     """
-    contact_frame_kinematics(
-        joint_rotation,
-        joint_translation,
-        joint_linear_velocity,
-        joint_angular_velocity,
-        frame_in_joint,
-        frame_out,
+    frame_in_joint = constants[:FRAME_IN_JOINT_SIZE]
+    contact_frame_kinematics(joint_placement, joint_velocity, frame_in_joint, frame_out)
+    plane_contact(
+        constants[FRAME_IN_JOINT_SIZE:], frame_out[0], frame_out[1], frame_out[5], frame_out[6]
     )
-    plane_contact(contact_parameters, frame_out[0], frame_out[1], frame_out[5], frame_out[6])
     contact_wrench_on_joint(frame_out[2:5], frame_out[5], frame_in_joint, wrench_out)
+
+
+def _contiguous_view(first: np.ndarray, second: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """One view of two arrays of Pinocchio's that lie one after the other in its memory.
+
+    ``first`` (column-major or a vector) and ``second`` (a vector) as consecutive rows of
+    ``shape``; raises if they are not laid out that way (a Pinocchio build we do not know).
+    """
+    size = first.size * first.itemsize
+    start = first.__array_interface__["data"][0]
+    if (
+        not first.flags.f_contiguous
+        or second.__array_interface__["data"][0] != start + size
+        or first.size + second.size != shape[0] * shape[1]
+    ):
+        raise RuntimeError(
+            "Pinocchio's joint placement or velocity is not laid out as (R, p) or (v, ω) in "
+            "one block of memory; this plant needs it"
+        )
+    return np.lib.stride_tricks.as_strided(
+        first, shape=shape, strides=(shape[1] * first.itemsize, first.itemsize)
+    )
 
 
 @PLANTS.register("pinocchio")
@@ -174,8 +215,8 @@ class PinocchioPlant(Plant):
         self._continuous = robot.joint_coordinates.has_continuous
         frame = model.frames[contact_frame_id]
         self._parent_joint = frame.parentJoint
-        #: [R_j | p_j]: the contact frame's placement in its parent joint, (3, 4)
-        self._frame_in_joint = np.array(frame.placement.homogeneous[:3])
+        #: [R_j | p_j] row by row: the contact frame's placement in its parent joint, (12,)
+        self._frame_in_joint = np.array(frame.placement.homogeneous[:3]).ravel()
         # External forces of ABA (joint frames), zero except at the contact frame's joint.
         self._fext = pin.StdVec_Force()
         for _ in range(model.njoints):
@@ -185,17 +226,20 @@ class PinocchioPlant(Plant):
         self._contact_wrench = self._fext[self._parent_joint].vector
         joint_placement, joint_velocity = data.oMi[self._parent_joint], data.v[self._parent_joint]
         self._joint_kinematics = (
-            joint_placement.rotation,
-            joint_placement.translation,
-            joint_velocity.linear,
-            joint_velocity.angular,
+            _contiguous_view(joint_placement.rotation, joint_placement.translation, (4, 3)),
+            _contiguous_view(joint_velocity.linear, joint_velocity.angular, (2, 3)),
         )
-        #: rows x [m], ẋ [m/s], R, F̄ [N], (δ [m], in contact 1/0, 0): see contact_stage
-        self._frame = np.zeros((7, 3))
-        self._frame_position, self._frame_velocity = self._frame[0], self._frame[1]
-        self._frame_rotation = self._frame[2:5]
+        #: the contact state's frame (see :data:`~afsmc_pin.simulation.plant.FRAME_ROWS`)
+        self._frame = np.zeros((FRAME_ROWS, 3))
+        self._frame_position, self._frame_velocity = self._frame[POSITION], self._frame[VELOCITY]
+        self._frame_rotation = self._frame[ROTATION]
         for view in (self._frame_position, self._frame_velocity):  # handed to the contact law
             view.flags.writeable = False
+        #: the integrator's scratch (rows as the integrator needs; RK4: see ``rk4_step``)
+        self.integration_work = np.zeros((RK4_WORK_ROWS, robot.nq))
+        #: (q_k, q̇_k), the state of the integrator's current stage: rows of integration_work
+        self.integration_stage = (self.integration_work[2], self.integration_work[3])
+        self._jacobian_at = self.contact_jacobian
         self._bind(contact_model)
 
     @property
@@ -222,17 +266,35 @@ class PinocchioPlant(Plant):
         parameters = plane_contact_parameters(model)
         self._compiled = parameters is not None
         if parameters is None:
-            self._stage, self._stage_arguments = self._python_stage, ()
+            self._stage: Callable[[], None] = self._python_stage
         else:
-            self._stage = contact_stage
-            self._stage_arguments = (
+            self._stage = functools.partial(
+                contact_stage,
                 *self._joint_kinematics,
-                self._frame_in_joint,
-                parameters,
+                np.concatenate((self._frame_in_joint, parameters)),
                 self._frame,
                 self._contact_wrench,
             )
         self._python_contact: ContactForce | None = None
+        self.stage_acceleration = self._stage_acceleration()
+
+    def _stage_acceleration(self) -> Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
+        """``stage_acceleration(q, q̇, τ)``: :meth:`acceleration` without a contact state.
+
+        Forward kinematics, the stage, ABA: what an integrator calls at each stage, with the
+        plant's model, data and stage bound once (re-bound with the contact model).
+        """
+        model, data, fext, stage = self._model, self._data, self._fext, self._stage
+        forward_kinematics, aba = pin.forwardKinematics, pin.aba
+        continuous, configuration_of = self._continuous, self.robot.configuration
+
+        def stage_acceleration(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+            configuration = configuration_of(q) if continuous else q
+            forward_kinematics(model, data, configuration, v)
+            stage()
+            return aba(model, data, configuration, v, tau, fext)  # type: ignore[no-any-return]
+
+        return stage_acceleration
 
     def _python_stage(self) -> None:
         """:func:`contact_stage` with the model's Python ``contact_force`` as the law."""
@@ -240,10 +302,10 @@ class PinocchioPlant(Plant):
         contact_frame_kinematics(*self._joint_kinematics, self._frame_in_joint, frame)
         contact = self.contact_model.contact_force(self._frame_position, self._frame_velocity)
         self._python_contact = contact
-        frame[5] = contact.force_on_environment
-        contact_wrench_on_joint(
-            self._frame_rotation, frame[5], self._frame_in_joint, self._contact_wrench
-        )
+        frame[FORCE] = contact.force_on_environment
+        frame[STATUS, 0] = contact.penetration
+        frame[STATUS, 1] = 1.0 if contact.in_contact else 0.0
+        frame_wrench_on_joint(frame, self._frame_in_joint, self._contact_wrench)
 
     @classmethod
     def from_options(
@@ -257,15 +319,15 @@ class PinocchioPlant(Plant):
         return cls(robot, contact_frame_id, contact_model, options.integrator)
 
     def contact_state(self, q: np.ndarray, v: np.ndarray) -> ContactState:
-        """Contact-frame kinematics and F̄ at (q, v)."""
-        configuration = self.robot.configuration(q)
-        contact = self._frame_contact(configuration, v)
-        return ContactState(
-            self._frame_position.copy(),
-            self._frame_velocity.copy(),
-            functools.partial(self.contact_jacobian, configuration.copy()),
-            contact,
-            self._frame_rotation.copy(),
+        """Contact-frame kinematics and F̄ at (q, v): a copy of the plant's frame buffer.
+
+        The Jacobian is computed at its first read, from a copy of q.
+        """
+        configuration = self.robot.configuration(q) if self._continuous else q
+        pin.forwardKinematics(self._model, self._data, configuration, v)
+        self._stage()
+        return ContactState.of_frame(
+            self._frame.copy(), self._jacobian_at, configuration.copy(), self._python_contact
         )
 
     def contact_jacobian(self, configuration: np.ndarray) -> np.ndarray:
@@ -294,31 +356,11 @@ class PinocchioPlant(Plant):
         tau : joint torques [N·m].
         contact : the contact state at exactly (q, v) if already computed (reused, not redone).
         """
-        configuration = self.robot.configuration(q) if self._continuous else q
         if contact is None:
-            pin.forwardKinematics(self._model, self._data, configuration, v)
-            self._stage(*self._stage_arguments)
-        else:
-            contact_wrench_on_joint(
-                contact.rotation_world,
-                contact.contact.force_on_environment,
-                self._frame_in_joint,
-                self._contact_wrench,
-            )
+            return self.stage_acceleration(q, v, tau)
+        configuration = self.robot.configuration(q) if self._continuous else q
+        frame_wrench_on_joint(contact.frame, self._frame_in_joint, self._contact_wrench)
         return pin.aba(self._model, self._data, configuration, v, tau, self._fext)
-
-    def _frame_contact(self, configuration: np.ndarray, v: np.ndarray) -> ContactForce:
-        """F̄ at a configuration vector and q̇, from the contact frame's kinematics.
-
-        Leaves the frame's position, velocity, orientation and F̄ in ``self._frame`` (and
-        −F̄ in the external forces of ABA).
-        """
-        pin.forwardKinematics(self._model, self._data, configuration, v)
-        self._stage(*self._stage_arguments)
-        if self._python_contact is not None:
-            return self._python_contact
-        frame = self._frame
-        return ContactForce(frame[5].copy(), float(frame[6, 0]), bool(frame[6, 1]))
 
     def step(
         self,

@@ -22,11 +22,22 @@ if TYPE_CHECKING:
     from afsmc_pin.simulation.simulator import SimulationOptions
 
 
+#: Rows of a contact state's :attr:`ContactState.frame`, shape (FRAME_ROWS, 3): the contact
+#: frame's position x [m] (POSITION), linear velocity ẋ [m/s] (VELOCITY), orientation R
+#: (ROTATION, 3 rows), F̄ [N] (FORCE), then (δ [m], in contact 1/0, 0) (STATUS); all world.
+FRAME_ROWS = 7
+POSITION, VELOCITY, FORCE, STATUS = 0, 1, 5, 6
+ROTATION = slice(2, 5)
+
+
 class ContactState:
     """Contact point kinematics and the environment's force at one plant state.
 
     Attributes
     ----------
+    frame : all of it in one array, shape (:data:`FRAME_ROWS`, 3): rows x, ẋ, R, F̄, then
+        (δ, in contact 1/0, 0); the attributes below are views of it (the simulator logs
+        and guards the frame in one piece).
     position_world : contact frame position [m], shape (3,).
     velocity_world : contact frame linear velocity [m/s], shape (3,).
     jacobian_linear : world-aligned linear Jacobian of the contact frame, shape (3, n).
@@ -40,7 +51,7 @@ class ContactState:
         plant may defer it to the first read (computed once).
     """
 
-    __slots__ = ("_jacobian", "contact", "position_world", "rotation_world", "velocity_world")
+    __slots__ = ("_contact", "_jacobian", "_jacobian_argument", "frame")
 
     def __init__(
         self,
@@ -50,18 +61,74 @@ class ContactState:
         contact: ContactForce,
         rotation_world: np.ndarray,
     ) -> None:
-        self.position_world = position_world
-        self.velocity_world = velocity_world
+        frame = np.empty((FRAME_ROWS, 3))
+        frame[POSITION] = position_world
+        frame[VELOCITY] = velocity_world
+        frame[ROTATION] = rotation_world
+        frame[FORCE] = contact.force_on_environment
+        frame[STATUS] = (contact.penetration, 1.0 if contact.in_contact else 0.0, 0.0)
+        self.frame = frame
+        self._contact: ContactForce | None = contact
         self._jacobian = jacobian_linear
-        self.contact = contact
-        self.rotation_world = rotation_world
+        self._jacobian_argument: np.ndarray | None = None
+
+    @classmethod
+    def of_frame(
+        cls,
+        frame: np.ndarray,
+        jacobian_at: Callable[[np.ndarray], np.ndarray],
+        configuration: np.ndarray,
+        contact: ContactForce | None = None,
+    ) -> ContactState:
+        """A contact state that owns ``frame`` (not copied), the plants' fast constructor.
+
+        Parameters
+        ----------
+        frame : the state's frame (see :attr:`frame`), shape (:data:`FRAME_ROWS`, 3).
+        jacobian_at : ``jacobian_at(configuration)`` gives the Jacobian, at its first read.
+        configuration : the plant's configuration vector of this state (not copied).
+        contact : the contact model's own result, or None: built from the frame when read.
+        """
+        state = cls.__new__(cls)
+        state.frame = frame
+        state._contact = contact
+        state._jacobian = jacobian_at
+        state._jacobian_argument = configuration
+        return state
+
+    @property
+    def position_world(self) -> np.ndarray:
+        """Contact frame position [m], world, shape (3,)."""
+        return self.frame[POSITION]
+
+    @property
+    def velocity_world(self) -> np.ndarray:
+        """Contact frame linear velocity [m/s], world, shape (3,)."""
+        return self.frame[VELOCITY]
+
+    @property
+    def rotation_world(self) -> np.ndarray:
+        """Contact frame orientation in the world, shape (3, 3)."""
+        return self.frame[ROTATION]
+
+    @property
+    def contact(self) -> ContactForce:
+        """The contact model's force F̄ [N] (world), penetration [m] and whether it pushes."""
+        if self._contact is None:
+            frame = self.frame
+            status = frame[STATUS]
+            self._contact = ContactForce(frame[FORCE], float(status[0]), bool(status[1]))
+        return self._contact
 
     @property
     def jacobian_linear(self) -> np.ndarray:
         """World-aligned linear Jacobian of the contact frame, shape (3, n)."""
-        if callable(self._jacobian):
+        if self._jacobian_argument is not None:
+            self._jacobian = self._jacobian(self._jacobian_argument)  # type: ignore[operator]
+            self._jacobian_argument = None
+        elif callable(self._jacobian):
             self._jacobian = self._jacobian()
-        return self._jacobian
+        return self._jacobian  # type: ignore[return-value]
 
     def __repr__(self) -> str:
         """Position, velocity and force (the Jacobian is not computed for it)."""
