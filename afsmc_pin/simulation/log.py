@@ -49,6 +49,8 @@ class Log:
 
     A writer allocates each field once (:meth:`add`), fills row :attr:`rows` of the columns
     it writes, then counts the row (:meth:`count_row`); no dictionary is built per row.
+    Float fields written together may share one block (:meth:`add_block`), a row of which is
+    one copy.
     Columns may be *scratch* (``saved=False``): kept while the run goes, not returned by
     :meth:`arrays` (values the saved fields are derived from).
 
@@ -85,6 +87,26 @@ class Log:
             self._saved.append(name)
         return column
 
+    def add_block(self, fields: list[tuple[str, int]]) -> np.ndarray:
+        """Allocate float columns side by side in one block, so that one copy writes a row.
+
+        ``fields`` lists (name, width) in the block's column order; a width of 0 is a
+        scalar field (column shape (capacity,)), else (capacity, width). Each field's column
+        is a view of the block (returned, shape (capacity, Σ max(width, 1))), scratch until
+        :meth:`save` marks it saved.
+        """
+        total = sum(max(width, 1) for _, width in fields)
+        block = np.zeros((self.capacity, total))  # lazily mapped
+        start = 0
+        for name, width in fields:
+            self.columns[name] = block[:, start] if width == 0 else block[:, start : start + width]
+            start += max(width, 1)
+        return block
+
+    def save(self, name: str) -> None:
+        """Save the column ``name`` of a block (the saved fields keep the order of the calls)."""
+        self._saved.append(name)
+
     def count_row(self) -> None:
         """Count the row just written (row :attr:`rows` of every column)."""
         self.rows += 1
@@ -97,8 +119,8 @@ class Log:
         """The saved fields of the rows written so far ({} before the first row)."""
         if self.rows == 0:
             return {}
-        if self.rows == self.capacity:
-            return {name: self.columns[name] for name in self._saved}
+        if self.rows == self.capacity:  # a column in a block is copied out of it
+            return {name: np.ascontiguousarray(self.columns[name]) for name in self._saved}
         return {name: self.columns[name][: self.rows].copy() for name in self._saved}
 
 

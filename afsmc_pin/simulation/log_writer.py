@@ -14,13 +14,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from afsmc_pin.compiled import kernel
 from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.controllers.controller import Controller
 from afsmc_pin.references.reference import Reference
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.robot.task_space import TaskSpace
 from afsmc_pin.simulation.log import CONTROLLER_PREFIX, Log
-from afsmc_pin.simulation.plant import ContactState
+from afsmc_pin.simulation.plant import FORCE, POSITION, STATUS, ContactState
 
 
 class LogWriter:
@@ -80,20 +81,18 @@ class LogWriter:
         """
         if self._diagnostic_columns is None:
             self._allocate(q, v, tau, wrench, contact)
-        k, force = self.log.rows, contact.contact
-        self._q[k] = q
-        self._v[k] = v
-        self._tau[k] = tau
+        log = self.log
+        k = log.rows
+        write_row(self._block, k, q, v, tau, contact.frame, wrench)
         if saturated is not None:
             self._saturated[k] = saturated
         if self.x_per_row:
             self._x[k] = self.task.coordinates(contact.position_world, contact.rotation_world)
-        self._position_world[k] = contact.position_world
-        self._wrench[k] = force.force_on_environment
-        self._penetration[k] = force.penetration
-        self._in_contact[k] = force.in_contact
-        self._wrench_measured[k] = wrench
-        self._normal[k] = surface.normal_at(contact.position_world)
+        if surface is not self._surface:
+            self._surfaces.append((k, surface))
+            self._surface = surface
+        if not surface.constant_normal:
+            self._normal[k] = surface.normal_at(contact.position_world)
         diagnostics = self.controller.diagnostics()
         for name, column in self._diagnostic_columns:
             column[k] = diagnostics[name]
@@ -101,12 +100,13 @@ class LogWriter:
             estimates = self.controller.context.environment.log_fields()
             for name, column in self._estimate_columns:
                 column[k] = estimates[name]
-        self.log.count_row()
+        log.count_row()
 
     def derive(self, start: int, stop: int) -> None:
         """Fill the derived fields of rows [start, stop).
 
-        t, the references F_d, x_d, q_d at t, x of a position task, F and F_measured, s.
+        t, the references F_d, x_d, q_d at t, x of a position task, in_contact, the surface
+        normal where it is the same everywhere, F and F_measured, s.
         """
         if self._diagnostic_columns is None:  # no row written
             return
@@ -115,12 +115,22 @@ class LogWriter:
         sample_values(self.references.force, t, self._F_d[rows])
         sample_values(self.references.position, t, self._x_d[rows])
         sample_values(self.references.posture, t, self._q_d[rows])
+        position_world = np.ascontiguousarray(self._position_world[rows])
         if not self.x_per_row:  # x selects world position coordinates
-            self._x[rows] = self.task.from_world(self._position_world[rows])
+            self._x[rows] = self.task.from_world(position_world)
+        self._in_contact[rows] = self._contact_status[rows] != 0.0
+        # The surface of each row: the normal of one that has the same everywhere.
+        for index, (first, surface) in enumerate(self._surfaces):
+            last = self._surfaces[index + 1][0] if index + 1 < len(self._surfaces) else stop
+            lo, hi = max(first, start), min(last, stop)
+            if lo < hi and surface.constant_normal:
+                self._normal[lo:hi] = surface.normal_at(position_world[lo - start])
         # Along the true inward normal: row by row n_in · F̄, as a (1, 3) @ (3, 1) product.
         normal_in = -self._normal[rows, None, :]
-        self._F[rows] = (normal_in @ self._wrench[rows, :, None])[:, 0]
-        self._F_measured[rows] = (normal_in @ self._wrench_measured[rows, :, None])[:, 0]
+        wrench = np.ascontiguousarray(self._wrench[rows])
+        wrench_measured = np.ascontiguousarray(self._wrench_measured[rows])
+        self._F[rows] = (normal_in @ wrench[:, :, None])[:, 0]
+        self._F_measured[rows] = (normal_in @ wrench_measured[:, :, None])[:, 0]
         if self._s_column is not None:
             self._s[rows] = self._s_column[rows]
 
@@ -132,14 +142,26 @@ class LogWriter:
         wrench: np.ndarray,
         contact: ContactState,
     ) -> None:
-        """Allocate every column, in the order of ``log.npz``, from the first row's values."""
-        add, n, references = self.log.add, len(q), self.references
+        """Allocate every column, in the order of ``log.npz``, from the first row's values.
+
+        q, q̇, τ, the contact point's x and F̄, δ, its in-contact flag and the measured
+        wrench are one block (:func:`write_row` writes a row of it in one call).
+        """
+        log, n, references = self.log, len(q), self.references
+        add = log.add
         diagnostics = self.controller.diagnostics()
         estimates = self.controller.context.environment.log_fields()
         self._t = add("t", 0.0)
-        self._q = add("q", q)
-        self._v = add("v", v)
-        self._tau = add("tau", tau)
+        self._block = log.add_block(
+            [
+                ("q", n), ("v", n), ("tau", n), ("position_world", 3), ("wrench", 3),
+                ("penetration", 0), ("contact_status", 0), ("wrench_measured", 3),
+            ]
+        )  # fmt: skip
+        columns = log.columns
+        self._q, self._v, self._tau = columns["q"], columns["v"], columns["tau"]
+        for name in ("q", "v", "tau"):
+            log.save(name)
         self._saturated = add("saturated", np.zeros(n, dtype=bool))
         self._x = add("x", np.zeros(self.task.m))
         self._x_d = add("x_d", np.zeros(references.position.size))
@@ -149,18 +171,56 @@ class LogWriter:
         self._F_d = add("F_d", np.zeros(references.force.size))
         # s is the controller's (derived from ctrl_s), NaN if it has none.
         self._s = add("s", np.zeros(n), fill=0.0 if "s" in diagnostics else np.nan)
-        self._in_contact = add("in_contact", contact.contact.in_contact)
-        self._position_world = add("position_world", contact.position_world)
-        self._wrench = add("wrench", contact.contact.force_on_environment)
-        self._penetration = add("penetration", contact.contact.penetration)
+        self._in_contact = add("in_contact", False)
+        for name in ("position_world", "wrench", "penetration"):
+            log.save(name)
+        self._position_world, self._wrench = columns["position_world"], columns["wrench"]
+        self._contact_status = columns["contact_status"]
+        self._wrench_measured = columns["wrench_measured"]
         self._diagnostic_columns = [
             (name, add(CONTROLLER_PREFIX + name, value)) for name, value in diagnostics.items()
         ]
         self._estimate_columns = [(name, add(name, value)) for name, value in estimates.items()]
-        self._s_column = self.log.columns.get(CONTROLLER_PREFIX + "s")
-        # Scratch, not saved: what F and F_measured are derived from.
-        self._wrench_measured = add("wrench_measured", wrench, saved=False)
+        self._s_column = log.columns.get(CONTROLLER_PREFIX + "s")
+        # Scratch, not saved: the surface normal F and F_measured are derived with, written
+        # per row for a surface whose normal varies; the surface of each stretch of rows.
         self._normal = add("normal", np.zeros(3), saved=False)
+        self._surfaces: list[tuple[int, Surface]] = []
+        self._surface: Surface | None = None
+
+
+@kernel
+def write_row(
+    block: np.ndarray,
+    k: int,
+    q: np.ndarray,
+    v: np.ndarray,
+    tau: np.ndarray,
+    frame: np.ndarray,
+    wrench: np.ndarray,
+) -> None:
+    """Row k of a log's block: q, q̇, τ, x, F̄, δ, in contact (1/0), the measured wrench.
+
+    Parameters
+    ----------
+    block : the log's block (see ``LogWriter._allocate``), shape (capacity, 3n + 11).
+    k : the row.
+    q, v, tau : [rad], [rad/s], [N·m], shape (n,).
+    frame : the contact state's frame (:data:`~afsmc_pin.simulation.plant.FRAME_ROWS`).
+    wrench : the measured wrench [N], shape (3,).
+    """
+    n = q.shape[0]
+    for i in range(n):
+        block[k, i] = q[i]
+        block[k, n + i] = v[i]
+        block[k, 2 * n + i] = tau[i]
+    contact = 3 * n
+    for i in range(3):
+        block[k, contact + i] = frame[POSITION, i]
+        block[k, contact + 3 + i] = frame[FORCE, i]
+        block[k, contact + 8 + i] = wrench[i]
+    block[k, contact + 6] = frame[STATUS, 0]
+    block[k, contact + 7] = frame[STATUS, 1]
 
 
 def sample_values(reference: Reference, times: np.ndarray, out: np.ndarray) -> None:

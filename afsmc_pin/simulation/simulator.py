@@ -24,7 +24,7 @@ from afsmc_pin.simulation.event_schedule import EventSchedule
 from afsmc_pin.simulation.log import Log
 from afsmc_pin.simulation.log_writer import LogWriter
 from afsmc_pin.simulation.mujoco_model import MujocoOptions
-from afsmc_pin.simulation.plant import ContactState, Plant
+from afsmc_pin.simulation.plant import FORCE, POSITION, STATUS, Plant
 from afsmc_pin.validation import StrictModel
 
 #: Most control steps (log rows) one run may have: 2000 s at the paper's 0.2 ms period, a
@@ -246,14 +246,21 @@ class Simulator:
         noise = self.force_noise_std > 0
         measures_task = self.controller.context.sensing.position == "measured"
         later_substeps = range(self.substeps - 1)
+        plant, controller, write = self.plant, self.controller, writer.write
+        limits = self._guard_limits(start)
+        max_torque = options.guards.max_torque
+        surface = plant.contact_model.surface
         for k in range(n_steps + 1):
             t = k * period
             try:
                 if environment_events and (environment := events.update(t)) is not None:
-                    self.plant.contact_model = environment
-                contact = self.plant.contact_state(q, v)
-                self._guard(t, q, v, contact, start)
-                wrench = contact.contact.force_on_environment
+                    plant.contact_model = environment
+                    surface = plant.contact_model.surface
+                contact = plant.contact_state(q, v)
+                frame = contact.frame
+                if first_broken_state_guard(q, v, frame, limits) != _OK:
+                    self._raise_state_guard(t, q, v, frame, start)
+                wrench = frame[FORCE]
                 if noise:
                     wrench = wrench + rng.normal(0.0, self.force_noise_std, 3)
                 if sensor_faults:
@@ -265,12 +272,12 @@ class Simulator:
                     else None
                 )
                 tau_command = np.asarray(
-                    self.controller.compute_torque(t, q, v, wrench, measured_task), dtype=float
+                    controller.compute_torque(t, q, v, wrench, measured_task), dtype=float
                 )
                 tau, saturated = self._saturate(tau_command)
-                surface = self.plant.contact_model.surface
-                writer.write(q, v, tau, saturated, wrench, contact, surface)
-                self._guard_torque(t, tau_command)
+                write(q, v, tau, saturated, wrench, contact, surface)
+                if first_broken_torque_guard(tau_command, max_torque) != _OK:
+                    self._raise_torque_guard(t, tau_command)
             except SimulationDiverged as diverged:
                 status, message = "diverged", str(diverged)
                 break
@@ -282,7 +289,7 @@ class Simulator:
                 on_step(log.row(k))
             if progress is not None and k % report_every == 0:
                 progress(t)
-            if monitor.update(t, contact.contact.in_contact) and options.on_contact_loss == "stop":
+            if monitor.update(t, frame[STATUS, 1] != 0.0) and options.on_contact_loss == "stop":
                 status = "contact_lost"
                 message = (
                     f"contact lost at t = {monitor.loss_time:.4f} s; run stopped "
@@ -296,9 +303,9 @@ class Simulator:
                 break
             tau_plant = tau + events.external_torque(t, q) if pushes else tau  # events: pushes
             # The first substep starts from the state just measured: reuse its contact state.
-            q, v = self.plant.step(q, v, tau_plant, h, contact)
+            q, v = plant.step(q, v, tau_plant, h, contact)
             for _ in later_substeps:
-                q, v = self.plant.step(q, v, tau_plant, h)
+                q, v = plant.step(q, v, tau_plant, h)
         writer.derive(0, log.rows)
         return SimulationResult(log.arrays(), status, message, monitor.loss_time)
 
@@ -313,17 +320,26 @@ class Simulator:
         _clip_torque(tau_command, self.torque_limit, self._tau_applied, self._saturated)
         return self._tau_applied, self._saturated
 
-    def _guard(
-        self, t: float, q: np.ndarray, v: np.ndarray, contact: ContactState, start: np.ndarray
-    ) -> None:
-        """Raise :class:`SimulationDiverged` for the first guard the state breaks, if any."""
+    def _guard_limits(self, start: np.ndarray) -> np.ndarray:
+        """What :func:`first_broken_state_guard` checks the state against, in one vector.
+
+        (max |q̇_i| [rad/s], max δ [m], max distance [m], the contact point's start [m] (3),
+        the joints' lower bounds (n), upper bounds (n)); ±inf bounds with ``joint_limits:
+        warn``.
+        """
         guards = self.options.guards
-        penetration = contact.contact.penetration
-        broken = _first_broken_state_guard(
-            q, v, self._guard_lower, self._guard_upper, guards.max_joint_velocity,
-            penetration, guards.max_penetration,
-            contact.position_world, start, guards.max_distance,
-        )  # fmt: skip
+        maxima = (guards.max_joint_velocity, guards.max_penetration, guards.max_distance)
+        return np.concatenate((maxima, start, self._guard_lower, self._guard_upper))
+
+    def _raise_state_guard(
+        self, t: float, q: np.ndarray, v: np.ndarray, frame: np.ndarray, start: np.ndarray
+    ) -> None:
+        """Raise :class:`SimulationDiverged` for the first guard the state breaks, if any.
+
+        ``frame`` is the contact state's (:data:`~afsmc_pin.simulation.plant.FRAME_ROWS`).
+        """
+        guards = self.options.guards
+        broken = first_broken_state_guard(q, v, frame, self._guard_limits(start))
         if broken == _OK:
             return
         if broken == _NOT_FINITE:
@@ -345,20 +361,20 @@ class Simulator:
         if broken == _PENETRATION:
             raise SimulationDiverged(
                 t,
-                f"penetration {penetration:.3g} m > guards.max_penetration = "
+                f"penetration {float(frame[STATUS, 0]):.3g} m > guards.max_penetration = "
                 f"{guards.max_penetration}",
             )
-        offset = contact.position_world - start
+        offset = frame[POSITION] - start
         raise SimulationDiverged(
             t,
             f"task frame moved {math.sqrt(offset @ offset):.3g} m from its start > "
             f"guards.max_distance = {guards.max_distance}",
         )
 
-    def _guard_torque(self, t: float, tau: np.ndarray) -> None:
+    def _raise_torque_guard(self, t: float, tau: np.ndarray) -> None:
         """Raise :class:`SimulationDiverged` for a non-finite or too large commanded torque."""
         max_torque = self.options.guards.max_torque
-        broken = _first_broken_torque_guard(tau, max_torque)
+        broken = first_broken_torque_guard(tau, max_torque)
         if broken == _NOT_FINITE:
             raise SimulationDiverged(t, "non-finite torque from the controller")
         if broken == _TORQUE:
@@ -372,45 +388,43 @@ _OK, _NOT_FINITE, _JOINT_LIMIT, _SPEED, _PENETRATION, _DISTANCE, _TORQUE = range
 
 
 @kernel
-def _first_broken_state_guard(
-    q: np.ndarray,
-    v: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    max_speed: float,
-    penetration: float,
-    max_penetration: float,
-    position: np.ndarray,
-    start: np.ndarray,
-    max_distance: float,
+def first_broken_state_guard(
+    q: np.ndarray, v: np.ndarray, frame: np.ndarray, limits: np.ndarray
 ) -> int:
     """The first guard (q, q̇) and its contact point break, or ``_OK``.
 
-    In order: q and q̇ finite, lower ≤ q ≤ upper, |q̇_i| ≤ max_speed, the penetration ≤
-    max_penetration, the distance of the contact point from ``start`` ≤ max_distance.
+    In order: q and q̇ finite, lower ≤ q ≤ upper, |q̇_i| ≤ max speed, the penetration δ ≤
+    max penetration, the distance of the contact point from its start ≤ max distance.
+
+    Parameters
+    ----------
+    q, v : joint state [rad], [rad/s], shape (n,).
+    frame : the contact state's frame (x in row 0, δ at [6, 0]; see
+        :data:`~afsmc_pin.simulation.plant.FRAME_ROWS`).
+    limits : as :meth:`Simulator._guard_limits` lays them out, shape (6 + 2n,).
     """
     n = q.shape[0]
     for i in range(n):
         if not (np.isfinite(q[i]) and np.isfinite(v[i])):
             return _NOT_FINITE
     for i in range(n):
-        if q[i] < lower[i] or q[i] > upper[i]:
+        if q[i] < limits[6 + i] or q[i] > limits[6 + n + i]:
             return _JOINT_LIMIT
     for i in range(n):
-        if abs(v[i]) > max_speed:
+        if abs(v[i]) > limits[0]:
             return _SPEED
-    if penetration > max_penetration:
+    if frame[STATUS, 0] > limits[1]:
         return _PENETRATION
     squared = 0.0
     for i in range(3):
-        squared += (position[i] - start[i]) ** 2
-    if math.sqrt(squared) > max_distance:
+        squared += (frame[POSITION, i] - limits[3 + i]) ** 2
+    if math.sqrt(squared) > limits[2]:
         return _DISTANCE
     return _OK
 
 
 @kernel
-def _first_broken_torque_guard(tau: np.ndarray, max_torque: float) -> int:
+def first_broken_torque_guard(tau: np.ndarray, max_torque: float) -> int:
     """``_NOT_FINITE`` or ``_TORQUE`` (some |τ_i| > max_torque) for a commanded τ, or ``_OK``."""
     for i in range(tau.shape[0]):
         if not np.isfinite(tau[i]):
