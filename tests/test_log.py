@@ -48,3 +48,20 @@ def test_missing_or_broken_log_is_a_run_directory_error(tmp_path):
     (tmp_path / "log.npz").write_text("not a zip")
     with pytest.raises(RunDirectoryError, match="not a readable log"):
         load_log(tmp_path / "log.npz")
+
+
+def test_a_block_holds_several_columns_and_its_saved_ones_are_copied_out():
+    log = Log(capacity=2)
+    block = log.add_block([("a", 2), ("b", 0), ("scratch", 1)])
+    log.add("c", 0.0)
+    log.save("b")
+    log.add_view("a_first", log.columns["a"][:, :1])
+    block[0] = [1.0, 2.0, 3.0, 4.0]
+    block[1] = [5.0, 6.0, 7.0, 8.0]
+    log.count_row()
+    log.count_row()
+    arrays = log.arrays()
+    assert list(arrays) == ["c", "b", "a_first"]  # the order of the calls; scratch left out
+    np.testing.assert_array_equal(arrays["b"], [3.0, 7.0])
+    np.testing.assert_array_equal(arrays["a_first"], [[1.0], [5.0]])
+    assert arrays["b"].flags.c_contiguous and not np.shares_memory(arrays["b"], block)

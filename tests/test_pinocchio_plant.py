@@ -348,3 +348,30 @@ def test_a_user_plugin_normal_law_is_clipped_like_the_built_in_ones(arm, approac
     np.testing.assert_allclose(measured.force_on_environment, -magnitude * normal, atol=1e-9)
     assert measured.in_contact == (magnitude > 0.0)
     assert measured.penetration == pytest.approx(1e-2, abs=1e-15)
+
+
+@pytest.mark.parametrize("law", ["linear_spring", "kelvin_voigt_friction_on_a_ball", "user_plugin"])
+def test_a_contact_state_frame_holds_its_kinematics_and_contact_row_by_row(arm, law):
+    """The one array the simulator logs and guards: x, ẋ, R, F̄, (δ, in contact, 0)."""
+    from afsmc_pin.simulation.plant import FORCE, POSITION, ROTATION, STATUS, VELOCITY, ContactState
+
+    robot, frame, q, v = arm
+    frame_id = TaskSpace(robot, frame, ["x", "y", "z"]).frame_id
+    position = _frame_reference(robot, frame_id, q, v)[0]
+    model = _contact_models(position)[law]
+    state = PinocchioPlant(robot, frame_id, model).contact_state(q, v)
+    rows = state.frame
+    np.testing.assert_array_equal(rows[POSITION], state.position_world)
+    np.testing.assert_array_equal(rows[VELOCITY], state.velocity_world)
+    np.testing.assert_array_equal(rows[ROTATION], state.rotation_world)
+    np.testing.assert_array_equal(rows[FORCE], state.contact.force_on_environment)
+    assert rows[STATUS, 0] == state.contact.penetration
+    assert rows[STATUS, 1] == (1.0 if state.contact.in_contact else 0.0)
+    # The public constructor (another plant's) packs the same frame.
+    packed = ContactState(
+        state.position_world, state.velocity_world, state.jacobian_linear, state.contact,
+        state.rotation_world,
+    )  # fmt: skip
+    np.testing.assert_array_equal(packed.frame[:STATUS], rows[:STATUS])
+    np.testing.assert_array_equal(packed.frame[STATUS, :2], rows[STATUS, :2])
+    assert packed.jacobian_linear is state.jacobian_linear

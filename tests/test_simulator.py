@@ -224,3 +224,83 @@ def test_a_non_finite_state_stops_the_run_before_its_first_row(two_link, two_lin
     result = simulator.run(np.array([np.nan, 1.5]), np.zeros(2))
     assert result.status == "diverged" and "non-finite joint state" in result.message
     assert result.arrays == {}
+
+
+class FixedViewDiagnostics(ScriptedTorque):
+    """Views of two buffers, overwritten at every step, declared fixed (logged as spans)."""
+
+    diagnostics_are_fixed_views = True
+
+    def __init__(self, context, torque_of):
+        super().__init__(context, torque_of)
+        self.buffer = np.zeros((3, 4))
+        self.other = np.zeros(2)
+        self.flags = np.zeros(2, dtype=bool)
+        self.signals = {
+            "s": self.buffer[0, :2],
+            "row": self.buffer[1],
+            "column": self.buffer[:, 2],  # strided
+            "matrix": self.buffer[1:, 1:3],
+            "other": self.other,
+            "flags": self.flags,  # not float: logged by name
+        }
+
+    def compute_torque(self, t, q, v, measured_wrench, measured_task=None):
+        self.buffer[...] = t * np.arange(12.0).reshape(3, 4) - 1.0
+        self.other[:] = [t, 2.0 * t]
+        self.flags[:] = [t > 0.004, t <= 0.004]
+        return super().compute_torque(t, q, v, measured_wrench, measured_task)
+
+    def diagnostics(self):
+        return self.signals
+
+
+class FreshDiagnostics(FixedViewDiagnostics):
+    """The same signals as fresh arrays at every call (a plugin that allocates)."""
+
+    diagnostics_are_fixed_views = False
+
+    def diagnostics(self):
+        return {name: np.array(value) for name, value in self.signals.items()}
+
+
+def test_fixed_view_diagnostics_log_the_same_columns_as_diagnostics_read_by_name(
+    two_link, two_link_task
+):
+    simulator, controller = make_simulator(
+        two_link, two_link_task, FAR_WALL, lambda t, q, v: np.zeros(2), duration=0.01
+    )
+    logs = {}
+    for kind in (FixedViewDiagnostics, FreshDiagnostics):
+        simulator.controller = kind(controller.context, controller.torque_of)
+        logs[kind] = simulator.run(Q0, np.zeros(2)).arrays
+    spans, by_name = logs[FixedViewDiagnostics], logs[FreshDiagnostics]
+    assert list(spans) == list(by_name)
+    for key, array in by_name.items():
+        assert spans[key].dtype == array.dtype and spans[key].shape == array.shape, key
+        np.testing.assert_array_equal(spans[key], array, err_msg=key)
+    t = by_name["t"]
+    matrix = t[:, None, None] * np.arange(12.0).reshape(3, 4) - 1.0
+    np.testing.assert_array_equal(by_name["ctrl_s"], matrix[:, 0, :2])
+    np.testing.assert_array_equal(by_name["ctrl_column"], matrix[:, :, 2])
+    np.testing.assert_array_equal(by_name["ctrl_matrix"], matrix[:, 1:, 1:3])
+    np.testing.assert_array_equal(by_name["ctrl_other"], np.stack([t, 2.0 * t], axis=1))
+    np.testing.assert_array_equal(by_name["ctrl_flags"][:, 0], t > 0.004)
+    np.testing.assert_array_equal(by_name["s"], by_name["ctrl_s"])
+
+
+def test_afsmc_declaring_fixed_view_diagnostics_logs_exactly_the_same():
+    """The paper's controller with its diagnostics logged as spans: the same log, bit for bit."""
+    from afsmc_pin.experiments.build import build_experiment
+
+    config, base_dir = load_config(DEFAULT_CONFIG, ["simulation.duration=0.05"])
+    experiment = build_experiment(config, base_dir)
+    logs = []
+    for fixed in (False, True):
+        experiment.controller.diagnostics_are_fixed_views = fixed
+        experiment.controller.reset()
+        logs.append(experiment.simulator.run(experiment.q0, experiment.v0).arrays)
+    assert list(logs[0]) == list(logs[1])
+    for key, array in logs[0].items():
+        assert logs[1][key].dtype == array.dtype, key
+        np.testing.assert_array_equal(logs[1][key], array, err_msg=key)

@@ -103,6 +103,11 @@ class Log:
             start += max(width, 1)
         return block
 
+    def add_view(self, name: str, view: np.ndarray) -> None:
+        """Save ``view`` (of a block's columns, shape (capacity, ...)) as the column ``name``."""
+        self.columns[name] = view
+        self._saved.append(name)
+
     def save(self, name: str) -> None:
         """Save the column ``name`` of a block (the saved fields keep the order of the calls)."""
         self._saved.append(name)

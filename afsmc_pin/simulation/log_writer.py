@@ -83,7 +83,7 @@ class LogWriter:
             self._allocate(q, v, tau, wrench, contact)
         log = self.log
         k = log.rows
-        write_row(self._block, k, q, v, tau, contact.frame, wrench)
+        write_row(self._block, k, q, v, tau, contact.frame, wrench, self._spans)
         if saturated is not None:
             self._saturated[k] = saturated
         if self.x_per_row:
@@ -93,9 +93,10 @@ class LogWriter:
             self._surface = surface
         if not surface.constant_normal:
             self._normal[k] = surface.normal_at(contact.position_world)
-        diagnostics = self.controller.diagnostics()
-        for name, column in self._diagnostic_columns:
-            column[k] = diagnostics[name]
+        if self._diagnostic_columns:
+            diagnostics = self.controller.diagnostics()
+            for name, column in self._diagnostic_columns:
+                column[k] = diagnostics[name]
         if self._estimate_columns:
             estimates = self.controller.context.environment.log_fields()
             for name, column in self._estimate_columns:
@@ -151,13 +152,18 @@ class LogWriter:
         add = log.add
         diagnostics = self.controller.diagnostics()
         estimates = self.controller.context.environment.log_fields()
+        fixed_views = getattr(self.controller, "diagnostics_are_fixed_views", False)
+        spans = diagnostic_spans(diagnostics) if fixed_views else []
         self._t = add("t", 0.0)
         self._block = log.add_block(
             [
                 ("q", n), ("v", n), ("tau", n), ("position_world", 3), ("wrench", 3),
                 ("penetration", 0), ("contact_status", 0), ("wrench_measured", 3),
+                *((f"span {index}", span.size) for index, (span, _) in enumerate(spans)),
             ]
         )  # fmt: skip
+        #: the spans write_row copies (one empty array when none: numba needs a type)
+        self._spans = tuple(span for span, _ in spans) or (np.zeros(0),)
         columns = log.columns
         self._q, self._v, self._tau = columns["q"], columns["v"], columns["tau"]
         for name in ("q", "v", "tau"):
@@ -177,9 +183,19 @@ class LogWriter:
         self._position_world, self._wrench = columns["position_world"], columns["wrench"]
         self._contact_status = columns["contact_status"]
         self._wrench_measured = columns["wrench_measured"]
-        self._diagnostic_columns = [
-            (name, add(CONTROLLER_PREFIX + name, value)) for name, value in diagnostics.items()
-        ]
+        # ctrl_*: a view of its span's columns in the block, or a column written by name.
+        in_spans = {
+            name: (f"span {index}", offset)
+            for index, (_, members) in enumerate(spans)
+            for name, offset in members.items()
+        }
+        self._diagnostic_columns = []
+        for name, value in diagnostics.items():
+            if name in in_spans:
+                span, offset = in_spans[name]
+                log.add_view(CONTROLLER_PREFIX + name, _span_view(columns[span], offset, value))
+            else:
+                self._diagnostic_columns.append((name, add(CONTROLLER_PREFIX + name, value)))
         self._estimate_columns = [(name, add(name, value)) for name, value in estimates.items()]
         self._s_column = log.columns.get(CONTROLLER_PREFIX + "s")
         # Scratch, not saved: the surface normal F and F_measured are derived with, written
@@ -198,8 +214,9 @@ def write_row(
     tau: np.ndarray,
     frame: np.ndarray,
     wrench: np.ndarray,
+    spans: tuple[np.ndarray, ...],
 ) -> None:
-    """Row k of a log's block: q, q̇, τ, x, F̄, δ, in contact (1/0), the measured wrench.
+    """Row k of a log's block: q, q̇, τ, x, F̄, δ, in contact (1/0), the measured wrench, spans.
 
     Parameters
     ----------
@@ -208,6 +225,7 @@ def write_row(
     q, v, tau : [rad], [rad/s], [N·m], shape (n,).
     frame : the contact state's frame (:data:`~afsmc_pin.simulation.plant.FRAME_ROWS`).
     wrench : the measured wrench [N], shape (3,).
+    spans : the controller's diagnostic spans (:func:`diagnostic_spans`), 1-D each.
     """
     n = q.shape[0]
     for i in range(n):
@@ -221,6 +239,81 @@ def write_row(
         block[k, contact + 8 + i] = wrench[i]
     block[k, contact + 6] = frame[STATUS, 0]
     block[k, contact + 7] = frame[STATUS, 1]
+    column = contact + 11
+    for span in spans:
+        for i in range(span.shape[0]):
+            block[k, column + i] = span[i]
+        column += span.shape[0]
+
+
+def diagnostic_spans(
+    diagnostics: dict[str, np.ndarray],
+) -> list[tuple[np.ndarray, dict[str, int]]]:
+    """The diagnostics grouped by the buffer they view, as spans that cover each group.
+
+    For a controller whose :meth:`~afsmc_pin.controllers.controller.Controller.diagnostics`
+    are fixed views of its buffers: float arrays that view one allocation (the same NumPy
+    owner or numba allocation) are one group; its span is a 1-D view from the group's first
+    byte to its last (inside that one allocation), and each member's offset in it [entries]
+    is kept. Arrays of another dtype, with negative strides or of no known buffer are left
+    out (logged by name).
+
+    Returns
+    -------
+    (span, {name: offset}) per group, in the order of their first member.
+    """
+    groups: dict[tuple[str, int], list[tuple[str, np.ndarray]]] = {}
+    for name, value in diagnostics.items():
+        key = _allocation(value)
+        if key is not None:
+            groups.setdefault(key, []).append((name, value))
+    spans = []
+    for members in groups.values():
+        starts = {name: value.ctypes.data for name, value in members}
+        first = min(starts.values())
+        last = max(_end(value) for _, value in members)
+        lowest = next(value for name, value in members if starts[name] == first)
+        span = np.lib.stride_tricks.as_strided(
+            lowest, shape=((last - first) // lowest.itemsize,), strides=(lowest.itemsize,)
+        )
+        offsets = {name: (start - first) // lowest.itemsize for name, start in starts.items()}
+        spans.append((span, offsets))
+    return spans
+
+
+def _allocation(value: object) -> tuple[str, int] | None:
+    """What memory a diagnostic views (a key), or None if it cannot be logged as a span."""
+    if not isinstance(value, np.ndarray) or value.dtype != np.float64 or value.size == 0:
+        return None
+    if not value.flags.writeable or any(
+        stride <= 0 or stride % value.itemsize for stride in value.strides
+    ):
+        return None
+    base = value.base
+    if isinstance(base, np.ndarray):
+        return ("array", id(base))
+    address = getattr(base, "data", None)  # numba's MemInfo: the allocation's address
+    if type(base).__name__ == "_MemInfo" and isinstance(address, int):
+        return ("numba", address)
+    return None
+
+
+def _end(value: np.ndarray) -> int:
+    """One past the last byte of ``value`` (positive strides)."""
+    last = sum((size - 1) * stride for size, stride in zip(value.shape, value.strides))
+    return int(value.ctypes.data + last + value.itemsize)
+
+
+def _span_view(span_columns: np.ndarray, offset: int, value: np.ndarray) -> np.ndarray:
+    """The column of one diagnostic inside its span's columns, shape (capacity, *value.shape).
+
+    Row k holds the value as it was when row k of the span was copied (same strides).
+    """
+    return np.lib.stride_tricks.as_strided(
+        span_columns[:, offset:],
+        shape=(span_columns.shape[0], *value.shape),
+        strides=(span_columns.strides[0], *value.strides),
+    )
 
 
 def sample_values(reference: Reference, times: np.ndarray, out: np.ndarray) -> None:
