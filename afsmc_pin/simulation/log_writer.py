@@ -246,6 +246,18 @@ def write_row(
         column += span.shape[0]
 
 
+def load_kernels(n: int) -> None:
+    """Load :func:`write_row` for n joints and no diagnostic spans, before the first row.
+
+    numba loads a kernel from its disk cache at its first call (milliseconds).
+    """
+    zeros = np.zeros(n)
+    write_row(
+        np.zeros((1, 3 * n + 11)), 0, zeros, zeros, zeros, np.zeros((7, 3)), np.zeros(3),
+        (np.zeros(0),),
+    )  # fmt: skip
+
+
 def diagnostic_spans(
     diagnostics: dict[str, np.ndarray],
 ) -> list[tuple[np.ndarray, dict[str, int]]]:
@@ -300,7 +312,7 @@ def _allocation(value: object) -> tuple[str, int] | None:
 
 def _end(value: np.ndarray) -> int:
     """One past the last byte of ``value`` (positive strides)."""
-    last = sum((size - 1) * stride for size, stride in zip(value.shape, value.strides))
+    last = sum((size - 1) * stride for size, stride in zip(value.shape, value.strides, strict=True))
     return int(value.ctypes.data + last + value.itemsize)
 
 

@@ -241,6 +241,19 @@ class PinocchioPlant(Plant):
         self.integration_stage = (self.integration_work[2], self.integration_work[3])
         self._jacobian_at = self.contact_jacobian
         self._bind(contact_model)
+        self._load_kernels()
+
+    def _load_kernels(self) -> None:
+        """Load the step's compiled kernels now rather than in the first control steps.
+
+        numba loads a kernel from its disk cache at its first call (milliseconds each: a
+        late first step in a real-time loop). One step from rest at q = 0 with τ = 0 does
+        it; its result is dropped and every buffer it writes is rewritten by the next
+        evaluation. Only for a compiled contact: a plugin's ``contact_force`` is not called.
+        """
+        if self._compiled:
+            zeros = np.zeros(self.robot.nq)
+            self.step(zeros, zeros, zeros, 1e-3, self.contact_state(zeros, zeros))
 
     @property
     def contact_model(self) -> ContactModel:

@@ -23,8 +23,9 @@ from afsmc_pin.robot.task_space import TaskSpace
 from afsmc_pin.simulation.event_schedule import EventSchedule
 from afsmc_pin.simulation.log import Log
 from afsmc_pin.simulation.log_writer import LogWriter
+from afsmc_pin.simulation.log_writer import load_kernels as load_row_kernel
 from afsmc_pin.simulation.mujoco_model import MujocoOptions
-from afsmc_pin.simulation.plant import FORCE, POSITION, STATUS, Plant
+from afsmc_pin.simulation.plant import FORCE, FRAME_ROWS, POSITION, STATUS, Plant
 from afsmc_pin.validation import StrictModel
 
 #: Most control steps (log rows) one run may have: 2000 s at the paper's 0.2 ms period, a
@@ -204,6 +205,22 @@ class Simulator:
         unbounded = np.full(robot.nq, np.inf)
         self._guard_lower = np.array(self.joint_lower if checked else -unbounded, dtype=float)
         self._guard_upper = np.array(self.joint_upper if checked else unbounded, dtype=float)
+        self._load_kernels()
+
+    def _load_kernels(self) -> None:
+        """Load the loop's compiled kernels now rather than in the first control steps.
+
+        numba loads a kernel from its disk cache at its first call (milliseconds each: a
+        late first step in a real-time loop); called here on zeros, their results dropped.
+        """
+        n = self.plant.robot.nq
+        zeros = np.zeros(n)
+        frame, limits = np.zeros((FRAME_ROWS, 3)), self._guard_limits(np.zeros(3))
+        first_broken_state_guard(zeros, zeros, frame, limits)
+        first_broken_torque_guard(zeros, 1.0)
+        if self.torque_limit is not None:
+            _clip_torque(zeros, self.torque_limit, self._tau_applied, self._saturated)
+        load_row_kernel(n)
 
     def run(
         self,
