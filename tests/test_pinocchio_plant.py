@@ -375,3 +375,26 @@ def test_a_contact_state_frame_holds_its_kinematics_and_contact_row_by_row(arm, 
     np.testing.assert_array_equal(packed.frame[:STATUS], rows[:STATUS])
     np.testing.assert_array_equal(packed.frame[STATUS, :2], rows[STATUS, :2])
     assert packed.jacobian_linear is state.jacobian_linear
+
+
+def test_a_measured_contact_state_is_reused_whatever_was_evaluated_since(arm):
+    """ABA's f_ext is reused only while it is still the state's: interleaved states agree."""
+    robot, frame, q, v = arm
+    frame_id = TaskSpace(robot, frame, ["x", "y", "z"]).frame_id
+    position = _frame_reference(robot, frame_id, q, v)[0]
+    plant = PinocchioPlant(robot, frame_id, _contact_models(position)["linear_spring"])
+    tau = np.full(robot.nq, 0.5)
+    q_other, v_other = q + 0.01, -v
+    expected = plant.acceleration(q, v, tau).copy()
+    expected_other = plant.acceleration(q_other, v_other, tau).copy()
+    first = plant.contact_state(q, v)
+    other = plant.contact_state(q_other, v_other)
+    for state, (q_k, v_k, a_k) in [
+        (first, (q, v, expected)),
+        (other, (q_other, v_other, expected_other)),
+        (other, (q_other, v_other, expected_other)),
+        (first, (q, v, expected)),
+    ]:
+        np.testing.assert_array_equal(plant.acceleration(q_k, v_k, tau, state), a_k)
+    plant.acceleration(q_other, v_other, tau)  # a stage in between
+    np.testing.assert_array_equal(plant.acceleration(q, v, tau, first), expected)

@@ -240,6 +240,8 @@ class PinocchioPlant(Plant):
         #: (q_k, q̇_k), the state of the integrator's current stage: rows of integration_work
         self.integration_stage = (self.integration_work[2], self.integration_work[3])
         self._jacobian_at = self.contact_jacobian
+        #: the contact state whose −F̄ ABA's external forces hold (its stage ran last), if any
+        self._wrench_of: ContactState | None = None
         self._bind(contact_model)
         self._load_kernels()
 
@@ -300,11 +302,13 @@ class PinocchioPlant(Plant):
         model, data, fext, stage = self._model, self._data, self._fext, self._stage
         forward_kinematics, aba = pin.forwardKinematics, pin.aba
         continuous, configuration_of = self._continuous, self.robot.configuration
+        plant = self
 
         def stage_acceleration(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
             configuration = configuration_of(q) if continuous else q
             forward_kinematics(model, data, configuration, v)
             stage()
+            plant._wrench_of = None
             return aba(model, data, configuration, v, tau, fext)  # type: ignore[no-any-return]
 
         return stage_acceleration
@@ -339,9 +343,11 @@ class PinocchioPlant(Plant):
         configuration = self.robot.configuration(q) if self._continuous else q
         pin.forwardKinematics(self._model, self._data, configuration, v)
         self._stage()
-        return ContactState.of_frame(
+        state = ContactState.of_frame(
             self._frame.copy(), self._jacobian_at, configuration.copy(), self._python_contact
         )
+        self._wrench_of = state
+        return state
 
     def contact_jacobian(self, configuration: np.ndarray) -> np.ndarray:
         """World-aligned linear Jacobian of the contact frame at a configuration vector, (3, n).
@@ -372,7 +378,9 @@ class PinocchioPlant(Plant):
         if contact is None:
             return self.stage_acceleration(q, v, tau)
         configuration = self.robot.configuration(q) if self._continuous else q
-        frame_wrench_on_joint(contact.frame, self._frame_in_joint, self._contact_wrench)
+        if contact is not self._wrench_of:  # else ABA's f_ext is still the one of its stage
+            frame_wrench_on_joint(contact.frame, self._frame_in_joint, self._contact_wrench)
+            self._wrench_of = contact
         return pin.aba(self._model, self._data, configuration, v, tau, self._fext)
 
     def step(

@@ -266,6 +266,7 @@ class Simulator:
         plant, controller, write = self.plant, self.controller, writer.write
         limits = self._guard_limits(start)
         max_torque = options.guards.max_torque
+        limited = self.torque_limit is not None
         surface = plant.contact_model.surface
         for k in range(n_steps + 1):
             t = k * period
@@ -291,7 +292,7 @@ class Simulator:
                 tau_command = np.asarray(
                     controller.compute_torque(t, q, v, wrench, measured_task), dtype=float
                 )
-                tau, saturated = self._saturate(tau_command)
+                tau, saturated = self._saturate(tau_command) if limited else (tau_command, None)
                 write(q, v, tau, saturated, wrench, contact, surface)
                 if first_broken_torque_guard(tau_command, max_torque) != _OK:
                     self._raise_torque_guard(t, tau_command)
