@@ -226,10 +226,8 @@ def test_a_non_finite_state_stops_the_run_before_its_first_row(two_link, two_lin
     assert result.arrays == {}
 
 
-class FixedViewDiagnostics(ScriptedTorque):
-    """Views of two buffers, overwritten at every step, declared fixed (logged as spans)."""
-
-    diagnostics_are_fixed_views = True
+class SameViewDiagnostics(ScriptedTorque):
+    """The same views of two buffers at every step, overwritten by each (logged as spans)."""
 
     def __init__(self, context, torque_of):
         super().__init__(context, torque_of)
@@ -255,30 +253,42 @@ class FixedViewDiagnostics(ScriptedTorque):
         return self.signals
 
 
-class FreshDiagnostics(FixedViewDiagnostics):
+class FreshDiagnostics(SameViewDiagnostics):
     """The same signals as fresh arrays at every call (a plugin that allocates)."""
-
-    diagnostics_are_fixed_views = False
 
     def diagnostics(self):
         return {name: np.array(value) for name, value in self.signals.items()}
 
 
-def test_fixed_view_diagnostics_log_the_same_columns_as_diagnostics_read_by_name(
+class SwitchingDiagnostics(SameViewDiagnostics):
+    """Its views at some steps, fresh copies or another view of the buffer at others."""
+
+    def diagnostics(self):
+        step = len(self.calls)
+        if step % 3 == 1:
+            return {name: np.array(value) for name, value in self.signals.items()}
+        if step % 3 == 2:
+            return {**self.signals, "s": self.buffer[0, :2].copy()}
+        return self.signals
+
+
+def test_diagnostics_as_spans_log_the_same_columns_as_diagnostics_read_by_name(
     two_link, two_link_task
 ):
     simulator, controller = make_simulator(
         two_link, two_link_task, FAR_WALL, lambda t, q, v: np.zeros(2), duration=0.01
     )
     logs = {}
-    for kind in (FixedViewDiagnostics, FreshDiagnostics):
+    for kind in (SameViewDiagnostics, FreshDiagnostics, SwitchingDiagnostics):
         simulator.controller = kind(controller.context, controller.torque_of)
         logs[kind] = simulator.run(Q0, np.zeros(2)).arrays
-    spans, by_name = logs[FixedViewDiagnostics], logs[FreshDiagnostics]
-    assert list(spans) == list(by_name)
-    for key, array in by_name.items():
-        assert spans[key].dtype == array.dtype and spans[key].shape == array.shape, key
-        np.testing.assert_array_equal(spans[key], array, err_msg=key)
+    by_name = logs[FreshDiagnostics]
+    for kind in (SameViewDiagnostics, SwitchingDiagnostics):
+        assert list(logs[kind]) == list(by_name)
+        for key, array in by_name.items():
+            assert logs[kind][key].dtype == array.dtype, key
+            assert logs[kind][key].shape == array.shape, key
+            np.testing.assert_array_equal(logs[kind][key], array, err_msg=f"{kind} {key}")
     t = by_name["t"]
     matrix = t[:, None, None] * np.arange(12.0).reshape(3, 4) - 1.0
     np.testing.assert_array_equal(by_name["ctrl_s"], matrix[:, 0, :2])
@@ -289,16 +299,19 @@ def test_fixed_view_diagnostics_log_the_same_columns_as_diagnostics_read_by_name
     np.testing.assert_array_equal(by_name["s"], by_name["ctrl_s"])
 
 
-def test_afsmc_declaring_fixed_view_diagnostics_logs_exactly_the_same():
-    """The paper's controller with its diagnostics logged as spans: the same log, bit for bit."""
+def test_afsmc_diagnostics_as_spans_log_exactly_what_copies_by_name_do():
+    """The paper's controller (views of its buffers) against copies of them: the same log."""
     from afsmc_pin.experiments.build import build_experiment
 
     config, base_dir = load_config(DEFAULT_CONFIG, ["simulation.duration=0.05"])
     experiment = build_experiment(config, base_dir)
+    controller = experiment.controller
+    views = controller.diagnostics
     logs = []
-    for fixed in (False, True):
-        experiment.controller.diagnostics_are_fixed_views = fixed
-        experiment.controller.reset()
+    for fresh in (False, True):
+        if fresh:  # an instance attribute: every call hands out new arrays
+            controller.diagnostics = lambda: {k: np.array(v) for k, v in views().items()}
+        controller.reset()
         logs.append(experiment.simulator.run(experiment.q0, experiment.v0).arrays)
     assert list(logs[0]) == list(logs[1])
     for key, array in logs[0].items():

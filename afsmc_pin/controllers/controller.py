@@ -110,12 +110,6 @@ class Controller(Plugin):
     def reset(self) -> None:
         """Return to the initial internal state (integrals, adapted parameters)."""
 
-    #: True declares that, once a step has run, :meth:`diagnostics` returns at every step
-    #: the same arrays: views of buffers the controller owns and never reallocates during a
-    #: run. The simulator's log then reads them once and copies each buffer's span per row
-    #: (``LogWriter``); False (the default) reads them by name at every step.
-    diagnostics_are_fixed_views = False
-
     @abstractmethod
     def diagnostics(self) -> dict[str, np.ndarray]:
         """Internal signals of the last step (sliding variables, adapted parameters) to log.

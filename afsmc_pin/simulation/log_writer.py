@@ -12,6 +12,8 @@ are those of :data:`~afsmc_pin.simulation.log.LOG_FIELDS`.
 
 from __future__ import annotations
 
+from operator import is_
+
 import numpy as np
 
 from afsmc_pin.compiled import kernel
@@ -28,8 +30,8 @@ class LogWriter:
     """Writes the log rows of a run, one per control instant.
 
     The columns are allocated at the first row, from its values: the controller's
-    diagnostics and the online estimates are learned there (names, shapes) and read by
-    name at every row after it.
+    diagnostics and the online estimates are learned there (names, shapes) and read at
+    every row after it.
 
     Parameters
     ----------
@@ -70,6 +72,11 @@ class LogWriter:
     ) -> None:
         """Write the next row (control instant k = ``log.rows``) and count it.
 
+        The controller's diagnostics: when they are the very arrays of the first row, in
+        the same order (a controller that hands out views of its buffers), :func:`write_row`
+        copies the spans they view (:func:`diagnostic_spans`); otherwise each is copied by
+        name.
+
         Parameters
         ----------
         q, v : joint state [rad], [rad/s].
@@ -95,7 +102,10 @@ class LogWriter:
             self._normal[k] = surface.normal_at(contact.position_world)
         if self._diagnostic_columns:
             diagnostics = self.controller.diagnostics()
-            for name, column in self._diagnostic_columns:
+            # The same arrays as at the first row: write_row copied their spans; else by name.
+            values = self._diagnostic_values
+            same = len(diagnostics) == len(values) and all(map(is_, diagnostics.values(), values))
+            for name, column in self._by_name_columns if same else self._diagnostic_columns:
                 column[k] = diagnostics[name]
         if self._estimate_columns:
             estimates = self.controller.context.environment.log_fields()
@@ -152,8 +162,7 @@ class LogWriter:
         add = log.add
         diagnostics = self.controller.diagnostics()
         estimates = self.controller.context.environment.log_fields()
-        fixed_views = getattr(self.controller, "diagnostics_are_fixed_views", False)
-        spans = diagnostic_spans(diagnostics) if fixed_views else []
+        spans = diagnostic_spans(diagnostics)
         self._t = add("t", 0.0)
         self._block = log.add_block(
             [
@@ -190,12 +199,18 @@ class LogWriter:
             for name, offset in members.items()
         }
         self._diagnostic_columns = []
+        self._by_name_columns = []
         for name, value in diagnostics.items():
             if name in in_spans:
                 span, offset = in_spans[name]
-                log.add_view(CONTROLLER_PREFIX + name, _span_view(columns[span], offset, value))
+                column = _span_view(columns[span], offset, value)
+                log.add_view(CONTROLLER_PREFIX + name, column)
             else:
-                self._diagnostic_columns.append((name, add(CONTROLLER_PREFIX + name, value)))
+                column = add(CONTROLLER_PREFIX + name, value)
+                self._by_name_columns.append((name, column))
+            self._diagnostic_columns.append((name, column))
+        #: the first row's diagnostic arrays, in order (kept: write_row reads their spans)
+        self._diagnostic_values = tuple(diagnostics.values())
         self._estimate_columns = [(name, add(name, value)) for name, value in estimates.items()]
         self._s_column = log.columns.get(CONTROLLER_PREFIX + "s")
         # Scratch, not saved: the surface normal F and F_measured are derived with, written
@@ -263,12 +278,12 @@ def diagnostic_spans(
 ) -> list[tuple[np.ndarray, dict[str, int]]]:
     """The diagnostics grouped by the buffer they view, as spans that cover each group.
 
-    For a controller whose :meth:`~afsmc_pin.controllers.controller.Controller.diagnostics`
-    are fixed views of its buffers: float arrays that view one allocation (the same NumPy
-    owner or numba allocation) are one group; its span is a 1-D view from the group's first
-    byte to its last (inside that one allocation), and each member's offset in it [entries]
-    is kept. Arrays of another dtype, with negative strides or of no known buffer are left
-    out (logged by name).
+    Float arrays that view one allocation (the same NumPy owner or numba allocation) are one
+    group; its span is a 1-D view from the group's first byte to its last (inside that one
+    allocation), and each member's offset in it [entries] is kept. Arrays of another dtype,
+    with negative strides or of no known buffer are left out (logged by name). A controller
+    that hands out the same views at every step (views of its buffers) then has its
+    diagnostics logged by one copy of each span per row.
 
     Returns
     -------
