@@ -272,6 +272,29 @@ class SwitchingDiagnostics(SameViewDiagnostics):
         return self.signals
 
 
+class LazyDiagnostics(ScriptedTorque):
+    """Fills its buffer when asked for its diagnostics, then hands out the same view."""
+
+    def __init__(self, context, torque_of):
+        super().__init__(context, torque_of)
+        self.buffer = np.zeros(2)
+        self.signals = {"s": self.buffer}
+
+    def diagnostics(self):
+        t = self.calls[-1] if self.calls else 0.0
+        self.buffer[:] = [t, -t]
+        return self.signals
+
+
+def test_diagnostics_are_read_after_the_controller_is_asked_for_them(two_link, two_link_task):
+    simulator, controller = make_simulator(
+        two_link, two_link_task, FAR_WALL, lambda t, q, v: np.zeros(2), duration=0.01
+    )
+    simulator.controller = LazyDiagnostics(controller.context, controller.torque_of)
+    arrays = simulator.run(Q0, np.zeros(2)).arrays
+    np.testing.assert_array_equal(arrays["ctrl_s"], np.stack([arrays["t"], -arrays["t"]], 1))
+
+
 def test_diagnostics_as_spans_log_the_same_columns_as_diagnostics_read_by_name(
     two_link, two_link_task
 ):

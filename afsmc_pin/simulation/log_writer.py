@@ -59,6 +59,8 @@ class LogWriter:
         self.x_per_row = task.has_orientation
         self._diagnostic_columns: list[tuple[str, np.ndarray]] | None = None
         self._estimate_columns: list[tuple[str, np.ndarray]] = []
+        #: the surface of the last row written (None before the first)
+        self._surface: Surface | None = None
 
     def write(
         self,
@@ -90,6 +92,11 @@ class LogWriter:
             self._allocate(q, v, tau, wrench, contact)
         log = self.log
         k = log.rows
+        if self._diagnostic_columns:  # asked first: diagnostics() may fill what it views
+            diagnostics = self.controller.diagnostics()
+            # The same arrays as at the first row: write_row copies their spans; else by name.
+            values = self._diagnostic_values
+            same = len(diagnostics) == len(values) and all(map(is_, diagnostics.values(), values))
         write_row(self._block, k, q, v, tau, contact.frame, wrench, self._spans)
         if saturated is not None:
             self._saturated[k] = saturated
@@ -101,10 +108,6 @@ class LogWriter:
         if not surface.constant_normal:
             self._normal[k] = surface.normal_at(contact.position_world)
         if self._diagnostic_columns:
-            diagnostics = self.controller.diagnostics()
-            # The same arrays as at the first row: write_row copied their spans; else by name.
-            values = self._diagnostic_values
-            same = len(diagnostics) == len(values) and all(map(is_, diagnostics.values(), values))
             for name, column in self._by_name_columns if same else self._diagnostic_columns:
                 column[k] = diagnostics[name]
         if self._estimate_columns:
@@ -217,7 +220,6 @@ class LogWriter:
         # per row for a surface whose normal varies; the surface of each stretch of rows.
         self._normal = add("normal", np.zeros(3), saved=False)
         self._surfaces: list[tuple[int, Surface]] = []
-        self._surface: Surface | None = None
 
 
 @kernel

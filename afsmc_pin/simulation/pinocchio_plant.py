@@ -309,7 +309,7 @@ class PinocchioPlant(Plant):
             forward_kinematics(model, data, configuration, v)
             stage()
             plant._wrench_of = None
-            return aba(model, data, configuration, v, tau, fext)  # type: ignore[no-any-return]
+            return aba(model, data, configuration, v, tau, fext)
 
         return stage_acceleration
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -69,7 +69,8 @@ class ContactState:
         frame[STATUS] = (contact.penetration, 1.0 if contact.in_contact else 0.0, 0.0)
         self.frame = frame
         self._contact: ContactForce | None = contact
-        self._jacobian = jacobian_linear
+        #: the Jacobian, a function without arguments, or one of ``_jacobian_argument``
+        self._jacobian: Any = jacobian_linear
         self._jacobian_argument: np.ndarray | None = None
 
     @classmethod
@@ -124,11 +125,11 @@ class ContactState:
     def jacobian_linear(self) -> np.ndarray:
         """World-aligned linear Jacobian of the contact frame, shape (3, n)."""
         if self._jacobian_argument is not None:
-            self._jacobian = self._jacobian(self._jacobian_argument)  # type: ignore[operator]
+            self._jacobian = self._jacobian(self._jacobian_argument)
             self._jacobian_argument = None
         elif callable(self._jacobian):
             self._jacobian = self._jacobian()
-        return self._jacobian  # type: ignore[return-value]
+        return self._jacobian
 
     def __repr__(self) -> str:
         """Position, velocity and force (the Jacobian is not computed for it)."""
