@@ -224,3 +224,119 @@ def test_a_non_finite_state_stops_the_run_before_its_first_row(two_link, two_lin
     result = simulator.run(np.array([np.nan, 1.5]), np.zeros(2))
     assert result.status == "diverged" and "non-finite joint state" in result.message
     assert result.arrays == {}
+
+
+class SameViewDiagnostics(ScriptedTorque):
+    """The same views of two buffers at every step, overwritten by each (logged as spans)."""
+
+    def __init__(self, context, torque_of):
+        super().__init__(context, torque_of)
+        self.buffer = np.zeros((3, 4))
+        self.other = np.zeros(2)
+        self.flags = np.zeros(2, dtype=bool)
+        self.signals = {
+            "s": self.buffer[0, :2],
+            "row": self.buffer[1],
+            "column": self.buffer[:, 2],  # strided
+            "matrix": self.buffer[1:, 1:3],
+            "other": self.other,
+            "flags": self.flags,  # not float: logged by name
+        }
+
+    def compute_torque(self, t, q, v, measured_wrench, measured_task=None):
+        self.buffer[...] = t * np.arange(12.0).reshape(3, 4) - 1.0
+        self.other[:] = [t, 2.0 * t]
+        self.flags[:] = [t > 0.004, t <= 0.004]
+        return super().compute_torque(t, q, v, measured_wrench, measured_task)
+
+    def diagnostics(self):
+        return self.signals
+
+
+class FreshDiagnostics(SameViewDiagnostics):
+    """The same signals as fresh arrays at every call (a plugin that allocates)."""
+
+    def diagnostics(self):
+        return {name: np.array(value) for name, value in self.signals.items()}
+
+
+class SwitchingDiagnostics(SameViewDiagnostics):
+    """Its views at some steps, fresh copies or another view of the buffer at others."""
+
+    def diagnostics(self):
+        step = len(self.calls)
+        if step % 3 == 1:
+            return {name: np.array(value) for name, value in self.signals.items()}
+        if step % 3 == 2:
+            return {**self.signals, "s": self.buffer[0, :2].copy()}
+        return self.signals
+
+
+class LazyDiagnostics(ScriptedTorque):
+    """Fills its buffer when asked for its diagnostics, then hands out the same view."""
+
+    def __init__(self, context, torque_of):
+        super().__init__(context, torque_of)
+        self.buffer = np.zeros(2)
+        self.signals = {"s": self.buffer}
+
+    def diagnostics(self):
+        t = self.calls[-1] if self.calls else 0.0
+        self.buffer[:] = [t, -t]
+        return self.signals
+
+
+def test_diagnostics_are_read_after_the_controller_is_asked_for_them(two_link, two_link_task):
+    simulator, controller = make_simulator(
+        two_link, two_link_task, FAR_WALL, lambda t, q, v: np.zeros(2), duration=0.01
+    )
+    simulator.controller = LazyDiagnostics(controller.context, controller.torque_of)
+    arrays = simulator.run(Q0, np.zeros(2)).arrays
+    np.testing.assert_array_equal(arrays["ctrl_s"], np.stack([arrays["t"], -arrays["t"]], 1))
+
+
+def test_diagnostics_as_spans_log_the_same_columns_as_diagnostics_read_by_name(
+    two_link, two_link_task
+):
+    simulator, controller = make_simulator(
+        two_link, two_link_task, FAR_WALL, lambda t, q, v: np.zeros(2), duration=0.01
+    )
+    logs = {}
+    for kind in (SameViewDiagnostics, FreshDiagnostics, SwitchingDiagnostics):
+        simulator.controller = kind(controller.context, controller.torque_of)
+        logs[kind] = simulator.run(Q0, np.zeros(2)).arrays
+    by_name = logs[FreshDiagnostics]
+    for kind in (SameViewDiagnostics, SwitchingDiagnostics):
+        assert list(logs[kind]) == list(by_name)
+        for key, array in by_name.items():
+            assert logs[kind][key].dtype == array.dtype, key
+            assert logs[kind][key].shape == array.shape, key
+            np.testing.assert_array_equal(logs[kind][key], array, err_msg=f"{kind} {key}")
+    t = by_name["t"]
+    matrix = t[:, None, None] * np.arange(12.0).reshape(3, 4) - 1.0
+    np.testing.assert_array_equal(by_name["ctrl_s"], matrix[:, 0, :2])
+    np.testing.assert_array_equal(by_name["ctrl_column"], matrix[:, :, 2])
+    np.testing.assert_array_equal(by_name["ctrl_matrix"], matrix[:, 1:, 1:3])
+    np.testing.assert_array_equal(by_name["ctrl_other"], np.stack([t, 2.0 * t], axis=1))
+    np.testing.assert_array_equal(by_name["ctrl_flags"][:, 0], t > 0.004)
+    np.testing.assert_array_equal(by_name["s"], by_name["ctrl_s"])
+
+
+def test_afsmc_diagnostics_as_spans_log_exactly_what_copies_by_name_do():
+    """The paper's controller (views of its buffers) against copies of them: the same log."""
+    from afsmc_pin.experiments.build import build_experiment
+
+    config, base_dir = load_config(DEFAULT_CONFIG, ["simulation.duration=0.05"])
+    experiment = build_experiment(config, base_dir)
+    controller = experiment.controller
+    views = controller.diagnostics
+    logs = []
+    for fresh in (False, True):
+        if fresh:  # an instance attribute: every call hands out new arrays
+            controller.diagnostics = lambda: {k: np.array(v) for k, v in views().items()}
+        controller.reset()
+        logs.append(experiment.simulator.run(experiment.q0, experiment.v0).arrays)
+    assert list(logs[0]) == list(logs[1])
+    for key, array in logs[0].items():
+        assert logs[1][key].dtype == array.dtype, key
+        np.testing.assert_array_equal(logs[1][key], array, err_msg=key)
