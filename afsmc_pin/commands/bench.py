@@ -14,7 +14,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "bench",
         help="measure simulation speed",
         description="Time a short run of each CONFIG (default: the paper's nominal case) and "
-        "its pieces: wall time per simulated second; controller compute_torque and one plant "
+        "its pieces: wall time per simulated second (the median of 3 runs after a warm-up "
+        "run); controller compute_torque and one plant "
         "step, each beside the bare Pinocchio calls it needs and the ratio; p50/p99/max of "
         "compute_torque over --calls calls along the run's states; the start-up of a fresh "
         "process to its first step; one step of each plant (pinocchio, mujoco with the "
@@ -22,7 +23,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "tables (medians).",
     )
     parser.add_argument("configs", nargs="*", default=[None], metavar="CONFIG")
-    parser.add_argument("--duration", type=float, default=2.0, help="timed horizon [s]")
+    parser.add_argument("--duration", type=float, default=2.0, help="horizon of each timed run [s]")
     parser.add_argument(
         "--calls", type=int, default=100_000, help="compute_torque calls of p50/p99/max"
     )

@@ -31,6 +31,10 @@ from afsmc_pin.experiments.build import Experiment
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
+#: Timed runs of a benchmark's whole loop, after one warm-up run (their median is reported).
+TIMED_RUNS = 3
+
+
 class BenchmarkResult(NamedTuple):
     """Timings of one experiment (medians unless said otherwise).
 
@@ -38,8 +42,10 @@ class BenchmarkResult(NamedTuple):
     ----------
     name : experiment name.
     n_joints : n.
-    wall_time_per_simulated_second : the whole loop of a timed run [s/s].
-    cpu_time_per_simulated_second : CPU time of this process over the same run [s/s] (less
+    wall_time_per_simulated_second : the whole loop of a run [s/s], the median of
+        :data:`TIMED_RUNS` runs after a warm-up run (which loads the compiled kernels from
+        the disk cache: that cost is the start-up's).
+    cpu_time_per_simulated_second : CPU time of this process over the same runs [s/s] (less
         sensitive than the wall time to other work on a shared machine).
     controller_step_us : one ``compute_torque`` call [µs].
     controller_bare_us : the bare Pinocchio calls a controller step needs [µs].
@@ -188,10 +194,15 @@ def benchmark_experiment(
         experiment.plant, experiment.controller, experiment.references, experiment.task, options
     )
     controller = experiment.controller
-    controller.reset()
-    start, cpu_start = time.perf_counter(), time.process_time()
-    log = simulator.run(experiment.q0, experiment.v0).arrays
-    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
+    walls, cpus = [], []
+    for run in range(TIMED_RUNS + 1):  # run 0 warms up
+        controller.reset()
+        start, cpu_start = time.perf_counter(), time.process_time()
+        log = simulator.run(experiment.q0, experiment.v0).arrays
+        if run:
+            walls.append(time.perf_counter() - start)
+            cpus.append(time.process_time() - cpu_start)
+    wall, cpu = float(np.median(walls)), float(np.median(cpus))
 
     q, v = experiment.q0, experiment.v0 + 1e-3
     wrench, measured = _measurement(experiment, q, v)

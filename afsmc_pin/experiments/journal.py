@@ -37,7 +37,7 @@ def _temporary(path: Path) -> Path:
     return path.with_name(f".{path.name}.tmp-{os.getpid()}")
 
 
-def write_atomically(path: Path, write: Callable[[TextIO], None]) -> Path:
+def write_atomically(path: Path, write: Callable[[TextIO], object]) -> Path:
     """Write a text file through ``write(stream)`` into a temporary file, then rename it."""
     path = Path(path)
     temporary = _temporary(path)
