@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 import numba
+import numpy as np
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -76,8 +77,9 @@ def layout(function: F) -> F:
     """A kernel that returns named views of a buffer, inlined into the kernels that call it.
 
     Inlined, the views cost nothing; called from Python it gives the same views as NumPy
-    arrays (so one function lays a buffer out for both). Views are slices, never reshapes
-    (a reshape is a runtime call in numba): matrices live in 2-D buffers.
+    arrays (so one function lays a buffer out for both). Views are slices, and the reshape
+    of a contiguous slice (:func:`matrix_part`: a view, a few ns in a kernel, made once per
+    step kernel); a controller's buffers are parts of one workspace (:func:`vector_part`).
     """
     compile_: Any = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
     return compile_(function)
@@ -107,3 +109,34 @@ def fill_vector(destination, value):
     """Every entry of a vector set to ``value``."""
     for i in range(destination.shape[0]):
         destination[i] = value
+
+
+@layout
+def vector_part(workspace, start, size):
+    """The ``size`` floats of a 1-D workspace from ``start`` (a view), and the offset after them.
+
+    A controller keeps its buffers in one flat float64 workspace, so that its step kernel
+    takes one array where it took one per buffer (numba's dispatch costs ≈ 0.05 µs per
+    array argument); each part's layout function then lays that part out.
+    """
+    return workspace[start : start + size], start + size
+
+
+@layout
+def matrix_part(workspace, start, rows, columns):
+    """A C-contiguous (rows, columns) view of a 1-D workspace from ``start``, and the offset after it."""
+    end = start + rows * columns
+    return workspace[start:end].reshape((rows, columns)), end
+
+
+def numpy_view(workspace: np.ndarray, view: np.ndarray) -> np.ndarray:
+    """``view`` (memory of ``workspace``, e.g. returned by a layout function) as a NumPy view.
+
+    Arrays a numba function returns have numba's bookkeeping as their ``base``; this one
+    has ``workspace``, so that a reader can tell which buffer a view belongs to.
+    """
+    offset = view.__array_interface__["data"][0] - workspace.__array_interface__["data"][0]
+    inside = 0 <= offset <= workspace.nbytes
+    if not inside or (view.size and not np.shares_memory(workspace, view)):
+        raise ValueError("the view is not of this workspace")
+    return np.ndarray(view.shape, view.dtype, workspace, offset, view.strides)

@@ -7,9 +7,14 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import kernel, layout
+from afsmc_pin.compiled import kernel, layout, matrix_part, vector_part
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.feedback import measure_on_fixed_surface, measured_views
+from afsmc_pin.controllers.feedback import (
+    feedback_parts,
+    index_views,
+    measure_on_fixed_surface,
+    measured_views,
+)
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import INTEGRAL_FRACTION, sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import TaskMeasurement
@@ -18,17 +23,20 @@ from afsmc_pin.controllers.sliding_mode import (
     SlidingModeParams,
     SlidingVariable,
     advance_surfaces,
+    sliding_mode_workspace,
     sliding_variable_into,
     sliding_views,
 )
 from afsmc_pin.controllers.tsk_fuzzy import (
     MEMBERSHIP_PRESETS,
+    RULE_ROWS,
     MembershipFunction,
     TSKFuzzy,
     fuzzy_output,
     fuzzy_weights,
 )
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.robot.robot_state import state_parts
 
 #: Table 2 of the paper: AFSMC's design on its 2-link arm (``configs/paper/nominal.yaml``).
 PAPER_TABLE2: dict[str, Any] = {
@@ -43,6 +51,31 @@ PAPER_TABLE2: dict[str, Any] = {
 
 #: Entries of AFSMC's settings array (:attr:`AFSMC.law_settings`).
 PERIOD, SIGN, GAMMA1, GAMMA2, GAMMA3 = range(5)
+LAW_SETTINGS = 5
+
+
+@layout
+def afsmc_sizes(n, n_rules):
+    """Floats of AFSMC's own signals (ê, K_P, K_I, ∫s; θ̂, W) and of its other buffers.
+
+    The other buffers: the rule base (RULE_ROWS, n_r), the law's settings and τ (n).
+    """
+    return 4 * n + 2 * n * n_rules, RULE_ROWS * n_rules + LAW_SETTINGS + n
+
+
+@layout
+def afsmc_parts(signals, rest, n, n_rules):
+    """AFSMC's buffers in its parts of the workspace (:func:`afsmc_sizes`).
+
+    The adapted vectors and matrices (:func:`afsmc_views`), the rule base, the law's
+    settings and τ.
+    """
+    adapted, at = vector_part(signals, 0, 4 * n)
+    adapted_matrices, _ = matrix_part(signals, at, n, 2 * n_rules)
+    rules, at = matrix_part(rest, 0, RULE_ROWS, n_rules)
+    law_settings, at = vector_part(rest, at, LAW_SETTINGS)
+    tau, _ = vector_part(rest, at, n)
+    return adapted, adapted_matrices, rules, law_settings, tau
 
 
 @layout
@@ -115,22 +148,71 @@ def afsmc_step(
     advance_surfaces(integrals, sliding, sliding_matrices, n, m, l, law_settings[PERIOD])
 
 
+@layout
+def afsmc_workspace(workspace, indices):
+    """The arrays of AFSMC's step from its workspace and index array (:class:`AFSMC`).
+
+    The measurement's buffers (feedback vectors, d̂, K̂, the state's kinematics vectors and
+    matrices, R_o), the sliding variable's, the integrals, settings, reference table, the
+    frame's support columns and task rows, and AFSMC's own (:func:`afsmc_parts`).
+    """
+    n, m, l, n_rules, columns, rows = index_views(indices)
+    signal_size, rest_size = afsmc_sizes(n, n_rules)
+    (
+        feedback, sliding, signals, state, sliding_matrices, integrals, settings, rest, table, _,
+    ) = sliding_mode_workspace(workspace, n, m, l, signal_size, rest_size)  # fmt: skip
+    feedback_vectors, direction, K_hat, _ = feedback_parts(feedback, 0, m, l)
+    kinematics, kinematic_matrices, _, orientation_origin, _ = state_parts(state, 0, n, m)
+    adapted, adapted_matrices, rules, law_settings, tau = afsmc_parts(signals, rest, n, n_rules)
+    return (
+        feedback_vectors, direction, K_hat, kinematics, kinematic_matrices, orientation_origin,
+        sliding, sliding_matrices, integrals, settings, table, columns, rows, rules, adapted,
+        adapted_matrices, law_settings, tau,
+    )  # fmt: skip
+
+
 @kernel
 def afsmc_step_on_fixed_surface(
-    q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
-    frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
-    sliding, sliding_matrices, references, integrals, settings, rules, adapted,
-    adapted_matrices, law_settings, tau,
+    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
+    frame_rotation,
 ):  # fmt: skip
     """Measurement and control step in one compiled call (d̂, K̂ known before it).
 
-    :func:`measure_on_fixed_surface`, then :func:`afsmc_step`.
+    :func:`measure_on_fixed_surface`, then :func:`afsmc_step`, on the buffers of
+    :func:`afsmc_workspace` and Pinocchio's joint Jacobians and frame placement.
     """
+    (
+        feedback, direction, K_hat, kinematics, kinematic_matrices, orientation_origin, sliding,
+        sliding_matrices, integrals, settings, references, columns, rows, rules, adapted,
+        adapted_matrices, law_settings, tau,
+    ) = afsmc_workspace(workspace, indices)  # fmt: skip
     measure_on_fixed_surface(
         feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
         frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
     )  # fmt: skip
     n, m = q.size, rows.size
+    own_q, own_v, J, x, xdot, _, force = measured_views(
+        feedback, kinematics, kinematic_matrices, n, m
+    )
+    afsmc_step(
+        sliding, sliding_matrices, J, x, xdot, own_q, own_v, force, K_hat, references, row,
+        integrals, settings, rows, rules, adapted, adapted_matrices, law_settings, tau,
+    )  # fmt: skip
+
+
+@kernel
+def afsmc_measured_step(row, workspace, indices, K_hat):
+    """The control step after a measurement made in Python (:meth:`AFSMC.measure`).
+
+    :func:`afsmc_step` on the buffers of :func:`afsmc_workspace`, with the K̂ of this
+    measurement (an online estimate's, a curved surface's).
+    """
+    (
+        feedback, _, _, kinematics, kinematic_matrices, _, sliding, sliding_matrices,
+        integrals, settings, references, _, rows, rules, adapted, adapted_matrices,
+        law_settings, tau,
+    ) = afsmc_workspace(workspace, indices)  # fmt: skip
+    n, m = indices[0], rows.size
     own_q, own_v, J, x, xdot, _, force = measured_views(
         feedback, kinematics, kinematic_matrices, n, m
     )
@@ -213,9 +295,39 @@ class AFSMC(SlidingModeController):
     def __init__(self, context: ControllerContext, params: AFSMCParams) -> None:
         super().__init__(context, params)
         params = self.params
-        self.fuzzy = TSKFuzzy(_membership_functions(params.membership))
-        self._theta0 = _initial_theta(params.theta0, self.robot.nq, self.fuzzy.n_rules)
+        functions = _membership_functions(params.membership)
+        n, n_rules = self.robot.nq, len(functions)
+        #: ê, K_P, K_I, ∫s and θ̂, W in two arrays (:func:`afsmc_views`), the rule base, the
+        #: law's settings and τ: parts of the workspace (:func:`afsmc_parts`)
+        self.adapted, self.adapted_matrices, rules, self.law_settings, self._tau = afsmc_parts(
+            self.own_signals, self.own_rest, n, n_rules
+        )
+        self.fuzzy = TSKFuzzy(functions, rules)
+        self.theta_hat, self._W, self.e_hat, self.K_P, self.K_I, self.s_integral = afsmc_views(
+            self.adapted, self.adapted_matrices, n_rules
+        )
+        self._theta0 = _initial_theta(params.theta0, n, n_rules)
+        self.law_settings[[PERIOD, SIGN]] = self.period, params.sign
+        self.law_settings[[GAMMA1, GAMMA2, GAMMA3]] = params.gamma
+        self._diagnostics: dict[str, np.ndarray] | None = None
+        self._update_state, self._grid_row = self.feedback.state.update, self.references.row
+        state = self.feedback.state
+        joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views
+        #: the arrays of :func:`afsmc_step_on_fixed_surface` after (q, v, wrench, row), or
+        #: None when the measurement must come first (online estimates, curved surfaces,
+        #: an external position measurement, Ḟ from the filtered force derivative)
+        self._fixed_surface_step = None if not self.measures_in_kernel else (
+            self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation
+        )  # fmt: skip
         self.reset()
+
+    def own_sizes(self, n: int, m: int, l: int) -> tuple[int, int]:
+        """Floats of the adapted state, and of the rule base, settings and τ (:func:`afsmc_sizes`)."""
+        return afsmc_sizes(n, self.own_index())
+
+    def own_index(self) -> int:
+        """The number of fuzzy rules n_r."""
+        return len(_membership_functions(self.params.membership))
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -238,36 +350,16 @@ class AFSMC(SlidingModeController):
         return params.model_copy(update=update)
 
     def reset(self) -> None:
-        """Table 2 initial values for θ̂, ê, K_P, K_I; zero integrals."""
+        """Table 2 initial values for θ̂, ê, K_P, K_I; zero integrals, W and τ."""
         super().reset()
-        n, n_rules = self.robot.nq, self.fuzzy.n_rules
-        #: ê, K_P, K_I, ∫s and θ̂, W in two arrays (:func:`afsmc_views`)
-        self.adapted = np.zeros(4 * n)
-        self.adapted_matrices = np.zeros((n, 2 * n_rules))
-        self.theta_hat, self._W, self.e_hat, self.K_P, self.K_I, self.s_integral = afsmc_views(
-            self.adapted, self.adapted_matrices, n_rules
-        )
+        n = self.robot.nq
+        self.adapted[:] = 0.0
+        self.adapted_matrices[:] = 0.0
         self.theta_hat[:] = self._theta0
         self.e_hat[:] = float(self.params.e_hat0)
         self.K_P[:] = _initial_gain(self.params.K_P0, n, "controller.K_P0")
         self.K_I[:] = _initial_gain(self.params.K_I0, n, "controller.K_I0")
-        self.law_settings = np.zeros(5)
-        self.law_settings[[PERIOD, SIGN]] = self.period, self.params.sign
-        self.law_settings[[GAMMA1, GAMMA2, GAMMA3]] = self.params.gamma
-        self._tau = np.zeros(n)
-        self._diagnostics: dict[str, np.ndarray] | None = None
-        self._update_state, self._grid_row = self.feedback.state.update, self.references.row
-        feedback, state, sliding, task = self.feedback, self.feedback.state, self.sliding, self.task
-        #: the arrays of :func:`afsmc_step_on_fixed_surface` after (q, v, wrench, row), or
-        #: None when the measurement must come first (online estimates, curved surfaces,
-        #: an external position measurement, Ḟ from the filtered force derivative)
-        self._fixed_surface_step = None if not self.measures_in_kernel else (
-            feedback.vectors, state.vectors, state.matrices, *state.pinocchio_views, task.rows,
-            task.orientation_origin, feedback.force_direction_world, feedback.K_hat,
-            sliding.vectors, sliding.matrices, self.references.table, self.integrals,
-            self.settings, self.fuzzy.rules, self.adapted, self.adapted_matrices,
-            self.law_settings, self._tau,
-        )  # fmt: skip
+        self._tau[:] = 0.0
 
     def compute_torque(
         self,
@@ -291,14 +383,7 @@ class AFSMC(SlidingModeController):
             )
             return self._tau
         sliding = self.measure(t, q, v, measured_wrench, measured_task)
-        feedback = sliding.feedback
-        state = feedback.state
-        afsmc_step(
-            sliding.vectors, sliding.matrices, state.J, feedback.x, feedback.xdot, state.q,
-            state.v, feedback.force, feedback.K_hat, self.references.table, sliding.row,
-            self.integrals, self.settings, self.task.rows, self.fuzzy.rules, self.adapted,
-            self.adapted_matrices, self.law_settings, self._tau,
-        )  # fmt: skip
+        afsmc_measured_step(sliding.row, self.workspace, self.indices, sliding.feedback.K_hat)
         self.last = sliding
         return self._tau
 
@@ -327,7 +412,9 @@ class AFSMC(SlidingModeController):
         if self._diagnostics is None:  # the same views every step
             self._diagnostics = super().diagnostics()
             self._diagnostics.update(
-                theta_hat=self.theta_hat, e_hat=self.e_hat, K_P=self.K_P, K_I=self.K_I
+                self.workspace_views(
+                    theta_hat=self.theta_hat, e_hat=self.e_hat, K_P=self.K_P, K_I=self.K_I
+                )
             )
         return self._diagnostics
 

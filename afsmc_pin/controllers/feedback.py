@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from afsmc_pin.compiled import copy_vector, kernel, layout
+from afsmc_pin.compiled import copy_vector, kernel, layout, matrix_part, vector_part
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.exceptions import DimensionError
@@ -27,6 +27,42 @@ def feedback_views(vectors, m):
         vectors[6 + 2 * m : 9 + 2 * m],
         vectors[9 + 2 * m :],
     )
+
+
+@layout
+def feedback_size(m, l):
+    """Floats of a feedback's buffers (:func:`feedback_parts`), m task axes, l forces."""
+    return 9 + 2 * m + l + 3 * l + l * m
+
+
+@layout
+def feedback_parts(workspace, start, m, l):
+    """A feedback's buffers in a workspace from ``start``, and the offset after them.
+
+    Its vector buffer (:func:`feedback_views`), d̂ (l, 3) and K̂ (l, m) (copies of the
+    estimate's where they cannot change, :attr:`Feedback.directions_fixed`).
+    """
+    vectors, at = vector_part(workspace, start, 9 + 2 * m + l)
+    direction, at = matrix_part(workspace, at, l, 3)
+    K_hat, at = matrix_part(workspace, at, l, m)
+    return vectors, direction, K_hat, at
+
+
+#: Entries before the support columns in an index array (:func:`index_views`).
+INDEX_HEADER = 5
+
+
+@layout
+def index_views(indices):
+    """n, m, l, a controller's own size, the frame's support columns and the task rows.
+
+    The integers a step kernel needs, in one int64 array (:meth:`Feedback.indices`): n, m,
+    l, the number of support columns, the controller's own size (its number of fuzzy rules,
+    say), the columns, the rows.
+    """
+    n, m, l, count = indices[0], indices[1], indices[2], indices[3]
+    start = INDEX_HEADER + count
+    return n, m, l, indices[4], indices[INDEX_HEADER:start], indices[start : start + m]
 
 
 @kernel(inline=True)
@@ -95,6 +131,9 @@ class Feedback:
     robot, task : the controller's estimated robot model and its task space.
     environment : the controller's estimated surface and stiffness.
     sensing : how x is obtained.
+    workspace : ``feedback_size(m, l)`` floats to hold the feedback's buffers
+        (:func:`feedback_parts`), or None for an array of its own.
+    state_workspace : the same for its robot state (:func:`~afsmc_pin.robot.robot_state.state_parts`).
 
     Attributes
     ----------
@@ -116,17 +155,27 @@ class Feedback:
         task: TaskSpace,
         environment: EnvironmentEstimate,
         sensing: SensingOptions,
+        workspace: np.ndarray | None = None,
+        state_workspace: np.ndarray | None = None,
     ) -> None:
         self.task = task
         self.environment = environment
         self.sensing = sensing
         zeros = np.zeros(robot.nq)
-        self.state = RobotState(robot, task, zeros, zeros)
+        self.state = RobotState(robot, task, zeros, zeros, state_workspace)
         directions = environment.force_directions(self.state.position_world, task)
-        self.force_direction_world, self.K_hat = directions.direction_world, directions.K_hat
-        m, l = task.m, self.K_hat.shape[0]
-        #: the feedback buffer, laid out by :func:`feedback_views`
-        self.vectors = np.zeros(9 + 2 * m + l)
+        m, l = task.m, directions.K_hat.shape[0]
+        if workspace is None:
+            workspace = np.zeros(feedback_size(m, l))
+        elif workspace.shape != (feedback_size(m, l),):
+            raise DimensionError(
+                f"a feedback workspace has {feedback_size(m, l)} floats, got {workspace.shape}"
+            )
+        #: the feedback buffer (:func:`feedback_views`), d̂ and K̂ (:func:`feedback_parts`)
+        self.workspace = workspace
+        self.vectors, direction, K_hat, _ = feedback_parts(workspace, 0, m, l)
+        direction[:], K_hat[:] = directions.direction_world, directions.K_hat
+        self.force_direction_world, self.K_hat = direction, K_hat
         (
             self.position_world, self.velocity_world, self.x, self.xdot, self.wrench_world,
             self.force,
@@ -136,6 +185,13 @@ class Feedback:
         self.directions_fixed = not self._measured_position and (
             environment.force_directions(self.state.position_world, task) is directions
         )
+
+    def indices(self, own_size: int = 0) -> np.ndarray:
+        """The int64 array of :func:`index_views`: sizes, support columns, task rows."""
+        state, rows = self.state, self.task.rows
+        n, m, l = state.robot.nq, rows.size, self.K_hat.shape[0]
+        header = [n, m, l, state.columns.size, own_size]
+        return np.array([*header, *state.columns, *rows], dtype=np.int64)
 
     def measure(
         self,
@@ -159,7 +215,7 @@ class Feedback:
             state.update(q, v, kinematics=False)  # the kernel below does the kinematics
             measure_on_fixed_surface(
                 self.vectors, state.vectors, state.matrices, q, v, *state.pinocchio_views,
-                self.task.rows, self.task.orientation_origin, measured_wrench,
+                self.task.rows, state.orientation_origin, measured_wrench,
                 self.force_direction_world,
             )  # fmt: skip
             return self

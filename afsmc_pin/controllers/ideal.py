@@ -7,13 +7,19 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import kernel, layout
+from afsmc_pin.compiled import kernel, layout, matrix_part, vector_part
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.feedback import measure_on_fixed_surface, measured_views
+from afsmc_pin.controllers.feedback import (
+    feedback_parts,
+    index_views,
+    measure_on_fixed_surface,
+    measured_views,
+)
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.reference_motion import (
     ReferenceMotion,
+    motion_columns,
     motion_of,
     motion_size,
     motion_views,
@@ -27,10 +33,16 @@ from afsmc_pin.controllers.sliding_mode import (
     SlidingModeParams,
     SlidingVariable,
     advance_surfaces,
+    sliding_mode_workspace,
     sliding_variable_into,
     sliding_views,
 )
-from afsmc_pin.robot.robot_state import frame_jacobian_rate, kinematics_views, rate_views
+from afsmc_pin.robot.robot_state import (
+    frame_jacobian_rate,
+    kinematics_views,
+    rate_views,
+    state_parts,
+)
 
 #: Entries after the five n-vectors of a model-based law's buffer (:func:`law_views`).
 PERIOD, SWITCHING, WIDTH = range(3)
@@ -45,6 +57,55 @@ def law_views(law, n):
     return (
         law[0:n], law[n : 2 * n], law[2 * n : 3 * n], law[3 * n : 4 * n], law[4 * n : 5 * n],
         law[5 * n :],
+    )  # fmt: skip
+
+
+@layout
+def law_size(n):
+    """Floats of a model-based law's buffer (:func:`law_views`)."""
+    return 5 * n + 3
+
+
+@layout
+def ideal_sizes(n, m, l):
+    """Floats of the ideal law's own signals (its law buffer, then q̇_r, q̈_r...) and of the rest.
+
+    The rest: the reference motion's matrices (:func:`motion_views`).
+    """
+    return law_size(n) + motion_size(n, m, l), n * motion_columns(n, m)
+
+
+@layout
+def ideal_parts(signals, rest, n, m, l):
+    """The law buffer, the reference motion's vectors and matrices in their parts of the workspace."""
+    law, at = vector_part(signals, 0, law_size(n))
+    motion, _ = vector_part(signals, at, motion_size(n, m, l))
+    motion_matrices, _ = matrix_part(rest, 0, n, motion_columns(n, m))
+    return law, motion, motion_matrices
+
+
+@layout
+def ideal_workspace(workspace, indices):
+    """The arrays of a model-based step from its workspace and index array (:class:`IdealSMC`).
+
+    The measurement's buffers (feedback vectors, d̂, K̂, the state's kinematics vectors and
+    matrices, J̇, R_o), the sliding variable's, the integrals, settings, reference table, the
+    support columns and task rows, the law buffer and the reference motion's buffers.
+    """
+    n, m, l, _, columns, rows = index_views(indices)
+    signal_size, rest_size = ideal_sizes(n, m, l)
+    (
+        feedback, sliding, signals, state, sliding_matrices, integrals, settings, rest, table, _,
+    ) = sliding_mode_workspace(workspace, n, m, l, signal_size, rest_size)  # fmt: skip
+    feedback_vectors, direction, K_hat, _ = feedback_parts(feedback, 0, m, l)
+    kinematics, kinematic_matrices, rate_matrices, orientation_origin, _ = state_parts(
+        state, 0, n, m
+    )
+    law, motion, motion_matrices = ideal_parts(signals, rest, n, m, l)
+    return (
+        feedback_vectors, direction, K_hat, kinematics, kinematic_matrices, rate_matrices,
+        orientation_origin, sliding, sliding_matrices, integrals, settings, table, columns, rows,
+        law, motion, motion_matrices,
     )  # fmt: skip
 
 
@@ -117,20 +178,48 @@ def ideal_step(
 
 @kernel
 def ideal_step_on_fixed_surface(
-    q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
-    frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
-    sliding, sliding_matrices, references, integrals, settings, M, C, G, joint_jacobian_rates,
-    rate_matrices, motion, motion_matrices, law,
+    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
+    frame_rotation, M, C, G, joint_jacobian_rates,
 ):  # fmt: skip
     """Measurement and ideal-law step in one compiled call (d̂, K̂ known before it).
 
-    :func:`measure_on_fixed_surface`, then :func:`ideal_step`.
+    :func:`measure_on_fixed_surface`, then :func:`ideal_step`, on the buffers of
+    :func:`ideal_workspace` and Pinocchio's arrays of the same (q, q̇).
     """
+    (
+        feedback, direction, K_hat, kinematics, kinematic_matrices, rate_matrices,
+        orientation_origin, sliding, sliding_matrices, integrals, settings, references, columns,
+        rows, law, motion, motion_matrices,
+    ) = ideal_workspace(workspace, indices)  # fmt: skip
     measure_on_fixed_surface(
         feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
         frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
     )  # fmt: skip
     n, m = q.size, rows.size
+    own_q, own_v, J, x, xdot, wrench, force = measured_views(
+        feedback, kinematics, kinematic_matrices, n, m
+    )
+    ideal_step(
+        sliding, sliding_matrices, J, x, xdot, own_q, own_v, force, K_hat, references, row,
+        integrals, settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns,
+        wrench, M, C, G, joint_jacobian_rates, rate_matrices, motion, motion_matrices,
+        law,
+    )  # fmt: skip
+
+
+@kernel
+def ideal_measured_step(row, K_hat, workspace, indices, joint_jacobians, M, C, G,
+                        joint_jacobian_rates):  # fmt: skip
+    """The ideal-law step after a measurement made in Python (online estimates, curved surfaces).
+
+    :func:`ideal_step` on the buffers of :func:`ideal_workspace`, with this measurement's K̂.
+    """
+    (
+        feedback, _, _, kinematics, kinematic_matrices, rate_matrices, _, sliding,
+        sliding_matrices, integrals, settings, references, columns, rows, law, motion,
+        motion_matrices,
+    ) = ideal_workspace(workspace, indices)  # fmt: skip
+    n, m = indices[0], rows.size
     own_q, own_v, J, x, xdot, wrench, force = measured_views(
         feedback, kinematics, kinematic_matrices, n, m
     )
@@ -180,40 +269,40 @@ class IdealSMC(SlidingModeController):
     params: IdealParams
 
     #: the compiled steps (:class:`~afsmc_pin.controllers.smc.SMC` adds its switching term)
-    step = staticmethod(ideal_step)
+    measured_step = staticmethod(ideal_measured_step)
     step_on_fixed_surface = staticmethod(ideal_step_on_fixed_surface)
 
     def __init__(self, context: ControllerContext, params: IdealParams) -> None:
         super().__init__(context, params)
         n, m, l = self.robot.nq, self.task.m, context.references.force.size
-        #: K_D, K_p, ẑ, τ_e, τ and the law's settings in one array (:func:`law_views`)
-        self.law = np.zeros(5 * n + 3)
+        #: K_D, K_p, ẑ, τ_e, τ and the law's settings (:func:`law_views`); q̇_r, q̈_r and the
+        #: projector rates of the compiled step (:func:`motion_views`): workspace parts
+        self.law, self.motion_vectors, self.motion_matrices = ideal_parts(
+            self.own_signals, self.own_rest, n, m, l
+        )
         self.K_D, self.K_p, self.z_hat, self.tau_e, self._tau, law_settings = law_views(self.law, n)
         self.K_D[:] = gain_vector(self.params.K_D, n, "controller.K_D")
         law_settings[PERIOD] = self.period
         self.motion: ReferenceMotion | None = None
-        #: q̇_r, q̈_r and the projector rates of the compiled step (:func:`motion_views`)
-        self.motion_vectors = np.zeros(motion_size(n, m, l))
-        self.motion_matrices = np.zeros((n, 4 * m + 2 * n))
         self._step_motion = motion_of(self.motion_vectors, self.motion_matrices, n, m, l)
-        feedback, state, sliding, task = self.feedback, self.feedback.state, self.sliding, self.task
+        state = self.feedback.state
         state.prefetch({"M", "C", "G", "Jdot"})
-        joint_jacobians, _, _, columns = state.pinocchio_views
-        #: what the compiled step reads after the measurement's own arrays
+        joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views
+        M, C, G, joint_jacobian_rates = state.dynamics_views
+        #: what the compiled step reads after the reference row and K̂
         self._step_arguments = (
-            self.integrals, self.settings, task.rows, state.vectors, state.matrices,
-            joint_jacobians, columns, feedback.wrench_world, *state.dynamics_views,
-            state.rate_matrices, self.motion_vectors, self.motion_matrices, self.law,
-        )  # fmt: skip
+            self.workspace, self.indices, joint_jacobians, M, C, G, joint_jacobian_rates
+        )
         #: the arrays of the step on a fixed surface after (q, v, wrench, row), or None when
         #: the measurement must come first (online estimates, curved surfaces, filtered Ḟ)
         self._fixed_surface_arguments = None if not self.measures_in_kernel else (
-            feedback.vectors, state.vectors, state.matrices, *state.pinocchio_views, task.rows,
-            task.orientation_origin, feedback.force_direction_world, feedback.K_hat,
-            sliding.vectors, sliding.matrices, self.references.table, self.integrals,
-            self.settings, *state.dynamics_views, state.rate_matrices, self.motion_vectors,
-            self.motion_matrices, self.law,
+            self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation, M,
+            C, G, joint_jacobian_rates,
         )  # fmt: skip
+
+    def own_sizes(self, n: int, m: int, l: int) -> tuple[int, int]:
+        """Floats of the law and reference-motion buffers (:func:`ideal_sizes`)."""
+        return ideal_sizes(n, m, l)
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -232,7 +321,7 @@ class IdealSMC(SlidingModeController):
         measured_wrench: np.ndarray,
         measured_task: TaskMeasurement | None = None,
     ) -> np.ndarray:
-        """Measure, then s → q̇_r, q̈_r → τ → integrals as one kernel (:attr:`step`).
+        """Measure, then s → q̇_r, q̈_r → τ → integrals as one kernel (:func:`ideal_step`).
 
         The same kernels as :meth:`sliding_variable`, :meth:`control_law` and
         :func:`~afsmc_pin.controllers.reference_motion.reference_motion`; the returned
@@ -247,13 +336,7 @@ class IdealSMC(SlidingModeController):
             )
         else:
             sliding = self.measure(t, q, v, measured_wrench, measured_task)
-            feedback = sliding.feedback
-            state = feedback.state
-            self.step(
-                sliding.vectors, sliding.matrices, state.J, feedback.x, feedback.xdot, state.q,
-                state.v, feedback.force, feedback.K_hat, self.references.table, sliding.row,
-                *self._step_arguments,
-            )  # fmt: skip
+            self.measured_step(sliding.row, sliding.feedback.K_hat, *self._step_arguments)
         self.last, self.motion = sliding, self._step_motion
         return self._tau
 
@@ -293,9 +376,11 @@ class IdealSMC(SlidingModeController):
         signals = super().diagnostics()
         if self.motion is not None:
             signals.update(
-                qdot_r=self.motion.qdot_r,
-                qddot_r=self.motion.qddot_r,
-                z_hat=self.z_hat,
-                tau_e=self.tau_e,
+                self.workspace_views(
+                    qdot_r=self.motion.qdot_r,
+                    qddot_r=self.motion.qddot_r,
+                    z_hat=self.z_hat,
+                    tau_e=self.tau_e,
+                )
             )
         return signals

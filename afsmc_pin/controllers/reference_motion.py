@@ -74,9 +74,16 @@ def motion_views(vectors, matrices, n, m, l):
     )  # fmt: skip
 
 
-def motion_size(n: int, m: int, l: int) -> int:
+@layout
+def motion_size(n, m, l):
     """Floats in the vector buffer of a reference motion (see :func:`motion_views`)."""
     return 4 * n + 2 * l + 4 * m
+
+
+@layout
+def motion_columns(n, m):
+    """Columns of the (n, ·) matrix buffer of a reference motion (see :func:`motion_views`)."""
+    return 4 * m + 2 * n
 
 
 @kernel(inline=True)
@@ -227,7 +234,7 @@ def reference_motion(
     state = sliding.state
     l, m, n = force_surface.size, position_surface.size, posture_surface.size
     integrals = np.concatenate([surface.error_integral for surface in surfaces])
-    vectors, matrices = np.zeros(motion_size(n, m, l)), np.zeros((n, 4 * m + 2 * n))
+    vectors, matrices = np.zeros(motion_size(n, m, l)), np.zeros((n, motion_columns(n, m)))
     reference_motion_into(
         sliding.vectors, sliding.matrices, state.J, state.Jdot, sliding.grid.table, sliding.row,
         integrals, force_surface.lam, vectors, matrices,

@@ -8,17 +8,29 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import fill_vector, kernel, layout
+from afsmc_pin.compiled import (
+    fill_vector,
+    kernel,
+    layout,
+    matrix_part,
+    numpy_view,
+    vector_part,
+)
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.decomposition import Decomposition, decompose_into, recombine_into
-from afsmc_pin.controllers.feedback import Feedback
+from afsmc_pin.controllers.feedback import Feedback, feedback_size
 from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import FilteredDerivative, TaskMeasurement
 from afsmc_pin.controllers.sliding_surface import SlidingSurface, advance_integral, sliding_surface
 from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.references.reference import ReferenceSample
-from afsmc_pin.references.reference_grid import ReferenceGrid, reference_views
-from afsmc_pin.robot.robot_state import RobotState
+from afsmc_pin.references.reference_grid import (
+    ReferenceGrid,
+    reference_views,
+    table_part,
+    table_size,
+)
+from afsmc_pin.robot.robot_state import RobotState, state_size
 from afsmc_pin.robot.task_space import task_error_into
 
 
@@ -42,6 +54,7 @@ class SlidingModeParams(ControllerParams):
 
 #: Entries of a sliding-mode settings array (:attr:`SlidingModeController.settings`).
 LAMBDA, SINGULAR_THRESHOLD, MAX_DAMPING, POSTURE_TERM, FORCE_RATE_GIVEN, LOG_ERROR = range(6)
+SETTINGS = 6
 
 
 @layout
@@ -69,9 +82,50 @@ def sliding_views(vectors, matrices, n, m, l):
     )  # fmt: skip
 
 
-def sliding_size(n: int, m: int, l: int) -> int:
+@layout
+def sliding_size(n, m, l):
     """Floats in the vector buffer of a sliding variable (see :func:`sliding_views`)."""
     return 4 * l + 4 * m + 4 * n
+
+
+@layout
+def sliding_columns(n, m, l):
+    """Columns of the (n, ·) matrix buffer of a sliding variable (see :func:`sliding_views`)."""
+    return 4 * m + n + l + 9
+
+
+@layout
+def sliding_mode_workspace(workspace, n, m, l, signal_size, rest_size):
+    """The parts of a sliding-mode controller's workspace (:attr:`SlidingModeController.workspace`).
+
+    In this order (the logged signals first, compact): the feedback's buffers
+    (:func:`~afsmc_pin.controllers.feedback.feedback_parts`), the sliding variable's vectors,
+    ``signal_size`` floats of the controller's own signals; then the robot state's buffers
+    (:func:`~afsmc_pin.robot.robot_state.state_parts`), the sliding variable's matrices,
+    ∫F̃, ∫x̃, ∫q̃, the settings, ``rest_size`` floats of the controller's own and the
+    reference table (:func:`~afsmc_pin.references.reference_grid.table_part`). Returns the
+    ten parts and the offset after them.
+    """
+    feedback, at = vector_part(workspace, 0, feedback_size(m, l))
+    sliding, at = vector_part(workspace, at, sliding_size(n, m, l))
+    signals, at = vector_part(workspace, at, signal_size)
+    state, at = vector_part(workspace, at, state_size(n, m))
+    sliding_matrices, at = matrix_part(workspace, at, n, sliding_columns(n, m, l))
+    integrals, at = vector_part(workspace, at, l + m + n)
+    settings, at = vector_part(workspace, at, SETTINGS)
+    rest, at = vector_part(workspace, at, rest_size)
+    table, at = table_part(workspace, at, l, m, n)
+    return (
+        feedback, sliding, signals, state, sliding_matrices, integrals, settings, rest, table, at
+    )  # fmt: skip
+
+
+def sliding_mode_workspace_size(n: int, m: int, l: int, signal_size: int, rest_size: int) -> int:
+    """Floats of a sliding-mode controller's workspace (:func:`sliding_mode_workspace`)."""
+    return (
+        feedback_size(m, l) + sliding_size(n, m, l) + signal_size + state_size(n, m)
+        + n * sliding_columns(n, m, l) + (l + m + n) + SETTINGS + rest_size + table_size(l, m, n)
+    )  # fmt: skip
 
 
 @kernel(inline=True)
@@ -172,17 +226,34 @@ class SlidingVariable:
     s_F, s_x, s_q : eq. (13) for η = F (l), x (m), q (n).
     s : joint-space sliding vector of eq. (16) [rad/s], (n,).
     decomposition : J⁺, J⁻, K⁺, K⁻ of eq. (6).
+
+    Parameters
+    ----------
+    feedback, grid : the controller's measurement and reference grid.
+    vectors, matrices : the buffers (``sliding_size(n, m, l)`` floats and an
+        (n, ``sliding_columns(n, m, l)``) array, parts of a controller's workspace), or
+        None for arrays of its own.
     """
 
-    def __init__(self, feedback: Feedback, grid: ReferenceGrid) -> None:
+    def __init__(
+        self,
+        feedback: Feedback,
+        grid: ReferenceGrid,
+        vectors: np.ndarray | None = None,
+        matrices: np.ndarray | None = None,
+    ) -> None:
         self.feedback = feedback
         self.grid = grid
         self.t = 0.0
         self.row = 0
         self._samples_row = -1
         l, m, n = grid.sizes
-        self.vectors = np.zeros(sliding_size(n, m, l))
-        self.matrices = np.zeros((n, 4 * m + n + l + 9))
+        self.vectors = np.zeros(sliding_size(n, m, l)) if vectors is None else vectors
+        self.matrices = np.zeros((n, sliding_columns(n, m, l))) if matrices is None else matrices
+        if self.vectors.shape != (sliding_size(n, m, l),) or self.matrices.shape != (
+            n, sliding_columns(n, m, l)
+        ):  # fmt: skip
+            raise ValueError("sliding-variable buffers of the wrong shape")
         (
             self.force_error, self.force_error_rate, self.force_rate, self.position_error,
             self.position_error_rate, self.posture_error, self.posture_error_rate,
@@ -249,6 +320,12 @@ class SlidingVariable:
 class SlidingModeController(Controller):
     """Base of AFSMC, SMC and the ideal law: computes s, leaves the law to subclasses.
 
+    Every float buffer of the controller (its feedback, robot state, sliding variable,
+    integrals, settings, reference table and a subclass's own, :meth:`own_sizes`) is a part
+    of one array, :attr:`workspace` (:func:`sliding_mode_workspace`), and every integer a
+    step kernel needs is in :attr:`indices`: a step kernel takes those two arrays (and
+    Pinocchio's) where it took one per buffer.
+
     Parameters
     ----------
     context : estimated models, references, period, sensing.
@@ -262,18 +339,29 @@ class SlidingModeController(Controller):
         n, m = self.robot.nq, self.task.m
         l = context.references.force.size
         lam = float(params.lam)  # derived above when the config leaves it out
+        signal_size, rest_size = self.own_sizes(n, m, l)
+        #: every float buffer of the controller (:func:`sliding_mode_workspace`)
+        self.workspace = np.zeros(sliding_mode_workspace_size(n, m, l, signal_size, rest_size))
+        (
+            feedback_workspace, sliding_vectors, self.own_signals, state_workspace,
+            sliding_matrices, integrals, self.settings, self.own_rest, table, _,
+        ) = sliding_mode_workspace(self.workspace, n, m, l, signal_size, rest_size)  # fmt: skip
         #: ∫F̃, ∫x̃, ∫q̃ of eq. (13) in one array; the surfaces hold views of it
-        self.integrals = np.zeros(l + m + n)
+        self.integrals = integrals
         self.force_surface = SlidingSurface(l, lam, self.integrals[:l])
         self.position_surface = SlidingSurface(m, lam, self.integrals[l : l + m])
         self.posture_surface = SlidingSurface(n, lam, self.integrals[l + m :])
         self._force_rate_filter = FilteredDerivative(
             1, self.period, context.sensing.force_rate_cutoff
         )
-        self.feedback = Feedback(self.robot, self.task, context.environment, context.sensing)
-        self.references = ReferenceGrid(context.references, self.period)
-        self.sliding = SlidingVariable(self.feedback, self.references)
-        self.settings = np.zeros(6)
+        self.feedback = Feedback(
+            self.robot, self.task, context.environment, context.sensing, feedback_workspace,
+            state_workspace,
+        )  # fmt: skip
+        self.references = ReferenceGrid(context.references, self.period, table)
+        self.sliding = SlidingVariable(
+            self.feedback, self.references, sliding_vectors, sliding_matrices
+        )
         self.settings[[LAMBDA, SINGULAR_THRESHOLD, MAX_DAMPING]] = (
             lam, params.singular_threshold, params.max_damping,
         )  # fmt: skip
@@ -285,7 +373,21 @@ class SlidingModeController(Controller):
         self.measures_in_kernel = (
             self.feedback.directions_fixed and not self.settings[FORCE_RATE_GIVEN]
         )
+        #: sizes, support columns and task rows (:func:`~afsmc_pin.controllers.feedback.index_views`)
+        self.indices = self.feedback.indices(self.own_index())
         self.last: SlidingVariable | None = None
+
+    @abstractmethod
+    def own_sizes(self, n: int, m: int, l: int) -> tuple[int, int]:
+        """Floats of the subclass's signals and of its other buffers in :attr:`workspace`.
+
+        The signals (what :meth:`diagnostics` gives) lie next to the sliding variable's
+        vectors; a subclass lays both parts out (:attr:`own_signals`, :attr:`own_rest`).
+        """
+
+    def own_index(self) -> int:
+        """The subclass's own size in :attr:`indices` (0: none)."""
+        return 0
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -373,13 +475,29 @@ class SlidingModeController(Controller):
         self.last = None
 
     def diagnostics(self) -> dict[str, np.ndarray]:
-        """Sliding variables and the controller's own x of the last step."""
+        """Sliding variables and the controller's own x of the last step.
+
+        NumPy views of :attr:`workspace` (their ``base``), the same every step: the
+        feedback's x and the sliding variable's s_F, s_x, s_q, s lie in its first
+        ``feedback_size + sliding_size`` floats, a subclass's signals right after them.
+        """
         if self.last is None:
             return {}
-        return {
-            "s": self.last.s,
-            "s_F": self.last.s_F,
-            "s_x": self.last.s_x,
-            "s_q": self.last.s_q,
-            "x_hat": self.last.x,
-        }
+        sliding = self.sliding
+        return self.workspace_views(
+            s=sliding.s, s_F=sliding.s_F, s_x=sliding.s_x, s_q=sliding.s_q, x_hat=sliding.x
+        )
+
+    def workspace_views(self, **arrays: np.ndarray) -> dict[str, np.ndarray]:
+        """``arrays`` as NumPy views of :attr:`workspace`, made once each (others as given)."""
+        cache = self.__dict__.setdefault("_workspace_views", {})
+        out = {}
+        for name, array in arrays.items():
+            cached = cache.get(name)
+            if cached is None or cached[0] is not array:
+                view = array
+                if np.shares_memory(array, self.workspace):
+                    view = numpy_view(self.workspace, array)
+                cached = cache[name] = (array, view)
+            out[name] = cached[1]
+        return out

@@ -18,8 +18,9 @@ from afsmc_pin.controllers.ideal import (
     WIDTH,
     IdealParams,
     IdealSMC,
-    ideal_step,
+    ideal_measured_step,
     ideal_step_on_fixed_surface,
+    ideal_workspace,
     law_views,
 )
 from afsmc_pin.controllers.sliding_mode import SlidingVariable, sliding_views
@@ -69,46 +70,41 @@ SWITCHING_FUNCTIONS: dict[str, Callable[[np.ndarray, float], np.ndarray]] = {
 }
 
 
-@kernel
-def smc_step(
-    sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
-    settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns, wrench, M, C, G,
-    joint_jacobian_rates, rate_matrices, motion, motion_matrices, law,
-):  # fmt: skip
-    """One SMC step after the measurement in one compiled call.
-
-    :func:`~afsmc_pin.controllers.ideal.ideal_step`, then eq. (25)'s switching term.
-    """
-    ideal_step(
-        sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
-        settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns, wrench, M, C,
-        G, joint_jacobian_rates, rate_matrices, motion, motion_matrices, law,
-    )  # fmt: skip
-    l, m = K_hat.shape
-    n = q.size
+@kernel(inline=True)
+def switching_step(workspace, indices):
+    """Eq. (25)'s switching term on the τ of the ideal law's step, in its workspace."""
+    n, m, l = indices[0], indices[1], indices[2]
+    arrays = ideal_workspace(workspace, indices)
+    sliding, sliding_matrices, law = arrays[7], arrays[8], arrays[14]
     _, K_p, _, _, tau, law_settings = law_views(law, n)
     s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
     subtract_switching(s, K_p, law_settings[SWITCHING], law_settings[WIDTH], tau)
+
+
+@kernel
+def smc_measured_step(row, K_hat, workspace, indices, joint_jacobians, M, C, G,
+                      joint_jacobian_rates):  # fmt: skip
+    """One SMC step after a measurement made in Python, in one compiled call.
+
+    :func:`~afsmc_pin.controllers.ideal.ideal_measured_step`, then eq. (25)'s switching term.
+    """
+    ideal_measured_step(
+        row, K_hat, workspace, indices, joint_jacobians, M, C, G, joint_jacobian_rates
+    )
+    switching_step(workspace, indices)
 
 
 @kernel
 def smc_step_on_fixed_surface(
-    q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
-    frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
-    sliding, sliding_matrices, references, integrals, settings, M, C, G, joint_jacobian_rates,
-    rate_matrices, motion, motion_matrices, law,
+    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
+    frame_rotation, M, C, G, joint_jacobian_rates,
 ):  # fmt: skip
     """Measurement and SMC step in one compiled call (d̂, K̂ known before it)."""
     ideal_step_on_fixed_surface(
-        q, v, measured_wrench, row, feedback, kinematics, kinematic_matrices, joint_jacobians,
-        frame_translation, frame_rotation, columns, rows, orientation_origin, direction, K_hat,
-        sliding, sliding_matrices, references, integrals, settings, M, C, G,
-        joint_jacobian_rates, rate_matrices, motion, motion_matrices, law,
+        q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
+        frame_rotation, M, C, G, joint_jacobian_rates,
     )  # fmt: skip
-    n, m, l = q.size, rows.size, K_hat.shape[0]
-    _, K_p, _, _, tau, law_settings = law_views(law, n)
-    s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
-    subtract_switching(s, K_p, law_settings[SWITCHING], law_settings[WIDTH], tau)
+    switching_step(workspace, indices)
 
 
 #: Default width w of the boundary layer of SMC2 [rad/s].
@@ -177,7 +173,7 @@ class SMC(IdealSMC):
 
     params: SMCParams
 
-    step = staticmethod(smc_step)
+    measured_step = staticmethod(smc_measured_step)
     step_on_fixed_surface = staticmethod(smc_step_on_fixed_surface)
 
     def __init__(self, context: ControllerContext, params: SMCParams) -> None:

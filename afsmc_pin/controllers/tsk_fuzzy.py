@@ -57,6 +57,7 @@ MEMBERSHIP_PRESETS = {"paper_steep": PAPER_STEEP, "paper_as_printed": PAPER_AS_P
 
 #: Rows of a rule-base array (:attr:`TSKFuzzy.rules`): centre, width σ, slope, is-gaussian.
 CENTER, SIGMA, SLOPE, IS_GAUSSIAN = 0, 1, 2, 3
+RULE_ROWS = 4
 
 
 @kernel(inline=True)
@@ -113,14 +114,22 @@ class TSKFuzzy:
     Parameters
     ----------
     membership_functions : the n_r fuzzy sets A^r.
+    rules : a (RULE_ROWS, n_r) array to hold the rule base (a part of a controller's
+        workspace), or None for an array of its own.
     """
 
-    def __init__(self, membership_functions: Sequence[MembershipFunction]) -> None:
+    def __init__(
+        self, membership_functions: Sequence[MembershipFunction], rules: np.ndarray | None = None
+    ) -> None:
         if len(membership_functions) < 2:
             raise ValueError("a TSK rule base needs at least two membership functions")
         self.n_rules = len(membership_functions)
+        shape = (RULE_ROWS, self.n_rules)
+        if rules is not None and rules.shape != shape:
+            raise ValueError(f"a rule base has shape {shape}, got {rules.shape}")
         #: the rule base as rows centre, σ, slope, is-gaussian (CENTER, SIGMA, ...), (4, n_r)
-        self.rules = np.array(
+        self.rules = np.empty(shape) if rules is None else rules
+        self.rules[:] = np.array(
             [
                 [mf.center for mf in membership_functions],
                 [mf.sigma or 1.0 for mf in membership_functions],

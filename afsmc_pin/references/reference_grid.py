@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from afsmc_pin.compiled import layout
+from afsmc_pin.compiled import layout, matrix_part
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_set import ReferenceSet
 
@@ -43,6 +43,18 @@ def reference_views(table, row, l, m, n):
     )
 
 
+@layout
+def table_size(l, m, n):
+    """Floats of a grid table (:func:`table_part`): BLOCK + 1 rows of 3 (l + m + n)."""
+    return (BLOCK + 1) * 3 * (l + m + n)
+
+
+@layout
+def table_part(workspace, start, l, m, n):
+    """A grid table (:class:`ReferenceGrid`) in a workspace from ``start``, and the offset after it."""
+    return matrix_part(workspace, start, BLOCK + 1, 3 * (l + m + n))
+
+
 class ReferenceGrid:
     """F_d, x_d, q_d and their first two derivatives at the control instants.
 
@@ -53,14 +65,21 @@ class ReferenceGrid:
     ----------
     references : force (l), position (m) and posture (n) references.
     period : control period Δt [s].
+    table : a ``(BLOCK + 1, 3 (l + m + n))`` array to hold the table (a part of a
+        controller's workspace, :func:`table_part`), or None for an array of its own.
     """
 
-    def __init__(self, references: ReferenceSet, period: float) -> None:
+    def __init__(
+        self, references: ReferenceSet, period: float, table: np.ndarray | None = None
+    ) -> None:
         self.references = references
         self.period = float(period)
         self.sizes = (references.force.size, references.position.size, references.posture.size)
+        shape = (BLOCK + 1, 3 * sum(self.sizes))
+        if table is not None and table.shape != shape:
+            raise ValueError(f"a reference table has shape {shape}, got {table.shape}")
         #: BLOCK rows on the grid plus one spare row for a time off the grid
-        self.table = np.zeros((BLOCK + 1, 3 * sum(self.sizes)))
+        self.table = np.zeros(shape) if table is None else table
         self._first = -BLOCK - 1  # grid index of table row 0 (no block yet)
         # The column slices of reference_views, read off one row of column numbers (NumPy
         # slicing is cheaper from Python than returning nine numba views).

@@ -18,7 +18,15 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from afsmc_pin.compiled import copy_matrix, copy_vector, fill_vector, kernel, layout
+from afsmc_pin.compiled import (
+    copy_matrix,
+    copy_vector,
+    fill_vector,
+    kernel,
+    layout,
+    matrix_part,
+    vector_part,
+)
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.so3 import rotation_vector_into
 from afsmc_pin.robot.task_space import TaskSpace
@@ -50,6 +58,26 @@ def kinematics_views(vectors, matrices, n, m):
         matrices[:, 6 : 6 + n],
         matrices[0:m, 6 + n : 6 + 2 * n],
     )
+
+
+@layout
+def state_size(n, m):
+    """Floats of a robot state's buffers (:func:`state_parts`) for n joints, m task axes."""
+    return (2 * n + 12 + 2 * m) + 6 * (6 + 2 * n) + 6 * 2 * n + 9
+
+
+@layout
+def state_parts(workspace, start, n, m):
+    """A robot state's buffers in a workspace from ``start``, and the offset after them.
+
+    The kinematics vectors and matrices (:func:`kinematics_views`), J̇ (:func:`rate_views`)
+    and R_o of the orientation coordinates (3, 3), ``state_size(n, m)`` floats in all.
+    """
+    vectors, at = vector_part(workspace, start, 2 * n + 12 + 2 * m)
+    matrices, at = matrix_part(workspace, at, 6, 6 + 2 * n)
+    rate_matrices, at = matrix_part(workspace, at, 6, 2 * n)
+    orientation_origin, at = matrix_part(workspace, at, 3, 3)
+    return vectors, matrices, rate_matrices, orientation_origin, at
 
 
 @kernel(inline=True)
@@ -214,16 +242,33 @@ class RobotState:
     task : task frame and axes.
     q : joint angles [rad] or positions [m], shape (n,).
     v : joint velocities [rad/s or m/s], shape (n,).
+    workspace : ``state_size(n, m)`` floats to hold the state's buffers (a part of a
+        controller's workspace, :func:`state_parts`), or None for arrays of its own.
     """
 
-    def __init__(self, robot: RobotModel, task: TaskSpace, q: np.ndarray, v: np.ndarray) -> None:
+    def __init__(
+        self,
+        robot: RobotModel,
+        task: TaskSpace,
+        q: np.ndarray,
+        v: np.ndarray,
+        workspace: np.ndarray | None = None,
+    ) -> None:
         self.robot = robot
         self.task = task
         model, data = robot.model, robot.data
         n, m = robot.nq, task.m
-        #: the kinematics buffers, laid out by :func:`kinematics_views`
-        self.vectors = np.zeros(2 * n + 12 + 2 * m)
-        self.matrices = np.zeros((6, 6 + 2 * n))
+        if workspace is None:
+            workspace = np.zeros(state_size(n, m))
+        elif workspace.shape != (state_size(n, m),):
+            raise ValueError(f"a state workspace has {state_size(n, m)} floats, got {workspace.shape}")
+        #: the kinematics buffers (:func:`kinematics_views`), J̇ (:func:`rate_views`) and R_o
+        #: as parts of one array (:func:`state_parts`)
+        self.workspace = workspace
+        self.vectors, self.matrices, self.rate_matrices, self.orientation_origin, _ = state_parts(
+            workspace, 0, n, m
+        )
+        self.orientation_origin[:] = task.orientation_origin
         (
             self.q,
             self.v,
@@ -255,8 +300,6 @@ class RobotState:
             self._frame_rotation,
             self._columns,
         )
-        #: J̇ world-aligned and on the task rows, laid out by :func:`rate_views`
-        self.rate_matrices = np.zeros((6, 2 * n))
         self._dynamics_views = (data.M, data.C, data.g, data.dJ)
         self._inertia_each_update = self._gravity_each_update = False
         self._rates_each_update = False
@@ -285,6 +328,11 @@ class RobotState:
         (:meth:`prefetch`).
         """
         return self._dynamics_views
+
+    @property
+    def columns(self) -> np.ndarray:
+        """Velocity indices of the joints that move the task frame (:func:`frame_columns`)."""
+        return self._columns
 
     @property
     def pinocchio_views(self) -> tuple[np.ndarray, ...]:
@@ -322,7 +370,7 @@ class RobotState:
         if kinematics:
             frame_kinematics(
                 self.vectors, self.matrices, q, v, *self._pinocchio_views, task.rows,
-                task.orientation_origin,
+                self.orientation_origin,
             )  # fmt: skip
         if self._lazy:
             self._lazy.clear()
