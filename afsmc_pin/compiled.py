@@ -25,6 +25,10 @@ from typing import Any, TypeVar
 
 import numba
 import numpy as np
+from numba.core import types
+from numba.core.imputils import impl_ret_borrowed
+from numba.extending import intrinsic
+from numba.np.arrayobj import make_array, populate_array
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -77,9 +81,9 @@ def layout(function: F) -> F:
     """A kernel that returns named views of a buffer, inlined into the kernels that call it.
 
     Inlined, the views cost nothing; called from Python it gives the same views as NumPy
-    arrays (so one function lays a buffer out for both). Views are slices, and the reshape
-    of a contiguous slice (:func:`matrix_part`: a view, a few ns in a kernel, made once per
-    step kernel); a controller's buffers are parts of one workspace (:func:`vector_part`).
+    arrays (so one function lays a buffer out for both). Views are slices, never reshapes
+    (numba's reshape is a runtime call, 30 ns): a matrix in a flat workspace is
+    :func:`matrix_part`'s view, which costs nothing.
     """
     compile_: Any = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
     return compile_(function)
@@ -122,11 +126,41 @@ def vector_part(workspace, start, size):
     return workspace[start : start + size], start + size
 
 
+@intrinsic
+def _matrix_view(typingctx, vector, rows, columns):  # type: ignore[no-untyped-def]
+    """The first rows × columns entries of a C-contiguous vector as a C-contiguous matrix.
+
+    What ``vector[: rows * columns].reshape((rows, columns))`` gives, without numba's
+    runtime reshape (measured 30 ns a call; this is a few instructions). The caller
+    checks the size.
+    """
+    if not (isinstance(vector, types.Array) and vector.ndim == 1 and vector.layout == "C"):
+        return None
+    matrix = vector.copy(ndim=2, layout="C")
+
+    def codegen(context, builder, signature, arguments):  # type: ignore[no-untyped-def]
+        source = make_array(vector)(context, builder, arguments[0])
+        row_count = context.cast(builder, arguments[1], signature.args[1], types.intp)
+        column_count = context.cast(builder, arguments[2], signature.args[2], types.intp)
+        out = make_array(matrix)(context, builder)
+        populate_array(
+            out, data=source.data, shape=[row_count, column_count],
+            strides=[builder.mul(column_count, source.itemsize), source.itemsize],
+            itemsize=source.itemsize, meminfo=source.meminfo, parent=source.parent,
+        )  # fmt: skip
+        return impl_ret_borrowed(context, builder, matrix, out._getvalue())
+
+    return matrix(vector, rows, columns), codegen
+
+
 @layout
 def matrix_part(workspace, start, rows, columns):
     """A C-contiguous (rows, columns) view of a 1-D workspace from ``start``, and the offset after it."""
     end = start + rows * columns
-    return workspace[start:end].reshape((rows, columns)), end
+    part = workspace[start:end]
+    if part.size != rows * columns:
+        raise ValueError("the workspace is too small for this matrix")
+    return _matrix_view(part, rows, columns), end
 
 
 def numpy_view(workspace: np.ndarray, view: np.ndarray) -> np.ndarray:

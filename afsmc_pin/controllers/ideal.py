@@ -139,7 +139,7 @@ def ideal_torque_into(tau_e, z_hat, s, K_D, tau):
         tau[j] = (tau_e[j] + z_hat[j]) - K_D[j] * s[j]
 
 
-@kernel
+@kernel(inline=True)
 def ideal_step(
     sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
     settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns, wrench, M, C, G,
@@ -176,7 +176,7 @@ def ideal_step(
     advance_surfaces(integrals, sliding, sliding_matrices, n, m, l, law_settings[PERIOD])
 
 
-@kernel
+@kernel(inline=True)
 def ideal_step_on_fixed_surface(
     q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
     frame_rotation, M, C, G, joint_jacobian_rates,
@@ -207,7 +207,7 @@ def ideal_step_on_fixed_surface(
     )  # fmt: skip
 
 
-@kernel
+@kernel(inline=True)
 def ideal_measured_step(row, K_hat, workspace, indices, joint_jacobians, M, C, G,
                         joint_jacobian_rates):  # fmt: skip
     """The ideal-law step after a measurement made in Python (online estimates, curved surfaces).
