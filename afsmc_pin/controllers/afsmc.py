@@ -413,7 +413,7 @@ class AFSMC(SlidingModeController):
             self._diagnostics = super().diagnostics()
             self._diagnostics.update(
                 self.workspace_views(
-                    theta_hat=self.theta_hat, e_hat=self.e_hat, K_P=self.K_P, K_I=self.K_I
+                    self.workspace, theta_hat=self.theta_hat, e_hat=self.e_hat, K_P=self.K_P, K_I=self.K_I
                 )
             )
         return self._diagnostics

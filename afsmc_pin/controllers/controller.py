@@ -9,6 +9,8 @@ from typing import Any
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import numpy_view
+
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.references.reference_set import ReferenceSet
@@ -117,6 +119,25 @@ class Controller(Plugin):
         The arrays may be views of the controller's buffers, overwritten by the next
         :meth:`compute_torque`: copy what you keep.
         """
+
+    def workspace_views(self, workspace: np.ndarray, **arrays: np.ndarray) -> dict[str, np.ndarray]:
+        """``arrays`` as NumPy views of ``workspace`` (their ``base``), made once each.
+
+        For :meth:`diagnostics` of a controller whose buffers are parts of one array: the
+        same views at every call, and a reader can tell which buffer they belong to (an
+        array not in ``workspace`` is given as it is).
+        """
+        cache = self.__dict__.setdefault("_workspace_views", {})
+        out = {}
+        for name, array in arrays.items():
+            cached = cache.get(name)
+            if cached is None or cached[0] is not array:
+                view = array
+                if np.shares_memory(array, workspace):
+                    view = numpy_view(workspace, array)
+                cached = cache[name] = (array, view)
+            out[name] = cached[1]
+        return out
 
 
 class ControllerParams(StrictModel):

@@ -22,6 +22,8 @@ from afsmc_pin.controllers.task_space_controller import (
     force_selection,
     joint_torque_into,
     law_views,
+    measure_task_space,
+    measured_task_space,
     step_views,
     task_space_errors,
 )
@@ -64,7 +66,7 @@ def hybrid_task_force_into(
         out[i] = (commanded - scalars[FORCE_DAMPING] * damping) + position
 
 
-@kernel
+@kernel(inline=True)
 def hybrid_step(
     x, xdot, force, K_hat, J, q, v, row, references, rows, settings, gains, M, C, G, integral,
     vectors, matrices, tau,
@@ -84,6 +86,38 @@ def hybrid_step(
     )  # fmt: skip
     copy_vector(model_torque, G)  # τ_model = Ĝ
     joint_torque_into(J, q, v, M, references, row, integral, settings, vectors, matrices, tau)
+
+
+@kernel
+def hybrid_step_on_fixed_surface(
+    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
+    frame_rotation, M, C, G,
+):  # fmt: skip
+    """Measurement and :func:`hybrid_step` in one compiled call (d̂, K̂ known before it)."""
+    (
+        x, xdot, force, K_hat, J, own_q, own_v, references, rows, settings, gains, integral,
+        vectors, matrices, tau,
+    ) = measure_task_space(
+        q, v, measured_wrench, workspace, indices, joint_jacobians, frame_translation,
+        frame_rotation,
+    )  # fmt: skip
+    hybrid_step(
+        x, xdot, force, K_hat, J, own_q, own_v, row, references, rows, settings, gains, M, C, G,
+        integral, vectors, matrices, tau,
+    )  # fmt: skip
+
+
+@kernel
+def hybrid_measured_step(row, K_hat, workspace, indices, M, C, G):
+    """:func:`hybrid_step` after a measurement made in Python, with its K̂."""
+    (
+        x, xdot, force, _, J, own_q, own_v, references, rows, settings, gains, integral,
+        vectors, matrices, tau,
+    ) = measured_task_space(workspace, indices)  # fmt: skip
+    hybrid_step(
+        x, xdot, force, K_hat, J, own_q, own_v, row, references, rows, settings, gains, M, C, G,
+        integral, vectors, matrices, tau,
+    )  # fmt: skip
 
 
 class HybridPIDParams(TaskSpaceParams):
@@ -138,7 +172,8 @@ class HybridPID(TaskSpaceController):
     params: HybridPIDParams
 
     LAW_SCALARS = 3
-    step = staticmethod(hybrid_step)
+    step_on_fixed_surface = staticmethod(hybrid_step_on_fixed_surface)
+    measured_step = staticmethod(hybrid_measured_step)
 
     def __init__(self, context: ControllerContext, params: HybridPIDParams) -> None:
         super().__init__(context, params)

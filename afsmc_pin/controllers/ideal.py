@@ -377,6 +377,7 @@ class IdealSMC(SlidingModeController):
         if self.motion is not None:
             signals.update(
                 self.workspace_views(
+                    self.workspace,
                     qdot_r=self.motion.qdot_r,
                     qddot_r=self.motion.qddot_r,
                     z_hat=self.z_hat,

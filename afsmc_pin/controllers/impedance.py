@@ -22,6 +22,8 @@ from afsmc_pin.controllers.task_space_controller import (
     force_selection,
     joint_torque_into,
     law_views,
+    measure_task_space,
+    measured_task_space,
     step_views,
     task_space_errors,
 )
@@ -60,7 +62,7 @@ def coriolis_gravity_into(G, C, v, out):
         out[i] = G[i] + total
 
 
-@kernel
+@kernel(inline=True)
 def impedance_step(
     x, xdot, force, K_hat, J, q, v, row, references, rows, settings, gains, M, C, G, integral,
     vectors, matrices, tau,
@@ -79,6 +81,38 @@ def impedance_step(
     )
     coriolis_gravity_into(G, C, v, model_torque)
     joint_torque_into(J, q, v, M, references, row, integral, settings, vectors, matrices, tau)
+
+
+@kernel
+def impedance_step_on_fixed_surface(
+    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
+    frame_rotation, M, C, G,
+):  # fmt: skip
+    """Measurement and :func:`impedance_step` in one compiled call (d̂, K̂ known before it)."""
+    (
+        x, xdot, force, K_hat, J, own_q, own_v, references, rows, settings, gains, integral,
+        vectors, matrices, tau,
+    ) = measure_task_space(
+        q, v, measured_wrench, workspace, indices, joint_jacobians, frame_translation,
+        frame_rotation,
+    )  # fmt: skip
+    impedance_step(
+        x, xdot, force, K_hat, J, own_q, own_v, row, references, rows, settings, gains, M, C, G,
+        integral, vectors, matrices, tau,
+    )  # fmt: skip
+
+
+@kernel
+def impedance_measured_step(row, K_hat, workspace, indices, M, C, G):
+    """:func:`impedance_step` after a measurement made in Python, with its K̂."""
+    (
+        x, xdot, force, _, J, own_q, own_v, references, rows, settings, gains, integral,
+        vectors, matrices, tau,
+    ) = measured_task_space(workspace, indices)  # fmt: skip
+    impedance_step(
+        x, xdot, force, K_hat, J, own_q, own_v, row, references, rows, settings, gains, M, C, G,
+        integral, vectors, matrices, tau,
+    )  # fmt: skip
 
 
 class ImpedanceParams(TaskSpaceParams):
@@ -128,7 +162,8 @@ class Impedance(TaskSpaceController):
 
     LAW_SCALARS = 1
     MODEL_TERMS = frozenset({"G", "C"})
-    step = staticmethod(impedance_step)
+    step_on_fixed_surface = staticmethod(impedance_step_on_fixed_surface)
+    measured_step = staticmethod(impedance_measured_step)
 
     def __init__(self, context: ControllerContext, params: ImpedanceParams) -> None:
         super().__init__(context, params)

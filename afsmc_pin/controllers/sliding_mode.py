@@ -13,7 +13,6 @@ from afsmc_pin.compiled import (
     kernel,
     layout,
     matrix_part,
-    numpy_view,
     vector_part,
 )
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
@@ -485,19 +484,6 @@ class SlidingModeController(Controller):
             return {}
         sliding = self.sliding
         return self.workspace_views(
-            s=sliding.s, s_F=sliding.s_F, s_x=sliding.s_x, s_q=sliding.s_q, x_hat=sliding.x
+            self.workspace, s=sliding.s, s_F=sliding.s_F, s_x=sliding.s_x, s_q=sliding.s_q, x_hat=sliding.x
         )
 
-    def workspace_views(self, **arrays: np.ndarray) -> dict[str, np.ndarray]:
-        """``arrays`` as NumPy views of :attr:`workspace`, made once each (others as given)."""
-        cache = self.__dict__.setdefault("_workspace_views", {})
-        out = {}
-        for name, array in arrays.items():
-            cached = cache.get(name)
-            if cached is None or cached[0] is not array:
-                view = array
-                if np.shares_memory(array, self.workspace):
-                    view = numpy_view(self.workspace, array)
-                cached = cache[name] = (array, view)
-            out[name] = cached[1]
-        return out

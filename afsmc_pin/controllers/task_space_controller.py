@@ -9,10 +9,17 @@ from typing import Any, Literal, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import fill_vector, kernel, layout
+from afsmc_pin.compiled import fill_vector, kernel, layout, matrix_part, vector_part
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.decomposition import right_pseudo_inverse_into, singular_damping
-from afsmc_pin.controllers.feedback import Feedback
+from afsmc_pin.controllers.feedback import (
+    Feedback,
+    feedback_parts,
+    feedback_size,
+    index_views,
+    measure_on_fixed_surface,
+    measured_views,
+)
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import (
     POSITION_BANDWIDTH_RATIO,
@@ -23,12 +30,18 @@ from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_surface import advance_integral
 from afsmc_pin.controllers.small_linalg import cholesky_solve_transposed, gram_into
 from afsmc_pin.references.reference import ReferenceSample
-from afsmc_pin.references.reference_grid import ReferenceGrid, reference_views
-from afsmc_pin.robot.robot_state import RobotState
+from afsmc_pin.references.reference_grid import (
+    ReferenceGrid,
+    reference_views,
+    table_part,
+    table_size,
+)
+from afsmc_pin.robot.robot_state import RobotState, state_parts, state_size
 from afsmc_pin.robot.task_space import task_error_into
 
 #: Entries of a task-space controller's settings after K_q (n), D_q (n) (:func:`posture_views`).
 PERIOD, DYNAMIC_NULL_SPACE, LOG_ERROR = range(3)
+SCALAR_SETTINGS = 3
 
 #: J⁺ damping of the kinematic null space (the defaults of ``damped_pseudo_inverse``).
 _SINGULAR_THRESHOLD = _MAX_DAMPING = 0.05
@@ -66,9 +79,107 @@ def step_views(vectors, matrices, n, m, l):
     return vector_views + matrix_views
 
 
-def step_size(n: int, m: int, l: int) -> tuple[int, tuple[int, int]]:
+@layout
+def step_size(n, m, l):
     """Sizes of the vector and matrix buffers of a task-space step (:func:`step_views`)."""
     return 2 * l + 4 * m + 3 * n + 9, (max(n, 3), 7 * m + 3 * l + 2 * n + 9)
+
+
+@layout
+def task_space_workspace(workspace, n, m, l, law_size):
+    """The parts of a task-space controller's workspace (:attr:`TaskSpaceController.workspace`).
+
+    In this order (the logged signals first, compact): the feedback's buffers
+    (:func:`~afsmc_pin.controllers.feedback.feedback_parts`), the step's vectors, ∫F̃ (l),
+    the law's gains (``law_size``), the settings (:func:`posture_views`), τ (n); then the
+    robot state's buffers (:func:`~afsmc_pin.robot.robot_state.state_parts`), the step's
+    matrices and the reference table. Returns the nine parts and the offset after them.
+    """
+    vector_size, (rows, columns) = step_size(n, m, l)
+    feedback, at = vector_part(workspace, 0, feedback_size(m, l))
+    vectors, at = vector_part(workspace, at, vector_size)
+    integral, at = vector_part(workspace, at, l)
+    gains, at = vector_part(workspace, at, law_size)
+    settings, at = vector_part(workspace, at, 2 * n + SCALAR_SETTINGS)
+    tau, at = vector_part(workspace, at, n)
+    state, at = vector_part(workspace, at, state_size(n, m))
+    matrices, at = matrix_part(workspace, at, rows, columns)
+    table, at = table_part(workspace, at, l, m, n)
+    return feedback, vectors, integral, gains, settings, tau, state, matrices, table, at
+
+
+def task_space_workspace_size(n: int, m: int, l: int, law_size: int) -> int:
+    """Floats of a task-space controller's workspace (:func:`task_space_workspace`)."""
+    vector_size, (rows, columns) = step_size(n, m, l)
+    return (
+        feedback_size(m, l) + vector_size + l + law_size + 2 * n + SCALAR_SETTINGS + n
+        + state_size(n, m) + rows * columns + table_size(l, m, n)
+    )  # fmt: skip
+
+
+@layout
+def task_space_arrays(workspace, indices):
+    """A task-space step's arrays from its workspace and index array.
+
+    The feedback's vectors, d̂, K̂, the state's kinematics buffers and R_o, the reference
+    table, the task rows and support columns, the settings, the law's gains, ∫F̃, the step's
+    vectors and matrices and τ. ``indices`` holds the law's scalars as its own size.
+    """
+    n, m, l, law_scalars, columns, rows = index_views(indices)
+    feedback, vectors, integral, gains, settings, tau, state, matrices, table, _ = (
+        task_space_workspace(workspace, n, m, l, 2 * m + law_scalars)
+    )
+    feedback_vectors, direction, K_hat, _ = feedback_parts(feedback, 0, m, l)
+    kinematics, kinematic_matrices, _, orientation_origin, _ = state_parts(state, 0, n, m)
+    return (
+        feedback_vectors, direction, K_hat, kinematics, kinematic_matrices, orientation_origin,
+        table, rows, columns, settings, gains, integral, vectors, matrices, tau,
+    )  # fmt: skip
+
+
+@layout
+def measure_task_space(q, v, measured_wrench, workspace, indices, joint_jacobians,
+                       frame_translation, frame_rotation):  # fmt: skip
+    """The measurement of a task-space step on a fixed surface, then the law's arguments.
+
+    :func:`~afsmc_pin.controllers.feedback.measure_on_fixed_surface` into the buffers of
+    :func:`task_space_arrays`; returns x, ẋ, F, K̂, J, q, q̇ (the state's), the table, the
+    task rows, settings, gains, ∫F̃, the step's vectors, matrices and τ.
+    """
+    (
+        feedback, direction, K_hat, kinematics, kinematic_matrices, orientation_origin, table,
+        rows, columns, settings, gains, integral, vectors, matrices, tau,
+    ) = task_space_arrays(workspace, indices)  # fmt: skip
+    measure_on_fixed_surface(
+        feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
+        frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
+    )  # fmt: skip
+    own_q, own_v, J, x, xdot, _, force = measured_views(
+        feedback, kinematics, kinematic_matrices, q.size, rows.size
+    )
+    return (
+        x, xdot, force, K_hat, J, own_q, own_v, table, rows, settings, gains, integral, vectors,
+        matrices, tau,
+    )  # fmt: skip
+
+
+@layout
+def measured_task_space(workspace, indices):
+    """The law's arguments after a measurement made in Python (as :func:`measure_task_space`).
+
+    K̂ is the feedback buffer's: the caller passes the measurement's own.
+    """
+    (
+        feedback, _, K_hat, kinematics, kinematic_matrices, _, table, rows, _, settings, gains,
+        integral, vectors, matrices, tau,
+    ) = task_space_arrays(workspace, indices)  # fmt: skip
+    own_q, own_v, J, x, xdot, _, force = measured_views(
+        feedback, kinematics, kinematic_matrices, indices[0], rows.size
+    )
+    return (
+        x, xdot, force, K_hat, J, own_q, own_v, table, rows, settings, gains, integral, vectors,
+        matrices, tau,
+    )  # fmt: skip
 
 
 @layout
@@ -279,8 +390,15 @@ class TaskSpaceController(Controller):
         params = type(self).with_model_gains(params, context)
         self.params = params
         n, m, l = self.robot.nq, self.task.m, context.references.force.size
+        law_size = 2 * m + self.LAW_SCALARS
+        #: every float buffer of the controller (:func:`task_space_workspace`)
+        self.workspace = np.zeros(task_space_workspace_size(n, m, l, law_size))
+        (
+            feedback_workspace, self.step_vectors, integral, law_gains, settings, self._tau,
+            state_workspace, self.step_matrices, table, _,
+        ) = task_space_workspace(self.workspace, n, m, l, law_size)  # fmt: skip
         #: K_q, D_q and the scalar settings (module constants), read by the kernels
-        self.settings = np.zeros(2 * n + 3)
+        self.settings = settings
         self.posture_stiffness, self.posture_damping, scalars = posture_views(self.settings, n)
         self.posture_stiffness[:] = gain_vector(
             params.posture_stiffness, n, "controller.posture_stiffness"
@@ -292,21 +410,28 @@ class TaskSpaceController(Controller):
         scalars[PERIOD], scalars[DYNAMIC_NULL_SPACE] = self.period, float(dynamic)
         scalars[LOG_ERROR] = float(self.task.uses_log_error)
         #: the law's two task-axis gains and its scalars (:func:`law_views`), set by a subclass
-        self.law_gains = np.zeros(2 * m + self.LAW_SCALARS)
-        self.force_error_integral = np.zeros(l)
-        self.feedback = Feedback(self.robot, self.task, context.environment, context.sensing)
-        self.references = ReferenceGrid(context.references, self.period)
+        self.law_gains = law_gains
+        self.force_error_integral = integral
+        self.feedback = Feedback(
+            self.robot, self.task, context.environment, context.sensing, feedback_workspace,
+            state_workspace,
+        )  # fmt: skip
+        self.references = ReferenceGrid(context.references, self.period, table)
         state = self.feedback.state
         state.prefetch(self.MODEL_TERMS | ({"M"} if dynamic and n > m else set()))
-        size, shape = step_size(n, m, l)
-        self.step_vectors, self.step_matrices = np.zeros(size), np.zeros(shape)
         views = step_views(self.step_vectors, self.step_matrices, n, m, l)
-        self._tau = np.zeros(n)
-        #: what the compiled step reads after the measurement's arrays and the row
-        self._step_arguments = (
-            self.references.table, self.task.rows, self.settings, self.law_gains,
-            *state.dynamics_views[0:3], self.force_error_integral, self.step_vectors,
-            self.step_matrices, self._tau,
+        #: sizes, support columns, task rows (:func:`~afsmc_pin.controllers.feedback.index_views`)
+        self.indices = self.feedback.indices(self.LAW_SCALARS)
+        M, C, G, _ = state.dynamics_views
+        joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views
+        self._update_state, self._grid_row = state.update, self.references.row
+        #: what :attr:`measured_step` reads after the row and K̂
+        self._measured_arguments = (self.workspace, self.indices, M, C, G)
+        #: the arrays of :attr:`step_on_fixed_surface` after (q, v, wrench, row), or None when
+        #: the measurement must come first (online estimates, curved surfaces, a measured x)
+        self._fixed_surface_arguments = None if not self.feedback.directions_fixed else (
+            self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation, M,
+            C, G,
         )  # fmt: skip
         self._step = TaskSpaceStep(self.feedback, views[0], views[3], views[5])
         self.last: TaskSpaceStep | None = None
@@ -342,21 +467,33 @@ class TaskSpaceController(Controller):
         :meth:`model_compensation` and :meth:`posture_torque`); the returned torque is the
         controller's buffer, overwritten by the next call.
         """
-        feedback = self.feedback.measure(q, v, measured_wrench, measured_task)
-        state = feedback.state
-        self.step(
-            feedback.x, feedback.xdot, feedback.force, feedback.K_hat, state.J, state.q,
-            state.v, self.references.row(t), *self._step_arguments,
-        )  # fmt: skip
+        if self._fixed_surface_arguments is not None:  # d̂, K̂ fixed: one kernel measures too
+            self._update_state(q, v, False)
+            self.step_on_fixed_surface(
+                q, v, measured_wrench, self._grid_row(t), *self._fixed_surface_arguments
+            )
+        else:
+            feedback = self.feedback.measure(q, v, measured_wrench, measured_task)
+            self.measured_step(self._grid_row(t), feedback.K_hat, *self._measured_arguments)
         self.last = self._step
         return self._tau
 
     @staticmethod
     @abstractmethod
-    def step(*arrays: Any) -> None:
-        """The compiled step of the law (errors, F_task, τ_model, τ; see :func:`joint_torque_into`).
+    def step_on_fixed_surface(*arrays: Any) -> None:
+        """The compiled measurement and step of the law (see :func:`measure_task_space`).
 
-        Arguments: x, ẋ, F, K̂, J, q, q̇, the reference row, then the controller's arrays.
+        Arguments: q, q̇, F̄, the reference row, the workspace, the index array, Pinocchio's
+        joint Jacobians, frame translation and rotation, M, C, G.
+        """
+
+    @staticmethod
+    @abstractmethod
+    def measured_step(*arrays: Any) -> None:
+        """The compiled step of the law after a measurement made in Python.
+
+        Arguments: the reference row, K̂, the workspace, the index array, M, C, G
+        (see :func:`measured_task_space`).
         """
 
     @abstractmethod
@@ -407,9 +544,10 @@ class TaskSpaceController(Controller):
         """The controller's x, ∫F̃, F_task and the posture torque of the last step."""
         if self.last is None:
             return {}
-        return {
-            "x_hat": self.last.feedback.x,
-            "force_error_integral": self.force_error_integral.copy(),
-            "task_force": self.last.task_force,
-            "posture_torque": self.last.posture_torque,
-        }
+        return self.workspace_views(
+            self.workspace,
+            x_hat=self.last.feedback.x,
+            force_error_integral=self.force_error_integral,
+            task_force=self.last.task_force,
+            posture_torque=self.last.posture_torque,
+        )
