@@ -127,7 +127,7 @@ def vector_part(workspace, start, size):
 
 
 @intrinsic
-def _matrix_view(typingctx, vector, rows, columns):  # type: ignore[no-untyped-def]
+def _matrix_view(typingctx, vector, rows, columns):
     """The first rows × columns entries of a C-contiguous vector as a C-contiguous matrix.
 
     What ``vector[: rows * columns].reshape((rows, columns))`` gives, without numba's
@@ -138,7 +138,7 @@ def _matrix_view(typingctx, vector, rows, columns):  # type: ignore[no-untyped-d
         return None
     matrix = vector.copy(ndim=2, layout="C")
 
-    def codegen(context, builder, signature, arguments):  # type: ignore[no-untyped-def]
+    def codegen(context, builder, signature, arguments):
         source = make_array(vector)(context, builder, arguments[0])
         row_count = context.cast(builder, arguments[1], signature.args[1], types.intp)
         column_count = context.cast(builder, arguments[2], signature.args[2], types.intp)
@@ -155,7 +155,7 @@ def _matrix_view(typingctx, vector, rows, columns):  # type: ignore[no-untyped-d
 
 @layout
 def matrix_part(workspace, start, rows, columns):
-    """A C-contiguous (rows, columns) view of a 1-D workspace from ``start``, and the offset after it."""
+    """A C-contiguous (rows, columns) view of a workspace from ``start``, and the offset after."""
     end = start + rows * columns
     part = workspace[start:end]
     if part.size != rows * columns:

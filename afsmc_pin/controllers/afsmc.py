@@ -322,7 +322,7 @@ class AFSMC(SlidingModeController):
         self.reset()
 
     def own_sizes(self, n: int, m: int, l: int) -> tuple[int, int]:
-        """Floats of the adapted state, and of the rule base, settings and τ (:func:`afsmc_sizes`)."""
+        """Floats of the adapted state, and of the rules, settings and τ (:func:`afsmc_sizes`)."""
         return afsmc_sizes(n, self.own_index())
 
     def own_index(self) -> int:
@@ -413,7 +413,11 @@ class AFSMC(SlidingModeController):
             self._diagnostics = super().diagnostics()
             self._diagnostics.update(
                 self.workspace_views(
-                    self.workspace, theta_hat=self.theta_hat, e_hat=self.e_hat, K_P=self.K_P, K_I=self.K_I
+                    self.workspace,
+                    theta_hat=self.theta_hat,
+                    e_hat=self.e_hat,
+                    K_P=self.K_P,
+                    K_I=self.K_I,
                 )
             )
         return self._diagnostics

@@ -10,7 +10,6 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import numpy_view
-
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.references.reference_set import ReferenceSet

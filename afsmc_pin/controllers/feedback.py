@@ -133,7 +133,8 @@ class Feedback:
     sensing : how x is obtained.
     workspace : ``feedback_size(m, l)`` floats to hold the feedback's buffers
         (:func:`feedback_parts`), or None for an array of its own.
-    state_workspace : the same for its robot state (:func:`~afsmc_pin.robot.robot_state.state_parts`).
+    state_workspace : the same for its robot state
+        (:func:`~afsmc_pin.robot.robot_state.state_parts`).
 
     Attributes
     ----------

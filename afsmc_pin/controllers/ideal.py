@@ -77,7 +77,7 @@ def ideal_sizes(n, m, l):
 
 @layout
 def ideal_parts(signals, rest, n, m, l):
-    """The law buffer, the reference motion's vectors and matrices in their parts of the workspace."""
+    """The law buffer and the reference motion's vectors and matrices in their workspace parts."""
     law, at = vector_part(signals, 0, law_size(n))
     motion, _ = vector_part(signals, at, motion_size(n, m, l))
     motion_matrices, _ = matrix_part(rest, 0, n, motion_columns(n, m))
@@ -291,7 +291,13 @@ class IdealSMC(SlidingModeController):
         M, C, G, joint_jacobian_rates = state.dynamics_views
         #: what the compiled step reads after the reference row and K̂
         self._step_arguments = (
-            self.workspace, self.indices, joint_jacobians, M, C, G, joint_jacobian_rates
+            self.workspace,
+            self.indices,
+            joint_jacobians,
+            M,
+            C,
+            G,
+            joint_jacobian_rates,
         )
         #: the arrays of the step on a fixed surface after (q, v, wrench, row), or None when
         #: the measurement must come first (online estimates, curved surfaces, filtered Ḟ)

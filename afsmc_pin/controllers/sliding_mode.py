@@ -372,7 +372,7 @@ class SlidingModeController(Controller):
         self.measures_in_kernel = (
             self.feedback.directions_fixed and not self.settings[FORCE_RATE_GIVEN]
         )
-        #: sizes, support columns and task rows (:func:`~afsmc_pin.controllers.feedback.index_views`)
+        #: sizes, support columns, task rows (:func:`~afsmc_pin.controllers.feedback.index_views`)
         self.indices = self.feedback.indices(self.own_index())
         self.last: SlidingVariable | None = None
 
@@ -484,6 +484,10 @@ class SlidingModeController(Controller):
             return {}
         sliding = self.sliding
         return self.workspace_views(
-            self.workspace, s=sliding.s, s_F=sliding.s_F, s_x=sliding.s_x, s_q=sliding.s_q, x_hat=sliding.x
+            self.workspace,
+            s=sliding.s,
+            s_F=sliding.s_F,
+            s_x=sliding.s_x,
+            s_q=sliding.s_q,
+            x_hat=sliding.x,
         )
-

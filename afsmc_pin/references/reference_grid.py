@@ -51,7 +51,7 @@ def table_size(l, m, n):
 
 @layout
 def table_part(workspace, start, l, m, n):
-    """A grid table (:class:`ReferenceGrid`) in a workspace from ``start``, and the offset after it."""
+    """A grid table (:class:`ReferenceGrid`) in a workspace from ``start``, and the offset after."""
     return matrix_part(workspace, start, BLOCK + 1, 3 * (l + m + n))
 
 

@@ -261,7 +261,9 @@ class RobotState:
         if workspace is None:
             workspace = np.zeros(state_size(n, m))
         elif workspace.shape != (state_size(n, m),):
-            raise ValueError(f"a state workspace has {state_size(n, m)} floats, got {workspace.shape}")
+            raise ValueError(
+                f"a state workspace has {state_size(n, m)} floats, got {workspace.shape}"
+            )
         #: the kinematics buffers (:func:`kinematics_views`), J̇ (:func:`rate_views`) and R_o
         #: as parts of one array (:func:`state_parts`)
         self.workspace = workspace
