@@ -163,6 +163,15 @@ def matrix_part(workspace, start, rows, columns):
     return _matrix_view(part, rows, columns), end
 
 
+def own_workspace(workspace: np.ndarray | None, size: int, what: str) -> np.ndarray:
+    """``workspace`` if it holds ``size`` floats, a new zero array if None; else ValueError."""
+    if workspace is None:
+        return np.zeros(size)
+    if workspace.shape != (size,) or workspace.dtype != np.float64:
+        raise ValueError(f"{what} workspace has {size} floats, got {workspace.shape}")
+    return workspace
+
+
 def numpy_view(workspace: np.ndarray, view: np.ndarray) -> np.ndarray:
     """``view`` (memory of ``workspace``, e.g. returned by a layout function) as a NumPy view.
 

@@ -131,3 +131,45 @@ def test_afsmc_step_calls_no_numpy(path):
     }
     ours = {call for call in calls if "pinocchio" not in call and "numba" not in call}
     assert ours <= allowed, ours
+
+
+CONTROLLER_TYPES = ["afsmc", "smc1", "smc2", "ideal", "hybrid_pid", "impedance"]
+
+
+def _controller(controller_type, *overrides):
+    config, base_dir = load_config(
+        DEFAULT_CONFIG, [f"controller.type={controller_type}", *overrides]
+    )
+    experiment = build_experiment(config, base_dir)
+    return experiment, experiment.controller
+
+
+@pytest.mark.parametrize("controller_type", CONTROLLER_TYPES)
+def test_controller_buffers_are_one_workspace_of_its_own(controller_type):
+    """Every float buffer of a built-in controller is a part of its own workspace; the
+    diagnostics are NumPy views of it (the same views every call), compact at its start;
+    reset() brings the step's results back bit for bit."""
+    experiment, controller = _controller(controller_type)
+    _, other = _controller(controller_type)
+    assert not np.shares_memory(controller.workspace, other.workspace)
+    q, v = experiment.q0, experiment.v0 + 1e-3
+    wrench = np.array([5.0, 0.0, 0.0])
+    period = controller.period
+    first = [controller.compute_torque(k * period, q, v, wrench).copy() for k in range(5)]
+    tau = controller.compute_torque(5 * period, q, v, wrench)
+    assert np.shares_memory(tau, controller.workspace)
+    diagnostics = controller.diagnostics()
+    assert diagnostics
+    for name, view in diagnostics.items():
+        assert view.base is controller.workspace, name
+        assert controller.diagnostics()[name] is view, name
+    start = controller.workspace.__array_interface__["data"][0]
+    ends = [
+        view.__array_interface__["data"][0] - start + view.itemsize
+        + sum((size - 1) * stride for size, stride in zip(view.shape, view.strides, strict=True))
+        for view in diagnostics.values()
+    ]  # fmt: skip
+    assert max(ends) <= 0.1 * controller.workspace.nbytes  # the signals come first
+    controller.reset()
+    again = [controller.compute_torque(k * period, q, v, wrench).copy() for k in range(5)]
+    np.testing.assert_array_equal(np.array(again), np.array(first))

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from afsmc_pin.compiled import copy_vector, kernel, layout, matrix_part, vector_part
+from afsmc_pin.compiled import (
+    copy_vector,
+    kernel,
+    layout,
+    matrix_part,
+    own_workspace,
+    vector_part,
+)
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.exceptions import DimensionError
@@ -166,12 +173,7 @@ class Feedback:
         self.state = RobotState(robot, task, zeros, zeros, state_workspace)
         directions = environment.force_directions(self.state.position_world, task)
         m, l = task.m, directions.K_hat.shape[0]
-        if workspace is None:
-            workspace = np.zeros(feedback_size(m, l))
-        elif workspace.shape != (feedback_size(m, l),):
-            raise DimensionError(
-                f"a feedback workspace has {feedback_size(m, l)} floats, got {workspace.shape}"
-            )
+        workspace = own_workspace(workspace, feedback_size(m, l), "a feedback")
         #: the feedback buffer (:func:`feedback_views`), d̂ and K̂ (:func:`feedback_parts`)
         self.workspace = workspace
         self.vectors, direction, K_hat, _ = feedback_parts(workspace, 0, m, l)

@@ -25,6 +25,7 @@ from afsmc_pin.compiled import (
     kernel,
     layout,
     matrix_part,
+    own_workspace,
     vector_part,
 )
 from afsmc_pin.robot.robot_model import RobotModel
@@ -258,12 +259,7 @@ class RobotState:
         self.task = task
         model, data = robot.model, robot.data
         n, m = robot.nq, task.m
-        if workspace is None:
-            workspace = np.zeros(state_size(n, m))
-        elif workspace.shape != (state_size(n, m),):
-            raise ValueError(
-                f"a state workspace has {state_size(n, m)} floats, got {workspace.shape}"
-            )
+        workspace = own_workspace(workspace, state_size(n, m), "a robot state")
         #: the kinematics buffers (:func:`kinematics_views`), J̇ (:func:`rate_views`) and R_o
         #: as parts of one array (:func:`state_parts`)
         self.workspace = workspace
