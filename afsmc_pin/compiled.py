@@ -24,6 +24,11 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 import numba
+import numpy as np
+from numba.core import types
+from numba.core.imputils import impl_ret_borrowed
+from numba.extending import intrinsic
+from numba.np.arrayobj import make_array, populate_array
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -77,7 +82,8 @@ def layout(function: F) -> F:
 
     Inlined, the views cost nothing; called from Python it gives the same views as NumPy
     arrays (so one function lays a buffer out for both). Views are slices, never reshapes
-    (a reshape is a runtime call in numba): matrices live in 2-D buffers.
+    (numba's reshape is a runtime call, 30 ns): a matrix in a flat workspace is
+    :func:`matrix_part`'s view, which costs nothing.
     """
     compile_: Any = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
     return compile_(function)
@@ -107,3 +113,73 @@ def fill_vector(destination, value):
     """Every entry of a vector set to ``value``."""
     for i in range(destination.shape[0]):
         destination[i] = value
+
+
+@layout
+def vector_part(workspace, start, size):
+    """The ``size`` floats of a 1-D workspace from ``start`` (a view), and the offset after them.
+
+    A controller keeps its buffers in one flat float64 workspace, so that its step kernel
+    takes one array where it took one per buffer (numba's dispatch costs ≈ 0.05 µs per
+    array argument); each part's layout function then lays that part out.
+    """
+    return workspace[start : start + size], start + size
+
+
+@intrinsic
+def _matrix_view(typingctx, vector, rows, columns):
+    """The first rows × columns entries of a C-contiguous vector as a C-contiguous matrix.
+
+    What ``vector[: rows * columns].reshape((rows, columns))`` gives, without numba's
+    runtime reshape (measured 30 ns a call; this is a few instructions). The caller
+    checks the size.
+    """
+    if not (isinstance(vector, types.Array) and vector.ndim == 1 and vector.layout == "C"):
+        return None
+    matrix = vector.copy(ndim=2, layout="C")
+
+    def codegen(context, builder, signature, arguments):
+        source = make_array(vector)(context, builder, arguments[0])
+        row_count = context.cast(builder, arguments[1], signature.args[1], types.intp)
+        column_count = context.cast(builder, arguments[2], signature.args[2], types.intp)
+        out = make_array(matrix)(context, builder)
+        populate_array(
+            out, data=source.data, shape=[row_count, column_count],
+            strides=[builder.mul(column_count, source.itemsize), source.itemsize],
+            itemsize=source.itemsize, meminfo=source.meminfo, parent=source.parent,
+        )  # fmt: skip
+        return impl_ret_borrowed(context, builder, matrix, out._getvalue())
+
+    return matrix(vector, rows, columns), codegen
+
+
+@layout
+def matrix_part(workspace, start, rows, columns):
+    """A C-contiguous (rows, columns) view of a workspace from ``start``, and the offset after."""
+    end = start + rows * columns
+    part = workspace[start:end]
+    if part.size != rows * columns:
+        raise ValueError("the workspace is too small for this matrix")
+    return _matrix_view(part, rows, columns), end
+
+
+def own_workspace(workspace: np.ndarray | None, size: int, what: str) -> np.ndarray:
+    """``workspace`` if it holds ``size`` floats, a new zero array if None; else ValueError."""
+    if workspace is None:
+        return np.zeros(size)
+    if workspace.shape != (size,) or workspace.dtype != np.float64:
+        raise ValueError(f"{what} workspace has {size} floats, got {workspace.shape}")
+    return workspace
+
+
+def numpy_view(workspace: np.ndarray, view: np.ndarray) -> np.ndarray:
+    """``view`` (memory of ``workspace``, e.g. returned by a layout function) as a NumPy view.
+
+    Arrays a numba function returns have numba's bookkeeping as their ``base``; this one
+    has ``workspace``, so that a reader can tell which buffer a view belongs to.
+    """
+    offset = view.__array_interface__["data"][0] - workspace.__array_interface__["data"][0]
+    inside = 0 <= offset <= workspace.nbytes
+    if not inside or (view.size and not np.shares_memory(workspace, view)):
+        raise ValueError("the view is not of this workspace")
+    return np.ndarray(view.shape, view.dtype, workspace, offset, view.strides)
