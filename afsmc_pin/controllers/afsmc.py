@@ -178,26 +178,20 @@ def afsmc_step_on_fixed_surface(
 ):  # fmt: skip
     """Measurement and control step in one compiled call (d̂, K̂ known before it).
 
-    :func:`measure_on_fixed_surface`, then :func:`afsmc_step`, on the buffers of
-    :func:`afsmc_workspace` and Pinocchio's joint Jacobians and frame placement.
+    :func:`measure_on_fixed_surface` on the buffers of :func:`afsmc_workspace` and
+    Pinocchio's joint Jacobians and frame placement, then :func:`afsmc_measured_step`
+    (called, not inlined: numba's inlining would compile the law twice, ≈ 20 s more on a
+    fresh machine).
     """
     (
-        feedback, direction, K_hat, kinematics, kinematic_matrices, orientation_origin, sliding,
-        sliding_matrices, integrals, settings, references, columns, rows, rules, adapted,
-        adapted_matrices, law_settings, tau,
+        feedback, direction, K_hat, kinematics, kinematic_matrices, orientation_origin, _, _, _,
+        _, _, columns, rows, _, _, _, _, _,
     ) = afsmc_workspace(workspace, indices)  # fmt: skip
     measure_on_fixed_surface(
         feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
         frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
     )  # fmt: skip
-    n, m = q.size, rows.size
-    own_q, own_v, J, x, xdot, _, force = measured_views(
-        feedback, kinematics, kinematic_matrices, n, m
-    )
-    afsmc_step(
-        sliding, sliding_matrices, J, x, xdot, own_q, own_v, force, K_hat, references, row,
-        integrals, settings, rows, rules, adapted, adapted_matrices, law_settings, tau,
-    )  # fmt: skip
+    afsmc_measured_step(row, workspace, indices, K_hat)
 
 
 @kernel

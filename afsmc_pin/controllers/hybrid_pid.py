@@ -93,18 +93,16 @@ def hybrid_step_on_fixed_surface(
     q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
     frame_rotation, M, C, G,
 ):  # fmt: skip
-    """Measurement and :func:`hybrid_step` in one compiled call (d̂, K̂ known before it)."""
-    (
-        x, xdot, force, K_hat, J, own_q, own_v, references, rows, settings, gains, integral,
-        vectors, matrices, tau,
-    ) = measure_task_space(
+    """Measurement, then :func:`hybrid_measured_step`, in one call (d̂, K̂ known before it).
+
+    The law is compiled once, in :func:`hybrid_measured_step`, and called from here (not
+    inlined: numba's inlining would compile it twice, ≈ 15 s more on a fresh machine).
+    """
+    K_hat = measure_task_space(
         q, v, measured_wrench, workspace, indices, joint_jacobians, frame_translation,
         frame_rotation,
-    )  # fmt: skip
-    hybrid_step(
-        x, xdot, force, K_hat, J, own_q, own_v, row, references, rows, settings, gains, M, C, G,
-        integral, vectors, matrices, tau,
-    )  # fmt: skip
+    )[3]  # fmt: skip
+    hybrid_measured_step(row, K_hat, workspace, indices, M, C, G)
 
 
 @kernel

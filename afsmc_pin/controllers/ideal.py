@@ -176,38 +176,32 @@ def ideal_step(
     advance_surfaces(integrals, sliding, sliding_matrices, n, m, l, law_settings[PERIOD])
 
 
-@kernel(inline=True)
+@kernel
 def ideal_step_on_fixed_surface(
     q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
     frame_rotation, M, C, G, joint_jacobian_rates,
 ):  # fmt: skip
     """Measurement and ideal-law step in one compiled call (d̂, K̂ known before it).
 
-    :func:`measure_on_fixed_surface`, then :func:`ideal_step`, on the buffers of
-    :func:`ideal_workspace` and Pinocchio's arrays of the same (q, q̇).
+    :func:`measure_on_fixed_surface` on the buffers of :func:`ideal_workspace`, then
+    :func:`ideal_measured_step` with Pinocchio's arrays of the same (q, q̇); the law is
+    compiled once, there, and called (numba's inlining would compile it twice: ≈ 40 s more
+    on a fresh machine, and SMC's kernels call these two as well).
     """
     (
-        feedback, direction, K_hat, kinematics, kinematic_matrices, rate_matrices,
-        orientation_origin, sliding, sliding_matrices, integrals, settings, references, columns,
-        rows, law, motion, motion_matrices,
+        feedback, direction, K_hat, kinematics, kinematic_matrices, _, orientation_origin, _, _,
+        _, _, _, columns, rows, _, _, _,
     ) = ideal_workspace(workspace, indices)  # fmt: skip
     measure_on_fixed_surface(
         feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
         frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
     )  # fmt: skip
-    n, m = q.size, rows.size
-    own_q, own_v, J, x, xdot, wrench, force = measured_views(
-        feedback, kinematics, kinematic_matrices, n, m
+    ideal_measured_step(
+        row, K_hat, workspace, indices, joint_jacobians, M, C, G, joint_jacobian_rates
     )
-    ideal_step(
-        sliding, sliding_matrices, J, x, xdot, own_q, own_v, force, K_hat, references, row,
-        integrals, settings, rows, kinematics, kinematic_matrices, joint_jacobians, columns,
-        wrench, M, C, G, joint_jacobian_rates, rate_matrices, motion, motion_matrices,
-        law,
-    )  # fmt: skip
 
 
-@kernel(inline=True)
+@kernel
 def ideal_measured_step(row, K_hat, workspace, indices, joint_jacobians, M, C, G,
                         joint_jacobian_rates):  # fmt: skip
     """The ideal-law step after a measurement made in Python (online estimates, curved surfaces).

@@ -88,18 +88,16 @@ def impedance_step_on_fixed_surface(
     q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
     frame_rotation, M, C, G,
 ):  # fmt: skip
-    """Measurement and :func:`impedance_step` in one compiled call (d̂, K̂ known before it)."""
-    (
-        x, xdot, force, K_hat, J, own_q, own_v, references, rows, settings, gains, integral,
-        vectors, matrices, tau,
-    ) = measure_task_space(
+    """Measurement, then :func:`impedance_measured_step`, in one call (d̂, K̂ known before it).
+
+    The law is compiled once, in :func:`impedance_measured_step`, and called from here (not
+    inlined: numba's inlining would compile it twice, ≈ 15 s more on a fresh machine).
+    """
+    K_hat = measure_task_space(
         q, v, measured_wrench, workspace, indices, joint_jacobians, frame_translation,
         frame_rotation,
-    )  # fmt: skip
-    impedance_step(
-        x, xdot, force, K_hat, J, own_q, own_v, row, references, rows, settings, gains, M, C, G,
-        integral, vectors, matrices, tau,
-    )  # fmt: skip
+    )[3]  # fmt: skip
+    impedance_measured_step(row, K_hat, workspace, indices, M, C, G)
 
 
 @kernel
