@@ -46,6 +46,11 @@ SET_CASES: list[tuple[str, str]] = [
     ("controller.period=3e-4", "whole multiple"),
     ("controller.K_P0=.inf", "controller.K_P0"),
     ("controller.lambda=.nan", "controller.lambda"),
+    ("controller.membership=[]", "controller.membership: has 0 membership function(s)"),
+    (
+        "controller.membership=[{type: gaussian, center: 0, sigma: 1}]",
+        "controller.membership: has 1 membership function(s)",
+    ),
     ("environment.contact.stiffness=.inf", "environment.contact.stiffness"),
     ("environment.contact.stiffness=.nan", "environment.contact.stiffness"),
     ("environment.contact.stiffness=-5", "environment.contact.stiffness"),

@@ -23,7 +23,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="run every controller on every arm config and judge each run",
         description="Run each controller on each CONFIG (default: configs/arms/*.yaml and "
         "configs/arms/example_robot_data/*.yaml, where no gains are given) and judge each "
-        "run: completed, contact kept, mean |F - F_d| over the last 2 s <= 5 %% of F_d, "
+        "run: completed, contact kept, mean |F - F_d| over the last 2 s <= 5 % of F_d, "
         "tangential error after 3 s <= 5 mm, every joint inside its URDF range. Prints a "
         "markdown table (arms x controllers) and writes it to OUT/acceptance.md with one "
         "results.csv per arm. Exit code 0 if every run passes, 1 if one fails, 2 for bad "

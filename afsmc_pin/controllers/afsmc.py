@@ -420,8 +420,14 @@ class AFSMC(SlidingModeController):
 def _membership_functions(
     membership: str | tuple[MembershipFunction, ...],
 ) -> tuple[MembershipFunction, ...]:
-    """The membership functions of a preset name or an explicit list."""
+    """The membership functions of a preset name or an explicit list (at least two)."""
     if not isinstance(membership, str):
+        if len(membership) < 2:
+            raise ConfigError(
+                "controller.membership",
+                f"has {len(membership)} membership function(s): a TSK rule base needs at "
+                f"least two (or a preset: {', '.join(MEMBERSHIP_PRESETS)})",
+            )
         return membership
     if membership not in MEMBERSHIP_PRESETS:
         raise ConfigError(
