@@ -39,6 +39,7 @@ SET_CASES: list[tuple[str, str]] = [
     ("simulation.duration=.nan", "simulation.duration"),
     ("simulation.duration=-1", "simulation.duration"),
     ("simulation.duration=1e9", "at most 1e+07 are allowed"),
+    ("simulation.duration=1e-4", "simulation.duration: 0.0001 s is shorter than one control"),
     ("simulation.step=1e-12", "simulation.step"),
     ("simulation.step=0", "simulation.step"),
     ("simulation.step=.inf", "simulation.step"),

@@ -164,6 +164,12 @@ class Simulator:
                 f"{options.step} s",
             )
         control_steps = options.duration / controller.period
+        if control_steps < 1.0:
+            raise ConfigError(
+                "simulation.duration",
+                f"{options.duration:g} s is shorter than one control period "
+                f"(controller.period = {controller.period:g} s): give at least one period",
+            )
         if control_steps > MAX_CONTROL_STEPS:
             raise ConfigError(
                 "simulation.duration",
