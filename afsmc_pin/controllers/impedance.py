@@ -96,7 +96,7 @@ def impedance_step_on_fixed_surface(
     K_hat = measure_task_space(
         q, v, measured_wrench, workspace, indices, joint_jacobians, frame_translation,
         frame_rotation,
-    )[3]  # fmt: skip
+    )  # fmt: skip
     impedance_measured_step(row, K_hat, workspace, indices, M, C, G)
 
 

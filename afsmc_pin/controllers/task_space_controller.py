@@ -140,32 +140,25 @@ def task_space_arrays(workspace, indices):
 @layout
 def measure_task_space(q, v, measured_wrench, workspace, indices, joint_jacobians,
                        frame_translation, frame_rotation):  # fmt: skip
-    """The measurement of a task-space step on a fixed surface, then the law's arguments.
+    """The measurement of a task-space step on a fixed surface; returns its K̂ (a view).
 
     :func:`~afsmc_pin.controllers.feedback.measure_on_fixed_surface` into the buffers of
-    :func:`task_space_arrays`; returns x, ẋ, F, K̂, J, q, q̇ (the state's), the table, the
-    task rows, settings, gains, ∫F̃, the step's vectors, matrices and τ.
+    :func:`task_space_arrays`; the law then reads them (:func:`measured_task_space`).
     """
     (
-        feedback, direction, K_hat, kinematics, kinematic_matrices, orientation_origin, table,
-        rows, columns, settings, gains, integral, vectors, matrices, tau,
+        feedback, direction, K_hat, kinematics, kinematic_matrices, orientation_origin, _, rows,
+        columns, _, _, _, _, _, _,
     ) = task_space_arrays(workspace, indices)  # fmt: skip
     measure_on_fixed_surface(
         feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
         frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
     )  # fmt: skip
-    own_q, own_v, J, x, xdot, _, force = measured_views(
-        feedback, kinematics, kinematic_matrices, q.size, rows.size
-    )
-    return (
-        x, xdot, force, K_hat, J, own_q, own_v, table, rows, settings, gains, integral, vectors,
-        matrices, tau,
-    )  # fmt: skip
+    return K_hat
 
 
 @layout
 def measured_task_space(workspace, indices):
-    """The law's arguments after a measurement made in Python (as :func:`measure_task_space`).
+    """The law's arguments after a measurement (:func:`measure_task_space`, or in Python).
 
     K̂ is the feedback buffer's: the caller passes the measurement's own.
     """
