@@ -63,17 +63,23 @@ def cache_is_empty() -> bool:
     return not directory.is_dir() or not any(directory.rglob("*.nbi"))  # type: ignore[attr-defined]
 
 
-def kernel(function: F | None = None, *, inline: bool = False) -> Any:
+def kernel(function: F | None = None, *, inline: bool = False, signature: str | None = None) -> Any:
     """Compile ``function`` with numba in nopython mode, cached on disk.
 
     ``@kernel(inline=True)`` inlines a small kernel into the kernels that call it (numba IR
     inlining: the array views it is called with then cost nothing; measured 0.79 → 0.26 µs
     for eq. 6 on the 2-link arm); it still runs on its own from Python.
+
+    ``@kernel(signature="int64(float64[::1], ...)")`` compiles that one signature when the
+    module is imported and never another: arguments of other types (a list, an int32, a
+    strided or read-only array) raise ``TypeError`` at once instead of compiling a new
+    version inside the call (20-40 s). A boundary catches it and converts
+    (:mod:`~afsmc_pin.controllers.measurement_inputs`).
     """
     options: dict[str, Any] = {"cache": True, "nogil": True, "error_model": "numpy"}
     if inline:
         options["inline"] = "always"
-    compile_: Any = numba.njit(**options)
+    compile_: Any = numba.njit(**options) if signature is None else numba.njit(signature, **options)
     return compile_ if function is None else compile_(function)
 
 
@@ -161,6 +167,15 @@ def matrix_part(workspace, start, rows, columns):
     if part.size != rows * columns:
         raise ValueError("the workspace is too small for this matrix")
     return _matrix_view(part, rows, columns), end
+
+
+def new_workspace(size: int) -> np.ndarray:
+    """A zeroed float64 array of ``size`` floats: every controller buffer is allocated here.
+
+    One place, so that a test can put guard bands around every workspace and prove that no
+    call writes outside it (``tests/test_measurement_inputs.py``).
+    """
+    return np.zeros(size)
 
 
 def own_workspace(workspace: np.ndarray | None, size: int, what: str) -> np.ndarray:

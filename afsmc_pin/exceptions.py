@@ -60,6 +60,29 @@ class DimensionError(AfsmcError, ValueError):
     """Arrays given to a component do not have the sizes it needs."""
 
 
+class MeasurementError(AfsmcError, ValueError):
+    """What a driver handed ``compute_torque`` is not a measurement the controller can use.
+
+    A wrong shape, dtype or a non-finite value; the message names the argument, what was
+    received and what is expected. The controller's state is unchanged.
+    """
+
+
+class ImplausibleForce(AfsmcError):
+    """The measured force cannot be right (a sign, frame, tare or tool error): stop the robot.
+
+    Parameters
+    ----------
+    time : the call's t [s].
+    reason : what was measured and what to check.
+    """
+
+    def __init__(self, time: float, reason: str) -> None:
+        self.time = time
+        self.reason = reason
+        super().__init__(f"force sensor implausible at t = {time:.4f} s: {reason}")
+
+
 class SimulationDiverged(AfsmcError):
     """The simulation left the region of finite, bounded states.
 

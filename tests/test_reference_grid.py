@@ -98,7 +98,12 @@ def test_grid_rows_are_the_references_on_and_off_the_grid(config):
     for t in times:
         row = grid.row(t)
         expected = references.sample(t)
+        on_grid = row != BLOCK
         for sample, reference_sample in zip(grid.samples(row), expected, strict=True):
-            for part, value in zip(sample, reference_sample, strict=True):
-                np.testing.assert_allclose(part, value, rtol=1e-12, atol=1e-15)
+            # Off the grid, row k's Taylor expansion over |δ| ≤ Δt/2: the value to third
+            # order, the rate to second, the acceleration to first.
+            tolerances = [1e-12] * 3 if on_grid else [1e-9, 1e-6, 1e-3]
+            for part, value, tolerance in zip(sample, reference_sample, tolerances, strict=True):
+                scale = max(1.0, float(np.abs(value).max(initial=0.0)))
+                np.testing.assert_allclose(part, value, rtol=0, atol=tolerance * scale)
     assert grid.row(0.123456789) == BLOCK  # the spare row

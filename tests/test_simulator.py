@@ -32,11 +32,12 @@ class ScriptedTorque(Controller):
     def from_params(cls, params, **context):
         raise NotImplementedError("built directly in tests")
 
-    def compute_torque(self, t, q, v, measured_wrench, measured_task=None):
+    def control_step(self, t, q, v, force_world, measured_task=None):
         self.calls.append(t)
         return np.asarray(self.torque_of(t, q, v), dtype=float)
 
     def reset(self):
+        super().reset()
         self.calls = []
 
     def diagnostics(self):

@@ -355,12 +355,12 @@ class AFSMC(SlidingModeController):
         self.K_I[:] = _initial_gain(self.params.K_I0, n, "controller.K_I0")
         self._tau[:] = 0.0
 
-    def compute_torque(
+    def control_step(
         self,
         t: float,
         q: np.ndarray,
         v: np.ndarray,
-        measured_wrench: np.ndarray,
+        force_world: np.ndarray,
         measured_task: TaskMeasurement | None = None,
     ) -> np.ndarray:
         """Measure, then s → τ → adaptation → integrals as one kernel (:func:`afsmc_step`).
@@ -373,10 +373,10 @@ class AFSMC(SlidingModeController):
             sliding = self.last = self.sliding
             sliding.t, sliding.row = t, self._grid_row(t)
             afsmc_step_on_fixed_surface(
-                q, v, measured_wrench, sliding.row, *self._fixed_surface_step
+                q, v, force_world, sliding.row, *self._fixed_surface_step
             )
             return self._tau
-        sliding = self.measure(t, q, v, measured_wrench, measured_task)
+        sliding = self.measure(t, q, v, force_world, measured_task)
         afsmc_measured_step(sliding.row, self.workspace, self.indices, sliding.feedback.K_hat)
         self.last = sliding
         return self._tau

@@ -11,7 +11,10 @@ import pydantic
 
 from afsmc_pin.compiled import numpy_view
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
+from afsmc_pin.controllers.force_sensor import ForceSensor
+from afsmc_pin.controllers.measurement_inputs import MeasurementInputs
 from afsmc_pin.controllers.sensing import SensingOptions, TaskMeasurement
+from afsmc_pin.exceptions import ImplausibleForce
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.registry import Plugin, Registry
 from afsmc_pin.robot.robot_model import RobotModel
@@ -47,20 +50,42 @@ class ControllerContext:
 class Controller(Plugin):
     """A hybrid force/position controller.
 
-    ``compute_torque`` is called once per control period with what a real robot measures;
-    the controller keeps its own state (integrals, adapted parameters) between calls, so the
-    same object can run in a real 1 kHz loop.
+    :meth:`compute_torque` is called once per control period with what a real robot
+    measures; the controller keeps its own state (integrals, adapted parameters) between
+    calls, so the same object runs in a real 1 kHz loop. It checks what it is handed
+    (:mod:`~afsmc_pin.controllers.measurement_inputs`), converts a force/torque sensor's
+    reading when ``sensing.force_sensor`` is set (:mod:`~afsmc_pin.controllers.force_sensor`)
+    and hands a subclass's :meth:`control_step` the checked measurement.
+
+    Before a real-time loop starts, :meth:`warm_up` loads every compiled kernel the calls
+    need: after it, the first call costs what the hundredth does.
 
     Parameters
     ----------
     context : estimated models, references, period and sensing options.
+
+    Attributes
+    ----------
+    inputs : the checked measurement of the current call.
+    force_sensor : the sensor adapter (``sensing.force_sensor``), or None.
     """
+
+    #: the controller's measurement (x, ẋ, d̂, K̂, F), set by a subclass
+    feedback: Any
 
     def __init__(self, context: ControllerContext) -> None:
         self.context = context
         self.robot = context.robot
         self.task = context.task
         self.period = float(context.period)
+        self.inputs = MeasurementInputs(self.robot.joint_names, self.period)
+        options = context.sensing.force_sensor
+        self.force_sensor = (
+            None
+            if options is None
+            else ForceSensor(self.robot, self.task.frame_id, options, self.period)
+        )
+        self._stopped: ImplausibleForce | None = None
 
     @classmethod
     def from_params(cls, params: Any, **context: Any) -> Any:
@@ -81,35 +106,117 @@ class Controller(Plugin):
         """
         return params
 
-    @abstractmethod
     def compute_torque(
         self,
         t: float,
-        q: np.ndarray,
-        v: np.ndarray,
-        measured_wrench: np.ndarray,
+        q: Any,
+        v: Any,
+        measured_wrench: Any,
         measured_task: TaskMeasurement | None = None,
     ) -> np.ndarray:
         """Joint torques for one control period.
 
         Parameters
         ----------
-        t : time [s].
-        q : measured joint positions [rad], shape (n,).
-        v : measured joint velocities [rad/s], shape (n,).
-        measured_wrench : force the end effector exerts on the environment, world frame
-            [N], shape (3,) (a wrist force sensor).
+        t : time since the controller started [s]; any t works (off the grid k·period the
+            references are read by a second-order expansion from the nearest instant), but
+            the integrals and the adaptation advance by ``period`` at every call: call once
+            per period (a mean spacing more than 20 % off the period warns once).
+        q : measured joint positions [rad], (n,), in the order of the model's joints.
+        v : measured joint velocities [rad/s], (n,).
+        measured_wrench : without ``sensing.force_sensor``: the force the tool exerts ON the
+            environment at the task frame, world (URDF root) axes [N], (3,), or a wrench
+            (force [N], torque [N·m]) (6,) whose torque the laws do not use. With
+            ``sensing.force_sensor``: the sensor's reading, (3,) or (6,), in its own frame
+            and sign (its bias and the tool's weight are taken out).
         measured_task : external measurement of the task frame, used when
             ``sensing.position == 'measured'``.
 
+        Arrays of any float dtype and layout, and sequences of numbers, are accepted
+        (float64 C-contiguous writeable arrays without a copy). A wrong shape, dtype or a
+        non-finite value raises :class:`~afsmc_pin.exceptions.MeasurementError` (a
+        ``ValueError``) and leaves the controller's state unchanged.
+
         Returns
         -------
-        Joint torques τ [N·m], shape (n,).
+        Joint torques τ [N·m], (n,): the controller's own buffer, overwritten by the next
+        call (``tau.copy()`` to keep it; write it to the robot before the next call).
+
+        Raises
+        ------
+        MeasurementError
+            Bad input (above).
+        ImplausibleForce
+            The sensor's force has pulled out of the material for
+            ``sensing.force_sensor.pull_time``: a sign, frame, tare or tool error. Stop the
+            robot; the controller refuses every call until :meth:`reset`.
+        """
+        inputs = self.inputs
+        inputs.accept(t, q, v, measured_wrench)
+        force = inputs.force
+        if self.force_sensor is not None:
+            if self._stopped is not None:
+                raise self._stopped
+            try:
+                force = self.force_sensor.on_environment(
+                    t, inputs.q, inputs.wrench, self.feedback.force_direction_world
+                )
+            except ImplausibleForce as error:
+                self._stopped = error
+                raise
+        return self.control_step(t, inputs.q, inputs.v, force, measured_task)
+
+    @abstractmethod
+    def control_step(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        force_world: np.ndarray,
+        measured_task: TaskMeasurement | None,
+    ) -> np.ndarray:
+        """One control period on a checked measurement; returns τ [N·m] (n,), own buffer.
+
+        ``q``, ``v`` (n,) and ``force_world`` (3,), the force on the environment in world
+        axes, are float64 C-contiguous buffers of the controller, finite: kernels may trust
+        them. Called by :meth:`compute_torque` only.
         """
 
     @abstractmethod
     def reset(self) -> None:
-        """Return to the initial internal state (integrals, adapted parameters)."""
+        """Return to the initial internal state (integrals, adapted parameters).
+
+        A subclass resets its own state and calls ``super().reset()``, which restarts the
+        calls' clock, the sensor's plausibility count and an online environment estimate.
+        """
+        self.inputs.reset()
+        self._stopped = None
+        if self.force_sensor is not None:
+            self.force_sensor.reset()
+        estimator = getattr(self.context.environment, "estimator", None)
+        if estimator is not None:
+            estimator.reset()
+            self.context.environment.stiffness = estimator.stiffness
+
+    def warm_up(self, q: Any = None) -> None:
+        """Make every call of a real-time loop cost what the hundredth does; then :meth:`reset`.
+
+        Three calls at the start pose ``q`` (default: ``initial_q`` of the context) at
+        rest without contact, at t = 0, ½ period (off the grid) and one period: they load
+        the compiled kernels from the disk cache (24-100 ms, minutes on a machine that has
+        never compiled them) and fill the first block of the references. The controller is
+        then reset: its state is that of a fresh controller.
+        """
+        n = self.robot.nq
+        start = self.context.initial_q if q is None else q
+        q0 = np.zeros(n) if start is None else np.array(start, dtype=float)
+        v0 = np.zeros(n)
+        wrench = np.zeros(6)
+        if self.force_sensor is not None:
+            wrench = self.force_sensor.reading(q0, np.zeros(3))
+        for t in (0.0, 0.5 * self.period, self.period):
+            self.compute_torque(t, q0, v0, wrench)
+        self.reset()
 
     @abstractmethod
     def diagnostics(self) -> dict[str, np.ndarray]:

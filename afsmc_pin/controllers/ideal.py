@@ -313,12 +313,12 @@ class IdealSMC(SlidingModeController):
         rates = sliding_mode_rates(start_model(context), params.bandwidth, params.lam)
         return params.model_copy(update={"K_D": tuple(float(g) for g in rates.joint_gain)})
 
-    def compute_torque(
+    def control_step(
         self,
         t: float,
         q: np.ndarray,
         v: np.ndarray,
-        measured_wrench: np.ndarray,
+        force_world: np.ndarray,
         measured_task: TaskMeasurement | None = None,
     ) -> np.ndarray:
         """Measure, then s → q̇_r, q̈_r → τ → integrals as one kernel (:func:`ideal_step`).
@@ -332,10 +332,10 @@ class IdealSMC(SlidingModeController):
             self.feedback.state.update(q, v, kinematics=False)
             sliding.t, sliding.row = t, self.references.row(t)
             self.step_on_fixed_surface(
-                q, v, measured_wrench, sliding.row, *self._fixed_surface_arguments
+                q, v, force_world, sliding.row, *self._fixed_surface_arguments
             )
         else:
-            sliding = self.measure(t, q, v, measured_wrench, measured_task)
+            sliding = self.measure(t, q, v, force_world, measured_task)
             self.measured_step(sliding.row, sliding.feedback.K_hat, *self._step_arguments)
         self.last, self.motion = sliding, self._step_motion
         return self._tau

@@ -13,6 +13,7 @@ from afsmc_pin.compiled import (
     kernel,
     layout,
     matrix_part,
+    new_workspace,
     vector_part,
 )
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
@@ -340,7 +341,7 @@ class SlidingModeController(Controller):
         lam = float(params.lam)  # derived above when the config leaves it out
         signal_size, rest_size = self.own_sizes(n, m, l)
         #: every float buffer of the controller (:func:`sliding_mode_workspace`)
-        self.workspace = np.zeros(sliding_mode_workspace_size(n, m, l, signal_size, rest_size))
+        self.workspace = new_workspace(sliding_mode_workspace_size(n, m, l, signal_size, rest_size))
         (
             feedback_workspace, sliding_vectors, self.own_signals, state_workspace,
             sliding_matrices, integrals, self.settings, self.own_rest, table, _,
@@ -438,16 +439,16 @@ class SlidingModeController(Controller):
         return sliding
 
     # ------------------------------------------------------------------ control loop
-    def compute_torque(
+    def control_step(
         self,
         t: float,
         q: np.ndarray,
         v: np.ndarray,
-        measured_wrench: np.ndarray,
+        force_world: np.ndarray,
         measured_task: TaskMeasurement | None = None,
     ) -> np.ndarray:
         """Sliding variable → control law → adaptation → advance the integrals."""
-        sliding = self.sliding_variable(t, q, v, measured_wrench, measured_task)
+        sliding = self.sliding_variable(t, q, v, force_world, measured_task)
         tau = self.control_law(sliding)
         self.adapt(sliding)
         self.advance_surfaces(sliding)
@@ -469,6 +470,7 @@ class SlidingModeController(Controller):
 
     def reset(self) -> None:
         """Zero the sliding-surface integrals and the force-rate filter."""
+        super().reset()
         self.integrals[:] = 0.0
         self._force_rate_filter.reset()
         self.last = None

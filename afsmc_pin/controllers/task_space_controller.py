@@ -9,7 +9,14 @@ from typing import Any, Literal, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import fill_vector, kernel, layout, matrix_part, vector_part
+from afsmc_pin.compiled import (
+    fill_vector,
+    kernel,
+    layout,
+    matrix_part,
+    new_workspace,
+    vector_part,
+)
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.decomposition import right_pseudo_inverse_into, singular_damping
 from afsmc_pin.controllers.feedback import (
@@ -385,7 +392,7 @@ class TaskSpaceController(Controller):
         n, m, l = self.robot.nq, self.task.m, context.references.force.size
         law_size = 2 * m + self.LAW_SCALARS
         #: every float buffer of the controller (:func:`task_space_workspace`)
-        self.workspace = np.zeros(task_space_workspace_size(n, m, l, law_size))
+        self.workspace = new_workspace(task_space_workspace_size(n, m, l, law_size))
         (
             feedback_workspace, self.step_vectors, integral, law_gains, settings, self._tau,
             state_workspace, self.step_matrices, table, _,
@@ -446,12 +453,12 @@ class TaskSpaceController(Controller):
             update["posture_damping"] = tuple(float(m) for m in 2.0 * inertia * omega)
         return params.model_copy(update=update)
 
-    def compute_torque(
+    def control_step(
         self,
         t: float,
         q: np.ndarray,
         v: np.ndarray,
-        measured_wrench: np.ndarray,
+        force_world: np.ndarray,
         measured_task: TaskMeasurement | None = None,
     ) -> np.ndarray:
         """τ = Jᵀ F_task + τ_model + N τ_0, then ∫F̃ += F̃ Δt: one kernel after the measurement.
@@ -463,10 +470,10 @@ class TaskSpaceController(Controller):
         if self._fixed_surface_arguments is not None:  # d̂, K̂ fixed: one kernel measures too
             self._update_state(q, v, False)
             self.step_on_fixed_surface(
-                q, v, measured_wrench, self._grid_row(t), *self._fixed_surface_arguments
+                q, v, force_world, self._grid_row(t), *self._fixed_surface_arguments
             )
         else:
-            feedback = self.feedback.measure(q, v, measured_wrench, measured_task)
+            feedback = self.feedback.measure(q, v, force_world, measured_task)
             self.measured_step(self._grid_row(t), feedback.K_hat, *self._measured_arguments)
         self.last = self._step
         return self._tau
@@ -530,6 +537,7 @@ class TaskSpaceController(Controller):
 
     def reset(self) -> None:
         """Zero the force-error integral."""
+        super().reset()
         self.force_error_integral[:] = 0.0
         self.last = None
 

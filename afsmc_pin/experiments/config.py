@@ -168,37 +168,51 @@ class ReferencesConfig(StrictModel):
     posture: PluginSection | None = None
 
 
-class ExperimentConfig(StrictModel):
-    """A whole experiment.
+class ControllerConfig(StrictModel):
+    """A controller on its own, as it goes to a real robot (``afsmc_pin.load_controller``).
 
-    ``controller.type`` names the controller that runs (a registered name or a label of
-    ``controllers``); ``controllers`` (optional) maps a label to a controller section
-    (``type`` defaults to the label). The section that runs is ``controllers.<label>``
-    updated by the other keys of ``controller`` (``experiments.build.controller_section``);
-    ``afsmc-pin compare`` runs several labels on the same bench. ``events`` lists
-    scheduled changes of the true environment, the force sensor and the plant
-    (``{type: kind, at: t, duration: Δt, ...}``, see ``afsmc_pin.simulation.event``).
+    ``robot`` (the URDF the controller's model comes from, with ``estimates.robot``),
+    ``initial`` (the start pose: gains left out are derived there, the references start
+    there), ``estimates`` (the controller's beliefs: ``stiffness`` and ``surface`` are
+    required here, there is no environment to default them from), ``controller`` /
+    ``controllers`` (as in an experiment), ``references`` and ``sensing``.
     """
 
     name: str = "experiment"
     description: str = ""
-    seed: int = pydantic.Field(0, ge=0, lt=2**63, description="seed of the sensor noise")
     robot: RobotConfig
     initial: InitialConfig
-    environment: EnvironmentConfig
     estimates: EstimatesConfig = EstimatesConfig()
     controller: PluginSection
     controllers: dict[str, PluginSection] = {}
     references: ReferencesConfig
-    simulation: SimulationOptions = SimulationOptions()
     sensing: SensingOptions = SensingOptions()
-    events: list[PluginSection] = []
-    task: TaskCriteria = TaskCriteria()
 
     @pydantic.field_validator("name")
     @classmethod
     def _safe_name(cls, value: str) -> str:
         return check_output_name(value)
+
+
+class ExperimentConfig(ControllerConfig):
+    """A whole experiment: a controller (:class:`ControllerConfig`) and its bench.
+
+    ``controller.type`` names the controller that runs (a registered name or a label of
+    ``controllers``); ``controllers`` (optional) maps a label to a controller section
+    (``type`` defaults to the label). The section that runs is ``controllers.<label>``
+    updated by the other keys of ``controller`` (``experiments.build.controller_section``);
+    ``afsmc-pin compare`` runs several labels on the same bench. ``environment`` is the
+    truth the simulator uses (the controller's beliefs ``estimates.stiffness`` and
+    ``estimates.surface`` default to it). ``events`` lists
+    scheduled changes of the true environment, the force sensor and the plant
+    (``{type: kind, at: t, duration: Δt, ...}``, see ``afsmc_pin.simulation.event``).
+    """
+
+    seed: int = pydantic.Field(0, ge=0, lt=2**63, description="seed of the sensor noise")
+    environment: EnvironmentConfig
+    simulation: SimulationOptions = SimulationOptions()
+    events: list[PluginSection] = []
+    task: TaskCriteria = TaskCriteria()
 
 
 def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> dict[str, Any]:
@@ -279,6 +293,17 @@ def load_config(
 def parse_config(data: Mapping[str, Any]) -> ExperimentConfig:
     """Validate a config mapping."""
     return validate(ExperimentConfig, data)
+
+
+def parse_controller_config(data: Mapping[str, Any]) -> ControllerConfig:
+    """Validate a controller config; one with an ``environment`` is a whole experiment.
+
+    An experiment file is validated whole (its simulation sections too: nothing in it goes
+    unchecked); the controller is then built from its controller sections alone.
+    """
+    if "environment" in data:
+        return validate(ExperimentConfig, data)
+    return validate(ControllerConfig, data)
 
 
 def resolve_path(value: str, base_dir: Path, key: str) -> Path:

@@ -4,14 +4,16 @@ A controller samples its references at t_k = k·Δt. Evaluating three references
 costs 5–15 µs of NumPy on small arrays, more than the rest of a control step. The grid
 evaluates them for :data:`BLOCK` instants at once (every built-in reference broadcasts over
 an array of times, :attr:`Reference.vectorized`), and a step reads one row. A time off the
-grid (a real-time loop's clock) is evaluated on its own into the spare last row.
+grid (a real-time loop's clock, 10 µs of jitter) is read from the nearest grid row by its
+Taylor expansion into the spare last row (:func:`taylor_row`): it costs what a row on the
+grid costs, where evaluating the references at that time alone cost 16 times as much.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from afsmc_pin.compiled import layout, matrix_part
+from afsmc_pin.compiled import kernel, layout, matrix_part
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_set import ReferenceSet
 
@@ -53,6 +55,27 @@ def table_size(l, m, n):
 def table_part(workspace, start, l, m, n):
     """A grid table (:class:`ReferenceGrid`) in a workspace from ``start``, and the offset after."""
     return matrix_part(workspace, start, BLOCK + 1, 3 * (l + m + n))
+
+
+@kernel
+def taylor_row(table, row, spare, delta, l, m, n):
+    """Row ``spare`` = the references δ [s] after those of row ``row``, to second order.
+
+    For each of force, position, posture (the row layout of :func:`reference_views`):
+    value + δ rate + ½δ² acceleration, rate + δ acceleration, acceleration. For |δ| ≤ Δt/2
+    the value's error is ⅙|δ|³ times the largest third derivative.
+    """
+    source, target = table[row], table[spare]
+    start = 0
+    for size in (l, m, n):
+        for i in range(size):
+            value = source[start + i]
+            rate = source[start + size + i]
+            acceleration = source[start + 2 * size + i]
+            target[start + i] = value + delta * (rate + 0.5 * delta * acceleration)
+            target[start + size + i] = rate + delta * acceleration
+            target[start + 2 * size + i] = acceleration
+        start += 3 * size
 
 
 class ReferenceGrid:
@@ -100,20 +123,24 @@ class ReferenceGrid:
         )
 
     def row(self, t: float) -> int:
-        """Index of the table row holding the references at ``t`` [s] (filled if needed)."""
+        """Index of the table row holding the references at ``t`` [s] (filled if needed).
+
+        On the grid (within :data:`ON_GRID_TOLERANCE` of k·Δt) row k of the table; off it,
+        the spare row, from row k's Taylor expansion (:func:`taylor_row`).
+        """
         steps = t / self.period
         k = round(steps)
         offset = steps - k if steps >= k else k - steps
+        index = k - self._first
+        if not 0 <= index < BLOCK:
+            self._first = k
+            self._fill(0, (k + np.arange(BLOCK)) * self.period)
+            index = 0
         if offset <= ON_GRID_TOLERANCE * (
             steps if steps > 1.0 else 1.0 if steps > -1.0 else -steps
         ):
-            index = k - self._first
-            if not 0 <= index < BLOCK:
-                self._first = k
-                self._fill(0, (k + np.arange(BLOCK)) * self.period)
-                index = 0
             return index
-        self._fill(BLOCK, np.array([t]))
+        taylor_row(self.table, index, BLOCK, t - k * self.period, *self.sizes)
         return BLOCK
 
     def _fill(self, start: int, times: np.ndarray) -> None:

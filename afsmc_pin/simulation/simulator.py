@@ -16,8 +16,9 @@ import pydantic
 
 from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import Controller
+from afsmc_pin.controllers.force_sensor import ForceSensor
 from afsmc_pin.controllers.sensing import TaskMeasurement
-from afsmc_pin.exceptions import ConfigError, SimulationDiverged
+from afsmc_pin.exceptions import ConfigError, ImplausibleForce, SimulationDiverged
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.robot.task_space import TaskSpace
 from afsmc_pin.simulation.event_schedule import EventSchedule
@@ -123,7 +124,10 @@ class Simulator:
     """Run a controller against a plant.
 
     At each control instant t_k = k·period the controller gets (t, q, q̇, measured F̄) and
-    returns τ, held for ``period/step`` plant steps. One log row per control instant.
+    returns τ, held for ``period/step`` plant steps. One log row per control instant. With
+    ``sensing.force_sensor`` the controller gets that sensor's reading of F̄ instead (its
+    frame, sign, bias and tool weight, on the true robot's kinematics); a controller that
+    finds it implausible stops the run (status ``diverged``).
 
     Parameters
     ----------
@@ -211,6 +215,13 @@ class Simulator:
         unbounded = np.full(robot.nq, np.inf)
         self._guard_lower = np.array(self.joint_lower if checked else -unbounded, dtype=float)
         self._guard_upper = np.array(self.joint_upper if checked else unbounded, dtype=float)
+        sensor_options = controller.context.sensing.force_sensor
+        #: the wrist sensor whose readings the controller gets (``sensing.force_sensor``)
+        self.force_sensor = (
+            None
+            if sensor_options is None
+            else ForceSensor(robot, plant.frame_id, sensor_options, controller.period)
+        )
         self._load_kernels()
 
     def _load_kernels(self) -> None:
@@ -289,6 +300,9 @@ class Simulator:
                     wrench = wrench + rng.normal(0.0, self.force_noise_std, 3)
                 if sensor_faults:
                     wrench = events.measure(t, wrench)
+                reading = (
+                    wrench if self.force_sensor is None else self.force_sensor.reading(q, wrench)
+                )
                 # The task frame measured from outside (motion capture), if the controller uses it.
                 measured_task = (
                     TaskMeasurement(contact.position_world, contact.velocity_world)
@@ -296,13 +310,13 @@ class Simulator:
                     else None
                 )
                 tau_command = np.asarray(
-                    controller.compute_torque(t, q, v, wrench, measured_task), dtype=float
+                    controller.compute_torque(t, q, v, reading, measured_task), dtype=float
                 )
                 tau, saturated = self._saturate(tau_command) if limited else (tau_command, None)
                 write(q, v, tau, saturated, wrench, contact, surface)
                 if first_broken_torque_guard(tau_command, max_torque) != _OK:
                     self._raise_torque_guard(t, tau_command)
-            except SimulationDiverged as diverged:
+            except (SimulationDiverged, ImplausibleForce) as diverged:
                 status, message = "diverged", str(diverged)
                 break
             except (FloatingPointError, np.linalg.LinAlgError) as error:

@@ -1,0 +1,234 @@
+"""What crosses ``compute_torque``: t, q, q̇ and the measured wrench, checked once at the edge.
+
+A driver hands a controller its own arrays: a list, a float32 array, a strided view of a
+bigger state vector, a read-only array, a (6,) wrench. One compiled call
+(:func:`stage_inputs`, one fixed signature: it never compiles inside a call) checks the
+lengths and that every value is finite, and only then copies q, q̇ and the wrench into
+the controller's own buffer (:class:`MeasurementInputs`); the kernels past the edge read
+that buffer and may trust it. Anything the fixed signature does not take (a list, another
+dtype or layout) is converted once in Python and checked again; what cannot be converted
+is a one-line :class:`~afsmc_pin.exceptions.MeasurementError` (a ``ValueError``) naming the
+argument, what was received and what is expected. A refused call writes nothing.
+
+The same call keeps the clock of the calls: when their mean spacing over
+:data:`SPACING_WINDOW` calls differs from the controller's period by more than
+:data:`SPACING_TOLERANCE`, it warns once (the integrals and the adaptation advance by the
+period at every call, whatever the clock says).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Sequence
+
+import numpy as np
+
+from afsmc_pin.compiled import kernel, layout, new_workspace
+from afsmc_pin.exceptions import MeasurementError
+
+#: Calls over which the mean spacing of the calls is compared with the period.
+SPACING_WINDOW = 100
+#: Largest relative difference of that mean spacing from the period before a warning.
+SPACING_TOLERANCE = 0.2
+
+#: Entries of the clock part of an inputs buffer (:func:`input_views`).
+PERIOD, WINDOW_START, CALLS, WARNED, MEAN_SPACING = range(5)
+CLOCK_SIZE = 5
+
+#: What :func:`stage_inputs` found (0: accepted and staged).
+(
+    ACCEPTED, SPACING_OFF, BAD_TIME, Q_SIZE, V_SIZE, WRENCH_SIZE, Q_NOT_FINITE, V_NOT_FINITE,
+    WRENCH_NOT_FINITE,
+) = range(9)  # fmt: skip
+
+WRENCH_EXPECTED = "(3,) force [N] or (6,) wrench (force [N], torque [N·m])"
+
+
+@layout
+def input_views(buffer, n):
+    """Q (n), q̇ (n), the wrench (6: force, torque) and the clock of an inputs buffer."""
+    return buffer[0:n], buffer[n : 2 * n], buffer[2 * n : 2 * n + 6], buffer[2 * n + 6 :]
+
+
+def input_size(n: int) -> int:
+    """Floats of the inputs buffer of an n-joint controller (:func:`input_views`)."""
+    return 2 * n + 6 + CLOCK_SIZE
+
+
+@kernel(signature="int64(float64, float64[::1], float64[::1], float64[::1], float64[::1])")
+def stage_inputs(t, q, v, wrench, buffer):
+    """Check (t, q, q̇, wrench), then copy them into ``buffer``; returns what it found.
+
+    Nothing is written unless every check passes: t finite, q and q̇ of n entries, the
+    wrench of 3 (a force; the torque is then 0) or 6 (force, torque), every value finite.
+    An accepted call advances the clock of :data:`SPACING_WINDOW` calls and returns
+    ``SPACING_OFF`` (once) when their mean spacing is off the period.
+    """
+    n = (buffer.shape[0] - 6 - CLOCK_SIZE) // 2
+    if not math.isfinite(t):
+        return BAD_TIME
+    if q.shape[0] != n:
+        return Q_SIZE
+    if v.shape[0] != n:
+        return V_SIZE
+    k = wrench.shape[0]
+    if k != 3 and k != 6:
+        return WRENCH_SIZE
+    for i in range(n):
+        if not math.isfinite(q[i]):
+            return Q_NOT_FINITE
+    for i in range(n):
+        if not math.isfinite(v[i]):
+            return V_NOT_FINITE
+    for i in range(k):
+        if not math.isfinite(wrench[i]):
+            return WRENCH_NOT_FINITE
+    for i in range(n):
+        buffer[i] = q[i]
+        buffer[n + i] = v[i]
+    for i in range(6):
+        buffer[2 * n + i] = wrench[i] if i < k else 0.0
+    clock = buffer[2 * n + 6 :]
+    if clock[CALLS] == 0.0:
+        clock[WINDOW_START] = t
+    clock[CALLS] += 1.0
+    if clock[CALLS] > SPACING_WINDOW:
+        spacing = clock[MEAN_SPACING] = (t - clock[WINDOW_START]) / SPACING_WINDOW
+        clock[WINDOW_START] = t
+        clock[CALLS] = 1.0
+        period = clock[PERIOD]
+        if abs(spacing - period) > SPACING_TOLERANCE * period and clock[WARNED] == 0.0:
+            clock[WARNED] = 1.0
+            return SPACING_OFF
+    return ACCEPTED
+
+
+class MeasurementInputs:
+    """The checked measurement of the current call, in the controller's own buffer.
+
+    Parameters
+    ----------
+    joint_names : the joints, in the order of q, q̇ and τ (named in errors).
+    period : the controller's period [s] (the calls' spacing is compared with it).
+
+    Attributes
+    ----------
+    q, v : the staged joint positions [rad] and velocities [rad/s], (n,).
+    wrench : the staged wrench (force [N], torque [N·m]), (6,); the torque is 0 after a
+        (3,) force.
+    force : its force part, (3,).
+    buffer : the one array all of them are views of (:func:`input_views`).
+    """
+
+    def __init__(self, joint_names: Sequence[str], period: float) -> None:
+        self.joint_names = tuple(joint_names)
+        n = len(self.joint_names)
+        self.buffer = new_workspace(input_size(n))
+        self.q, self.v, self.wrench, self.clock = input_views(self.buffer, n)
+        self.force = self.wrench[0:3]
+        self.clock[PERIOD] = period
+        self.period = float(period)
+
+    def reset(self) -> None:
+        """Start the clock of the calls afresh (the next call opens a new window)."""
+        self.clock[CALLS] = 0.0
+
+    def accept(self, t: float, q: object, v: object, measured_wrench: object) -> None:
+        """Check and stage one call's measurement, or raise :class:`MeasurementError`.
+
+        Float64 C-contiguous writeable arrays go straight to :func:`stage_inputs`; anything
+        else is converted once (:meth:`converted`). Nothing is staged from a refused call.
+        """
+        try:
+            code = stage_inputs(t, q, v, measured_wrench, self.buffer)
+        except TypeError:
+            code = stage_inputs(*self.converted(t, q, v, measured_wrench), self.buffer)
+        if code != ACCEPTED:
+            self._report(code, t, q, v, measured_wrench)
+
+    def converted(
+        self, t: object, q: object, v: object, measured_wrench: object
+    ) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+        """The time as a float and the arrays as float64 C-contiguous writeable copies (checked)."""
+        n = len(self.joint_names)
+        return (
+            _time(t),
+            _float_vector("q", q, (n,), self._joints_expected()),
+            _float_vector("v", v, (n,), self._joints_expected()),
+            _float_vector("measured_wrench", measured_wrench, (3, 6), WRENCH_EXPECTED),
+        )
+
+    def _joints_expected(self) -> str:
+        names = self.joint_names
+        listed = ", ".join(names) if len(names) <= 8 else f"{names[0]} … {names[-1]}"
+        return f"({len(names)},), one value per joint in the order {listed}"
+
+    def _report(self, code: int, t: object, q: object, v: object, wrench: object) -> None:
+        """Raise the error of ``code`` (or warn about the calls' spacing)."""
+        if code == SPACING_OFF:
+            warnings.warn(
+                f"compute_torque: the calls are {self.clock[MEAN_SPACING]:.4g} s apart on "
+                f"average over {SPACING_WINDOW} calls, the controller's period is "
+                f"{self.period:g} s: "
+                "the integrals and the adaptation advance by the period at every call (set "
+                "controller.period to the loop's period)",
+                RuntimeWarning,
+                stacklevel=4,
+            )
+            return
+        if code == BAD_TIME:
+            raise MeasurementError(f"compute_torque: t is {t!r}; expected a finite time [s]")
+        sizes = {
+            Q_SIZE: ("q", q, self._joints_expected()),
+            V_SIZE: ("v", v, self._joints_expected()),
+            WRENCH_SIZE: ("measured_wrench", wrench, WRENCH_EXPECTED),
+        }
+        if code in sizes:
+            name, value, expected = sizes[code]
+            shape = tuple(np.shape(value))
+            raise MeasurementError(f"compute_torque: {name} has shape {shape}; expected {expected}")
+        name, value = {Q_NOT_FINITE: ("q", q), V_NOT_FINITE: ("v", v)}.get(
+            code, ("measured_wrench", wrench)
+        )
+        values = np.asarray(value, dtype=float)
+        index = int(np.flatnonzero(~np.isfinite(values))[0])
+        raise MeasurementError(
+            f"compute_torque: {name}[{index}] is {values[index]}; expected finite values"
+        )
+
+
+def _time(t: object) -> float:
+    """``t`` as a float, or a one-line error."""
+    if isinstance(t, bool) or not isinstance(t, (int, float, np.integer, np.floating)):
+        kind = type(t).__name__
+        raise MeasurementError(f"compute_torque: t is a {kind}; expected a finite time [s]")
+    return float(t)
+
+
+def _float_vector(name: str, value: object, sizes: tuple[int, ...], expected: str) -> np.ndarray:
+    """``value`` (an array of any float dtype or layout, or a sequence of numbers) as float64.
+
+    A new C-contiguous writeable array; an integer, complex or object array, a non-numeric
+    sequence or a wrong shape is a one-line :class:`MeasurementError`.
+    """
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind != "f":
+            raise MeasurementError(
+                f"compute_torque: {name} has dtype {value.dtype}; expected floats (an array "
+                "of any float dtype, or a sequence of numbers)"
+            )
+        array = value
+    else:
+        try:
+            array = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise MeasurementError(
+                f"compute_torque: {name} is a {type(value).__name__} that is not a sequence "
+                f"of numbers; expected {expected}"
+            ) from None
+    if array.ndim != 1 or array.shape[0] not in sizes:
+        raise MeasurementError(
+            f"compute_torque: {name} has shape {array.shape}; expected {expected}"
+        )
+    return np.array(array, dtype=np.float64, order="C")
