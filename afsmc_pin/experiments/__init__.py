@@ -1,8 +1,15 @@
 """Experiments: config schema, building, running, metrics, plots."""
 
 from afsmc_pin.experiments.build import Experiment, build_experiment
+from afsmc_pin.experiments.controller_build import (
+    ControllerSetup,
+    JointInterface,
+    build_controller_setup,
+    load_controller,
+)
 from afsmc_pin.experiments.config import (
     DEFAULT_CONFIG,
+    ControllerConfig,
     ExperimentConfig,
     apply_overrides,
     load_config,
@@ -13,13 +20,18 @@ from afsmc_pin.experiments.run import RunResult, run_experiment, simulate_experi
 
 __all__ = [
     "DEFAULT_CONFIG",
+    "ControllerConfig",
+    "ControllerSetup",
     "Experiment",
     "ExperimentConfig",
+    "JointInterface",
     "RunResult",
     "apply_overrides",
+    "build_controller_setup",
     "build_experiment",
     "compute_metrics",
     "load_config",
+    "load_controller",
     "parse_config",
     "run_experiment",
     "simulate_experiment",

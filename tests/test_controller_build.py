@@ -1,0 +1,127 @@
+"""The controller built from its config alone, as it goes to a real robot."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from afsmc_pin import load_controller
+from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.experiments import load_config
+from afsmc_pin.experiments.build import build_experiment
+from afsmc_pin.experiments.config import PROJECT_ROOT, read_yaml
+
+PANDA = PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "panda.yaml"
+BELIEFS = [
+    "estimates.stiffness=1.0e4",
+    "estimates.surface={type: plane, point: [0.18259, -0.027103, 0.552951], "
+    "normal: [0.0646, 0.114, 0.9914]}",
+]
+
+
+def controller_only():
+    """The Panda config without its bench: no environment, simulation or events."""
+    data = read_yaml(PANDA)
+    for key in ("environment", "simulation", "events", "task", "seed"):
+        data.pop(key, None)
+    return data
+
+
+def test_a_controller_config_gives_a_controller_and_what_a_driver_needs():
+    setup = load_controller(controller_only(), BELIEFS, base_dir=PANDA.parent, warm_up=False)
+    assert setup.joints.names == tuple(f"panda_joint{i}" for i in range(1, 8))
+    assert dict(setup.joints.locked) == {"panda_finger_joint1": 0.02, "panda_finger_joint2": 0.02}
+    assert setup.period == 1e-3 and setup.task_frame == "panda_hand_tcp"
+    assert setup.sensor_frame is None and setup.sensor_convention is None
+    assert setup.urdf is not None and setup.urdf.name.endswith(".urdf")
+    np.testing.assert_allclose(setup.joints.effort, [87, 87, 87, 87, 12, 12, 12])
+    assert np.all(setup.joints.lower < setup.joints.upper)
+    assert np.all(setup.joints.velocity > 0)
+
+
+def test_it_is_the_controller_an_experiment_runs():
+    config, base_dir = load_config(PANDA)
+    experiment = build_experiment(config, base_dir)
+    setup = load_controller(PANDA, BELIEFS, warm_up=False)
+    np.testing.assert_array_equal(setup.q0, experiment.q0)
+    q, v = experiment.q0 + 0.01, np.full(7, 0.02)
+    for k in range(20):
+        wrench = np.array([0.0, 0.0, -0.5 * k])
+        np.testing.assert_array_equal(
+            setup.controller.compute_torque(k * 1e-3, q, v, wrench),
+            experiment.controller.compute_torque(k * 1e-3, q, v, wrench),
+        )
+
+
+def test_the_start_pose_given_is_where_the_references_start():
+    q0 = np.array([-0.3, -1.0, 0.1, -2.2, 0.0, 1.2, -0.7])
+    setup = load_controller(controller_only(), BELIEFS, q0=q0, base_dir=PANDA.parent)
+    np.testing.assert_array_equal(setup.q0, q0)
+    posture = setup.references.posture.sample(0.0).value
+    np.testing.assert_array_equal(posture, q0)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "key"),
+    [
+        (BELIEFS[1:], "estimates.stiffness"),
+        (BELIEFS[:1], "estimates.surface"),
+        ([*BELIEFS, "sensing.force_sensor={frame: nowhere}"], "sensing.force_sensor.frame"),
+    ],
+)
+def test_a_missing_belief_is_named(overrides, key):
+    with pytest.raises(ConfigError) as raised:
+        load_controller(controller_only(), overrides, base_dir=PANDA.parent, warm_up=False)
+    assert raised.value.key == key
+
+
+def test_an_experiment_file_is_validated_whole():
+    with pytest.raises(ConfigError, match="simulation.stepp"):
+        load_controller(PANDA, [*BELIEFS, "simulation.stepp=1"], warm_up=False)
+
+
+def test_a_wrong_start_pose_is_named():
+    with pytest.raises(ConfigError, match="q0"):
+        load_controller(controller_only(), BELIEFS, q0=np.zeros(6), base_dir=PANDA.parent)
+
+
+WARM_CALLS = """
+import sys, numba, numpy as np
+from afsmc_pin import load_controller
+overrides = sys.argv[2:]
+setup = load_controller(sys.argv[1], overrides)
+fresh = load_controller(sys.argv[1], overrides, warm_up=False).controller
+
+def loaded():
+    return {
+        (name, attribute): len(value.signatures)
+        for name, module in list(sys.modules.items()) if name.startswith("afsmc_pin.")
+        for attribute, value in vars(module).items()
+        if isinstance(value, numba.core.registry.CPUDispatcher)
+    }
+
+controller = setup.controller
+before = loaded()
+q, v = setup.q0, np.zeros(len(setup.q0))
+calls = [(k * setup.period + 1e-5 * k, q + 0.01 * k, v, wrench)
+         for k, wrench in enumerate([np.zeros(3), np.zeros(6), [0.0, 0.0, -1.0], np.ones(3)])]
+torques = [controller.compute_torque(*call).copy() for call in calls]
+assert loaded() == before, set(loaded().items()) - set(before.items())
+print("no kernel loaded by the calls")
+for call, tau in zip(calls, torques):  # warm_up left the state of a fresh controller
+    assert np.array_equal(fresh.compute_torque(*call), tau)
+"""
+
+
+@pytest.mark.parametrize("controller_type", ["afsmc", "ideal", "hybrid_pid"])
+def test_after_warm_up_the_calls_load_no_kernel(controller_type):
+    process = subprocess.run(
+        [sys.executable, "-c", WARM_CALLS, str(PANDA), *BELIEFS,
+         f"controller.type={controller_type}"],
+        capture_output=True, text=True, check=False,
+    )  # fmt: skip
+    assert process.returncode == 0, process.stderr
+    assert "no kernel loaded by the calls" in process.stdout
