@@ -7,7 +7,8 @@ more after DIR runs only those). Every field of each log is compared with
 contact-loss time and metrics (timings aside) with ``==``: bit for bit, not to a tolerance.
 Exit code 1 if any case differs. The cases cover the paper's arm, events, the Panda, noise
 with measured sensing, online estimation, every controller, pushes and every sensor fault,
-three guards firing, contact loss, the 3-link wall and the UR5 ball (about 10 s in all).
+three guards firing, contact loss, the 3-link wall, the UR5 ball and two estimated models
+unlike the plant (about 12 s in all).
 """
 
 from __future__ import annotations
@@ -65,6 +66,9 @@ CASES: dict[str, tuple[str, list[str]]] = {
     ),
     "planar3": ("configs/arms/planar3_wall.yaml", ["simulation.duration=0.5"]),
     "ur5_ball": ("configs/arms/ur5_ball_circle.yaml", ["simulation.duration=0.5"]),
+    # An estimated model unlike the plant's: its start state and references are its own.
+    "link_length": (NOMINAL, ["simulation.duration=2.0", "estimates.robot.link_length_scale=1.2"]),
+    "fig10_smc2": ("configs/paper/fig10_comparison.yaml", ["simulation.duration=2.0"]),
 }
 TIMING_METRICS = ("wall_time_s", "wall_time_per_simulated_second")
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import importlib.util
 import re
 
+import numpy as np
 import pytest
 
 from afsmc_pin.cli import main
@@ -38,8 +39,11 @@ def test_bench_prints_positive_timings_ratios_and_jitter(capsys):
     assert float(cells[4]) == pytest.approx(bare, rel=0.1, abs=2e-3)
     (jitter,) = _table(lines, "| experiment | compute_torque calls |")
     assert jitter[:2] == ["paper_nominal", "300"]
-    p50, p99, peak = map(float, jitter[2:])
+    p50, p99, peak = map(float, jitter[2:5])
     assert 0 < p50 <= p99 <= peak
+    # a checked call over the same step unchecked, and what the checks add [µs]
+    ratio, checks = float(jitter[5]), float(jitter[6])
+    assert ratio > 0 and np.isfinite(checks)
     # One step of each plant, the MuJoCo one beside the Pinocchio one.
     header = next(line for line in lines if line.startswith("| experiment | mujoco step"))
     assert header == "| experiment | mujoco step [µs] | pinocchio step [µs] |"

@@ -125,3 +125,27 @@ def test_after_warm_up_the_calls_load_no_kernel(controller_type):
     )  # fmt: skip
     assert process.returncode == 0, process.stderr
     assert "no kernel loaded by the calls" in process.stdout
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [["sensing.position=measured"], ["estimates.online={type: rls}"],
+     ["sensing.force_rate=filtered_derivative"]],
+)  # fmt: skip
+def test_warm_up_leaves_every_kind_of_controller_as_built(overrides):
+    setup = load_controller(controller_only(), [*BELIEFS, *overrides], base_dir=PANDA.parent)
+    fresh = load_controller(
+        controller_only(), [*BELIEFS, *overrides], base_dir=PANDA.parent, warm_up=False
+    )
+    q, v = setup.q0 + 0.01, np.full(7, 0.01)
+    measured = None
+    if "sensing.position=measured" in overrides:
+        from afsmc_pin.controllers.sensing import TaskMeasurement
+
+        measured = TaskMeasurement(np.array([0.18, -0.03, 0.553]), np.zeros(3))
+    for k in range(5):
+        wrench = np.array([0.0, 0.0, -2.0 * k])
+        np.testing.assert_array_equal(
+            setup.controller.compute_torque(k * 1e-3, q, v, wrench, measured),
+            fresh.controller.compute_torque(k * 1e-3, q, v, wrench, measured),
+        )

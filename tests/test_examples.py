@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -32,3 +33,22 @@ def test_mujoco_stiffness_example_measures_k_within_5_percent():
     assert process.returncode == 0, process.stderr
     row = process.stdout.strip().splitlines()[-1].strip("|").split("|")
     assert float(row[0]) == 1e4 and abs(float(row[-1])) < 5.0
+
+
+def test_realtime_loop_runs_the_panda_in_another_process_and_reports_its_timing():
+    pytest.importorskip("mujoco")
+    script = PROJECT_ROOT / "examples" / "realtime_loop.py"
+    process = subprocess.run(
+        [sys.executable, str(script), "--duration", "0.5"],
+        capture_output=True, text=True, check=False, timeout=600,
+    )  # fmt: skip
+    assert process.returncode == 0, process.stderr
+    lines = process.stdout.splitlines()
+    assert lines[0] == "500 ticks at 1000 Hz wall clock, 0.5 s"
+    missed, of = re.fullmatch(r"deadline misses: (\d+) of (\d+)", lines[1]).groups()
+    assert int(of) == 500 and int(missed) <= 500
+    for name in ("compute_torque", "controller cycle", "robot round trip"):
+        row = next(line for line in lines if line.startswith(f"| {name}"))
+        p50, p99, peak = map(float, row.rsplit("|", 2)[1].split("/"))
+        assert 0 < p50 <= p99 <= peak
+    assert lines[-1] == "task: not judged (a run shorter than 3 s)"

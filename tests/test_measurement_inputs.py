@@ -45,7 +45,9 @@ def guarded_buffers(monkeypatch):
 
 
 def build(controller_type, overrides=()):
-    config, base_dir = load_config(DEFAULT_CONFIG, [f"controller.type={controller_type}", *overrides])
+    config, base_dir = load_config(
+        DEFAULT_CONFIG, [f"controller.type={controller_type}", *overrides]
+    )
     return build_experiment(config, base_dir)
 
 

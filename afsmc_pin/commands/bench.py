@@ -17,7 +17,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "its pieces: wall time per simulated second (the median of 3 runs after a warm-up "
         "run); controller compute_torque and one plant "
         "step, each beside the bare Pinocchio calls it needs and the ratio; p50/p99/max of "
-        "compute_torque over --calls calls along the run's states; the start-up of a fresh "
+        "compute_torque over --calls calls along the run's states, and a checked call over "
+        "the same step without the boundary's checks (alternate samples); the start-up of a "
+        "fresh "
         "process to its first step; one step of each plant (pinocchio, mujoco with the "
         "config's simulation.mujoco; '—' without the mujoco extra). Prints three markdown "
         "tables (medians).",
@@ -74,11 +76,13 @@ def main(args: argparse.Namespace) -> int:
     ]  # fmt: skip
     print("\n".join(markdown_table(columns, cells)))
     print()
-    jitter_columns = ("experiment", "compute_torque calls", "p50 [µs]", "p99 [µs]", "max [µs]")
+    jitter_columns = ("experiment", "compute_torque calls", "p50 [µs]", "p99 [µs]", "max [µs]",
+                      "checked / unchecked call", "checks [µs]")  # fmt: skip
     jitter = [
-        [row.name, row.calls, *(f"{value:.1f}" for value in row.torque_percentiles_us)]
+        [row.name, row.calls, *(f"{value:.1f}" for value in row.torque_percentiles_us),
+         f"{row.boundary_ratio:.3f}", f"{row.boundary_us:.2f}"]
         for row in rows
-    ]
+    ]  # fmt: skip
     print("\n".join(markdown_table(jitter_columns, jitter)))
     plants = list(rows[0].plant_steps_us) if rows else []
     print()

@@ -372,9 +372,7 @@ class AFSMC(SlidingModeController):
             self._update_state(q, v, False)  # the Pinocchio calls; the kernel does the rest
             sliding = self.last = self.sliding
             sliding.t, sliding.row = t, self._grid_row(t)
-            afsmc_step_on_fixed_surface(
-                q, v, force_world, sliding.row, *self._fixed_surface_step
-            )
+            afsmc_step_on_fixed_surface(q, v, force_world, sliding.row, *self._fixed_surface_step)
             return self._tau
         sliding = self.measure(t, q, v, force_world, measured_task)
         afsmc_measured_step(sliding.row, self.workspace, self.indices, sliding.feedback.K_hat)

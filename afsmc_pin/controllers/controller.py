@@ -214,8 +214,12 @@ class Controller(Plugin):
         wrench = np.zeros(6)
         if self.force_sensor is not None:
             wrench = self.force_sensor.reading(q0, np.zeros(3))
+        measured = None
+        if self.context.sensing.position == "measured":  # motion capture sees it at rest
+            position = self.robot.frame_position(q0, self.task.frame_id)
+            measured = TaskMeasurement(position, np.zeros(3))
         for t in (0.0, 0.5 * self.period, self.period):
-            self.compute_torque(t, q0, v0, wrench)
+            self.compute_torque(t, q0, v0, wrench, measured)
         self.reset()
 
     @abstractmethod

@@ -2,13 +2,16 @@
 
 A driver hands a controller its own arrays: a list, a float32 array, a strided view of a
 bigger state vector, a read-only array, a (6,) wrench. One compiled call
-(:func:`stage_inputs`, one fixed signature: it never compiles inside a call) checks the
-lengths and that every value is finite, and only then copies q, q̇ and the wrench into
-the controller's own buffer (:class:`MeasurementInputs`); the kernels past the edge read
-that buffer and may trust it. Anything the fixed signature does not take (a list, another
-dtype or layout) is converted once in Python and checked again; what cannot be converted
-is a one-line :class:`~afsmc_pin.exceptions.MeasurementError` (a ``ValueError``) naming the
-argument, what was received and what is expected. A refused call writes nothing.
+(:func:`stage_inputs`, one fixed signature: it never compiles inside a call) takes float64
+arrays of any layout, writeable or not, checks the lengths and that every value is finite,
+and only then copies q, q̇ and the wrench into the controller's own buffer
+(:class:`MeasurementInputs`); the kernels past the edge read that buffer and may trust it.
+Anything else (a list, another dtype) is converted once in Python and checked again: numba
+refuses it with a ``TypeError`` that costs 0.1-0.3 ms to build, so after one such call the
+next ones are converted first without trying (:attr:`MeasurementInputs.converts_first`).
+What cannot be converted is a one-line :class:`~afsmc_pin.exceptions.MeasurementError`
+(a ``ValueError``) naming the argument, what was received and what is expected. A refused
+call writes nothing.
 
 The same call keeps the clock of the calls: when their mean spacing over
 :data:`SPACING_WINDOW` calls differs from the controller's period by more than
@@ -23,6 +26,7 @@ import warnings
 from collections.abc import Sequence
 
 import numpy as np
+from numba import types
 
 from afsmc_pin.compiled import kernel, layout, new_workspace
 from afsmc_pin.exceptions import MeasurementError
@@ -44,6 +48,11 @@ CLOCK_SIZE = 5
 
 WRENCH_EXPECTED = "(3,) force [N] or (6,) wrench (force [N], torque [N·m])"
 
+#: A float64 vector of any layout, writeable or not: what :func:`stage_inputs` takes.
+_ANY_VECTOR = types.Array(types.float64, 1, "A", readonly=True)
+#: Calls after a converted one that convert first, before the compiled call is tried again.
+CONVERT_FIRST_CALLS = 1000
+
 
 @layout
 def input_views(buffer, n):
@@ -56,7 +65,9 @@ def input_size(n: int) -> int:
     return 2 * n + 6 + CLOCK_SIZE
 
 
-@kernel(signature="int64(float64, float64[::1], float64[::1], float64[::1], float64[::1])")
+@kernel(
+    signature=types.int64(types.float64, _ANY_VECTOR, _ANY_VECTOR, _ANY_VECTOR, types.float64[::1])
+)
 def stage_inputs(t, q, v, wrench, buffer):
     """Check (t, q, q̇, wrench), then copy them into ``buffer``; returns what it found.
 
@@ -129,6 +140,8 @@ class MeasurementInputs:
         self.force = self.wrench[0:3]
         self.clock[PERIOD] = period
         self.period = float(period)
+        #: calls left that convert before staging (after a call numba's signature refused)
+        self.converts_first = 0
 
     def reset(self) -> None:
         """Start the clock of the calls afresh (the next call opens a new window)."""
@@ -137,13 +150,20 @@ class MeasurementInputs:
     def accept(self, t: float, q: object, v: object, measured_wrench: object) -> None:
         """Check and stage one call's measurement, or raise :class:`MeasurementError`.
 
-        Float64 C-contiguous writeable arrays go straight to :func:`stage_inputs`; anything
-        else is converted once (:meth:`converted`). Nothing is staged from a refused call.
+        Float64 arrays (any layout, read-only too) go straight to :func:`stage_inputs`;
+        anything else is converted once (:meth:`converted`), and the next
+        :data:`CONVERT_FIRST_CALLS` calls convert first. Nothing is staged from a refused
+        call.
         """
-        try:
-            code = stage_inputs(t, q, v, measured_wrench, self.buffer)
-        except TypeError:
+        if self.converts_first:
+            self.converts_first -= 1
             code = stage_inputs(*self.converted(t, q, v, measured_wrench), self.buffer)
+        else:
+            try:
+                code = stage_inputs(t, q, v, measured_wrench, self.buffer)
+            except TypeError:
+                self.converts_first = CONVERT_FIRST_CALLS
+                code = stage_inputs(*self.converted(t, q, v, measured_wrench), self.buffer)
         if code != ACCEPTED:
             self._report(code, t, q, v, measured_wrench)
 
@@ -231,4 +251,4 @@ def _float_vector(name: str, value: object, sizes: tuple[int, ...], expected: st
         raise MeasurementError(
             f"compute_torque: {name} has shape {array.shape}; expected {expected}"
         )
-    return np.array(array, dtype=np.float64, order="C")
+    return array.astype(np.float64, copy=False)

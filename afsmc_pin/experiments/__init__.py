@@ -1,12 +1,6 @@
 """Experiments: config schema, building, running, metrics, plots."""
 
 from afsmc_pin.experiments.build import Experiment, build_experiment
-from afsmc_pin.experiments.controller_build import (
-    ControllerSetup,
-    JointInterface,
-    build_controller_setup,
-    load_controller,
-)
 from afsmc_pin.experiments.config import (
     DEFAULT_CONFIG,
     ControllerConfig,
@@ -14,6 +8,12 @@ from afsmc_pin.experiments.config import (
     apply_overrides,
     load_config,
     parse_config,
+)
+from afsmc_pin.experiments.controller_build import (
+    ControllerSetup,
+    JointInterface,
+    build_controller_setup,
+    load_controller,
 )
 from afsmc_pin.experiments.metrics import compute_metrics
 from afsmc_pin.experiments.run import RunResult, run_experiment, simulate_experiment

@@ -60,6 +60,9 @@ class BenchmarkResult(NamedTuple):
         plant name; None for a plant that cannot be built here (the mujoco extra missing).
     control_period : the controller's period [s].
     substeps : plant steps per control period.
+    checked_us, unchecked_us : one ``compute_torque`` call and one call of the same step
+        without the boundary's checks (``control_step`` on the already checked inputs),
+        measured alternately [µs] (:func:`boundary_cost_us`).
     """
 
     name: str
@@ -76,6 +79,18 @@ class BenchmarkResult(NamedTuple):
     plant_steps_us: dict[str, float | None]
     control_period: float
     substeps: int
+    checked_us: float = float("nan")
+    unchecked_us: float = float("nan")
+
+    @property
+    def boundary_us(self) -> float:
+        """What the boundary's checks add to a call [µs]."""
+        return self.checked_us - self.unchecked_us
+
+    @property
+    def boundary_ratio(self) -> float:
+        """A checked call over an unchecked one."""
+        return self.checked_us / self.unchecked_us
 
     @property
     def bare_per_simulated_second(self) -> float:
@@ -106,6 +121,31 @@ def _samples_seconds(call: Callable[[], object], repeats: int) -> np.ndarray:
 
 def _median_microseconds(call: Callable[[], object], repeats: int) -> float:
     return float(np.median(_samples_seconds(call, repeats)) * 1e6)
+
+
+def boundary_cost_us(
+    controller, q: np.ndarray, v: np.ndarray, wrench: np.ndarray, repeats: int
+) -> tuple[float, float]:
+    """Medians [µs] of a checked call and of the same step unchecked, sampled alternately.
+
+    Checked: ``compute_torque`` (the boundary's checks and staging, the step). Unchecked:
+    ``control_step`` on the inputs the last checked call staged (the step alone). t
+    advances by one period a call, as in a loop. The state is reset after.
+    """
+    clock, period = time.perf_counter, controller.period
+    inputs, measured = controller.inputs, None
+    checked, unchecked = np.empty(repeats), np.empty(repeats)
+    controller.reset()
+    for index in range(repeats):
+        t = 2 * index * period
+        start = clock()
+        controller.compute_torque(t, q, v, wrench)
+        checked[index] = clock() - start
+        start = clock()
+        controller.control_step(t + period, inputs.q, inputs.v, inputs.force, measured)
+        unchecked[index] = clock() - start
+    controller.reset()
+    return float(np.median(checked) * 1e6), float(np.median(unchecked) * 1e6)
 
 
 def controller_bare_calls(experiment: Experiment, q: np.ndarray, v: np.ndarray) -> Callable:
@@ -207,8 +247,10 @@ def benchmark_experiment(
     q, v = experiment.q0, experiment.v0 + 1e-3
     wrench, measured = _measurement(experiment, q, v)
     controller.reset()
+    calls = iter(range(10**12))
+    period = controller.period
     controller_us = _median_microseconds(
-        lambda: controller.compute_torque(0.0, q, v, wrench, measured), repeats
+        lambda: controller.compute_torque(next(calls) * period, q, v, wrench, measured), repeats
     )
     controller_bare_us = _median_microseconds(controller_bare_calls(experiment, q, v), repeats)
     tau = np.zeros(experiment.robot.nq)
@@ -217,12 +259,17 @@ def benchmark_experiment(
     plant_bare_us = _median_microseconds(plant_bare_calls(experiment, q, v), repeats)
     percentiles = _torque_percentiles(experiment, log, calls)
     controller.reset()
+    checked_us, unchecked_us = (
+        boundary_cost_us(controller, q, v, np.asarray(wrench, dtype=float), repeats)
+        if experiment.config.sensing.position != "measured"
+        else (float("nan"), float("nan"))
+    )
     startup_s = None if startup is None else startup_seconds(*startup)
     return BenchmarkResult(
         experiment.config.name, experiment.robot.nq, wall / simulated_time, cpu / simulated_time,
         controller_us, controller_bare_us, plant_us, plant_bare_us,
         percentiles, calls, startup_s, _plant_steps_us(experiment, q, v, tau, repeats),
-        controller.period, simulator.substeps,
+        controller.period, simulator.substeps, checked_us, unchecked_us,
     )  # fmt: skip
 
 
