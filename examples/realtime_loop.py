@@ -89,8 +89,8 @@ def _robot_process(config_path: str, duration: float, connection: socket.socket,
     start = clock() + 0.01
     for k in range(ticks):
         tick = start + k * period
-        while clock() < tick - 2e-4:
-            time.sleep(1e-4)
+        while clock() < tick - 5e-5:  # sleep to the tick (spinning would take a core)
+            time.sleep(max(tick - clock() - 5e-5, 0.0) * 0.5)
         while clock() < tick:
             pass
         contact = plant.contact_state(q, v)
@@ -195,10 +195,10 @@ def _report_task(setup, log: np.ndarray, desired: np.ndarray, duration: float) -
     offset = log[window, 2:5] - desired[window]
     tangential = offset - np.outer(offset @ normal, normal)
     position_error = float(np.linalg.norm(tangential, axis=1).max())
-    met = force_error <= tolerance and position_error <= 0.01 and log[window, 6].all()
+    met = force_error <= tolerance and position_error <= 0.01 and bool(log[window, 6].all())
     print(
         f"task: {'met' if met else 'missed'}: |F - F_d| <= {force_error:.3f} N over the last "
-        f"second (tolerance {tolerance:g} N), tangential error <= {position_error * 1e3:.2f} mm "
+        f"second (tolerance {tolerance:g} N), tangential error <= {position_error * 1e3:.3f} mm "
         "(tolerance 10 mm)"
     )
     return 0 if met else 3

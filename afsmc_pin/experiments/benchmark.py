@@ -129,20 +129,20 @@ def boundary_cost_us(
     """Medians [µs] of a checked call and of the same step unchecked, sampled alternately.
 
     Checked: ``compute_torque`` (the boundary's checks and staging, the step). Unchecked:
-    ``control_step`` on the inputs the last checked call staged (the step alone). t
-    advances by one period a call, as in a loop. The state is reset after.
+    ``control_step`` on the inputs the last checked call staged (the step alone), at the
+    same t; t advances by one period a pair, as in a loop. The state is reset after.
     """
     clock, period = time.perf_counter, controller.period
     inputs, measured = controller.inputs, None
     checked, unchecked = np.empty(repeats), np.empty(repeats)
     controller.reset()
     for index in range(repeats):
-        t = 2 * index * period
+        t = index * period
         start = clock()
         controller.compute_torque(t, q, v, wrench)
         checked[index] = clock() - start
         start = clock()
-        controller.control_step(t + period, inputs.q, inputs.v, inputs.force, measured)
+        controller.control_step(t, inputs.q, inputs.v, inputs.force, measured)
         unchecked[index] = clock() - start
     controller.reset()
     return float(np.median(checked) * 1e6), float(np.median(unchecked) * 1e6)
@@ -247,10 +247,10 @@ def benchmark_experiment(
     q, v = experiment.q0, experiment.v0 + 1e-3
     wrench, measured = _measurement(experiment, q, v)
     controller.reset()
-    calls = iter(range(10**12))
+    ticks = iter(range(10**12))  # t advances by one period a call, as in a loop
     period = controller.period
     controller_us = _median_microseconds(
-        lambda: controller.compute_torque(next(calls) * period, q, v, wrench, measured), repeats
+        lambda: controller.compute_torque(next(ticks) * period, q, v, wrench, measured), repeats
     )
     controller_bare_us = _median_microseconds(controller_bare_calls(experiment, q, v), repeats)
     tau = np.zeros(experiment.robot.nq)
