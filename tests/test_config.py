@@ -17,7 +17,7 @@ def build(*overrides):
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [
-        (["bogus=1"], r"^bogus: unknown key \(allowed in 'top level': name, description, seed"),
+        (["bogus=1"], r"^bogus: unknown key \(allowed in 'top level': name, description, robot, initial"),
         (["environment.contact.stifness=1e4"], r"^environment.contact.stifness: unknown key"),
         (["controller.lamda=2"], r"^controller.lamda: unknown key \(allowed in 'controller': period, bandwidth, lambda"),
         (["simulation.duration=abc"], r"^simulation.duration: Input should be a valid number"),

@@ -32,6 +32,7 @@ def retained_and_transient_bytes(controller, q, v, wrench, period, calls=CALLS):
     Tracing starts with ``calls`` calls of warm-up (tracemalloc's own first-time records,
     lazy caches), then the growth over the next ``calls`` calls is measured.
     """
+    controller.reset()  # t starts again at 0: a new clock of the calls
     tracemalloc.start()
     try:
         for k in range(calls):
@@ -121,7 +122,10 @@ def test_afsmc_step_calls_no_numpy(path):
     assert not {call for call in calls if "numpy" in call}, calls
     allowed = {
         "sys.setprofile",
-        "afsmc.py:compute_torque",
+        "controller.py:compute_torque",  # the boundary: checks and stages the inputs
+        "measurement_inputs.py:accept",
+        "measurement_inputs.py:stage_inputs",  # its kernel
+        "afsmc.py:control_step",
         "afsmc.py:afsmc_step_on_fixed_surface",  # the kernel (numba's dispatch)
         "robot_state.py:update",
         "reference_grid.py:row",
