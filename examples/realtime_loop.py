@@ -14,9 +14,10 @@ The *controller* is this process: ``afsmc_pin.load_controller`` builds it from t
 controller sections alone, at the start pose the robot reports, with the sensor described
 in ``sensing.force_sensor``; ``warm_up`` loads its kernels before the first tick. The loop
 receives a state, calls ``compute_torque``, sends τ. Printed: deadline misses, p50 / p99 /
-max of ``compute_torque``, of the controller's whole cycle (receive → compute → send) and
-of the robot's round trip (send → τ back), and the task (force and line tracking over the
-last second, with the truth the robot process measures).
+max of ``compute_torque`` (wall clock, and the CPU time this thread spent in it: the
+difference is time spent waiting for a core), of the controller's whole cycle (receive →
+compute → send) and of the robot's round trip (send → τ back), and the task (force and
+line tracking over the last second, with the truth the robot process measures).
 """
 
 from __future__ import annotations
@@ -149,6 +150,8 @@ def main() -> int:
     ours.send(b"ready")
     ticks = int(round(args.duration / setup.period))
     torque_us, cycle_us = np.full(ticks, np.nan), np.full(ticks, np.nan)
+    torque_cpu_us = np.full(ticks, np.nan)
+    cpu_clock = time.thread_time
     clock = time.perf_counter
     gc.disable()  # the loop allocates little; no collection pauses inside it
     try:
@@ -159,12 +162,13 @@ def main() -> int:
                 break
             k, t = int(packet[0]), packet[1]
             q, v, reading = packet[2 : 2 + n], packet[2 + n : 2 + 2 * n], packet[2 + 2 * n :]
-            start = clock()
+            start, cpu_start = clock(), cpu_clock()
             tau = controller.compute_torque(t, q, v, reading)
-            done = clock()
+            done, cpu_done = clock(), cpu_clock()
             command = np.clip(tau, -effort, effort)  # the driver's limits, not the law's
             ours.send(np.concatenate([[k], command]).tobytes())
             torque_us[k], cycle_us[k] = (done - start) * 1e6, (clock() - received) * 1e6
+            torque_cpu_us[k] = (cpu_done - cpu_start) * 1e6
     finally:
         gc.enable()
     robot_results = results.get(timeout=30)
@@ -176,6 +180,7 @@ def main() -> int:
     print("| [µs] | p50 / p99 / max |")
     print("| --- | --- |")
     print(f"| compute_torque | {_percentiles(torque_us)} |")
+    print(f"| compute_torque, CPU time of this thread | {_percentiles(torque_cpu_us)} |")
     print(f"| controller cycle (receive → compute → send) | {_percentiles(cycle_us)} |")
     round_trips = _percentiles(robot_results["round_trips"])
     print(f"| robot round trip (state sent → τ back) | {round_trips} |")

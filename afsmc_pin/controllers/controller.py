@@ -153,6 +153,7 @@ class Controller(Plugin):
         """
         inputs = self.inputs
         inputs.accept(t, q, v, measured_wrench)
+        t = float(t)  # a NumPy scalar (a driver's buffer) costs 3 µs of scalar arithmetic below
         force = inputs.force
         if self.force_sensor is not None:
             if self._stopped is not None:
