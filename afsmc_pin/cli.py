@@ -1,7 +1,9 @@
 """Command-line interface: ``afsmc-pin <command>``.
 
 Each command lives in ``afsmc_pin/commands/<name>.py`` with ``add_parser(subparsers)`` and
-``main(args) -> int``. Errors in the user's input print one line and exit with code 2.
+``main(args) -> int``. Errors in the user's input print one line and exit with code 2; an
+output that cannot be written (a full or failing disk) prints one line naming the file and
+exits with code 1.
 """
 
 from __future__ import annotations
@@ -49,8 +51,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``afsmc-pin`` console script."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    from afsmc_pin.output_files import DISK_ERRNOS, OutputWriteError
+
     try:
         return int(args.handler(args))
+    except OutputWriteError as error:
+        print(f"afsmc-pin: error: {error}", file=sys.stderr)
+        return EXIT_FAILED_RUN
     except AfsmcError as error:
         print(f"afsmc-pin: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -63,6 +70,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK
     except OSError as error:
+        if error.errno in DISK_ERRNOS:
+            # A full or failing disk under a write not of our own files (a library's).
+            where = f"'{error.filename}': " if error.filename is not None else ""
+            print(f"afsmc-pin: error: cannot write {where}{error.strerror}", file=sys.stderr)
+            return EXIT_FAILED_RUN
         if error.filename is None:
             raise
         # A path the user gave that cannot be written or read (--out is a file, ...).

@@ -1,8 +1,14 @@
-"""Strict validation helpers: pydantic errors become one-line :class:`ConfigError` s."""
+"""Strict validation helpers: pydantic errors become one-line :class:`ConfigError` s.
+
+An error quotes what it found only briefly (:func:`short_repr`: a few elements, a few dozen
+characters), and names a key only if it looks like one (:func:`shown_key`): a file given by
+mistake (``base: /etc/shadow``) is not echoed line by line into a terminal or a log.
+"""
 
 from __future__ import annotations
 
 import re
+import reprlib
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
@@ -12,6 +18,25 @@ import pydantic
 from afsmc_pin.exceptions import ConfigError
 
 ModelT = TypeVar("ModelT", bound=pydantic.BaseModel)
+
+_SHORT = reprlib.Repr()
+_SHORT.maxstring = _SHORT.maxother = 60
+_SHORT.maxlist = _SHORT.maxtuple = _SHORT.maxset = 8
+_SHORT.maxdict = 4
+_SHORT.maxlevel = 3
+#: A config key as errors show it: a (dotted) name, at most 128 characters.
+_KEY = re.compile(r"[A-Za-z_][\w\-.]{0,127}|\d{1,6}", re.ASCII)
+
+
+def short_repr(value: Any) -> str:
+    """``repr(value)`` cut short: at most 8 elements per level, 3 levels, 60 characters."""
+    return _SHORT.repr(value)
+
+
+def shown_key(part: Any) -> str:
+    """One part of a key path as an error shows it: itself if it is a name, else a mark."""
+    text = str(part)
+    return text if _KEY.fullmatch(text) else "<a key that is not a name>"
 
 
 class StrictModel(pydantic.BaseModel):
@@ -38,7 +63,7 @@ def config_error_from_pydantic(error: pydantic.ValidationError, prefix: str = ""
         # that got furthest into the value, without pydantic's branch names in the key.
         branches = [e for e in errors if e["loc"][:tag] == loc[:tag] and len(e["loc"]) > tag]
         first = max(branches, key=lambda e: len(e["loc"]))
-    path = ".".join(str(part) for part in first["loc"] if not _is_union_tag(part))
+    path = ".".join(shown_key(part) for part in first["loc"] if not _is_union_tag(part))
     key = ".".join(part for part in (prefix, path) if part)
     if first["type"] == "missing" and first["loc"] and isinstance(first["loc"][-1], int):
         # A fixed-length tuple given too few entries: pydantic reports each missing index.
@@ -56,7 +81,7 @@ def config_error_from_pydantic(error: pydantic.ValidationError, prefix: str = ""
             message += f" (allowed in '{parent or 'top level'}': {', '.join(fields)})"
     else:
         value = first.get("input")
-        message = f"{first['msg']} (got {value!r})" if "input" in first else first["msg"]
+        message = f"{first['msg']} (got {short_repr(value)})" if "input" in first else first["msg"]
     return ConfigError(key, message)
 
 
@@ -94,7 +119,9 @@ def validate(model: type[ModelT], data: Any, prefix: str = "") -> ModelT:
     if data is None:
         data = {}
     if not isinstance(data, Mapping):
-        raise ConfigError(prefix, f"expected a mapping, got {type(data).__name__} {data!r}")
+        raise ConfigError(
+            prefix, f"expected a mapping, got {type(data).__name__} {short_repr(data)}"
+        )
     try:
         return model.model_validate(dict(data))
     except pydantic.ValidationError as error:
@@ -108,14 +135,16 @@ def as_vector(value: Any, size: int, key: str, name: str = "value") -> np.ndarra
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise ConfigError(
-            key, f"{name} must be a number or a list of numbers (got {value!r})"
+            key, f"{name} must be a number or a list of numbers (got {short_repr(value)})"
         ) from None
     if array.ndim == 0:
         array = np.full(size, float(array))
     if array.ndim != 1:
         raise ConfigError(key, f"{name} must be a scalar or a vector, got shape {array.shape}")
     if array.size != size:
-        raise ConfigError(key, f"{name} has {array.size} entries, {size} needed (got {value!r})")
+        raise ConfigError(
+            key, f"{name} has {array.size} entries, {size} needed (got {short_repr(value)})"
+        )
     if not np.all(np.isfinite(array)):
-        raise ConfigError(key, f"{name} must be finite (got {value!r})")
+        raise ConfigError(key, f"{name} must be finite (got {short_repr(value)})")
     return array

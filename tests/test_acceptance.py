@@ -13,6 +13,7 @@ CASE = SweepCase(0, {"controller.type": "afsmc"})
 def metrics(**changes):
     base = {
         "force_final_N": 10.0,
+        "force_desired_final_N": 10.0,
         "force_steady_mean_abs_error_N": 0.2,
         "position_max_abs_error_after_3s_m": {"x": 1e-3, "y": 2e-3, "z": 0.0, "rx": 0.3},
         "contact_loss_time_s": None,

@@ -14,6 +14,7 @@ import pytest
 from afsmc_pin.cli import main
 from afsmc_pin.output_files import (
     LOCK_NAME,
+    TEMPORARY_SUFFIX,
     OutputDirectoryBusy,
     atomic_open,
     atomic_write_text,
@@ -71,7 +72,7 @@ def test_a_second_command_into_the_same_out_is_a_one_line_error(held_directory, 
     assert main([*args, "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1
-    assert f"is being written by another afsmc-pin command (pid {pid})" in err
+    assert f"is being written by another afsmc-pin command (pid {pid}: afsmc-pin {out})" in err
     assert not (out / "log.npz").exists()
 
 
@@ -109,7 +110,7 @@ def test_a_run_killed_midway_leaves_a_complete_partial_log(signum, tmp_path):
     assert len(arrays["t"]) == len(arrays["q"]) == len(arrays["F"])
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["status"] == "interrupted" and metrics["task"] == "missed"
-    assert not [p.name for p in out.iterdir() if p.name.endswith(".tmp")]
+    assert not [p.name for p in out.iterdir() if p.name.endswith(TEMPORARY_SUFFIX)]
 
 
 def test_a_completed_run_is_not_marked_partial(tmp_path):

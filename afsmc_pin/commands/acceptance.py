@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from afsmc_pin.commands.common import (
+    add_out_argument,
     add_override_argument,
     add_workers_argument,
     executor_from_args,
@@ -37,9 +38,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="comma-separated controllers (default: afsmc, smc1, smc2, ideal, hybrid_pid, "
         "impedance)",
     )
-    parser.add_argument(
-        "--out", type=Path, default=Path("runs") / "acceptance", help="output directory"
-    )
+    add_out_argument(parser, "runs/acceptance")
     add_workers_argument(parser)
     add_override_argument(parser, help="override a config value in every run (repeatable)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -50,6 +49,7 @@ def main(args: argparse.Namespace) -> int:
     """Run, judge, print and write the table."""
     from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS, run_acceptance
     from afsmc_pin.experiments.config import PROJECT_ROOT, parse_override
+    from afsmc_pin.output_files import atomic_write_text, locked_output_dir
 
     paths = [Path(path) for path in args.configs] or sorted(
         path for pattern in DEFAULT_GLOBS for path in PROJECT_ROOT.glob(pattern)
@@ -60,14 +60,17 @@ def main(args: argparse.Namespace) -> int:
         else tuple(name.strip() for name in args.controllers.split(",") if name.strip())
     )
     overrides = dict(parse_override(text) for text in args.overrides)
-    with executor_from_args(args) as executor:
+    out = args.out if args.out is not None else Path("runs") / "acceptance"
+    tasks = len(paths) * len(controllers)
+    with locked_output_dir(out), executor_from_args(args, tasks) as executor:
         table = run_acceptance(
-            paths, controllers, args.workers, args.out, overrides, not args.quiet, executor
+            paths, controllers, args.workers, out, overrides, not args.quiet, executor
         )
-    text = table.markdown()
-    args.out.mkdir(parents=True, exist_ok=True)
-    command = "afsmc-pin acceptance" + (f" --workers {args.workers}" if args.workers > 1 else "")
-    (args.out / "acceptance.md").write_text(f"`{command}`\n\n{text}\n")
+        text = table.markdown()
+        command = "afsmc-pin acceptance" + (
+            f" --workers {args.workers}" if args.workers > 1 else ""
+        )
+        atomic_write_text(out / "acceptance.md", f"`{command}`\n\n{text}\n")
     print(text)
-    print(f"table in {args.out / 'acceptance.md'}")
+    print(f"table in {out / 'acceptance.md'}")
     return 0 if table.passed else 1

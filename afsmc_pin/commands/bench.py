@@ -7,6 +7,10 @@ from typing import Any
 
 from afsmc_pin.commands.common import add_override_argument
 
+#: Largest values of the timing options: ``--calls`` keeps one float per call (80 MB at
+#: the cap), ``--duration`` is simulated several times.
+LIMITS = {"--duration": 100.0, "--calls": 10_000_000, "--repeats": 1_000_000}
+
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``bench``."""
@@ -23,11 +27,24 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "tables (medians).",
     )
     parser.add_argument("configs", nargs="*", default=[None], metavar="CONFIG")
-    parser.add_argument("--duration", type=float, default=2.0, help="horizon of each timed run [s]")
     parser.add_argument(
-        "--calls", type=int, default=100_000, help="compute_torque calls of p50/p99/max"
+        "--duration",
+        type=float,
+        default=2.0,
+        help=f"horizon of each timed run [s] (at most {LIMITS['--duration']:g})",
     )
-    parser.add_argument("--repeats", type=int, default=2000, help="samples of each per-step median")
+    parser.add_argument(
+        "--calls",
+        type=int,
+        default=100_000,
+        help=f"compute_torque calls of p50/p99/max (at most {LIMITS['--calls']:.0e})",
+    )
+    parser.add_argument(
+        "--repeats",
+        type=int,
+        default=2000,
+        help=f"samples of each per-step median (at most {LIMITS['--repeats']:.0e})",
+    )
     parser.add_argument(
         "--no-startup", action="store_true", help="skip the fresh-process start-up timing"
     )
@@ -45,8 +62,8 @@ def main(args: argparse.Namespace) -> int:
 
     for key, value in (("--duration", args.duration), ("--calls", args.calls),
                        ("--repeats", args.repeats)):  # fmt: skip
-        if not value > 0:
-            raise ConfigError(key, f"must be > 0 (got {value})")
+        if not 0 < value <= LIMITS[key]:
+            raise ConfigError(key, f"must be > 0 and at most {LIMITS[key]:g} (got {value:g})")
     rows = []
     for path in args.configs:
         config, base_dir = load_config(path, args.overrides)

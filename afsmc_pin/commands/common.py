@@ -5,9 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
-
-from afsmc_pin.exceptions import ConfigError
 
 if TYPE_CHECKING:
     from afsmc_pin.experiments.executor import Executor
@@ -34,6 +33,29 @@ def add_override_argument(
     )
 
 
+def output_path(text: str) -> Path:
+    """An output path from the command line (``--out``, ``--keep-logs``, ``--html``).
+
+    ``''`` would be the working directory (``Path('')`` is ``.``): refused, as is a NUL byte.
+    """
+    if not text.strip():
+        raise argparse.ArgumentTypeError("is empty: give a path (use '.' for this directory)")
+    if "\0" in text:
+        raise argparse.ArgumentTypeError(f"{text!r} holds a NUL byte: give a path")
+    return Path(text)
+
+
+def add_out_argument(parser: argparse.ArgumentParser, default: str) -> None:
+    """``--out DIR``: the results directory, locked while the command writes into it."""
+    parser.add_argument(
+        "--out",
+        type=output_path,
+        default=None,
+        metavar="DIR",
+        help=f"output directory (default: {default}); one command at a time writes into it",
+    )
+
+
 def add_workers_argument(parser: argparse.ArgumentParser) -> None:
     """``--workers N``, ``--dask`` and ``--scheduler ADDRESS``: where a study's runs go."""
     parser.add_argument(
@@ -50,25 +72,32 @@ def add_workers_argument(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--scheduler",
+        type=scheduler_argument,
         default=None,
         metavar="ADDRESS",
         help="run on an existing dask.distributed scheduler, e.g. tcp://host:8786",
     )
 
 
-def executor_from_args(args: argparse.Namespace) -> Executor:
-    """The executor ``--workers``, ``--dask`` and ``--scheduler`` ask for (checked)."""
+def scheduler_argument(text: str) -> str:
+    """``--scheduler``: checked to be ``tcp://host:port`` before anything connects."""
+    from afsmc_pin.exceptions import ConfigError
+    from afsmc_pin.experiments.dask_executor import checked_scheduler_address
+
+    try:
+        return str(checked_scheduler_address(text))
+    except ConfigError as error:
+        raise argparse.ArgumentTypeError(error.message) from None
+
+
+def executor_from_args(args: argparse.Namespace, tasks: int | None = None) -> Executor:
+    """The executor ``--workers``, ``--dask`` and ``--scheduler`` ask for (checked).
+
+    ``tasks``: how many tasks will run, if known (no more local workers start).
+    """
     from afsmc_pin.experiments.executor import make_executor
 
-    checked_workers(args.workers)
-    return make_executor(args.workers, args.scheduler, args.dask)
-
-
-def checked_workers(workers: int) -> int:
-    """``workers`` if it is at least 1, else a :class:`ConfigError` naming ``--workers``."""
-    if workers < 1:
-        raise ConfigError("--workers", f"must be at least 1 (got {workers})")
-    return workers
+    return make_executor(args.workers, args.scheduler, args.dask, tasks)
 
 
 def progress_bar(

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any
 
 from afsmc_pin.commands.common import (
     add_config_arguments,
+    add_out_argument,
     add_workers_argument,
     executor_from_args,
 )
@@ -34,9 +34,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="comma-separated controllers (default: every registered controller and the "
         "config's 'controllers' labels)",
     )
-    parser.add_argument(
-        "--out", type=Path, default=None, help="output directory (default: runs/NAME_compare)"
-    )
+    add_out_argument(parser, "runs/NAME_compare")
     add_workers_argument(parser)
     parser.add_argument("--no-plots", action="store_true", help="skip the overlay plots")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")

@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import shlex
 import time
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.commands.common import add_workers_argument, executor_from_args
+from afsmc_pin.commands.common import (
+    add_out_argument,
+    add_workers_argument,
+    executor_from_args,
+    output_path,
+)
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -34,12 +40,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         action="store_true",
         help="continue an interrupted study in --out: finished runs are kept (same draws)",
     )
-    parser.add_argument(
-        "--out", type=Path, default=None, help="output directory (default: runs/montecarlo/NAME)"
-    )
+    add_out_argument(parser, "runs/montecarlo/NAME")
     parser.add_argument(
         "--keep-logs",
-        type=Path,
+        type=output_path,
         default=None,
         metavar="DIR",
         help="write each run's log, metrics and config into DIR/case_NNN (default: none)",
@@ -51,13 +55,27 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Check the study, run it, write its outputs, print the summary."""
-    from afsmc_pin.experiments.montecarlo import MonteCarloStudy, run_study
-    from afsmc_pin.experiments.study_report import summary_markdown, write_study_outputs
+    from afsmc_pin.experiments.montecarlo import MonteCarloStudy
+    from afsmc_pin.output_files import is_held, locked_output_dir, output_subdirectory
 
     study = MonteCarloStudy.from_yaml(args.study, args.samples)
     out_dir = args.out if args.out is not None else Path("runs") / "montecarlo" / study.name
+    with contextlib.ExitStack() as held:
+        held.enter_context(locked_output_dir(out_dir))
+        if args.keep_logs is not None and not is_held(args.keep_logs):
+            held.enter_context(locked_output_dir(args.keep_logs, "--keep-logs"))
+        if not args.no_plots:
+            output_subdirectory(out_dir, "plots")  # a link there is refused before any run
+        return _run(args, study, out_dir)
+
+
+def _run(args: argparse.Namespace, study: Any, out_dir: Path) -> int:
+    """Run the study into the locked ``out_dir``, write its outputs, print the summary."""
+    from afsmc_pin.experiments.montecarlo import run_study
+    from afsmc_pin.experiments.study_report import summary_markdown, write_study_outputs
+
     runs = study.samples * len(study.controllers)
-    with executor_from_args(args) as executor:
+    with executor_from_args(args, runs) as executor:
         where = executor.description
         print(
             f"montecarlo '{study.name}': {study.samples} samples × {len(study.controllers)} "

@@ -7,7 +7,7 @@ import shlex
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.commands.common import add_workers_argument, executor_from_args
+from afsmc_pin.commands.common import add_out_argument, add_workers_argument, executor_from_args
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -20,9 +20,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "ours, relative error) and claims.csv (each claim of section 4, our numbers, a "
         "verdict). Exit code 0 when the report is written, 2 for bad input.",
     )
-    parser.add_argument(
-        "--out", type=Path, default=None, help="output directory (default: runs/reproduce)"
-    )
+    add_out_argument(parser, "runs/reproduce")
     parser.add_argument(
         "--quick",
         action="store_true",
@@ -40,12 +38,21 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run, write the report, print the headline numbers."""
-    from afsmc_pin.reproduce import FULL, QUICK, run_reproduction, write_report
-    from afsmc_pin.reproduce.claims import NOT_REPRODUCED
-    from afsmc_pin.reproduce.table3 import TABLE3_COLUMNS
+    from afsmc_pin.output_files import locked_output_dir
+    from afsmc_pin.reproduce import FULL, QUICK
 
     mode = QUICK if args.quick else FULL
     out_dir = args.out if args.out is not None else Path("runs") / "reproduce"
+    with locked_output_dir(out_dir):
+        return _reproduce(args, mode, out_dir)
+
+
+def _reproduce(args: argparse.Namespace, mode: Any, out_dir: Path) -> int:
+    """Run into the locked ``out_dir``, write the report, print the headline numbers."""
+    from afsmc_pin.reproduce import run_reproduction, write_report
+    from afsmc_pin.reproduce.claims import NOT_REPRODUCED
+    from afsmc_pin.reproduce.table3 import TABLE3_COLUMNS
+
     with executor_from_args(args) as executor:
         reproduction = run_reproduction(
             out_dir, mode, progress=not args.quiet, executor=executor, resume=args.resume

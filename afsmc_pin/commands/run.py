@@ -7,7 +7,12 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.commands.common import add_config_arguments, format_metrics, progress_bar
+from afsmc_pin.commands.common import (
+    add_config_arguments,
+    add_out_argument,
+    format_metrics,
+    progress_bar,
+)
 from afsmc_pin.commands.interrupt import StopOnSignal
 from afsmc_pin.commands.viz import add_host_argument, speed_argument
 from afsmc_pin.exceptions import ConfigError
@@ -28,9 +33,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "interrupted it (the partial log is kept, marked 'partial' in its meta).",
     )
     add_config_arguments(parser)
-    parser.add_argument(
-        "--out", type=Path, default=None, help="output directory (default: runs/NAME)"
-    )
+    add_out_argument(parser, "runs/NAME")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument(

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from afsmc_pin.commands.common import (
+    add_out_argument,
     add_override_argument,
     add_workers_argument,
     executor_from_args,
@@ -36,9 +37,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     parser.add_argument("sweep", type=Path, help="sweep YAML file")
     add_workers_argument(parser)
-    parser.add_argument(
-        "--out", type=Path, default=None, help="output directory (default: runs/sweeps/NAME)"
-    )
+    add_out_argument(parser, "runs/sweeps/NAME")
     add_override_argument(
         parser, help="override a config value in every case, e.g. --set simulation.duration=2"
     )
@@ -55,11 +54,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def main(args: argparse.Namespace) -> int:
     """Run the sweep and print one line per case."""
     from afsmc_pin.experiments.sweep import STATUS_ERROR, Sweep, run_sweep, status_counts
+    from afsmc_pin.output_files import locked_output_dir
 
     sweep = Sweep.from_yaml(args.sweep, args.overrides)
     out_dir = args.out if args.out is not None else Path("runs") / "sweeps" / sweep.name
     cases = sweep.expand()
-    with executor_from_args(args) as executor:
+    with locked_output_dir(out_dir), executor_from_args(args, len(cases)) as executor:
         print(f"sweep '{sweep.name}': {len(cases)} cases on {executor.description}", flush=True)
         table = run_sweep(
             sweep, out_dir=out_dir, progress=not args.quiet, executor=executor, resume=args.resume

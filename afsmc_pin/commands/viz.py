@@ -5,11 +5,13 @@ from __future__ import annotations
 import argparse
 import math
 import signal
+import socket
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
+from afsmc_pin.commands.common import output_path
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.viz.frames import DEFAULT_FPS, MAX_FRAMES
 
@@ -56,10 +58,37 @@ def speed_argument(text: str) -> float | None:
         ) from None
 
 
+def listen_host(text: str) -> str:
+    """An address the meshcat web server can listen on, checked before it starts.
+
+    ``''`` (every interface, silently) and names or numbers this machine cannot bind
+    (``999.1.1.1``; meshcat would try port after port forever) are refused.
+    """
+    if not text.strip():
+        raise argparse.ArgumentTypeError(
+            "is empty: give an address such as 127.0.0.1 (this machine only) or 0.0.0.0 "
+            "(every interface: the network sees the viewer)"
+        )
+    try:
+        family, kind, _, _, address = socket.getaddrinfo(
+            text, 0, type=socket.SOCK_STREAM, flags=socket.AI_PASSIVE
+        )[0]
+        with socket.socket(family, kind) as probe:
+            probe.bind(address)
+    except (OSError, UnicodeError) as error:
+        reason = getattr(error, "strerror", None) or str(error)
+        raise argparse.ArgumentTypeError(
+            f"cannot listen on '{text}' ({reason}): give an address of this machine such as "
+            "127.0.0.1 or 0.0.0.0"
+        ) from None
+    return text
+
+
 def add_host_argument(parser: argparse.ArgumentParser, flag: str) -> None:
     """``--host ADDR``: address the meshcat web server listens on (default 127.0.0.1)."""
     parser.add_argument(
         flag,
+        type=listen_host,
         default="127.0.0.1",
         metavar="ADDR",
         help="address the meshcat server listens on (default 127.0.0.1: this machine only; "
@@ -78,7 +107,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     parser.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run directory")
     parser.add_argument(
         "--html",
-        type=Path,
+        type=output_path,
         default=None,
         metavar="FILE",
         help="write one self-contained animated HTML file (plays offline) instead of serving",
@@ -115,23 +144,15 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Export or serve the replay."""
-    from afsmc_pin.viz.html_export import export_html
     from afsmc_pin.viz.meshcat_server import meshcat_viewer
     from afsmc_pin.viz.replay import show_run
     from afsmc_pin.viz.run_data import load_run
 
     if args.html is not None and args.hold is not None:
         raise ConfigError("--hold", "only applies when serving; with --html nothing is served")
-    run = load_run(args.run_dir, trust_plugins=args.trust_plugins)
     if args.html is not None:
-        export = export_html(run, args.html, args.fps, args.speed)
-        frames = export.replay.frames
-        print(
-            f"wrote {export.path} ({export.size_bytes / 1e6:.1f} MB): {len(frames.indices)} "
-            f"frames at {frames.fps:g} per simulated second, "
-            f"{export.replay.clip_duration:g} s of playback"
-        )
-        return 0
+        return _export(args)
+    run = load_run(args.run_dir, trust_plugins=args.trust_plugins)
     # A terminated server command stops its meshcat server too (the finally blocks run).
     signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
     with meshcat_viewer(args.host) as viewer:
@@ -149,4 +170,26 @@ def main(args: argparse.Namespace) -> int:
             time.sleep(args.hold)
         except KeyboardInterrupt:
             print("viewer stopped")
+    return 0
+
+
+def _export(args: argparse.Namespace) -> int:
+    """``--html FILE``: the replay as one file, written atomically into a locked directory."""
+    from afsmc_pin.output_files import locked_output_dir
+    from afsmc_pin.viz.html_export import export_html
+    from afsmc_pin.viz.run_data import load_run
+
+    if args.html.is_dir():
+        raise ConfigError(
+            "--html", f"'{args.html}' is a directory: give a file such as replay.html"
+        )
+    run = load_run(args.run_dir, trust_plugins=args.trust_plugins)
+    with locked_output_dir(args.html.parent, "--html"):
+        export = export_html(run, args.html, args.fps, args.speed)
+    frames = export.replay.frames
+    print(
+        f"wrote {export.path} ({export.size_bytes / 1e6:.1f} MB): {len(frames.indices)} "
+        f"frames at {frames.fps:g} per simulated second, "
+        f"{export.replay.clip_duration:g} s of playback"
+    )
     return 0

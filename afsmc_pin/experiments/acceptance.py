@@ -2,9 +2,10 @@
 
 For each experiment file and each controller, one run (a sweep over ``controller.type``, in
 worker processes) judged by :func:`judge`: it completes, keeps contact, holds the
-force (mean |F − F_d| over the last 2 s ≤ 5 % of F_d), tracks the path (tangential error
-after 3 s ≤ 5 mm) and keeps every joint inside its URDF range. The result is a markdown
-table (one row per arm, one column per controller) and a CSV of every run's metrics.
+force (mean |F − F_d| over the last 2 s ≤ 5 % of F_d at the end of the run), tracks the
+path (tangential error after 3 s ≤ 5 mm) and keeps every joint inside its URDF range. The
+result is a markdown table (one row per arm, one column per controller) and a CSV of every
+run's metrics.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from typing import Any, NamedTuple
 from afsmc_pin.experiments.executor import Executor
 from afsmc_pin.experiments.sweep import CaseResult, Sweep, SweepTable, run_sweeps
 
-#: Mean |F − F_d| over the last 2 s, as a fraction of the final set-point.
+#: Mean |F − F_d| over the last 2 s, as a fraction of the final set-point F_d(end).
 FORCE_ERROR_FRACTION = 0.05
 #: Largest tangential position error after 3 s [m] (orientation rows are not counted).
 TANGENTIAL_ERROR_M = 5e-3
@@ -49,8 +50,9 @@ def judge(result: CaseResult) -> Verdict:
         reason = result.status if not result.message else f"{result.status}: {result.message}"
         return Verdict(False, (reason,), None, None)
     failures = []
-    final = abs(float(metrics["force_final_N"])) if metrics.get("force_final_N") else 0.0
-    setpoint = max(final, 1e-9)
+    # Relative to the set-point, not to the force reached: the same error must get the
+    # same verdict whether F ends above or below F_d.
+    setpoint = max(abs(float(metrics.get("force_desired_final_N") or 0.0)), 1e-9)
     error = float(metrics["force_steady_mean_abs_error_N"])
     force_error = 100.0 * error / setpoint
     if (
@@ -154,5 +156,8 @@ def run_acceptance(
         for path in config_paths
     ]
     out_dirs = [None if out_dir is None else Path(out_dir) / sweep.name for sweep in sweeps]
-    tables = run_sweeps(sweeps, workers, out_dirs, progress, log_selection=None, label="acceptance")
+    tables = run_sweeps(
+        sweeps, workers, out_dirs, progress, log_selection=None, label="acceptance",
+        executor=executor,
+    )  # fmt: skip
     return AcceptanceTable(tuple(controllers), tuple(tables))

@@ -29,6 +29,7 @@ from afsmc_pin.experiments.executor import Executor
 from afsmc_pin.experiments.markdown import markdown_table
 from afsmc_pin.experiments.metrics import TORQUE_TV_AFTER
 from afsmc_pin.experiments.sweep import CaseResult, Sweep, SweepTable, run_sweep
+from afsmc_pin.output_files import atomic_write_text, locked_output_dir
 from afsmc_pin.robot.task_space import ORIENTATION_AXES
 from afsmc_pin.simulation.log import load_log
 
@@ -173,7 +174,8 @@ def compare_controllers(
     labels : controllers to run: labels of ``controllers`` or registered names (default
         :func:`default_labels`).
     out_dir : results directory (default ``runs/NAME_compare``): ``results.csv``,
-        ``comparison.md``, the overlay plots and one ``case_NNN/`` per controller.
+        ``comparison.md``, the overlay plots and one ``case_NNN/`` per controller; locked
+        while the comparison writes (:func:`~afsmc_pin.output_files.locked_output_dir`).
     workers : worker processes (ignored if ``executor`` is given).
     progress : progress bar over the controllers (stderr).
     plots : write the overlay plots.
@@ -194,6 +196,24 @@ def compare_controllers(
                 f"compared controller; give it under 'controllers.<label>' instead)",
             ) from None
     out_dir = Path(out_dir) if out_dir is not None else Path("runs") / f"{config.name}_compare"
+    with locked_output_dir(out_dir):
+        return _run_comparison(
+            path, overrides, config, labels, out_dir, workers, progress, plots, executor
+        )
+
+
+def _run_comparison(
+    path: Path,
+    overrides: Sequence[str],
+    config: ExperimentConfig,
+    labels: list[str],
+    out_dir: Path,
+    workers: int,
+    progress: bool,
+    plots: bool,
+    executor: Executor | None,
+) -> Comparison:
+    """Run the comparison's sweep into the locked ``out_dir``; write its table and plots."""
     sweep = Sweep(
         path,
         cases=[{"controller.type": label} for label in labels],
@@ -203,12 +223,13 @@ def compare_controllers(
     )
     table = run_sweep(sweep, workers, out_dir, progress, executor=executor)
     comparison = Comparison(tuple(labels), table, out_dir)
-    (out_dir / "comparison.md").write_text(
+    atomic_write_text(
+        out_dir / "comparison.md",
         f"# {config.name}: {', '.join(labels)}\n\n{comparison.markdown()}\n\n"
         + "\n".join(
             f"- {label}: `{result.out_dir}`" for label, result in comparison.results.items()
         )
-        + "\n"
+        + "\n",
     )
     if plots:
         plot_comparison(comparison)

@@ -19,6 +19,7 @@ from typing import Any
 import yaml
 
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.experiments.config import load_yaml_text
 
 _OPERATORS: dict[str, Callable[[Any, Any], bool]] = {
     "<=": operator.le,
@@ -56,11 +57,14 @@ class Criterion:
             )
         metric, op, raw = match.groups()
         try:
-            value = yaml.safe_load(raw)
+            value = load_yaml_text(raw)
         except yaml.YAMLError:
             raise ConfigError(key, f"value '{raw}' of '{text}' is not valid YAML") from None
         if op not in ("==", "!=") and not _is_number(value):
             raise ConfigError(key, f"'{text}': {op} needs a number, got {raw!r}")
+        if _is_number(value) and not math.isfinite(value):
+            # Every comparison with NaN is false, and one with ±inf is decided in advance.
+            raise ConfigError(key, f"'{text}': the value must be a finite number, got {raw!r}")
         return cls(metric, op, value)
 
     @property

@@ -4,17 +4,156 @@ dask and distributed are imported here only, inside the functions (the optional 
 ``[study]``). The scheduler reruns the tasks of a worker that dies; each task's key is
 unique to the run, and earlier tasks get a higher priority, so the longest cases (sorted
 first by the sweep) start first.
+
+A scheduler address is checked before anything connects (:func:`checked_scheduler_address`),
+and the port is asked whether it is a dask scheduler (:func:`probe_scheduler`): a scheduler
+greets a new connection with its handshake at once; a port that stays silent, closes, or
+answers anything else (an HTTP server) is a one-line error within
+:data:`HANDSHAKE_TIMEOUT`, before dask's client would wait on it or read a web page's bytes
+as a message length. The worker processes of a ``LocalCluster`` ignore Ctrl-C: the
+terminal's SIGINT reaches the whole process group, and the command, not each worker, stops
+the study (the workers go with the cluster, and with their parent if it dies).
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
+import socket
+import struct
 import uuid
 from collections.abc import Iterator, Sequence
-from typing import Any
+from typing import Any, NamedTuple
+from urllib.parse import urlsplit
 
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.executor import Executor, ExecutorError, Task, stop_with_parent
+
+#: Address schemes a scheduler is reached by.
+SCHEMES = ("tcp", "tls")
+#: dask's default scheduler port.
+DEFAULT_PORT = 8786
+#: Seconds to connect to a scheduler, and again to get its first message (its handshake).
+CONNECT_TIMEOUT = 10.0
+HANDSHAKE_TIMEOUT = 5.0
+#: Largest first message a scheduler's handshake can be [bytes] (a real one is under 100).
+_HANDSHAKE_BYTES = 1 << 16
+
+
+class SchedulerAddress(NamedTuple):
+    """A checked scheduler address: ``scheme://host:port``."""
+
+    scheme: str
+    host: str
+    port: int
+
+    def __str__(self) -> str:
+        host = f"[{self.host}]" if ":" in self.host else self.host
+        return f"{self.scheme}://{host}:{self.port}"
+
+
+def checked_scheduler_address(text: str) -> SchedulerAddress:
+    """``--scheduler``: ``tcp://host:port`` (or ``tls://``; the port defaults to 8786).
+
+    Raises
+    ------
+    ConfigError
+        Naming ``--scheduler``, the value and the form allowed.
+    """
+    form = "give tcp://host:port, e.g. tcp://127.0.0.1:8786"
+    scheme, sep, _ = text.partition("://")
+    if not sep:
+        raise ConfigError("--scheduler", f"'{text}' is not an address: {form}")
+    if scheme not in SCHEMES:
+        raise ConfigError(
+            "--scheduler",
+            f"'{text}': unknown scheme '{scheme}' (allowed: {', '.join(SCHEMES)}); {form}",
+        )
+    parts = urlsplit(text)
+    try:
+        port = parts.port
+    except ValueError:
+        raise ConfigError(
+            "--scheduler", f"'{text}': the port is not a number 1-65535; {form}"
+        ) from None
+    host = parts.hostname or ""
+    if not host or parts.path not in ("", "/") or parts.query or parts.username:
+        raise ConfigError("--scheduler", f"'{text}' is not host:port; {form}")
+    if port == 0:
+        raise ConfigError("--scheduler", f"'{text}': the port is not a number 1-65535; {form}")
+    return SchedulerAddress(scheme, host, DEFAULT_PORT if port is None else port)
+
+
+def probe_scheduler(address: SchedulerAddress) -> None:
+    """Check that a dask scheduler listens at ``address``, within the timeouts above.
+
+    Over ``tcp`` the scheduler's handshake is read: dask frames a message as an 8-byte
+    little-endian length, then the frames; the handshake is a small msgpack mapping naming
+    the ``pickle-protocol``. Over ``tls`` the connection alone is checked (the greeting is
+    encrypted).
+
+    Raises
+    ------
+    ExecutorError
+        One line: unreachable, silent, closed, or not a dask scheduler.
+    """
+    where = f"the dask scheduler '{address}'"
+    try:
+        connection = socket.create_connection((address.host, address.port), CONNECT_TIMEOUT)
+    except socket.gaierror as error:
+        raise ExecutorError(f"cannot reach {where}: unknown host ({error.strerror})") from None
+    except TimeoutError:
+        raise ExecutorError(
+            f"cannot reach {where}: no answer within {CONNECT_TIMEOUT:g} s"
+        ) from None
+    except OSError as error:
+        raise ExecutorError(f"cannot reach {where}: {error.strerror or error}") from None
+    with connection:
+        if address.scheme != "tcp":
+            return
+        connection.settimeout(HANDSHAKE_TIMEOUT)
+        greeting = b""
+        try:
+            while len(greeting) < 8:
+                chunk = connection.recv(_HANDSHAKE_BYTES)
+                if not chunk:
+                    break
+                greeting += chunk
+        except TimeoutError:
+            raise ExecutorError(
+                f"{where} accepted the connection but sent no dask handshake within "
+                f"{HANDSHAKE_TIMEOUT:g} s: it is not a dask scheduler (start one with "
+                "'dask scheduler')"
+            ) from None
+        except OSError as error:
+            raise ExecutorError(f"cannot reach {where}: {error.strerror or error}") from None
+        if len(greeting) < 8:
+            raise ExecutorError(
+                f"{where} closed the connection without a dask handshake: it is not a dask "
+                "scheduler"
+            )
+        (length,) = struct.unpack("<Q", greeting[:8])
+        if greeting.startswith(b"HTTP/"):
+            raise ExecutorError(f"{where} answers HTTP: it is a web server, not a dask scheduler")
+        if not 0 < length <= _HANDSHAKE_BYTES:
+            raise ExecutorError(
+                f"{where} sent something other than a dask handshake: it is not a dask scheduler"
+            )
+
+
+@contextlib.contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """SIGINT ignored while processes are started: they inherit it (Ctrl-C spares them)."""
+    try:
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread: leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 class DaskExecutor(Executor):
@@ -23,12 +162,13 @@ class DaskExecutor(Executor):
     Parameters
     ----------
     workers : worker processes of the ``LocalCluster`` (ignored with ``scheduler``).
-    scheduler : address of a running scheduler, e.g. ``tcp://host:8786``; None starts a
-        ``LocalCluster`` of ``workers`` single-threaded processes (no dashboard), stopped
-        by :meth:`close`.
+    scheduler : address of a running scheduler, e.g. ``tcp://host:8786`` (checked and
+        probed first, see the module docstring); None starts a ``LocalCluster`` of
+        ``workers`` single-threaded processes (no dashboard), stopped by :meth:`close`.
     """
 
     def __init__(self, workers: int = 1, scheduler: str | None = None) -> None:
+        address = None if scheduler is None else checked_scheduler_address(scheduler)
         try:
             import distributed
         except ImportError:
@@ -37,24 +177,33 @@ class DaskExecutor(Executor):
                 "dask.distributed is not installed (pip install 'afsmc_pin[study]')",
             ) from None
         self._cluster: Any = None
-        self.scheduler = scheduler
+        self.client: Any = None
+        self.scheduler = None if address is None else str(address)
         try:
-            if scheduler is None:
-                self._cluster = distributed.LocalCluster(
-                    n_workers=workers,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=None,
-                    memory_limit=0,
-                    silence_logs=40,  # logging.ERROR
-                )
+            if address is None:
+                with _sigint_ignored():
+                    self._cluster = distributed.LocalCluster(
+                        n_workers=workers,
+                        threads_per_worker=1,
+                        processes=True,
+                        dashboard_address=None,
+                        memory_limit=0,
+                        silence_logs=40,  # logging.ERROR
+                    )
                 self.client = distributed.Client(self._cluster)
                 self.client.register_plugin(ParentWatch(), name="afsmc-parent-watch")
             else:
-                self.client = distributed.Client(scheduler, timeout=10)
-        except OSError as error:
+                probe_scheduler(address)
+                self.client = distributed.Client(str(address), timeout=CONNECT_TIMEOUT)
+        except (OSError, ValueError) as error:
             self.close()
-            raise ExecutorError(f"cannot reach the dask scheduler '{scheduler}': {error}") from None
+            reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+            raise ExecutorError(
+                f"cannot reach the dask scheduler '{scheduler}': {reason}"
+            ) from None
+        except BaseException:
+            self.close()
+            raise
         self.workers = len(self.client.scheduler_info()["workers"]) or workers
 
     @property
@@ -109,9 +258,13 @@ class ParentWatch(_dask_plugin_base()):  # type: ignore[misc]
     """Dask worker plugin: a worker process of a LocalCluster stops when its parent dies.
 
     The LocalCluster's nannies live in the process that started it; each worker process is
-    that process's child, so it watches its parent pid (:func:`stop_with_parent`).
+    that process's child, so it watches its parent pid (:func:`stop_with_parent`). It also
+    ignores SIGINT: a Ctrl-C in the terminal reaches every process of the group, and the
+    command that owns the cluster stops it (else each worker prints its own traceback).
     """
 
     def setup(self, worker: Any) -> None:
-        """Start the watch in the worker process."""
+        """Start the watch in the worker process; ignore Ctrl-C there."""
+        with contextlib.suppress(ValueError):  # not the main thread: nothing to replace
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
         stop_with_parent(os.getppid())

@@ -32,7 +32,8 @@ class DistributionBase(StrictModel):
     """What every distribution shares: how the draw is applied, and to which elements."""
 
     apply: Apply = "value"
-    elements: list[pydantic.NonNegativeInt] | None = None
+    # None: every element; an empty list would silently draw every element too: refused.
+    elements: list[pydantic.NonNegativeInt] | None = pydantic.Field(None, min_length=1)
 
     @abstractmethod
     def sample(self, rng: np.random.Generator, size: int) -> list[Any]:

@@ -31,6 +31,8 @@ from afsmc_pin.exceptions import AfsmcError, ConfigError
 
 #: How often a local worker process checks that its parent is alive [s].
 PARENT_POLL_PERIOD = 0.2
+#: Most local worker processes (``--workers``): four per CPU core; more only queue.
+MAX_LOCAL_WORKERS = 4 * (os.cpu_count() or 1)
 
 
 class ExecutorError(AfsmcError):
@@ -79,26 +81,40 @@ class Executor(ABC):
         self.close()
 
 
-def make_executor(workers: int = 1, scheduler: str | None = None, dask: bool = False) -> Executor:
+def checked_workers(workers: int) -> int:
+    """``workers`` if it is in 1..:data:`MAX_LOCAL_WORKERS`, else a ConfigError naming it."""
+    if not 1 <= workers <= MAX_LOCAL_WORKERS:
+        raise ConfigError(
+            "--workers",
+            f"must be between 1 and {MAX_LOCAL_WORKERS} (4 per CPU core of this machine; "
+            f"got {workers})",
+        )
+    return workers
+
+
+def make_executor(
+    workers: int = 1, scheduler: str | None = None, dask: bool = False, tasks: int | None = None
+) -> Executor:
     """The executor for ``--workers N`` / ``--scheduler ADDRESS``.
 
     Parameters
     ----------
-    workers : number of local worker processes (1: this process, unless ``dask``).
-    scheduler : a dask scheduler address; given, the tasks go to that cluster.
+    workers : number of local worker processes (1: this process, unless ``dask``), at most
+        :data:`MAX_LOCAL_WORKERS`.
+    scheduler : a dask scheduler address (``tcp://host:port``); given, the tasks go to that
+        cluster (checked and reached before anything runs, see
+        :func:`~afsmc_pin.experiments.dask_executor.checked_scheduler_address`).
     dask : use a dask ``LocalCluster`` of ``workers`` processes instead of a process pool.
+    tasks : how many tasks will run, if known: no more local workers than that start.
     """
-    if workers < 1:
-        raise ConfigError("--workers", f"must be at least 1 (got {workers})")
+    checked_workers(workers)
+    if tasks is not None:
+        workers = max(1, min(workers, tasks))
     from afsmc_pin.experiments.dask_executor import DaskExecutor
     from afsmc_pin.experiments.process_executor import ProcessExecutor
     from afsmc_pin.experiments.serial_executor import SerialExecutor
 
     if scheduler is not None:
-        if "://" not in scheduler:
-            raise ConfigError(
-                "--scheduler", f"'{scheduler}' is not an address like tcp://host:8786"
-            )
         return DaskExecutor(workers, scheduler)
     if dask:
         return DaskExecutor(workers)

@@ -6,22 +6,23 @@ every task that finished; ``--resume`` reads the journal back and runs only the 
 line cut short by the kill is ignored (its task runs again). Each record carries the key of
 its task's config, so a record of another config (the study file changed) is not reused.
 
-Tables derived from the journal (``results.csv``, ``rows.csv``) are written with
-:func:`write_atomically`: a temporary file in the same directory, then ``os.replace``, so a
-reader sees the old file or the new one, never half of one.
+Tables derived from the journal (``results.csv``, ``rows.csv``) are written atomically
+(:mod:`afsmc_pin.output_files`), so a reader sees the old file or the new one, never half of
+one. A full disk while a record is appended is an
+:class:`~afsmc_pin.output_files.OutputWriteError` (the records before it are kept).
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
-import shutil
-from collections.abc import Callable
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.output_files import atomic_write_text, output_errors
 
 #: The journal's file name inside a study's results directory.
 JOURNAL_NAME = "results.jsonl"
@@ -31,37 +32,6 @@ def task_key(data: Any) -> str:
     """A short, stable digest of a task's inputs (JSON with sorted keys)."""
     text = json.dumps(data, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
-
-
-def _temporary(path: Path) -> Path:
-    return path.with_name(f".{path.name}.tmp-{os.getpid()}")
-
-
-def write_atomically(path: Path, write: Callable[[TextIO], object]) -> Path:
-    """Write a text file through ``write(stream)`` into a temporary file, then rename it."""
-    path = Path(path)
-    temporary = _temporary(path)
-    try:
-        with temporary.open("w", newline="") as stream:
-            write(stream)
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.replace(temporary, path)
-    finally:
-        temporary.unlink(missing_ok=True)
-    return path
-
-
-def write_text_atomically(path: Path, text: str) -> Path:
-    """Write ``text`` to ``path`` atomically (see :func:`write_atomically`)."""
-    return write_atomically(path, lambda stream: stream.write(text))
-
-
-def replace_directory(temporary: Path, path: Path) -> None:
-    """Move a fully written ``temporary`` directory to ``path``, replacing what was there."""
-    if path.exists():
-        shutil.rmtree(path)
-    os.replace(temporary, path)
 
 
 class Journal:
@@ -78,11 +48,12 @@ class Journal:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.records: dict[str, dict[str, Any]] = self._read() if resume else {}
         # Rewritten with the whole records only: a torn last line does not stay in the middle.
-        write_text_atomically(
+        atomic_write_text(
             self.path,
             "".join(json.dumps(r, default=_json_default) + "\n" for r in self.records.values()),
         )
-        self._stream = self.path.open("a")
+        with output_errors(self.path):
+            self._stream = self.path.open("a")
 
     def _read(self) -> dict[str, dict[str, Any]]:
         if not self.path.is_file():
@@ -117,13 +88,15 @@ class Journal:
         """Record a finished task: one JSON line, flushed and fsynced before returning."""
         record = {"id": task_id, "key": key, **result}
         self.records[task_id] = record
-        self._stream.write(json.dumps(record, default=_json_default) + "\n")
-        self._stream.flush()
-        os.fsync(self._stream.fileno())
+        with output_errors(self.path):
+            self._stream.write(json.dumps(record, default=_json_default) + "\n")
+            self._stream.flush()
+            os.fsync(self._stream.fileno())
 
     def close(self) -> None:
-        """Close the file."""
-        self._stream.close()
+        """Close the file (a record it could not write is reported by :meth:`append`)."""
+        with contextlib.suppress(OSError):
+            self._stream.close()
 
     def __enter__(self) -> Journal:
         return self

@@ -243,6 +243,7 @@ def compute_metrics(
         "force_steady_mean_abs_error_N": float(np.mean(np.abs(F - F_d)[steady])),
         "force_steady_mean_abs_error_measured_N": float(np.mean(np.abs(F_measured - F_d)[steady])),
         "force_final_N": float(F[-1]),
+        "force_desired_final_N": float(F_d[-1]),
         "force_max_N": float(np.max(F)),
         "position_max_abs_error_after_3s_m": {
             axis: (float(np.max(np.abs(position_error[late, i]))) if late.any() else None)

@@ -23,7 +23,9 @@ spawn_key=(i,))`` (the i-th child of ``SeedSequence(seed).spawn``), parameters i
 the file lists them: the draws do not depend on the number of samples or of workers, nor on
 which samples a resumed study still has to run. Every parameter key must exist in the base
 config (defaults included), every criterion must name a metric the runs report, and every
-sample's config is validated, all before anything runs.
+sample's config is validated (:meth:`MonteCarloStudy.from_yaml`) and its experiment built
+(:func:`check_samples`, on the study's executor), all before anything runs. A study has at
+most :data:`MAX_SAMPLES` samples.
 
 The study runs as a sweep (one case per sample and controller, case = sample·C + c) on the
 study executor, so it shares the sweep's journal, ``--resume`` and cluster execution.
@@ -35,6 +37,7 @@ import copy
 import json
 import math
 import shlex
+import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -44,14 +47,16 @@ from typing import Any
 import numpy as np
 import pydantic
 import yaml
+from tqdm import tqdm
 
-from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.exceptions import AfsmcError, ConfigError
 from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.compare import check_labels
-from afsmc_pin.experiments.config import parse_config, read_yaml, set_dotted
+from afsmc_pin.experiments.config import check_output_name, parse_config, read_yaml, set_dotted
 from afsmc_pin.experiments.criteria import Criterion, check_metrics
 from afsmc_pin.experiments.distributions import Distribution, apply_draw
-from afsmc_pin.experiments.executor import Executor
+from afsmc_pin.experiments.executor import Executor, Task
+from afsmc_pin.experiments.serial_executor import SerialExecutor
 from afsmc_pin.experiments.study_summary import ControllerSummary, summarise
 from afsmc_pin.experiments.sweep import (
     FULL_LOG,
@@ -69,6 +74,9 @@ from afsmc_pin.validation import StrictModel, validate
 MAX_SAMPLE_SEED = 2**31 - 1
 #: Plant steps of the dry run that lists the metric names before a study starts.
 DRY_RUN_STEPS = 4
+#: Most samples of a study: at 10⁴ samples the Wilson 95 % interval of a success rate is
+#: at most ±1 %; more samples only cost time (each is validated before the study runs).
+MAX_SAMPLES = 10_000
 
 
 class StudyFile(StrictModel):
@@ -77,7 +85,7 @@ class StudyFile(StrictModel):
     name: str | None = None
     description: str = ""
     base: str
-    samples: int = pydantic.Field(100, ge=1)
+    samples: int = pydantic.Field(100, ge=1, le=MAX_SAMPLES)
     seed: int = pydantic.Field(0, ge=0)
     controllers: list[str] = []
     overrides: dict[str, Any] = {}
@@ -86,6 +94,11 @@ class StudyFile(StrictModel):
     metrics: list[str] = []
     seed_per_sample: bool = True
     worst_cases: int = pydantic.Field(5, ge=0)
+
+    @pydantic.field_validator("name")
+    @classmethod
+    def _safe_name(cls, value: str | None) -> str | None:
+        return None if value is None else check_output_name(value)
 
 
 @dataclass(frozen=True)
@@ -129,8 +142,8 @@ class MonteCarloStudy:
         """Load and check a study file; ``samples`` overrides the file's count."""
         path = Path(path)
         spec = validate(StudyFile, read_yaml(path), "study")
-        if samples is not None and samples < 1:
-            raise ConfigError("--samples", f"must be at least 1 (got {samples})")
+        if samples is not None and not 1 <= samples <= MAX_SAMPLES:
+            raise ConfigError("--samples", f"must be between 1 and {MAX_SAMPLES} (got {samples})")
         base = Path(spec.base).expanduser()
         base = base if base.is_absolute() else path.resolve().parent / base
         if not base.is_file():
@@ -224,10 +237,14 @@ class MonteCarloStudy:
         step = float(data.get("simulation", {}).get("step", 1e-3))
         period = float(data.get("controller", {}).get("period", step))
         set_dotted(data, "simulation.duration", DRY_RUN_STEPS * max(step, period))
+        # The scheduled events lie beyond the dry run's few steps: it runs without them, and
+        # each event's metrics column (``events[i]``, a record) is named from the list.
+        events = data.pop("events", None) or []
         result = run_case(data, self.base_path.parent, SweepCase(0, {}), None, None, None)
         if not result.metrics:
             raise ConfigError("study.base", f"the base experiment cannot run: {result.message}")
-        return {"status", *flatten_metrics(result.metrics)}
+        names = {"status", *flatten_metrics(result.metrics)}
+        return names | {f"events[{number}]" for number in range(1, len(events) + 1)}
 
     def sweep_base_data(self) -> dict[str, Any]:
         """The base file with the study's overrides (no draws)."""
@@ -302,6 +319,60 @@ class MonteCarloStudy:
         return f"afsmc-pin run {shlex.quote(base)} {sets}"
 
 
+def check_case(data: dict[str, Any], base_dir: Path) -> str:
+    """Build (not run) one case's experiment: ``''`` if it builds, else why not.
+
+    Runs in a worker process (a module-level function of plain arguments).
+    """
+    try:
+        build_experiment(parse_config(data), base_dir)
+    except AfsmcError as error:
+        return str(error)
+    return ""
+
+
+def check_samples(
+    study: MonteCarloStudy, executor: Executor | None = None, progress: bool = True
+) -> None:
+    """Build every sample's experiment (with the study's first controller) on ``executor``.
+
+    The schema cannot know everything a plugin checks when it is built (a drawn stiffness
+    below zero, a surface normal of zero length): each sample is built before any study
+    run starts, so a distribution that draws invalid configs stops the study at once.
+
+    Raises
+    ------
+    ConfigError
+        Naming the first sample (by index) that cannot be built, its draws and why.
+    """
+    sweep = study.sweep
+    cases = sweep.expand()[:: len(study.controllers)]
+    tasks = [Task(check_case, (sweep.case_data(case), sweep.base_dir)) for case in cases]
+    executor = executor if executor is not None else SerialExecutor()
+    problems: dict[int, str] = {}
+    bar = tqdm(
+        total=len(tasks), desc="checking samples", unit="sample", file=sys.stderr,
+        disable=not progress, leave=False,
+    )  # fmt: skip
+    try:
+        for index, message in executor.run(tasks):
+            bar.update(1)
+            if message:
+                problems[index] = message
+    finally:
+        bar.close()
+    if problems:
+        index = min(problems)
+        drawn = ", ".join(
+            f"{key} = {_yaml_text(value)}" for key, value in study.draws[index].columns.items()
+        )
+        raise ConfigError(
+            "study.parameters",
+            f"{len(problems)} of {len(tasks)} samples draw a config that cannot run; the first, "
+            f"sample {index} ({drawn}): {problems[index]}",
+        )
+
+
 def run_study(
     study: MonteCarloStudy,
     out_dir: Path,
@@ -322,7 +393,11 @@ def run_study(
     keep_logs : directory for each run's ``case_NNN/`` (log, metrics, config); None keeps
         no logs (the workers send back metrics only).
     progress : progress bar (runs done, failures, time left).
+
+    Every sample is built first (:func:`check_samples`): an invalid draw stops the study
+    before anything runs.
     """
+    check_samples(study, executor, progress)
     (table,) = run_sweeps(
         [study.sweep],
         out_dirs=[out_dir],

@@ -13,7 +13,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.config import load_config
+from afsmc_pin.experiments.config import load_config, parse_override
 from afsmc_pin.experiments.markdown import markdown_table
 from afsmc_pin.experiments.run import run_experiment
 
@@ -53,6 +53,42 @@ def tangential_error_m(metrics: dict[str, Any]) -> float | None:
     return max(values) if values else None
 
 
+def check_overrides(overrides: Sequence[str], plants: Sequence[str]) -> None:
+    """Refuse an override that a plant variant would set again (it would be ignored).
+
+    ``--set simulation.plant=...`` (or ``simulation.mujoco.contact``, or a whole
+    ``simulation`` mapping that names them) is what ``--plants`` chooses: silently replaced,
+    it would look like a working option.
+
+    Raises
+    ------
+    ConfigError
+        Naming the override and the plants that set it.
+    """
+    for text in overrides:
+        key, value = parse_override(text)
+        for plant in plants:
+            for variant_key in (item.partition("=")[0] for item in PLANT_VARIANTS[plant]):
+                inside = variant_key.startswith(key + ".")
+                if key == variant_key or (inside and _sets(value, variant_key[len(key) + 1 :])):
+                    raise ConfigError(
+                        "--set",
+                        f"'{text}' sets {variant_key}, which --plants chooses for each run "
+                        f"(plant '{plant}'); choose the plants with --plants "
+                        f"({', '.join(PLANT_VARIANTS)})",
+                    )
+
+
+def _sets(value: Any, dotted: str) -> bool:
+    """Whether the mapping ``value`` holds the dotted key ``dotted``."""
+    node = value
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return False
+        node = node[part]
+    return True
+
+
 def compare_plants(
     configs: Sequence[str | Path | None],
     overrides: Sequence[str] = (),
@@ -69,6 +105,7 @@ def compare_plants(
     unknown = [plant for plant in plants if plant not in PLANT_VARIANTS]
     if unknown or not plants:
         raise ConfigError("--plants", f"unknown {unknown} (known: {', '.join(PLANT_VARIANTS)})")
+    check_overrides(overrides, plants)
     rows = []
     for path in configs:
         reference: np.ndarray | None = None

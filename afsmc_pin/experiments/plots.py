@@ -11,6 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from afsmc_pin.output_files import atomic_savefig  # noqa: E402
+
 
 def time_figure(rows: int, title: str) -> tuple[Any, np.ndarray]:
     """A figure of ``rows`` stacked panels sharing the time axis, and its panels."""
@@ -23,7 +25,7 @@ def save_time_figure(figure: Any, path: Path) -> Path:
     """Label the time axis, write the PNG, close the figure; return ``path``."""
     figure.axes[-1].set_xlabel("t [s]")
     figure.tight_layout()
-    figure.savefig(path, dpi=110)
+    atomic_savefig(figure, path, dpi=110)
     plt.close(figure)
     return path
 

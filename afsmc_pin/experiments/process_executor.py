@@ -14,8 +14,13 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.executor import Executor, ExecutorError, Task, stop_with_parent
+from afsmc_pin.experiments.executor import (
+    Executor,
+    ExecutorError,
+    Task,
+    checked_workers,
+    stop_with_parent,
+)
 
 #: How many times a broken local pool is made again before the study gives up.
 MAX_POOL_RESTARTS = 3
@@ -26,13 +31,13 @@ class ProcessExecutor(Executor):
 
     Parameters
     ----------
-    workers : number of worker processes (at least 1).
+    workers : number of worker processes (1 to
+        :data:`~afsmc_pin.experiments.executor.MAX_LOCAL_WORKERS`); no more than there are
+        tasks start.
     """
 
     def __init__(self, workers: int) -> None:
-        if workers < 1:
-            raise ConfigError("--workers", f"must be at least 1 (got {workers})")
-        self.workers = workers
+        self.workers = checked_workers(workers)
         self._pool: ProcessPoolExecutor | None = None
 
     @property
@@ -40,10 +45,12 @@ class ProcessExecutor(Executor):
         """``N local processes``."""
         return f"{self.workers} local process{'es' if self.workers > 1 else ''}"
 
-    def _new_pool(self) -> ProcessPoolExecutor:
+    def _new_pool(self, tasks: int) -> ProcessPoolExecutor:
         self.close()
         self._pool = ProcessPoolExecutor(
-            max_workers=self.workers, initializer=stop_with_parent, initargs=(os.getpid(),)
+            max_workers=max(1, min(self.workers, tasks)),
+            initializer=stop_with_parent,
+            initargs=(os.getpid(),),
         )
         return self._pool
 
@@ -52,7 +59,7 @@ class ProcessExecutor(Executor):
         pending = list(range(len(tasks)))
         restarts = 0
         while pending:
-            pool = self._new_pool() if self._pool is None else self._pool
+            pool = self._new_pool(len(pending)) if self._pool is None else self._pool
             futures = {pool.submit(tasks[i].function, *tasks[i].args): i for i in pending}
             try:
                 while futures:

@@ -15,7 +15,7 @@ import yaml
 from afsmc_pin.experiments.build import Experiment, build_experiment
 from afsmc_pin.experiments.config import ExperimentConfig
 from afsmc_pin.experiments.metrics import arm_metrics, compute_metrics, event_metrics, run_warnings
-from afsmc_pin.output_files import atomic_write_text
+from afsmc_pin.output_files import atomic_write_text, output_errors, staged_outputs
 from afsmc_pin.simulation.log import save_log
 
 
@@ -91,7 +91,8 @@ def simulate_experiment(
 
     A run that diverges, loses contact or is interrupted (``stop``) still writes everything
     it logged; ``meta["partial"]`` is True when the run ended before its duration. Each file
-    is replaced atomically (a reader never sees half a file).
+    is replaced atomically (a reader never sees half a file), and all of them together once
+    every one is written (:func:`~afsmc_pin.output_files.staged_outputs`).
 
     Parameters
     ----------
@@ -141,14 +142,19 @@ def simulate_experiment(
     }
     if out_dir is not None:
         out_dir = Path(out_dir)
-        out_dir.mkdir(parents=True, exist_ok=True)
-        save_log(out_dir / "log.npz", result.arrays, meta)
-        atomic_write_text(out_dir / "metrics.json", json.dumps(metrics, indent=2) + "\n")
-        atomic_write_text(
-            out_dir / "config.yaml", yaml.safe_dump(resolved_config(experiment), sort_keys=False)
-        )
-        if plots and result.arrays:
-            from afsmc_pin.experiments.plots import plot_run
+        with output_errors(out_dir):
+            out_dir.mkdir(parents=True, exist_ok=True)
+        # All files are written before any replaces its predecessor: a full disk leaves the
+        # previous run's outputs as they were, not half old and half new.
+        with staged_outputs():
+            save_log(out_dir / "log.npz", result.arrays, meta)
+            atomic_write_text(out_dir / "metrics.json", json.dumps(metrics, indent=2) + "\n")
+            atomic_write_text(
+                out_dir / "config.yaml",
+                yaml.safe_dump(resolved_config(experiment), sort_keys=False),
+            )
+            if plots and result.arrays:
+                from afsmc_pin.experiments.plots import plot_run
 
-            plot_run(result.arrays, list(experiment.task.axes), out_dir, events)
+                plot_run(result.arrays, list(experiment.task.axes), out_dir, events)
     return RunResult(result.arrays, meta, metrics, out_dir)

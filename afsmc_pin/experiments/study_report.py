@@ -16,7 +16,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, NamedTuple, TextIO
@@ -33,10 +32,16 @@ from afsmc_pin.experiments.document import (
     to_html,
     to_markdown,
 )
-from afsmc_pin.experiments.journal import write_atomically, write_text_atomically
 from afsmc_pin.experiments.montecarlo import MonteCarloStudy
 from afsmc_pin.experiments.study_summary import PERCENTILES, ControllerSummary
 from afsmc_pin.experiments.sweep import csv_cell
+from afsmc_pin.output_files import (
+    atomic_open,
+    atomic_savefig,
+    atomic_write,
+    atomic_write_text,
+    output_subdirectory,
+)
 
 #: Bins of the success-rate-against-parameter plots (quantiles of the parameter).
 SUCCESS_BINS = 8
@@ -62,7 +67,7 @@ def write_rows(rows: Sequence[Mapping[str, Any]], out_dir: Path) -> list[Path]:
         for row in rows:
             writer.writerow({key: csv_cell(row.get(key)) for key in columns})
 
-    paths = [write_atomically(out_dir / "rows.csv", write)]
+    paths = [atomic_write(out_dir / "rows.csv", write)]
     try:
         import pyarrow as pa
         import pyarrow.parquet as pq
@@ -70,9 +75,8 @@ def write_rows(rows: Sequence[Mapping[str, Any]], out_dir: Path) -> list[Path]:
         return paths
     arrays = [_arrow_column(pa, [row.get(key) for row in rows]) for key in columns]
     table = pa.Table.from_arrays(arrays, names=columns)
-    temporary = out_dir / f".rows.parquet.tmp-{os.getpid()}"
-    pq.write_table(table, temporary)
-    temporary.replace(out_dir / "rows.parquet")
+    with atomic_open(out_dir / "rows.parquet", "wb") as handle:
+        pq.write_table(table, handle)
     paths.append(out_dir / "rows.parquet")
     return paths
 
@@ -123,8 +127,8 @@ def write_summary(
         "criteria": [c.text for c in study.criteria],
         "controllers": {label: s.as_dict() for label, s in summaries.items()},
     }
-    write_text_atomically(out_dir / "summary.md", summary_markdown(study, summaries) + "\n")
-    return write_text_atomically(out_dir / "summary.json", json.dumps(data, indent=2) + "\n")
+    atomic_write_text(out_dir / "summary.md", summary_markdown(study, summaries) + "\n")
+    return atomic_write_text(out_dir / "summary.json", json.dumps(data, indent=2) + "\n")
 
 
 def plot_study(
@@ -136,8 +140,7 @@ def plot_study(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    plots = out_dir / "plots"
-    plots.mkdir(parents=True, exist_ok=True)
+    plots = output_subdirectory(out_dir, "plots")
     parameters = _parameter_columns(study, rows)
     by_label = {label: [r for r in rows if r["controller"] == label] for label in study.controllers}
     paths: list[Path] = []
@@ -271,8 +274,8 @@ def write_report(
             ),
             Code(study.rerun_command(row)),
         ]
-    markdown = write_text_atomically(out_dir / "report.md", to_markdown(blocks, out_dir))
-    page = write_text_atomically(out_dir / "report.html", to_html(blocks, study.name))
+    markdown = atomic_write_text(out_dir / "report.md", to_markdown(blocks, out_dir))
+    page = atomic_write_text(out_dir / "report.html", to_html(blocks, study.name))
     return markdown, page
 
 
@@ -326,7 +329,7 @@ def _file_name(name: str) -> str:
 
 def _save(plt: Any, figure: Any, path: Path) -> Path:
     figure.tight_layout()
-    figure.savefig(path, dpi=100)
+    atomic_savefig(figure, path, dpi=100)
     plt.close(figure)
     return path
 

@@ -31,7 +31,6 @@ import csv
 import itertools
 import json
 import math
-import os
 import shutil
 import sys
 import time
@@ -51,26 +50,30 @@ from afsmc_pin.exceptions import AfsmcError, ConfigError
 from afsmc_pin.experiments.build import build_experiment, controller_section
 from afsmc_pin.experiments.config import (
     ExperimentConfig,
+    check_output_name,
     parse_config,
     parse_override,
     read_yaml,
     set_dotted,
 )
-from afsmc_pin.experiments.executor import Executor, Task, make_executor
-from afsmc_pin.experiments.journal import (
-    JOURNAL_NAME,
-    Journal,
-    replace_directory,
-    task_key,
-    write_atomically,
-    write_text_atomically,
-)
+from afsmc_pin.experiments.executor import Executor, Task, checked_workers, make_executor
+from afsmc_pin.experiments.journal import JOURNAL_NAME, Journal, task_key
 from afsmc_pin.experiments.run import resolved_config, simulate_experiment
+from afsmc_pin.output_files import (
+    LOCK_NAME,
+    TEMPORARY_SUFFIX,
+    atomic_directory,
+    atomic_write,
+    atomic_write_text,
+    remove_stale_temporaries,
+)
 from afsmc_pin.simulation.log import save_log
 from afsmc_pin.validation import StrictModel, validate
 
 #: Status of a case whose experiment could not be built (the message says why).
 STATUS_ERROR = "error"
+#: Most cases of a sweep (explicit cases × grid points), counted before any is made.
+MAX_CASES = 100_000
 
 #: Extra metrics computed in the worker from a case's full log: (arrays, meta) -> {name: value}.
 MetricsFunction = Callable[[dict[str, np.ndarray], dict[str, Any]], dict[str, Any]]
@@ -93,6 +96,11 @@ class SweepFile(StrictModel):
             if not values:
                 raise ValueError(f"grid key '{key}' has no values")
         return grid
+
+    @pydantic.field_validator("name")
+    @classmethod
+    def _safe_name(cls, value: str | None) -> str | None:
+        return None if value is None else check_output_name(value)
 
 
 @dataclass(frozen=True)
@@ -157,6 +165,15 @@ class Sweep:
         for key, values in self.grid.items():
             if not values:
                 raise ConfigError(f"grid.{key}", "has no values")
+        count = max(len(self.cases), 1) * math.prod(len(values) for values in self.grid.values())
+        if count > MAX_CASES:
+            raise ConfigError(
+                "sweep", f"has {count} cases (cases × grid points): at most {MAX_CASES} run"
+            )
+        try:
+            check_output_name(self.name)  # the results directory runs/sweeps/NAME stays inside
+        except ValueError as error:
+            raise ConfigError("sweep.name", str(error)) from None
         self._base_data()  # a missing base file fails here, not in a worker
         for case in self.expand():
             self.case_config(case)
@@ -324,16 +341,14 @@ def run_case(
         metrics.update(extra_metrics(result.arrays, result.meta))
     if out_dir is not None:
         # Written into a temporary directory, then renamed: a killed case leaves no half.
-        temporary = out_dir.with_name(f".{out_dir.name}.tmp-{os.getpid()}")
-        shutil.rmtree(temporary, ignore_errors=True)
-        temporary.mkdir(parents=True)
-        (temporary / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
-        (temporary / "config.yaml").write_text(
-            yaml.safe_dump(resolved_config(experiment), sort_keys=False, allow_unicode=True)
-        )
-        if log_selection is not None and result.arrays:
-            save_log(temporary / "log.npz", log_selection.apply(result.arrays), result.meta)
-        replace_directory(temporary, out_dir)
+        with atomic_directory(out_dir) as temporary:
+            atomic_write_text(temporary / "metrics.json", json.dumps(metrics, indent=2) + "\n")
+            atomic_write_text(
+                temporary / "config.yaml",
+                yaml.safe_dump(resolved_config(experiment), sort_keys=False, allow_unicode=True),
+            )
+            if log_selection is not None and result.arrays:
+                save_log(temporary / "log.npz", log_selection.apply(result.arrays), result.meta)
     return CaseResult(case, result.status, result.message, metrics, out_dir)
 
 
@@ -400,7 +415,7 @@ class SweepTable:
             for row in rows:
                 writer.writerow({key: csv_cell(row.get(key)) for key in columns})
 
-        return write_atomically(Path(path), write)
+        return atomic_write(Path(path), write)
 
 
 def run_sweep(
@@ -490,20 +505,24 @@ def run_sweeps(
     -------
     One results table per sweep, in the order of ``sweeps``.
     """
-    if workers < 1:
-        raise ConfigError("--workers", f"must be at least 1 (got {workers})")
+    checked_workers(workers)
     out_dirs = list(out_dirs) if out_dirs is not None else [None] * len(sweeps)
     if len(out_dirs) != len(sweeps):
         raise ValueError(f"{len(out_dirs)} output directories for {len(sweeps)} sweeps")
     case_roots = list(case_dirs) if case_dirs is not None else out_dirs
     failed = failed if failed is not None else (lambda result: result.status != "completed")
+    for directory in [*out_dirs, *case_roots]:
+        if directory is not None:  # a killed study's temporaries, where this process holds the lock
+            remove_stale_temporaries(directory)
     journals: list[Journal | None] = []
     for sweep, out_dir in zip(sweeps, out_dirs, strict=True):
         if out_dir is None:
             journals.append(None)
             continue
+        if resume:
+            check_resumable(Path(out_dir), sweep)
         journals.append(Journal(Path(out_dir) / JOURNAL_NAME, resume))
-        write_text_atomically(Path(out_dir) / "sweep.yaml", sweep.to_yaml())
+        atomic_write_text(Path(out_dir) / "sweep.yaml", sweep.to_yaml())
     # Every (sweep, case) slot, and the distinct jobs they map to.
     slots: list[tuple[int, SweepCase, Path | None, str]] = []
     jobs: dict[str, tuple[Any, ...]] = {}
@@ -537,7 +556,8 @@ def run_sweeps(
         """Give a finished job's result to every slot waiting for it; journal it."""
         for number, case, case_dir in waiting.pop(key, []):
             if case_dir is not None and result.out_dir is not None and result.out_dir != case_dir:
-                shutil.copytree(result.out_dir, case_dir, dirs_exist_ok=True)
+                with atomic_directory(case_dir) as temporary:
+                    shutil.copytree(result.out_dir, temporary, dirs_exist_ok=True)
             slot_result = result._replace(case=case, out_dir=case_dir or result.out_dir)
             results[number][case.index] = slot_result
             journal = journals[number]
@@ -577,6 +597,49 @@ def run_sweeps(
         SweepTable(sweep, tuple(found[index] for index in sorted(found)))
         for sweep, found in zip(sweeps, results, strict=True)
     ]
+
+
+def check_resumable(out_dir: Path, sweep: Sweep) -> None:
+    """Whether ``--resume`` may continue in ``out_dir``: it holds this sweep's results or none.
+
+    A directory of other files (no journal), or the results of a sweep of another name, is
+    refused: resuming there would mix this study's files into someone else's.
+
+    Raises
+    ------
+    ConfigError
+        Naming ``--resume``, the directory and what it holds.
+    """
+    if not out_dir.is_dir():
+        return
+    found = [
+        entry.name
+        for entry in out_dir.iterdir()
+        if entry.name != LOCK_NAME and not entry.name.endswith(TEMPORARY_SUFFIX)
+    ]
+    if not found:
+        return  # nothing written yet: the study starts
+    spec = out_dir / "sweep.yaml"
+    if JOURNAL_NAME not in found or not spec.is_file():
+        raise ConfigError(
+            "--resume",
+            f"'{out_dir}' holds {len(found)} file(s) but no study journal ({JOURNAL_NAME} and "
+            f"sweep.yaml): it is not an interrupted run of '{sweep.name}' (give that study's "
+            "--out, or drop --resume)",
+        )
+    try:
+        written = read_yaml(spec).get("name")
+    except ConfigError:
+        written = None
+    if written != sweep.name:
+        other = (
+            f"'{written}'" if isinstance(written, str) and len(written) <= 100 else "another study"
+        )
+        raise ConfigError(
+            "--resume",
+            f"'{out_dir}' holds the results of {other}, not of '{sweep.name}' (give this "
+            "study's --out, or drop --resume)",
+        )
 
 
 def _write_table(sweep: Sweep, found: Mapping[int, CaseResult], out_dir: Path | None) -> None:

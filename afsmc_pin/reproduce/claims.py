@@ -18,9 +18,10 @@ import itertools
 import math
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, TextIO
 
 from afsmc_pin.experiments.sweep import CaseResult
+from afsmc_pin.output_files import atomic_write
 from afsmc_pin.reproduce.paper_experiments import (
     CONTROLLER,
     FORCE_RATE,
@@ -798,7 +799,8 @@ def evaluate_claims(reproduction: Reproduction) -> list[ClaimResult]:
 
 def write_claims_csv(results: Sequence[ClaimResult], path: Path) -> Path:
     """Write ``claims.csv``: claim, experiment, statement, our test, our numbers, verdict."""
-    with Path(path).open("w", newline="") as stream:
+
+    def write(stream: TextIO) -> None:
         writer = csv.writer(stream)
         writer.writerow(["claim", "experiment", "statement", "test", "our numbers", "verdict"])
         for result in results:
@@ -807,4 +809,5 @@ def write_claims_csv(results: Sequence[ClaimResult], path: Path) -> Path:
                 [claim.key, claim.experiment, claim.statement, claim.test, result.numbers,
                  result.verdict]
             )  # fmt: skip
-    return Path(path)
+
+    return atomic_write(Path(path), write)

@@ -21,6 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from afsmc_pin.experiments.sweep import CaseResult  # noqa: E402
+from afsmc_pin.output_files import atomic_savefig  # noqa: E402
 from afsmc_pin.reproduce.claims import (  # noqa: E402
     FIG9_LAMBDAS,
     reading_label,
@@ -79,7 +80,7 @@ def _panels(rows: int, columns: int, title: str):
 
 def _save(figure: Any, path: Path) -> Path:
     figure.tight_layout()
-    figure.savefig(path, dpi=DPI)
+    atomic_savefig(figure, path, dpi=DPI)
     plt.close(figure)
     return path
 

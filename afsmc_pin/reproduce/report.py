@@ -17,6 +17,7 @@ from afsmc_pin.experiments.document import (
     to_markdown,
 )
 from afsmc_pin.experiments.sweep import SweepTable
+from afsmc_pin.output_files import atomic_write_text, output_subdirectory
 from afsmc_pin.reproduce.claims import (
     DEPENDS,
     NOT_EVALUATED,
@@ -99,13 +100,13 @@ def write_report(
             name = "table3.csv" if force_rate == "model" else f"table3_{force_rate}.csv"
             table3_csvs.append(write_table3_csv(table, out_dir / name))
             tables3.append(table)
-    figures = write_figures(reproduction, out_dir / "figures", workers)
+    figures = write_figures(reproduction, output_subdirectory(out_dir, "figures"), workers)
     blocks = _document(reproduction, claims, tables3, figures, command)
     title = f"afsmc_pin: reproduction of the paper's section 4 ({reproduction.mode.name})"
     markdown = out_dir / "report.md"
-    markdown.write_text(to_markdown(blocks, out_dir))
+    atomic_write_text(markdown, to_markdown(blocks, out_dir))
     page = out_dir / "report.html"
-    page.write_text(to_html(blocks, title))
+    atomic_write_text(page, to_html(blocks, title))
     return ReportFiles(markdown, page, claims_csv, table3_csvs, claims, tables3)
 
 

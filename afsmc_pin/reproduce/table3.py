@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import csv
 from pathlib import Path
-from typing import NamedTuple
+from typing import NamedTuple, TextIO
 
 import numpy as np
 
+from afsmc_pin.output_files import atomic_write
 from afsmc_pin.reproduce.paper_experiments import FORCE_RATE
 from afsmc_pin.reproduce.results import Reproduction, metric
 
@@ -98,7 +99,8 @@ def write_table3_csv(table: Table3, path: Path) -> Path:
     header = ["K_P0", "K_I0", "status"]
     for name, _, _ in TABLE3_COLUMNS:
         header += [f"{name} paper", f"{name} ours", f"{name} relative error"]
-    with Path(path).open("w", newline="") as stream:
+
+    def write(stream: TextIO) -> None:
         writer = csv.writer(stream)
         writer.writerow(header)
         for row in table.rows:
@@ -106,7 +108,8 @@ def write_table3_csv(table: Table3, path: Path) -> Path:
             for paper, ours, error in zip(row.paper, row.ours, row.relative_error, strict=True):
                 cells += [paper, f"{ours:.6g}", f"{error:.4f}"]
             writer.writerow(cells)
-    return Path(path)
+
+    return atomic_write(Path(path), write)
 
 
 def _number(value: object) -> float:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from os.path import join
@@ -11,6 +12,7 @@ import numpy as np
 import pinocchio as pin
 
 from afsmc_pin.exceptions import AmbiguousFrame, FrameNotFound, RobotLoadError
+from afsmc_pin.native_output import captured_native_stderr
 from afsmc_pin.robot.inertial_check import check_inertial_parameters, check_urdf_xml
 from afsmc_pin.robot.joint_coordinates import JointCoordinates
 from afsmc_pin.robot.locked_joints import lock_joints
@@ -108,11 +110,21 @@ class RobotModel:
         gravity : world gravity [m/s^2], or None for Pinocchio's default.
         """
         check_urdf_xml(xml)
-        try:
-            model = pin.buildModelFromXML(xml)
-        except (RuntimeError, ValueError) as error:
-            raise RobotLoadError(f"Pinocchio cannot parse the URDF: {error}") from None
-        return cls(model, xml, source or RobotSource(None), gravity=gravity)
+        # urdfdom prints its complaints on fd 2: they are folded into the one-line error,
+        # or dropped when the inertial checks of the constructor explain the problem.
+        failure = None
+        with captured_native_stderr() as parser_output:
+            try:
+                model = pin.buildModelFromXML(xml)
+            except (RuntimeError, ValueError) as error:
+                failure = str(error).strip()
+        if failure is not None:
+            said = f" (the parser: {'; '.join(parser_output[:2])})" if parser_output else ""
+            raise RobotLoadError(f"Pinocchio cannot parse the URDF: {failure}{said}")
+        robot = cls(model, xml, source or RobotSource(None), gravity=gravity)
+        if parser_output:
+            warnings.warn(f"URDF parser: {'; '.join(parser_output[:2])}", stacklevel=2)
+        return robot
 
     @classmethod
     def from_example_robot_data(

@@ -145,8 +145,9 @@ def load_log(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     Raises
     ------
     RunDirectoryError
-        If the file is missing, not an .npz archive, corrupt (bad CRC, truncated), holds a
-        non-numeric field or a ``meta`` that is not a JSON object.
+        If the file is missing, not an .npz archive, corrupt (bad CRC, truncated, a member
+        that is not an array), holds a non-numeric field or a ``meta`` that is not a JSON
+        object.
     """
     path = Path(path)
     if not path.is_file():
@@ -163,6 +164,10 @@ def load_log(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     if not isinstance(meta, dict):
         raise RunDirectoryError(f"'{path}' is not a log of afsmc-pin: its meta is not a mapping")
     for key, array in arrays.items():
+        if not isinstance(array, np.ndarray):  # a member whose .npy header is damaged
+            raise RunDirectoryError(
+                f"'{path}' is not a readable log: member '{key}' is not an array (corrupt)"
+            )
         if array.dtype.kind not in "biuf":
             raise RunDirectoryError(
                 f"'{path}' is not a log of afsmc-pin: field '{key}' holds {array.dtype} "

@@ -13,6 +13,7 @@ from typing import Any, NamedTuple
 
 import umsgpack
 
+from afsmc_pin.output_files import atomic_write_text, output_errors
 from afsmc_pin.viz.frames import DEFAULT_FPS
 from afsmc_pin.viz.meshcat_server import meshcat_viewer
 from afsmc_pin.viz.replay import Replay, show_run
@@ -71,8 +72,9 @@ def export_html(
     with meshcat_viewer() as viewer:
         replay = show_run(viewer, run, fps, speed)
         html = viewer.static_html()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(html, encoding="utf-8")
+    with output_errors(path):
+        path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, html)
     return HtmlExport(path, path.stat().st_size, replay)
 
 

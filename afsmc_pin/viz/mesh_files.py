@@ -2,13 +2,15 @@
 
 A run directory or URDF may come from someone else, and ``viz --html`` embeds every mesh it
 reads in the exported page: a ``package://pkg/../../x`` URI must not reach a file outside
-the package directory, and a huge file must not be read whole.
+the package directory, nor may a file inside it that is a symbolic link to one outside
+(paths are compared after resolving links), and a huge file must not be read whole.
 """
 
 from __future__ import annotations
 
 import posixpath
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from pathlib import Path
 
 from afsmc_pin.exceptions import RobotLoadError
@@ -17,11 +19,13 @@ from afsmc_pin.exceptions import RobotLoadError
 MAX_MESH_BYTES = 64 * 2**20
 
 
-def check_package_uris(urdf_xml: str) -> None:
+def check_package_uris(urdf_xml: str, package_dirs: Sequence[str | Path] = ()) -> None:
     """Raise :class:`RobotLoadError` if a ``package://`` mesh URI leaves its package.
 
     ``package://pkg/a/b.dae`` must name a file under ``pkg``: after normalisation its path
-    still starts with ``pkg/`` (``package://pkg/../../x`` does not).
+    still starts with ``pkg/`` (``package://pkg/../../x`` does not), and in every directory
+    of ``package_dirs`` where ``pkg/a/b.dae`` exists, it resolves (symbolic links followed)
+    to a file inside that directory's resolved ``pkg``.
     """
     try:
         root = ET.fromstring(urdf_xml)
@@ -39,6 +43,17 @@ def check_package_uris(urdf_xml: str) -> None:
                 f"mesh '{uri}' leaves its package directory '{package}' (a package:// URI "
                 "must name a file inside its package)"
             )
+        for directory in package_dirs:
+            candidate = Path(directory) / normalised
+            if not (candidate.exists() or candidate.is_symlink()):
+                continue
+            root = (Path(directory) / package).resolve()
+            if not candidate.resolve().is_relative_to(root):
+                raise RobotLoadError(
+                    f"mesh '{uri}' is a link to a file outside its package directory "
+                    f"'{root}' (found in '{directory}'): a package:// mesh must stay inside "
+                    "its package"
+                )
 
 
 def check_mesh_size(path: str | Path) -> None:

@@ -15,6 +15,8 @@ from afsmc_pin.exceptions import AfsmcError
 
 #: Address the viewer's web server listens on by default: this machine only.
 DEFAULT_HOST = "127.0.0.1"
+#: Lines the server may print before its URLs (meshcat prints one per port it cannot take).
+MAX_START_LINES = 100
 
 
 class ViewerError(AfsmcError):
@@ -47,6 +49,10 @@ def start_viewer(host: str = DEFAULT_HOST) -> meshcat.Visualizer:
                 f"cannot start the meshcat server on {host}: {''.join(output[-5:]).strip()}"
             )
         output.append(line)
+        if len(output) > MAX_START_LINES:  # meshcat tries port after port when it cannot bind
+            process.kill()
+            process.wait()
+            raise ViewerError(f"cannot start the meshcat server on {host}: {output[-1].strip()}")
         key, sep, value = line.strip().partition("=")
         if sep and key in ("zmq_url", "web_url"):
             urls[key] = value

@@ -25,6 +25,7 @@ from pinocchio.visualize import MeshcatVisualizer
 
 from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.exceptions import RobotLoadError
+from afsmc_pin.native_output import captured_native_stderr
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.viz.camera import SceneExtent, set_camera, view_direction
 from afsmc_pin.viz.collada import drawable_mesh_path
@@ -92,19 +93,24 @@ def load_visual_model(robot: RobotModel) -> pin.GeometryModel:
     COLLADA meshes that meshcat would draw in part are replaced by rewritten copies
     (:mod:`afsmc_pin.viz.collada`).
     """
-    check_package_uris(robot.urdf_xml)
-    try:
-        visual_model = pin.buildGeomFromUrdfString(
-            robot.model,
-            robot.urdf_xml,
-            pin.GeometryType.VISUAL,
-            package_dirs=mesh_package_dirs(robot),
-        )
-    except (RuntimeError, ValueError) as error:
+    check_package_uris(robot.urdf_xml, mesh_package_dirs(robot))
+    failure = None
+    with captured_native_stderr() as parser_output:  # the C++ parser's lines: in the error
+        try:
+            visual_model = pin.buildGeomFromUrdfString(
+                robot.model,
+                robot.urdf_xml,
+                pin.GeometryType.VISUAL,
+                package_dirs=mesh_package_dirs(robot),
+            )
+        except (RuntimeError, ValueError) as error:
+            failure = str(error).strip()
+    if failure is not None:
+        said = f"; the parser: {'; '.join(parser_output[:2])}" if parser_output else ""
         raise RobotLoadError(
-            f"cannot load the visual geometry of robot '{robot.name}': {error} (searched "
-            f"{', '.join(mesh_package_dirs(robot))})"
-        ) from None
+            f"cannot load the visual geometry of robot '{robot.name}': {failure} (searched "
+            f"{', '.join(mesh_package_dirs(robot))}{said})"
+        )
     for geometry in visual_model.geometryObjects:
         if geometry.meshPath:
             check_mesh_size(geometry.meshPath)
