@@ -49,6 +49,12 @@ def test_bench_prints_positive_timings_ratios_and_jitter(capsys):
     assert float(plants[2]) > 0
 
 
-def test_bench_rejects_a_non_positive_count(capsys):
-    assert main(["bench", "--calls", "0", "--no-startup"]) == 2
-    assert "--calls: must be > 0 (got 0)" in capsys.readouterr().err
+@pytest.mark.parametrize(
+    ("flag", "value"),
+    [("--calls", "0"), ("--calls", "1000000000000"), ("--repeats", "10000000"),
+     ("--duration", "1e12"), ("--duration", "nan")],
+)  # fmt: skip
+def test_bench_rejects_a_count_out_of_its_range_in_one_line(flag, value, capsys):
+    assert main(["bench", flag, value, "--no-startup"]) == 2
+    err = capsys.readouterr().err
+    assert f"{flag}: must be > 0 and at most " in err and err.count("\n") == 1

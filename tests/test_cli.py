@@ -134,4 +134,6 @@ def test_zero_workers_is_a_one_line_error(command, tmp_path, capsys):
     assert main([*command, "--workers", "0", "--out", str(tmp_path)]) == 2
     out, err = capsys.readouterr()
     assert out == ""
-    assert err.strip().splitlines() == ["afsmc-pin: error: --workers: must be at least 1 (got 0)"]
+    (line,) = err.strip().splitlines()
+    assert line.startswith("afsmc-pin: error: --workers: must be at least 1 and at most ")
+    assert line.endswith("got 0)")

@@ -77,8 +77,9 @@ def test_bad_executor_arguments_are_config_errors():
 def test_tasks_go_to_an_existing_scheduler_which_outlives_the_executor():
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(
-        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
-    ) as cluster:
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None,
+        protocol="tcp",  # an address the CLI can give: checked, then probed for a handshake
+    ) as cluster:  # fmt: skip
         executor = make_executor(1, scheduler=cluster.scheduler_address)
         assert cluster.scheduler_address in executor.description
         with executor:

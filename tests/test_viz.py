@@ -336,5 +336,5 @@ def test_cli_run_rejects_a_viz_speed_without_viz(tmp_path, capsys):
 def test_cli_viz_html_into_a_directory_is_a_one_line_error(two_link_run, tmp_path, capsys):
     assert main(["viz", str(two_link_run), "--html", str(tmp_path)]) == 2
     err = capsys.readouterr().err
-    assert f"afsmc-pin: error: '{tmp_path}': Is a directory" in err
+    assert f"afsmc-pin: error: --html: '{tmp_path}' is a directory" in err
     assert len(err.strip().splitlines()) == 1

@@ -86,8 +86,8 @@ def checked_workers(workers: int) -> int:
     if not 1 <= workers <= MAX_LOCAL_WORKERS:
         raise ConfigError(
             "--workers",
-            f"must be between 1 and {MAX_LOCAL_WORKERS} (4 per CPU core of this machine; "
-            f"got {workers})",
+            f"must be at least 1 and at most {MAX_LOCAL_WORKERS} (4 per CPU core of this "
+            f"machine; got {workers})",
         )
     return workers
 

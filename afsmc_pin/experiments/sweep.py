@@ -619,14 +619,16 @@ def check_resumable(out_dir: Path, sweep: Sweep) -> None:
     ]
     if not found:
         return  # nothing written yet: the study starts
-    spec = out_dir / "sweep.yaml"
-    if JOURNAL_NAME not in found or not spec.is_file():
+    if JOURNAL_NAME not in found:
         raise ConfigError(
             "--resume",
-            f"'{out_dir}' holds {len(found)} file(s) but no study journal ({JOURNAL_NAME} and "
-            f"sweep.yaml): it is not an interrupted run of '{sweep.name}' (give that study's "
-            "--out, or drop --resume)",
+            f"'{out_dir}' holds {len(found)} file(s) but no study journal ({JOURNAL_NAME}): it "
+            f"is not an interrupted run of '{sweep.name}' (give that study's --out, or drop "
+            "--resume)",
         )
+    spec = out_dir / "sweep.yaml"
+    if not spec.is_file():
+        return  # killed between its journal and its sweep.yaml: the journal decides
     try:
         written = read_yaml(spec).get("name")
     except ConfigError:
