@@ -237,6 +237,11 @@ def atomic_directory(path: Path) -> Iterator[Path]:
         with output_errors(path):
             yield temporary
             replace_directory(temporary, path)
+    except OutputWriteError as error:
+        _remove(temporary)
+        if temporary in error.path.parents:  # name the file as it would have been
+            raise OutputWriteError(path / error.path.relative_to(temporary), error.reason) from None
+        raise
     except BaseException:
         _remove(temporary)
         raise
@@ -262,8 +267,8 @@ def checked_output_dir(path: str | Path, key: str = "--out") -> Path:
     return directory
 
 
-def output_subdirectory(parent: Path, name: str, key: str = "--out") -> Path:
-    """``parent/name`` created as a real directory to write results into.
+def output_subdirectory(parent: Path, name: str, key: str = "--out", create: bool = True) -> Path:
+    """``parent/name`` created (if ``create``) as a real directory to write results into.
 
     Raises
     ------
@@ -280,8 +285,9 @@ def output_subdirectory(parent: Path, name: str, key: str = "--out") -> Path:
         )
     if path.exists() and not path.is_dir():
         raise ConfigError(key, f"'{path}' is a file, not a directory")
-    with output_errors(path):
-        path.mkdir(parents=True, exist_ok=True)
+    if create:
+        with output_errors(path):
+            path.mkdir(parents=True, exist_ok=True)
     return path
 
 

@@ -40,6 +40,19 @@ def test_each_criterion_fails_on_its_own():
     assert not lost.passed and lost.failures == ("contact_lost: contact lost at t = 1 s",)
 
 
+def test_the_force_error_is_judged_against_the_set_point_not_the_force_reached():
+    # The same 0.52 N error, F_d = 10 N: 5.2 % whether the force ends at 10.6 N or 10.0 N.
+    for final in (10.6, 10.0, 9.5):
+        run = metrics(force_final_N=final, force_steady_mean_abs_error_N=0.52)
+        verdict = judge(CaseResult(CASE, "completed", "", run, None))
+        assert verdict.failures == ("force error 5.2 %",) and verdict.force_error_percent == 5.2
+    # ... and 4.7 % of an 11 N set-point passes wherever the force ends.
+    for final in (10.6, 11.4):
+        run = metrics(force_desired_final_N=11.0, force_final_N=final,
+                      force_steady_mean_abs_error_N=0.52)  # fmt: skip
+        assert judge(CaseResult(CASE, "completed", "", run, None)).passed
+
+
 def test_the_command_writes_the_arm_by_controller_table(tmp_path, capsys):
     config = PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "ur5.yaml"
     argv = [

@@ -3,13 +3,22 @@
 from __future__ import annotations
 
 import os
+import re
 import signal
+import socket
+import subprocess
 import sys
+import threading
+import time
 
 import pytest
 
+from afsmc_pin.cli import main
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.executor import ExecutorError, Task, make_executor
+from afsmc_pin.experiments import dask_executor
+from afsmc_pin.experiments.config import DEFAULT_CONFIG
+from afsmc_pin.experiments.dask_executor import checked_scheduler_address
+from afsmc_pin.experiments.executor import MAX_LOCAL_WORKERS, ExecutorError, Task, make_executor
 from afsmc_pin.experiments.process_executor import ProcessExecutor
 from afsmc_pin.experiments.serial_executor import SerialExecutor
 
@@ -87,3 +96,129 @@ def test_tasks_go_to_an_existing_scheduler_which_outlives_the_executor():
                 (i, i * i) for i in range(5)
             ]
         assert cluster.status.name == "running"
+
+
+def test_no_more_local_workers_start_than_there_are_tasks():
+    executor = make_executor(6, tasks=2)
+    assert executor.workers == 2 and executor.description == "2 local processes"
+    with ProcessExecutor(6) as pool:
+        assert sorted(pool.run([Task(square, (i,)) for i in range(3)])) == [(0, 0), (1, 1), (2, 4)]
+        assert pool._pool is not None and pool._pool._max_workers == 3
+    with pytest.raises(ConfigError, match=f"at most {MAX_LOCAL_WORKERS} "):
+        make_executor(MAX_LOCAL_WORKERS + 1)
+
+
+# ---------------------------------------------------------------------- scheduler addresses
+@pytest.mark.parametrize(
+    ("address", "message"),
+    [
+        ("tcp://host:notaport", "the port is not a number 1-65535"),
+        ("tcp://host:0", "the port is not a number 1-65535"),
+        ("tcp://host:70000", "the port is not a number 1-65535"),
+        ("foo://host:1", "unknown scheme 'foo' (allowed: tcp, tls)"),
+        ("host:8786", "is not an address"),
+        ("tcp://:8786", "is not host:port"),
+        ("tcp://host:8786/path", "is not host:port"),
+    ],
+)
+def test_a_malformed_scheduler_address_is_refused_before_connecting(address, message):
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        checked_scheduler_address(address)
+
+
+def test_a_scheduler_address_gets_dasks_default_port_and_keeps_ipv6_brackets():
+    assert str(checked_scheduler_address("tcp://10.0.0.2")) == "tcp://10.0.0.2:8786"
+    assert str(checked_scheduler_address("tcp://[::1]:9000")) == "tcp://[::1]:9000"
+
+
+class FakeServer:
+    """A local TCP server that is not a dask scheduler: it accepts and then ``behaviour``."""
+
+    def __init__(self, behaviour: str) -> None:
+        self.socket = socket.create_server(("127.0.0.1", 0))
+        self.behaviour = behaviour
+        self.connections: list[socket.socket] = []
+        self.address = f"tcp://127.0.0.1:{self.socket.getsockname()[1]}"
+        threading.Thread(target=self._serve, daemon=True).start()
+
+    def _serve(self) -> None:
+        while True:
+            try:
+                connection, _ = self.socket.accept()
+            except OSError:
+                return
+            self.connections.append(connection)  # kept open: "silent" never answers
+            if self.behaviour == "http":
+                connection.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n")
+            elif self.behaviour == "closes":
+                connection.close()
+
+    def close(self) -> None:
+        self.socket.close()
+        for connection in self.connections:
+            connection.close()
+
+
+@pytest.mark.parametrize(
+    ("behaviour", "message"),
+    [
+        ("silent", "accepted the connection but sent no dask handshake within 0.3 s"),
+        ("http", "answers HTTP: it is a web server, not a dask scheduler"),
+        ("closes", "closed the connection without a dask handshake"),
+    ],
+)
+def test_a_port_that_is_not_a_dask_scheduler_is_a_one_line_error(
+    behaviour, message, tmp_path, capsys, monkeypatch
+):
+    pytest.importorskip("distributed")
+    monkeypatch.setattr(dask_executor, "HANDSHAKE_TIMEOUT", 0.3)
+    server = FakeServer(behaviour)
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(f"base: {DEFAULT_CONFIG}\noverrides: {{simulation.duration: 0.01}}\n")
+    try:
+        argv = ["sweep", str(sweep), "--scheduler", server.address, "--out", str(tmp_path / "o")]
+        assert main([*argv, "--quiet"]) == 2
+    finally:
+        server.close()
+    err = capsys.readouterr().err
+    assert err.startswith(f"afsmc-pin: error: the dask scheduler '{server.address}' {message}")
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_a_closed_port_is_a_one_line_error():
+    with socket.create_server(("127.0.0.1", 0)) as taken:
+        port = taken.getsockname()[1]
+    with pytest.raises(
+        ExecutorError, match="cannot reach the dask scheduler .*: Connection refused"
+    ):
+        make_executor(1, scheduler=f"tcp://127.0.0.1:{port}")
+
+
+CTRL_C_SWEEP = """base: {base}
+overrides: {{simulation.duration: 3.0, simulation.step: 1.0e-3, controller.period: 1.0e-3}}
+grid: {{seed: [1, 2, 3, 4, 5, 6]}}
+"""
+
+
+def test_ctrl_c_of_a_dask_study_prints_one_line_and_no_worker_traceback(tmp_path):
+    pytest.importorskip("distributed")
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(CTRL_C_SWEEP.format(base=DEFAULT_CONFIG))
+    command = [sys.executable, "-m", "afsmc_pin.cli", "sweep", str(sweep), "--dask",
+               "--workers", "1", "--quiet", "--out", str(tmp_path / "out")]  # fmt: skip
+    # A terminal's Ctrl-C reaches the whole process group: the command and its workers.
+    process = subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        start_new_session=True,
+    )  # fmt: skip
+    try:
+        assert "on dask LocalCluster" in process.stdout.readline()
+        time.sleep(2.0)  # a run is under way in the worker
+        os.killpg(process.pid, signal.SIGINT)
+        _, err = process.communicate(timeout=120)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+    assert process.returncode == 130, err
+    assert err.strip().splitlines() == ["afsmc-pin: interrupted"], err

@@ -122,6 +122,32 @@ TRIANGLE = '<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="3"/>'
 NEGATIVE = '<inertia ixx="-1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>'
 POINT = '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>'
 
+#: Ten levels of ten aliases: 10^10 nodes if it were expanded.
+BOMB = b"l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n" + b"".join(
+    f"l{i}: &l{i} [{', '.join([f'*l{i - 1}'] * 10)}]\n".encode() for i in range(1, 10)
+)
+BOMB_FLOW = (
+    "[&a0 [x, x, x, x, x, x, x, x, x, x]"
+    + "".join(f", &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]" for i in range(1, 10))
+    + "]"
+)
+
+
+def _study(tmp: Path) -> Path:
+    path = tmp / "study.yaml"
+    path.write_text(
+        yaml.safe_dump(
+            {
+                "base": str(NOMINAL),
+                "samples": 1,
+                "overrides": {"simulation.duration": 0.01},
+                "parameters": {"seed": {"distribution": "choice", "values": [1, 2]}},
+            }
+        )
+    )
+    return path
+
+
 #: Commands built from files (a URDF, a config, an output path) → text of the error line.
 FILE_CASES: dict[str, tuple[Callable[[Path], list[str]], str]] = {
     "urdf zero mass": (_robot_urdf('<mass value="11.36"/>', '<mass value="0"/>'), "joint2"),
@@ -172,6 +198,71 @@ FILE_CASES: dict[str, tuple[Callable[[Path], list[str]], str]] = {
     "sweep duplicate key": (
         lambda tmp: _sweep(tmp, {}, extra=b"name: again\n"),
         "duplicate key 'name'",
+    ),
+    "sweep name climbs out of runs": (
+        lambda tmp: _sweep(tmp, {"name": "../../escaped"}),
+        "sweep.name: Value error, '../../escaped' cannot name a results directory",
+    ),
+    "sweep name absolute": (lambda tmp: _sweep(tmp, {"name": "/tmp/x"}), "sweep.name"),
+    "sweep grid too large": (
+        lambda tmp: _sweep(
+            tmp, {"grid": {"seed": list(range(400)), "sensing.force_noise_std": [0.0] * 300}}
+        ),
+        "has 120000 cases (cases × grid points): at most 100000 run",
+    ),
+    "config alias bomb": (_config_file(BOMB + b"description: *l9\n"), "alias bomb"),
+    "config alias loop": (_config_file(b"a: &a [*a]\n"), "refers to the node that contains it"),
+    "config nested too deep": (
+        _config_file(b"a: " + b"[" * 100 + b"]" * 100),
+        "nests more than 64",
+    ),
+    "config too large": (_config_file(b"#" * (1 << 20) + b"\n"), "is larger than 1048576 bytes"),
+    "override alias bomb": (
+        lambda tmp: _run_with("description=" + BOMB_FLOW),
+        "description: value refused: its aliases expand it to more than 1000000 nodes",
+    ),
+    "override nested too deep": (
+        lambda tmp: _run_with("description=" + "[" * 70 + "]" * 70),
+        "description: value refused: it nests more than 64 levels",
+    ),
+    "out empty": (lambda tmp: _run_with() + ["--out", ""], "argument --out: is empty"),
+    "keep-logs empty": (
+        lambda tmp: ["montecarlo", str(_study(tmp)), "--keep-logs", ""],
+        "argument --keep-logs: is empty",
+    ),
+    "html empty": (lambda tmp: ["viz", str(tmp), "--html", ""], "argument --html: is empty"),
+    "viz host empty": (lambda tmp: ["viz", str(tmp), "--host", ""], "argument --host: is empty"),
+    "viz host not an address": (
+        lambda tmp: ["viz", str(tmp), "--host", "999.1.1.1"],
+        "argument --host: cannot listen on '999.1.1.1'",
+    ),
+    "run viz-host not an address": (
+        lambda tmp: _run_with() + ["--viz", "--viz-host", "999.1.1.1"],
+        "argument --viz-host: cannot listen on '999.1.1.1'",
+    ),
+    "scheduler not a port": (
+        lambda tmp: ["sweep", _sweep(tmp, {})[1], "--scheduler", "tcp://host:notaport"],
+        "argument --scheduler: 'tcp://host:notaport': the port is not a number 1-65535",
+    ),
+    "scheduler unknown scheme": (
+        lambda tmp: ["sweep", _sweep(tmp, {})[1], "--scheduler", "foo://host:1"],
+        "unknown scheme 'foo'",
+    ),
+    "workers too many": (
+        lambda tmp: _sweep(tmp, {}) + ["--workers", "1000000000"],
+        "--workers: must be at least 1 and at most",
+    ),
+    "samples too many": (
+        lambda tmp: ["montecarlo", str(_study(tmp)), "--samples", "3000000"],
+        "--samples: must be between 1 and 10000 (got 3000000)",
+    ),
+    "compare-plants overridden plant": (
+        lambda tmp: ["compare-plants", "--plants", "pinocchio", "--set", "simulation.plant=bullet"],
+        "'simulation.plant=bullet' sets simulation.plant, which --plants chooses",
+    ),
+    "compare-plants overridden section": (
+        lambda tmp: ["compare-plants", "--set", "simulation={plant: mujoco, duration: 1}"],
+        "sets simulation.plant, which --plants chooses",
     ),
 }
 
@@ -235,6 +326,30 @@ def _evil_mesh(run: Path) -> None:
     _config_edit(lambda data: data["robot"].update(urdf=str(urdf), package_dirs=[str(run)]))(run)
 
 
+def _linked_mesh(run: Path) -> None:
+    """A mesh inside its package that is a symbolic link to a file outside it."""
+    secret = run / "secret.stl"
+    secret.write_text("solid secret\nendsolid secret\n")
+    (run / "pkg" / "meshes").mkdir(parents=True)
+    (run / "pkg" / "meshes" / "link.stl").symlink_to(secret)
+    urdf = run / "linked.urdf"
+    mesh = '<mesh filename="package://pkg/meshes/link.stl"/>'
+    urdf.write_text(
+        TWO_LINK.read_text().replace('<cylinder radius="0.02" length="0.432"/>', mesh, 1)
+    )
+    _config_edit(lambda data: data["robot"].update(urdf=str(urdf), package_dirs=[str(run)]))(run)
+
+
+def _replace_member(path: Path, member: str, content: bytes) -> None:
+    """Rewrite the archive with ``member`` holding ``content`` (a valid zip, not an .npy)."""
+    with zipfile.ZipFile(path) as archive:
+        members = {name: archive.read(name) for name in archive.namelist()}
+    members[member] = content
+    with zipfile.ZipFile(path, "w") as archive:
+        for name, data in members.items():
+            archive.writestr(name, data)
+
+
 def _set_surface_type(name: str) -> Callable[[Path], None]:
     return _config_edit(lambda data: data["environment"]["surface"].update(type=name))
 
@@ -285,6 +400,11 @@ VIZ_CASES: dict[str, tuple[Callable[[Path], None], str]] = {
         "simulation.duration",
     ),
     "mesh outside its package": (_evil_mesh, "leaves its package directory"),
+    "mesh a link out of its package": (_linked_mesh, "is a link to a file outside its package"),
+    "log member not an array": (
+        lambda run: _replace_member(run / "log.npz", "q.npy", b"not an array"),
+        "member 'q' is not an array (corrupt)",
+    ),
 }
 
 ALL_CASES = (
@@ -294,8 +414,8 @@ ALL_CASES = (
 )
 
 
-def test_the_corpus_has_at_least_60_cases():
-    assert len(ALL_CASES) >= 60
+def test_the_corpus_has_at_least_110_cases():
+    assert len(ALL_CASES) >= 110
 
 
 def _argv(kind: str, name: str, tmp_path: Path, request: pytest.FixtureRequest) -> list[str]:
@@ -362,3 +482,31 @@ def test_a_corrupt_log_in_a_separate_viz_process_is_one_line(run_dir, tmp_path):
     assert process.returncode == 2
     assert re.fullmatch(r"afsmc-pin: error: .*not a readable log.*\n", process.stderr)
     assert json.loads((run / "metrics.json").read_text())["task"] == "missed"
+
+
+def test_the_urdf_parsers_own_lines_stay_off_stderr(tmp_path, capfd):
+    """urdfdom prints on file descriptor 2 itself: only the project's one line reaches it."""
+    urdf = _urdf_variant(tmp_path, MASS1, '<mass value="nan"/>')
+    argv = _run_with(f"robot.urdf={urdf}") + ["--quiet", "--no-plots", "--out", str(tmp_path / "o")]
+    capfd.readouterr()
+    assert main(argv) == 2
+    err = capfd.readouterr().err
+    assert err.count("\n") == 1 and "URDF link 'link1': mass nan kg" in err, err
+    assert "link.cpp" not in err
+
+
+@pytest.mark.parametrize(
+    "content",
+    [b"root:$6$s3cr3tHash:19000:0:99999:7:::\n", b"password: s3cr3tHash\n", b"- s3cr3tHash\n"],
+    ids=["shadow line", "a mapping", "a list"],
+)
+def test_an_error_never_quotes_a_file_given_by_mistake(content, tmp_path, capsys):
+    secret = tmp_path / "shadow"
+    secret.write_bytes(content)
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(f"base: {secret}\n")
+    for argv in (["run", str(secret), "--quiet"], ["sweep", str(sweep), "--quiet"]):
+        capsys.readouterr()
+        assert main([*argv, "--out", str(tmp_path / "out")]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "s3cr3t" not in err, err

@@ -41,3 +41,18 @@ def test_a_mesh_over_the_size_limit_is_refused(tmp_path, monkeypatch):
     with pytest.raises(RobotLoadError, match="big.stl' is 0.0 MiB; a viewer reads meshes of"):
         check_mesh_size(mesh)
     check_mesh_size("BOX")  # Pinocchio's name of a primitive: not a file
+
+
+def test_a_mesh_that_links_out_of_its_package_is_refused(tmp_path):
+    outside = tmp_path / "secret.stl"
+    outside.write_text("solid s\nendsolid s\n")
+    meshes = tmp_path / "share" / "pkg" / "meshes"
+    meshes.mkdir(parents=True)
+    (meshes / "inside.stl").write_text("solid i\nendsolid i\n")
+    (meshes / "link.stl").symlink_to(outside)
+    (meshes / "sibling.stl").symlink_to(meshes / "inside.stl")  # a link that stays inside
+    share = [tmp_path / "share"]
+    check_package_uris(_urdf("package://pkg/meshes/inside.stl"), share)
+    check_package_uris(_urdf("package://pkg/meshes/sibling.stl"), share)
+    with pytest.raises(RobotLoadError, match="is a link to a file outside its package directory"):
+        check_package_uris(_urdf("package://pkg/meshes/link.stl"), share)

@@ -42,7 +42,7 @@ PARAMETERS = {
 }  # fmt: skip
 
 
-def write_study(tmp_path, name="study", **spec):
+def write_study(tmp_path, file_name="study", **spec):
     data = {
         "base": str(DEFAULT_CONFIG),
         "samples": 3,
@@ -53,7 +53,7 @@ def write_study(tmp_path, name="study", **spec):
         "criteria": ["status == completed", "force_max_N <= 30"],
         **spec,
     }
-    path = tmp_path / f"{name}.yaml"
+    path = tmp_path / f"{file_name}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
 
@@ -173,7 +173,20 @@ def test_draws_depend_on_the_seed_and_sample_index_only(tmp_path):
         ({"metrics": ["nothing"]}, "unknown metric 'nothing'"),
         ({"controllers": ["afsmc", "pid9"]}, "pid9"),
         ({"samples": 0}, "samples"),
+        ({"samples": 1.0e12}, "study.samples: Input should be less than or equal to 10000"),
         ({"spread": 3}, "unknown key"),
+        ({"name": "../../escaped"}, "study.name: Value error, '../../escaped' cannot name"),
+        ({"name": "/tmp/x"}, "cannot name a results directory"),
+        ({"parameters": {"environment.surface.point": {**PARAMETERS["environment.surface.point"], "elements": []}}},
+         "elements: List should have at least 1 item"),
+        ({"criteria": ["force_max_N <= .nan"]}, "'force_max_N <= .nan': the value must be a finite number"),
+        ({"criteria": ["force_max_N < .inf"]}, "must be a finite number"),
+        ({"criteria": ["status == .nan"]}, "must be a finite number"),
+        # The schema takes any float; the contact model refuses k <= 0 when it is built:
+        # every sample is built before the study runs.
+        ({"parameters": {"environment.contact.stiffness": {"distribution": "normal", "mean": 0, "std": 1.0e4}}},
+         "samples draw a config that cannot run; the first, sample 0 (environment.contact.stiffness = "),
+        ({"description": "&a [x, x, x, x, x, x, x, x, x, x]"}, "alias"),
     ],
 )  # fmt: skip
 def test_bad_study_input_is_one_line_and_exit_2_before_anything_runs(
@@ -181,6 +194,10 @@ def test_bad_study_input_is_one_line_and_exit_2_before_anything_runs(
 ):
     monkeypatch.setattr(montecarlo, "run_sweeps", lambda *a, **k: pytest.fail("it ran"))
     path = write_study(tmp_path, **change)
+    if "description" in change:  # an alias bomb: ten levels of ten aliases (10^10 nodes)
+        bomb = "".join(f"l{i}: &l{i} [{', '.join([f'*l{i - 1}'] * 10)}]\n" for i in range(1, 11))
+        text = path.read_text().replace("description: '&a [x, x, x, x, x, x, x, x, x, x]'\n", "")
+        path.write_text("l0: &l0 [x]\n" + bomb + text.replace("base:", "description: *l10\nbase:", 1))
     assert main(["montecarlo", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 2
     error = capsys.readouterr().err.strip()
     assert len(error.splitlines()) == 1 and message in error, error
@@ -269,3 +286,62 @@ def test_the_example_studies_are_valid(name):
     study = MonteCarloStudy.from_yaml(PROJECT_ROOT / "configs" / "studies" / f"{name}.yaml", 2)
     assert len(study.sweep.expand()) == 2 * len(study.controllers)
     assert study.summary_metrics and all(c.metric for c in study.criteria)
+
+
+def test_a_study_of_the_shipped_events_config_is_accepted_and_its_runs_have_events(tmp_path):
+    from afsmc_pin.experiments.config import PROJECT_ROOT
+
+    events = PROJECT_ROOT / "configs" / "events" / "paper_events.yaml"
+    shipped = write_study(tmp_path, "shipped", base=str(events), overrides={}, controllers=[])
+    study = MonteCarloStudy.from_yaml(shipped, samples=1)  # its dry run is 4 steps long
+    assert {"events[1]", "events[2]", "events[3]"} <= study.metric_names()
+    gap = [{"type": "gap", "at": 0.05, "duration": 0.02, "depth": 0.005}]
+    short = write_study(tmp_path, "short", base=str(events), controllers=[],
+                        overrides={**SHORT, "events": gap})  # fmt: skip
+    rows = run_study(MonteCarloStudy.from_yaml(short, samples=2), tmp_path / "out", progress=False)
+    assert [row["status"] for row in rows] == ["completed", "completed"]
+    assert all(row["events[1]"]["type"] == "gap" for row in rows)
+
+
+@pytest.mark.parametrize("held", ["unrelated files", "another study"])
+def test_resume_refuses_a_folder_that_is_not_this_studys(held, tmp_path, capsys, monkeypatch):
+    out = tmp_path / "out"
+    if held == "unrelated files":
+        out.mkdir()
+        (out / "thesis.tex").write_text("mine")
+        message = "holds 1 file(s) but no study journal (results.jsonl)"
+    else:
+        run_study(MonteCarloStudy.from_yaml(write_study(tmp_path, "other"), 1), out, progress=False)
+        message = "holds the results of 'other', not of 'study'"
+    monkeypatch.setattr(sweep_module, "run_case", lambda *a: pytest.fail("it ran"))
+    argv = ["montecarlo", str(write_study(tmp_path)), "--resume", "--out", str(out), "--quiet"]
+    assert main(argv) == 2
+    error = capsys.readouterr().err
+    assert error.count("\n") == 1 and f"--resume: '{out}' {message}" in error, error
+    assert held != "unrelated files" or sorted(p.name for p in out.iterdir()) == [
+        ".afsmc-pin.lock",
+        "thesis.tex",
+    ]
+
+
+def test_plots_that_are_a_link_are_refused_before_any_run(tmp_path, capsys, monkeypatch):
+    out, elsewhere = tmp_path / "out", tmp_path / "elsewhere"
+    out.mkdir()
+    elsewhere.mkdir()
+    (out / "plots").symlink_to(elsewhere)
+    monkeypatch.setattr(sweep_module, "run_case", lambda *a: pytest.fail("it ran"))
+    assert main(["montecarlo", str(write_study(tmp_path)), "--out", str(out), "--quiet"]) == 2
+    error = capsys.readouterr().err
+    assert f"'{out / 'plots'}' is a symbolic link" in error and error.count("\n") == 1
+    assert not list(elsewhere.iterdir())
+
+
+def test_a_kept_log_folder_that_is_a_link_is_replaced_not_followed(tmp_path):
+    logs, elsewhere = tmp_path / "logs", tmp_path / "elsewhere"
+    logs.mkdir()
+    elsewhere.mkdir()
+    (logs / "case_000").symlink_to(elsewhere)
+    study = MonteCarloStudy.from_yaml(write_study(tmp_path), samples=1)
+    run_study(study, tmp_path / "out", keep_logs=logs, progress=False)
+    assert not (logs / "case_000").is_symlink() and (logs / "case_000" / "log.npz").is_file()
+    assert not list(elsewhere.iterdir())

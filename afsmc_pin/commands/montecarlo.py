@@ -65,7 +65,7 @@ def main(args: argparse.Namespace) -> int:
         if args.keep_logs is not None and not is_held(args.keep_logs):
             held.enter_context(locked_output_dir(args.keep_logs, "--keep-logs"))
         if not args.no_plots:
-            output_subdirectory(out_dir, "plots")  # a link there is refused before any run
+            output_subdirectory(out_dir, "plots", create=False)  # a link: refused before runs
         return _run(args, study, out_dir)
 
 

@@ -64,6 +64,7 @@ from afsmc_pin.experiments.sweep import (
     Sweep,
     SweepCase,
     SweepTable,
+    check_resumable,
     flatten_metrics,
     run_case,
     run_sweeps,
@@ -397,6 +398,8 @@ def run_study(
     Every sample is built first (:func:`check_samples`): an invalid draw stops the study
     before anything runs.
     """
+    if resume:
+        check_resumable(Path(out_dir), study.sweep)  # before the samples are built
     check_samples(study, executor, progress)
     (table,) = run_sweeps(
         [study.sweep],
