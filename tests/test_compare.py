@@ -175,4 +175,7 @@ def test_an_output_path_that_is_a_file_is_a_one_line_error(tmp_path, capsys):
     args = ["compare", "--controllers", "hybrid_pid", "--out", str(taken), "--quiet"]
     assert main([*args, "--set", "simulation.duration=0.01", "--no-plots"]) == 2
     err = capsys.readouterr().err
-    assert f"afsmc-pin: error: --out: '{taken}' is a file" in err and len(err.strip().splitlines()) == 1
+    assert (
+        f"afsmc-pin: error: --out: '{taken}' is a file" in err
+        and len(err.strip().splitlines()) == 1
+    )

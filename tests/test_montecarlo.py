@@ -197,7 +197,9 @@ def test_bad_study_input_is_one_line_and_exit_2_before_anything_runs(
     if "description" in change:  # an alias bomb: ten levels of ten aliases (10^10 nodes)
         bomb = "".join(f"l{i}: &l{i} [{', '.join([f'*l{i - 1}'] * 10)}]\n" for i in range(1, 11))
         text = path.read_text().replace("description: '&a [x, x, x, x, x, x, x, x, x, x]'\n", "")
-        path.write_text("l0: &l0 [x]\n" + bomb + text.replace("base:", "description: *l10\nbase:", 1))
+        path.write_text(
+            "l0: &l0 [x]\n" + bomb + text.replace("base:", "description: *l10\nbase:", 1)
+        )
     assert main(["montecarlo", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 2
     error = capsys.readouterr().err.strip()
     assert len(error.splitlines()) == 1 and message in error, error
