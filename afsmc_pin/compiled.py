@@ -54,13 +54,13 @@ def cache_directory(package: Path = PACKAGE) -> Path:
     return Path(root) / f"kernels-{digest.hexdigest()[:16]}"
 
 
-numba.config.CACHE_DIR = str(cache_directory())
+numba.config.CACHE_DIR = str(cache_directory())  # type: ignore[attr-defined]
 
 
 def cache_is_empty() -> bool:
     """Whether no kernel of this source has been compiled on this machine yet."""
     directory = Path(numba.config.CACHE_DIR)  # type: ignore[attr-defined]
-    return not directory.is_dir() or not any(directory.rglob("*.nbi"))  # type: ignore[attr-defined]
+    return not directory.is_dir() or not any(directory.rglob("*.nbi"))
 
 
 def kernel(function: F | None = None, *, inline: bool = False) -> Any:

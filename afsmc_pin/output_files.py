@@ -343,7 +343,7 @@ def _open_lock(lock_path: Path, key: str) -> int:
                 "is never followed: remove the link)",
             ) from None
         if error.errno in DISK_ERRNOS:
-            raise OutputWriteError(lock_path, error.strerror) from None
+            raise OutputWriteError(lock_path, error.strerror or str(error)) from None
         raise ConfigError(key, f"cannot open '{lock_path}': {error.strerror}") from None
     info = os.fstat(descriptor)
     if not stat.S_ISREG(info.st_mode) or info.st_nlink != 1:
@@ -385,7 +385,7 @@ def locked_output_dir(path: str | Path, key: str = "--out") -> Iterator[Path]:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         if error.errno in DISK_ERRNOS:
-            raise OutputWriteError(directory, error.strerror) from None
+            raise OutputWriteError(directory, error.strerror or str(error)) from None
         raise ConfigError(key, f"cannot create '{directory}': {error.strerror}") from None
     lock_path = directory / LOCK_NAME
     descriptor = _open_lock(lock_path, key)

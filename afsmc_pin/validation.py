@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 import reprlib
 from collections.abc import Mapping
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 import numpy as np
 import pydantic
@@ -69,7 +69,9 @@ def config_error_from_pydantic(error: pydantic.ValidationError, prefix: str = ""
         # A fixed-length tuple given too few entries: pydantic reports each missing index.
         parent_loc = first["loc"][:-1]
         missing = [
-            e["loc"][-1] for e in errors if e["type"] == "missing" and e["loc"][:-1] == parent_loc
+            cast(int, e["loc"][-1])
+            for e in errors
+            if e["type"] == "missing" and e["loc"][:-1] == parent_loc
         ]
         given, needed = min(missing), max(missing) + 1
         return ConfigError(key.rpartition(".")[0], f"has {given} entries, {needed} needed")

@@ -42,12 +42,12 @@ def normal_force(law: np.ndarray, penetration: float, penetration_rate: float) -
     kind = law[KIND]
     parameters = law[LAW_PARAMS:]
     if kind == KELVIN_VOIGT:
-        return kelvin_voigt_law(parameters, penetration, penetration_rate)  # type: ignore[no-any-return]
+        return kelvin_voigt_law(parameters, penetration, penetration_rate)
     if kind == HUNT_CROSSLEY:
-        return hunt_crossley_law(parameters, penetration, penetration_rate)  # type: ignore[no-any-return]
+        return hunt_crossley_law(parameters, penetration, penetration_rate)
     if kind == PRESCRIBED:
-        return parameters[0]  # type: ignore[no-any-return]
-    return linear_spring_law(parameters, penetration, penetration_rate)  # type: ignore[no-any-return]
+        return parameters[0]
+    return linear_spring_law(parameters, penetration, penetration_rate)
 
 
 @kernel(inline=True)

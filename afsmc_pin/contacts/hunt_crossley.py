@@ -69,7 +69,7 @@ class HuntCrossley(UnilateralContact):
 
     def normal_force(self, penetration: float, penetration_rate: float) -> float:
         """F_n = δⁿ (k + λ δ̇) [N] (:func:`hunt_crossley_law`)."""
-        return hunt_crossley_law(np.array(self._law_values()), penetration, penetration_rate)  # type: ignore[no-any-return]
+        return hunt_crossley_law(np.array(self._law_values()), penetration, penetration_rate)
 
     def local_stiffness(self, force: float) -> float:
         """Slope dF_n/dδ = n k δⁿ⁻¹ at rest with normal force ``force`` [N], in [N/m]."""

@@ -58,4 +58,4 @@ class KelvinVoigt(UnilateralContact):
     def normal_force(self, penetration: float, penetration_rate: float) -> float:
         """F_n = k δ + c δ̇ [N] (:func:`kelvin_voigt_law`)."""
         parameters = np.array((self.stiffness, self.damping))
-        return kelvin_voigt_law(parameters, penetration, penetration_rate)  # type: ignore[no-any-return]
+        return kelvin_voigt_law(parameters, penetration, penetration_rate)

@@ -52,7 +52,7 @@ class UniqueKeyLoader(yaml.SafeLoader):
         """``[`` or ``{``: refused beyond :data:`MAX_YAML_FLOW_DEPTH` levels."""
         if self.flow_level >= MAX_YAML_FLOW_DEPTH:
             raise YamlLimitError(f"it nests more than {MAX_YAML_FLOW_DEPTH} levels of [ or {{")
-        super().fetch_flow_collection_start(TokenClass)  # type: ignore[misc]
+        super().fetch_flow_collection_start(TokenClass)
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
         """A mapping; a duplicate key is a :class:`yaml.constructor.ConstructorError`."""

@@ -14,7 +14,7 @@ import operator
 import re
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import yaml
 
@@ -90,7 +90,11 @@ class Criterion:
         if self.met(row):
             return 0.0
         value = row.get(self.metric)
-        if self.op in ("==", "!=") or not _is_number(value) or not math.isfinite(value):
+        if (
+            self.op in ("==", "!=")
+            or not _is_number(value)
+            or not math.isfinite(cast(float, value))
+        ):
             return 1.0 if self.op in ("==", "!=") and value is not None else math.inf
         scale = abs(self.value) if self.value else 1.0
         return abs(value - self.value) / scale

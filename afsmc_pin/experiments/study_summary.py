@@ -42,7 +42,7 @@ class MetricSummary(NamedTuple):
     percentiles : value at each of :data:`PERCENTILES` (linear interpolation), or None.
     """
 
-    count: int
+    count: int  # type: ignore[assignment]  # a field, shadowing tuple.count
     percentiles: tuple[float, ...] | None
 
 

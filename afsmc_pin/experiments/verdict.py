@@ -6,7 +6,7 @@ task was done: a run can complete with the force stuck far from its set-point.
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, cast
 
 import numpy as np
 
@@ -91,7 +91,7 @@ def judge_task(
     columns = [i for i, axis in enumerate(axes) if axis in POSITION_AXES]
     position_max = None
     if columns:
-        position_max = float(np.max(np.abs(position_error[np.ix_(window, columns)])))
+        position_max = float(np.max(np.abs(position_error[np.ix_(window, cast(Any, columns))])))
         if position_max > criteria.position_tolerance:
             reasons.append(
                 f"tangential position error reached {position_max:.3g} m after t = {start:g} s "

@@ -76,7 +76,7 @@ class CirclePath(SurfacePath):
             params.ramp_time, params.clockwise, params.start_time, context["config_key"],
         )  # fmt: skip
 
-    def angle(self, t: float) -> tuple[float, float, float]:
+    def angle(self, t: float | np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """φ [rad], φ̇ [rad/s], φ̈ [rad/s²] at ``t`` [s] after the start (``t`` may be an array)."""
         t = np.asarray(t, dtype=float)
         ramp_time, omega = self.ramp_time, self.omega

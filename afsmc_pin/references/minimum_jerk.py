@@ -23,7 +23,7 @@ class Profile(NamedTuple):
     acceleration: float
 
 
-def minimum_jerk_profile(tau: float) -> Profile:
+def minimum_jerk_profile(tau: float | np.ndarray) -> Profile:
     """s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on [0, 1], 0 before and 1 after; s′ = s″ = 0 at both ends.
 
     The polynomial is exactly (0, 0, 0) at τ = 0 and (1, 0, 0) at τ = 1, so τ is clipped to
@@ -42,7 +42,9 @@ def minimum_jerk_profile(tau: float) -> Profile:
     )
 
 
-def minimum_jerk_through(waypoints: np.ndarray, durations: np.ndarray, t: float) -> ReferenceSample:
+def minimum_jerk_through(
+    waypoints: np.ndarray, durations: np.ndarray, t: float | np.ndarray
+) -> ReferenceSample:
     """Rest-to-rest minimum-jerk segments through ``waypoints``, at time ``t`` [s].
 
     Segment i moves from waypoint i to i + 1 in ``durations[i]`` seconds; before t = 0 the
@@ -88,7 +90,7 @@ class MinimumJerk(Ramp):
     start_time : move start [s].
     """
 
-    def sample(self, t: float) -> ReferenceSample:
+    def sample(self, t: float | np.ndarray) -> ReferenceSample:
         """η_d = η0 + s((t − t0)/T)(η1 − η0) and its analytic derivatives."""
         waypoints = np.stack([self.initial, self.final])
         return minimum_jerk_through(waypoints, np.array([self.duration]), t - self.start_time)

@@ -56,7 +56,7 @@ class Ramp(Reference):
 
     vectorized = True
 
-    def sample(self, t: float) -> ReferenceSample:
+    def sample(self, t: float | np.ndarray) -> ReferenceSample:
         """Piecewise linear value; the acceleration is zero (impulses at the kinks omitted)."""
         t = np.asarray(t, dtype=float)[..., None]
         fraction = np.clip((t - self.start_time) / self.duration, 0.0, 1.0)

@@ -12,7 +12,7 @@ calls, and its kernels read Pinocchio's arrays through :attr:`RobotState.dynamic
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Set
 from typing import Any
 
 import numpy as np
@@ -304,7 +304,7 @@ class RobotState:
         self._lazy: dict[str, np.ndarray] = {}
         self.update(np.asarray(q, dtype=float), np.asarray(v, dtype=float))
 
-    def prefetch(self, terms: set[str]) -> None:
+    def prefetch(self, terms: Set[str]) -> None:
         """Make the Pinocchio calls of ``terms`` ⊂ {'M', 'C', 'G', 'Jdot'} at every update.
 
         For a controller whose every step needs them: after :meth:`update` its kernels read

@@ -35,6 +35,8 @@ class EnvironmentParameterChange(EnvironmentChange):
                 raise ValueError("give 'set' and/or 'scale' (parameter name → value)")
             return self
 
+    params: Params
+
     def changed_sections(
         self, contact: dict[str, Any], surface: dict[str, Any]
     ) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -118,6 +120,8 @@ class ContactGap(EnvironmentChange):
 
         duration: float = pydantic.Field(gt=0, allow_inf_nan=False, description="[s]")
         depth: float = pydantic.Field(gt=0, allow_inf_nan=False, description="[m]")
+
+    params: Params
 
     def changed_sections(
         self, contact: dict[str, Any], surface: dict[str, Any]

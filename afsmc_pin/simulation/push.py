@@ -34,6 +34,8 @@ class Push(Disturbance):
         )
         frame: str | None = pydantic.Field(None, description="default: the task frame")
 
+    params: Params
+
     def bind(self, robot: RobotModel, default_frame: str, key: str) -> None:
         """Attach the true robot and resolve the frame; an unknown frame lists the known ones."""
         frame = self.params.frame or default_frame

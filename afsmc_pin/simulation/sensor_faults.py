@@ -21,6 +21,8 @@ class SensorBias(SensorFault):
 
         value: Vector3 = pydantic.Field(description="[N]")
 
+    params: Params
+
     def corrupt(self, t: float, wrench: np.ndarray, context: SensorContext) -> np.ndarray:
         """F̄ + bias."""
         return wrench + np.asarray(self.params.value)
@@ -35,6 +37,8 @@ class SensorDrift(SensorFault):
 
         rate: Vector3 = pydantic.Field(description="[N/s]")
 
+    params: Params
+
     def corrupt(self, t: float, wrench: np.ndarray, context: SensorContext) -> np.ndarray:
         """F̄ + rate (t − start)."""
         return wrench + np.asarray(self.params.rate) * (t - self.start)
@@ -48,6 +52,8 @@ class SensorDropout(SensorFault):
         """Timing and what the sensor reports meanwhile."""
 
         hold: Literal["last", "zeros"] = "last"
+
+    params: Params
 
     def corrupt(self, t: float, wrench: np.ndarray, context: SensorContext) -> np.ndarray:
         """The previous report (held) or zeros."""
@@ -65,6 +71,8 @@ class SensorNoise(SensorFault):
 
         std: float = pydantic.Field(gt=0, allow_inf_nan=False, description="[N]")
 
+    params: Params
+
     def corrupt(self, t: float, wrench: np.ndarray, context: SensorContext) -> np.ndarray:
         """F̄ + N(0, std²) per component."""
         return wrench + context.rng.normal(0.0, self.params.std, 3)
@@ -78,6 +86,8 @@ class SensorSaturation(SensorFault):
         """Timing and the range [N]."""
 
         limit: float = pydantic.Field(gt=0, allow_inf_nan=False, description="[N]")
+
+    params: Params
 
     def corrupt(self, t: float, wrench: np.ndarray, context: SensorContext) -> np.ndarray:
         """clip(F̄, −limit, limit)."""

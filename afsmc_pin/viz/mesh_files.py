@@ -47,12 +47,12 @@ def check_package_uris(urdf_xml: str, package_dirs: Sequence[str | Path] = ()) -
             candidate = Path(directory) / normalised
             if not (candidate.exists() or candidate.is_symlink()):
                 continue
-            root = (Path(directory) / package).resolve()
-            if not candidate.resolve().is_relative_to(root):
+            package_root = (Path(directory) / package).resolve()
+            if not candidate.resolve().is_relative_to(package_root):
                 raise RobotLoadError(
                     f"mesh '{uri}' is a link to a file outside its package directory "
-                    f"'{root}' (found in '{directory}'): a package:// mesh must stay inside "
-                    "its package"
+                    f"'{package_root}' (found in '{directory}'): a package:// mesh must stay "
+                    "inside its package"
                 )
 
 

@@ -27,6 +27,8 @@ class LocalBridge(ZMQWebSocketBridge):
     listen_host : address of the web server (``127.0.0.1``: this machine only).
     """
 
+    web_url: str  # set by meshcat's constructor
+
     def __init__(self, listen_host: str) -> None:
         self.listen_host = listen_host
         super().__init__(host="127.0.0.1")  # the ZMQ control socket: local only
