@@ -14,11 +14,12 @@ import operator
 import re
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import yaml
 
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.experiments.config import load_yaml_text
 
 _OPERATORS: dict[str, Callable[[Any, Any], bool]] = {
     "<=": operator.le,
@@ -56,11 +57,14 @@ class Criterion:
             )
         metric, op, raw = match.groups()
         try:
-            value = yaml.safe_load(raw)
+            value = load_yaml_text(raw)
         except yaml.YAMLError:
             raise ConfigError(key, f"value '{raw}' of '{text}' is not valid YAML") from None
         if op not in ("==", "!=") and not _is_number(value):
             raise ConfigError(key, f"'{text}': {op} needs a number, got {raw!r}")
+        if _is_number(value) and not math.isfinite(value):
+            # Every comparison with NaN is false, and one with ±inf is decided in advance.
+            raise ConfigError(key, f"'{text}': the value must be a finite number, got {raw!r}")
         return cls(metric, op, value)
 
     @property
@@ -86,7 +90,11 @@ class Criterion:
         if self.met(row):
             return 0.0
         value = row.get(self.metric)
-        if self.op in ("==", "!=") or not _is_number(value) or not math.isfinite(value):
+        if (
+            self.op in ("==", "!=")
+            or not _is_number(value)
+            or not math.isfinite(cast(float, value))
+        ):
             return 1.0 if self.op in ("==", "!=") and value is not None else math.inf
         scale = abs(self.value) if self.value else 1.0
         return abs(value - self.value) / scale
