@@ -63,7 +63,7 @@ def cache_is_empty() -> bool:
     return not directory.is_dir() or not any(directory.rglob("*.nbi"))
 
 
-def kernel(function: F | None = None, *, inline: bool = False, signature: str | None = None) -> Any:
+def kernel(function: F | None = None, *, inline: bool = False, signature: Any = None) -> Any:
     """Compile ``function`` with numba in nopython mode, cached on disk.
 
     ``@kernel(inline=True)`` inlines a small kernel into the kernels that call it (numba IR

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Sequence
+from typing import Any, cast
 
 import numpy as np
 from numba import types
@@ -206,7 +207,7 @@ class MeasurementInputs:
         }
         if code in sizes:
             name, value, expected = sizes[code]
-            shape = tuple(np.shape(value))
+            shape = tuple(np.shape(cast(Any, value)))
             raise MeasurementError(f"compute_torque: {name} has shape {shape}; expected {expected}")
         name, value = {Q_NOT_FINITE: ("q", q), V_NOT_FINITE: ("v", v)}.get(
             code, ("measured_wrench", wrench)
