@@ -7,7 +7,14 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import SURFACES, Surface, nonzero_direction, unit_vector
+from afsmc_pin.contacts.surface import (
+    SURFACES,
+    NormalRates,
+    Surface,
+    nonzero_direction,
+    radial_normal_rates,
+    unit_vector,
+)
 from afsmc_pin.validation import StrictModel
 
 
@@ -74,6 +81,23 @@ class Cylinder(Surface):
         norm = float(np.linalg.norm(radial))
         direction = self._normal_on_axis if norm < 1e-12 else radial / norm
         return self._side * direction
+
+    def closest_point(self, position_world: np.ndarray) -> np.ndarray:
+        """The point at ``radius`` from the axis, radially across from ``position_world`` [m]."""
+        position_world = np.asarray(position_world, dtype=float)
+        radial = self._radial(position_world)
+        return position_world - radial + self.radius * self._side * self.normal_at(position_world)
+
+    def normal_rates(
+        self, position_world: np.ndarray, velocity_world: np.ndarray, acceleration_world: np.ndarray
+    ) -> NormalRates:
+        """n̂ = σ u/|u| (u across the axis) and its exact time derivatives, shape (..., 3)."""
+        across = np.eye(3) - np.outer(self.axis, self.axis)
+        offset = (np.asarray(position_world, dtype=float) - self.point) @ across
+        return radial_normal_rates(
+            offset, np.asarray(velocity_world, float) @ across,
+            np.asarray(acceleration_world, float) @ across, self._side,
+        )  # fmt: skip
 
 
 def _perpendicular(axis: np.ndarray) -> np.ndarray:

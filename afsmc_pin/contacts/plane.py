@@ -8,7 +8,13 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import kernel
-from afsmc_pin.contacts.surface import SURFACES, Surface, nonzero_direction, unit_vector
+from afsmc_pin.contacts.surface import (
+    SURFACES,
+    NormalRates,
+    Surface,
+    nonzero_direction,
+    unit_vector,
+)
 from afsmc_pin.validation import StrictModel
 
 
@@ -74,6 +80,19 @@ class Plane(Surface):
     def normal_at(self, position_world: np.ndarray) -> np.ndarray:
         """The plane's outward normal (the same everywhere)."""
         return self.normal
+
+    def closest_point(self, position_world: np.ndarray) -> np.ndarray:
+        """The foot of the perpendicular, x − ((x − p)·n̂) n̂ [m], shape (3,)."""
+        position_world = np.asarray(position_world, dtype=float)
+        return position_world - self.signed_distance(position_world) * self.normal
+
+    def normal_rates(
+        self, position_world: np.ndarray, velocity_world: np.ndarray, acceleration_world: np.ndarray
+    ) -> NormalRates:
+        """The constant normal; its rates are zero (shape of ``position_world``)."""
+        shape = np.shape(position_world)
+        normal = np.broadcast_to(self.normal, shape).copy()
+        return NormalRates(normal, np.zeros(shape), np.zeros(shape))
 
     def compiled_geometry(self) -> np.ndarray:
         """(p, n̂), shape (6,): the parameters of :func:`plane_signed_distance`."""

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import SURFACES, Surface
+from afsmc_pin.contacts.surface import SURFACES, NormalRates, Surface, radial_normal_rates
 from afsmc_pin.validation import StrictModel
 
 #: Normal returned at the exact centre, where every direction is as close [-].
@@ -62,3 +62,17 @@ class Sphere(Surface):
         norm = float(np.linalg.norm(offset))
         direction = _NORMAL_AT_CENTRE if norm < 1e-12 else offset / norm
         return self._side * direction
+
+    def closest_point(self, position_world: np.ndarray) -> np.ndarray:
+        """The point c + r (x − c)/|x − c| [m], shape (3,); the top (+z) for the exact centre."""
+        return self.center + self.radius * self._side * self.normal_at(position_world)
+
+    def normal_rates(
+        self, position_world: np.ndarray, velocity_world: np.ndarray, acceleration_world: np.ndarray
+    ) -> NormalRates:
+        """n̂ = σ (p − c)/|p − c| and its exact time derivatives (arrays of shape (..., 3))."""
+        offset = np.asarray(position_world, dtype=float) - self.center
+        return radial_normal_rates(
+            offset, np.asarray(velocity_world, float), np.asarray(acceleration_world, float),
+            self._side,
+        )  # fmt: skip

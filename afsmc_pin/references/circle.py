@@ -7,6 +7,7 @@ from typing import Any, ClassVar
 import numpy as np
 import pydantic
 
+from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.references.minimum_jerk import minimum_jerk_profile
 from afsmc_pin.references.reference import REFERENCES, ReferenceSample
 from afsmc_pin.references.surface_path import SurfacePath, SurfacePathParams
@@ -37,13 +38,17 @@ class CirclePath(SurfacePath):
         φ = ω T_r (5τ⁴/2 − 3τ⁵ + τ⁶) for τ = t/T_r < 1, then φ = ω (t − T_r/2),
         (a, b) = (r (1 − cos φ), ∓ r sin φ)   in the plane axes (û, ŵ).
 
+    On a curved surface this plane circle is rolled on (:class:`SurfacePath`): a curve of
+    geodesic curvature 1/r, the arc length r φ.
+
     Parameters
     ----------
-    start, task, normal, direction, start_time, config_key : see :class:`SurfacePath`.
+    start, task, surface, direction : see :class:`SurfacePath`.
     radius : r [m].
     period : time of one revolution at full speed [s].
     ramp_time : T_r [s]; 0 starts at full speed.
     clockwise : turn clockwise seen from free space.
+    path : the other arguments of :class:`SurfacePath` (start time, orientation...).
     """
 
     Params: ClassVar[type[StrictModel]] = CircleParams
@@ -52,28 +57,26 @@ class CirclePath(SurfacePath):
         self,
         start: np.ndarray,
         task: TaskSpace,
-        normal: np.ndarray,
+        surface: Surface,
         direction: np.ndarray,
         radius: float,
         period: float,
         ramp_time: float = 1.0,
         clockwise: bool = False,
-        start_time: float = 0.0,
-        config_key: str = "references.position",
+        **path: Any,
     ) -> None:
-        super().__init__(start, task, normal, direction, start_time, config_key)
         self.radius = float(radius)
         self.omega = 2.0 * np.pi / float(period)
         self.ramp_time = float(ramp_time)
         self.sense = -1.0 if clockwise else 1.0
+        super().__init__(start, task, surface, direction, **path)
 
     @classmethod
     def from_params(cls, params: CircleParams, **context: Any) -> CirclePath:
         """Build from the validated parameters and the start geometry in ``context``."""
-        start, task, normal = cls.geometry(context)
         return cls(
-            start, task, normal, np.array(params.direction), params.radius, params.period,
-            params.ramp_time, params.clockwise, params.start_time, context["config_key"],
+            **cls.path_arguments(params, context), radius=params.radius, period=params.period,
+            ramp_time=params.ramp_time, clockwise=params.clockwise,
         )  # fmt: skip
 
     def angle(self, t: float) -> tuple[float, float, float]:

@@ -1,4 +1,7 @@
-"""Straight stroke on a surface: a minimum-jerk move of ``length`` along ``direction``."""
+"""Straight stroke on a surface: a minimum-jerk move of ``length`` along ``direction``.
+
+On a curved surface the stroke is the geodesic of ``length`` (arc length) from the start.
+"""
 
 from __future__ import annotations
 
@@ -7,6 +10,7 @@ from typing import Any, ClassVar
 import numpy as np
 import pydantic
 
+from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.references.raster import RasterPath
 from afsmc_pin.references.reference import REFERENCES
 from afsmc_pin.references.surface_path import SurfacePathParams
@@ -29,9 +33,10 @@ class LinePath(RasterPath):
 
     Parameters
     ----------
-    start, task, normal, direction, start_time, config_key : see :class:`SurfacePath`.
+    start, task, surface, direction : see :class:`SurfacePath`.
     length : stroke length [m].
     duration : stroke duration [s].
+    path : the other arguments of :class:`SurfacePath` (start time, orientation...).
     """
 
     Params: ClassVar[type[StrictModel]] = LineParams
@@ -40,24 +45,20 @@ class LinePath(RasterPath):
         self,
         start: np.ndarray,
         task: TaskSpace,
-        normal: np.ndarray,
+        surface: Surface,
         direction: np.ndarray,
         length: float,
         duration: float,
-        start_time: float = 0.0,
-        config_key: str = "references.position",
+        **path: Any,
     ) -> None:
         super().__init__(
-            start, task, normal, direction, length, spacing=0.0, lines=1,
-            scan_duration=duration, step_duration=duration, start_time=start_time,
-            config_key=config_key,
+            start, task, surface, direction, length, spacing=0.0, lines=1,
+            scan_duration=duration, step_duration=duration, **path,
         )  # fmt: skip
 
     @classmethod
     def from_params(cls, params: LineParams, **context: Any) -> LinePath:  # type: ignore[override]
         """Build from the validated parameters and the start geometry in ``context``."""
-        start, task, normal = cls.geometry(context)
         return cls(
-            start, task, normal, np.array(params.direction), params.length, params.duration,
-            params.start_time, context["config_key"],
-        )  # fmt: skip
+            **cls.path_arguments(params, context), length=params.length, duration=params.duration
+        )

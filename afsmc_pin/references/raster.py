@@ -7,6 +7,7 @@ from typing import Any, ClassVar
 import numpy as np
 import pydantic
 
+from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.references.minimum_jerk import minimum_jerk_through
 from afsmc_pin.references.reference import REFERENCES, ReferenceSample
 from afsmc_pin.references.surface_path import SurfacePath, SurfacePathParams
@@ -29,16 +30,18 @@ class RasterPath(SurfacePath):
     """Zig-zag: scan +length û, step +spacing ŵ, scan −length û, step, … for ``lines`` lines.
 
     Every scan and step is a rest-to-rest minimum-jerk move, so the path starts, turns and
-    stops with zero velocity and acceleration; it holds the last point at the end.
+    stops with zero velocity and acceleration; it holds the last point at the end. On a
+    curved surface scans and steps are geodesic segments of the same lengths.
 
     Parameters
     ----------
-    start, task, normal, direction, start_time, config_key : see :class:`SurfacePath`.
+    start, task, surface, direction : see :class:`SurfacePath`.
     length : scan line length [m].
     spacing : line spacing [m].
     lines : number of scan lines.
     scan_duration : duration of one scan [s].
     step_duration : duration of one step between lines [s].
+    path : the other arguments of :class:`SurfacePath` (start time, orientation...).
     """
 
     Params: ClassVar[type[StrictModel]] = RasterParams
@@ -47,18 +50,16 @@ class RasterPath(SurfacePath):
         self,
         start: np.ndarray,
         task: TaskSpace,
-        normal: np.ndarray,
+        surface: Surface,
         direction: np.ndarray,
         length: float,
         spacing: float,
         lines: int,
         scan_duration: float,
         step_duration: float,
-        start_time: float = 0.0,
-        config_key: str = "references.position",
+        **path: Any,
     ) -> None:
         self.uses_second_axis = lines > 1
-        super().__init__(start, task, normal, direction, start_time, config_key)
         waypoints = [np.zeros(2)]
         durations = []
         for line in range(int(lines)):
@@ -70,15 +71,16 @@ class RasterPath(SurfacePath):
                 durations.append(float(step_duration))
         self.waypoints = np.array(waypoints)
         self.durations = np.array(durations)
+        self.plane_duration = float(np.sum(self.durations))
+        super().__init__(start, task, surface, direction, **path)
 
     @classmethod
     def from_params(cls, params: RasterParams, **context: Any) -> RasterPath:
         """Build from the validated parameters and the start geometry in ``context``."""
-        start, task, normal = cls.geometry(context)
         return cls(
-            start, task, normal, np.array(params.direction), params.length, params.spacing,
-            params.lines, params.scan_duration, params.step_duration, params.start_time,
-            context["config_key"],
+            **cls.path_arguments(params, context), length=params.length, spacing=params.spacing,
+            lines=params.lines, scan_duration=params.scan_duration,
+            step_duration=params.step_duration,
         )  # fmt: skip
 
     def plane_sample(self, t: float) -> ReferenceSample:
