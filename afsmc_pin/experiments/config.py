@@ -76,12 +76,16 @@ class TaskCriteria(StrictModel):
     is shorter), with the TRUE contact force (not the measured one) and the true task
     position: the run completed, max |F − F_d| ≤ ``force_tolerance`` [N] (default: 5 % of
     |F_d| at the end of the run, at least 0.5 N), and the largest tangential position error
-    ≤ ``position_tolerance`` [m] (position task axes only; orientation axes are not judged).
+    ≤ ``position_tolerance`` [m] (position task axes only; orientation axes are not judged),
+    measured in the tangent plane at each instant's contact point; when the position
+    reference's tool follows the surface normal (``orientation: normal``), the tool's tilt to
+    the true inward normal within ``tilt_tolerance`` [deg] of the tilt asked for.
     """
 
     window: float = pydantic.Field(1.0, gt=0, description="[s]")
     force_tolerance: float | None = pydantic.Field(None, gt=0, description="[N]")
     position_tolerance: float = pydantic.Field(0.01, gt=0, description="[m]")
+    tilt_tolerance: float = pydantic.Field(1.0, gt=0, description="[deg]")
 
 
 class RobotConfig(StrictModel):

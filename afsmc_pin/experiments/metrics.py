@@ -10,6 +10,7 @@ from afsmc_pin.experiments.config import TaskCriteria
 from afsmc_pin.experiments.verdict import judge_task
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.robot_state import RobotState
+from afsmc_pin.robot.so3 import exp3_into
 from afsmc_pin.robot.task_space import TaskSpace, task_error
 
 #: Band of the force settling time, relative to |F_d| at the end of the run.
@@ -56,16 +57,49 @@ def settling_time(
 def tangential_position_error(
     x: np.ndarray, x_d: np.ndarray, normal_task: np.ndarray, axes: list[str] | None = None
 ) -> np.ndarray:
-    """The task error x − x_d without its component along the task-space surface normal, (N, m).
+    """The task error x − x_d without its component along the surface normal, (N, m).
 
-    With ``axes`` the error is :func:`task_error` (orientation rows through the SO(3) log).
+    ``normal_task`` is the normal in task coordinates, one for all rows (m,) or one per row
+    (N, m): the local normal at each row's contact point measures the error along a curved
+    surface (in its tangent plane there). With ``axes`` the error is :func:`task_error`
+    (orientation rows through the SO(3) log).
     """
     error = x - x_d if axes is None else task_error(axes, x, x_d)
-    norm = np.linalg.norm(normal_task)
-    if norm < 1e-12:
-        return error
-    unit = normal_task / norm
-    return error - np.outer(error @ unit, unit)
+    normal_task = np.asarray(normal_task, dtype=float)
+    norm = np.linalg.norm(normal_task, axis=-1, keepdims=True)
+    unit = np.divide(normal_task, norm, out=np.zeros_like(normal_task), where=norm >= 1e-12)
+    return error - np.sum(error * unit, axis=-1, keepdims=True) * unit
+
+
+def tool_tilt_deg(
+    x: np.ndarray,
+    axes: list[str],
+    orientation_origin: np.ndarray,
+    tool_axis: np.ndarray,
+    normal_inward: np.ndarray,
+) -> np.ndarray:
+    """Angle of the tool axis to the inward surface normal on each row [deg], (N,).
+
+    Parameters
+    ----------
+    x : task coordinates with rx, ry, rz (rotation vectors from ``orientation_origin``).
+    axes : task axis names.
+    orientation_origin : R_o of the task space, shape (3, 3).
+    tool_axis : the tool axis in the task frame, unit, shape (3,).
+    normal_inward : inward unit normal at each row's contact point, world, (N, 3).
+    """
+    columns = [list(axes).index(axis) for axis in ("rx", "ry", "rz")]
+    phi = np.ascontiguousarray(x[:, columns])
+    rotation = np.empty((3, 3))
+    angles = np.empty(len(phi))
+    for row, vector in enumerate(phi):
+        exp3_into(vector, rotation)
+        axis_world = rotation @ (orientation_origin @ tool_axis)
+        cosine = float(np.clip(axis_world @ normal_inward[row], -1.0, 1.0))
+        angles[row] = np.degrees(
+            np.arctan2(np.linalg.norm(np.cross(axis_world, normal_inward[row])), cosine)
+        )
+    return angles
 
 
 def torque_total_variation_rate(t: np.ndarray, tau: np.ndarray, after: float) -> np.ndarray:
@@ -193,6 +227,7 @@ def compute_metrics(
     wall_time: float,
     status: str,
     criteria: TaskCriteria | None = None,
+    tilt_error_deg: np.ndarray | None = None,
 ) -> dict[str, Any]:
     """All metrics of a run, as JSON-ready values, the task verdict first.
 
@@ -204,11 +239,15 @@ def compute_metrics(
     ----------
     arrays : the log (see :data:`afsmc_pin.simulation.log.LOG_FIELDS`).
     axes : task axis names.
-    normal_task : true surface normal in task coordinates (removed from position errors).
+    normal_task : true surface normal in task coordinates (removed from position errors),
+        (m,) or one per row (N, m) (see :func:`tangential_position_error`).
     contact_loss_time : time contact was lost [s] or None.
     wall_time : wall-clock duration of the simulation [s].
     status : how the run ended.
     criteria : the task criteria of the verdict (default: :class:`TaskCriteria` ()).
+    tilt_error_deg : per row, |tool tilt to the inward normal − the tilt wanted| [deg], for
+        a path whose tool follows the normal (judged by ``task.tilt_tolerance``), NaN while
+        the tool turns onto the normal at the start; else None.
     """
     criteria = criteria or TaskCriteria()
     if "t" not in arrays or arrays["t"].size == 0:  # stopped before its first row was logged
@@ -231,7 +270,7 @@ def compute_metrics(
     position_error = tangential_position_error(arrays["x"], arrays["x_d"], normal_task, axes)
     late = t >= POSITION_AFTER
     tv = torque_total_variation_rate(t, tau, TORQUE_TV_AFTER)
-    verdict = judge_task(arrays, axes, position_error, status, criteria)
+    verdict = judge_task(arrays, axes, position_error, status, criteria, tilt_error_deg)
     F_measured = arrays.get("F_measured", arrays["F"])[:, 0]
     return {
         **verdict.as_metrics(),
@@ -243,6 +282,9 @@ def compute_metrics(
         "force_steady_mean_abs_error_N": float(np.mean(np.abs(F - F_d)[steady])),
         "force_steady_mean_abs_error_measured_N": float(np.mean(np.abs(F_measured - F_d)[steady])),
         "force_final_N": float(F[-1]),
+        "tool_tilt_error_max_deg": (
+            None if tilt_error_deg is None else _finite_or_none(np.nanmax(tilt_error_deg))
+        ),
         "force_max_N": float(np.max(F)),
         "position_max_abs_error_after_3s_m": {
             axis: (float(np.max(np.abs(position_error[late, i]))) if late.any() else None)

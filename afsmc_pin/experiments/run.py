@@ -14,7 +14,13 @@ import yaml
 
 from afsmc_pin.experiments.build import Experiment, build_experiment
 from afsmc_pin.experiments.config import ExperimentConfig
-from afsmc_pin.experiments.metrics import arm_metrics, compute_metrics, event_metrics, run_warnings
+from afsmc_pin.experiments.metrics import (
+    arm_metrics,
+    compute_metrics,
+    event_metrics,
+    run_warnings,
+    tool_tilt_deg,
+)
 from afsmc_pin.output_files import atomic_write_text
 from afsmc_pin.simulation.log import save_log
 
@@ -56,6 +62,35 @@ def resolved_config(experiment: Experiment) -> dict[str, Any]:
         data["robot"]["package_dirs"] = [str(p) for p in experiment.robot.source.package_dirs]
     data["controller"] = dict(experiment.controller_section)
     return data
+
+
+def surface_geometry(
+    experiment: Experiment, arrays: dict[str, np.ndarray]
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """The true inward normal at each logged contact point (N, 3), and the tool's tilt error.
+
+    The tilt error [deg] (N,) is |angle of the tool axis to the inward normal − the tilt
+    asked for| when the position reference turns the tool with the surface
+    (``orientation: normal``), NaN while the tool turns onto the normal at the start; else
+    None. Before the first row (nothing logged) the normal at the start point.
+    """
+    surface = experiment.contact_model.surface
+    points = arrays.get("position_world")
+    if points is None or len(points) == 0:
+        start = experiment.plant.contact_state(experiment.q0, experiment.v0).position_world
+        return -np.asarray(surface.normal_at(start), dtype=float), None
+    normal_in = -np.array([surface.normal_at(point) for point in points])
+    tool = getattr(experiment.references.position, "tool", None)
+    if tool is None:
+        return normal_in, None
+    axes = list(experiment.task.axes)
+    tilt = tool_tilt_deg(
+        arrays["x"], axes, experiment.task.orientation_origin, tool.tool_axis, normal_in
+    )
+    error = np.abs(tilt - tool.params.tilt)
+    if np.linalg.norm(tool.alignment) > 0.0:
+        error[arrays["t"] < tool.params.align_duration] = np.nan
+    return normal_in, error
 
 
 def run_experiment(
@@ -107,9 +142,7 @@ def simulate_experiment(
     start = time.perf_counter()
     result = experiment.simulator.run(experiment.q0, experiment.v0, progress, on_step, stop)
     wall_time = time.perf_counter() - start
-    normal_in = -experiment.contact_model.surface.normal_at(
-        experiment.plant.contact_state(experiment.q0, experiment.v0).position_world
-    )
+    normal_in, tilt_error = surface_geometry(experiment, result.arrays)
     metrics = compute_metrics(
         result.arrays,
         list(experiment.task.axes),
@@ -118,6 +151,7 @@ def simulate_experiment(
         wall_time,
         result.status,
         config.task,
+        tilt_error,
     )
     events = experiment.simulator.events.records()
     if result.arrays:

@@ -30,6 +30,8 @@ class TaskVerdict(NamedTuple):
     force_tolerance : the tolerance it was judged against [N].
     position_error_max : largest tangential error of a position axis in the window [m]
         (None: no position axis or no rows).
+    tilt_error_max : largest error of the tool's tilt to the normal in the window [deg]
+        (None: the tool does not follow the normal).
     window_start : time the judged window starts [s].
     """
 
@@ -39,6 +41,7 @@ class TaskVerdict(NamedTuple):
     force_tolerance: float
     position_error_max: float | None
     window_start: float
+    tilt_error_max: float | None = None
 
     def as_metrics(self) -> dict[str, Any]:
         """The verdict as JSON-ready metrics (``task`` is ``met`` or ``missed``)."""
@@ -49,6 +52,7 @@ class TaskVerdict(NamedTuple):
             "task_force_error_max_N": self.force_error_max,
             "task_force_tolerance_N": self.force_tolerance,
             "task_position_error_max_m": self.position_error_max,
+            "task_tilt_error_max_deg": self.tilt_error_max,
         }
 
 
@@ -58,6 +62,7 @@ def judge_task(
     position_error: np.ndarray,
     status: str,
     criteria: TaskCriteria,
+    tilt_error_deg: np.ndarray | None = None,
 ) -> TaskVerdict:
     """Judge a run against ``criteria`` (see :class:`TaskCriteria`).
 
@@ -68,6 +73,8 @@ def judge_task(
     position_error : tangential task position error per row, shape (N, m) [m, rad].
     status : how the run ended; anything but ``completed`` misses the task.
     criteria : the config's ``task`` section.
+    tilt_error_deg : per row, the error of the tool's tilt to the inward normal [deg] when
+        the tool follows the normal (judged against ``task.tilt_tolerance``), else None.
     """
     reasons: list[str] = []
     if status != "completed":
@@ -97,4 +104,12 @@ def judge_task(
                 f"tangential position error reached {position_max:.3g} m after t = {start:g} s "
                 f"(task.position_tolerance {criteria.position_tolerance:g} m)"
             )
-    return TaskVerdict(not reasons, reasons, force_error, tolerance, position_max, start)
+    tilt_max = None
+    if tilt_error_deg is not None:
+        tilt_max = float(np.nanmax(tilt_error_deg[window], initial=0.0))
+        if tilt_max > criteria.tilt_tolerance:
+            reasons.append(
+                f"the tool's tilt to the surface normal was off by {tilt_max:.3g}° after "
+                f"t = {start:g} s (task.tilt_tolerance {criteria.tilt_tolerance:g}°)"
+            )
+    return TaskVerdict(not reasons, reasons, force_error, tolerance, position_max, start, tilt_max)
