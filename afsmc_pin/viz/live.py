@@ -1,8 +1,10 @@
 """Live view of a running simulation: the scene drawn once, then updated as rows are logged.
 
 The simulator calls the view with every logged row (``Simulator.run(on_step=...)``). The view
-sends a frame to meshcat at most ``fps`` times per wall-clock second (robot, force arrow,
-target marker), regrows the two paths a few times per second, and, if a ``speed`` is given,
+sends a frame to meshcat at most ``fps`` times per wall-clock second (robot, tool frame,
+force arrows, target marker), draws the whole desired path before the run (on the surface
+for a path laid on it) and regrows the actual one a few times per second, and, if a
+``speed`` is given,
 sleeps so that simulated time runs at ``speed`` times real time. Without a speed the
 simulation runs as fast as it can and the view shows what it has reached.
 """
@@ -22,7 +24,7 @@ from afsmc_pin.viz.meshcat_server import DEFAULT_HOST, start_viewer, stop_viewer
 from afsmc_pin.viz.pose_sink import LiveSink
 from afsmc_pin.viz.replay import check_speed
 from afsmc_pin.viz.run_data import desired_world_positions
-from afsmc_pin.viz.scene import Scene, SceneState
+from afsmc_pin.viz.scene import Scene, SceneState, desired_force_world
 
 #: Wall-clock interval between redraws of the growing paths [s].
 PATH_REDRAW_INTERVAL = 0.5
@@ -31,8 +33,10 @@ SERVER_FLUSH_TIME = 0.5
 
 #: Smallest force the arrow is scaled for [N] (a run whose force reference is zero).
 MIN_ARROW_FORCE = 1.0
-#: Samples of the references taken to frame the scene before the run.
-REFERENCE_SAMPLES = 200
+#: Samples of the references per simulated second taken to draw the desired path.
+REFERENCE_RATE = 50.0
+#: Most samples of the desired path drawn before the run.
+MAX_REFERENCE_SAMPLES = 6000
 
 
 class LiveView:
@@ -62,7 +66,9 @@ class LiveView:
         self.axes = tuple(experiment.task.axes)
         self._clock, self._sleep = clock, sleep
         start = experiment.plant.contact_state(experiment.q0, experiment.v0).position_world
-        times = np.linspace(0.0, experiment.config.simulation.duration, REFERENCE_SAMPLES)
+        duration = experiment.config.simulation.duration
+        count = int(min(max(duration * REFERENCE_RATE, 2), MAX_REFERENCE_SAMPLES))
+        times = np.linspace(0.0, duration, count)
         samples = [experiment.references.sample(float(t)) for t in times]
         planned = desired_world_positions(
             np.array([position.value for _, position, _ in samples]),
@@ -79,9 +85,14 @@ class LiveView:
             experiment.q0[None, :],
             np.vstack([start, planned]),
             max_force,
+            experiment.config.robot.frame_name,
+            experiment.config.robot.frame_type,
         )
+        self.surface = experiment.contact_model.surface
+        #: the desired path over the whole run, world [m], (K, 3), drawn before the run
+        self.planned = planned
+        self.scene.draw_paths(planned, np.zeros((0, 3)))
         self._sink = LiveSink(viewer)
-        self._desired: list[np.ndarray] = []
         self._actual: list[np.ndarray] = []
         self._started: float | None = None
         self._last_frame = -np.inf
@@ -105,7 +116,10 @@ class LiveView:
         desired = desired_world_positions(
             np.asarray(row["x_d"], dtype=float)[None, :], self.axes, position[None, :]
         )[0]
-        state = SceneState(np.array(row["q"], dtype=float), position, desired, row["wrench"])
+        desired_force = desired_force_world(self.surface, position, row["F_d"])[0]
+        state = SceneState(
+            np.array(row["q"], dtype=float), position, desired, row["wrench"], desired_force
+        )
         if now - self._last_frame < self.frame_interval:
             self._unshown = state
             return
@@ -113,12 +127,11 @@ class LiveView:
         self._show(state)
         if now - self._last_paths >= PATH_REDRAW_INTERVAL:
             self._last_paths = now
-            self.scene.draw_paths(np.array(self._desired), np.array(self._actual))
+            self.scene.draw_paths(None, np.array(self._actual))
 
     def _show(self, state: SceneState) -> None:
         self.scene.place(self._sink, state)
         self._unshown = None
-        self._desired.append(state.desired_world)
         self._actual.append(state.position_world)
         self.frames_sent += 1
 
@@ -138,7 +151,7 @@ class LiveView:
         """Show the last row taken and the whole paths."""
         if self._unshown is not None:
             self._show(self._unshown)
-        self.scene.draw_paths(np.array(self._desired), np.array(self._actual))
+        self.scene.draw_paths(None, np.array(self._actual))
 
 
 def open_live_view(

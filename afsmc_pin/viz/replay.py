@@ -51,7 +51,10 @@ def check_speed(speed: float) -> float:
 
 def run_state(run: RunData, row: int) -> SceneState:
     """The scene state of log row ``row``."""
-    return SceneState(run.q[row], run.position_world[row], run.desired_world[row], run.wrench[row])
+    return SceneState(
+        run.q[row], run.position_world[row], run.desired_world[row], run.wrench[row],
+        run.desired_force[row],
+    )  # fmt: skip
 
 
 def show_run(
@@ -81,6 +84,8 @@ def show_run(
         run.q[rows],
         np.vstack([run.desired_world[rows], run.position_world[rows]]),
         float(np.max(np.linalg.norm(run.wrench, axis=1))),
+        run.config.robot.frame_name,
+        run.config.robot.frame_type,
     )
     scene.draw_paths(run.desired_world[rows], run.position_world[rows])
     scene.place(LiveSink(viewer), run_state(run, int(rows[0])))

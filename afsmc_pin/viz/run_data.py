@@ -17,12 +17,14 @@ from afsmc_pin.registry import build_plugin
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.task_space import AXIS_ROWS, POSITION_AXES
 from afsmc_pin.simulation.log import load_log
+from afsmc_pin.viz.scene import desired_force_world
 
 #: Log fields the viewer needs, with the shape it expects (N rows, n joints, m task axes).
 REQUIRED_FIELDS = {
     "t": "(N,)",
     "q": "(N, n)",
     "x_d": "(N, m)",
+    "F_d": "(N, 1)",
     "position_world": "(N, 3)",
     "wrench": "(N, 3)",
 }
@@ -44,6 +46,7 @@ class RunData:
     desired_world : desired task-frame position in the world [m], shape (N, 3) (see
         :func:`desired_world_positions`).
     wrench : force the end effector exerts on the environment, world frame [N], shape (N, 3).
+    desired_force : F_d along the true inward normal at the contact point, world [N], (N, 3).
     meta : the log's metadata (status, axes, joint names...).
     metrics : the run's ``metrics.json`` (empty if the directory has none).
     """
@@ -57,6 +60,7 @@ class RunData:
     position_world: np.ndarray
     desired_world: np.ndarray
     wrench: np.ndarray
+    desired_force: np.ndarray
     meta: dict[str, Any]
     metrics: dict[str, Any] = field(default_factory=dict)
 
@@ -97,7 +101,7 @@ def _check_fields(arrays: dict[str, np.ndarray], log_path: Path, nq: int, m: int
             f"it has: {', '.join(sorted(arrays)) or 'nothing'})"
         )
     rows = len(arrays["t"])
-    expected = {"t": (rows,), "q": (rows, nq), "x_d": (rows, m)}
+    expected = {"t": (rows,), "q": (rows, nq), "x_d": (rows, m), "F_d": (rows, 1)}
     expected |= {"position_world": (rows, 3), "wrench": (rows, 3)}
     for name, shape in expected.items():
         if arrays[name].shape != shape:
@@ -185,6 +189,7 @@ def load_run(run_dir: str | Path, trust_plugins: bool = False) -> RunData:
         position_world=position_world,
         desired_world=desired_world_positions(arrays["x_d"], axes, position_world),
         wrench=np.asarray(arrays["wrench"], dtype=float),
+        desired_force=desired_force_world(surface, position_world, arrays["F_d"]),
         meta=meta,
         metrics=metrics,
     )

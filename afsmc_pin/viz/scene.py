@@ -7,8 +7,13 @@ Node paths (all under ``/afsmc_pin``):
 - ``surface``: the contact surface (semi-transparent);
 - ``force``: an arrow of the force the end effector exerts on the environment, its tip at the
   contact point, pointing into the surface, its length ``force_scale`` × |F|;
+- ``desired_force``: a wider, translucent green arrow of the desired force F_d along the
+  inward normal at the contact point, on the same scale (the measured arrow inside it);
+- ``tool_frame/x``, ``/y``, ``/z``: the task frame's axes (red, green, blue), placed by
+  forward kinematics: the tool's orientation;
 - ``target``: a sphere at the desired task-frame position;
-- ``paths/desired`` (green) and ``paths/actual`` (red): tubes along the two paths.
+- ``paths/desired`` (green) and ``paths/actual`` (red): tubes along the two paths (the desired
+  path lies on the surface for a path laid on it).
 """
 
 from __future__ import annotations
@@ -37,6 +42,8 @@ ROOT = "afsmc_pin"
 ROBOT_NODE = f"{ROOT}/robot"
 SURFACE_NODE = f"{ROOT}/surface"
 FORCE_NODE = f"{ROOT}/force"
+DESIRED_FORCE_NODE = f"{ROOT}/desired_force"
+TOOL_FRAME_NODE = f"{ROOT}/tool_frame"
 TARGET_NODE = f"{ROOT}/target"
 DESIRED_PATH_NODE = f"{ROOT}/paths/desired"
 ACTUAL_PATH_NODE = f"{ROOT}/paths/actual"
@@ -44,6 +51,13 @@ ACTUAL_PATH_NODE = f"{ROOT}/paths/actual"
 FORCE_COLOR = 0xE8401C
 DESIRED_COLOR = 0x1FA344
 ACTUAL_COLOR = 0xD62728
+#: Colours of the tool frame's x, y, z axes.
+AXIS_COLORS = (0xD62728, 0x2CA02C, 0x1F77B4)
+#: Length of the tool frame's axes, in scene radii.
+TRIAD_LENGTH = 0.12
+#: Opacity and width (relative to the force arrow) of the desired-force arrow.
+DESIRED_FORCE_OPACITY = 0.35
+DESIRED_FORCE_WIDTH = 2.2
 #: Length of the arrow's head, as a fraction of the arrow.
 ARROW_HEAD = 0.3
 #: Length of the longest force arrow, in scene radii.
@@ -61,12 +75,15 @@ class SceneState(NamedTuple):
     position_world : task-frame (contact point) position [m], shape (3,).
     desired_world : desired task-frame position [m], shape (3,).
     wrench : force the end effector exerts on the environment, world frame [N], shape (3,).
+    desired_force : the desired force on the environment, world frame [N], shape (3,), or
+        None to hide its arrow.
     """
 
     q: np.ndarray
     position_world: np.ndarray
     desired_world: np.ndarray
     wrench: np.ndarray
+    desired_force: np.ndarray | None = None
 
 
 def mesh_package_dirs(robot: RobotModel) -> list[str]:
@@ -122,6 +139,22 @@ def frame_points(robot: RobotModel, configurations: np.ndarray) -> np.ndarray:
     return np.array(points)
 
 
+def desired_force_world(
+    surface: Surface, position_world: np.ndarray, F_d: np.ndarray
+) -> np.ndarray:
+    """F_d along the true inward normal at each contact point, world [N], shape (N, 3).
+
+    Parameters
+    ----------
+    surface : the true surface.
+    position_world : contact points [m], shape (N, 3).
+    F_d : desired normal force [N], shape (N,) or (N, 1).
+    """
+    points = np.atleast_2d(np.asarray(position_world, dtype=float))
+    inward = -np.array([surface.normal_at(point) for point in points])
+    return np.reshape(F_d, (-1, 1)) * inward
+
+
 def force_scale_for(max_force: float, extent: SceneExtent) -> float:
     """Arrow length per newton [m/N].
 
@@ -145,6 +178,7 @@ class Scene:
     extent : the part of the world to frame (also sizes the arrow, markers and tubes).
     force_scale : arrow length per newton [m/N].
     camera_points : positions the robot passes through [m], (K, 3), to choose the view.
+    frame : the task frame (drawn as a triad): its name, and its type where names repeat.
     """
 
     def __init__(
@@ -155,6 +189,8 @@ class Scene:
         extent: SceneExtent,
         force_scale: float,
         camera_points: np.ndarray,
+        frame: str | None = None,
+        frame_type: str | None = None,
     ) -> None:
         self.viewer = viewer
         self.robot = robot
@@ -170,7 +206,16 @@ class Scene:
             for geometry in self.visual_model.geometryObjects
         ]
         draw_surface(viewer[SURFACE_NODE], surface, extent)
-        self._draw_arrow()
+        width = 0.012 * extent.radius
+        self._draw_arrow(FORCE_NODE, width, mg.MeshPhongMaterial(color=FORCE_COLOR))
+        desired = mg.MeshPhongMaterial(
+            color=DESIRED_COLOR, transparent=True, opacity=DESIRED_FORCE_OPACITY
+        )
+        self._draw_arrow(DESIRED_FORCE_NODE, DESIRED_FORCE_WIDTH * width, desired)
+        #: the task frame's id, or None (no triad)
+        self.frame_id = None if frame is None else robot.frame_id(frame, frame_type)
+        if self.frame_id is not None:
+            self._draw_triad()
         viewer[TARGET_NODE].set_object(
             mg.Sphere(0.02 * extent.radius), mg.MeshPhongMaterial(color=DESIRED_COLOR)
         )
@@ -186,6 +231,8 @@ class Scene:
         configurations: np.ndarray,
         positions: np.ndarray,
         max_force: float,
+        frame: str | None = None,
+        frame_type: str | None = None,
     ) -> Scene:
         """A scene framed around what it will show.
 
@@ -197,30 +244,57 @@ class Scene:
         configurations : robot configurations to keep in view [rad], shape (K, n).
         positions : task-frame positions to keep in view [m], shape (P, 3).
         max_force : the force drawn at full arrow length [N].
+        frame, frame_type : the task frame, drawn as a triad (None: no triad).
         """
         camera_points = frame_points(robot, configurations)
         extent = SceneExtent.around(np.vstack([camera_points, np.reshape(positions, (-1, 3))]))
         return cls(
-            viewer, robot, surface, extent, force_scale_for(max_force, extent), camera_points
-        )
+            viewer, robot, surface, extent, force_scale_for(max_force, extent), camera_points,
+            frame, frame_type,
+        )  # fmt: skip
 
-    def _draw_arrow(self) -> None:
-        width = 0.012 * self.extent.radius
-        material = mg.MeshPhongMaterial(color=FORCE_COLOR)
-        shaft, head = self.viewer[f"{FORCE_NODE}/shaft"], self.viewer[f"{FORCE_NODE}/head"]
-        # Unit-length arrow along local +y from its tail; the node's y scale is its length.
+    def _draw_arrow(self, node: str, width: float, material: mg.Material) -> None:
+        """A unit-length arrow along local +y from its tail; the node's y scale is its length."""
+        shaft, head = self.viewer[f"{node}/shaft"], self.viewer[f"{node}/head"]
         shaft.set_object(mg.Cylinder(1.0 - ARROW_HEAD, width), material)
         shaft.set_transform(_translation([0.0, 0.5 * (1.0 - ARROW_HEAD), 0.0]))
         head.set_object(mg.Cylinder(ARROW_HEAD, radiusTop=0.0, radiusBottom=2.5 * width), material)
         head.set_transform(_translation([0.0, 1.0 - 0.5 * ARROW_HEAD, 0.0]))
 
-    def draw_paths(self, desired: np.ndarray, actual: np.ndarray) -> None:
-        """(Re)draw the desired and actual task-frame paths, (K, 3) each [m]."""
+    def _draw_triad(self) -> None:
+        """The task frame's x, y, z axes as rods from its origin (placed by :meth:`place`)."""
+        length, width = TRIAD_LENGTH * self.extent.radius, 0.008 * self.extent.radius
+        for axis, (name, color) in enumerate(zip("xyz", AXIS_COLORS, strict=True)):
+            node = self.viewer[f"{TOOL_FRAME_NODE}/{name}"]
+            node.set_object(mg.Cylinder(length, width), mg.MeshPhongMaterial(color=color))
+            pose = np.eye(4)
+            pose[:3, :3] = rotation_aiming_y(np.eye(3)[axis])
+            pose[:3, 3] = 0.5 * length * np.eye(3)[axis]
+            node.set_transform(pose)
+
+    def _place_arrow(self, sink: PoseSink, node: str, force: np.ndarray, tip: np.ndarray) -> None:
+        """Aim the arrow ``node`` along ``force`` [N], its tip at ``tip`` [m], scaled."""
+        magnitude = float(np.linalg.norm(force))
+        length = magnitude * self.force_scale
+        if length > HIDDEN_LENGTH:
+            direction = force / magnitude
+        else:
+            length = HIDDEN_LENGTH
+            direction = -self.surface.normal_at(tip)
+        pose = np.eye(4)
+        pose[:3, :3] = rotation_aiming_y(direction)
+        pose[:3, 3] = tip - length * direction
+        sink.place(node, pose, (1.0, length, 1.0), animate_scale=True)
+
+    def draw_paths(self, desired: np.ndarray | None, actual: np.ndarray | None) -> None:
+        """(Re)draw the desired and actual task-frame paths, (K, 3) each [m] (None: keep)."""
         radius = 0.008 * self.extent.radius
         for node, points, color in (
             (DESIRED_PATH_NODE, desired, DESIRED_COLOR),
             (ACTUAL_PATH_NODE, actual, ACTUAL_COLOR),
         ):
+            if points is None:
+                continue
             mesh = tube_mesh(points, radius)
             if mesh is None:
                 self.viewer[node].delete()
@@ -231,7 +305,7 @@ class Scene:
             )
 
     def place(self, sink: PoseSink, state: SceneState) -> None:
-        """Place the robot, the force arrow and the target marker for one frame."""
+        """Place the robot, the tool frame, the force arrows and the target for one frame."""
         model, data = self.robot.model, self._robot_view.data
         visual_data = self._robot_view.visual_data
         pin.forwardKinematics(
@@ -244,16 +318,11 @@ class Scene:
                 visual_data.oMg[index].homogeneous,
                 np.asarray(geometry.meshScale, dtype=float),
             )
-        force = np.asarray(state.wrench, dtype=float)
-        magnitude = float(np.linalg.norm(force))
-        length = magnitude * self.force_scale
-        if length > HIDDEN_LENGTH:
-            direction = force / magnitude
-        else:
-            length = HIDDEN_LENGTH
-            direction = -self.surface.normal_at(state.position_world)
-        pose = np.eye(4)
-        pose[:3, :3] = rotation_aiming_y(direction)
-        pose[:3, 3] = np.asarray(state.position_world, dtype=float) - length * direction
-        sink.place(FORCE_NODE, pose, (1.0, length, 1.0), animate_scale=True)
+        if self.frame_id is not None:
+            pin.updateFramePlacement(model, data, self.frame_id)
+            sink.place(TOOL_FRAME_NODE, data.oMf[self.frame_id].homogeneous, (1.0, 1.0, 1.0))
+        tip = np.asarray(state.position_world, dtype=float)
+        self._place_arrow(sink, FORCE_NODE, np.asarray(state.wrench, dtype=float), tip)
+        desired = np.zeros(3) if state.desired_force is None else state.desired_force
+        self._place_arrow(sink, DESIRED_FORCE_NODE, np.asarray(desired, dtype=float), tip)
         sink.place(TARGET_NODE, _translation(state.desired_world), (1.0, 1.0, 1.0))
