@@ -22,9 +22,10 @@ STUDIES = {
     "panda": "online_estimation_panda.yaml",
     "step": "online_stiffness_step.yaml",
 }
-#: The ×5 step of online_stiffness_step.yaml [s], the stiffness after it [N/m] (the paper's
-#: k = 1e4 N/m × 5) and the bands of issue 14.
-STEP_TIME, K_AFTER, K_BAND, F_BAND = 5.0, 5.0e4, 0.05, 0.10
+#: The change of online_stiffness_step.yaml [s], the paper's stiffness before it [N/m] and
+#: the targets of issue 23: k̂ within 10 % of the stiffness after the change and the force
+#: within 10 % of F_d, each within 0.5 s of the change and for good.
+STEP_TIME, K_BEFORE, K_BAND, F_BAND, TARGET_TIME = 5.0, 1.0e4, 0.10, 0.10, 0.5
 
 
 def first_time_within(t: np.ndarray, error: np.ndarray, tolerance: np.ndarray | float) -> Any:
@@ -35,23 +36,58 @@ def first_time_within(t: np.ndarray, error: np.ndarray, tolerance: np.ndarray | 
     return float(t[np.flatnonzero(outside)[-1] + 1]) if outside.any() else float(t[0])
 
 
-def step_metrics(arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> dict[str, Any]:
-    """Times after the step at which k̂ is within 5 % of 5k and F within 10 % of F_d [s].
+def stiffness_after(events: list[dict[str, Any]]) -> float:
+    """The true stiffness after the change [N/m] (a moved wall keeps the paper's k)."""
+    scale = events[0].get("scale", {}) if events else {}
+    return K_BEFORE * float(scale.get("stiffness", 1.0))
 
-    Also the largest and smallest force after the step [N].
+
+def step_metrics(arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> dict[str, Any]:
+    """Times after the change at which k̂ and F are within 10 % for good [s], and the extremes.
+
+    ``k_hat_within_10pct_s`` (None without estimation or if k̂ does not stay there),
+    ``force_within_10pct_s``, ``k_hat_end_ratio`` (k̂ at the end over the true k), the
+    largest and smallest force after the change [N].
     """
     t, after = arrays["t"], arrays["t"] >= STEP_TIME
-    metrics: dict[str, Any] = {"k_hat_within_5pct_s": None}
+    k_after = stiffness_after(meta.get("events") or [])
+    metrics: dict[str, Any] = {"k_hat_within_10pct_s": None, "k_hat_end_ratio": None}
     if "est_stiffness" in arrays:
-        k_error = arrays["est_stiffness"][after] - K_AFTER
-        reached = first_time_within(t[after], k_error, K_BAND * K_AFTER)
-        metrics["k_hat_within_5pct_s"] = None if reached is None else reached - STEP_TIME
+        k_error = arrays["est_stiffness"][after] - k_after
+        reached = first_time_within(t[after], k_error, K_BAND * k_after)
+        metrics["k_hat_within_10pct_s"] = None if reached is None else reached - STEP_TIME
+        metrics["k_hat_end_ratio"] = float(arrays["est_stiffness"][-1] / k_after)
     F, F_d = arrays["F"][after, 0], arrays["F_d"][after, 0]
     reached = first_time_within(t[after], F - F_d, F_BAND * np.abs(F_d))
     metrics["force_within_10pct_s"] = None if reached is None else reached - STEP_TIME
     metrics["force_peak_after_step_N"] = float(np.max(F))
     metrics["force_min_after_step_N"] = float(np.min(F))
     return metrics
+
+
+def event_label(events: Any) -> str:
+    """'k ×5', 'k ×0.2' or 'wall moved 5 mm' for the case's change."""
+    event = events[0]
+    if "stiffness" in event.get("scale", {}):
+        return f"k ×{event['scale']['stiffness']:g}"
+    moved = 1e3 * (0.61 - event["set"]["point"][0])
+    return f"wall moved {moved:.3g} mm toward the arm"
+
+
+def verdict(row: dict[str, Any]) -> str:
+    """'yes', or in numbers which target of issue 23 the row misses."""
+    misses = []
+    k_time, f_time = row["k_hat_within_10pct_s"], row["force_within_10pct_s"]
+    if row.get("estimates.online"):
+        if k_time is None or k_time > TARGET_TIME:
+            misses.append("k̂ " + ("not within 10 % at the end" if k_time is None
+                                  else f"within 10 % only after {k_time:.3g} s"))  # fmt: skip
+    else:
+        misses.append("no k̂ (fixed at the prior)")
+    if f_time is None or f_time > TARGET_TIME:
+        misses.append("F " + ("not within 10 % at the end" if f_time is None
+                              else f"within 10 % only after {f_time:.3g} s"))  # fmt: skip
+    return "yes" if not misses else "no: " + "; ".join(misses)
 
 
 def online_label(section: Any) -> str:
@@ -91,11 +127,11 @@ def table(study: str, workers: int, overrides: list[str]) -> list[str]:
     for row in results.rows():
         online = online_label(row.get("estimates.online"))
         if study == "step":
-            rows.append([gains_label(row), online, row["status"],
-                         cell(row["k_hat_within_5pct_s"]), cell(row["force_within_10pct_s"]),
+            rows.append([event_label(row["events"]), gains_label(row), online, row["status"],
+                         cell(row["k_hat_within_10pct_s"]), cell(row["k_hat_end_ratio"], 4),
+                         cell(row["force_within_10pct_s"]),
                          cell(row["force_peak_after_step_N"]),
-                         cell(row["force_min_after_step_N"]),
-                         cell(row["force_steady_mean_abs_error_N"])])  # fmt: skip
+                         cell(row["force_min_after_step_N"]), verdict(row)])  # fmt: skip
             continue
         case = case_label(row)
         position = [value for key, value in row.items() if key.startswith("position_max_abs_error")]
@@ -104,9 +140,9 @@ def table(study: str, workers: int, overrides: list[str]) -> list[str]:
                      cell(row["force_steady_mean_abs_error_N"]),
                      cell(max((v for v in position if v is not None), default=None))])  # fmt: skip
     if study == "step":
-        header = ["gains", "online", "status", "k̂ within 5 % of 5k after [s]",
-                  "F within 10 % after [s]", "F max after the step [N]",
-                  "F min after the step [N]", "steady |F − F_d| [N]"]  # fmt: skip
+        header = ["change at 5 s", "gains", "online", "status",
+                  "k̂ within 10 % after [s]", "k̂/k at the end", "F within 10 % after [s]",
+                  "F max after [N]", "F min after [N]", "targets met (0.5 s)"]  # fmt: skip
     else:
         header = ["case", "online", "status", "overshoot [%]", "settling [s]",
                   "steady |F − F_d| [N]", "max tangential error after 3 s [m]"]  # fmt: skip

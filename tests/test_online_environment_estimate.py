@@ -28,12 +28,12 @@ def test_with_k_hat_2k_online_estimation_ends_closer_to_the_nominal_force():
 
 
 def test_a_mid_run_stiffness_step_is_followed_by_k_hat_and_the_force():
-    """Issue 14: k ×5 at 1 s; k̂ within 10 % by 0.5 s, F within 10 % of F_d after the transient.
+    """Issues 14, 23: k ×5 at 1 s; k̂ and F within 10 % 0.5 s after the step, and staying.
 
-    Gains derived from the model (λ = 10 1/s): with the right k̂ the force error follows the
-    sliding surface (d/dt + λ)² ∫F̃ = 0 and is within 10 % of the 80 N step after 5.1/λ.
+    Gains derived from the model (λ = 10 1/s): the detected change pre-loads ∫F̃ by −F̃/λ,
+    so the force error decays as 80 e^(−λt), within 2 N after ln 40/λ = 0.37 s.
     """
-    step, transient = 1.0, 0.6  # [s]
+    step, transient = 1.0, 0.5  # [s]
     result = run_nominal(
         [*FAST, "simulation.duration=3.0", ONLINE, "controllers.afsmc={}",
          f"events=[{{type: environment, at: {step}, scale: {{stiffness: 5.0}}}}]"]
@@ -48,6 +48,21 @@ def test_a_mid_run_stiffness_step_is_followed_by_k_hat_and_the_force():
     assert np.all(np.abs(F[settled] - F_d[settled]) <= 0.10 * np.abs(F_d[settled]))
     # The controller never sees the true environment: the log's belief and the plant differ.
     assert result.meta["events"][0]["scale"] == {"stiffness": 5.0}
+
+
+def test_a_wall_moved_toward_the_arm_keeps_k_hat_and_the_force_comes_back():
+    """Issue 23: the wall moves 5 mm at 1 s (F jumps by 50 N); k̂ stays, F is back in 0.5 s."""
+    step = 1.0
+    result = run_nominal(
+        [*FAST, "simulation.duration=2.5", ONLINE, "controllers.afsmc={}",
+         f"events=[{{type: environment, at: {step}, set: {{point: [0.605, 0.0, 0.0]}}}}]"]
+    )  # fmt: skip
+    t, k_hat = result.arrays["t"], result.arrays["est_stiffness"]
+    F, F_d = result.arrays["F"][:, 0], result.arrays["F_d"][:, 0]
+    assert result.status == "completed"
+    np.testing.assert_allclose(k_hat[t >= step + 0.1], 1.0e4, rtol=0.10)
+    settled = t >= step + 0.5
+    assert np.all(np.abs(F[settled] - F_d[settled]) <= 0.10 * np.abs(F_d[settled]))
 
 
 def test_online_estimation_is_off_by_default_and_bad_sections_are_config_errors():

@@ -77,19 +77,41 @@ def test_tracks_a_stiffness_step():
     )
 
 
-def test_a_force_step_at_a_constant_penetration_is_a_new_stiffness_at_the_same_surface():
+def test_a_force_step_at_a_constant_penetration_is_a_change_the_transient_resolves():
+    """A ×5 step: one sample cannot tell k from b; the penetration moving after it can."""
     est = estimator()
     press(est, np.linspace(0.0, 2e-3, 300))
-    surface, updates = est.surface_point.copy(), est.updates
-    # The tool is on a 5× stiffer material: the force jumps, the penetration does not move.
-    history = press(est, np.full(200, 2e-3), stiffness=5.0 * K_TRUE)
+    surface = est.surface_point.copy()
+    # The tool is on a 5× stiffer material: the force jumps, the penetration has not moved
+    # yet; the first samples fail the test, the third confirms the change.
+    history = press(est, np.full(3, 2e-3), stiffness=5.0 * K_TRUE)
     n = est.params.change_samples
-    assert est.changes == 1 and est.updates == updates + 1
+    assert est.changes == 1
     np.testing.assert_allclose(history[: n - 1], K_TRUE, rtol=1e-6)  # held out, unconfirmed
-    # One sample sets k̂ = F/(δ − δ_0) (up to the small variance b keeps), then it is frozen.
-    np.testing.assert_allclose(history[n - 1 :], 5.0 * K_TRUE, rtol=1e-3)
-    assert np.ptp(history[n - 1 :]) == 0.0
-    np.testing.assert_allclose(est.surface_point, surface, atol=1e-6)  # [m]
+    # Then the controller answers the step: samples at new depths give k and b (up to the
+    # weight of the prior, which the next samples wash out).
+    history = press(est, np.linspace(1.95e-3, 1.8e-3, 4), stiffness=5.0 * K_TRUE)
+    errors = np.abs(history / (5.0 * K_TRUE) - 1.0)
+    assert errors[1] < 1e-2 and np.all(np.diff(errors[1:]) < 0.0)
+    np.testing.assert_allclose(est.surface_point, surface, atol=5e-6)  # [m]: not moved
+    assert est.changes == 1
+
+
+def test_a_moved_surface_is_not_read_as_a_new_stiffness():
+    """The wall comes 5 mm closer: the force jumps by 50 N at the same k (issue 23)."""
+    est = estimator()
+    press(est, np.linspace(0.0, 2e-3, 300))
+    assert est.stiffness == pytest.approx(K_TRUE, rel=1e-6)
+    moved = np.array([-5e-3, 0.0, 0.0])  # along the outward normal: toward the arm
+    history = []
+    for depth in [2e-3] * 3 + list(np.linspace(1.98e-3, 1.8e-3, 6)):
+        position = WALL + np.array([depth, 0.0, 0.0])  # the tool, in the old wall's terms
+        force = K_TRUE * (depth + 5e-3)
+        est.update(position, np.zeros(3), -force * NORMAL)
+        history.append(est.stiffness)
+    assert est.changes == 1
+    np.testing.assert_allclose(history[-4:], K_TRUE, rtol=1e-2)
+    np.testing.assert_allclose(est.surface_point @ NORMAL, (WALL + moved) @ NORMAL, atol=5e-5)
 
 
 def test_a_single_outlier_is_not_a_change_and_is_not_learnt():

@@ -60,6 +60,11 @@ class EnvironmentEstimate:
         wrench_world : measured force on the environment, world [N], shape (3,).
         """
 
+    @property
+    def changes(self) -> int:
+        """Changes of the environment detected so far (fixed beliefs: none)."""
+        return 0
+
     def inward_direction(self, position_world: np.ndarray) -> np.ndarray:
         """Unit direction into the material d̂ = −n̂ at ``position_world``, world, (3,)."""
         return -self.surface.normal_at(position_world)

@@ -35,6 +35,11 @@ class OnlineEnvironmentEstimate(EnvironmentEstimate):
         self.estimator.update(position_world, velocity_world, wrench_world)
         self.stiffness = self.estimator.stiffness
 
+    @property
+    def changes(self) -> int:
+        """Changes of the environment the estimator has detected so far."""
+        return self.estimator.changes
+
     def inward_direction(self, position_world: np.ndarray) -> np.ndarray:
         """d̂ = −n̂ of the estimate (or of the believed surface without normal estimation)."""
         if self.estimator.estimates_normal:

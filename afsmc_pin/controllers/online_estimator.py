@@ -31,7 +31,9 @@ class OnlineEstimator(Plugin):
     """Learns the environment from measurements only, once per control step.
 
     The state is :attr:`stiffness` k̂ [N/m], :attr:`surface_point` [m] and :attr:`normal`
-    (outward, unit), world frame; they start at the prior.
+    (outward, unit), world frame; they start at the prior. :attr:`changes` counts the
+    changes of the environment the estimator has detected (a new material, a moved
+    surface); a sliding-mode controller pre-loads its force integral at each one.
 
     Parameters
     ----------
@@ -47,6 +49,8 @@ class OnlineEstimator(Plugin):
         self.stiffness = float(self.prior.stiffness)
         self.surface_point = np.array(self.prior.surface_point, dtype=float)
         self.normal = np.array(self.prior.normal, dtype=float)
+        #: changes of the environment detected so far
+        self.changes = 0
 
     @classmethod
     def from_params(cls, params: Any, **context: Any) -> OnlineEstimator:

@@ -38,17 +38,18 @@ class RLSEnvironment(OnlineEstimator):
     is compared with what the fit expects, σ_F (1 + φᵀPφ)^½ (σ_F = ``force_std``): a
     sample with |r| above ``change_sigma`` times that *and* above ``change_fraction`` |F|
     (model error such as contact damping is not a change) is held out; ``change_samples``
-    such samples in a row are a change of the material (fewer in a row are outliers and
-    are dropped). On a change the old data are forgotten along the one direction the change
-    is assumed to take, a new k at the same surface: P is restarted to the prior variance
-    of k along dθ = [1, −δ_0] (δ_0 = −b/k kept) plus the current variance of b (with
-    ``stiffness: false``, to the prior variance of b: a moved surface), and the
-    sample that confirmed it updates the fit even though the penetration has not moved
-    (the force step at a known penetration is the excitation). With clean data this sets
-    k̂ = F / (δ − δ_0) at once; the transient that follows has the penetration moving and
-    refines k and b together. At one steady operating point k and b cannot be separated:
-    the guard keeps the fit frozen there, and right after a change only the k direction is
-    open, so a single point suffices for k (the surface is kept where the fit had it).
+    such samples in a row are a change of the environment (fewer in a row are outliers and
+    are dropped). A force step at an unmoved penetration is either a new material (k) or a
+    moved surface (b), and one sample cannot tell which: on a change the old data are
+    forgotten in both (P restarted to its prior P0), and the sample that confirmed it
+    updates the fit, which splits the step between k and b by their prior variances. The
+    transient that follows (the controller answers the step, the penetration moves) then
+    separates them within a few samples: with clean data two accepted samples at different
+    depths give k and b to within the prior's weight (0.5 % for the paper's ×5 step), washed
+    out by the samples after them. At one steady operating point k and b cannot be separated:
+    the guard keeps the fit frozen there, at what the transient taught it. (Restarting only
+    the k direction, a new material at the same surface, reads a moved surface as a change
+    of k: k̂ then runs to its bound while the penetration moves.)
 
     **Normal.** In contact, the component of the measured force along the sliding
     velocity (friction acts along it) is removed: v_t = v − δ̇ (−n̂) with the penetration
@@ -161,8 +162,6 @@ class RLSEnvironment(OnlineEstimator):
         self.suspect = 0  # samples in a row that failed the change test
         #: accepted RLS updates so far
         self.updates = 0
-        #: changes of the material detected so far
-        self.changes = 0
 
     @property
     def estimates_normal(self) -> bool:
@@ -231,12 +230,8 @@ class RLSEnvironment(OnlineEstimator):
         )
 
     def _restart(self) -> None:
-        """A new material at the same surface: P along dθ = [1, −δ_0] (class docstring)."""
-        k, b = self.theta
-        direction = np.array([1.0, b / k])  # −δ_0 = b/k
-        offset_variance = self.P[1, 1] if self.params.stiffness else self.P0[1, 1]
-        self.P = self.P0[0, 0] * np.outer(direction, direction)
-        self.P[1, 1] += offset_variance
+        """A new material or a moved surface: forget the old data in both, P = P0."""
+        self.P = self.P0.copy()
         self.changes += 1
 
     def _rls(self, phi: np.ndarray, force: float) -> None:

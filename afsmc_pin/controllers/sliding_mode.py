@@ -358,6 +358,8 @@ class SlidingModeController(Controller):
             state_workspace,
         )  # fmt: skip
         self.references = ReferenceGrid(context.references, self.period, table)
+        #: environment changes already answered (:meth:`preload_force_integral`)
+        self._changes_seen = self.feedback.environment.changes
         self.sliding = SlidingVariable(
             self.feedback, self.references, sliding_vectors, sliding_matrices
         )
@@ -414,6 +416,9 @@ class SlidingModeController(Controller):
         sliding = self.sliding
         sliding.t = t
         sliding.row = self.references.row(t)
+        if feedback.environment.changes != self._changes_seen:
+            self._changes_seen = feedback.environment.changes
+            self.preload_force_integral(feedback.force, sliding.row)
         if self.settings[FORCE_RATE_GIVEN]:
             sliding.force_rate[:] = self._force_rate_filter.update(feedback.force)
         return sliding
@@ -454,6 +459,29 @@ class SlidingModeController(Controller):
         self.last = sliding
         return tau
 
+    def preload_force_integral(self, force: np.ndarray, row: int) -> None:
+        """∫F̃ −= F̃/λ: a detected change of the environment, answered at the rate λ.
+
+        A step of the environment (a new material, a moved surface) makes F̃ jump to F̃₀
+        at an arm at rest. On the sliding surface s_F = F̃̇ + 2λF̃ + λ²∫F̃ = 0 (eq. 13) the
+        error then follows F̃ = (F̃₀ − (λF̃₀ + λ²ΔI) t) e^(−λt), ΔI the integral's offset
+        from where it held the force before: with ΔI = 0, F̃₀ (1 − λt) e^(−λt), which
+        undershoots by e⁻² F̃₀ and is within 10 % of F_d after a ×5 step only at 5.1/λ.
+        Pre-loading ΔI = −F̃₀/λ gives F̃₀ e^(−λt), within β|F_d| after ln(|F̃₀|/(β|F_d|))/λ
+        (3.7/λ for the ×5 step), and the transient adds back exactly ∫F̃ = F̃₀/λ: the
+        integral ends where it was, so what it held against steady disturbances is kept.
+        Called once per change the controller's online estimator reports
+        (:attr:`~afsmc_pin.controllers.online_estimator.OnlineEstimator.changes`).
+
+        Parameters
+        ----------
+        force : measured force along the force directions [N], shape (l,).
+        row : the reference-grid row of this instant.
+        """
+        force_reference = self.references.samples(row)[0]
+        error = np.asarray(force, dtype=float) - force_reference.value
+        self.force_surface.error_integral[:] -= error / self.force_surface.lam
+
     def advance_surfaces(self, sliding: SlidingVariable) -> None:
         """∫F̃, ∫x̃, ∫q̃ += (F̃, x̃, q̃) Δt, after the torque."""
         l, m, n = self.references.sizes
@@ -471,6 +499,7 @@ class SlidingModeController(Controller):
         """Zero the sliding-surface integrals and the force-rate filter."""
         self.integrals[:] = 0.0
         self._force_rate_filter.reset()
+        self._changes_seen = self.feedback.environment.changes
         self.last = None
 
     def diagnostics(self) -> dict[str, np.ndarray]:
