@@ -65,6 +65,11 @@ class EnvironmentEstimate:
         """Changes of the environment detected so far (fixed beliefs: none)."""
         return 0
 
+    @property
+    def change_force_step(self) -> float:
+        """The force step the last detected change made [N] (fixed beliefs: none)."""
+        return 0.0
+
     def inward_direction(self, position_world: np.ndarray) -> np.ndarray:
         """Unit direction into the material d̂ = −n̂ at ``position_world``, world, (3,)."""
         return -self.surface.normal_at(position_world)

@@ -40,6 +40,11 @@ class OnlineEnvironmentEstimate(EnvironmentEstimate):
         """Changes of the environment the estimator has detected so far."""
         return self.estimator.changes
 
+    @property
+    def change_force_step(self) -> float:
+        """The force step the estimator's last detected change made [N]."""
+        return self.estimator.change_force_step
+
     def inward_direction(self, position_world: np.ndarray) -> np.ndarray:
         """d̂ = −n̂ of the estimate (or of the believed surface without normal estimation)."""
         if self.estimator.estimates_normal:

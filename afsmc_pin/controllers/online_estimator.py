@@ -33,7 +33,9 @@ class OnlineEstimator(Plugin):
     The state is :attr:`stiffness` k̂ [N/m], :attr:`surface_point` [m] and :attr:`normal`
     (outward, unit), world frame; they start at the prior. :attr:`changes` counts the
     changes of the environment the estimator has detected (a new material, a moved
-    surface); a sliding-mode controller pre-loads its force integral at each one.
+    surface) and :attr:`change_force_step` is the force step [N] the last one made (the
+    measured force less what the fit before it predicted); a sliding-mode controller
+    pre-loads its force integral at each one.
 
     Parameters
     ----------
@@ -51,6 +53,8 @@ class OnlineEstimator(Plugin):
         self.normal = np.array(self.prior.normal, dtype=float)
         #: changes of the environment detected so far
         self.changes = 0
+        #: the force step the last change made at the penetration of its detection [N]
+        self.change_force_step = 0.0
 
     @classmethod
     def from_params(cls, params: Any, **context: Any) -> OnlineEstimator:

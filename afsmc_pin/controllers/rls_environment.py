@@ -125,6 +125,9 @@ class RLSEnvironment(OnlineEstimator):
         change_samples: int = pydantic.Field(
             3, ge=1, description="change: this many such samples in a row (fewer: outliers)"
         )
+        change_settled: int = pydantic.Field(
+            20, ge=0, description="change: only of a fit with this many updates since a restart"
+        )
 
     def __init__(self, prior: EnvironmentPrior, params: Params) -> None:
         self.params = params
@@ -160,6 +163,9 @@ class RLSEnvironment(OnlineEstimator):
         self._force_rate = FilteredDerivative(1, self.prior.period, self.params.rate_cutoff)
         self.last_penetration = 0.0  # of the last accepted sample [m]
         self.suspect = 0  # samples in a row that failed the change test
+        #: restarts of the fit (changes, and refits of a fit that had not settled)
+        self.restarts = 0
+        self.since_restart = 0  # accepted updates since contact onset or the last restart
         #: accepted RLS updates so far
         self.updates = 0
 
@@ -209,7 +215,7 @@ class RLSEnvironment(OnlineEstimator):
             self.suspect += 1
             if self.suspect < params.change_samples:
                 return  # held out: an outlier, or the first samples of a change
-            self._restart()
+            self._restart(force - (self.theta[0] * delta + self.theta[1]))
         elif abs(delta - self.last_penetration) * self.stiffness < params.excitation_force:
             self.suspect = 0
             return  # persistence-of-excitation guard: frozen
@@ -229,10 +235,21 @@ class RLSEnvironment(OnlineEstimator):
             params.change_fraction * abs(force)
         )
 
-    def _restart(self) -> None:
-        """A new material or a moved surface: forget the old data in both, P = P0."""
+    def _restart(self, innovation: float) -> None:
+        """A new material or a moved surface: forget the old data in both, P = P0.
+
+        It is a change (:attr:`changes`, :attr:`change_force_step` = the innovation [N])
+        if the fit it ends had settled: at least ``change_settled`` accepted updates since
+        contact onset or the last restart. A fit that had not (a contact transient, where
+        MuJoCo's soft contact or damping puts force off the static law) is restarted the
+        same way, counted in :attr:`restarts` only.
+        """
         self.P = self.P0.copy()
-        self.changes += 1
+        self.restarts += 1
+        if self.since_restart >= self.params.change_settled:
+            self.changes += 1
+            self.change_force_step = float(innovation)
+        self.since_restart = 0
 
     def _rls(self, phi: np.ndarray, force: float) -> None:
         params = self.params
@@ -254,6 +271,7 @@ class RLSEnvironment(OnlineEstimator):
         theta[0] = float(np.clip(theta[0], self.stiffness_min, self.stiffness_max))
         self.theta = theta
         self.updates += 1
+        self.since_restart += 1
 
     def _update_normal(self, velocity_world: np.ndarray, wrench_world: np.ndarray) -> None:
         params = self.params

@@ -418,7 +418,9 @@ class SlidingModeController(Controller):
         sliding.row = self.references.row(t)
         if feedback.environment.changes != self._changes_seen:
             self._changes_seen = feedback.environment.changes
-            self.preload_force_integral(feedback.force, sliding.row)
+            self.preload_force_integral(
+                feedback.force, sliding.row, feedback.environment.change_force_step
+            )
         if self.settings[FORCE_RATE_GIVEN]:
             sliding.force_rate[:] = self._force_rate_filter.update(feedback.force)
         return sliding
@@ -459,8 +461,8 @@ class SlidingModeController(Controller):
         self.last = sliding
         return tau
 
-    def preload_force_integral(self, force: np.ndarray, row: int) -> None:
-        """∫F̃ −= F̃/λ: a detected change of the environment, answered at the rate λ.
+    def preload_force_integral(self, force: np.ndarray, row: int, step: float) -> None:
+        """∫F̃ −= ΔF/λ: a detected change of the environment, answered at the rate λ.
 
         A step of the environment (a new material, a moved surface) makes F̃ jump to F̃₀
         at an arm at rest. On the sliding surface s_F = F̃̇ + 2λF̃ + λ²∫F̃ = 0 (eq. 13) the
@@ -470,17 +472,24 @@ class SlidingModeController(Controller):
         Pre-loading ΔI = −F̃₀/λ gives F̃₀ e^(−λt), within β|F_d| after ln(|F̃₀|/(β|F_d|))/λ
         (3.7/λ for the ×5 step), and the transient adds back exactly ∫F̃ = F̃₀/λ: the
         integral ends where it was, so what it held against steady disturbances is kept.
-        Called once per change the controller's online estimator reports
+        F̃₀ is the force step ΔF the estimator attributes to the change, taken only as far
+        as the error shows it (same sign, at most |F̃|): a change detected while the force
+        was away from F_d for another reason moves the integral by no more than the error
+        itself. Called once per change the controller's online estimator reports
         (:attr:`~afsmc_pin.controllers.online_estimator.OnlineEstimator.changes`).
 
         Parameters
         ----------
         force : measured force along the force directions [N], shape (l,).
         row : the reference-grid row of this instant.
+        step : ΔF, the force step of the change [N] (the estimator's innovation).
         """
         force_reference = self.references.samples(row)[0]
         error = np.asarray(force, dtype=float) - force_reference.value
-        self.force_surface.error_integral[:] -= error / self.force_surface.lam
+        shown = np.where(
+            error * step > 0.0, np.sign(error) * np.minimum(abs(step), abs(error)), 0.0
+        )
+        self.force_surface.error_integral[:] -= shown / self.force_surface.lam
 
     def advance_surfaces(self, sliding: SlidingVariable) -> None:
         """∫F̃, ∫x̃, ∫q̃ += (F̃, x̃, q̃) Δt, after the torque."""

@@ -11,17 +11,30 @@ order: joint angles, as configs and logs speak (a continuous joint is one angle,
 - ``native``: MuJoCo's soft contact between a sphere at the task frame and the surface
   (see :func:`~afsmc_pin.simulation.mujoco_model.native_solref`); the measured F̄ is the
   contact force of ``mj_contactForce``, as the force on the environment in world axes.
+  Scheduled environment events act on it too: a new true environment (a stiffness,
+  damping or friction step, a moved or tilted surface, a gap) rebuilds MuJoCo's model
+  from it, the state carried over (:attr:`MujocoPlant.contact_model`).
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
+from afsmc_pin.contacts.cylinder import Cylinder
+from afsmc_pin.contacts.plane import Plane
+from afsmc_pin.contacts.sphere import Sphere
+from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.robot.robot_model import RobotModel
-from afsmc_pin.simulation.mujoco_model import MujocoOptions, build_mujoco_model, import_mujoco
+from afsmc_pin.simulation.environment_events import WithdrawnSurface
+from afsmc_pin.simulation.mujoco_model import (
+    MujocoModel,
+    MujocoOptions,
+    build_mujoco_model,
+    import_mujoco,
+)
 from afsmc_pin.simulation.plant import PLANTS, ContactState, Plant
 
 if TYPE_CHECKING:
@@ -49,17 +62,36 @@ class MujocoPlant(Plant):
         options: MujocoOptions | None = None,
         step: float = 2e-4,
     ) -> None:
-        super().__init__(robot, contact_frame_id, contact_model)
         self.options = options if options is not None else MujocoOptions()
         self._mujoco = import_mujoco()
-        built = build_mujoco_model(robot, contact_frame_id, contact_model, self.options, step)
+        self._step = float(step)
+        self.mujoco_model: MujocoModel | None = None
+        super().__init__(robot, contact_frame_id, contact_model)  # builds (contact_model)
+        self._jacobian = np.zeros((3, self.model.nv))
+        self._wrench = np.zeros(6)
+
+    @property
+    def contact_model(self) -> ContactModel:
+        """The true environment; setting it (a scheduled event) rebuilds a native contact."""
+        return self._contact_model
+
+    @contact_model.setter
+    def contact_model(self, contact_model: ContactModel) -> None:
+        self._contact_model = contact_model
+        if self.mujoco_model is None or self.native:
+            self._build(contact_model)
+
+    def _build(self, contact_model: ContactModel) -> None:
+        """Compile MuJoCo's model of the robot in ``contact_model`` (its native surface)."""
+        native = _native_environment(contact_model) if self.options.contact == "native" else None
+        built = build_mujoco_model(
+            self.robot, self.frame_id, native or contact_model, self.options, self._step
+        )
         self.mujoco_model = built
         self.model = built.model
         self.data = self._mujoco.MjData(self.model)
         self._qpos_index = built.qpos_index
         self._dof_index = built.dof_index
-        self._jacobian = np.zeros((3, self.model.nv))
-        self._wrench = np.zeros(6)
 
     @classmethod
     def from_options(
@@ -75,7 +107,7 @@ class MujocoPlant(Plant):
     @property
     def native(self) -> bool:
         """Whether MuJoCo's own contact acts (``contact: native``)."""
-        return self.mujoco_model.native is not None
+        return self.options.contact == "native"
 
     def _set_state(self, q: np.ndarray, v: np.ndarray) -> None:
         self.data.qpos[self._qpos_index] = q
@@ -152,3 +184,40 @@ class MujocoPlant(Plant):
         self.model.opt.timestep = h
         self._mujoco.mj_step(self.model, self.data)
         return self.data.qpos[self._qpos_index].copy(), self.data.qvel[self._dof_index].copy()
+
+
+def _native_surface(surface: Surface) -> Surface:
+    """The surface MuJoCo draws a geom of: a gap's withdrawn surface as the moved primitive.
+
+    A :class:`WithdrawnSurface` (the ``gap`` event) of depth d is the plane moved by d along
+    its inward normal, or the ball or rod with its radius less d.
+    """
+    if not isinstance(surface, WithdrawnSurface):
+        return surface
+    inner, depth = _native_surface(surface.surface), surface.depth
+    if isinstance(inner, Plane):
+        return Plane(inner.point - depth * inner.normal, inner.normal)
+    if isinstance(inner, (Sphere, Cylinder)) and not inner.inside and inner.radius > depth:
+        if isinstance(inner, Sphere):
+            return Sphere(inner.center, inner.radius - depth)
+        return Cylinder(inner.point, inner.axis, inner.radius - depth)
+    return surface  # build_mujoco_model names what native contact supports
+
+
+class _OnSurface:
+    """A contact model read on another surface (what :func:`build_mujoco_model` reads)."""
+
+    def __init__(self, contact_model: ContactModel, surface: Surface) -> None:
+        self._contact_model = contact_model
+        self.surface = surface
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._contact_model, name)
+
+
+def _native_environment(contact_model: ContactModel) -> Any:
+    """``contact_model`` on its native surface, or None if the surface is one already."""
+    surface = _native_surface(contact_model.surface)
+    if surface is contact_model.surface:
+        return None
+    return _OnSurface(contact_model, surface)
