@@ -119,6 +119,44 @@ def test_native_contact_static_force_per_penetration_matches_k_within_5_percent(
     assert abs(force[0] / penetration / stiffness - 1.0) < 0.05
 
 
+def _settle_pushing(robot, plant, q, seconds, push=20.0):
+    """Gravity compensation plus a 20 N push into the wall for ``seconds``; the last state."""
+    data = robot.model.createData()
+    v = np.zeros(2)
+    for _ in range(int(round(seconds / STEP))):
+        state = plant.contact_state(q, v)
+        tau = pin.computeGeneralizedGravity(robot.model, data, q)
+        tau = tau + state.jacobian_linear.T @ np.array([push, 0.0, 0.0])
+        q, v = plant.step(q, v, tau, STEP, state)
+    return q, plant.contact_state(q, v)
+
+
+@pytest.mark.parametrize(
+    ("event", "stiffness", "wall_x"),
+    [
+        ({"type": "environment", "at": 0.0, "scale": {"stiffness": 5.0}}, 5e4, 0.61),
+        ({"type": "environment", "at": 0.0, "set": {"point": [0.605, 0.0, 0.0]}}, 1e4, 0.605),
+        ({"type": "gap", "at": 0.0, "duration": 1.0, "depth": 0.003}, 1e4, 0.613),
+    ],
+)  # fmt: skip
+def test_native_contact_follows_the_scheduled_environment(event, stiffness, wall_x):
+    """Issue 23: an event on the true environment reaches MuJoCo's own contact."""
+    from afsmc_pin.simulation.event_schedule import build_event_schedule
+
+    section = {"type": "kelvin_voigt", "stiffness": 1e4, "damping": 500.0}
+    surface = {"type": "plane", "point": [0.61, 0.0, 0.0], "normal": [-1.0, 0.0, 0.0]}
+    robot, _, plant = plants(KelvinVoigt(WALL, 1e4, 500.0), contact="native")
+    schedule = build_event_schedule([event], 2.0, section, surface, robot, "tool", 0)
+    plant.contact_model = schedule.update(0.5)  # what the simulator does at the event
+    q, state = _settle_pushing(robot, plant, Q_WALL.copy(), 0.4)
+    force = state.contact.force_on_environment[0]
+    # The static force is 20 N at a depth 20 N / k behind the wall where the event put it.
+    assert force == pytest.approx(20.0, rel=0.01)
+    depth = state.position_world[0] - wall_x
+    assert depth == pytest.approx(20.0 / stiffness, rel=0.05)
+    assert state.contact.penetration == pytest.approx(depth, rel=1e-6, abs=1e-9)
+
+
 def test_native_solref_is_the_regulariser_scaled_stiffness():
     parameters = native_solref(1e4, 20.0, inverse_mass=0.5, impedance=0.01)
     np.testing.assert_allclose(parameters.solref, (-1e4 * 0.99 * 0.5, -20.0 * 0.99 * 0.5))
