@@ -1,9 +1,10 @@
 """The README tables of online environment estimation (issue 14), from the study sweeps.
 
-Run: ``python examples/online_estimation_tables.py --study two_link|panda|step
+Run: ``python examples/online_estimation_tables.py --study two_link|panda|step|events
 [--workers 2] [--set KEY=VALUE ...]``; prints a markdown table. The sweeps are
-``configs/studies/online_estimation.yaml``, ``online_estimation_panda.yaml`` and
-``online_stiffness_step.yaml`` (``afsmc-pin sweep`` runs them too, with every metric).
+``configs/studies/online_estimation.yaml``, ``online_estimation_panda.yaml``,
+``online_stiffness_step.yaml`` and ``paper_events.yaml`` (``afsmc-pin sweep`` runs them
+too, with every metric).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ STUDIES = {
     "two_link": "online_estimation.yaml",
     "panda": "online_estimation_panda.yaml",
     "step": "online_stiffness_step.yaml",
+    "events": "paper_events.yaml",
 }
 #: The change of online_stiffness_step.yaml [s], the paper's stiffness before it [N/m] and
 #: the targets of issue 23: k̂ within 10 % of the stiffness after the change and the force
@@ -63,6 +65,19 @@ def step_metrics(arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> dict[st
     metrics["force_peak_after_step_N"] = float(np.max(F))
     metrics["force_min_after_step_N"] = float(np.min(F))
     return metrics
+
+
+def events_metrics(arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> dict[str, Any]:
+    """One table row per scheduled event: kind, start, error peak, recovery (``events_table``)."""
+    from afsmc_pin.experiments.metrics import event_metrics
+
+    rows = []
+    for event in event_metrics(arrays, meta.get("events") or []):
+        recovery = event["recovery_time_s"]
+        rows.append([event["type"], f"{event['start_s']:g}", cell(event["force_error_peak_N"]),
+                     "— (not by the next event or the end)" if recovery is None
+                     else cell(recovery)])  # fmt: skip
+    return {"events_table": rows}
 
 
 def event_label(events: Any) -> str:
@@ -121,11 +136,15 @@ def cell(value: Any, digits: int = 3) -> str:
 def table(study: str, workers: int, overrides: list[str]) -> list[str]:
     """Run one study and return its markdown lines."""
     sweep = Sweep.from_yaml(PROJECT_ROOT / "configs" / "studies" / STUDIES[study], overrides)
-    extra = step_metrics if study == "step" else None
+    extra = {"step": step_metrics, "events": events_metrics}.get(study)
     results = run_sweep(sweep, workers, None, progress=False, extra_metrics=extra)
     rows = []
     for row in results.rows():
         online = online_label(row.get("estimates.online"))
+        if study == "events":
+            for event in row["events_table"]:
+                rows.append([gains_label(row), online, row["status"], *event])
+            continue
         if study == "step":
             rows.append([event_label(row["events"]), gains_label(row), online, row["status"],
                          cell(row["k_hat_within_10pct_s"]), cell(row["k_hat_end_ratio"], 4),
@@ -139,7 +158,10 @@ def table(study: str, workers: int, overrides: list[str]) -> list[str]:
                      cell(row["force_overshoot_percent"]), cell(row["force_settling_time_s"]),
                      cell(row["force_steady_mean_abs_error_N"]),
                      cell(max((v for v in position if v is not None), default=None))])  # fmt: skip
-    if study == "step":
+    if study == "events":
+        header = ["gains", "online", "status", "event", "at [s]", "force error peak [N]",
+                  "recovery to ±5 % [s]"]  # fmt: skip
+    elif study == "step":
         header = ["change at 5 s", "gains", "online", "status",
                   "k̂ within 10 % after [s]", "k̂/k at the end", "F within 10 % after [s]",
                   "F max after [N]", "F min after [N]", "targets met (0.5 s)"]  # fmt: skip

@@ -318,7 +318,7 @@ def test_orientation_normal_needs_the_rotation_axes_and_a_tool_axis_into_the_sur
         LinePath(
             BALL_TOP, position_task, ball, np.array([1.0, 0, 0]), 0.1, 1.0, orientation="normal"
         )
-    with pytest.raises(ConfigError, match="tool_axis: .*points away from the surface"):
+    with pytest.raises(ConfigError, match="tool.axis: .*points away from the surface"):
         LinePath(np.r_[BALL_TOP, 0.0, 0.0, 0.0], pose_task, ball, np.array([1.0, 0, 0]), 0.1, 1.0,
                  orientation="normal")  # fmt: skip
     with pytest.raises(ConfigError, match="give orientation: normal"):

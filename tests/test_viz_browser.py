@@ -36,6 +36,9 @@ pytestmark = pytest.mark.browser
 ROBOT = ["meshcat", "afsmc_pin", "robot"]
 SURFACE = ["meshcat", "afsmc_pin", "surface"]
 FORCE = ["meshcat", "afsmc_pin", "force"]
+DESIRED_FORCE = ["meshcat", "afsmc_pin", "desired_force"]
+TOOL_FRAME = ["meshcat", "afsmc_pin", "tool_frame"]
+DESIRED_PATH = ["meshcat", "afsmc_pin", "paths", "desired"]
 #: A pixel belongs to a drawing if hiding it changes R + G + B by more than this.
 CHANGED = 30
 WINDOW = (1200, 900)
@@ -85,7 +88,8 @@ def test_two_link_replay_draws_robot_and_wall_and_plays_every_frame(
     export = export_html(load_run(two_link_run), tmp_path / "two_link.html")
     page = open_export(browser, export.path)
     animation = page.animation()
-    assert animation.frame_counts == [SHORT_FRAMES] * 7  # 5 robot visuals, arrow, target
+    # 5 robot visuals, the tool frame, two force arrows, the target
+    assert animation.frame_counts == [SHORT_FRAMES] * 9
     assert animation.duration == pytest.approx(SHORT_DURATION)
 
     nodes = [ROBOT + ["visuals", name] for name in ("base_0", "link1_0", "link1_1", "link2_0")]
@@ -115,7 +119,8 @@ def test_panda_replay_draws_its_meshes(browser, panda_run, tmp_path):
     export = export_html(load_run(panda_run), tmp_path / "panda.html")
     assert export.size_bytes > 10e6  # the meshes are in the file
     page = open_export(browser, export.path)
-    assert page.animation().frame_counts == [SHORT_FRAMES] * 13  # 11 links, arrow, target
+    # 11 links, the tool frame, two force arrows, the target
+    assert page.animation().frame_counts == [SHORT_FRAMES] * 15
     page.show_time(SHORT_DURATION)
     robot = drawn_where(page, ROBOT, tmp_path, "panda")
     table = drawn_where(page, SURFACE, tmp_path, "table")
@@ -179,7 +184,8 @@ def test_run_viz_shows_the_run_live(browser, tmp_path):
             r"live view at (http://127\.0\.0\.1:\d+/static/) \(at 1 x real time\)", lines[1]
         )
         assert url, lines
-        page = MeshcatPage(browser, url.group(1), objects=9)  # 5 visuals, wall, arrow (2), target
+        # 5 visuals, wall, two arrows (2 each), the triad (3), target, the desired path
+        page = MeshcatPage(browser, url.group(1), objects=15)
         os.write(terminal, b"\n")
         stdout, stderr = process.communicate(timeout=60)
     finally:
@@ -194,7 +200,7 @@ def test_run_viz_shows_the_run_live(browser, tmp_path):
         f"viewer.scene_tree.find({ROBOT + ['visuals', 'link2_1']!r}).object.matrix.elements"
     )
     np.testing.assert_allclose(matrix[12:15], arrays["position_world"][-1], atol=1e-6)
-    assert page.object_count() == 11  # and the two paths
+    assert page.object_count() == 16  # and the actual path
     robot = drawn_where(page, ROBOT, tmp_path, "live")
     assert robot.sum() > 5_000
 
@@ -204,7 +210,7 @@ def test_ten_second_export_loads_with_all_its_frames(browser, two_link_run, tmp_
     export = export_html(load_run(ten_seconds), tmp_path / "ten.html")
     page = open_export(browser, export.path)
     animation = page.animation()
-    assert animation.frame_counts == [301] * 7 and animation.duration == pytest.approx(10.0)
+    assert animation.frame_counts == [301] * 9 and animation.duration == pytest.approx(10.0)
 
 
 def cubes_collada(geometries: list[list[tuple[float, float, float]]], size: float) -> str:
@@ -270,3 +276,41 @@ def test_every_material_group_of_a_collada_mesh_is_drawn(browser, tmp_path):
     node = ["meshcat", *scene.robot_nodes[0].split("/")]
     for center in centers:
         assert near(robot_pixels, page.pixel_of(node, center)), center
+
+
+def test_the_tool_frame_both_forces_and_the_desired_path_on_the_ball_are_drawn(
+    browser, ball_run, tmp_path
+):
+    """Issue 23: the triad, the desired and measured force, the desired path on the surface."""
+    run = load_run(ball_run)
+    page = open_export(browser, export_html(run, tmp_path / "ball.html").path)
+    end = page.animation().duration
+    page.show_time(end)
+    # The triad sits on the task frame and its z axis is along the ball's inward normal (the
+    # reference turned the tool with the surface; the log's tool0 is where FK puts it).
+    matrix = (
+        np.array(browser.evaluate(f"viewer.scene_tree.find({TOOL_FRAME!r}).object.matrix.elements"))
+        .reshape(4, 4)
+        .T
+    )
+    np.testing.assert_allclose(matrix[:3, 3], run.position_world[-1], atol=1e-6)
+    inward = -run.surface.normal_at(run.position_world[-1])
+    assert np.degrees(np.arccos(matrix[:3, 2] @ inward)) < 1.0
+    assert np.degrees(np.arccos(inward @ [0.0, 0.0, -1.0])) > 5.0  # it did turn
+    for name in "xyz":
+        axis = TOOL_FRAME + [name]
+        drawn = drawn_where(page, axis, tmp_path, f"triad_{name}")
+        assert drawn.sum() > 30, name
+        assert near(drawn, page.pixel_of(axis)), name  # the rod is drawn where it is
+    # Both arrows end at the contact point; the desired one (F_d = 10 N) is drawn around it.
+    measured = drawn_where(page, FORCE, tmp_path, "force")
+    desired = drawn_where(page, DESIRED_FORCE, tmp_path, "desired_force")
+    assert measured.sum() > 50 and desired.sum() > 50
+    for arrow, mask in ((FORCE, measured), (DESIRED_FORCE, desired)):
+        assert near(mask, page.pixel_of(arrow, (0.0, 0.9, 0.0)), radius=4), arrow
+    # The desired path: drawn, and on the ball (its points are the log's x_d, on the sphere).
+    path = drawn_where(page, DESIRED_PATH, tmp_path, "desired_path")
+    assert path.sum() > 100
+    np.testing.assert_allclose(
+        np.linalg.norm(run.desired_world - run.surface.center, axis=1), 0.3, atol=1e-6
+    )

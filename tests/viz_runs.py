@@ -60,3 +60,9 @@ def two_link_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def panda_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """example-robot-data's panda (meshes) pressing on a table, 0.5 s."""
     return make_run(tmp_path_factory.mktemp("viz") / "panda", str(DATA / "viz_panda_table.yaml"))
+
+
+@pytest.fixture(scope="session")
+def ball_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A UR5 moving 6 cm over a ball with its tool on the normal, 0.8 s."""
+    return make_run(tmp_path_factory.mktemp("viz") / "ball", str(DATA / "viz_ur5_ball.yaml"))

@@ -43,7 +43,7 @@ MAX_START_ANGLE_DEG = 90.0
 class ToolOrientationParams(StrictModel):
     """How the tool axis follows the surface normal (``orientation: normal`` of a path)."""
 
-    tool_axis: tuple[float, float, float] = pydantic.Field(
+    axis: tuple[float, float, float] = pydantic.Field(
         (0.0, 0.0, 1.0),
         description="the tool axis in the task frame, pointing into the surface (ISO 9787: z)",
     )
@@ -104,7 +104,7 @@ class ToolOrientation:
     start_normal : outward normal n̂₀ at the start point, shape (3,).
     tilt_direction : world direction the tool leans toward, not along n̂₀, shape (3,).
     params : tool axis, tilt, alignment duration.
-    config_key : config key of the path, for error messages.
+    config_key : config key of the tool section, for error messages.
     """
 
     def __init__(
@@ -116,9 +116,9 @@ class ToolOrientation:
         config_key: str,
     ) -> None:
         self.params = params
-        axis = np.asarray(params.tool_axis, dtype=float)
+        axis = np.asarray(params.axis, dtype=float)
         if not float(np.linalg.norm(axis)) > 1e-12:
-            raise ConfigError(config_key + ".tool_axis", f"{axis.tolist()} has zero length")
+            raise ConfigError(config_key + ".axis", f"{axis.tolist()} has zero length")
         #: â, the tool axis in the task frame
         self.tool_axis = axis / np.linalg.norm(axis)
         self.start_rotation = np.array(start_rotation, dtype=float)
@@ -132,8 +132,8 @@ class ToolOrientation:
         angle_to_normal = np.degrees(np.arccos(np.clip(-axis_world @ self.start_normal, -1, 1)))
         if angle_to_normal > MAX_START_ANGLE_DEG:
             raise ConfigError(
-                config_key + ".tool_axis",
-                f"the tool axis {list(params.tool_axis)} of the task frame points away from the "
+                config_key + ".axis",
+                f"the tool axis {list(params.axis)} of the task frame points away from the "
                 f"surface at the start ({angle_to_normal:.1f}° from the inward normal, at most "
                 f"{MAX_START_ANGLE_DEG:g}° allowed): give the frame axis that points into the "
                 "surface",
