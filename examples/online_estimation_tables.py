@@ -139,12 +139,14 @@ def table(study: str, workers: int, overrides: list[str]) -> list[str]:
     extra = {"step": step_metrics, "events": events_metrics}.get(study)
     results = run_sweep(sweep, workers, None, progress=False, extra_metrics=extra)
     rows = []
-    for row in results.rows():
+    if study == "events":  # one row per event of each case (a list metric: not flattened)
+        for result in results.results:
+            overrides = result.case.overrides
+            online = online_label(overrides.get("estimates.online"))
+            for event in result.metrics.get("events_table", []):
+                rows.append([gains_label(overrides), online, result.status, *event])
+    for row in results.rows() if study != "events" else []:
         online = online_label(row.get("estimates.online"))
-        if study == "events":
-            for event in row["events_table"]:
-                rows.append([gains_label(row), online, row["status"], *event])
-            continue
         if study == "step":
             rows.append([event_label(row["events"]), gains_label(row), online, row["status"],
                          cell(row["k_hat_within_10pct_s"]), cell(row["k_hat_end_ratio"], 4),
