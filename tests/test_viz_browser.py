@@ -26,6 +26,7 @@ from afsmc_pin.simulation.log import load_log
 from afsmc_pin.viz import export_html, load_run
 from afsmc_pin.viz.browser import CHROMIUM_NAMES, BrowserError, HeadlessChromium, find_chromium
 from afsmc_pin.viz.collada import NAMESPACE as COLLADA_NS
+from afsmc_pin.viz.frames import select_frames
 from afsmc_pin.viz.meshcat_page import MeshcatPage, drawn_objects
 from afsmc_pin.viz.meshcat_server import meshcat_viewer
 from afsmc_pin.viz.pose_sink import LiveSink
@@ -109,7 +110,11 @@ def test_two_link_replay_draws_robot_and_wall_and_plays_every_frame(
     contact = page.pixel_of(FORCE, (0.0, 1.0, 0.0))  # the arrow's tip: the contact point
     x, y = int(contact[0]), int(contact[1])
     around = np.s_[y - 20 : y + 21, x - 20 : x + 21]
-    free = ~robot[around]
+    # The tool frame and the force arrows sit on the contact point too, in front of the wall.
+    overlays = robot.copy()
+    for node, name in ((TOOL_FRAME, "triad"), (FORCE, "force"), (DESIRED_FORCE, "desired")):
+        overlays |= drawn_where(page, node, tmp_path, name)
+    free = ~overlays[around]
     assert wall[around][free].mean() > 0.5  # around the contact point the wall is drawn
     corner = np.s_[:40, :40]
     assert not robot[corner].any() and not wall[corner].any()  # background stays background
@@ -284,33 +289,50 @@ def test_the_tool_frame_both_forces_and_the_desired_path_on_the_ball_are_drawn(
     """Issue 23: the triad, the desired and measured force, the desired path on the surface."""
     run = load_run(ball_run)
     page = open_export(browser, export_html(run, tmp_path / "ball.html").path)
-    end = page.animation().duration
-    page.show_time(end)
+    # The last frame but one (seeking to the clip's very end rewinds a finished clip).
+    frames = select_frames(run.t)
+    row = int(frames.indices[-2])
+    page.show_time(float(frames.times[-2] - frames.times[0]))
     # The triad sits on the task frame and its z axis is along the ball's inward normal (the
     # reference turned the tool with the surface; the log's tool0 is where FK puts it).
-    matrix = (
-        np.array(browser.evaluate(f"viewer.scene_tree.find({TOOL_FRAME!r}).object.matrix.elements"))
-        .reshape(4, 4)
-        .T
+    world_matrix = (
+        f"(() => {{ const node = viewer.scene_tree.find({TOOL_FRAME!r}).object;"
+        " node.updateMatrix(); return node.matrix.elements; })()"
     )
-    np.testing.assert_allclose(matrix[:3, 3], run.position_world[-1], atol=1e-6)
-    inward = -run.surface.normal_at(run.position_world[-1])
+    matrix = np.array(browser.evaluate(world_matrix)).reshape(4, 4).T
+    np.testing.assert_allclose(matrix[:3, 3], run.position_world[row], atol=1e-6)
+    inward = -run.surface.normal_at(run.position_world[row])
     assert np.degrees(np.arccos(matrix[:3, 2] @ inward)) < 1.0
     assert np.degrees(np.arccos(inward @ [0.0, 0.0, -1.0])) > 5.0  # it did turn
     for name in "xyz":
         axis = TOOL_FRAME + [name]
         drawn = drawn_where(page, axis, tmp_path, f"triad_{name}")
         assert drawn.sum() > 30, name
-        assert near(drawn, page.pixel_of(axis)), name  # the rod is drawn where it is
-    # Both arrows end at the contact point; the desired one (F_d = 10 N) is drawn around it.
+        # The rod is drawn where it is: near its outer half (the inner one may be in the wrist).
+        length = browser.evaluate(
+            f"viewer.scene_tree.find({axis!r}).object.children[0].geometry.parameters.height"
+        )
+        outer = [page.pixel_of(axis, (0.0, f * length, 0.0)) for f in (0.1, 0.25, 0.4)]
+        assert any(near(drawn, pixel) for pixel in outer), name
+    # Both arrows end at the contact point, pointing into the ball along the tool, so the
+    # wrist hides them: they are looked at with the robot hidden. The desired one
+    # (F_d = 10 N) is wider and translucent, the measured one seen through it.
+    page.set_visible(ROBOT, False)
     measured = drawn_where(page, FORCE, tmp_path, "force")
     desired = drawn_where(page, DESIRED_FORCE, tmp_path, "desired_force")
+    page.set_visible(ROBOT, True)
     assert measured.sum() > 50 and desired.sum() > 50
     for arrow, mask in ((FORCE, measured), (DESIRED_FORCE, desired)):
         assert near(mask, page.pixel_of(arrow, (0.0, 0.9, 0.0)), radius=4), arrow
     # The desired path: drawn, and on the ball (its points are the log's x_d, on the sphere).
+    page.set_visible(ROBOT, False)
     path = drawn_where(page, DESIRED_PATH, tmp_path, "desired_path")
-    assert path.sum() > 100
+    assert path.sum() > 30
+    along = [
+        run.desired_world[i] for i in np.linspace(len(run.t) // 2, len(run.t) - 1, 5, dtype=int)
+    ]
+    # Seen edge-on at the top of the ball: most of these points show the tube.
+    assert sum(near(path, page.pixel_of(DESIRED_PATH, point)) for point in along) >= 3
     np.testing.assert_allclose(
         np.linalg.norm(run.desired_world - run.surface.center, axis=1), 0.3, atol=1e-6
     )

@@ -56,8 +56,8 @@ AXIS_COLORS = (0xD62728, 0x2CA02C, 0x1F77B4)
 #: Length of the tool frame's axes, in scene radii.
 TRIAD_LENGTH = 0.12
 #: Opacity and width (relative to the force arrow) of the desired-force arrow.
-DESIRED_FORCE_OPACITY = 0.35
-DESIRED_FORCE_WIDTH = 2.2
+DESIRED_FORCE_OPACITY = 0.5
+DESIRED_FORCE_WIDTH = 2.5
 #: Length of the arrow's head, as a fraction of the arrow.
 ARROW_HEAD = 0.3
 #: Length of the longest force arrow, in scene radii.
