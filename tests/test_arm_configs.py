@@ -21,6 +21,8 @@ CONFIGS = {
     "ur5_wall": (6, ["x", "y", "z", "rx", "ry", "rz"], 0.5),
     "ur5_ball_circle": (6, ["x", "y", "z", "rx", "ry", "rz"], 0.5),
     "panda_table_circle": (7, ["x", "y", "z", "rx", "ry", "rz"], 0.3),
+    "ur5_ball_stroke": (6, ["x", "y", "z", "rx", "ry", "rz"], 0.5),
+    "panda_cylinder_circle": (7, ["x", "y", "z", "rx", "ry", "rz"], 0.3),
 }
 
 
@@ -42,7 +44,8 @@ def test_arm_config_runs_from_the_cli_and_stays_on_the_surface(name, tmp_path, c
     assert metrics["joint_limit_violations"] == []
     # The tool stays on its path in the tangent directions, orientation held.
     error = np.abs(arrays["x"] - arrays["x_d"])
-    normal_axis = {"planar3_wall": 0, "ur5_wall": 0, "ur5_ball_circle": 2, "panda_table_circle": 2}
+    normal_axis = {"planar3_wall": 0, "ur5_wall": 0, "ur5_ball_circle": 2,
+                   "panda_table_circle": 2, "ur5_ball_stroke": 2, "panda_cylinder_circle": 2}  # fmt: skip
     error[:, normal_axis[name]] = 0.0
     assert np.max(error) < 0.01
 

@@ -115,3 +115,34 @@ def test_controller_force_direction_follows_the_estimated_normal_at_the_contact_
         np.testing.assert_allclose(directions.direction_world, [-outward], atol=1e-12)
         # Eq. (4): K̂ = k̂ d̂ᵀ in the task coordinates (x, z).
         np.testing.assert_allclose(directions.K_hat, [2e4 * -outward[[0, 2]]], atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    "surface",
+    [
+        Plane(np.array([0.1, 0.0, 0.3]), np.array([0.0, 0.3, 1.0])),
+        Sphere(np.array([0.45, 0.1, 0.1]), 0.3),
+        Sphere(np.array([0.0, 0.0, 0.5]), 0.4, inside=True),
+        Cylinder(np.array([0.4, 0.0, 0.1]), np.array([0.2, 1.0, 0.1]), 0.1),
+    ],
+    ids=["plane", "ball", "bowl", "rod"],
+)
+def test_closest_point_and_normal_rates_match_the_interface_from_distance_and_normal(surface):
+    """The closed forms equal what Surface derives from signed_distance and normal_at."""
+    from afsmc_pin.contacts.surface import Surface
+
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        point = np.array([0.4, 0.05, 0.35]) + 0.05 * rng.standard_normal(3)
+        closest = surface.closest_point(point)
+        np.testing.assert_allclose(closest, Surface.closest_point(surface, point), atol=1e-12)
+        assert surface.signed_distance(closest) == pytest.approx(0.0, abs=1e-12)
+        # Along a curve on the surface through that point (velocity in the tangent plane).
+        normal = surface.normal_at(closest)
+        velocity = np.cross(normal, rng.standard_normal(3))
+        acceleration = rng.standard_normal(3)
+        exact = surface.normal_rates(closest, velocity, acceleration)
+        numeric = Surface.normal_rates(surface, closest, velocity, acceleration)
+        np.testing.assert_allclose(exact.normal, normal, atol=1e-12)
+        np.testing.assert_allclose(exact.rate, numeric.rate, rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(exact.acceleration, numeric.acceleration, rtol=1e-4, atol=1e-3)

@@ -69,7 +69,7 @@ class Surface(Plugin):
         The curve passes the point [m] with velocity [m/s] and acceleration [m/s²] (each of
         shape (3,) or (N, 3)). The base class differentiates :meth:`normal_at` along
         p + v h + a h²/2 by central differences, steps of :data:`NORMAL_DIFFERENCE_STEP`;
-        relative error ≈ 1e-8 (curvature radii ≫ 0.1 mm).
+        relative error ≈ 1e-6 for curvature radii ≫ 0.1 mm (O(step²), the third derivative).
         """
         points = np.atleast_2d(np.asarray(position_world, dtype=float))
         velocities = np.broadcast_to(np.asarray(velocity_world, dtype=float), points.shape)
