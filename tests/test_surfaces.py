@@ -144,5 +144,9 @@ def test_closest_point_and_normal_rates_match_the_interface_from_distance_and_no
         exact = surface.normal_rates(closest, velocity, acceleration)
         numeric = Surface.normal_rates(surface, closest, velocity, acceleration)
         np.testing.assert_allclose(exact.normal, normal, atol=1e-12)
-        np.testing.assert_allclose(exact.rate, numeric.rate, rtol=1e-5, atol=1e-6)
-        np.testing.assert_allclose(exact.acceleration, numeric.acceleration, rtol=1e-4, atol=1e-3)
+        # Finite differences of step 0.1 mm: O(step²) errors, ≈ 1e-6 relative here.
+        for mine, theirs in (
+            (exact.rate, numeric.rate),
+            (exact.acceleration, numeric.acceleration),
+        ):
+            assert np.linalg.norm(mine - theirs) <= 1e-5 * np.linalg.norm(mine) + 1e-9
