@@ -38,17 +38,18 @@ class RLSEnvironment(OnlineEstimator):
     is compared with what the fit expects, σ_F (1 + φᵀPφ)^½ (σ_F = ``force_std``): a
     sample with |r| above ``change_sigma`` times that *and* above ``change_fraction`` |F|
     (model error such as contact damping is not a change) is held out; ``change_samples``
-    such samples in a row are a change of the material (fewer in a row are outliers and
-    are dropped). On a change the old data are forgotten along the one direction the change
-    is assumed to take, a new k at the same surface: P is restarted to the prior variance
-    of k along dθ = [1, −δ_0] (δ_0 = −b/k kept) plus the current variance of b (with
-    ``stiffness: false``, to the prior variance of b: a moved surface), and the
-    sample that confirmed it updates the fit even though the penetration has not moved
-    (the force step at a known penetration is the excitation). With clean data this sets
-    k̂ = F / (δ − δ_0) at once; the transient that follows has the penetration moving and
-    refines k and b together. At one steady operating point k and b cannot be separated:
-    the guard keeps the fit frozen there, and right after a change only the k direction is
-    open, so a single point suffices for k (the surface is kept where the fit had it).
+    such samples in a row are a change of the environment (fewer in a row are outliers and
+    are dropped). A force step at an unmoved penetration is either a new material (k) or a
+    moved surface (b), and one sample cannot tell which: on a change the old data are
+    forgotten in both (P restarted to its prior P0), and the sample that confirmed it
+    updates the fit, which splits the step between k and b by their prior variances. The
+    transient that follows (the controller answers the step, the penetration moves) then
+    separates them within a few samples: with clean data two accepted samples at different
+    depths give k and b to within the prior's weight (0.5 % for the paper's ×5 step), washed
+    out by the samples after them. At one steady operating point k and b cannot be separated:
+    the guard keeps the fit frozen there, at what the transient taught it. (Restarting only
+    the k direction, a new material at the same surface, reads a moved surface as a change
+    of k: k̂ then runs to its bound while the penetration moves.)
 
     **Normal.** In contact, the component of the measured force along the sliding
     velocity (friction acts along it) is removed: v_t = v − δ̇ (−n̂) with the penetration
@@ -124,6 +125,9 @@ class RLSEnvironment(OnlineEstimator):
         change_samples: int = pydantic.Field(
             3, ge=1, description="change: this many such samples in a row (fewer: outliers)"
         )
+        change_settled: int = pydantic.Field(
+            20, ge=0, description="change: only of a fit with this many updates since a restart"
+        )
 
     def __init__(self, prior: EnvironmentPrior, params: Params) -> None:
         self.params = params
@@ -159,10 +163,11 @@ class RLSEnvironment(OnlineEstimator):
         self._force_rate = FilteredDerivative(1, self.prior.period, self.params.rate_cutoff)
         self.last_penetration = 0.0  # of the last accepted sample [m]
         self.suspect = 0  # samples in a row that failed the change test
+        #: restarts of the fit (changes, and refits of a fit that had not settled)
+        self.restarts = 0
+        self.since_restart = 0  # accepted updates since contact onset or the last restart
         #: accepted RLS updates so far
         self.updates = 0
-        #: changes of the material detected so far
-        self.changes = 0
 
     @property
     def estimates_normal(self) -> bool:
@@ -210,7 +215,7 @@ class RLSEnvironment(OnlineEstimator):
             self.suspect += 1
             if self.suspect < params.change_samples:
                 return  # held out: an outlier, or the first samples of a change
-            self._restart()
+            self._restart(force - (self.theta[0] * delta + self.theta[1]))
         elif abs(delta - self.last_penetration) * self.stiffness < params.excitation_force:
             self.suspect = 0
             return  # persistence-of-excitation guard: frozen
@@ -230,14 +235,21 @@ class RLSEnvironment(OnlineEstimator):
             params.change_fraction * abs(force)
         )
 
-    def _restart(self) -> None:
-        """A new material at the same surface: P along dθ = [1, −δ_0] (class docstring)."""
-        k, b = self.theta
-        direction = np.array([1.0, b / k])  # −δ_0 = b/k
-        offset_variance = self.P[1, 1] if self.params.stiffness else self.P0[1, 1]
-        self.P = self.P0[0, 0] * np.outer(direction, direction)
-        self.P[1, 1] += offset_variance
-        self.changes += 1
+    def _restart(self, innovation: float) -> None:
+        """A new material or a moved surface: forget the old data in both, P = P0.
+
+        It is a change (:attr:`changes`, :attr:`change_force_step` = the innovation [N])
+        if the fit it ends had settled: at least ``change_settled`` accepted updates since
+        contact onset or the last restart. A fit that had not (a contact transient, where
+        MuJoCo's soft contact or damping puts force off the static law) is restarted the
+        same way, counted in :attr:`restarts` only.
+        """
+        self.P = self.P0.copy()
+        self.restarts += 1
+        if self.since_restart >= self.params.change_settled:
+            self.changes += 1
+            self.change_force_step = float(innovation)
+        self.since_restart = 0
 
     def _rls(self, phi: np.ndarray, force: float) -> None:
         params = self.params
@@ -259,6 +271,7 @@ class RLSEnvironment(OnlineEstimator):
         theta[0] = float(np.clip(theta[0], self.stiffness_min, self.stiffness_max))
         self.theta = theta
         self.updates += 1
+        self.since_restart += 1
 
     def _update_normal(self, velocity_world: np.ndarray, wrench_world: np.ndarray) -> None:
         params = self.params
