@@ -52,7 +52,7 @@ class RolledCurve:
         surface: Surface,
         origin: np.ndarray,
         basis: np.ndarray,
-        plane_sample: Callable[[float], ReferenceSample],
+        plane_sample: Callable[..., ReferenceSample],
         duration: float | None = None,
     ) -> None:
         self.surface = surface
@@ -118,7 +118,9 @@ class RolledCurve:
                 for column, part in zip(
                     (self._points, self._rates, self._accelerations),
                     self._derivatives_at(
-                        ReferenceSample(None, end, plane.acceleration[2 * k + 2]), point, frame
+                        ReferenceSample(plane.value[2 * k + 2], end, plane.acceleration[2 * k + 2]),
+                        point,
+                        frame,
                     ),
                     strict=True,
                 ):

@@ -183,7 +183,9 @@ class SurfacePath(Reference):
         exp3_into(np.ascontiguousarray(self.start[columns]), start_rotation)
         start_rotation = start_rotation @ self.task.orientation_origin
         lean = u if params.tilt_direction is None else np.asarray(params.tilt_direction, float)
-        if np.linalg.norm(np.cross(lean, self.normal)) < 1e-6 * max(np.linalg.norm(lean), 1e-300):
+        if np.linalg.norm(np.cross(lean, self.normal)) < 1e-6 * max(
+            float(np.linalg.norm(lean)), 1e-300
+        ):
             raise ConfigError(
                 key + ".tool.tilt_direction",
                 f"{list(lean)} is along the surface normal: give a direction along the surface",

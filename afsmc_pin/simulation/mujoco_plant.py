@@ -109,13 +109,20 @@ class MujocoPlant(Plant):
         """Whether MuJoCo's own contact acts (``contact: native``)."""
         return self.options.contact == "native"
 
+    @property
+    def _built(self) -> MujocoModel:
+        """The MuJoCo model of the current true environment (built by :meth:`reset`)."""
+        if self.mujoco_model is None:
+            raise RuntimeError("the MuJoCo plant is used before reset() built its model")
+        return self.mujoco_model
+
     def _set_state(self, q: np.ndarray, v: np.ndarray) -> None:
         self.data.qpos[self._qpos_index] = q
         self.data.qvel[self._dof_index] = v
 
     def _site_kinematics(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position, orientation and world linear Jacobian (robot joint order) of the site."""
-        mujoco, site = self._mujoco, self.mujoco_model.site_id
+        mujoco, site = self._mujoco, self._built.site_id
         mujoco.mj_jacSite(self.model, self.data, self._jacobian, None, site)
         position = self.data.site_xpos[site].copy()
         rotation = self.data.site_xmat[site].reshape(3, 3).copy()
@@ -124,7 +131,8 @@ class MujocoPlant(Plant):
     def _native_force(self, position: np.ndarray) -> ContactForce:
         """F̄ from MuJoCo's contacts between the tool sphere and the surface."""
         mujoco, data = self._mujoco, self.data
-        geoms = {self.mujoco_model.tool_geom_id, self.mujoco_model.surface_geom_id}
+        built = self._built
+        geoms = {built.tool_geom_id, built.surface_geom_id}
         force = np.zeros(3)
         for index in range(data.ncon):
             contact = data.contact[index]
@@ -135,9 +143,7 @@ class MujocoPlant(Plant):
             # from geom1 to geom2) and acts on geom2; the environment feels the force on the
             # surface geom.
             on_geom2 = contact.frame.reshape(3, 3).T @ self._wrench[:3]
-            on_surface = (
-                on_geom2 if int(contact.geom2) == self.mujoco_model.surface_geom_id else -on_geom2
-            )
+            on_surface = on_geom2 if int(contact.geom2) == built.surface_geom_id else -on_geom2
             force += on_surface
         penetration = self.contact_model.surface.penetration(position)
         return ContactForce(force, penetration, bool(np.any(force != 0.0)))
