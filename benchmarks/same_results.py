@@ -4,7 +4,8 @@ Run with the code before a change: ``python benchmarks/same_results.py record DI
 with the code after it: ``python benchmarks/same_results.py compare DIR`` (a case name or
 more after DIR runs only those). Every field of each log is compared with
 ``np.array_equal`` (NaN equal to NaN, same shape and dtype), and the status, message,
-contact-loss time and metrics (timings aside) with ``==``: bit for bit, not to a tolerance.
+contact-loss time and metrics (timings aside) with ``==``: bit for bit, not to a tolerance
+(a metric added since the record is a new key, not a changed result, and is not compared).
 Exit code 1 if any case differs. The cases cover the paper's arm, events, the Panda, noise
 with measured sensing, online estimation, every controller, pushes and every sensor fault,
 three guards firing, contact loss, the 3-link wall and the UR5 ball (about 10 s in all).
@@ -101,7 +102,11 @@ def differences(
             gap = np.nanmax(np.abs(old.astype(float) - new.astype(float)))
             found.append(f"{key}: differs by up to {gap:.3g}")
     for key, value in recorded_outcome.items():
-        if outcome[key] != value:
+        if key == "metrics":  # a metric added since the record is not a changed result
+            changed = [name for name in value if outcome[key].get(name, object()) != value[name]]
+            if changed:
+                found.append(f"metrics differ: {', '.join(changed)}")
+        elif outcome[key] != value:
             found.append(f"{key} differs")
     return found
 

@@ -51,11 +51,15 @@ def test_qddot_r_is_the_time_derivative_of_qdot_r_on_a_redundant_arm():
     v = np.array([0.4, -0.7, 0.5])
     integrals = ([0.3], [0.002, -0.01], [0.01, -0.02, 0.015])
     sliding, motion = qdot_r_at(controller, t, q, v, integrals)
-    errors = (sliding.force_error, sliding.position_error, sliding.posture_error)
-    # Along the motion, q moves with v and each integral grows with its error.
+    integrands = (sliding.force_error, sliding.position_integrand, sliding.posture_integrand)
+    integrands = tuple(np.copy(rate) for rate in integrands)  # the next step overwrites them
+    # The integrands are what acts (K⁻x̃, J⁻q̃), not the whole errors.
+    assert not np.allclose(integrands[1], sliding.position_error)
+    assert not np.allclose(integrands[2], sliding.posture_error)
+    # Along the motion, q moves with v and each integral state with its integrand.
     rates = []
     for sign in (1.0, -1.0):
-        shifted = [np.add(i, sign * h * e) for i, e in zip(integrals, errors, strict=True)]
+        shifted = [np.add(i, sign * h * e) for i, e in zip(integrals, integrands, strict=True)]
         rates.append(qdot_r_at(controller, t + sign * h, q + sign * h * v, v, shifted)[1].qdot_r)
     finite_difference = (rates[0] - rates[1]) / (2 * h)
     np.testing.assert_allclose(motion.qddot_r, finite_difference, rtol=1e-5, atol=1e-6)

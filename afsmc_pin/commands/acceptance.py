@@ -10,6 +10,7 @@ from afsmc_pin.commands.common import (
     add_override_argument,
     add_workers_argument,
     executor_from_args,
+    positive_number,
 )
 
 #: The arm configs judged by default: the shipped ones and one per example-robot-data arm.
@@ -26,10 +27,19 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "run: completed, contact kept, mean |F - F_d| over the last 2 s <= 5 % of F_d, "
         "tangential error after 3 s <= 5 mm, every joint inside its URDF range. Prints a "
         "markdown table (arms x controllers) and writes it to OUT/acceptance.md with one "
-        "results.csv per arm. Exit code 0 if every run passes, 1 if one fails, 2 for bad "
-        "input.",
+        "results.csv per arm. With --duration every run lasts that long and its last half is "
+        "judged: max |F - F_d| within the task's force tolerance (5 %% of F_d, at least "
+        "0.5 N), tangential error <= 5 mm, null-space posture drift <= 0.01 rad/min. Exit "
+        "code 0 if every run passes, 1 if one fails, 2 for bad input.",
     )
     parser.add_argument("configs", nargs="*", metavar="CONFIG")
+    parser.add_argument(
+        "--duration",
+        type=positive_number,
+        default=None,
+        metavar="SECONDS",
+        help="long horizon: run every config for SECONDS (e.g. 120) and judge the last half",
+    )
     parser.add_argument(
         "--controllers",
         default=None,
@@ -62,11 +72,14 @@ def main(args: argparse.Namespace) -> int:
     overrides = dict(parse_override(text) for text in args.overrides)
     with executor_from_args(args) as executor:
         table = run_acceptance(
-            paths, controllers, args.workers, args.out, overrides, not args.quiet, executor
-        )
+            paths, controllers, args.workers, args.out, overrides, not args.quiet, executor,
+            args.duration,
+        )  # fmt: skip
     text = table.markdown()
     args.out.mkdir(parents=True, exist_ok=True)
     command = "afsmc-pin acceptance" + (f" --workers {args.workers}" if args.workers > 1 else "")
+    if args.duration is not None:
+        command += f" --duration {args.duration:g}"
     (args.out / "acceptance.md").write_text(f"`{command}`\n\n{text}\n")
     print(text)
     print(f"table in {args.out / 'acceptance.md'}")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
@@ -11,6 +12,17 @@ from afsmc_pin.exceptions import ConfigError
 
 if TYPE_CHECKING:
     from afsmc_pin.experiments.executor import Executor
+
+
+def positive_number(text: str) -> float:
+    """A command-line number that must be finite and > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"invalid value '{text}': give a number > 0")
+    return value
 
 
 def add_config_arguments(parser: argparse.ArgumentParser) -> None:

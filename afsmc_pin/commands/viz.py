@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import math
 import signal
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
+from afsmc_pin.commands.common import positive_number
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.viz.frames import DEFAULT_FPS, MAX_FRAMES
 
@@ -31,17 +31,6 @@ for the panda, none for the paper's arm, drawn with primitives) and about 2 kB p
 a 10 s run exports to 1.4 MB (paper's arm) or 15.7 MB (panda), and no run to more than
 about 7 MB beyond its meshes. Lower --fps for a smaller file.
 """
-
-
-def positive_number(text: str) -> float:
-    """A command-line number that must be finite and > 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"invalid value '{text}': give a number > 0")
-    return value
 
 
 def speed_argument(text: str) -> float | None:

@@ -4,13 +4,17 @@ With s = q̇ − q̇_r (eq. 15, ERRATA 3), eq. (16) and Ḟ = K ẋ (K⁺K + K�
 
     q̇_r = J⁺ (K⁺ Ḟ_r + K⁻ ẋ_r) + J⁻ q̇_{r,q},
 
-where Ḟ_r, ẋ_r, q̇_{r,q} are the reference rates of eq. (17). Its time derivative is
+where Ḟ_r, ẋ_r, q̇_{r,q} are the reference rates of eq. (17), η̇_r = η̇_d − 2λη̃ − λ² I_η.
+Its time derivative is
 
     q̈_r = d(J⁺)/dt (K⁺ Ḟ_r + K⁻ ẋ_r) + J⁺ (K⁺ F̈_r + K⁻ ẍ_r) + d(J⁻)/dt q̇_{r,q} + J⁻ q̈_{r,q},
 
-and the dynamics read M ṡ + C s = τ − Jᵀ F̄ − z with z = M q̈_r + C q̇_r + G (eqs. 19-20).
-The reference accelerations use the error rates (never a measured q̈), and K̂ is taken
-constant over a control period (exact for a plane, whose normal does not change).
+with η̈_r = η̈_d − 2λη̃̇ − λ² İ_η, İ_η the integrand the controller integrates (F̃, K⁻x̃,
+J⁻q̃: :func:`~afsmc_pin.controllers.sliding_mode.sliding_variable_into`), so that q̈_r is
+the exact time derivative of q̇_r whatever part of the error is integrated. The dynamics
+read M ṡ + C s = τ − Jᵀ F̄ − z with z = M q̈_r + C q̇_r + G (eqs. 19-20). The reference
+accelerations use the error rates (never a measured q̈), and K̂ is taken constant over a
+control period (exact for a plane, whose normal does not change).
 """
 
 from __future__ import annotations
@@ -151,7 +155,7 @@ def reference_motion_into(
         errors, their rates and J⁺, J⁻, K⁺, K⁻.
     J, Jdot : task Jacobian and its rate (m, n).
     references, row : a reference-grid table and the row of this instant.
-    integrals : ∫F̃, ∫x̃, ∫q̃ before this step's advance, in one array (l + m + n).
+    integrals : I_F, I_x, I_q before this step's advance, in one array (l + m + n).
     lam : λ of eq. (13) [1/s].
     vectors, matrices : the reference-motion buffers (:func:`motion_views`).
     """
@@ -159,7 +163,7 @@ def reference_motion_into(
     l = integrals.size - m - n
     (
         force_error, force_error_rate, _, position_error, position_error_rate,
-        posture_error, posture_error_rate, _, _, _, _, _,
+        posture_error, posture_error_rate, _, _, _, _, _, position_integrand, posture_integrand,
         J_plus, J_minus, K_plus, K_minus, _,
     ) = sliding_views(sliding, sliding_matrices, n, m, l)  # fmt: skip
     _, F_d_rate, F_d_acceleration, _, x_d_rate, x_d_acceleration, _, q_d_rate, q_d_acceleration = (
@@ -171,7 +175,8 @@ def reference_motion_into(
         task_rate_r, task_acceleration_r,
         J_plus_rate, J_minus_rate, first, second, J_plus_Jdot, gram_inverse,
     ) = motion_views(vectors, matrices, n, m, l)  # fmt: skip
-    # Eq. (17): η̇_r = η̇_d − 2λη̃ − λ²∫η̃ and its derivative η̈_r = η̈_d − 2λη̃̇ − λ²η̃.
+    # Eq. (17): η̇_r = η̇_d − 2λη̃ − λ² I_η and its derivative η̈_r = η̈_d − 2λη̃̇ − λ² İ_η,
+    # İ_η the integrand of I_η: F̃, K⁻x̃, J⁻q̃ (the sliding variable's, advance_surfaces').
     reference_rate_into(F_d_rate, force_error, integrals[0:l], lam, force_rate_r)
     reference_rate_into(x_d_rate, position_error, integrals[l : l + m], lam, position_rate_r)
     reference_rate_into(q_d_rate, posture_error, integrals[l + m :], lam, posture_rate_r)
@@ -179,10 +184,10 @@ def reference_motion_into(
         F_d_acceleration, force_error, force_error_rate, lam, force_acceleration_r
     )
     reference_acceleration_into(
-        x_d_acceleration, position_error, position_error_rate, lam, position_acceleration_r
+        x_d_acceleration, position_integrand, position_error_rate, lam, position_acceleration_r
     )
     reference_acceleration_into(
-        q_d_acceleration, posture_error, posture_error_rate, lam, posture_acceleration_r
+        q_d_acceleration, posture_integrand, posture_error_rate, lam, posture_acceleration_r
     )
     # Task-space reference velocity K⁺Ḟ_r + K⁻ẋ_r, and q̇_r = J⁺(K⁺Ḟ_r + K⁻ẋ_r) + J⁻ q̇_r,q in
     # the form of eq. (16); the task-space reference acceleration K⁺F̈_r + K⁻ẍ_r.
@@ -226,7 +231,7 @@ def reference_motion(
     ----------
     sliding : the sliding variable of this control step (errors, references, J, K̂).
     force_surface, position_surface, posture_surface : the controller's sliding surfaces
-        (λ and the error integrals ∫F̃, ∫x̃, ∫q̃ of eq. 13), one λ.
+        (λ and the integral states I_F, I_x, I_q of eq. 13), one λ.
     """
     surfaces = (force_surface, position_surface, posture_surface)
     if len({surface.lam for surface in surfaces}) != 1:

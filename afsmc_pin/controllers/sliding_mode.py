@@ -9,6 +9,7 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import (
+    copy_vector,
     fill_vector,
     kernel,
     layout,
@@ -61,7 +62,8 @@ def sliding_views(vectors, matrices, n, m, l):
     """The named arrays of a sliding-variable buffer pair (n joints, m task axes, l forces).
 
     Returns F̃, F̃̇, Ḟ (l each), x̃, x̃̇ (m each), q̃, q̃̇ (n each), s_F (l), s_x (m), s_q (n),
-    s (n), a task-rate scratch (m) — views of ``vectors`` (``sliding_size(n, m, l)``) — and
+    s (n), a task-rate scratch (m), the integrands İ_x (m) and İ_q (n) of
+    :func:`sliding_variable_into` — views of ``vectors`` (``sliding_size(n, m, l)``) — and
     J⁺ (n, m), J⁻ (n, n), K⁺ (m, l), K⁻ (m, m), a solver scratch (m, 2m + 9) — views of
     ``matrices`` (n, 4m + n + l + 9), for Python (:class:`SlidingVariable`) and kernels.
     """
@@ -70,12 +72,13 @@ def sliding_views(vectors, matrices, n, m, l):
     c = b + 2 * n  # q̃, q̃̇
     d = c + l + m + 2 * n  # s_F, s_x, s_q, s
     e = m + n  # J⁺, J⁻
+    f = d + 2 * m  # task-rate scratch, İ_x
     return (
         vectors[0:l], vectors[l : 2 * l], vectors[2 * l : a],
         vectors[a : a + m], vectors[a + m : b],
         vectors[b : b + n], vectors[b + n : c],
         vectors[c : c + l], vectors[c + l : c + l + m], vectors[c + l + m : c + l + m + n],
-        vectors[c + l + m + n : d], vectors[d : d + m],
+        vectors[c + l + m + n : d], vectors[d : d + m], vectors[d + m : f], vectors[f : f + n],
         matrices[:, 0:m], matrices[:, m:e], matrices[0:m, e : e + l],
         matrices[0:m, e + l : e + l + m], matrices[0:m, e + l + m : e + l + 3 * m + 9],
     )  # fmt: skip
@@ -84,7 +87,7 @@ def sliding_views(vectors, matrices, n, m, l):
 @layout
 def sliding_size(n, m, l):
     """Floats in the vector buffer of a sliding variable (see :func:`sliding_views`)."""
-    return 4 * l + 4 * m + 4 * n
+    return 4 * l + 5 * m + 5 * n
 
 
 @layout
@@ -101,9 +104,10 @@ def sliding_mode_workspace(workspace, n, m, l, signal_size, rest_size):
     (:func:`~afsmc_pin.controllers.feedback.feedback_parts`), the sliding variable's vectors,
     ``signal_size`` floats of the controller's own signals; then the robot state's buffers
     (:func:`~afsmc_pin.robot.robot_state.state_parts`), the sliding variable's matrices,
-    ∫F̃, ∫x̃, ∫q̃, the settings, ``rest_size`` floats of the controller's own and the
-    reference table (:func:`~afsmc_pin.references.reference_grid.table_part`). Returns the
-    ten parts and the offset after them.
+    the integral states I_F, I_x, I_q, the settings, ``rest_size`` floats of the
+    controller's own and the reference table
+    (:func:`~afsmc_pin.references.reference_grid.table_part`). Returns the ten parts and the
+    offset after them.
     """
     feedback, at = vector_part(workspace, 0, feedback_size(m, l))
     sliding, at = vector_part(workspace, at, sliding_size(n, m, l))
@@ -144,13 +148,32 @@ def sliding_variable_into(
     settings,
     rows,
 ):
-    """Eqs. (13), (6) and (16) into a sliding-variable buffer.
+    """Eqs. (13), (6) and (16) into a sliding-variable buffer, and the integrands.
 
     F̃ = F − F_d, Ḟ = K̂ ẋ (eq. 8; unless the buffer's Ḟ is given), x̃ = x − x_d (on the
     orientation rows of a full orientation task the SO(3) log of R R_dᵀ, see
     :mod:`~afsmc_pin.robot.task_space`), q̃ = q − q_d and their rates; s_η of
-    eq. (13) for η = F, x, q; J⁺, J⁻, K⁺, K⁻ (eq. 6); s = J⁺[K⁺ s_F + K⁻ s_x] + J⁻ s_q
-    (eq. 16, J⁻ s_q only with the posture term).
+    eq. (13) for η = F, x, q with the integral states I_F, I_x, I_q; J⁺, J⁻, K⁺, K⁻
+    (eq. 6); s = J⁺[K⁺ s_F + K⁻ s_x] + J⁻ s_q (eq. 16, J⁻ s_q only with the posture term);
+    and the rates at which :func:`advance_surfaces` moves the integral states,
+
+        İ_F = F̃,    İ_x = K⁻ x̃,    İ_q = J⁻ q̃ (n > m; q̃ where n ≤ m).
+
+    Only what acts is integrated. Away from the damping band of J⁺, JJ⁺ = I and
+    J⁻J⁺ = 0, and K K⁺ = I, K⁻K⁺ = 0, so s = 0 holds exactly when s_F = 0, K⁻ s_x = 0 and
+    J⁻ s_q = 0: the rest of s_x and s_q never reaches the torque. That rest is
+    persistent: the tool must sink F/k̂ into the surface to press (x̃ along the normal,
+    K⁺K x̃), and a task that moves the tool moves the joints away from q_d in the row
+    space of J (J⁺J q̃). The paper's ∫x̃ and ∫q̃ integrate it without bound; K⁻∫x̃ hides
+    it only while K̂ stays constant, and J⁻(q)∫q̃ lets it back as J⁻ turns with q: a
+    redundant arm's posture drifts until it leaves its joint range. With the projected
+    integrands the integral states stay in the ranges of K⁻ and J⁻ (up to the turn of
+    those ranges, a bounded forcing), each channel of s = 0 is the stable
+    ÿ + 2λẏ + λ² y = forcing of y = ∫ (K⁻x̃ or J⁻q̃), and nothing grows. Where n ≤ m,
+    J⁻ = 0 in exact arithmetic away from the damping band and J⁻ s_q is rounding noise:
+    the integrand stays q̃ there, which keeps the paper's 2-link results bit for bit.
+    The derivation, and the damped J⁺, a changing K̂ and AFSMC's own states:
+    ``docs/theory/integral_states.md``.
 
     Parameters
     ----------
@@ -159,7 +182,7 @@ def sliding_variable_into(
     force : measured F along d̂ [N], (l,).
     K_hat : K̂ (l, m).
     references, row : a reference-grid table and the row of this instant.
-    integrals : ∫F̃ (l), ∫x̃ (m), ∫q̃ (n) in one array.
+    integrals : the integral states I_F (l), I_x (m), I_q (n) in one array.
     settings : λ, ε, μ_max, posture term, Ḟ given, SO(3)-log error (module constants).
     rows : the task rows among the world-aligned [x, y, z, rx, ry, rz].
     """
@@ -167,8 +190,8 @@ def sliding_variable_into(
     n = q.size
     (
         force_error, force_error_rate, force_rate, position_error, position_error_rate,
-        posture_error, posture_error_rate, s_F, s_x, s_q, s, task_rate,
-        J_plus, J_minus, K_plus, K_minus, scratch,
+        posture_error, posture_error_rate, s_F, s_x, s_q, s, task_rate, position_integrand,
+        posture_integrand, J_plus, J_minus, K_plus, K_minus, scratch,
     ) = sliding_views(vectors, matrices, n, m, l)  # fmt: skip
     F_d, F_d_rate, _, x_d, x_d_rate, _, q_d, q_d_rate, _ = reference_views(references, row, l, m, n)
     if settings[FORCE_RATE_GIVEN] == 0.0:
@@ -196,16 +219,23 @@ def sliding_variable_into(
     )  # fmt: skip
     posture = s_q if settings[POSTURE_TERM] != 0.0 else s_q[0:0]
     recombine_into(J_plus, J_minus, K_plus, K_minus, s_F, s_x, posture, task_rate, s)  # eq. (16)
+    fill_vector(position_integrand, 0.0)
+    matvec_add(K_minus, position_error, position_integrand)  # İ_x = K⁻ x̃
+    if n > m:
+        fill_vector(posture_integrand, 0.0)
+        matvec_add(J_minus, posture_error, posture_integrand)  # İ_q = J⁻ q̃
+    else:
+        copy_vector(posture_integrand, posture_error)  # no null space: the paper's q̃
 
 
 @kernel(inline=True)
 def advance_surfaces(integrals, vectors, matrices, n, m, l, dt):
-    """∫F̃, ∫x̃, ∫q̃ += (F̃, x̃, q̃) dt, after the torque of the step."""
+    """I_F, I_x, I_q += (F̃, K⁻x̃, J⁻q̃) dt (:func:`sliding_variable_into`), after the torque."""
     views = sliding_views(vectors, matrices, n, m, l)
-    force_error, position_error, posture_error = views[0], views[3], views[5]
+    force_error, position_integrand, posture_integrand = views[0], views[12], views[13]
     advance_integral(integrals[0:l], force_error, dt)
-    advance_integral(integrals[l : l + m], position_error, dt)
-    advance_integral(integrals[l + m :], posture_error, dt)
+    advance_integral(integrals[l : l + m], position_integrand, dt)
+    advance_integral(integrals[l + m :], posture_integrand, dt)
 
 
 class SlidingVariable:
@@ -223,6 +253,8 @@ class SlidingVariable:
     position_error, position_error_rate : x̃, its rate [m, m/s], (m,).
     posture_error, posture_error_rate : q̃ = q − q_d, its rate [rad, rad/s], (n,).
     s_F, s_x, s_q : eq. (13) for η = F (l), x (m), q (n).
+    position_integrand, posture_integrand : İ_x = K⁻x̃ [m] (m,) and İ_q = J⁻q̃ (q̃ where
+        n ≤ m) [rad] (n,), the rates of the integral states (:func:`sliding_variable_into`).
     s : joint-space sliding vector of eq. (16) [rad/s], (n,).
     decomposition : J⁺, J⁻, K⁺, K⁻ of eq. (6).
 
@@ -256,7 +288,8 @@ class SlidingVariable:
         (
             self.force_error, self.force_error_rate, self.force_rate, self.position_error,
             self.position_error_rate, self.posture_error, self.posture_error_rate,
-            self.s_F, self.s_x, self.s_q, self.s, _, *projectors, _,
+            self.s_F, self.s_x, self.s_q, self.s, _, self.position_integrand,
+            self.posture_integrand, *projectors, _,
         ) = sliding_views(self.vectors, self.matrices, n, m, l)  # fmt: skip
         self.decomposition = Decomposition(*projectors)
 
@@ -345,7 +378,8 @@ class SlidingModeController(Controller):
             feedback_workspace, sliding_vectors, self.own_signals, state_workspace,
             sliding_matrices, integrals, self.settings, self.own_rest, table, _,
         ) = sliding_mode_workspace(self.workspace, n, m, l, signal_size, rest_size)  # fmt: skip
-        #: ∫F̃, ∫x̃, ∫q̃ of eq. (13) in one array; the surfaces hold views of it
+        #: the integral states I_F, I_x, I_q of eq. (13) in one array (:func:`advance_surfaces`);
+        #: the surfaces hold views of it
         self.integrals = integrals
         self.force_surface = SlidingSurface(l, lam, self.integrals[:l])
         self.position_surface = SlidingSurface(m, lam, self.integrals[l : l + m])
@@ -455,7 +489,7 @@ class SlidingModeController(Controller):
         return tau
 
     def advance_surfaces(self, sliding: SlidingVariable) -> None:
-        """∫F̃, ∫x̃, ∫q̃ += (F̃, x̃, q̃) Δt, after the torque."""
+        """I_F, I_x, I_q += (F̃, K⁻x̃, J⁻q̃) Δt (:func:`advance_surfaces`), after the torque."""
         l, m, n = self.references.sizes
         advance_surfaces(self.integrals, sliding.vectors, sliding.matrices, n, m, l, self.period)
 

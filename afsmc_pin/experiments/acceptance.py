@@ -5,6 +5,14 @@ worker processes) judged by :func:`judge`: it completes, keeps contact, holds th
 force (mean |F − F_d| over the last 2 s ≤ 5 % of F_d), tracks the path (tangential error
 after 3 s ≤ 5 mm) and keeps every joint inside its URDF range. The result is a markdown
 table (one row per arm, one column per controller) and a CSV of every run's metrics.
+
+A long-horizon acceptance (``duration`` given: every run lasts that long, e.g. 120 s) judges
+the last half of each run instead, where a slow drift shows: max |F − F_d| within the
+task's force tolerance (``task.force_tolerance``, default 5 % of F_d and at least 0.5 N),
+tangential error ≤ 5 mm, and a null-space posture drift of at most
+:data:`POSTURE_DRIFT_RAD_PER_MIN` (``null_space_posture_drift_rad_per_min``, the
+least-squares slope of J⁻(q − q_d) over the last half,
+:func:`~afsmc_pin.experiments.metrics.posture_drift_rate`; arms with n > m only).
 """
 
 from __future__ import annotations
@@ -20,6 +28,8 @@ from afsmc_pin.experiments.sweep import CaseResult, Sweep, SweepTable, run_sweep
 FORCE_ERROR_FRACTION = 0.05
 #: Largest tangential position error after 3 s [m] (orientation rows are not counted).
 TANGENTIAL_ERROR_M = 5e-3
+#: Largest null-space posture drift of a long-horizon run, over its last half [rad/min].
+POSTURE_DRIFT_RAD_PER_MIN = 0.01
 #: The controllers judged by default.
 DEFAULT_CONTROLLERS = ("afsmc", "smc1", "smc2", "ideal", "hybrid_pid", "impedance")
 _POSITION_AXES = ("x", "y", "z")
@@ -33,21 +43,33 @@ class Verdict(NamedTuple):
     passed : every criterion holds.
     failures : the criteria that do not hold, one short phrase each.
     force_error_percent : mean |F − F_d| over the last 2 s in % of F_d, or None.
-    tangential_error_mm : largest tangential position error after 3 s [mm], or None.
+    tangential_error_mm : largest tangential position error after 3 s (long horizon: over
+        the last half) [mm], or None.
+    force_error_max_N : long horizon: max |F − F_d| over the last half [N], else None.
+    posture_drift_mrad_per_min : long horizon: the null-space posture drift over the last
+        half [mrad/min] (n > m), else None.
     """
 
     passed: bool
     failures: tuple[str, ...]
     force_error_percent: float | None
     tangential_error_mm: float | None
+    force_error_max_N: float | None = None
+    posture_drift_mrad_per_min: float | None = None
 
 
-def judge(result: CaseResult) -> Verdict:
-    """Apply the acceptance criteria (module docstring) to one run's status and metrics."""
+def judge(result: CaseResult, long_horizon: bool = False) -> Verdict:
+    """Apply the acceptance criteria (module docstring) to one run's status and metrics.
+
+    ``long_horizon``: judge the last half of the run (the run's task window, set to it by
+    :func:`run_acceptance`) as a long-horizon acceptance does.
+    """
     metrics = result.metrics
     if result.status != "completed" or not metrics:
         reason = result.status if not result.message else f"{result.status}: {result.message}"
         return Verdict(False, (reason,), None, None)
+    if long_horizon:
+        return _judge_last_half(metrics)
     failures = []
     final = abs(float(metrics["force_final_N"])) if metrics.get("force_final_N") else 0.0
     setpoint = max(final, 1e-9)
@@ -72,6 +94,30 @@ def judge(result: CaseResult) -> Verdict:
     return Verdict(not failures, tuple(failures), force_error, tangential_mm)
 
 
+def _judge_last_half(metrics: dict[str, Any]) -> Verdict:
+    """The long-horizon criteria on a completed run's metrics (module docstring)."""
+    failures = []
+    if (
+        metrics.get("contact_loss_time_s") is not None
+        or metrics.get("first_contact_time_s") is None
+    ):
+        failures.append("lost contact")
+    force_error, tolerance = metrics["task_force_error_max_N"], metrics["task_force_tolerance_N"]
+    if force_error > tolerance:
+        failures.append(f"|F - F_d| {force_error:.3g} N > {tolerance:.3g} N (last half)")
+    position = metrics.get("task_position_error_max_m")
+    tangential_mm = None if position is None else 1e3 * float(position)
+    if tangential_mm is not None and tangential_mm > 1e3 * TANGENTIAL_ERROR_M:
+        failures.append(f"path error {tangential_mm:.3g} mm (last half)")
+    drift = metrics.get("null_space_posture_drift_rad_per_min")
+    drift_mrad = None if drift is None else 1e3 * float(drift)
+    if drift is not None and drift > POSTURE_DRIFT_RAD_PER_MIN:
+        failures.append(f"posture drift {drift_mrad:.3g} mrad/min")
+    if metrics.get("joint_limit_violations"):
+        failures.append("joint limits")
+    return Verdict(not failures, tuple(failures), None, tangential_mm, force_error, drift_mrad)
+
+
 class AcceptanceTable(NamedTuple):
     """Verdicts of every (experiment, controller) pair.
 
@@ -79,15 +125,20 @@ class AcceptanceTable(NamedTuple):
     ----------
     controllers : the controllers, in column order.
     tables : one sweep table per experiment (rows in controller order).
+    duration : the length of every run of a long-horizon acceptance [s] (its last half is
+        judged), or None (each config's own duration).
     """
 
     controllers: tuple[str, ...]
     tables: tuple[SweepTable, ...]
+    duration: float | None = None
 
     def verdicts(self) -> list[tuple[str, list[Verdict]]]:
         """(experiment name, one verdict per controller) per experiment."""
+        long_horizon = self.duration is not None
         return [
-            (table.sweep.name, [judge(result) for result in table.results]) for table in self.tables
+            (table.sweep.name, [judge(result, long_horizon) for result in table.results])
+            for table in self.tables
         ]
 
     @property
@@ -105,19 +156,33 @@ class AcceptanceTable(NamedTuple):
         passed = sum(v.passed for _, verdicts in self.verdicts() for v in verdicts)
         total = sum(len(verdicts) for _, verdicts in self.verdicts())
         lines.append("")
-        lines.append(
-            f"{passed} of {total} runs pass (✓ force error % of F_d over the last 2 s / "
-            "largest tangential error after 3 s in mm)."
-        )
+        if self.duration is None:
+            legend = (
+                "✓ force error % of F_d over the last 2 s / largest tangential error after 3 s "
+                "in mm"
+            )
+        else:
+            legend = (
+                f"{self.duration:g} s runs, judged from {self.duration / 2:g} s: ✓ max |F − F_d| "
+                "in N / largest tangential error in mm / null-space posture drift in mrad/min "
+                "(n > m)"
+            )
+        lines.append(f"{passed} of {total} runs pass ({legend}).")
         return "\n".join(lines)
 
 
 def _cell(verdict: Verdict) -> str:
-    detail = (
-        f"{verdict.force_error_percent:.2g} % / {verdict.tangential_error_mm:.2g} mm"
-        if verdict.force_error_percent is not None and verdict.tangential_error_mm is not None
-        else ""
-    )
+    if verdict.force_error_max_N is not None:  # long horizon
+        parts = [f"{verdict.force_error_max_N:.2g} N"]
+        if verdict.tangential_error_mm is not None:
+            parts.append(f"{verdict.tangential_error_mm:.2g} mm")
+        if verdict.posture_drift_mrad_per_min is not None:
+            parts.append(f"{verdict.posture_drift_mrad_per_min:.2g} mrad/min")
+        detail = " / ".join(parts)
+    elif verdict.force_error_percent is not None and verdict.tangential_error_mm is not None:
+        detail = f"{verdict.force_error_percent:.2g} % / {verdict.tangential_error_mm:.2g} mm"
+    else:
+        detail = ""
     if verdict.passed:
         return f"✓ {detail}"
     return "✗ " + "; ".join(verdict.failures)
@@ -131,6 +196,7 @@ def run_acceptance(
     overrides: dict[str, Any] | None = None,
     progress: bool = True,
     executor: Executor | None = None,
+    duration: float | None = None,
 ) -> AcceptanceTable:
     """Run every controller on every experiment and judge each run.
 
@@ -143,16 +209,23 @@ def run_acceptance(
     overrides : dotted keys applied to every run (e.g. a shorter duration).
     progress : a progress bar over every run.
     executor : where the runs go (a local pool of ``workers`` by default, or dask).
+    duration : a long-horizon acceptance: every run lasts ``duration`` [s] and its last half
+        is judged (module docstring); None judges each config's own run.
     """
+    overrides = dict(overrides or {})
+    if duration is not None:
+        if not duration > 0:
+            raise ValueError(f"duration must be > 0 s, got {duration}")
+        overrides.update({"simulation.duration": duration, "task.window": duration / 2})
     sweeps = [
         Sweep(
             Path(path),
             grid={"controller.type": list(controllers)},
-            overrides=dict(overrides or {}),
+            overrides=overrides,
             name=Path(path).stem,
         )
         for path in config_paths
     ]
     out_dirs = [None if out_dir is None else Path(out_dir) / sweep.name for sweep in sweeps]
     tables = run_sweeps(sweeps, workers, out_dirs, progress, log_selection=None, label="acceptance")
-    return AcceptanceTable(tuple(controllers), tuple(tables))
+    return AcceptanceTable(tuple(controllers), tuple(tables), duration)

@@ -85,22 +85,57 @@ def joint_limit_violation(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -
     return np.maximum(np.maximum(below, above), 0.0)
 
 
-def null_space_posture_error(
+def null_space_posture_vectors(
     robot: RobotModel, task: TaskSpace, q: np.ndarray, q_d: np.ndarray, samples: int = 1000
 ) -> tuple[np.ndarray, np.ndarray]:
-    """‖J⁻(q)(q − q_d)‖ with the true model's J⁻ = I − J⁺J, on about ``samples`` log rows.
+    """J⁻(q)(q − q_d) with the true model's J⁻ = I − J⁺J, on about ``samples`` log rows.
 
     The part of the posture error that the task does not fix: the self-motion the J⁻ s_q
-    term of eq. (16) must hold. Returns the row indices and the errors [rad].
+    term of eq. (16) must hold. Returns the row indices and the vectors [rad], (rows, n).
     """
     rows = np.unique(np.r_[np.arange(0, len(q), max(len(q) // samples, 1)), len(q) - 1])
     zeros = np.zeros(robot.nq)
-    errors = np.empty(len(rows))
+    vectors = np.empty((len(rows), robot.nq))
     for i, row in enumerate(rows):
         J = RobotState(robot, task, q[row], zeros).J
         J_minus = np.eye(robot.nq) - np.linalg.pinv(J) @ J
-        errors[i] = np.linalg.norm(J_minus @ (q[row] - q_d[row]))
-    return rows, errors
+        vectors[i] = J_minus @ (q[row] - q_d[row])
+    return rows, vectors
+
+
+def null_space_posture_error(
+    robot: RobotModel, task: TaskSpace, q: np.ndarray, q_d: np.ndarray, samples: int = 1000
+) -> tuple[np.ndarray, np.ndarray]:
+    """‖J⁻(q)(q − q_d)‖ on about ``samples`` log rows (:func:`null_space_posture_vectors`).
+
+    Returns the row indices and the errors [rad].
+    """
+    rows, vectors = null_space_posture_vectors(robot, task, q, q_d, samples)
+    return rows, np.linalg.norm(vectors, axis=1)
+
+
+def posture_drift_rate(t: np.ndarray, vectors: np.ndarray) -> float | None:
+    """How fast the self-motion drifts: 60 ‖β‖ [rad/min], β the least-squares slope of e(t).
+
+    e(t) = J⁻(q)(q − q_d) (:func:`null_space_posture_vectors`), fitted by e ≈ α + β t over
+    the last half of the run, one slope per joint (β ∈ Rⁿ). A posture that settles, or
+    repeats lap after lap on a cyclic path, has β ≈ 0 (a periodic part of amplitude A and
+    angular frequency ω biases it by at most ~12 A / (ω T²) over a window T); one that
+    walks along the self-motion, as an integral leaking through J⁻ makes it, has ‖β‖ of
+    its walking speed. None with fewer than three samples in the window.
+
+    Parameters
+    ----------
+    t : sample times [s], (N,).
+    vectors : e at those times [rad], (N, n).
+    """
+    window = t >= 0.5 * (float(t[0]) + float(t[-1]))
+    if window.sum() < 3:
+        return None
+    times = t[window] - float(np.mean(t[window]))
+    values = vectors[window] - np.mean(vectors[window], axis=0)
+    slope = times @ values / float(times @ times)
+    return 60.0 * float(np.linalg.norm(slope))
 
 
 def arm_metrics(
@@ -108,7 +143,9 @@ def arm_metrics(
 ) -> dict[str, Any]:
     """Metrics of the arm itself: posture (null space), joint limits, torque saturation.
 
-    ``null_space_posture_error_*`` are None when n ≤ m (no self-motion). Joint limits are
+    ``null_space_posture_error_*`` (‖J⁻(q − q_d)‖, final and largest) and
+    ``null_space_posture_drift_rad_per_min`` (its drift over the last half of the run,
+    :func:`posture_drift_rate`) are None when n ≤ m (no self-motion). Joint limits are
     the true model's; ``torque_saturated_fraction`` is the fraction of control steps at
     which any joint's torque was clipped at its effort limit (0 with ``torque_limits: none``)
     and ``torque_saturated_joints`` names the joints clipped at least once.
@@ -118,11 +155,16 @@ def arm_metrics(
     metrics: dict[str, Any] = {
         "null_space_posture_error_final_rad": None,
         "null_space_posture_error_max_rad": None,
+        "null_space_posture_drift_rad_per_min": None,
     }
     if robot.nq > task.m:
-        _, errors = null_space_posture_error(robot, task, q, arrays["q_d"])
+        rows, vectors = null_space_posture_vectors(robot, task, q, arrays["q_d"])
+        errors = np.linalg.norm(vectors, axis=1)
         metrics["null_space_posture_error_final_rad"] = float(errors[-1])
         metrics["null_space_posture_error_max_rad"] = float(np.max(errors))
+        metrics["null_space_posture_drift_rad_per_min"] = posture_drift_rate(
+            arrays["t"][rows], vectors
+        )
     metrics["joint_limit_violation_max_rad"] = float(np.max(violation))
     metrics["joint_limit_violations"] = [
         name for name, value in zip(robot.joint_names, violation, strict=True) if value > 0
