@@ -109,8 +109,9 @@ def main(args: argparse.Namespace) -> int:
         warnings.append(
             f"the slowest mode of the velocity loop is {slowest:.3g} 1/s < {SLOW_MODE_RATIO:g} "
             f"lambda = {SLOW_MODE_RATIO * lam:.3g} 1/s: per-joint gains barely move a "
-            "coupled mode (two joint axes nearly aligned?); lower controller.bandwidth or "
-            "start from another posture"
+            "coupled mode (two joint axes nearly aligned?); let AFSMC derive its gains or set "
+            "controller.coordinates=inertia, lower controller.bandwidth or start from another "
+            "posture"
         )
     if start.contact_frequency * start.period > CONTACT_RESOLUTION:
         warnings.append(
@@ -129,15 +130,21 @@ def main(args: argparse.Namespace) -> int:
 
 
 def _slowest_velocity_mode(controller: Any, start: Any) -> float | None:
-    """Smallest eigenvalue of M̂⁻¹ diag(K) [1/s] of a sliding-mode law's gain K (K_P or K_D)."""
-    from afsmc_pin.controllers.model_gains import smallest_rate
+    """Smallest eigenvalue of M̂⁻¹ D [1/s], D a sliding-mode law's damping of s.
 
-    gain = getattr(controller, "K_P", getattr(controller, "K_D", None))
-    if gain is None:
-        return None
+    AFSMC's ``joint_damping`` (T diag(K_P) Tᵀ), else diag(K_D).
+    """
     import numpy as np
 
-    return smallest_rate(start.M, np.diag(np.asarray(gain, dtype=float)))
+    from afsmc_pin.controllers.model_gains import smallest_rate
+
+    damping = getattr(controller, "joint_damping", None)
+    if damping is None:
+        gain = getattr(controller, "K_D", None)
+        if gain is None:
+            return None
+        damping = np.diag(np.asarray(gain, dtype=float))
+    return smallest_rate(start.M, damping)
 
 
 def _format(value: Any) -> str:

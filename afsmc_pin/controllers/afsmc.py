@@ -1,4 +1,14 @@
-"""Adaptive fuzzy sliding-mode controller, Theorem 1 (eqs. 42-44)."""
+"""Adaptive fuzzy sliding-mode controller, Theorem 1 (eqs. 42-44).
+
+The law acts per coordinate of σ = Tᵀ s. With T = I (``coordinates: joints``, the paper's)
+σ = s and the law is per joint. With ``coordinates: inertia``, T = M̂₀^{1/2} diag(m_j)^{-1/2}
+(:func:`~afsmc_pin.controllers.model_gains.inertia_coordinates`, M̂₀ = M̂(q0)), the
+kinetic energy is ½ Σ_j m_j σ_j² and the robust term's damping T diag(K_P) Tᵀ = κ M̂₀: every
+mode of the velocity loop at κ, where per-joint gains leave a mode of two nearly aligned
+joint axes 100 times slower. Theorem 1 holds in σ unchanged: τ = −T u(σ) gives
+sᵀτ = −σᵀu, and sᵀ(z + JᵀF̄) = σᵀ T⁻¹(z + JᵀF̄), so each u_j(σ_j) meets the torque
+T⁻¹(z + JᵀF̄) along its own coordinate (``docs/theory/aligned_axes.md``).
+"""
 
 from __future__ import annotations
 
@@ -7,7 +17,14 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import kernel, layout, matrix_part, vector_part
+from afsmc_pin.compiled import (
+    copy_vector,
+    fill_vector,
+    kernel,
+    layout,
+    matrix_part,
+    vector_part,
+)
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.feedback import (
     feedback_parts,
@@ -16,7 +33,12 @@ from afsmc_pin.controllers.feedback import (
     measured_views,
 )
 from afsmc_pin.controllers.gains import Gain, gain_vector
-from afsmc_pin.controllers.model_gains import INTEGRAL_FRACTION, sliding_mode_rates, start_model
+from afsmc_pin.controllers.model_gains import (
+    INTEGRAL_FRACTION,
+    inertia_coordinates,
+    sliding_mode_rates,
+    start_model,
+)
 from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode import (
     SlidingModeController,
@@ -27,6 +49,7 @@ from afsmc_pin.controllers.sliding_mode import (
     sliding_variable_into,
     sliding_views,
 )
+from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.controllers.tsk_fuzzy import (
     MEMBERSHIP_PRESETS,
     RULE_ROWS,
@@ -49,18 +72,22 @@ PAPER_TABLE2: dict[str, Any] = {
 }
 
 
-#: Entries of AFSMC's settings array (:attr:`AFSMC.law_settings`).
-PERIOD, SIGN, GAMMA1, GAMMA2, GAMMA3 = range(5)
-LAW_SETTINGS = 5
+#: Entries of AFSMC's settings array (:attr:`AFSMC.law_settings`); COUPLED is 1 where the
+#: law acts on σ = Tᵀ s with T ≠ I (``coordinates: inertia``), 0 for σ = s.
+PERIOD, SIGN, GAMMA1, GAMMA2, GAMMA3, COUPLED = range(6)
+LAW_SETTINGS = 6
+#: The coordinates σ = Tᵀ s the law can act on (module docstring).
+COORDINATES = ("joints", "inertia")
 
 
 @layout
 def afsmc_sizes(n, n_rules):
-    """Floats of AFSMC's own signals (ê, K_P, K_I, ∫s; θ̂, W) and of its other buffers.
+    """Floats of AFSMC's own signals (ê, K_P, K_I, ∫σ; θ̂, W) and of its other buffers.
 
-    The other buffers: the rule base (RULE_ROWS, n_r), the law's settings and τ (n).
+    The other buffers: the rule base (RULE_ROWS, n_r), the law's settings, τ (n), σ (n), a
+    scratch u (n) and T (n, n).
     """
-    return 4 * n + 2 * n * n_rules, RULE_ROWS * n_rules + LAW_SETTINGS + n
+    return 4 * n + 2 * n * n_rules, RULE_ROWS * n_rules + LAW_SETTINGS + 3 * n + n * n
 
 
 @layout
@@ -68,21 +95,24 @@ def afsmc_parts(signals, rest, n, n_rules):
     """AFSMC's buffers in its parts of the workspace (:func:`afsmc_sizes`).
 
     The adapted vectors and matrices (:func:`afsmc_views`), the rule base, the law's
-    settings and τ.
+    settings, τ, σ = Tᵀ s, a scratch u and T.
     """
     adapted, at = vector_part(signals, 0, 4 * n)
     adapted_matrices, _ = matrix_part(signals, at, n, 2 * n_rules)
     rules, at = matrix_part(rest, 0, RULE_ROWS, n_rules)
     law_settings, at = vector_part(rest, at, LAW_SETTINGS)
-    tau, _ = vector_part(rest, at, n)
-    return adapted, adapted_matrices, rules, law_settings, tau
+    tau, at = vector_part(rest, at, n)
+    sigma, at = vector_part(rest, at, n)
+    u, at = vector_part(rest, at, n)
+    T, _ = matrix_part(rest, at, n, n)
+    return adapted, adapted_matrices, rules, law_settings, tau, sigma, u, T
 
 
 @layout
 def afsmc_views(vectors, matrices, n_rules):
     """AFSMC's adapted state as views.
 
-    θ̂, W (n, n_r) of ``matrices`` (n, 2 n_r); ê, K_P, K_I, ∫s (n each) of ``vectors`` (4n).
+    θ̂, W (n, n_r) of ``matrices`` (n, 2 n_r); ê, K_P, K_I, ∫σ (n each) of ``vectors`` (4n).
     """
     n = matrices.shape[0]
     return (
@@ -96,8 +126,25 @@ def afsmc_views(vectors, matrices, n_rules):
 
 
 @kernel(inline=True)
-def afsmc_torque(s, rules, adapted, adapted_matrices, sign, tau):
-    """Eqs. (42)-(43) into ``tau``: τ = −sign (θ̂ᵀW(s) + K_P s + K_I ∫s); W (eq. 31) is kept."""
+def law_coordinates(s, T, coupled, sigma):
+    """σ = Tᵀ s into ``sigma`` (module docstring); σ = s where not ``coupled``."""
+    if coupled == 0.0:
+        copy_vector(sigma, s)
+        return
+    for j in range(s.size):
+        total = 0.0
+        for k in range(s.size):
+            total += T[k, j] * s[k]
+        sigma[j] = total
+
+
+@kernel(inline=True)
+def afsmc_torque(s, rules, adapted, adapted_matrices, sign, tau, T, coupled, u):
+    """Eqs. (42)-(43) into ``tau``: τ = −sign T (θ̂ᵀW(σ) + K_P σ + K_I ∫σ); W (eq. 31) is kept.
+
+    ``s`` is σ = Tᵀ s (:func:`law_coordinates`); where not ``coupled`` T = I and the
+    product is skipped (``u`` is then unused).
+    """
     n = s.size
     theta, W, _, K_P, K_I, s_integral = afsmc_views(adapted, adapted_matrices, rules.shape[1])
     fuzzy_weights(s, rules, W)
@@ -105,13 +152,18 @@ def afsmc_torque(s, rules, adapted, adapted_matrices, sign, tau):
     for j in range(n):
         robust = K_P[j] * s[j] + K_I[j] * s_integral[j]  # eq. (43)
         tau[j] = -sign * (tau[j] + robust)
+    if coupled != 0.0:  # τ = T u, u the law of each coordinate σ_j
+        copy_vector(u, tau)
+        fill_vector(tau, 0.0)
+        matvec_add(T, u, tau)
 
 
 @kernel(inline=True)
 def afsmc_adapt(s, adapted, adapted_matrices, n_rules, settings):
-    """Eq. (44) over one period Δt with the W of the torque, then ∫s += s Δt.
+    """Eq. (44) over one period Δt with the W of the torque, then ∫σ += σ Δt.
 
-    θ̂_j += Δt γ1 s_j W_j;  ê_j += Δt γ2 |s_j|;  [K_Pj, K_Ij] += Δt γ3 s_j [s_j, ∫s_j].
+    ``s`` is σ (:func:`law_coordinates`; s itself for ``coordinates: joints``):
+    θ̂_j += Δt γ1 σ_j W_j;  ê_j += Δt γ2 |σ_j|;  [K_Pj, K_Ij] += Δt γ3 σ_j [σ_j, ∫σ_j].
     """
     theta, W, e_hat, K_P, K_I, s_integral = afsmc_views(adapted, adapted_matrices, n_rules)
     dt = settings[PERIOD]
@@ -130,11 +182,12 @@ def afsmc_adapt(s, adapted, adapted_matrices, n_rules, settings):
 @kernel(inline=True)
 def afsmc_step(
     sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
-    settings, rows, rules, adapted, adapted_matrices, law_settings, tau,
+    settings, rows, rules, adapted, adapted_matrices, law_settings, tau, sigma, u, T,
 ):  # fmt: skip
     """One AFSMC control step after the measurement, in one compiled call.
 
-    s (eqs. 13, 16), τ (eqs. 42-43), the adaptation (eq. 44) and the surfaces' integrals.
+    s (eqs. 13, 16), σ = Tᵀ s, τ (eqs. 42-43), the adaptation (eq. 44) and the surfaces'
+    integrals.
     """
     sliding_variable_into(
         sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row,
@@ -143,8 +196,10 @@ def afsmc_step(
     l, m = K_hat.shape
     n = q.size
     s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
-    afsmc_torque(s, rules, adapted, adapted_matrices, law_settings[SIGN], tau)
-    afsmc_adapt(s, adapted, adapted_matrices, rules.shape[1], law_settings)
+    coupled = law_settings[COUPLED]
+    law_coordinates(s, T, coupled, sigma)
+    afsmc_torque(sigma, rules, adapted, adapted_matrices, law_settings[SIGN], tau, T, coupled, u)
+    afsmc_adapt(sigma, adapted, adapted_matrices, rules.shape[1], law_settings)
     advance_surfaces(integrals, sliding, sliding_matrices, n, m, l, law_settings[PERIOD])
 
 
@@ -163,11 +218,13 @@ def afsmc_workspace(workspace, indices):
     ) = sliding_mode_workspace(workspace, n, m, l, signal_size, rest_size)  # fmt: skip
     feedback_vectors, direction, K_hat, _ = feedback_parts(feedback, 0, m, l)
     kinematics, kinematic_matrices, _, orientation_origin, _ = state_parts(state, 0, n, m)
-    adapted, adapted_matrices, rules, law_settings, tau = afsmc_parts(signals, rest, n, n_rules)
+    adapted, adapted_matrices, rules, law_settings, tau, sigma, u, T = afsmc_parts(
+        signals, rest, n, n_rules
+    )
     return (
         feedback_vectors, direction, K_hat, kinematics, kinematic_matrices, orientation_origin,
         sliding, sliding_matrices, integrals, settings, table, columns, rows, rules, adapted,
-        adapted_matrices, law_settings, tau,
+        adapted_matrices, law_settings, tau, sigma, u, T,
     )  # fmt: skip
 
 
@@ -185,7 +242,7 @@ def afsmc_step_on_fixed_surface(
     """
     (
         feedback, direction, K_hat, kinematics, kinematic_matrices, orientation_origin, _, _, _,
-        _, _, columns, rows, _, _, _, _, _,
+        _, _, columns, rows, _, _, _, _, _, _, _, _,
     ) = afsmc_workspace(workspace, indices)  # fmt: skip
     measure_on_fixed_surface(
         feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
@@ -204,7 +261,7 @@ def afsmc_measured_step(row, workspace, indices, K_hat):
     (
         feedback, _, _, kinematics, kinematic_matrices, _, sliding, sliding_matrices,
         integrals, settings, references, _, rows, rules, adapted, adapted_matrices,
-        law_settings, tau,
+        law_settings, tau, sigma, u, T,
     ) = afsmc_workspace(workspace, indices)  # fmt: skip
     n, m = indices[0], rows.size
     own_q, own_v, J, x, xdot, _, force = measured_views(
@@ -212,7 +269,8 @@ def afsmc_measured_step(row, workspace, indices, K_hat):
     )
     afsmc_step(
         sliding, sliding_matrices, J, x, xdot, own_q, own_v, force, K_hat, references, row,
-        integrals, settings, rows, rules, adapted, adapted_matrices, law_settings, tau,
+        integrals, settings, rows, rules, adapted, adapted_matrices, law_settings, tau, sigma,
+        u, T,
     )  # fmt: skip
 
 
@@ -226,12 +284,20 @@ class AFSMCParams(SlidingModeParams):
     the stable law τ = −(θ̂ᵀW + K_P s + K_I ∫s); −1 flips the overall sign (ERRATA: it
     diverges; kept to demonstrate the guard).
 
+    ``coordinates`` is what the law acts on, per coordinate of σ = Tᵀ s (module docstring):
+    ``joints`` (T = I, σ = s: the paper's law, per joint) or ``inertia``
+    (T = M̂₀^{1/2} diag(m_j)^{-1/2}: every velocity-loop mode at one rate, also where two
+    joint axes nearly align). Left out, it is ``inertia`` when K_P0 is derived and
+    ``joints`` when the config gives K_P0. The gains, θ̂, ê and ∫σ are per coordinate.
+
     Left out (None), the initial gains come from the estimated model at q0 (see
     :mod:`~afsmc_pin.controllers.model_gains`): K_P0_j = κ m_j, the inner rate κ times the
-    inertia joint j feels, inside the sampled-loop bound; K_I0 = K_P0 κ/10 (the PI pair of
-    M ṡ = −K_P s − K_I∫s then has damping ratio ≈ 1.6); θ0_j = −τ_0j on every rule, with
-    τ_0 = Ĝ(q0) + J_linᵀ d̂ F_d(0), so that θ̂ᵀW = −τ_0 whatever s (ΣW = 1): the fuzzy system
-    starts as the torque that holds the arm and the first set-point, and adapts from there.
+    inertia of coordinate j (joint j with the others free), κ the largest rate inside the
+    sampled-loop bound for the coordinates' damping T diag(m) Tᵀ (κ = 0.5/Δt for
+    ``inertia``, where it is κ M̂₀); K_I0 = K_P0 κ/4 (M ṡ = −K_P s − K_I∫s critically damped
+    per mode); θ0 = −T⁻¹ τ_0 on every rule, with τ_0 = Ĝ(q0) + J_linᵀ d̂ F_d(0), so that
+    −T θ̂ᵀW = τ_0 whatever s (ΣW = 1): the fuzzy system starts as the torque that holds the
+    arm and the first set-point, and adapts from there.
     """
 
     gamma: tuple[float, float, float] = (1.0, 1.0, 1.0)
@@ -245,6 +311,18 @@ class AFSMCParams(SlidingModeParams):
     theta0: tuple[float, ...] | tuple[tuple[float, ...], ...] | None = None
     membership: str | tuple[MembershipFunction, ...] = "paper_steep"
     sign: int = pydantic.Field(1, description="+1 (stable) or -1 (diverges)")
+    coordinates: str | None = pydantic.Field(
+        None, description="joints (the paper's) or inertia; left out: inertia if K_P0 is"
+    )
+
+    @pydantic.field_validator("coordinates")
+    @classmethod
+    def _known_coordinates(cls, coordinates: str | None) -> str | None:
+        if coordinates is not None and coordinates not in COORDINATES:
+            raise ValueError(
+                f"unknown coordinates '{coordinates}' (known: {', '.join(COORDINATES)})"
+            )
+        return coordinates
 
     @classmethod
     def paper_table2(cls, **overrides: Any) -> AFSMCParams:
@@ -274,7 +352,9 @@ class AFSMC(SlidingModeController):
     Adaptation (eq. 44), explicit Euler over one control period Δt, after the torque:
     θ̂_j += Δt γ_j1 s_j W_j;  ê_j += Δt γ_j2 |s_j|;  [K_Pj, K_Ij] += Δt γ_j3 s_j [s_j, ∫s_j];
     then ∫s_j += Δt s_j. ê is adapted but, as in the paper, never enters the law (ERRATA 4).
-    Only J (from the estimated link lengths) and K̂ are used: no M, C, G.
+    With ``coordinates: inertia`` the same law runs on σ = Tᵀ s and τ = T u (module
+    docstring). Only J (from the estimated link lengths) and K̂ are used in the loop: no M,
+    C, G (M̂(q0) shapes T once, at construction).
 
     Parameters
     ----------
@@ -291,11 +371,13 @@ class AFSMC(SlidingModeController):
         params = self.params
         functions = _membership_functions(params.membership)
         n, n_rules = self.robot.nq, len(functions)
-        #: ê, K_P, K_I, ∫s and θ̂, W in two arrays (:func:`afsmc_views`), the rule base, the
-        #: law's settings and τ: parts of the workspace (:func:`afsmc_parts`)
-        self.adapted, self.adapted_matrices, rules, self.law_settings, self._tau = afsmc_parts(
-            self.own_signals, self.own_rest, n, n_rules
-        )
+        #: ê, K_P, K_I, ∫σ and θ̂, W in two arrays (:func:`afsmc_views`), the rule base, the
+        #: law's settings, τ, σ = Tᵀ s, a scratch and T: parts of the workspace
+        #: (:func:`afsmc_parts`)
+        (
+            self.adapted, self.adapted_matrices, rules, self.law_settings, self._tau,
+            self.sigma, self._u, self.T,
+        ) = afsmc_parts(self.own_signals, self.own_rest, n, n_rules)  # fmt: skip
         self.fuzzy = TSKFuzzy(functions, rules)
         self.theta_hat, self._W, self.e_hat, self.K_P, self.K_I, self.s_integral = afsmc_views(
             self.adapted, self.adapted_matrices, n_rules
@@ -303,6 +385,13 @@ class AFSMC(SlidingModeController):
         self._theta0 = _initial_theta(params.theta0, n, n_rules)
         self.law_settings[[PERIOD, SIGN]] = self.period, params.sign
         self.law_settings[[GAMMA1, GAMMA2, GAMMA3]] = params.gamma
+        #: T of σ = Tᵀ s (module docstring): I for ``coordinates: joints``
+        self.T[:] = (
+            inertia_coordinates(start_model(context))
+            if params.coordinates == "inertia"
+            else np.eye(n)
+        )
+        self.law_settings[COUPLED] = float(params.coordinates == "inertia")
         self._diagnostics: dict[str, np.ndarray] | None = None
         self._update_state, self._grid_row = self.feedback.state.update, self.references.row
         state = self.feedback.state
@@ -325,13 +414,14 @@ class AFSMC(SlidingModeController):
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
-        """K_P0, K_I0 and θ0 left out: from the estimated model at q0 (class docstring)."""
+        """K_P0, K_I0, θ0 and the coordinates left out: from the model at q0 (class docstring)."""
         params = super().with_model_gains(params, context)
+        coordinates = params.coordinates or ("inertia" if params.K_P0 is None else "joints")
+        update: dict[str, Any] = {"coordinates": coordinates}
         if params.K_P0 is not None and params.K_I0 is not None and params.theta0 is not None:
-            return params
+            return params.model_copy(update=update)
         start = start_model(context)
-        rates = sliding_mode_rates(start, params.bandwidth, params.lam)
-        update: dict[str, Any] = {}
+        rates = sliding_mode_rates(start, params.bandwidth, params.lam, coordinates)
         K_P0 = params.K_P0
         if K_P0 is None:
             K_P0 = update["K_P0"] = tuple(float(gain) for gain in rates.joint_gain)
@@ -340,7 +430,10 @@ class AFSMC(SlidingModeController):
             update["K_I0"] = tuple(float(g) for g in K_P * rates.inner * INTEGRAL_FRACTION)
         if params.theta0 is None:
             n_rules = len(_membership_functions(params.membership))
-            update["theta0"] = tuple((float(-torque),) * n_rules for torque in start.holding_torque)
+            holding = start.holding_torque  # τ_0 = −T θ0: θ0 = −T⁻¹ τ_0
+            if coordinates == "inertia":
+                holding = np.linalg.solve(inertia_coordinates(start), holding)
+            update["theta0"] = tuple((float(-torque),) * n_rules for torque in holding)
         return params.model_copy(update=update)
 
     def reset(self) -> None:
@@ -382,19 +475,29 @@ class AFSMC(SlidingModeController):
         return self._tau
 
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
-        """Eqs. (42)-(43): τ = −(θ̂ᵀW(s) + K_P s + K_I ∫s)."""
-        tau = np.empty(self.robot.nq)
+        """Eqs. (42)-(43): τ = −T (θ̂ᵀW(σ) + K_P σ + K_I ∫σ), σ = Tᵀ s (T = I: per joint)."""
+        n = self.robot.nq
+        tau, sigma, u = np.empty(n), np.empty(n), np.empty(n)
+        coupled = float(self.law_settings[COUPLED])
+        law_coordinates(sliding.s, self.T, coupled, sigma)
         afsmc_torque(
-            sliding.s, self.fuzzy.rules, self.adapted, self.adapted_matrices,
-            float(self.params.sign), tau,
+            sigma, self.fuzzy.rules, self.adapted, self.adapted_matrices,
+            float(self.params.sign), tau, self.T, coupled, u,
         )  # fmt: skip
         return tau
 
     def adapt(self, sliding: SlidingVariable) -> None:
-        """Eq. (44) over one control period, then ∫s += s Δt."""
+        """Eq. (44) over one control period on σ = Tᵀ s, then ∫σ += σ Δt."""
+        sigma = np.empty(self.robot.nq)
+        law_coordinates(sliding.s, self.T, float(self.law_settings[COUPLED]), sigma)
         afsmc_adapt(
-            sliding.s, self.adapted, self.adapted_matrices, self.fuzzy.n_rules, self.law_settings
+            sigma, self.adapted, self.adapted_matrices, self.fuzzy.n_rules, self.law_settings
         )
+
+    @property
+    def joint_damping(self) -> np.ndarray:
+        """T diag(K_P) Tᵀ, the robust term's damping of s in joint space now [N·m·s/rad], (n, n)."""
+        return self.T @ np.diag(self.K_P) @ self.T.T
 
     def diagnostics(self) -> dict[str, np.ndarray]:
         """Sliding variables plus the adapted parameters θ̂, ê, K_P, K_I.

@@ -12,9 +12,18 @@ errors are to decay; everything else follows from the model:
   Δt with a zero-order hold, is stable iff μ_max Δt < 2, μ_max the largest generalised
   eigenvalue of (D, M̂) (eigenvalues of M̂⁻¹D). Derived gains keep
   μ_max Δt ≤ :data:`SAMPLED_LOOP_MARGIN` = 0.5, a quarter of the bound (discrete pole at 0.5).
-- **Inner rate** κ [1/s] of the sliding-mode laws: D = κ diag(m_j) with
-  κ = min(:data:`LOOP_SEPARATION` ω_b, κ_max), κ_max from the bound above. The outer rate λ of
-  eq. (13) must stay well below the inner one: λ = min(ω_b, κ / :data:`LOOP_SEPARATION`).
+- **Inner rate** κ [1/s] of the sliding-mode laws: D = κ diag(m_j), κ = κ_max from the
+  bound above. The outer rate λ of eq. (13) must stay well below the inner one:
+  λ = min(ω_b, κ / :data:`LOOP_SEPARATION`).
+- **Coupled modes.** Per-joint gains D = κ diag(m_j) put M̂⁻¹D's modes anywhere between
+  κ m_j-scaled extremes: where two joint axes nearly align, the two joints turning together
+  move the whole distal arm (inertia I_b) while each m_j is only the small inertia I_a
+  between them, and that mode's rate is about κ I_a / (2 I_b) (2.5 s⁻¹ against κ = 246 s⁻¹
+  on an xArm 7 with joint 2 at 0.04 rad). No diagonal D fixes it: the spread of M̂⁻¹D over
+  diagonal D is bounded below by M̂'s coupling, about 4 I_b / I_a. The inertia coordinates
+  σ = Tᵀ s, T = M̂^{1/2} diag(m_j)^{-1/2} (:func:`inertia_coordinates`) keep the gain κ m_j
+  of each coordinate and make the damping T diag(κ m_j) Tᵀ = κ M̂: every mode at κ, and
+  κ_max = 0.5/Δt.
 - **Task-space inertia** Λ = (J M̂⁻¹ Jᵀ)⁻¹ and the inertia along the force direction,
   m_F = 1 / (d̂ᵀ J M̂⁻¹ Jᵀ d̂) [kg]; with k̂ they give the contact frequency
   ω_c = √(k̂ / m_F), which the period must resolve (ω_c Δt ≤ :data:`CONTACT_RESOLUTION`).
@@ -176,6 +185,19 @@ def sampled_rate_limit(M: np.ndarray, D_shape: np.ndarray, period: float) -> flo
     return SAMPLED_LOOP_MARGIN / (largest_rate(M, D_shape) * period)
 
 
+def inertia_coordinates(start: StartModel) -> np.ndarray:
+    """T = M̂^{1/2} diag(m_j)^{-1/2} at q0: the coordinates σ = Tᵀ s of a decoupled law, (n, n).
+
+    M̂^{1/2} is the symmetric square root (M̂ = M̂^{1/2} M̂^{1/2}) and m_j =
+    :attr:`StartModel.joint_inertia`. Then sᵀ M̂ s = Σ_j m_j σ_j² (the kinetic energy is
+    diagonal in σ with the inertias m_j), a law u_j = κ m_j σ_j per coordinate damps
+    with τ = T u = κ M̂ s (every mode of M̂⁻¹ at κ), and T = I where M̂ is diagonal.
+    """
+    eigenvalues, eigenvectors = np.linalg.eigh(start.M)
+    root = eigenvectors @ np.diag(np.sqrt(eigenvalues)) @ eigenvectors.T
+    return root / np.sqrt(start.joint_inertia)[np.newaxis, :]
+
+
 class SlidingModeRates(NamedTuple):
     """Rates of the sliding-mode laws derived from the model.
 
@@ -192,18 +214,21 @@ class SlidingModeRates(NamedTuple):
 
 
 def sliding_mode_rates(
-    start: StartModel, bandwidth: float, lam: float | None = None
+    start: StartModel, bandwidth: float, lam: float | None = None, coordinates: str = "joints"
 ) -> SlidingModeRates:
-    """κ, λ and the per-joint gains κ m_j of a sliding-mode law (module docstring).
+    """κ, λ and the gains κ m_j of a sliding-mode law's coordinates (module docstring).
 
     Parameters
     ----------
     start : the estimated model at q0.
     bandwidth : ω_b [1/s].
     lam : λ if the config gives it [1/s] (κ then aims at LOOP_SEPARATION max(ω_b, λ)).
+    coordinates : ``joints`` (damping κ diag(m_j)) or ``inertia`` (κ M̂,
+        :func:`inertia_coordinates`): the shape whose sampled-loop bound sets κ.
     """
     inertia = start.joint_inertia
-    inner = sampled_rate_limit(start.M, np.diag(inertia), start.period)
+    shape = start.M if coordinates == "inertia" else np.diag(inertia)
+    inner = sampled_rate_limit(start.M, shape, start.period)
     derived_lam = min(bandwidth, inner / LOOP_SEPARATION) if lam is None else lam
     return SlidingModeRates(inner, derived_lam, inner * inertia)
 
