@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from afsmc_pin.cli import main
 from afsmc_pin.experiments.acceptance import judge
 from afsmc_pin.experiments.config import PROJECT_ROOT
@@ -39,6 +41,34 @@ def test_each_criterion_fails_on_its_own():
     assert not lost.passed and lost.failures == ("contact_lost: contact lost at t = 1 s",)
 
 
+def long_metrics(**changes):
+    base = {
+        "task_force_error_max_N": 0.1,
+        "task_force_tolerance_N": 0.5,
+        "task_position_error_max_m": 1e-3,
+        "null_space_posture_drift_rad_per_min": 1e-4,
+        "contact_loss_time_s": None,
+        "first_contact_time_s": 0.0,
+        "joint_limit_violations": [],
+    }
+    return {**base, **changes}
+
+
+def test_a_long_run_is_judged_on_its_last_half_and_its_posture_drift():
+    verdict = judge(CaseResult(CASE, "completed", "", long_metrics(), None), long_horizon=True)
+    assert verdict.passed and verdict.force_error_max_N == 0.1
+    assert verdict.tangential_error_mm == 1.0 and verdict.posture_drift_mrad_per_min == 0.1
+
+    def failures(**changes):
+        result = CaseResult(CASE, "completed", "", long_metrics(**changes), None)
+        return judge(result, long_horizon=True).failures
+
+    assert failures(task_force_error_max_N=0.6) == ("|F - F_d| 0.6 N > 0.5 N (last half)",)
+    assert failures(task_position_error_max_m=6e-3) == ("path error 6 mm (last half)",)
+    assert failures(null_space_posture_drift_rad_per_min=0.02) == ("posture drift 20 mrad/min",)
+    assert failures(null_space_posture_drift_rad_per_min=None) == ()  # n ≤ m: no self-motion
+
+
 def test_the_command_writes_the_arm_by_controller_table(tmp_path, capsys):
     config = PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "ur5.yaml"
     argv = [
@@ -59,3 +89,16 @@ def test_the_command_writes_the_arm_by_controller_table(tmp_path, capsys):
     assert "| experiment | smc2 |" in table and "| ur5 | ✓ " in table
     assert "1 of 1 runs pass" in table
     assert (tmp_path / "ur5" / "results.csv").is_file()
+
+
+def test_a_long_horizon_acceptance_runs_long_and_judges_the_last_half(tmp_path):
+    config = PROJECT_ROOT / "configs" / "arms" / "planar3_wall.yaml"
+    argv = ["acceptance", str(config), "--controllers", "ideal", "--quiet", "--out",
+            str(tmp_path), "--duration", "4"]  # fmt: skip
+    assert main(argv) == 0
+    table = (tmp_path / "acceptance.md").read_text()
+    assert "`afsmc-pin acceptance --duration 4`" in table
+    assert "4 s runs, judged from 2 s" in table and "mrad/min" in table
+    with pytest.raises(SystemExit) as exit_info:  # a duration must be > 0
+        main([*argv[:-1], "0"])
+    assert exit_info.value.code == 2

@@ -33,11 +33,18 @@ def test_a_wrong_number_of_joints_names_the_joints(capsys):
 
 
 def test_inspect_warns_of_a_slow_coupled_mode(capsys):
-    """The xArm 7 with joint 2 at 0.04 rad: joints 1 and 3 nearly aligned, a mode at 2.5 1/s."""
+    """The xArm 7 with joint 2 at 0.04 rad: joints 1 and 3 nearly aligned, a mode at 2.5 1/s.
+
+    Per-joint gains (``coordinates: joints``) leave it; the derived inertia coordinates
+    put every mode at κ, and nothing is to warn of.
+    """
     xarm7 = str(PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "xarm7.yaml")
     aligned = "initial.q=[0.644043, 0.044134, -0.114073, 0.761906, -0.641414, 0.767571, 1.880985]"
     assert main(["inspect", xarm7]) == 0
     assert "slowest mode" not in capsys.readouterr().out
-    assert main(["inspect", xarm7, "--set", aligned]) == 0
+    assert main(["inspect", xarm7, "--set", aligned, "--set", "controller.coordinates=joints"]) == 0
     out = capsys.readouterr().out
     assert "warning: the slowest mode of the velocity loop is 2.5" in out
+    assert main(["inspect", xarm7, "--set", aligned]) == 0
+    out = capsys.readouterr().out
+    assert "slowest mode" not in out and "coordinates                   inertia" in out

@@ -7,7 +7,10 @@ import pytest
 
 from afsmc_pin.controllers.model_gains import (
     SAMPLED_LOOP_MARGIN,
+    generalised_rates,
+    inertia_coordinates,
     largest_rate,
+    sliding_mode_rates,
     start_model,
 )
 from afsmc_pin.experiments.build import build_experiment
@@ -31,30 +34,51 @@ def test_every_controller_derives_its_gains_on_an_arm_without_any(label):
 
 
 def test_derived_afsmc_gains_sit_at_the_margin_of_the_sampled_loop_bound():
+    """In inertia coordinates the damping is κ M̂(q0): every mode at κ = 0.5/Δt, the margin."""
     experiment = build(ARMS / "xarm7.yaml")
     controller = experiment.controller
+    assert controller.params.coordinates == "inertia"
     start = start_model(controller.context)
-    rate = largest_rate(start.M, np.diag(controller.K_P))
-    assert rate * controller.period == pytest.approx(SAMPLED_LOOP_MARGIN, rel=1e-9)
+    rates = generalised_rates(start.M, controller.joint_damping)
+    np.testing.assert_allclose(rates * controller.period, SAMPLED_LOOP_MARGIN, rtol=1e-9)
     # The light wrist gets a gain hundreds of times smaller than the shoulder.
     assert controller.K_P.max() / controller.K_P.min() > 100
-    inner = SAMPLED_LOOP_MARGIN / (
-        controller.period * largest_rate(start.M, np.diag(start.joint_inertia))
-    )
+    inner = SAMPLED_LOOP_MARGIN / controller.period
     np.testing.assert_allclose(controller.K_P, inner * start.joint_inertia, rtol=1e-9)
     np.testing.assert_allclose(controller.K_I, controller.K_P * inner * 0.25, rtol=1e-9)
 
 
-def test_afsmc_starts_with_the_torque_that_holds_the_arm():
-    """θ0_j = −τ_0j on every rule: θ̂ᵀW = −(Ĝ(q0) + J_linᵀ d̂ F_d(0)) whatever s is."""
-    experiment = build(ARMS / "xarm7.yaml")
+def test_per_joint_gains_sit_at_the_margin_with_their_fastest_mode_only():
+    experiment = build(ARMS / "xarm7.yaml", "controller.coordinates=joints")
+    controller = experiment.controller
+    start = start_model(controller.context)
+    np.testing.assert_array_equal(controller.T, np.eye(7))
+    rate = largest_rate(start.M, np.diag(controller.K_P))
+    assert rate * controller.period == pytest.approx(SAMPLED_LOOP_MARGIN, rel=1e-9)
+    inner = sliding_mode_rates(start, 10.0).inner
+    np.testing.assert_allclose(controller.K_P, inner * start.joint_inertia, rtol=1e-9)
+
+
+def test_inertia_coordinates_diagonalise_the_kinetic_energy():
+    """T diag(m_j) Tᵀ = M̂, so sᵀM̂s = Σ m_j σ_j² with σ = Tᵀs; T = I for a diagonal M̂."""
+    start = start_model(build(ARMS / "xarm7.yaml").controller.context)
+    T = inertia_coordinates(start)
+    np.testing.assert_allclose(T @ np.diag(start.joint_inertia) @ T.T, start.M, atol=1e-12)
+    diagonal = start._replace(M=np.diag([2.0, 0.5, 0.1]), M_inv=np.diag([0.5, 2.0, 10.0]))
+    np.testing.assert_allclose(inertia_coordinates(diagonal), np.eye(3), atol=1e-15)
+
+
+@pytest.mark.parametrize("coordinates", ["joints", "inertia"])
+def test_afsmc_starts_with_the_torque_that_holds_the_arm(coordinates):
+    """θ0 = −T⁻¹τ_0 on every rule: −T θ̂ᵀW = Ĝ(q0) + J_linᵀ d̂ F_d(0) whatever s is."""
+    experiment = build(ARMS / "xarm7.yaml", f"controller.coordinates={coordinates}")
     controller = experiment.controller
     holding = start_model(controller.context).holding_torque
     W = controller.fuzzy.weights(np.linspace(-0.3, 0.3, 7))
-    np.testing.assert_allclose(
-        controller.fuzzy.output(controller.theta_hat, W), -holding, rtol=1e-12, atol=1e-12
-    )
+    torque = -controller.T @ controller.fuzzy.output(controller.theta_hat, W)
+    np.testing.assert_allclose(torque, holding, rtol=1e-9, atol=1e-9)
     assert np.abs(holding).max() > 5.0  # the shoulder carries the arm
+    np.testing.assert_allclose(controller.control_law(controller.sliding), holding, atol=1e-9)
 
 
 def test_explicit_gains_win_and_the_rest_follow_them():
@@ -62,12 +86,14 @@ def test_explicit_gains_win_and_the_rest_follow_them():
     params = experiment.controller.params
     assert params.K_P0 == 50 and params.lam == 3
     assert params.K_I0 is not None and params.theta0 is not None
+    assert params.coordinates == "joints"  # a given K_P0 is per joint, as in the paper
 
 
 def test_the_paper_config_keeps_table_2():
     section = build(None).controller_section
     assert (section["K_P0"], section["K_I0"], section["lambda"]) == (1000.0, 10000.0, 1.0)
     assert section["theta0"] == [-7.5, -5.0, -2.5, 0.0, 2.5, 5.0]
+    assert section["coordinates"] == "joints"
 
 
 @pytest.mark.parametrize("label", ["afsmc", "smc2", "hybrid_pid"])
@@ -82,3 +108,37 @@ def test_derived_gains_hold_the_force_on_a_7_joint_arm(label):
     force = result.arrays["F"][:, 0]
     assert abs(force[-1] - 10.0) < 0.5, force[-1]
     assert result.metrics["torque_saturated_fraction"] == 0.0
+
+
+#: The xArm 7 pose the example config had before it was moved (joint 2 at 0.04 rad: the axes
+#: of joints 1 and 3 nearly align), with its surface and path.
+XARM7_ALIGNED = [
+    "initial.q=[0.644043, 0.044134, -0.114073, 0.761906, -0.641414, 0.767571, 1.880985]",
+    "environment.surface.point=[0.367981, 0.206726, 0.251436]",
+    "environment.surface.normal=[-0.2593, 0.3349, 0.9059]",
+    "references.position.direction=[0.5867, -0.6904, 0.4232]",
+]
+
+
+def test_per_joint_gains_leave_a_slow_coupled_mode_where_two_axes_align():
+    joints = build(ARMS / "xarm7.yaml", *XARM7_ALIGNED, "controller.coordinates=joints")
+    start = start_model(joints.controller.context)
+    rates = generalised_rates(start.M, joints.controller.joint_damping)
+    assert rates[0] < 2.6 and rates[-1] / rates[0] > 190  # 2.52 1/s against 500 1/s
+    inertia = build(ARMS / "xarm7.yaml", *XARM7_ALIGNED).controller
+    np.testing.assert_allclose(
+        generalised_rates(start.M, inertia.joint_damping), 0.5 / inertia.period, rtol=1e-9
+    )
+
+
+@pytest.mark.parametrize(("coordinates", "completes"), [("joints", False), ("inertia", True)])
+def test_afsmc_keeps_the_table_where_two_axes_align(coordinates, completes):
+    """Per joint AFSMC leaves the table at 1.55 s; in inertia coordinates it holds 10 N."""
+    experiment = build(
+        ARMS / "xarm7.yaml", *XARM7_ALIGNED, f"controller.coordinates={coordinates}",
+        "simulation.duration=2.5",
+    )  # fmt: skip
+    result = simulate_experiment(experiment)
+    assert (result.status == "completed") is completes, result.message
+    if completes:
+        assert abs(result.arrays["F"][-1, 0] - 10.0) < 0.05

@@ -94,3 +94,20 @@ def test_self_motion_drifts_without_the_null_space_term(name):
     result, errors = run_with_posture_offset(name, posture_term=False)
     assert np.max(errors) > 5 * OFFSET
     assert result.metrics["null_space_posture_error_max_rad"] > 5 * OFFSET
+
+
+def test_a_panda_wiping_a_circle_holds_its_posture_for_40_s():
+    """panda_table_circle, AFSMC, 40 s: the posture does not walk along the self-motion.
+
+    Before the integral states were projected (İ_x = K⁻x̃, İ_q = J⁻q̃), ∫q̃ grew without bound
+    (max |s_q| 66 at 10 s, 188 at 25 s), leaked back through J⁻(q), and joint 2 left its
+    range at 26.2 s.
+    """
+    config, base_dir = load_config(ARMS / "panda_table_circle.yaml", ["simulation.duration=40"])
+    result = run_experiment(config, base_dir, plots=False)
+    assert result.status == "completed", result.message
+    metrics = result.metrics
+    assert metrics["task"] == "met", metrics["task_reasons"]
+    assert metrics["null_space_posture_drift_rad_per_min"] < 1e-3  # 5e-6 measured
+    assert metrics["null_space_posture_error_max_rad"] < 0.02
+    assert np.abs(result.arrays["ctrl_s_q"][-1]).max() < 5.0  # 1.34 measured
