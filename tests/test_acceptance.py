@@ -97,7 +97,7 @@ def test_a_long_horizon_acceptance_runs_long_and_judges_the_last_half(tmp_path):
             str(tmp_path), "--duration", "4"]  # fmt: skip
     assert main(argv) == 0
     table = (tmp_path / "acceptance.md").read_text()
-    assert "`afsmc-pin acceptance --duration 4`" in table
+    assert f"`afsmc-pin acceptance {config} --controllers ideal --duration 4`" in table
     assert "4 s runs, judged from 2 s" in table and "mrad/min" in table
     with pytest.raises(SystemExit) as exit_info:  # a duration must be > 0
         main([*argv[:-1], "0"])

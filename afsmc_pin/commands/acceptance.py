@@ -77,7 +77,11 @@ def main(args: argparse.Namespace) -> int:
         )  # fmt: skip
     text = table.markdown()
     args.out.mkdir(parents=True, exist_ok=True)
-    command = "afsmc-pin acceptance" + (f" --workers {args.workers}" if args.workers > 1 else "")
+    command = "afsmc-pin acceptance" + "".join(f" {path}" for path in args.configs)
+    if args.controllers is not None:
+        command += f" --controllers {args.controllers}"
+    if args.workers > 1:
+        command += f" --workers {args.workers}"
     if args.duration is not None:
         command += f" --duration {args.duration:g}"
     (args.out / "acceptance.md").write_text(f"`{command}`\n\n{text}\n")
