@@ -162,9 +162,10 @@ def arm_metrics(
         errors = np.linalg.norm(vectors, axis=1)
         metrics["null_space_posture_error_final_rad"] = float(errors[-1])
         metrics["null_space_posture_error_max_rad"] = float(np.max(errors))
-        metrics["null_space_posture_drift_rad_per_min"] = posture_drift_rate(
-            arrays["t"][rows], vectors
-        )
+        if "t" in arrays:  # the drift needs the sample times
+            metrics["null_space_posture_drift_rad_per_min"] = posture_drift_rate(
+                arrays["t"][rows], vectors
+            )
     metrics["joint_limit_violation_max_rad"] = float(np.max(violation))
     metrics["joint_limit_violations"] = [
         name for name, value in zip(robot.joint_names, violation, strict=True) if value > 0
