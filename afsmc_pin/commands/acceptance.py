@@ -11,6 +11,7 @@ from afsmc_pin.commands.common import (
     add_override_argument,
     add_workers_argument,
     executor_from_args,
+    positive_number,
 )
 
 #: The arm configs judged by default: the shipped ones and one per example-robot-data arm.
@@ -27,10 +28,19 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "run: completed, contact kept, mean |F - F_d| over the last 2 s <= 5 % of F_d, "
         "tangential error after 3 s <= 5 mm, every joint inside its URDF range. Prints a "
         "markdown table (arms x controllers) and writes it to OUT/acceptance.md with one "
-        "results.csv per arm. Exit code 0 if every run passes, 1 if one fails, 2 for bad "
-        "input.",
+        "results.csv per arm. With --duration every run lasts that long and its last half is "
+        "judged: max |F - F_d| within the task's force tolerance (5 %% of F_d, at least "
+        "0.5 N), tangential error <= 5 mm, null-space posture drift <= 0.01 rad/min. Exit "
+        "code 0 if every run passes, 1 if one fails, 2 for bad input.",
     )
     parser.add_argument("configs", nargs="*", metavar="CONFIG")
+    parser.add_argument(
+        "--duration",
+        type=positive_number,
+        default=None,
+        metavar="SECONDS",
+        help="long horizon: run every config for SECONDS (e.g. 120) and judge the last half",
+    )
     parser.add_argument(
         "--controllers",
         default=None,
@@ -64,12 +74,17 @@ def main(args: argparse.Namespace) -> int:
     tasks = len(paths) * len(controllers)
     with locked_output_dir(out), executor_from_args(args, tasks) as executor:
         table = run_acceptance(
-            paths, controllers, args.workers, out, overrides, not args.quiet, executor
-        )
+            paths, controllers, args.workers, out, overrides, not args.quiet, executor,
+            args.duration,
+        )  # fmt: skip
         text = table.markdown()
-        command = "afsmc-pin acceptance" + (
-            f" --workers {args.workers}" if args.workers > 1 else ""
-        )
+        command = "afsmc-pin acceptance" + "".join(f" {path}" for path in args.configs)
+        if args.controllers is not None:
+            command += f" --controllers {args.controllers}"
+        if args.workers > 1:
+            command += f" --workers {args.workers}"
+        if args.duration is not None:
+            command += f" --duration {args.duration:g}"
         atomic_write_text(out / "acceptance.md", f"`{command}`\n\n{text}\n")
     print(text)
     print(f"table in {out / 'acceptance.md'}")

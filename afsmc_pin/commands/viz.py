@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import math
 import signal
 import socket
 import sys
@@ -11,7 +10,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from afsmc_pin.commands.common import output_path
+from afsmc_pin.commands.common import output_path, positive_number
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.viz.frames import DEFAULT_FPS, MAX_FRAMES
 
@@ -33,17 +32,6 @@ for the panda, none for the paper's arm, drawn with primitives) and about 2 kB p
 a 10 s run exports to 1.4 MB (paper's arm) or 15.7 MB (panda), and no run to more than
 about 7 MB beyond its meshes. Lower --fps for a smaller file.
 """
-
-
-def positive_number(text: str) -> float:
-    """A command-line number that must be finite and > 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"invalid value '{text}': give a number > 0")
-    return value
 
 
 def speed_argument(text: str) -> float | None:
