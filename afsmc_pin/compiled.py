@@ -3,90 +3,271 @@
 A kernel lives beside the equation it computes (``sliding_surface.py`` holds eq. 13's
 kernel, ``tsk_fuzzy.py`` eq. 31's...), and the Python API of that module calls the same
 kernel: there is no second, "fast" copy of an equation. ``cache=True`` writes the machine
-code next to the module (``__pycache__``), so only the very first run on a machine
+code to a per-user cache (:func:`cache_root`), so only the first run on a machine
 compiles; ``error_model='numpy'`` gives inf/NaN on a division by zero, as NumPy does, and
 no ``fastmath``, so that results match the NumPy expressions to the last bit or so.
 
 numba is imported when the first kernel module is, never by ``afsmc-pin --help``.
 
-numba's disk cache notices an edit of a kernel's own file, not of the kernels it calls in
-other files (an edited ``sliding_surface`` would leave ``afsmc_step`` running its old
-machine code). So the cache lives in a directory named by a hash of every kernel module's
-source (:func:`cache_directory`): any edit of any of them compiles everything afresh.
+**Inlining is LLVM's, not numba's.** ``@kernel(inline=True)`` and ``@layout`` compile with
+``forceinline=True`` (LLVM's ``alwaysinline``): the caller gets the same inlined machine
+code as numba's IR inlining (``inline="always"``) gave, at a fraction of the compile time
+(numba's IR inliner re-typed every callee at every call site, recursively: 84 s of the 95 s
+cold compile of the paper's run went into it; see ``docs/developer/compile_time.md``).
+
+**The cache is keyed per module and its dependencies.** numba's own cache notices an edit of
+a kernel's file, not of the kernels it calls in other files (an edited ``sliding_surface``
+would leave ``afsmc_step`` running its old machine code). :class:`KernelCacheLocator` gives
+every kernel of a package module the *source stamp* :func:`module_stamp`: a hash of the
+module's code and of the code of the package modules it imports (kernel modules
+transitively), with docstrings and comments left out. Editing one module recompiles that
+module's kernels and those of its dependents, nothing else; a docstring or comment edit
+recompiles nothing; a checkout's new file times change nothing.
 """
 
 from __future__ import annotations
 
+import ast
 import hashlib
+import json
 import os
+import re
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
 import numba
 import numpy as np
-from numba.core import types
+from numba.core import caching, types
 from numba.core.imputils import impl_ret_borrowed
-from numba.extending import intrinsic
+from numba.core.registry import CPUDispatcher
+from numba.extending import intrinsic, overload
 from numba.np.arrayobj import make_array, populate_array
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 PACKAGE = Path(__file__).resolve().parent
-#: Marks a module whose source is part of the cache key.
-KERNEL_MARKERS = (b"@kernel", b"@layout")
+#: Marks a module that defines kernels (its imports are followed transitively).
+KERNEL_MARKERS = ("@kernel", "@layout")
+#: ``from afsmc_pin.a.b import ...`` / ``import afsmc_pin.a.b``: a package module imported.
+_IMPORT = re.compile(r"^\s*(?:from|import)\s+afsmc_pin((?:\.\w+)+)", re.MULTILINE)
 
 
-def cache_directory(package: Path = PACKAGE) -> Path:
-    """Where compiled kernels are cached: one directory per version of the kernels' source.
+def cache_root() -> Path:
+    """Where compiled kernels are cached: one sub-directory per package module.
 
-    Under ``$NUMBA_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/afsmc_pin`` (``~/.cache``),
-    named by the SHA-256 of every package module that defines a kernel.
+    ``$NUMBA_CACHE_DIR/afsmc_pin`` if set, else ``$XDG_CACHE_HOME/afsmc_pin/kernels``
+    (``~/.cache``).
     """
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return Path(os.environ["NUMBA_CACHE_DIR"]) / "afsmc_pin"
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache")
+    return Path(base) / "afsmc_pin" / "kernels"
+
+
+def _code_digest(path: Path, package: Path) -> tuple[str, list[str], bool]:
+    """A module's code digest (docstrings and comments left out), its imports, kernel or not.
+
+    The imports are paths relative to the package.
+    """
+    source = path.read_text(encoding="utf-8")
+    tree = ast.parse(source)
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (
+            isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef)
+            and body
+            and isinstance(body[0], ast.Expr)
+            and isinstance(body[0].value, ast.Constant)
+            and isinstance(body[0].value.value, str)
+        ):
+            body[0] = ast.Pass()
+    digest = hashlib.sha256(ast.dump(tree).encode()).hexdigest()
+    imports = []
+    for match in _IMPORT.finditer(source):
+        parts = match.group(1).strip(".").split(".")
+        for candidate in (package.joinpath(*parts).with_suffix(".py"),
+                          package.joinpath(*parts, "__init__.py")):  # fmt: skip
+            if candidate.is_file():
+                imports.append(str(candidate.relative_to(package)))
+                break
+    return digest, imports, any(marker in source for marker in KERNEL_MARKERS)
+
+
+class _SourceDigests:
+    """:func:`_code_digest` of each module, memoised on disk by file time and size.
+
+    Parsing the ~30 modules a kernel depends on costs ~0.2 s; a warm run reads one small
+    JSON file instead (``<cache root>/sources.json``, rewritten atomically when it changes).
+    """
+
+    def __init__(self) -> None:
+        self._entries: dict[str, list[Any]] | None = None
+        self._changed = False
+
+    def _path(self) -> Path:
+        return cache_root() / "sources.json"
+
+    def get(self, path: Path, package: Path) -> tuple[str, list[str], bool]:
+        if self._entries is None:
+            try:
+                self._entries = json.loads(self._path().read_text(encoding="utf-8"))
+            except (OSError, ValueError):
+                self._entries = {}
+        status = path.stat()
+        key = str(path)
+        entry = self._entries.get(key)
+        if entry is None or entry[:2] != [status.st_mtime_ns, status.st_size]:
+            entry = [status.st_mtime_ns, status.st_size, *_code_digest(path, package)]
+            self._entries[key] = entry
+            self._save()
+        return entry[2], entry[3], entry[4]
+
+    def _save(self) -> None:
+        target = self._path()
+        try:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            temporary = target.with_name(f"{target.name}.{os.getpid()}.tmp")
+            temporary.write_text(json.dumps(self._entries), encoding="utf-8")
+            os.replace(temporary, target)
+        except OSError:
+            pass  # a read-only cache: digests are recomputed next time
+
+
+_DIGESTS = _SourceDigests()
+
+
+def _module_code(path: Path, package: Path) -> tuple[str, list[str], bool]:
+    return _DIGESTS.get(path, package)
+
+
+def module_dependencies(path: Path, package: Path = PACKAGE) -> list[Path]:
+    """``path`` and the package modules whose code its kernels may compile in.
+
+    Its direct package imports (constants, kernels) and, transitively, the imports of every
+    kernel module among them (the kernels it calls call theirs). Sorted, ``path`` included.
+    """
+    path = Path(path).resolve()
+    seen = {path}
+    pending = [path]
+    while pending:
+        module = pending.pop()
+        _, imports, is_kernel_module = _module_code(module, package)
+        if module != path and not is_kernel_module:
+            continue
+        for name in imports:
+            imported = package / name
+            if imported not in seen:
+                seen.add(imported)
+                pending.append(imported)
+    return sorted(seen)
+
+
+def module_stamp(path: Path, package: Path = PACKAGE) -> str:
+    """The source stamp of a module's kernels: the digest of :func:`module_dependencies`."""
     digest = hashlib.sha256()
-    for path in sorted(package.rglob("*.py")):
-        source = path.read_bytes()
-        if any(marker in source for marker in KERNEL_MARKERS):
-            digest.update(str(path.relative_to(package)).encode() + b"\0" + source)
-    root = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "afsmc_pin"
-    )
-    return Path(root) / f"kernels-{digest.hexdigest()[:16]}"
+    for module in module_dependencies(path, package):
+        digest.update(str(module.relative_to(package)).encode() + b"\0")
+        digest.update(_module_code(module, package)[0].encode() + b"\0")
+    return digest.hexdigest()
 
 
-numba.config.CACHE_DIR = str(cache_directory())
+class KernelCacheLocator(caching._CacheLocator):
+    """numba's cache locator for the package's kernels (:func:`module_stamp`, :func:`cache_root`).
+
+    A kernel is cached in ``<cache root>/<module path>/<stamp>``: versions of a module (two
+    branches, two worktrees) keep their machine code side by side. The index of a kernel is
+    named by its qualified name alone (numba's default adds the line number, so that a
+    docstring edit above a kernel would miss the cache).
+    """
+
+    def __init__(self, py_func: Callable[..., Any], py_file: str) -> None:
+        self._py_file = py_file
+        path = Path(py_file).resolve()
+        self._stamp = module_stamp(path)
+        relative = path.relative_to(PACKAGE).with_suffix("")
+        self._cache_path = str(cache_root().joinpath(*relative.parts, self._stamp[:16]))
+
+    def get_cache_path(self) -> str:
+        """The directory of this version of the module."""
+        return self._cache_path
+
+    def get_source_stamp(self) -> str:
+        """:func:`module_stamp` of the kernel's module."""
+        return self._stamp
+
+    def get_disambiguator(self) -> str:
+        """Qualified names are unique in a module: nothing to add."""
+        return "k"
+
+    @classmethod
+    def from_function(cls, py_func: Callable[..., Any], py_file: str) -> Any:
+        """A locator for a function of this package; None for anyone else's (numba's own)."""
+        try:
+            Path(py_file).resolve().relative_to(PACKAGE)
+        except ValueError:
+            return None
+        locator = cls(py_func, py_file)
+        try:
+            locator.ensure_cache_path()
+        except OSError:  # not writable: numba falls back to its own locators
+            return None
+        return locator
+
+
+_CACHE_IMPL: Any = getattr(caching, "CacheImpl", None) or caching._CacheImpl
+if KernelCacheLocator not in _CACHE_IMPL._locator_classes:
+    _CACHE_IMPL._locator_classes.insert(0, KernelCacheLocator)
 
 
 def cache_is_empty() -> bool:
-    """Whether no kernel of this source has been compiled on this machine yet."""
-    directory = Path(numba.config.CACHE_DIR)  # type: ignore[attr-defined]
-    return not directory.is_dir() or not any(directory.rglob("*.nbi"))  # type: ignore[attr-defined]
+    """Whether no kernel has been compiled into this machine's cache yet."""
+    root = cache_root()
+    return not root.is_dir() or not any(root.rglob("*.nbi"))
 
 
 def kernel(function: F | None = None, *, inline: bool = False) -> Any:
     """Compile ``function`` with numba in nopython mode, cached on disk.
 
-    ``@kernel(inline=True)`` inlines a small kernel into the kernels that call it (numba IR
-    inlining: the array views it is called with then cost nothing; measured 0.79 → 0.26 µs
-    for eq. 6 on the 2-link arm); it still runs on its own from Python.
+    ``@kernel(inline=True)`` inlines a small kernel into the kernels that call it (LLVM's
+    ``alwaysinline``: the array views it is called with then cost nothing; measured 0.79 →
+    0.26 µs for eq. 6 on the 2-link arm); it still runs on its own from Python. ``inline``
+    is given to numba explicitly either way, so that a kernel never inherits it from a
+    caller.
     """
-    options: dict[str, Any] = {"cache": True, "nogil": True, "error_model": "numpy"}
-    if inline:
-        options["inline"] = "always"
+    options: dict[str, Any] = {
+        "cache": True, "nogil": True, "error_model": "numpy", "forceinline": bool(inline),
+    }  # fmt: skip
     compile_: Any = numba.njit(**options)
     return compile_ if function is None else compile_(function)
+
+
+class LayoutDispatcher(CPUDispatcher):
+    """A layout function: compiled and inlined inside kernels, plain Python when called from it.
+
+    From Python the views are NumPy slices of the caller's buffer, with nothing to compile
+    (a first run compiled ~15 layouts only to be called from constructors).
+    """
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        """The plain function on NumPy arrays."""
+        return self.py_func(*args, **kwargs)
 
 
 def layout(function: F) -> F:
     """A kernel that returns named views of a buffer, inlined into the kernels that call it.
 
-    Inlined, the views cost nothing; called from Python it gives the same views as NumPy
-    arrays (so one function lays a buffer out for both). Views are slices, never reshapes
-    (numba's reshape is a runtime call, 30 ns): a matrix in a flat workspace is
-    :func:`matrix_part`'s view, which costs nothing.
+    Inlined, the views cost nothing; called from Python it is the plain function
+    (:class:`LayoutDispatcher`), so one function lays a buffer out for both. Views are
+    slices, never reshapes (numba's reshape is a runtime call, 30 ns): a matrix in a flat
+    workspace is :func:`matrix_part`'s view, which costs nothing.
     """
-    compile_: Any = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-    return compile_(function)
+    if numba.config.DISABLE_JIT:
+        return function
+    options = {"nopython": True, "nogil": True, "error_model": "numpy", "forceinline": True}
+    dispatcher = LayoutDispatcher(py_func=function, locals={}, targetoptions=options)
+    dispatcher.enable_caching()
+    return dispatcher  # type: ignore[return-value]
 
 
 @layout
@@ -126,13 +307,20 @@ def vector_part(workspace, start, size):
     return workspace[start : start + size], start + size
 
 
-@intrinsic
-def _matrix_view(typingctx, vector, rows, columns):
+def _matrix_view(vector, rows, columns):
     """The first rows × columns entries of a C-contiguous vector as a C-contiguous matrix.
 
-    What ``vector[: rows * columns].reshape((rows, columns))`` gives, without numba's
-    runtime reshape (measured 30 ns a call; this is a few instructions). The caller
-    checks the size.
+    In Python, NumPy's reshape (a view); in a kernel, :func:`_matrix_view_intrinsic`.
+    """
+    return vector[: rows * columns].reshape((rows, columns))
+
+
+@intrinsic
+def _matrix_view_intrinsic(typingctx, vector, rows, columns):
+    """What ``vector[: rows * columns].reshape((rows, columns))`` gives, in a kernel.
+
+    Without numba's runtime reshape (measured 30 ns a call; this is a few instructions).
+    The caller checks the size.
     """
     if not (isinstance(vector, types.Array) and vector.ndim == 1 and vector.layout == "C"):
         return None
@@ -151,6 +339,11 @@ def _matrix_view(typingctx, vector, rows, columns):
         return impl_ret_borrowed(context, builder, matrix, out._getvalue())
 
     return matrix(vector, rows, columns), codegen
+
+
+@overload(_matrix_view, jit_options={"forceinline": True})
+def _matrix_view_in_kernels(vector, rows, columns):
+    return lambda vector, rows, columns: _matrix_view_intrinsic(vector, rows, columns)
 
 
 @layout

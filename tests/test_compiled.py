@@ -1,33 +1,83 @@
-"""The kernels' disk cache is keyed by the source of every kernel module."""
+"""The kernels' disk cache: one directory per module, stamped by the module and its imports."""
 
 from __future__ import annotations
 
+import os
 import shutil
 
-from afsmc_pin.compiled import PACKAGE, cache_directory
+import numba
+import numpy as np
+
+from afsmc_pin.compiled import (
+    PACKAGE,
+    KernelCacheLocator,
+    cache_root,
+    matrix_part,
+    module_dependencies,
+    module_stamp,
+)
 
 
-def test_editing_any_kernel_module_changes_the_cache_directory(tmp_path):
+def _copy_package(tmp_path):
     package = tmp_path / "afsmc_pin"
     shutil.copytree(PACKAGE, package, ignore=shutil.ignore_patterns("__pycache__"))
-    before = cache_directory(package)
-    assert before == cache_directory(package)
-    # A comment in a module without kernels does not change the key...
-    (package / "exceptions.py").write_text((package / "exceptions.py").read_text() + "# x\n")
-    assert cache_directory(package) == before
-    # ...an edit of a callee in another file than its caller does.
+    return package
+
+
+def test_an_edit_recompiles_the_edited_module_and_its_dependents_only(tmp_path):
+    package = _copy_package(tmp_path)
+    afsmc = package / "controllers" / "afsmc.py"
+    plant = package / "simulation" / "pinocchio_plant.py"
     callee = package / "controllers" / "sliding_surface.py"
+    # afsmc's kernels call sliding_surface's through sliding_mode (a kernel module).
+    assert callee in module_dependencies(afsmc, package)
+    assert callee not in module_dependencies(plant, package)
+    before = {path: module_stamp(path, package) for path in (afsmc, plant, callee)}
     callee.write_text(callee.read_text().replace("2.0 * lam", "2.0 * lam * 1.0"))
-    assert cache_directory(package) != before
+    after = {path: module_stamp(path, package) for path in (afsmc, plant, callee)}
+    assert after[callee] != before[callee]
+    assert after[afsmc] != before[afsmc]
+    assert after[plant] == before[plant]
 
 
-def test_an_empty_cache_is_reported(tmp_path, monkeypatch):
-    import numba
+def test_docstrings_comments_and_file_times_recompile_nothing(tmp_path):
+    package = _copy_package(tmp_path)
+    afsmc = package / "controllers" / "afsmc.py"
+    callee = package / "controllers" / "sliding_surface.py"
+    before = module_stamp(afsmc, package)
+    text = callee.read_text()
+    callee.write_text(text.replace('"""', '"""A new first line. ', 1) + "# a comment\n")
+    os.utime(afsmc, (1.0, 1.0))
+    assert module_stamp(afsmc, package) == before
+    # A constant of a plain module a kernel module imports is part of the stamp.
+    gains = package / "controllers" / "model_gains.py"
+    assert gains in module_dependencies(afsmc, package)
+    gains.write_text(gains.read_text() + "\nNEW_CONSTANT = 1.0\n")
+    assert module_stamp(afsmc, package) != before
 
-    from afsmc_pin.compiled import cache_is_empty
 
-    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "kernels-x"))
-    assert cache_is_empty()
-    (tmp_path / "kernels-x" / "controllers").mkdir(parents=True)
-    (tmp_path / "kernels-x" / "controllers" / "afsmc.afsmc_step-1.py311.nbi").write_bytes(b"")
-    assert not cache_is_empty()
+def test_package_kernels_are_cached_per_module_under_the_cache_root():
+    from afsmc_pin.controllers import sliding_surface
+
+    cache = sliding_surface.sliding_surface._cache
+    assert isinstance(cache._impl.locator, KernelCacheLocator)
+    stamp = module_stamp(PACKAGE / "controllers" / "sliding_surface.py")
+    directory = cache_root() / "controllers" / "sliding_surface" / stamp[:16]
+    assert cache.cache_path == str(directory)
+    # numba's own cached functions keep numba's locators.
+    assert KernelCacheLocator.from_function(np.zeros, numba.__file__) is None
+
+
+def test_a_layout_called_from_python_gives_numpy_views_of_the_buffer():
+    workspace = np.arange(10.0)
+    matrix, end = matrix_part(workspace, 2, 2, 3)
+    assert isinstance(matrix, np.ndarray) and matrix.shape == (2, 3) and end == 8
+    assert np.shares_memory(matrix, workspace)
+    np.testing.assert_array_equal(matrix, [[2, 3, 4], [5, 6, 7]])
+
+    @numba.njit
+    def inside(buffer):
+        part, _ = matrix_part(buffer, 2, 2, 3)
+        return part[1, 2]
+
+    assert inside(workspace) == 7.0

@@ -67,8 +67,8 @@ def main(args: argparse.Namespace) -> int:
 
     if cache_is_empty():
         print(
-            "compiling the control and plant kernels for this machine: once, about a "
-            "minute; later runs load them from the disk cache",
+            "compiling the control and plant kernels for this machine: once (tens of "
+            "seconds); later runs load them from the disk cache",
             file=sys.stderr,
             flush=True,
         )
