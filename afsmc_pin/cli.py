@@ -17,7 +17,7 @@ from afsmc_pin.exceptions import AfsmcError
 #: Sub-commands, in the order ``--help`` lists them.
 COMMANDS = (
     "run", "inspect", "compare", "compare-plants", "acceptance", "bench", "sweep",
-    "montecarlo", "reproduce", "viz",
+    "montecarlo", "reproduce", "viz", "configs",
 )  # fmt: skip
 
 EXIT_OK, EXIT_FAILED_RUN, EXIT_BAD_INPUT = 0, 1, 2

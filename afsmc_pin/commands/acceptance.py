@@ -12,8 +12,9 @@ from afsmc_pin.commands.common import (
     executor_from_args,
 )
 
-#: The arm configs judged by default: the shipped ones and one per example-robot-data arm.
-DEFAULT_GLOBS = ("configs/arms/*.yaml", "configs/arms/example_robot_data/*.yaml")
+#: The arm configs judged by default (in the shipped configs): the arms and one per
+#: example-robot-data arm.
+DEFAULT_GLOBS = ("arms/*.yaml", "arms/example_robot_data/*.yaml")
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -49,10 +50,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def main(args: argparse.Namespace) -> int:
     """Run, judge, print and write the table."""
     from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS, run_acceptance
-    from afsmc_pin.experiments.config import PROJECT_ROOT, parse_override
+    from afsmc_pin.experiments.config import parse_override
+    from afsmc_pin.shipped import SHIPPED_CONFIGS, find_config
 
-    paths = [Path(path) for path in args.configs] or sorted(
-        path for pattern in DEFAULT_GLOBS for path in PROJECT_ROOT.glob(pattern)
+    paths = [find_config(path) for path in args.configs] or sorted(
+        path for pattern in DEFAULT_GLOBS for path in SHIPPED_CONFIGS.glob(pattern)
     )
     controllers = (
         tuple(DEFAULT_CONTROLLERS)

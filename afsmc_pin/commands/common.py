@@ -19,7 +19,8 @@ def add_config_arguments(parser: argparse.ArgumentParser) -> None:
         "config",
         nargs="?",
         default=None,
-        help="experiment YAML file (default: configs/paper/nominal.yaml)",
+        help="experiment YAML file, or a shipped config's name such as arms/ur5_wall "
+        "('afsmc-pin configs' lists them; default: paper/nominal, the paper's nominal case)",
     )
     add_override_argument(parser)
 

@@ -11,12 +11,13 @@ import yaml
 
 from afsmc_pin.controllers.sensing import SensingOptions
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.shipped import DEFAULT_CONFIG, find_config
 from afsmc_pin.simulation.simulator import SimulationOptions
 from afsmc_pin.validation import StrictModel, validate
 
-#: The repository root (holds ``configs/`` and ``urdf/``) in an editable install.
+#: The repository root in a source checkout (``tests/``, ``examples/``); the shipped configs
+#: and URDFs are package data (:mod:`afsmc_pin.shipped`), not read from here.
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_CONFIG = PROJECT_ROOT / "configs" / "paper" / "nominal.yaml"
 
 PluginSection = dict[str, Any]
 
@@ -268,10 +269,11 @@ def load_config(
 
     Parameters
     ----------
-    path : YAML file; None for the paper's nominal experiment.
+    path : YAML file, or a shipped config's name (``arms/ur5_wall``); None for the paper's
+        nominal experiment.
     overrides : ``dotted.key=value`` strings applied before validation.
     """
-    path = Path(path) if path is not None else DEFAULT_CONFIG
+    path = find_config(path) if path is not None else DEFAULT_CONFIG
     data = apply_overrides(read_yaml(path), overrides)
     return parse_config(data), path.resolve().parent
 

@@ -63,6 +63,7 @@ from afsmc_pin.experiments.sweep import (
     run_case,
     run_sweeps,
 )
+from afsmc_pin.shipped import find_config
 from afsmc_pin.validation import StrictModel, validate
 
 #: Largest config ``seed`` a sample can draw.
@@ -127,7 +128,7 @@ class MonteCarloStudy:
     @classmethod
     def from_yaml(cls, path: str | Path, samples: int | None = None) -> MonteCarloStudy:
         """Load and check a study file; ``samples`` overrides the file's count."""
-        path = Path(path)
+        path = find_config(path)
         spec = validate(StudyFile, read_yaml(path), "study")
         if samples is not None and samples < 1:
             raise ConfigError("--samples", f"must be at least 1 (got {samples})")

@@ -66,6 +66,7 @@ from afsmc_pin.experiments.journal import (
     write_text_atomically,
 )
 from afsmc_pin.experiments.run import resolved_config, simulate_experiment
+from afsmc_pin.shipped import find_config
 from afsmc_pin.simulation.log import save_log
 from afsmc_pin.validation import StrictModel, validate
 
@@ -169,7 +170,7 @@ class Sweep:
         The extra overrides come after the file's ``overrides`` and before each case's own,
         so a case still sets what it sweeps.
         """
-        path = Path(path)
+        path = find_config(path)
         spec = validate(SweepFile, read_yaml(path), "sweep")
         overrides = dict(spec.overrides)
         overrides.update(parse_override(text) for text in extra_overrides)

@@ -13,11 +13,12 @@ from pathlib import Path
 from typing import NamedTuple
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.config import PROJECT_ROOT, read_yaml
+from afsmc_pin.experiments.config import read_yaml
 from afsmc_pin.experiments.sweep import Sweep
+from afsmc_pin.shipped import SHIPPED_CONFIGS
 
 #: Where the paper's experiment and sweep files are.
-PAPER_CONFIG_DIR = PROJECT_ROOT / "configs" / "paper"
+PAPER_CONFIG_DIR = SHIPPED_CONFIGS / "paper"
 
 #: ERRATA: how Ḟ is obtained (``sensing.force_rate``) and how x is obtained
 #: (``sensing.position``); both readings are run where they change a result.
