@@ -10,9 +10,10 @@ import argparse
 import importlib
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 
-from afsmc_pin.exceptions import AfsmcError
+from afsmc_pin.exceptions import AfsmcError, AfsmcWarning
 
 #: Sub-commands, in the order ``--help`` lists them.
 COMMANDS = (
@@ -45,8 +46,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):  # type: ignore[no-untyped-def]
+    """Our warnings as one line, ``afsmc-pin: warning: ...``; others as Python shows them."""
+    if issubclass(category, AfsmcWarning):
+        print(f"afsmc-pin: warning: {message}", file=file or sys.stderr, flush=True)
+    else:
+        _python_show_warning(message, category, filename, lineno, file, line)
+
+
+_python_show_warning = warnings.showwarning
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``afsmc-pin`` console script."""
+    warnings.showwarning = _show_warning
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

@@ -10,6 +10,10 @@ class AfsmcError(Exception):
     """Base class of every error raised by afsmc_pin."""
 
 
+class AfsmcWarning(UserWarning):
+    """Base class of every warning afsmc_pin gives (``afsmc-pin`` prints them on one line)."""
+
+
 class ConfigError(AfsmcError, ValueError):
     """A configuration value is missing, misspelled, of the wrong type or out of range.
 

@@ -41,3 +41,35 @@ def test_inspect_warns_of_a_slow_coupled_mode(capsys):
     assert main(["inspect", xarm7, "--set", aligned]) == 0
     out = capsys.readouterr().out
     assert "warning: the slowest mode of the velocity loop is 2.5" in out
+
+
+def test_inspect_prints_the_tool_orientation_in_the_world_and_the_distance_to_the_surface(capsys):
+    ur5 = str(PROJECT_ROOT / "configs" / "arms" / "ur5_wall.yaml")
+    assert main(["inspect", ur5]) == 0
+    out = capsys.readouterr().out
+    # ur5_wall: the tool's z axis along world +x, into the wall (normal -x), touching it.
+    assert "tool axis z in world          [1, " in out
+    assert "(angle to -normal 0" in out
+    assert "from the surface" not in out
+    assert main(["inspect", ur5, "--set", "environment.surface.point=[0.66, 0, 0]"]) == 0
+    out = capsys.readouterr().out
+    assert "tool to surface along normal  160 mm" in out
+    assert "warning: the tool starts 160 mm from the surface" in out
+
+
+def test_inspect_warns_of_zero_effort_limits(capsys, tmp_path):
+    wild = PROJECT_ROOT / "tests" / "data" / "wild"
+    config = tmp_path / "kr16.yaml"
+    config.write_text(
+        (wild / "xarm6_press.yaml").read_text()
+        .replace("pybullet_data/xarm/xarm6_robot.urdf", str(wild / "rtb_data/kuka_kr16/kr16_2.urdf"))
+        .replace("frame: link6", "frame: tool0")
+        .replace("q: [0.0, -0.3, -0.9, 0.0, 1.2, 0.0]", "q: [0.0, -1.2, 1.9, 0.0, 0.9, 0.0]")
+        .replace("torque_limits: urdf", "torque_limits: none")
+    )  # fmt: skip
+    assert main(["inspect", str(config)]) == 0
+    out = capsys.readouterr().out
+    assert "effort limits [N m]           [0, 0, 0, 0, 0, 0]" in out
+    assert "warning: effort limits are 0 (none given in the URDF) for joint_a1, joint_a2" in out
+    assert main(["run", str(config), "--set", "simulation.torque_limits=urdf"]) == 2
+    assert "simulation.torque_limits: 'urdf' needs an effort limit > 0" in capsys.readouterr().err

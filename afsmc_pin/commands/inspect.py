@@ -11,6 +11,10 @@ from afsmc_pin.commands.common import add_config_arguments
 NEAR_SINGULAR = 0.05
 #: A tool deeper than this inside the surface at t = 0 is reported [m].
 START_PENETRATION = 1e-3
+#: A tool farther than this from the surface at t = 0 (along its normal) is reported [m]:
+#: the force loop then closes the gap at its own speed and hits the surface (a run with a
+#: 16 cm gap hit a table at 1.84 s with 63.7 N, 537 % overshoot).
+START_GAP = 5e-3
 #: A velocity-loop mode slower than this many times λ is reported (measured: a mode at
 #: 0.25 λ made AFSMC's force oscillate off the table on an xArm 7; at ≥ 2.5 λ every arm
 #: config of ``configs/arms/`` passes its acceptance).
@@ -25,12 +29,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "inspect",
         help="print what an experiment will run: q0, task pose, Jacobian, derived gains",
         description="Build the experiment of CONFIG (nothing is simulated) and print the "
-        "solved initial joints and task pose, the singular values of the controller's task "
-        "Jacobian, the inertia along the force direction and the contact frequency, the "
-        "controller's gains as they will run (derived from its model where the config gives "
-        "none), the torque and joint limits, and warnings: near a singularity, a joint near "
-        "its limit, a control period too long for the contact. Exit code 0, 2 for bad "
-        "input.",
+        "solved initial joints and task pose, the tool's orientation in the world (rotation, "
+        "tool axis) and its distance to the surface along the normal, the singular values of "
+        "the controller's task Jacobian, the inertia along the force direction and the "
+        "contact frequency, the controller's gains as they will run (derived from its model "
+        "where the config gives none), the torque and joint limits, and warnings: near a "
+        "singularity, a joint near its limit, a control period too long for the contact, a "
+        "tool far from the surface, effort limits of 0. Exit code 0, 2 for bad input.",
     )
     add_config_arguments(parser)
     return parser
@@ -57,13 +62,25 @@ def main(args: argparse.Namespace) -> int:
     start = start_model(controller.context)
     contact_state = experiment.plant.contact_state(experiment.q0, experiment.v0)
     pose = (contact_state.position_world, contact_state.rotation_world)
+    rotation = np.asarray(contact_state.rotation_world)
+    surface = experiment.contact_model.surface
+    distance = float(surface.signed_distance(contact_state.position_world))
+    normal = surface.normal_at(contact_state.position_world)
     lines = [
         f"experiment '{config.name}': robot '{robot.name}', n = {robot.nq} joints "
         f"({', '.join(robot.joint_names)})",
         f"  task frame '{experiment.task.frame}', axes {', '.join(experiment.task.axes)} "
         f"(m = {experiment.task.m})",
         f"  q0 [rad]                      {_vector(experiment.q0)}",
-        f"  task pose x0 [m, rad]         {_vector(experiment.task.coordinates(*pose))}",
+        f"  task pose x0 [m, rad]         {_vector(experiment.task.coordinates(*pose))} "
+        "(orientation relative to the start pose)",
+        f"  tool rotation in world R0     {_vector(rotation[0])}",
+        f"                                {_vector(rotation[1])}",
+        f"                                {_vector(rotation[2])}",
+        f"  tool axis z in world          {_vector(rotation[:, 2])} "
+        f"(angle to -normal {_angle(rotation[:, 2], -normal):.3g} deg)",
+        f"  tool to surface along normal  {1e3 * distance:.4g} mm "
+        f"(> 0 in free space, < 0 inside; normal {_vector(normal)})",
         f"  sigma(J) at q0                {_vector(start.singular_values)}",
         f"  inertia along the force m_F   {start.force_direction_inertia:.4g} kg",
         f"  estimated stiffness k_hat     {start.stiffness:.4g} N/m",
@@ -103,6 +120,22 @@ def main(args: argparse.Namespace) -> int:
             f"({float(np.linalg.norm(contact.force_on_environment)):.3g} N at t = 0): move "
             "environment.surface to the tool (task pose x0 above) or set initial.task_position"
         )
+    if distance > START_GAP:
+        warnings.append(
+            f"the tool starts {1e3 * distance:.3g} mm from the surface (along its normal; more "
+            f"than {1e3 * START_GAP:g} mm): the force loop closes that gap at its own speed "
+            "and hits the surface; move environment.surface to the tool (its point to the "
+            "task pose x0 above) or set initial.task_position on the surface"
+        )
+    zero_effort = [
+        name for name, limit in zip(robot.joint_names, robot.effort_limit, strict=True)
+        if not limit > 0
+    ]  # fmt: skip
+    if zero_effort:
+        warnings.append(
+            f"effort limits are 0 (none given in the URDF) for {', '.join(zero_effort)}: "
+            "simulation.torque_limits: urdf is refused, and a real drive's limits are unknown"
+        )
     slowest = _slowest_velocity_mode(controller, start)
     lam = getattr(getattr(controller, "params", None), "lam", None)
     if slowest is not None and lam is not None and slowest < SLOW_MODE_RATIO * lam:
@@ -126,6 +159,14 @@ def main(args: argparse.Namespace) -> int:
         lines.append("no warnings")
     print("\n".join(lines))
     return 0
+
+
+def _angle(a: Any, b: Any) -> float:
+    """Angle between two vectors [deg]."""
+    import numpy as np
+
+    cosine = float(np.dot(a, b) / (np.linalg.norm(a) * np.linalg.norm(b)))
+    return float(np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0))))
 
 
 def _slowest_velocity_mode(controller: Any, start: Any) -> float | None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -27,6 +28,7 @@ from afsmc_pin.references.reference import REFERENCES, Reference
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.robot.estimated_model import estimated_robot
+from afsmc_pin.robot.inertial_check import InertialWarning
 from afsmc_pin.robot.inverse_kinematics import solve_position_ik
 from afsmc_pin.robot.locked_joints import locked_positions
 from afsmc_pin.robot.robot_model import RobotModel
@@ -85,14 +87,15 @@ def load_robot(config: RobotConfig, base_dir: Path) -> RobotModel:
     """
     gravity = None if config.gravity is None else np.array(config.gravity)
     locked = locked_positions(config.locked_joints)
+    check = config.inertial_check
     if config.example_robot_data is not None:
-        return RobotModel.from_example_robot_data(config.example_robot_data, gravity, locked)
+        return RobotModel.from_example_robot_data(config.example_robot_data, gravity, locked, check)
     urdf = str(config.urdf)  # RobotConfig guarantees exactly one source
     path = resolve_path(urdf, base_dir, "robot.urdf")
     package_dirs = tuple(
         resolve_path(directory, base_dir, "robot.package_dirs") for directory in config.package_dirs
     )
-    return RobotModel.from_urdf(path, package_dirs or (path.parent,), gravity, locked)
+    return RobotModel.from_urdf(path, package_dirs or (path.parent,), gravity, locked, check)
 
 
 def controller_section(config: ExperimentConfig, label: str | None = None) -> dict[str, Any]:
@@ -261,7 +264,9 @@ def build_estimated_robot(
     gravity = np.array(robot.model.gravity.linear)
     if estimate.urdf is not None:
         path = resolve_path(estimate.urdf, base_dir, "estimates.robot.urdf")
-        model = RobotModel.from_urdf(path, robot.source.package_dirs, gravity=gravity)
+        model = RobotModel.from_urdf(
+            path, robot.source.package_dirs, gravity=gravity, inertial_check=robot.inertial_check
+        )
         if model.nq != robot.nq:
             raise ConfigError(
                 "estimates.robot.urdf",
@@ -271,7 +276,9 @@ def build_estimated_robot(
             )
         return model
     if estimate.link_length_scale == 1.0 and estimate.mass_scale == 1.0:
-        return RobotModel.from_urdf_string(robot.urdf_xml, robot.source, gravity=gravity)
+        with warnings.catch_warnings():  # the plant's URDF: its problems were reported
+            warnings.simplefilter("ignore", InertialWarning)
+            return RobotModel.from_urdf_string(robot.urdf_xml, robot.source, gravity)
     return estimated_robot(robot, estimate.link_length_scale, estimate.mass_scale)
 
 

@@ -91,7 +91,11 @@ class RobotConfig(StrictModel):
     ``locked_joints`` become fixed joints (e.g. a gripper's fingers): a list of names locked
     at 0, or a mapping name → position [rad or m]. ``frame`` is a frame name, or
     ``{name, type}`` where a link and a joint share the name (a bare name means the link's
-    body frame then).
+    body frame then). ``inertial_check`` says what happens to inertial parameters no rigid
+    body has (``afsmc_pin.robot.inertial_check``): ``warn`` (default: simulated as given,
+    one warning listing each problem and its fix), ``strict`` (refused) or ``repair`` (the
+    smallest fix, said). What cannot be simulated (NaN, negative mass, M(q) not positive
+    definite) is refused in every mode.
     """
 
     urdf: str | None = None
@@ -101,6 +105,7 @@ class RobotConfig(StrictModel):
     frame: str | FrameSelection
     task_axes: list[str]
     gravity: tuple[float, float, float] | None = None
+    inertial_check: Literal["strict", "warn", "repair"] = "warn"
 
     @property
     def frame_name(self) -> str:

@@ -9,12 +9,14 @@ factor, and masses and rotational inertias by a mass factor.
 from __future__ import annotations
 
 import io
+import warnings
 from collections.abc import Mapping
 
 import numpy as np
 import yourdfpy
 
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.robot.inertial_check import InertialWarning
 from afsmc_pin.robot.robot_model import RobotModel, RobotSource
 
 Scale = float | Mapping[str, float]
@@ -86,4 +88,6 @@ def estimated_robot(
     """
     xml = scale_urdf(robot.urdf_xml, link_length_scale, mass_scale)
     source = RobotSource(None, robot.source.package_dirs, robot.source.example_robot_data)
-    return RobotModel.from_urdf_string(xml, source, gravity=np.array(robot.model.gravity.linear))
+    with warnings.catch_warnings():  # the plant's URDF, scaled: its problems were reported
+        warnings.simplefilter("ignore", InertialWarning)
+        return RobotModel.from_urdf_string(xml, source, np.array(robot.model.gravity.linear))

@@ -11,7 +11,11 @@ import numpy as np
 import pinocchio as pin
 
 from afsmc_pin.exceptions import AmbiguousFrame, FrameNotFound, RobotLoadError
-from afsmc_pin.robot.inertial_check import check_inertial_parameters, check_urdf_xml
+from afsmc_pin.robot.inertial_check import (
+    InertialCheck,
+    check_inertial_parameters,
+    check_urdf_xml,
+)
 from afsmc_pin.robot.joint_coordinates import JointCoordinates
 from afsmc_pin.robot.locked_joints import lock_joints
 
@@ -45,6 +49,9 @@ class RobotModel:
     urdf_xml : the URDF text the model was built from (used to derive estimated models).
     source : where the URDF came from.
     gravity : gravity vector in the world frame [m/s^2]; the URDF default is kept if None.
+    inertial_check : ``strict``, ``warn`` (default) or ``repair``: what is done with
+        inertial parameters no rigid body has (:mod:`~afsmc_pin.robot.inertial_check`);
+        with ``repair`` the model and :attr:`urdf_xml` are the repaired ones.
     """
 
     def __init__(
@@ -53,8 +60,12 @@ class RobotModel:
         urdf_xml: str,
         source: RobotSource,
         gravity: np.ndarray | None = None,
+        inertial_check: InertialCheck = "warn",
     ) -> None:
-        check_inertial_parameters(urdf_xml, model)
+        repaired = check_inertial_parameters(urdf_xml, model, inertial_check)
+        if repaired is not urdf_xml:
+            model, urdf_xml = pin.buildModelFromXML(repaired), repaired
+        self.inertial_check = inertial_check
         self.model = model
         self.joint_coordinates = JointCoordinates.of_model(model)
         if gravity is not None:
@@ -71,6 +82,7 @@ class RobotModel:
         package_dirs: tuple[Path, ...] = (),
         gravity: np.ndarray | None = None,
         locked_joints: Mapping[str, float] | None = None,
+        inertial_check: InertialCheck = "warn",
     ) -> RobotModel:
         """Load an arm from a URDF file.
 
@@ -81,6 +93,7 @@ class RobotModel:
         gravity : world gravity [m/s^2], or None for Pinocchio's default (0, 0, -9.81).
         locked_joints : joints made fixed before the model is built, name → position
             [rad or m] (see :func:`~afsmc_pin.robot.locked_joints.lock_joints`).
+        inertial_check : ``strict``, ``warn`` or ``repair`` (class docstring).
         """
         path = Path(path)
         if not path.is_file():
@@ -90,14 +103,18 @@ class RobotModel:
             xml = lock_joints(xml, locked_joints)
         try:
             return cls.from_urdf_string(
-                xml, RobotSource(path.resolve(), tuple(package_dirs)), gravity=gravity
+                xml, RobotSource(path.resolve(), tuple(package_dirs)), gravity, inertial_check
             )
         except RobotLoadError as error:
             raise RobotLoadError(f"URDF '{path}': {error}") from None
 
     @classmethod
     def from_urdf_string(
-        cls, xml: str, source: RobotSource | None = None, gravity: np.ndarray | None = None
+        cls,
+        xml: str,
+        source: RobotSource | None = None,
+        gravity: np.ndarray | None = None,
+        inertial_check: InertialCheck = "warn",
     ) -> RobotModel:
         """Build an arm from URDF text.
 
@@ -106,13 +123,14 @@ class RobotModel:
         xml : URDF document.
         source : where the text came from (default: no file).
         gravity : world gravity [m/s^2], or None for Pinocchio's default.
+        inertial_check : ``strict``, ``warn`` or ``repair`` (class docstring).
         """
         check_urdf_xml(xml)
         try:
             model = pin.buildModelFromXML(xml)
         except (RuntimeError, ValueError) as error:
             raise RobotLoadError(f"Pinocchio cannot parse the URDF: {error}") from None
-        return cls(model, xml, source or RobotSource(None), gravity=gravity)
+        return cls(model, xml, source or RobotSource(None), gravity, inertial_check)
 
     @classmethod
     def from_example_robot_data(
@@ -120,6 +138,7 @@ class RobotModel:
         name: str,
         gravity: np.ndarray | None = None,
         locked_joints: Mapping[str, float] | None = None,
+        inertial_check: InertialCheck = "warn",
     ) -> RobotModel:
         """Load an arm shipped by example-robot-data, e.g. ``panda`` or ``ur5``.
 
@@ -128,6 +147,7 @@ class RobotModel:
         name : example-robot-data robot name.
         gravity : world gravity [m/s^2], or None for Pinocchio's default.
         locked_joints : joints made fixed (a gripper's fingers), name → position [rad or m].
+        inertial_check : ``strict``, ``warn`` or ``repair`` (class docstring).
         """
         from example_robot_data.robots_loader import ROBOTS, getModelPath
 
@@ -149,7 +169,7 @@ class RobotModel:
         model_path = loader_class.model_path or getModelPath(relative)
         urdf_path = Path(join(model_path, relative)).resolve()
         package_dirs = (Path(model_path).resolve(),)
-        robot = cls.from_urdf(urdf_path, package_dirs, gravity, locked_joints)
+        robot = cls.from_urdf(urdf_path, package_dirs, gravity, locked_joints, inertial_check)
         robot.source = RobotSource(urdf_path, package_dirs, example_robot_data=name)
         return robot
 

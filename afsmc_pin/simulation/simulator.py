@@ -197,7 +197,8 @@ class Simulator:
             if missing:
                 raise ConfigError(
                     "simulation.torque_limits",
-                    f"'urdf' needs an effort limit > 0 for every joint; {missing} have none",
+                    f"'urdf' needs an effort limit > 0 for every joint; {missing} have none "
+                    "(effort='0' in the URDF): give them limits, or torque_limits: none",
                 )
             self.torque_limit = np.array(limit, dtype=float)
         self._tau_applied = np.zeros(plant.robot.nq)

@@ -1,0 +1,18 @@
+# KUKA LBR iiwa (pybullet_data, n = 7), from its unedited URDF: presses 10 N along its tool axis on a plane 0.1 mm
+# beyond the tool's start point, then draws a 3 cm line, orientation held. No gains given.
+name: kuka_iiwa_press
+description: KUKA LBR iiwa from pybullet_data pressing 10 N, 3 cm line, no gains given
+robot:
+  urdf: pybullet_data/kuka_iiwa/model.urdf
+  frame: lbr_iiwa_link_7
+  task_axes: [x, y, z, rx, ry, rz]
+initial:
+  q: [0.0, 0.6, 0.0, -1.4, 0.0, 0.9, 0.0]
+environment:
+  surface: {type: plane, point: [0.620272, 0.0, 0.461438], normal: [-0.2392, 0.0, 0.971]}
+  contact: {type: kelvin_voigt, stiffness: 10000.0, damping: 20.0}
+controller: {type: afsmc, period: 0.001}
+references:
+  force: {type: minimum_jerk, final: 10.0, duration: 0.5}
+  position: {type: line, direction: [0.0, 1.0, 0.0], length: 0.03, duration: 2.0, start_time: 1.0}
+simulation: {duration: 6.0, step: 0.0005, torque_limits: urdf}
