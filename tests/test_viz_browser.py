@@ -26,7 +26,7 @@ from afsmc_pin.simulation.log import load_log
 from afsmc_pin.viz import export_html, load_run
 from afsmc_pin.viz.browser import CHROMIUM_NAMES, BrowserError, HeadlessChromium, find_chromium
 from afsmc_pin.viz.collada import NAMESPACE as COLLADA_NS
-from afsmc_pin.viz.meshcat_page import MeshcatPage, drawn_objects
+from afsmc_pin.viz.meshcat_page import _OBJECT_COUNT_JS, MeshcatPage, drawn_objects
 from afsmc_pin.viz.meshcat_server import meshcat_viewer
 from afsmc_pin.viz.pose_sink import LiveSink
 from afsmc_pin.viz.scene import Scene, SceneState
@@ -188,13 +188,21 @@ def test_run_viz_shows_the_run_live(browser, tmp_path):
             process.kill()
     assert process.returncode == EXIT_TASK_MISSED, stderr  # a short run: force still rising
     assert "results in" in stdout
-    # The page shows the run's last logged state.
+    # The page shows the run's last logged state, and the two paths. The process has ended,
+    # but a busy browser may still be drawing what it received: wait for it (up to 30 s)
+    # rather than read the page at once (that read failed 3 of 8 times on a busy machine).
     arrays, _ = load_log(out / "log.npz")
-    matrix = browser.evaluate(
-        f"viewer.scene_tree.find({ROBOT + ['visuals', 'link2_1']!r}).object.matrix.elements"
+    tip = f"viewer.scene_tree.find({ROBOT + ['visuals', 'link2_1']!r}).object.matrix.elements"
+    expected = [float(x) for x in arrays["position_world"][-1]]
+    browser.wait_for(
+        f"(() => {{ const m = {tip}; const e = {expected!r};"
+        " return [12, 13, 14].every((i, k) => Math.abs(m[i] - e[k]) < 1e-6); })()",
+        timeout=30,
     )
+    browser.wait_for(f"{_OBJECT_COUNT_JS} == 11", timeout=30)
+    matrix = browser.evaluate(tip)
     np.testing.assert_allclose(matrix[12:15], arrays["position_world"][-1], atol=1e-6)
-    assert page.object_count() == 11  # and the two paths
+    assert page.object_count() == 11
     robot = drawn_where(page, ROBOT, tmp_path, "live")
     assert robot.sum() > 5_000
 
@@ -267,6 +275,57 @@ def test_every_material_group_of_a_collada_mesh_is_drawn(browser, tmp_path):
         html.write_text(viewer.static_html(), encoding="utf-8")
     page = open_export(browser, html)
     robot_pixels = drawn_where(page, ROBOT, tmp_path, "cubes")
+    node = ["meshcat", *scene.robot_nodes[0].split("/")]
+    for center in centers:
+        assert near(robot_pixels, page.pixel_of(node, center)), center
+
+
+def cubes_obj(centers: list[tuple[float, float, float]], size: float, textured: list[bool]) -> str:
+    """OBJ document: one object per cube; the ``textured`` ones have texture coordinates."""
+    corners = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)]) - 0.5
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    lines, texture = [], 0
+    for k, (center, with_uv) in enumerate(zip(centers, textured, strict=True)):
+        lines.append(f"o cube{k}")
+        lines += [f"v {x:g} {y:g} {z:g}" for x, y, z in np.asarray(center) + size * corners]
+        if with_uv:
+            lines += ["vt 0 0", "vt 1 0", "vt 1 1", "vt 0 1"]
+        for quad in quads:
+            vertices = [8 * k + i + 1 for i in quad]
+            if with_uv:
+                lines.append(
+                    "f " + " ".join(f"{v}/{texture + j + 1}" for j, v in enumerate(vertices))
+                )
+            else:
+                lines.append("f " + " ".join(str(v) for v in vertices))
+        texture += 4 if with_uv else 0
+    return "\n".join(lines) + "\n"
+
+
+def test_every_object_of_an_obj_mesh_is_drawn(browser, tmp_path):
+    # Objects with and without texture coordinates: meshcat's viewer cannot merge them and,
+    # given the file as it is, draws none (pybullet_data's Panda link6.obj: afsmc_pin/viz/obj_mesh.py).
+    centers = [(0.0, 0.0, 0.0), (0.3, 0.0, 0.0), (0.0, 0.0, 0.3)]
+    (tmp_path / "cubes.obj").write_text(cubes_obj(centers, 0.1, [True, False, True]))
+    urdf = tmp_path / "cubes.urdf"
+    urdf.write_text(
+        '<robot name="cubes"><link name="base"/><link name="body"><inertial><mass value="1"/>'
+        '<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
+        '<visual><geometry><mesh filename="cubes.obj"/></geometry></visual></link>'
+        '<joint name="hinge" type="revolute"><parent link="base"/><child link="body"/>'
+        '<axis xyz="0 0 1"/><limit effort="1" velocity="1" lower="-1" upper="1"/></joint></robot>'
+    )
+    robot = RobotModel.from_urdf(urdf)
+    q = np.zeros(1)
+    with meshcat_viewer() as viewer:
+        scene = Scene.framing(
+            viewer, robot, Plane([0, 0, -0.5], [0, 0, 1]), q[None], np.array(centers), 0.0
+        )
+        scene.place(LiveSink(viewer), SceneState(q, np.zeros(3), np.zeros(3), np.zeros(3)))
+        html = tmp_path / "cubes.html"
+        html.write_text(viewer.static_html(), encoding="utf-8")
+    page = open_export(browser, html)
+    robot_pixels = drawn_where(page, ROBOT, tmp_path, "obj")
     node = ["meshcat", *scene.robot_nodes[0].split("/")]
     for center in centers:
         assert near(robot_pixels, page.pixel_of(node, center)), center

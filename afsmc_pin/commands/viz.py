@@ -98,6 +98,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     add_host_argument(parser, "--host")
     parser.add_argument(
+        "--no-meshes",
+        action="store_true",
+        help="draw the robot without its URDF meshes (joints as spheres, links as rods): "
+        "for meshes that are missing or that meshcat cannot draw",
+    )
+    parser.add_argument(
         "--trust-plugins",
         action="store_true",
         help="allow the run's config.yaml to import the 'package.module:Class' plugins it "
@@ -124,7 +130,7 @@ def main(args: argparse.Namespace) -> int:
         raise ConfigError("--hold", "only applies when serving; with --html nothing is served")
     run = load_run(args.run_dir, trust_plugins=args.trust_plugins)
     if args.html is not None:
-        export = export_html(run, args.html, args.fps, args.speed)
+        export = export_html(run, args.html, args.fps, args.speed, meshes=not args.no_meshes)
         frames = export.replay.frames
         print(
             f"wrote {export.path} ({export.size_bytes / 1e6:.1f} MB): {len(frames.indices)} "
@@ -135,7 +141,7 @@ def main(args: argparse.Namespace) -> int:
     # A terminated server command stops its meshcat server too (the finally blocks run).
     signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
     with meshcat_viewer(args.host) as viewer:
-        replay = show_run(viewer, run, args.fps, args.speed)
+        replay = show_run(viewer, run, args.fps, args.speed, meshes=not args.no_meshes)
         print(
             f"replay of {args.run_dir} at {viewer.url()} ({len(replay.frames.indices)} frames, "
             f"{replay.clip_duration:g} s of playback; meshcat's Animations panel replays)",

@@ -19,6 +19,7 @@ from pathlib import Path
 
 from afsmc_pin.exceptions import RobotLoadError
 from afsmc_pin.output_files import atomic_write_text
+from afsmc_pin.viz.obj_mesh import without_texture_coordinates
 
 NAMESPACE = "http://www.collada.org/2005/11/COLLADASchema"
 #: Primitive elements of a COLLADA <mesh>, each bound to one material.
@@ -99,16 +100,25 @@ def cache_dir() -> Path:
 
 
 def drawable_mesh_path(path: str | Path) -> Path:
-    """``path``, or a rewritten copy of it if it is a COLLADA file meshcat would draw in part."""
+    """``path``, or a rewritten copy of it if meshcat would draw it in part.
+
+    COLLADA files with several material groups in a node (:func:`split_material_groups`),
+    OBJ files whose objects differ in texture coordinates
+    (:func:`~afsmc_pin.viz.obj_mesh.without_texture_coordinates`).
+    """
     path = Path(path)
-    if path.suffix.lower() != ".dae":
+    suffix = path.suffix.lower()
+    if suffix not in (".dae", ".obj"):
         return path
-    text = path.read_text(encoding="utf-8")
-    rewritten = split_material_groups(text)
+    text = path.read_text(encoding="utf-8", errors="replace")
+    if suffix == ".dae":
+        rewritten = split_material_groups(text)
+    else:
+        rewritten = without_texture_coordinates(text)
     if rewritten is None:
         return path
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
-    target = cache_dir() / f"{path.stem}-{digest}.dae"
+    target = cache_dir() / f"{path.stem}-{digest}{suffix}"
     if not target.is_file():
         # A unique temporary name: concurrent exports of the same mesh do not collide, and
         # the rename makes the cached file appear whole.

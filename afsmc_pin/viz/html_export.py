@@ -56,7 +56,11 @@ class AnimationClip(NamedTuple):
 
 
 def export_html(
-    run: RunData, path: str | Path, fps: float = DEFAULT_FPS, speed: float = 1.0
+    run: RunData,
+    path: str | Path,
+    fps: float = DEFAULT_FPS,
+    speed: float = 1.0,
+    meshes: bool = True,
 ) -> HtmlExport:
     """Write the replay of ``run`` as one self-contained HTML file.
 
@@ -66,10 +70,11 @@ def export_html(
     path : output file (parent directories are created).
     fps : frames per simulated second [1/s].
     speed : playback speed, simulated seconds per second of playback.
+    meshes : draw the URDF's visual meshes (False: joints and links as spheres and rods).
     """
     path = Path(path)
     with meshcat_viewer() as viewer:
-        replay = show_run(viewer, run, fps, speed)
+        replay = show_run(viewer, run, fps, speed, meshes=meshes)
         html = viewer.static_html()
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(html, encoding="utf-8")

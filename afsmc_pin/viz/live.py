@@ -26,8 +26,9 @@ from afsmc_pin.viz.scene import Scene, SceneState
 
 #: Wall-clock interval between redraws of the growing paths [s].
 PATH_REDRAW_INTERVAL = 0.5
-#: Time the meshcat server gets to send the last frame to the browsers before it stops [s].
-SERVER_FLUSH_TIME = 0.5
+#: Time the meshcat server gets to send the last frame to the browsers before it stops [s]
+#: (0.5 s was short for a server process waiting for a core on a busy machine).
+SERVER_FLUSH_TIME = 1.0
 
 #: Smallest force the arrow is scaled for [N] (a run whose force reference is zero).
 MIN_ARROW_FORCE = 1.0

@@ -60,6 +60,7 @@ def show_run(
     fps: float = DEFAULT_FPS,
     speed: float = 1.0,
     play: bool = True,
+    meshes: bool = True,
 ) -> Replay:
     """Draw ``run`` into ``viewer`` and give it the replay animation.
 
@@ -70,6 +71,7 @@ def show_run(
     fps : frames per simulated second [1/s] (see :mod:`afsmc_pin.viz.frames`).
     speed : playback speed, simulated seconds per second [-], > 0.
     play : start playing as soon as a browser shows it.
+    meshes : draw the URDF's visual meshes (False: joints and links as spheres and rods).
     """
     speed = check_speed(speed)
     frames = select_frames(run.t, fps)
@@ -81,6 +83,7 @@ def show_run(
         run.q[rows],
         np.vstack([run.desired_world[rows], run.position_world[rows]]),
         float(np.max(np.linalg.norm(run.wrench, axis=1))),
+        meshes,
     )
     scene.draw_paths(run.desired_world[rows], run.position_world[rows])
     scene.place(LiveSink(viewer), run_state(run, int(rows[0])))

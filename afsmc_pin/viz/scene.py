@@ -13,6 +13,7 @@ Node paths (all under ``/afsmc_pin``):
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from typing import NamedTuple
 
@@ -24,7 +25,7 @@ import pinocchio as pin
 from pinocchio.visualize import MeshcatVisualizer
 
 from afsmc_pin.contacts.surface import Surface
-from afsmc_pin.exceptions import RobotLoadError
+from afsmc_pin.exceptions import AfsmcWarning, RobotLoadError
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.viz.camera import SceneExtent, set_camera, view_direction
 from afsmc_pin.viz.collada import drawable_mesh_path
@@ -69,6 +70,10 @@ class SceneState(NamedTuple):
     wrench: np.ndarray
 
 
+class VizWarning(AfsmcWarning):
+    """Something of the scene cannot be drawn (a mesh meshcat cannot show)."""
+
+
 def mesh_package_dirs(robot: RobotModel) -> list[str]:
     """Directories searched for ``package://`` meshes of ``robot``.
 
@@ -83,15 +88,49 @@ def mesh_package_dirs(robot: RobotModel) -> list[str]:
     return dirs
 
 
-def load_visual_model(robot: RobotModel) -> pin.GeometryModel:
-    """The URDF's visual geometry attached to ``robot.model``.
+def skeleton_model(robot: RobotModel) -> pin.GeometryModel:
+    """The robot drawn without meshes: a sphere at each joint, a rod to each child joint.
+
+    What ``viz --no-meshes`` draws (meshes missing, or not wanted); sized by the arm's reach.
+    """
+    import coal
+
+    model = robot.model
+    lengths = [float(np.linalg.norm(p.translation)) for p in model.jointPlacements[1:]]
+    radius = max(0.01, 0.04 * max(sum(lengths), 0.1) / 2.0)
+    skeleton = pin.GeometryModel()
+    for joint in range(1, model.njoints):
+        name = str(model.names[joint])
+        sphere = pin.GeometryObject(f"{name}_joint", joint, pin.SE3.Identity(), coal.Sphere(radius))
+        sphere.meshColor = np.array([0.35, 0.55, 0.85, 1.0])
+        skeleton.addGeometryObject(sphere)
+        offset = model.jointPlacements[joint].translation
+        length = float(np.linalg.norm(offset))
+        parent = int(model.parents[joint])
+        if length < 1e-6:
+            continue
+        rotation = pin.Quaternion.FromTwoVectors(np.array([0.0, 0.0, 1.0]), offset / length)
+        placement = pin.SE3(rotation.matrix(), offset / 2.0)
+        rod = pin.GeometryObject(
+            f"{name}_link", parent, placement, coal.Cylinder(0.5 * radius, length)
+        )
+        rod.meshColor = np.array([0.7, 0.7, 0.72, 1.0])
+        skeleton.addGeometryObject(rod)
+    return skeleton
+
+
+def load_visual_model(robot: RobotModel, meshes: bool = True) -> pin.GeometryModel:
+    """The URDF's visual geometry attached to ``robot.model`` (:func:`skeleton_model` without).
 
     Joints locked in the model stay locked: the geometry follows the model the simulator used.
     ``package://`` URIs must stay inside their package and meshes under a size limit
     (:mod:`afsmc_pin.viz.mesh_files`).
     COLLADA meshes that meshcat would draw in part are replaced by rewritten copies
-    (:mod:`afsmc_pin.viz.collada`).
+    (:mod:`afsmc_pin.viz.collada`), and so are OBJ meshes whose objects differ in texture
+    coordinates (:mod:`afsmc_pin.viz.obj_mesh`).
     """
+    if not meshes:
+        return skeleton_model(robot)
     check_package_uris(robot.urdf_xml)
     try:
         visual_model = pin.buildGeomFromUrdfString(
@@ -103,7 +142,7 @@ def load_visual_model(robot: RobotModel) -> pin.GeometryModel:
     except (RuntimeError, ValueError) as error:
         raise RobotLoadError(
             f"cannot load the visual geometry of robot '{robot.name}': {error} (searched "
-            f"{', '.join(mesh_package_dirs(robot))})"
+            f"{', '.join(mesh_package_dirs(robot))}; --no-meshes draws it without meshes)"
         ) from None
     for geometry in visual_model.geometryObjects:
         if geometry.meshPath:
@@ -155,16 +194,25 @@ class Scene:
         extent: SceneExtent,
         force_scale: float,
         camera_points: np.ndarray,
+        meshes: bool = True,
     ) -> None:
         self.viewer = viewer
         self.robot = robot
         self.surface = surface
         self.extent = extent
         self.force_scale = float(force_scale)
-        self.visual_model = load_visual_model(robot)
+        self.visual_model = load_visual_model(robot, meshes)
         self._robot_view = MeshcatVisualizer(robot.model, None, self.visual_model)
         self._robot_view.initViewer(viewer=viewer)
-        self._robot_view.loadViewerModel(rootNodeName=ROBOT_NODE)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            self._robot_view.loadViewerModel(rootNodeName=ROBOT_NODE)
+        for warning in caught:  # Pinocchio's: a geometry it could not hand to meshcat
+            warnings.warn(
+                f"robot '{robot.name}': a visual is not drawn: {warning.message}",
+                VizWarning,
+                stacklevel=2,
+            )
         self.robot_nodes = [
             self._robot_view.getViewerNodeName(geometry, pin.GeometryType.VISUAL)
             for geometry in self.visual_model.geometryObjects
@@ -186,6 +234,7 @@ class Scene:
         configurations: np.ndarray,
         positions: np.ndarray,
         max_force: float,
+        meshes: bool = True,
     ) -> Scene:
         """A scene framed around what it will show.
 
@@ -197,12 +246,14 @@ class Scene:
         configurations : robot configurations to keep in view [rad], shape (K, n).
         positions : task-frame positions to keep in view [m], shape (P, 3).
         max_force : the force drawn at full arrow length [N].
+        meshes : draw the URDF's visual meshes (False: :func:`skeleton_model`).
         """
         camera_points = frame_points(robot, configurations)
         extent = SceneExtent.around(np.vstack([camera_points, np.reshape(positions, (-1, 3))]))
         return cls(
-            viewer, robot, surface, extent, force_scale_for(max_force, extent), camera_points
-        )
+            viewer, robot, surface, extent, force_scale_for(max_force, extent), camera_points,
+            meshes,
+        )  # fmt: skip
 
     def _draw_arrow(self) -> None:
         width = 0.012 * self.extent.radius
