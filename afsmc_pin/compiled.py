@@ -32,11 +32,13 @@ import hashlib
 import json
 import os
 import re
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
 import numba
+import numba.core.event
 import numpy as np
 from numba.core import caching, types
 from numba.core.imputils import impl_ret_borrowed
@@ -218,6 +220,37 @@ class KernelCacheLocator(caching._CacheLocator):
 _CACHE_IMPL: Any = getattr(caching, "CacheImpl", None) or caching._CacheImpl
 if KernelCacheLocator not in _CACHE_IMPL._locator_classes:
     _CACHE_IMPL._locator_classes.insert(0, KernelCacheLocator)
+
+
+class _CompileClock(numba.core.event.Listener):
+    """Wall time numba spends compiling (top-level compiles: nested ones are inside them)."""
+
+    def __init__(self) -> None:
+        self.seconds = 0.0
+        self._depth = 0
+        self._start = 0.0
+
+    def on_start(self, event: Any) -> None:
+        if self._depth == 0:
+            self._start = time.perf_counter()
+        self._depth += 1
+
+    def on_end(self, event: Any) -> None:
+        self._depth -= 1
+        if self._depth == 0:
+            self.seconds += time.perf_counter() - self._start
+
+
+_COMPILE_CLOCK = _CompileClock()
+numba.core.event.register("numba:compile", _COMPILE_CLOCK)
+
+
+def compile_seconds() -> float:
+    """Wall time this process has spent compiling kernels so far [s].
+
+    Loads from the disk cache are not compiles: a warm run adds nothing.
+    """
+    return _COMPILE_CLOCK.seconds
 
 
 def cache_is_empty() -> bool:

@@ -160,7 +160,10 @@ def test_plain_chromium_plays_the_export_to_its_end(browser, two_link_run, tmp_p
     assert (np.abs(plain - start).sum(axis=2) > CHANGED).sum() > 500
 
 
-def test_run_viz_shows_the_run_live(browser, tmp_path):
+def test_run_viz_shows_the_run_live(browser, two_link_run, tmp_path):
+    # two_link_run (the same experiment, in this process) leaves its kernels in the disk
+    # cache: the run below loads them instead of compiling for a minute on a cold cache
+    # (which, on a busy machine, ran past the 60 s this test gave the run: a flaky test).
     out = tmp_path / "live"
     terminal, terminal_side = pty.openpty()  # from a terminal the run waits for Enter
     process = subprocess.Popen(
@@ -181,7 +184,7 @@ def test_run_viz_shows_the_run_live(browser, tmp_path):
         assert url, lines
         page = MeshcatPage(browser, url.group(1), objects=9)  # 5 visuals, wall, arrow (2), target
         os.write(terminal, b"\n")
-        stdout, stderr = process.communicate(timeout=60)
+        stdout, stderr = process.communicate(timeout=300)
     finally:
         os.close(terminal)
         if process.poll() is None:

@@ -63,13 +63,14 @@ def main(args: argparse.Namespace) -> int:
     columns = ("experiment", "n", "wall s / sim s", "CPU s / sim s", "bare calls s / sim s",
                "controller step [µs]",
                "bare [µs]", "ratio", "plant step [µs]", "bare [µs]", "ratio",
-               "start-up to first step [s]")  # fmt: skip
+               "start-up to first step [s]", "compile [s]")  # fmt: skip
     cells = [
         [row.name, row.n_joints, f"{row.wall_time_per_simulated_second:.3f}",
          f"{row.cpu_time_per_simulated_second:.3f}", f"{row.bare_per_simulated_second:.3f}",
          f"{row.controller_step_us:.1f}", f"{row.controller_bare_us:.1f}",
          f"{row.controller_ratio:.1f}", f"{row.plant_step_us:.1f}", f"{row.plant_bare_us:.1f}",
-         f"{row.plant_ratio:.1f}", "-" if row.startup_s is None else f"{row.startup_s:.2f}"]
+         f"{row.plant_ratio:.1f}", "-" if row.startup_s is None else f"{row.startup_s:.2f}",
+         f"{row.compile_s:.1f}"]
         for row in rows
     ]  # fmt: skip
     print("\n".join(markdown_table(columns, cells)))

@@ -60,6 +60,8 @@ class BenchmarkResult(NamedTuple):
         plant name; None for a plant that cannot be built here (the mujoco extra missing).
     control_period : the controller's period [s].
     substeps : plant steps per control period.
+    compile_s : wall time this process spent compiling kernels while benchmarking [s]
+        (0 with a warm disk cache); left out of every other timing (the warm-up run pays it).
     """
 
     name: str
@@ -76,6 +78,7 @@ class BenchmarkResult(NamedTuple):
     plant_steps_us: dict[str, float | None]
     control_period: float
     substeps: int
+    compile_s: float = 0.0
 
     @property
     def bare_per_simulated_second(self) -> float:
@@ -187,8 +190,10 @@ def benchmark_experiment(
     calls : ``compute_torque`` calls of the p50/p99/max (cycling over the logged states).
     startup : (config path, overrides) to time a fresh process to its first step, or None.
     """
+    from afsmc_pin.compiled import compile_seconds
     from afsmc_pin.simulation.simulator import Simulator
 
+    compiled_before = compile_seconds()
     options = experiment.config.simulation.model_copy(update={"duration": simulated_time})
     simulator = Simulator(
         experiment.plant, experiment.controller, experiment.references, experiment.task, options
@@ -222,7 +227,7 @@ def benchmark_experiment(
         experiment.config.name, experiment.robot.nq, wall / simulated_time, cpu / simulated_time,
         controller_us, controller_bare_us, plant_us, plant_bare_us,
         percentiles, calls, startup_s, _plant_steps_us(experiment, q, v, tau, repeats),
-        controller.period, simulator.substeps,
+        controller.period, simulator.substeps, compile_seconds() - compiled_before,
     )  # fmt: skip
 
 

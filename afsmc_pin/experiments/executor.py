@@ -44,10 +44,16 @@ class Task(NamedTuple):
     ----------
     function : a module-level function (sent to workers by reference).
     args : plain, picklable arguments.
+    kernels : which compiled kernels the task needs (tasks with the same key share them;
+        e.g. the controller, plant and contact types of a case). A pool of local processes
+        runs the first task of each key before the others: those compile the kernels once,
+        into the disk cache, and the rest load them (every worker compiling the same
+        kernels at once took a cold ``acceptance --workers 2`` 12 min 27 s).
     """
 
     function: Callable[..., Any]
     args: tuple[Any, ...]
+    kernels: str = ""
 
 
 class Executor(ABC):

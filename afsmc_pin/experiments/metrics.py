@@ -193,6 +193,7 @@ def compute_metrics(
     wall_time: float,
     status: str,
     criteria: TaskCriteria | None = None,
+    compile_time: float = 0.0,
 ) -> dict[str, Any]:
     """All metrics of a run, as JSON-ready values, the task verdict first.
 
@@ -206,9 +207,11 @@ def compute_metrics(
     axes : task axis names.
     normal_task : true surface normal in task coordinates (removed from position errors).
     contact_loss_time : time contact was lost [s] or None.
-    wall_time : wall-clock duration of the simulation [s].
+    wall_time : wall-clock duration of the simulation [s], compiling included.
     status : how the run ended.
     criteria : the task criteria of the verdict (default: :class:`TaskCriteria` ()).
+    compile_time : the part of ``wall_time`` numba spent compiling kernels [s] (a first
+        run on a machine); ``wall_time_per_simulated_second`` leaves it out.
     """
     criteria = criteria or TaskCriteria()
     if "t" not in arrays or arrays["t"].size == 0:  # stopped before its first row was logged
@@ -218,6 +221,7 @@ def compute_metrics(
             "status": status,
             "contact_loss_time_s": contact_loss_time,
             "wall_time_s": float(wall_time),
+            "compile_time_s": float(compile_time),
             "simulated_time_s": 0.0,
         }
     t = arrays["t"]
@@ -253,8 +257,11 @@ def compute_metrics(
         "first_contact_time_s": first_contact_time(t, arrays["in_contact"]),
         "contact_loss_time_s": contact_loss_time,
         "wall_time_s": float(wall_time),
+        "compile_time_s": float(compile_time),
         "simulated_time_s": simulated,
-        "wall_time_per_simulated_second": float(wall_time / simulated) if simulated > 0 else None,
+        "wall_time_per_simulated_second": (
+            float((wall_time - compile_time) / simulated) if simulated > 0 else None
+        ),
     }
 
 

@@ -48,8 +48,22 @@ class ProcessExecutor(Executor):
         return self._pool
 
     def run(self, tasks: Sequence[Task]) -> Iterator[tuple[int, Any]]:
-        """Run the tasks on the pool; make the pool again if a worker dies."""
-        pending = list(range(len(tasks)))
+        """Run the tasks on the pool; make the pool again if a worker dies.
+
+        The first task of each :attr:`Task.kernels` key runs first (in parallel across
+        keys), the others once those have finished: their kernels are then in the disk
+        cache, compiled once rather than once per worker.
+        """
+        first: dict[str, int] = {}
+        for index, task in enumerate(tasks):
+            first.setdefault(task.kernels, index)
+        compiling = sorted(first.values())
+        rest = [index for index in range(len(tasks)) if index not in first.values()]
+        for wave in (compiling, rest):
+            yield from self._run_indices(tasks, wave)
+
+    def _run_indices(self, tasks: Sequence[Task], indices: list[int]) -> Iterator[tuple[int, Any]]:
+        pending = list(indices)
         restarts = 0
         while pending:
             pool = self._new_pool() if self._pool is None else self._pool

@@ -103,10 +103,13 @@ def simulate_experiment(
     stop : asked before every control instant; True interrupts the run (status
         ``interrupted``, the partial log written as usual).
     """
+    from afsmc_pin.compiled import compile_seconds
+
     config = experiment.config
-    start = time.perf_counter()
+    start, compiled_before = time.perf_counter(), compile_seconds()
     result = experiment.simulator.run(experiment.q0, experiment.v0, progress, on_step, stop)
     wall_time = time.perf_counter() - start
+    compile_time = compile_seconds() - compiled_before
     normal_in = -experiment.contact_model.surface.normal_at(
         experiment.plant.contact_state(experiment.q0, experiment.v0).position_world
     )
@@ -118,6 +121,7 @@ def simulate_experiment(
         wall_time,
         result.status,
         config.task,
+        compile_time,
     )
     events = experiment.simulator.events.records()
     if result.arrays:

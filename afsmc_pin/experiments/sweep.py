@@ -294,6 +294,30 @@ class CaseResult(NamedTuple):
     out_dir: Path | None
 
 
+def kernel_family(data: dict[str, Any]) -> str:
+    """What decides the compiled kernels a case config needs (its :attr:`Task.kernels`).
+
+    The controller, the plant and its integrator, the contact law, the surface and an
+    online estimator; parameters (gains, stiffness, masses) change no kernel.
+    """
+
+    def kind(section: Any, key: str = "type") -> Any:
+        return section.get(key) if isinstance(section, dict) else None
+
+    environment = data.get("environment") or {}
+    simulation = data.get("simulation") or {}
+    return repr(
+        (
+            kind(data.get("controller")),
+            kind(simulation, "plant"),
+            kind(simulation, "integrator"),
+            kind(environment.get("contact")) if isinstance(environment, dict) else None,
+            kind(environment.get("surface")) if isinstance(environment, dict) else None,
+            kind((data.get("estimates") or {}).get("online")),
+        )
+    )
+
+
 def run_case(
     data: dict[str, Any],
     base_dir: Path,
@@ -557,7 +581,7 @@ def run_sweeps(
     if executor is None:
         executor = make_executor(min(workers, max(len(order), 1)))
     try:
-        tasks = [Task(run_case, jobs[key]) for key in order]
+        tasks = [Task(run_case, jobs[key], kernel_family(jobs[key][0])) for key in order]
         for position, result in executor.run(tasks):
             finish(order[position], result)
             failures += bool(failed(result))
