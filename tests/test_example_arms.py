@@ -13,6 +13,7 @@ from afsmc_pin.experiments.build import load_robot
 from afsmc_pin.experiments.config import RobotConfig
 from afsmc_pin.robot import RobotModel, RobotState, TaskSpace
 from afsmc_pin.robot.example_arms import EXAMPLE_ARMS
+from afsmc_pin.robot.inertial_check import InertialWarning
 
 FIXED_BASE = sorted(name for name, cls in ROBOTS.items() if not getattr(cls, "free_flyer", False))
 
@@ -29,24 +30,35 @@ def test_the_catalogue_covers_every_fixed_base_single_arm():
     assert set(EXAMPLE_ARMS) == set(FIXED_BASE) - others
 
 
-#: Fixed-base models whose URDF a simulation cannot use as shipped (one-line load errors).
+#: Fixed-base models whose URDF no simulation can use as shipped (one-line load errors).
 UNPHYSICAL = {
+    "bravo7_gripper": "joint bravo_finger1_joint': the links this joint moves have a total mass "
+    r"of 0.0 kg: must be > 0 \(else M\(q\) is singular; a massless gripper finger can be locked",
+}
+#: Fixed-base models loaded with a warning (robot.inertial_check: warn), refused by strict.
+NOT_RIGID = {
     "alex_psyonic_hands": "LeftPsyonicAbilityBaseLink': principal moments",
     "allegro_left_hand": "link_11.0': principal moments",
     "allegro_right_hand": "link_3.0': principal moments",
-    "bravo7_gripper": "joint bravo_finger1_joint': the links this joint moves have a total mass "
-    r"of 0.0 kg: must be > 0 \(else M\(q\) is singular; a massless gripper finger can be locked",
 }
 
 
 @pytest.mark.parametrize("name", FIXED_BASE)
 def test_every_fixed_base_robot_loads_by_name_or_says_what_is_unphysical(name):
     if name in UNPHYSICAL:
-        with pytest.raises(RobotLoadError, match=UNPHYSICAL[name]) as error:
-            RobotModel.from_example_robot_data(name)
-        assert "\n" not in str(error.value)
+        for mode in ("warn", "repair", "strict"):
+            with pytest.raises(RobotLoadError, match=UNPHYSICAL[name]) as error:
+                RobotModel.from_example_robot_data(name, inertial_check=mode)
+            assert "\n" not in str(error.value)
         return
-    robot = RobotModel.from_example_robot_data(name)
+    if name in NOT_RIGID:
+        with pytest.warns(InertialWarning, match=NOT_RIGID[name]):
+            robot = RobotModel.from_example_robot_data(name)
+        with pytest.raises(RobotLoadError, match=NOT_RIGID[name]) as error:
+            RobotModel.from_example_robot_data(name, inertial_check="strict")
+        assert "\n" not in str(error.value)
+    else:
+        robot = RobotModel.from_example_robot_data(name)
     assert robot.nq == robot.model.nv and len(robot.joint_names) == robot.nq
     q = np.zeros(robot.nq)
     assert robot.configuration(q).shape == (robot.model.nq,)
