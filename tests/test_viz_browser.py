@@ -251,20 +251,15 @@ def cubes_collada(geometries: list[list[tuple[float, float, float]]], size: floa
     )
 
 
-def test_every_material_group_of_a_collada_mesh_is_drawn(browser, tmp_path):
-    # Two nodes, the first with two material groups: meshcat's viewer merges the nodes' meshes
-    # and, given the file as it is, loses the first node's cubes (afsmc_pin/viz/collada.py).
-    geometries = [[(0.0, 0.0, 0.0), (0.3, 0.0, 0.0)], [(0.0, 0.0, 0.3)]]
-    centers = [center for cubes in geometries for center in cubes]
-    (tmp_path / "cubes.dae").write_text(cubes_collada(geometries, 0.1), encoding="utf-8")
-    urdf = tmp_path / "cubes.urdf"
+def assert_mesh_drawn_at(browser, directory: Path, mesh: str, centers: list) -> None:
+    """A one-link robot whose visual is ``directory/mesh``: the browser draws every center."""
+    urdf = directory / "cubes.urdf"
     urdf.write_text(
         '<robot name="cubes"><link name="base"/><link name="body"><inertial><mass value="1"/>'
         '<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
-        "<visual><geometry>"
-        '<mesh filename="cubes.dae"/></geometry></visual></link><joint name="hinge" '
-        'type="revolute"><parent link="base"/><child link="body"/><axis xyz="0 0 1"/>'
-        '<limit effort="1" velocity="1" lower="-1" upper="1"/></joint></robot>',
+        f'<visual><geometry><mesh filename="{mesh}"/></geometry></visual></link>'
+        '<joint name="hinge" type="revolute"><parent link="base"/><child link="body"/>'
+        '<axis xyz="0 0 1"/><limit effort="1" velocity="1" lower="-1" upper="1"/></joint></robot>',
         encoding="utf-8",
     )
     robot = RobotModel.from_urdf(urdf)
@@ -274,13 +269,22 @@ def test_every_material_group_of_a_collada_mesh_is_drawn(browser, tmp_path):
             viewer, robot, Plane([0, 0, -0.5], [0, 0, 1]), q[None], np.array(centers), 0.0
         )
         scene.place(LiveSink(viewer), SceneState(q, np.zeros(3), np.zeros(3), np.zeros(3)))
-        html = tmp_path / "cubes.html"
+        html = directory / "cubes.html"
         html.write_text(viewer.static_html(), encoding="utf-8")
     page = open_export(browser, html)
-    robot_pixels = drawn_where(page, ROBOT, tmp_path, "cubes")
+    robot_pixels = drawn_where(page, ROBOT, directory, Path(mesh).suffix[1:])
     node = ["meshcat", *scene.robot_nodes[0].split("/")]
     for center in centers:
         assert near(robot_pixels, page.pixel_of(node, center)), center
+
+
+def test_every_material_group_of_a_collada_mesh_is_drawn(browser, tmp_path):
+    # Two nodes, the first with two material groups: meshcat's viewer merges the nodes' meshes
+    # and, given the file as it is, loses the first node's cubes (afsmc_pin/viz/collada.py).
+    geometries = [[(0.0, 0.0, 0.0), (0.3, 0.0, 0.0)], [(0.0, 0.0, 0.3)]]
+    centers = [center for cubes in geometries for center in cubes]
+    (tmp_path / "cubes.dae").write_text(cubes_collada(geometries, 0.1), encoding="utf-8")
+    assert_mesh_drawn_at(browser, tmp_path, "cubes.dae", centers)
 
 
 def cubes_obj(centers: list[tuple[float, float, float]], size: float, textured: list[bool]) -> str:
@@ -310,25 +314,4 @@ def test_every_object_of_an_obj_mesh_is_drawn(browser, tmp_path):
     # given the file as it is, draws none (pybullet_data's Panda link6.obj: afsmc_pin/viz/obj_mesh.py).
     centers = [(0.0, 0.0, 0.0), (0.3, 0.0, 0.0), (0.0, 0.0, 0.3)]
     (tmp_path / "cubes.obj").write_text(cubes_obj(centers, 0.1, [True, False, True]))
-    urdf = tmp_path / "cubes.urdf"
-    urdf.write_text(
-        '<robot name="cubes"><link name="base"/><link name="body"><inertial><mass value="1"/>'
-        '<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
-        '<visual><geometry><mesh filename="cubes.obj"/></geometry></visual></link>'
-        '<joint name="hinge" type="revolute"><parent link="base"/><child link="body"/>'
-        '<axis xyz="0 0 1"/><limit effort="1" velocity="1" lower="-1" upper="1"/></joint></robot>'
-    )
-    robot = RobotModel.from_urdf(urdf)
-    q = np.zeros(1)
-    with meshcat_viewer() as viewer:
-        scene = Scene.framing(
-            viewer, robot, Plane([0, 0, -0.5], [0, 0, 1]), q[None], np.array(centers), 0.0
-        )
-        scene.place(LiveSink(viewer), SceneState(q, np.zeros(3), np.zeros(3), np.zeros(3)))
-        html = tmp_path / "cubes.html"
-        html.write_text(viewer.static_html(), encoding="utf-8")
-    page = open_export(browser, html)
-    robot_pixels = drawn_where(page, ROBOT, tmp_path, "obj")
-    node = ["meshcat", *scene.robot_nodes[0].split("/")]
-    for center in centers:
-        assert near(robot_pixels, page.pixel_of(node, center)), center
+    assert_mesh_drawn_at(browser, tmp_path, "cubes.obj", centers)
