@@ -183,10 +183,17 @@ class KernelCacheLocator(caching._CacheLocator):
     docstring edit above a kernel would miss the cache).
     """
 
+    #: Stamps of the modules seen in this process, and the cache directories found writable
+    #: (a module's kernels share both: computed and checked once, not once per kernel).
+    _stamps: dict[Path, str] = {}
+    _writable: set[str] = set()
+
     def __init__(self, py_func: Callable[..., Any], py_file: str) -> None:
         self._py_file = py_file
         path = Path(py_file).resolve()
-        self._stamp = module_stamp(path)
+        if path not in self._stamps:
+            self._stamps[path] = module_stamp(path)
+        self._stamp = self._stamps[path]
         relative = path.relative_to(PACKAGE).with_suffix("")
         self._cache_path = str(cache_root().joinpath(*relative.parts, self._stamp[:16]))
 
@@ -201,6 +208,12 @@ class KernelCacheLocator(caching._CacheLocator):
     def get_disambiguator(self) -> str:
         """Qualified names are unique in a module: nothing to add."""
         return "k"
+
+    def ensure_cache_path(self) -> None:
+        """Create the directory and check it is writable (once per directory and process)."""
+        if self._cache_path not in self._writable:
+            super().ensure_cache_path()
+            self._writable.add(self._cache_path)
 
     @classmethod
     def from_function(cls, py_func: Callable[..., Any], py_file: str) -> Any:

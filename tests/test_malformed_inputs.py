@@ -103,8 +103,8 @@ def _run_with(*overrides: str) -> list[str]:
     return ["run", *(item for o in (SHORT, *overrides) for item in ("--set", o))]
 
 
-def _robot_urdf(old: str, new: str) -> Callable[[Path], list[str]]:
-    return lambda tmp: _run_with(f"robot.urdf={_urdf_variant(tmp, old, new)}")
+def _robot_urdf(old: str, new: str, *overrides: str) -> Callable[[Path], list[str]]:
+    return lambda tmp: _run_with(f"robot.urdf={_urdf_variant(tmp, old, new)}", *overrides)
 
 
 def _config_file(content: bytes) -> Callable[[Path], list[str]]:
@@ -128,8 +128,20 @@ FILE_CASES: dict[str, tuple[Callable[[Path], list[str]], str]] = {
     "urdf negative mass": (_robot_urdf('<mass value="11.36"/>', '<mass value="-1"/>'), "link2"),
     "urdf nan mass": (_robot_urdf('<mass value="15.61"/>', '<mass value="nan"/>'), "link1"),
     "urdf mass text": (_robot_urdf('<mass value="15.61"/>', '<mass value="heavy"/>'), "link1"),
-    "urdf triangle inequality": (_robot_urdf(POINT, TRIANGLE), "triangle inequality"),
-    "urdf negative inertia": (_robot_urdf(POINT, NEGATIVE), "negative principal moment"),
+    # Not rigid, but simulable: a warning by default (tests/test_inertial_check.py), refused
+    # by robot.inertial_check: strict.
+    "urdf triangle inequality": (
+        _robot_urdf(POINT, TRIANGLE, "robot.inertial_check=strict"),
+        "triangle inequality",
+    ),
+    "urdf negative inertia": (
+        _robot_urdf(POINT, NEGATIVE, "robot.inertial_check=strict"),
+        "negative principal moment",
+    ),
+    "urdf inertial check": (
+        _robot_urdf(POINT, POINT, "robot.inertial_check=lenient"),
+        "robot.inertial_check: Input should be 'strict', 'warn' or 'repair'",
+    ),
     "urdf inf inertia": (_robot_urdf(POINT, POINT.replace('izz="0"', 'izz="inf"')), "link1"),
     "urdf not xml": (_robot_urdf("</robot>", "</robo"), "variant.urdf': the URDF is not valid XML"),
     "estimated urdf joints": (
