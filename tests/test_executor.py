@@ -30,6 +30,27 @@ def always_die(x):
     os.kill(os.getpid(), signal.SIGKILL)
 
 
+def stamp_times(x, directory):
+    import time
+
+    start = time.monotonic()
+    time.sleep(0.2)
+    with open(os.path.join(directory, f"{x}.txt"), "w") as f:
+        f.write(f"{start} {time.monotonic()}")
+    return x
+
+
+def test_a_pool_runs_the_first_task_of_each_kernel_family_before_the_others(tmp_path):
+    # Families a (tasks 0, 2, 3) and b (1, 4): 0 and 1 compile, the others load the kernels.
+    keys = ["a", "b", "a", "a", "b"]
+    tasks = [Task(stamp_times, (i, str(tmp_path)), key) for i, key in enumerate(keys)]
+    with ProcessExecutor(2) as executor:
+        assert sorted(index for index, _ in executor.run(tasks)) == list(range(5))
+    times = {i: [float(v) for v in (tmp_path / f"{i}.txt").read_text().split()] for i in range(5)}
+    first_wave_end = max(times[0][1], times[1][1])
+    assert all(times[i][0] >= first_wave_end for i in (2, 3, 4))
+
+
 def test_every_executor_yields_each_task_once_with_its_index():
     tasks = [Task(square, (i,)) for i in range(7)]
     with SerialExecutor() as serial:
