@@ -29,7 +29,8 @@ def test_bench_prints_positive_timings_ratios_and_jitter(capsys):
     )
     (cells,) = _table(lines, "| experiment | n |")
     assert cells[:2] == ["paper_nominal", "2"]
-    assert all(float(cell) > 0 for cell in cells[2:])
+    assert all(float(cell) > 0 for cell in cells[2:-1])
+    assert lines[0].endswith("| compile [s] |") and float(cells[-1]) >= 0  # 0 when warm
     assert re.match(r"^\d+\.\d{3}$", cells[2])
     # ratio = step / bare calls, to the printed digits
     assert float(cells[7]) == pytest.approx(float(cells[5]) / float(cells[6]), rel=0.1)
