@@ -12,14 +12,15 @@ import argparse
 import importlib
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 
-from afsmc_pin.exceptions import AfsmcError
+from afsmc_pin.exceptions import AfsmcError, AfsmcWarning
 
 #: Sub-commands, in the order ``--help`` lists them.
 COMMANDS = (
     "run", "inspect", "compare", "compare-plants", "acceptance", "bench", "sweep",
-    "montecarlo", "reproduce", "viz",
+    "montecarlo", "reproduce", "viz", "configs",
 )  # fmt: skip
 
 EXIT_OK, EXIT_FAILED_RUN, EXIT_BAD_INPUT = 0, 1, 2
@@ -47,8 +48,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Our warnings as one line, ``afsmc-pin: warning: ...``; others as Python shows them."""
+    if issubclass(category, AfsmcWarning):
+        print(f"afsmc-pin: warning: {message}", file=file or sys.stderr, flush=True)
+    else:
+        _python_show_warning(message, category, filename, lineno, file, line)
+
+
+_python_show_warning = warnings.showwarning
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``afsmc-pin`` console script."""
+    warnings.showwarning = _show_warning
     parser = build_parser()
     args = parser.parse_args(argv)
     from afsmc_pin.output_files import DISK_ERRNOS, OutputWriteError

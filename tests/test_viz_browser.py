@@ -27,7 +27,7 @@ from afsmc_pin.viz import export_html, load_run
 from afsmc_pin.viz.browser import CHROMIUM_NAMES, BrowserError, HeadlessChromium, find_chromium
 from afsmc_pin.viz.collada import NAMESPACE as COLLADA_NS
 from afsmc_pin.viz.frames import select_frames
-from afsmc_pin.viz.meshcat_page import MeshcatPage, drawn_objects
+from afsmc_pin.viz.meshcat_page import _OBJECT_COUNT_JS, MeshcatPage, drawn_objects
 from afsmc_pin.viz.meshcat_server import meshcat_viewer
 from afsmc_pin.viz.pose_sink import LiveSink
 from afsmc_pin.viz.scene import Scene, SceneState
@@ -170,7 +170,10 @@ def test_plain_chromium_plays_the_export_to_its_end(browser, two_link_run, tmp_p
     assert (np.abs(plain - start).sum(axis=2) > CHANGED).sum() > 500
 
 
-def test_run_viz_shows_the_run_live(browser, tmp_path):
+def test_run_viz_shows_the_run_live(browser, two_link_run, tmp_path):
+    # two_link_run (the same experiment, in this process) leaves its kernels in the disk
+    # cache: the run below loads them instead of compiling for a minute on a cold cache
+    # (which, on a busy machine, ran past the 60 s this test gave the run: a flaky test).
     out = tmp_path / "live"
     terminal, terminal_side = pty.openpty()  # from a terminal the run waits for Enter
     process = subprocess.Popen(
@@ -192,18 +195,26 @@ def test_run_viz_shows_the_run_live(browser, tmp_path):
         # 5 visuals, wall, two arrows (2 each), the triad (3), target, the desired path
         page = MeshcatPage(browser, url.group(1), objects=15)
         os.write(terminal, b"\n")
-        stdout, stderr = process.communicate(timeout=60)
+        stdout, stderr = process.communicate(timeout=300)
     finally:
         os.close(terminal)
         if process.poll() is None:
             process.kill()
     assert process.returncode == EXIT_TASK_MISSED, stderr  # a short run: force still rising
     assert "results in" in stdout
-    # The page shows the run's last logged state.
+    # The page shows the run's last logged state, and the two paths. The process has ended,
+    # but a busy browser may still be drawing what it received: wait for it (up to 30 s)
+    # rather than read the page at once (that read failed 3 of 8 times on a busy machine).
     arrays, _ = load_log(out / "log.npz")
-    matrix = browser.evaluate(
-        f"viewer.scene_tree.find({ROBOT + ['visuals', 'link2_1']!r}).object.matrix.elements"
+    tip = f"viewer.scene_tree.find({ROBOT + ['visuals', 'link2_1']!r}).object.matrix.elements"
+    expected = [float(x) for x in arrays["position_world"][-1]]
+    browser.wait_for(
+        f"(() => {{ const m = {tip}; const e = {expected!r};"
+        " return [12, 13, 14].every((i, k) => Math.abs(m[i] - e[k]) < 1e-6); })()",
+        timeout=30,
     )
+    browser.wait_for(f"{_OBJECT_COUNT_JS} == 16", timeout=30)
+    matrix = browser.evaluate(tip)
     np.testing.assert_allclose(matrix[12:15], arrays["position_world"][-1], atol=1e-6)
     assert page.object_count() == 16  # and the actual path
     robot = drawn_where(page, ROBOT, tmp_path, "live")
@@ -251,20 +262,15 @@ def cubes_collada(geometries: list[list[tuple[float, float, float]]], size: floa
     )
 
 
-def test_every_material_group_of_a_collada_mesh_is_drawn(browser, tmp_path):
-    # Two nodes, the first with two material groups: meshcat's viewer merges the nodes' meshes
-    # and, given the file as it is, loses the first node's cubes (afsmc_pin/viz/collada.py).
-    geometries = [[(0.0, 0.0, 0.0), (0.3, 0.0, 0.0)], [(0.0, 0.0, 0.3)]]
-    centers = [center for cubes in geometries for center in cubes]
-    (tmp_path / "cubes.dae").write_text(cubes_collada(geometries, 0.1), encoding="utf-8")
-    urdf = tmp_path / "cubes.urdf"
+def assert_mesh_drawn_at(browser, directory: Path, mesh: str, centers: list) -> None:
+    """A one-link robot whose visual is ``directory/mesh``: the browser draws every center."""
+    urdf = directory / "cubes.urdf"
     urdf.write_text(
         '<robot name="cubes"><link name="base"/><link name="body"><inertial><mass value="1"/>'
         '<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
-        "<visual><geometry>"
-        '<mesh filename="cubes.dae"/></geometry></visual></link><joint name="hinge" '
-        'type="revolute"><parent link="base"/><child link="body"/><axis xyz="0 0 1"/>'
-        '<limit effort="1" velocity="1" lower="-1" upper="1"/></joint></robot>',
+        f'<visual><geometry><mesh filename="{mesh}"/></geometry></visual></link>'
+        '<joint name="hinge" type="revolute"><parent link="base"/><child link="body"/>'
+        '<axis xyz="0 0 1"/><limit effort="1" velocity="1" lower="-1" upper="1"/></joint></robot>',
         encoding="utf-8",
     )
     robot = RobotModel.from_urdf(urdf)
@@ -274,10 +280,10 @@ def test_every_material_group_of_a_collada_mesh_is_drawn(browser, tmp_path):
             viewer, robot, Plane([0, 0, -0.5], [0, 0, 1]), q[None], np.array(centers), 0.0
         )
         scene.place(LiveSink(viewer), SceneState(q, np.zeros(3), np.zeros(3), np.zeros(3)))
-        html = tmp_path / "cubes.html"
+        html = directory / "cubes.html"
         html.write_text(viewer.static_html(), encoding="utf-8")
     page = open_export(browser, html)
-    robot_pixels = drawn_where(page, ROBOT, tmp_path, "cubes")
+    robot_pixels = drawn_where(page, ROBOT, directory, Path(mesh).suffix[1:])
     node = ["meshcat", *scene.robot_nodes[0].split("/")]
     for center in centers:
         assert near(robot_pixels, page.pixel_of(node, center)), center
@@ -336,3 +342,42 @@ def test_the_tool_frame_both_forces_and_the_desired_path_on_the_ball_are_drawn(
     np.testing.assert_allclose(
         np.linalg.norm(run.desired_world - run.surface.center, axis=1), 0.3, atol=1e-6
     )
+
+
+def test_every_material_group_of_a_collada_mesh_is_drawn(browser, tmp_path):
+    # Two nodes, the first with two material groups: meshcat's viewer merges the nodes' meshes
+    # and, given the file as it is, loses the first node's cubes (afsmc_pin/viz/collada.py).
+    geometries = [[(0.0, 0.0, 0.0), (0.3, 0.0, 0.0)], [(0.0, 0.0, 0.3)]]
+    centers = [center for cubes in geometries for center in cubes]
+    (tmp_path / "cubes.dae").write_text(cubes_collada(geometries, 0.1), encoding="utf-8")
+    assert_mesh_drawn_at(browser, tmp_path, "cubes.dae", centers)
+
+
+def cubes_obj(centers: list[tuple[float, float, float]], size: float, textured: list[bool]) -> str:
+    """OBJ document: one object per cube; the ``textured`` ones have texture coordinates."""
+    corners = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)]) - 0.5
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    lines, texture = [], 0
+    for k, (center, with_uv) in enumerate(zip(centers, textured, strict=True)):
+        lines.append(f"o cube{k}")
+        lines += [f"v {x:g} {y:g} {z:g}" for x, y, z in np.asarray(center) + size * corners]
+        if with_uv:
+            lines += ["vt 0 0", "vt 1 0", "vt 1 1", "vt 0 1"]
+        for quad in quads:
+            vertices = [8 * k + i + 1 for i in quad]
+            if with_uv:
+                lines.append(
+                    "f " + " ".join(f"{v}/{texture + j + 1}" for j, v in enumerate(vertices))
+                )
+            else:
+                lines.append("f " + " ".join(str(v) for v in vertices))
+        texture += 4 if with_uv else 0
+    return "\n".join(lines) + "\n"
+
+
+def test_every_object_of_an_obj_mesh_is_drawn(browser, tmp_path):
+    # Objects with and without texture coordinates: meshcat's viewer cannot merge them and,
+    # given the file as it is, draws none (pybullet_data's Panda link6.obj: afsmc_pin/viz/obj_mesh.py).
+    centers = [(0.0, 0.0, 0.0), (0.3, 0.0, 0.0), (0.0, 0.0, 0.3)]
+    (tmp_path / "cubes.obj").write_text(cubes_obj(centers, 0.1, [True, False, True]))
+    assert_mesh_drawn_at(browser, tmp_path, "cubes.obj", centers)

@@ -63,6 +63,8 @@ class BenchmarkResult(NamedTuple):
     checked_us, unchecked_us : one ``compute_torque`` call and one call of the same step
         without the boundary's checks (``control_step`` on the already checked inputs),
         measured alternately [µs] (:func:`boundary_cost_us`).
+    compile_s : wall time this process spent compiling kernels while benchmarking [s]
+        (0 with a warm disk cache); left out of every other timing (the warm-up run pays it).
     """
 
     name: str
@@ -81,6 +83,7 @@ class BenchmarkResult(NamedTuple):
     substeps: int
     checked_us: float = float("nan")
     unchecked_us: float = float("nan")
+    compile_s: float = 0.0
 
     @property
     def boundary_us(self) -> float:
@@ -227,8 +230,10 @@ def benchmark_experiment(
     calls : ``compute_torque`` calls of the p50/p99/max (cycling over the logged states).
     startup : (config path, overrides) to time a fresh process to its first step, or None.
     """
+    from afsmc_pin.compiled import compile_seconds
     from afsmc_pin.simulation.simulator import Simulator
 
+    compiled_before = compile_seconds()
     options = experiment.config.simulation.model_copy(update={"duration": simulated_time})
     simulator = Simulator(
         experiment.plant, experiment.controller, experiment.references, experiment.task, options
@@ -270,6 +275,7 @@ def benchmark_experiment(
         controller_us, controller_bare_us, plant_us, plant_bare_us,
         percentiles, calls, startup_s, _plant_steps_us(experiment, q, v, tau, repeats),
         controller.period, simulator.substeps, checked_us, unchecked_us,
+        compile_seconds() - compiled_before,
     )  # fmt: skip
 
 

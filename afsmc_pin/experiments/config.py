@@ -11,12 +11,13 @@ import yaml
 
 from afsmc_pin.controllers.sensing import SensingOptions
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.shipped import DEFAULT_CONFIG, find_config
 from afsmc_pin.simulation.simulator import SimulationOptions
 from afsmc_pin.validation import StrictModel, validate
 
-#: The repository root (holds ``configs/`` and ``urdf/``) in an editable install.
+#: The repository root in a source checkout (``tests/``, ``examples/``); the shipped configs
+#: and URDFs are package data (:mod:`afsmc_pin.shipped`), not read from here.
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_CONFIG = PROJECT_ROOT / "configs" / "paper" / "nominal.yaml"
 
 PluginSection = dict[str, Any]
 
@@ -166,7 +167,11 @@ class RobotConfig(StrictModel):
     ``locked_joints`` become fixed joints (e.g. a gripper's fingers): a list of names locked
     at 0, or a mapping name → position [rad or m]. ``frame`` is a frame name, or
     ``{name, type}`` where a link and a joint share the name (a bare name means the link's
-    body frame then).
+    body frame then). ``inertial_check`` says what happens to inertial parameters no rigid
+    body has (``afsmc_pin.robot.inertial_check``): ``warn`` (default: simulated as given,
+    one warning listing each problem and its fix), ``strict`` (refused) or ``repair`` (the
+    smallest fix, said). What cannot be simulated (NaN, negative mass, M(q) not positive
+    definite) is refused in every mode.
     """
 
     urdf: str | None = None
@@ -176,6 +181,7 @@ class RobotConfig(StrictModel):
     frame: str | FrameSelection
     task_axes: list[str]
     gravity: tuple[float, float, float] | None = None
+    inertial_check: Literal["strict", "warn", "repair"] = "warn"
 
     @property
     def frame_name(self) -> str:
@@ -376,10 +382,11 @@ def load_config(
 
     Parameters
     ----------
-    path : YAML file; None for the paper's nominal experiment.
+    path : YAML file, or a shipped config's name (``arms/ur5_wall``); None for the paper's
+        nominal experiment.
     overrides : ``dotted.key=value`` strings applied before validation.
     """
-    path = Path(path) if path is not None else DEFAULT_CONFIG
+    path = find_config(path) if path is not None else DEFAULT_CONFIG
     data = apply_overrides(read_yaml(path), overrides)
     return parse_config(data), path.resolve().parent
 

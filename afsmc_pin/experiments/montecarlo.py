@@ -69,6 +69,7 @@ from afsmc_pin.experiments.sweep import (
     run_case,
     run_sweeps,
 )
+from afsmc_pin.shipped import find_config
 from afsmc_pin.validation import StrictModel, validate
 
 #: Largest config ``seed`` a sample can draw.
@@ -141,7 +142,7 @@ class MonteCarloStudy:
     @classmethod
     def from_yaml(cls, path: str | Path, samples: int | None = None) -> MonteCarloStudy:
         """Load and check a study file; ``samples`` overrides the file's count."""
-        path = Path(path)
+        path = find_config(path)
         spec = validate(StudyFile, read_yaml(path), "study")
         if samples is not None and not 1 <= samples <= MAX_SAMPLES:
             raise ConfigError("--samples", f"must be between 1 and {MAX_SAMPLES} (got {samples})")

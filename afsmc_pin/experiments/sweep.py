@@ -67,6 +67,7 @@ from afsmc_pin.output_files import (
     atomic_write_text,
     remove_stale_temporaries,
 )
+from afsmc_pin.shipped import find_config
 from afsmc_pin.simulation.log import save_log
 from afsmc_pin.validation import StrictModel, validate
 
@@ -186,7 +187,7 @@ class Sweep:
         The extra overrides come after the file's ``overrides`` and before each case's own,
         so a case still sets what it sweeps.
         """
-        path = Path(path)
+        path = find_config(path)
         spec = validate(SweepFile, read_yaml(path), "sweep")
         overrides = dict(spec.overrides)
         overrides.update(parse_override(text) for text in extra_overrides)
@@ -308,6 +309,30 @@ class CaseResult(NamedTuple):
     message: str
     metrics: dict[str, Any]
     out_dir: Path | None
+
+
+def kernel_family(data: dict[str, Any]) -> str:
+    """What decides the compiled kernels a case config needs (its :attr:`Task.kernels`).
+
+    The controller, the plant and its integrator, the contact law, the surface and an
+    online estimator; parameters (gains, stiffness, masses) change no kernel.
+    """
+
+    def kind(section: Any, key: str = "type") -> Any:
+        return section.get(key) if isinstance(section, dict) else None
+
+    environment = data.get("environment") or {}
+    simulation = data.get("simulation") or {}
+    return repr(
+        (
+            kind(data.get("controller")),
+            kind(simulation, "plant"),
+            kind(simulation, "integrator"),
+            kind(environment.get("contact")) if isinstance(environment, dict) else None,
+            kind(environment.get("surface")) if isinstance(environment, dict) else None,
+            kind((data.get("estimates") or {}).get("online")),
+        )
+    )
 
 
 def run_case(
@@ -576,7 +601,7 @@ def run_sweeps(
     if executor is None:
         executor = make_executor(min(workers, max(len(order), 1)))
     try:
-        tasks = [Task(run_case, jobs[key]) for key in order]
+        tasks = [Task(run_case, jobs[key], kernel_family(jobs[key][0])) for key in order]
         for position, result in executor.run(tasks):
             finish(order[position], result)
             failures += bool(failed(result))

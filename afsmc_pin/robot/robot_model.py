@@ -13,7 +13,11 @@ import pinocchio as pin
 
 from afsmc_pin.exceptions import AmbiguousFrame, FrameNotFound, RobotLoadError
 from afsmc_pin.native_output import captured_native_stderr
-from afsmc_pin.robot.inertial_check import check_inertial_parameters, check_urdf_xml
+from afsmc_pin.robot.inertial_check import (
+    InertialCheck,
+    check_inertial_parameters,
+    check_urdf_xml,
+)
 from afsmc_pin.robot.joint_coordinates import JointCoordinates
 from afsmc_pin.robot.locked_joints import lock_joints
 
@@ -47,6 +51,9 @@ class RobotModel:
     urdf_xml : the URDF text the model was built from (used to derive estimated models).
     source : where the URDF came from.
     gravity : gravity vector in the world frame [m/s^2]; the URDF default is kept if None.
+    inertial_check : ``strict``, ``warn`` (default) or ``repair``: what is done with
+        inertial parameters no rigid body has (:mod:`~afsmc_pin.robot.inertial_check`);
+        with ``repair`` the model and :attr:`urdf_xml` are the repaired ones.
     """
 
     def __init__(
@@ -55,8 +62,12 @@ class RobotModel:
         urdf_xml: str,
         source: RobotSource,
         gravity: np.ndarray | None = None,
+        inertial_check: InertialCheck = "warn",
     ) -> None:
-        check_inertial_parameters(urdf_xml, model)
+        repaired = check_inertial_parameters(urdf_xml, model, inertial_check)
+        if repaired is not urdf_xml:
+            model, urdf_xml = pin.buildModelFromXML(repaired), repaired
+        self.inertial_check = inertial_check
         self.model = model
         self.joint_coordinates = JointCoordinates.of_model(model)
         if gravity is not None:
@@ -73,6 +84,7 @@ class RobotModel:
         package_dirs: tuple[Path, ...] = (),
         gravity: np.ndarray | None = None,
         locked_joints: Mapping[str, float] | None = None,
+        inertial_check: InertialCheck = "warn",
     ) -> RobotModel:
         """Load an arm from a URDF file.
 
@@ -83,6 +95,7 @@ class RobotModel:
         gravity : world gravity [m/s^2], or None for Pinocchio's default (0, 0, -9.81).
         locked_joints : joints made fixed before the model is built, name → position
             [rad or m] (see :func:`~afsmc_pin.robot.locked_joints.lock_joints`).
+        inertial_check : ``strict``, ``warn`` or ``repair`` (class docstring).
         """
         path = Path(path)
         if not path.is_file():
@@ -92,14 +105,18 @@ class RobotModel:
             xml = lock_joints(xml, locked_joints)
         try:
             return cls.from_urdf_string(
-                xml, RobotSource(path.resolve(), tuple(package_dirs)), gravity=gravity
+                xml, RobotSource(path.resolve(), tuple(package_dirs)), gravity, inertial_check
             )
         except RobotLoadError as error:
             raise RobotLoadError(f"URDF '{path}': {error}") from None
 
     @classmethod
     def from_urdf_string(
-        cls, xml: str, source: RobotSource | None = None, gravity: np.ndarray | None = None
+        cls,
+        xml: str,
+        source: RobotSource | None = None,
+        gravity: np.ndarray | None = None,
+        inertial_check: InertialCheck = "warn",
     ) -> RobotModel:
         """Build an arm from URDF text.
 
@@ -108,6 +125,7 @@ class RobotModel:
         xml : URDF document.
         source : where the text came from (default: no file).
         gravity : world gravity [m/s^2], or None for Pinocchio's default.
+        inertial_check : ``strict``, ``warn`` or ``repair`` (class docstring).
         """
         check_urdf_xml(xml)
         # urdfdom prints its complaints on fd 2: they are folded into the one-line error,
@@ -121,7 +139,7 @@ class RobotModel:
         if failure is not None:
             said = f" (the parser: {'; '.join(parser_output[:2])})" if parser_output else ""
             raise RobotLoadError(f"Pinocchio cannot parse the URDF: {failure}{said}")
-        robot = cls(model, xml, source or RobotSource(None), gravity=gravity)
+        robot = cls(model, xml, source or RobotSource(None), gravity, inertial_check)
         if parser_output:
             warnings.warn(f"URDF parser: {'; '.join(parser_output[:2])}", stacklevel=2)
         return robot
@@ -132,6 +150,7 @@ class RobotModel:
         name: str,
         gravity: np.ndarray | None = None,
         locked_joints: Mapping[str, float] | None = None,
+        inertial_check: InertialCheck = "warn",
     ) -> RobotModel:
         """Load an arm shipped by example-robot-data, e.g. ``panda`` or ``ur5``.
 
@@ -140,6 +159,7 @@ class RobotModel:
         name : example-robot-data robot name.
         gravity : world gravity [m/s^2], or None for Pinocchio's default.
         locked_joints : joints made fixed (a gripper's fingers), name → position [rad or m].
+        inertial_check : ``strict``, ``warn`` or ``repair`` (class docstring).
         """
         from example_robot_data.robots_loader import ROBOTS, getModelPath
 
@@ -161,7 +181,7 @@ class RobotModel:
         model_path = loader_class.model_path or getModelPath(relative)
         urdf_path = Path(join(model_path, relative)).resolve()
         package_dirs = (Path(model_path).resolve(),)
-        robot = cls.from_urdf(urdf_path, package_dirs, gravity, locked_joints)
+        robot = cls.from_urdf(urdf_path, package_dirs, gravity, locked_joints, inertial_check)
         robot.source = RobotSource(urdf_path, package_dirs, example_robot_data=name)
         return robot
 
