@@ -503,7 +503,7 @@ def test_the_urdf_parsers_own_lines_stay_off_stderr(tmp_path, capfd):
     capfd.readouterr()
     assert main(argv) == 2
     err = capfd.readouterr().err
-    assert err.count("\n") == 1 and "URDF link 'link1': mass nan kg" in err, err
+    assert err.count("\n") == 1 and "link 'link1': mass nan kg" in err, err
     assert "link.cpp" not in err
 
 

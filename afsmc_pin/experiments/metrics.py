@@ -331,7 +331,9 @@ def compute_metrics(
         "force_final_N": float(F[-1]),
         "force_desired_final_N": float(F_d[-1]),
         "tool_tilt_error_max_deg": (
-            None if tilt_error_deg is None else _finite_or_none(np.nanmax(tilt_error_deg))
+            None
+            if tilt_error_deg is None or np.all(np.isnan(tilt_error_deg))
+            else float(np.nanmax(tilt_error_deg))
         ),
         "force_max_N": float(np.max(F)),
         "position_max_abs_error_after_3s_m": {

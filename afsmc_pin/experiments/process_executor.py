@@ -66,6 +66,8 @@ class ProcessExecutor(Executor):
             first.setdefault(task.kernels, index)
         compiling = sorted(first.values())
         rest = [index for index in range(len(tasks)) if index not in first.values()]
+        if self._pool is None and tasks:  # sized for every task, not for the first wave
+            self._new_pool(len(tasks))
         for wave in (compiling, rest):
             yield from self._run_indices(tasks, wave)
 
