@@ -227,6 +227,13 @@ def test_ctrl_c_of_a_dask_study_prints_one_line_and_no_worker_traceback(tmp_path
     sweep.write_text(CTRL_C_SWEEP.format(base=DEFAULT_CONFIG))
     command = [sys.executable, "-m", "afsmc_pin.cli", "sweep", str(sweep), "--dask",
                "--workers", "1", "--quiet", "--out", str(tmp_path / "out")]  # fmt: skip
+    # Another cluster (or another study) holds dask's default HTTP port: no warning either.
+    dashboard = socket.socket()
+    try:
+        dashboard.bind(("0.0.0.0", 8787))
+        dashboard.listen()
+    except OSError:
+        pass  # already held by someone else: the same situation
     # A terminal's Ctrl-C reaches the whole process group: the command and its workers.
     process = subprocess.Popen(
         command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -241,5 +248,6 @@ def test_ctrl_c_of_a_dask_study_prints_one_line_and_no_worker_traceback(tmp_path
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
+        dashboard.close()
     assert process.returncode == 130, err
     assert err.strip().splitlines() == ["afsmc-pin: interrupted"], err

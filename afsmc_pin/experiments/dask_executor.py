@@ -187,6 +187,10 @@ class DaskExecutor(Executor):
                         threads_per_worker=1,
                         processes=True,
                         dashboard_address=None,
+                        # The scheduler serves HTTP even without a dashboard, on 8787 by
+                        # default: a second study would warn of a port in use. A free
+                        # port, on the loopback only.
+                        scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
                         memory_limit=0,
                         silence_logs=40,  # logging.ERROR
                     )
