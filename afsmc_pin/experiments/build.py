@@ -28,6 +28,7 @@ from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.robot.estimated_model import estimated_robot
 from afsmc_pin.robot.inverse_kinematics import solve_position_ik
+from afsmc_pin.robot.joint_friction import apply_joint_dynamics
 from afsmc_pin.robot.locked_joints import locked_positions
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.robot_state import RobotState
@@ -81,18 +82,23 @@ class Experiment:
 def load_robot(config: RobotConfig, base_dir: Path) -> RobotModel:
     """Load the true robot: a URDF path (relative to ``base_dir``) or an example-robot-data name.
 
-    The joints of ``robot.locked_joints`` are made fixed.
+    The joints of ``robot.locked_joints`` are made fixed; ``robot.friction`` and
+    ``robot.armature`` change the URDF's joint dynamics.
     """
     gravity = None if config.gravity is None else np.array(config.gravity)
     locked = locked_positions(config.locked_joints)
     if config.example_robot_data is not None:
-        return RobotModel.from_example_robot_data(config.example_robot_data, gravity, locked)
-    urdf = str(config.urdf)  # RobotConfig guarantees exactly one source
-    path = resolve_path(urdf, base_dir, "robot.urdf")
-    package_dirs = tuple(
-        resolve_path(directory, base_dir, "robot.package_dirs") for directory in config.package_dirs
-    )
-    return RobotModel.from_urdf(path, package_dirs or (path.parent,), gravity, locked)
+        robot = RobotModel.from_example_robot_data(config.example_robot_data, gravity, locked)
+    else:
+        urdf = str(config.urdf)  # RobotConfig guarantees exactly one source
+        path = resolve_path(urdf, base_dir, "robot.urdf")
+        package_dirs = tuple(
+            resolve_path(directory, base_dir, "robot.package_dirs")
+            for directory in config.package_dirs
+        )
+        robot = RobotModel.from_urdf(path, package_dirs or (path.parent,), gravity, locked)
+    apply_joint_dynamics(robot, **dict(config.friction), armature=config.armature, key="robot")
+    return robot
 
 
 def controller_section(config: ExperimentConfig, label: str | None = None) -> dict[str, Any]:
@@ -256,7 +262,22 @@ def build_environment_estimate(
 def build_estimated_robot(
     config: ExperimentConfig, robot: RobotModel, base_dir: Path
 ) -> RobotModel:
-    """The controller's model: an explicit URDF, or the plant's URDF with scale factors."""
+    """The controller's model: an explicit URDF, or the plant's URDF with scale factors.
+
+    Its joint friction and armature are its URDF's, changed by ``estimates.robot.friction``
+    and ``estimates.robot.armature`` (never the plant's ``robot`` section).
+    """
+    estimate = config.estimates.robot
+    model = _estimated_urdf_model(config, robot, base_dir)
+    apply_joint_dynamics(
+        model, **dict(estimate.friction), armature=estimate.armature, key="estimates.robot"
+    )
+    return model
+
+
+def _estimated_urdf_model(
+    config: ExperimentConfig, robot: RobotModel, base_dir: Path
+) -> RobotModel:
     estimate = config.estimates.robot
     gravity = np.array(robot.model.gravity.linear)
     if estimate.urdf is not None:

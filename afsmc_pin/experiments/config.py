@@ -84,13 +84,35 @@ class TaskCriteria(StrictModel):
     position_tolerance: float = pydantic.Field(0.01, gt=0, description="[m]")
 
 
+#: A per-joint config value: one number for every joint, a list of one per joint (in the
+#: robot's joint order), or a mapping joint name → value (the other joints keep the URDF's).
+JointValues = float | list[float] | dict[str, float]
+
+
+class JointFrictionConfig(StrictModel):
+    """Joint friction (``robot.friction``, ``estimates.robot.friction``), per joint.
+
+    ``coulomb`` F_c [N·m] (sliding friction), ``static`` F_s ≥ F_c [N·m] (breakaway torque,
+    stiction; default: the Coulomb value) and ``viscous`` b [N·m·s/rad]. Each is a
+    :data:`JointValues`; left out, the URDF's ``<dynamics friction damping>`` (friction →
+    F_c = F_s, damping → b; 0 where the URDF gives none). Prismatic joints: N and N·s/m.
+    """
+
+    coulomb: JointValues | None = None
+    static: JointValues | None = None
+    viscous: JointValues | None = None
+
+
 class RobotConfig(StrictModel):
     """The true robot: exactly one of ``urdf`` (a path) or ``example_robot_data`` (a name).
 
     ``locked_joints`` become fixed joints (e.g. a gripper's fingers): a list of names locked
     at 0, or a mapping name → position [rad or m]. ``frame`` is a frame name, or
     ``{name, type}`` where a link and a joint share the name (a bare name means the link's
-    body frame then).
+    body frame then). ``friction`` (:class:`JointFrictionConfig`) and ``armature`` [kg·m²]
+    (rotor inertia reflected to the joint, added to M's diagonal; a :data:`JointValues`,
+    default 0) are the plant's joints; the controller's model does not see them (it has
+    ``estimates.robot.friction`` and ``estimates.robot.armature``).
     """
 
     urdf: str | None = None
@@ -100,6 +122,8 @@ class RobotConfig(StrictModel):
     frame: str | FrameSelection
     task_axes: list[str]
     gravity: tuple[float, float, float] | None = None
+    friction: JointFrictionConfig = JointFrictionConfig()
+    armature: JointValues | None = None
 
     @property
     def frame_name(self) -> str:
@@ -134,11 +158,20 @@ class EnvironmentConfig(StrictModel):
 
 
 class RobotEstimateConfig(StrictModel):
-    """The controller's robot model: an explicit URDF, or the plant's with scale factors."""
+    """The controller's robot model: an explicit URDF, or the plant's with scale factors.
+
+    ``friction`` and ``armature`` are what the controller believes of its joints (as
+    ``robot.friction`` and ``robot.armature``); left out, its URDF's ``<dynamics>`` and no
+    armature, whatever the plant's ``robot`` section sets. Armature adds to the model's M
+    (gains from the model, ẑ, the dynamic null space); friction is used only by a
+    controller's ``friction_compensation``.
+    """
 
     urdf: str | None = None
     link_length_scale: float | dict[str, float] = 1.0
     mass_scale: float | dict[str, float] = 1.0
+    friction: JointFrictionConfig = JointFrictionConfig()
+    armature: JointValues | None = None
 
 
 class EstimatesConfig(StrictModel):

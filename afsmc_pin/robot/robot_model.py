@@ -13,6 +13,7 @@ import pinocchio as pin
 from afsmc_pin.exceptions import AmbiguousFrame, FrameNotFound, RobotLoadError
 from afsmc_pin.robot.inertial_check import check_inertial_parameters, check_urdf_xml
 from afsmc_pin.robot.joint_coordinates import JointCoordinates
+from afsmc_pin.robot.joint_friction import JointFriction
 from afsmc_pin.robot.locked_joints import lock_joints
 
 
@@ -39,6 +40,12 @@ class RobotModel:
     above this module (configs, controllers, logs); :meth:`configuration` turns them into
     Pinocchio's configuration vector, where a continuous joint is (cos θ, sin θ).
 
+    Attributes
+    ----------
+    joint_friction : Coulomb, static and viscous friction of every joint, from the URDF's
+        ``<dynamics>`` unless a config changed them
+        (:func:`~afsmc_pin.robot.joint_friction.apply_joint_dynamics`).
+
     Parameters
     ----------
     model : Pinocchio model of the arm.
@@ -60,6 +67,8 @@ class RobotModel:
         if gravity is not None:
             self.model.gravity.linear = np.asarray(gravity, dtype=float)
         self.data = model.createData()
+        friction = np.array(model.friction, dtype=float)
+        self.joint_friction = JointFriction(friction, friction, np.array(model.damping))
         self.urdf_xml = urdf_xml
         self.source = source
 
@@ -184,6 +193,11 @@ class RobotModel:
     def joint_names(self) -> list[str]:
         """Names of the actuated joints, in configuration order."""
         return [str(name) for name in list(self.model.names)[1:]]
+
+    @property
+    def armature(self) -> np.ndarray:
+        """Rotor inertia of every joint [kg·m²], (n,): part of M's diagonal (a copy)."""
+        return np.array(self.model.armature, dtype=float)
 
     @property
     def effort_limit(self) -> np.ndarray:

@@ -15,8 +15,9 @@ if TYPE_CHECKING:
     from afsmc_pin.simulation.pinocchio_plant import PinocchioPlant
 
 Integrator = Callable[..., tuple[np.ndarray, np.ndarray]]
-"""``step(plant, q, v, tau, h, contact=None) -> (q_next, v_next)``; ``contact`` is the plant's
-contact state at (q, v) when the caller already has it."""
+"""``step(plant, q, v, tau, h, contact=None, first=None) -> (q_next, v_next)``; ``contact`` is
+the plant's contact state at (q, v) when the caller already has it, ``first`` q̈ at (q, v, τ)
+when the caller has computed it (the plant's friction step)."""
 
 
 @kernel(inline=True)
@@ -103,16 +104,21 @@ def rk4_step(
     tau: np.ndarray,
     h: float,
     contact: ContactState | None = None,
+    first: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Classical 4th-order Runge-Kutta step of (q, q̇) over ``h`` [s] (see :func:`_rk4_fold`).
 
     The contact force is re-evaluated at every stage. The stages work in the plant's
     ``integration_work`` (shape (:data:`RK4_WORK_ROWS`, n)); the result is two fresh arrays.
+    ``first``, if given, is the first stage's q̈ at (q, q̇, τ).
     """
     work = plant.integration_work
     q_stage, v_stage = plant.integration_stage
     acceleration = plant.stage_acceleration
-    first = acceleration(q, v, tau) if contact is None else plant.acceleration(q, v, tau, contact)
+    if first is None:
+        first = (
+            acceleration(q, v, tau) if contact is None else plant.acceleration(q, v, tau, contact)
+        )
     rk4_first_stage(h, q, v, first, work)
     rk4_stage(1, h, acceleration(q_stage, v_stage, tau), work)
     rk4_stage(2, h, acceleration(q_stage, v_stage, tau), work)
@@ -128,9 +134,10 @@ def semi_implicit_euler_step(
     tau: np.ndarray,
     h: float,
     contact: ContactState | None = None,
+    first: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Symplectic Euler: q̇ ← q̇ + h q̈(q, q̇), then q ← q + h q̇."""
-    a = plant.acceleration(q, v, tau, contact)
+    """Symplectic Euler: q̇ ← q̇ + h q̈(q, q̇), then q ← q + h q̇ (``first``: q̈ if known)."""
+    a = plant.acceleration(q, v, tau, contact) if first is None else first
     v_next = v + h * a
     return q + h * v_next, v_next
 

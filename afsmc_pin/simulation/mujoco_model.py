@@ -1,8 +1,10 @@
 """A MuJoCo model of the true robot and environment, built from the robot's URDF.
 
 The URDF goes through MuJoCo's own URDF importer (not through Pinocchio), so the MuJoCo
-plant is an independent reading of the robot: bodies, inertias, joint axes, limits,
-damping and friction are what MuJoCo makes of the URDF text. The robot's visual and
+plant is an independent reading of the robot: bodies, inertias, joint axes and limits are
+what MuJoCo makes of the URDF text. Joint friction and armature are the robot's
+(:mod:`~afsmc_pin.robot.joint_friction`: the URDF's ``<dynamics>`` or the config's), set on
+MuJoCo's joints by :func:`set_joint_dynamics`. The robot's visual and
 collision geometry is dropped before the import: every link's dynamics comes from its
 ``<inertial>`` (as in Pinocchio, which ignores geometry too), so meshes MuJoCo cannot read
 (``.dae``) never matter, and a link without ``<inertial>`` is massless in both plants
@@ -40,6 +42,11 @@ KEY = "simulation.mujoco"
 BOUND_INERTIA = 1e-9
 #: half-length of the MuJoCo cylinder standing for an (infinite) cylindrical surface [m]
 CYLINDER_HALF_LENGTH = 50.0
+#: ``solimpfriction`` of the joints: impedance 0.9999, MuJoCo's largest. The friction-loss
+#: constraint is soft: a joint pushed at 95 % of its friction loss creeps, 5.2 mrad in 1 s
+#: with MuJoCo's default (0.9, 0.95) on a 0.19 kg·m² joint at 0.2 ms, 5·10⁻⁶ rad with this
+#: (``tests/test_joint_friction.py`` compares both plants at 95 % and 105 %).
+FRICTION_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 
 
 class MujocoOptions(StrictModel):
@@ -147,6 +154,40 @@ def mujoco_urdf(robot: RobotModel) -> str:
         angle="radian",
     )
     return ElementTree.tostring(root, encoding="unicode")
+
+
+def set_joint_dynamics(spec: Any, robot: RobotModel) -> None:
+    """The robot's joint friction and armature on MuJoCo's joints (replacing the importer's).
+
+    Viscous b → ``damping``, Coulomb F_c → ``frictionloss`` (with :data:`FRICTION_SOLIMP`),
+    armature → ``armature``. MuJoCo's friction loss has one level, so the breakaway torque
+    F_s must equal F_c.
+
+    Raises
+    ------
+    ConfigError
+        If some joint has F_s > F_c (stiction), which MuJoCo cannot represent.
+    """
+    friction = robot.joint_friction
+    stiction = np.flatnonzero(friction.static != friction.coulomb)
+    if stiction.size:
+        j = int(stiction[0])
+        raise ConfigError(
+            "robot.friction.static",
+            f"joint '{robot.joint_names[j]}' breaks away at {friction.static[j]:g} above its "
+            f"Coulomb friction {friction.coulomb[j]:g}; MuJoCo's frictionloss has one level "
+            "(no stiction): give static = coulomb on simulation.plant: mujoco, or use the "
+            "pinocchio plant",
+        )
+    armature = robot.armature
+    for j, name in enumerate(robot.joint_names):
+        joint = spec.joint(name)
+        damping = np.array(joint.damping, dtype=float)
+        damping[0] = friction.viscous[j]
+        joint.damping = damping
+        joint.frictionloss = float(friction.coulomb[j])
+        joint.armature = float(armature[j])
+        joint.solimp_friction = FRICTION_SOLIMP
 
 
 def _compile_error(error: Exception) -> str:
@@ -271,6 +312,7 @@ def build_mujoco_model(
         spec.compile()
     except ValueError as error:
         raise RobotLoadError(f"MuJoCo cannot compile the URDF: {_compile_error(error)}") from None
+    set_joint_dynamics(spec, robot)
     spec.option.gravity = np.array(robot.model.gravity.linear)
     spec.option.timestep = step
     spec.option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{options.integrator.upper()}")

@@ -9,6 +9,11 @@ law, and −F̄ in the joint frame. That needs a built-in law on a plane
 (:func:`~afsmc_pin.contacts.compiled_contact.plane_contact`); any other contact model (a
 user plugin, a sphere, a withdrawn plane) is called through its Python ``contact_force``
 between the frame and wrench kernels.
+
+Joint friction and armature are the robot's (:mod:`~afsmc_pin.robot.joint_friction`):
+armature is in Pinocchio's M (``model.armature``, which ABA uses), viscous friction −B q̇ is
+added to τ at every stage, and Coulomb friction with stiction is an implicit friction step
+around the integrator (:mod:`~afsmc_pin.simulation.joint_friction_step`).
 """
 
 from __future__ import annotations
@@ -25,6 +30,11 @@ from afsmc_pin.contacts.compiled_contact import plane_contact, plane_contact_par
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.simulation.integrators import RK4_WORK_ROWS, get_integrator
+from afsmc_pin.simulation.joint_friction_step import (
+    friction_step_torque,
+    friction_work,
+    hold_stuck_joints,
+)
 from afsmc_pin.simulation.plant import (
     FORCE,
     FRAME_ROWS,
@@ -242,6 +252,14 @@ class PinocchioPlant(Plant):
         self._jacobian_at = self.contact_jacobian
         #: the contact state whose −F̄ ABA's external forces hold (its stage ran last), if any
         self._wrench_of: ContactState | None = None
+        friction = robot.joint_friction
+        #: viscous friction B [N·m·s/rad] (None: none) and τ − B q̇, the torque ABA gets
+        self._viscous = np.array(friction.viscous) if friction.has_viscous else None
+        self._joint_torque = np.zeros(robot.nq)
+        #: Coulomb and static friction [N·m] and the friction step's buffers, if any
+        self._dry_friction = (friction.coulomb, friction.static) if friction.dry else None
+        self.friction_torque, self.friction_state = np.zeros(robot.nq), np.zeros(robot.nq)
+        self._friction_work, self._friction_indices = friction_work(robot.nq)
         self._bind(contact_model)
         self._load_kernels()
 
@@ -303,15 +321,27 @@ class PinocchioPlant(Plant):
         forward_kinematics, aba = pin.forwardKinematics, pin.aba
         continuous, configuration_of = self._continuous, self.robot.configuration
         plant = self
+        joint_torque = self.joint_torque
 
         def stage_acceleration(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
             configuration = configuration_of(q) if continuous else q
             forward_kinematics(model, data, configuration, v)
             stage()
             plant._wrench_of = None
-            return aba(model, data, configuration, v, tau, fext)
+            return aba(model, data, configuration, v, joint_torque(tau, v), fext)
 
         return stage_acceleration
+
+    def joint_torque(self, tau: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """τ − B q̇ [N·m], the torque ABA gets (``tau`` itself without viscous friction).
+
+        A buffer of the plant, overwritten by the next call.
+        """
+        if self._viscous is None:
+            return tau
+        out = self._joint_torque
+        np.multiply(self._viscous, v, out=out)
+        return np.subtract(tau, out, out=out)
 
     def _python_stage(self) -> None:
         """:func:`contact_stage` with the model's Python ``contact_force`` as the law."""
@@ -381,7 +411,8 @@ class PinocchioPlant(Plant):
         if contact is not self._wrench_of:  # else ABA's f_ext is still the one of its stage
             frame_wrench_on_joint(contact.frame, self._frame_in_joint, self._contact_wrench)
             self._wrench_of = contact
-        return pin.aba(self._model, self._data, configuration, v, tau, self._fext)
+        torque = self.joint_torque(tau, v)
+        return pin.aba(self._model, self._data, configuration, v, torque, self._fext)
 
     def step(
         self,
@@ -391,5 +422,22 @@ class PinocchioPlant(Plant):
         h: float,
         contact: ContactState | None = None,
     ) -> tuple[np.ndarray, np.ndarray]:
-        """One step of the configured integrator (see :mod:`afsmc_pin.simulation.integrators`)."""
-        return self.integrate(self, q, v, tau, h, contact)
+        """One step of the configured integrator (see :mod:`afsmc_pin.simulation.integrators`).
+
+        With Coulomb friction, the implicit friction step around it
+        (:mod:`~afsmc_pin.simulation.joint_friction_step`): the friction torque f of the step
+        (:attr:`friction_torque`, and :attr:`friction_state`: 0 where a joint sticks) is held
+        with τ over the step, then the stuck joints' velocities are set to 0.
+        """
+        if self._dry_friction is None:
+            return self.integrate(self, q, v, tau, h, contact)
+        coulomb, static = self._dry_friction
+        first = np.array(self.acceleration(q, v, tau, contact))
+        configuration = self.robot.configuration(q) if self._continuous else q
+        M_inv = pin.computeMinverse(self._model, self._data, configuration)
+        work, indices = self._friction_work, self._friction_indices
+        friction, state = self.friction_torque, self.friction_state
+        friction_step_torque(M_inv, v, first, h, coulomb, static, friction, state, work, indices)
+        q_next, v_next = self.integrate(self, q, v, tau - friction, h, contact, first)
+        hold_stuck_joints(M_inv, state, v_next, work, indices)
+        return q_next, v_next
