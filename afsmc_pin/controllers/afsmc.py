@@ -375,19 +375,23 @@ class AFSMC(SlidingModeController):
             afsmc_step_on_fixed_surface(
                 q, v, measured_wrench, sliding.row, *self._fixed_surface_step
             )
-            return self._tau
-        sliding = self.measure(t, q, v, measured_wrench, measured_task)
-        afsmc_measured_step(sliding.row, self.workspace, self.indices, sliding.feedback.K_hat)
-        self.last = sliding
+        else:
+            sliding = self.measure(t, q, v, measured_wrench, measured_task)
+            afsmc_measured_step(sliding.row, self.workspace, self.indices, sliding.feedback.K_hat)
+            self.last = sliding
+        if self.friction_compensation is not None:  # at q̇_r = q̇ − s
+            self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, self._tau)
         return self._tau
 
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
-        """Eqs. (42)-(43): τ = −(θ̂ᵀW(s) + K_P s + K_I ∫s)."""
+        """Eqs. (42)-(43): τ = −(θ̂ᵀW(s) + K_P s + K_I ∫s) (+ the friction compensation)."""
         tau = np.empty(self.robot.nq)
         afsmc_torque(
             sliding.s, self.fuzzy.rules, self.adapted, self.adapted_matrices,
             float(self.params.sign), tau,
         )  # fmt: skip
+        if self.friction_compensation is not None:
+            self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, tau)
         return tau
 
     def adapt(self, sliding: SlidingVariable) -> None:

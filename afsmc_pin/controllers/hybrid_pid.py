@@ -13,6 +13,7 @@ from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import (
     POSITION_BANDWIDTH_RATIO,
+    StartModel,
     start_model,
     task_space_gains,
 )
@@ -214,6 +215,14 @@ class HybridPID(TaskSpaceController):
         return params.model_copy(
             update={name: derived[name] for name in names if getattr(params, name) is None}
         )
+
+    def task_damping(self, start: StartModel) -> np.ndarray:
+        """D_x = S_x diag(K_D) S_x + c_F d̂ d̂ᵀ at q0 [N·s/m], (m, m)."""
+        d = start.direction_task
+        S_position = np.eye(d.size) - np.outer(d, d)
+        K_D = gain_vector(self.params.position_damping, d.size, "controller.position_damping")
+        force_damping = float(self.params.force_damping or 0.0)
+        return S_position @ np.diag(K_D) @ S_position + force_damping * np.outer(d, d)
 
     def task_force(
         self,

@@ -338,13 +338,17 @@ class IdealSMC(SlidingModeController):
             sliding = self.measure(t, q, v, measured_wrench, measured_task)
             self.measured_step(sliding.row, sliding.feedback.K_hat, *self._step_arguments)
         self.last, self.motion = sliding, self._step_motion
+        if self.friction_compensation is not None:  # after eq. (22)/(25): at q̇_r
+            self.friction_compensation.add(self._step_motion.qdot_r, self._tau)
         return self._tau
 
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
-        """Eq. (22): τ = τ_e + ẑ − K_D s."""
+        """Eq. (22): τ = τ_e + ẑ − K_D s (+ the model's friction at q̇_r, if compensated)."""
         self.equivalent_torque(sliding)
         tau = np.empty(self.robot.nq)
         ideal_torque_into(self.tau_e, self.z_hat, sliding.s, self.K_D, tau)
+        if self.friction_compensation is not None and self.motion is not None:
+            self.friction_compensation.add(self.motion.qdot_r, tau)
         return tau
 
     def equivalent_torque(self, sliding: SlidingVariable) -> np.ndarray:

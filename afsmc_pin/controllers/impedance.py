@@ -13,6 +13,7 @@ from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import (
     POSITION_BANDWIDTH_RATIO,
+    StartModel,
     start_model,
     task_space_gains,
 )
@@ -191,6 +192,10 @@ class Impedance(TaskSpaceController):
         return params.model_copy(
             update={name: derived[name] for name in names if getattr(params, name) is None}
         )
+
+    def task_damping(self, start: StartModel) -> np.ndarray:
+        """D_x = diag(D) [N·s/m], (m, m)."""
+        return np.diag(gain_vector(self.params.damping, start.J.shape[0], "controller.damping"))
 
     def task_force(
         self,

@@ -15,9 +15,15 @@ from afsmc_pin.compiled import (
     matrix_part,
     vector_part,
 )
-from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
+from afsmc_pin.controllers.controller import (
+    DEFAULT_FRICTION_VELOCITY,
+    Controller,
+    ControllerContext,
+    ControllerParams,
+)
 from afsmc_pin.controllers.decomposition import Decomposition, decompose_into, recombine_into
 from afsmc_pin.controllers.feedback import Feedback, feedback_size
+from afsmc_pin.controllers.friction_compensation import friction_compensation
 from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import FilteredDerivative, TaskMeasurement
 from afsmc_pin.controllers.sliding_surface import SlidingSurface, advance_integral, sliding_surface
@@ -375,6 +381,12 @@ class SlidingModeController(Controller):
         #: sizes, support columns, task rows (:func:`~afsmc_pin.controllers.feedback.index_views`)
         self.indices = self.feedback.indices(self.own_index())
         self.last: SlidingVariable | None = None
+        #: the model's joint friction at q̇_r, added to τ (``friction_compensation``), or None
+        self.friction_compensation = friction_compensation(
+            self.robot,
+            params.friction_compensation,
+            params.friction_velocity or DEFAULT_FRICTION_VELOCITY,
+        )
 
     @abstractmethod
     def own_sizes(self, n: int, m: int, l: int) -> tuple[int, int]:

@@ -10,7 +10,12 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import fill_vector, kernel, layout, matrix_part, vector_part
-from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
+from afsmc_pin.controllers.controller import (
+    DEFAULT_FRICTION_VELOCITY,
+    Controller,
+    ControllerContext,
+    ControllerParams,
+)
 from afsmc_pin.controllers.decomposition import right_pseudo_inverse_into, singular_damping
 from afsmc_pin.controllers.feedback import (
     Feedback,
@@ -20,9 +25,11 @@ from afsmc_pin.controllers.feedback import (
     measure_on_fixed_surface,
     measured_views,
 )
+from afsmc_pin.controllers.friction_compensation import friction_compensation
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import (
     POSITION_BANDWIDTH_RATIO,
+    StartModel,
     sampled_rate_limit,
     start_model,
 )
@@ -428,6 +435,35 @@ class TaskSpaceController(Controller):
         )  # fmt: skip
         self._step = TaskSpaceStep(self.feedback, views[0], views[3], views[5])
         self.last: TaskSpaceStep | None = None
+        #: the model's joint friction at the measured q̇, added to τ, or None
+        self.friction_compensation = friction_compensation(
+            self.robot, params.friction_compensation, self._friction_velocity(context)
+        )
+
+    def _friction_velocity(self, context: ControllerContext) -> float | np.ndarray:
+        """v_s: ``friction_velocity``, or the default raised to 2 F̂_c,j / d_j per joint.
+
+        d_j = (Jᵀ D_x J)_jj (+ D_q,j on a redundant arm) at q0: the compensation's slope at
+        rest F̂_c/v_s is then at most half the law's joint damping
+        (:mod:`~afsmc_pin.controllers.friction_compensation`).
+        """
+        params = self.params
+        if params.friction_velocity is not None:
+            return params.friction_velocity
+        if not params.friction_compensation:
+            return DEFAULT_FRICTION_VELOCITY
+        start = start_model(context)
+        damping = np.diag(start.J.T @ self.task_damping(start) @ start.J).copy()
+        if start.J.shape[1] > start.J.shape[0]:
+            damping += gain_vector(params.posture_damping, damping.size, "posture_damping")
+        coulomb = self.robot.joint_friction.coulomb
+        floor = np.divide(2.0 * coulomb, damping, out=np.full(damping.size, np.inf),
+                          where=damping > 0)  # fmt: skip
+        return np.maximum(DEFAULT_FRICTION_VELOCITY, np.where(coulomb > 0, floor, 0.0))
+
+    @abstractmethod
+    def task_damping(self, start: StartModel) -> np.ndarray:
+        """The law's task-space damping D_x at q0 [N·s/m], (m, m) (friction compensation)."""
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -469,6 +505,8 @@ class TaskSpaceController(Controller):
             feedback = self.feedback.measure(q, v, measured_wrench, measured_task)
             self.measured_step(self._grid_row(t), feedback.K_hat, *self._measured_arguments)
         self.last = self._step
+        if self.friction_compensation is not None:  # at the measured q̇
+            self.friction_compensation.add(self.feedback.state.v, self._tau)
         return self._tau
 
     @staticmethod

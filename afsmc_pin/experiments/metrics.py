@@ -22,6 +22,9 @@ POSITION_AFTER = 3.0
 TORQUE_TV_AFTER = 0.1
 #: Band around F_d within which the force counts as recovered after an event, × |F_d|.
 RECOVERY_BAND = 0.05
+#: A joint slower than this counts as stuck [rad/s] (the Pinocchio plant's stuck joints are
+#: at exactly 0; MuJoCo's soft friction loss creeps at ~10⁻⁶ rad/s).
+STUCK_SPEED = 1e-5
 
 
 def force_overshoot_percent(F: np.ndarray, F_d: np.ndarray) -> float:
@@ -103,6 +106,58 @@ def null_space_posture_error(
     return rows, errors
 
 
+def _schmitt_cycles(signal: np.ndarray, low: float, high: float) -> int:
+    """Upward crossings of ``high`` each after a visit below ``low``: the cycles of a signal."""
+    cycles, below = 0, False
+    for value in signal:
+        if value < low:
+            below = True
+        elif value > high and below:
+            cycles += 1
+            below = False
+    return cycles
+
+
+def stick_slip_metrics(
+    t: np.ndarray, F: np.ndarray, F_d: np.ndarray, v: np.ndarray
+) -> dict[str, Any]:
+    """How the force and the joints stick and slip over the second half of a run.
+
+    ``stick_slip_force_range_N``: [min, max] of the true force F in the window;
+    ``stick_slip_amplitude_N``: half the peak-to-peak of F − F_d there;
+    ``stick_slip_frequency_Hz``: cycles of F − F_d per second, a cycle being a rise through
+    mean + a/2 after a fall below mean − a/2 (a the amplitude; hysteresis so that noise does
+    not count); ``joint_stuck_fraction``: per joint, the share of control steps with
+    |q̇_j| ≤ :data:`STUCK_SPEED`; ``joint_breakaway_rate_Hz``: per joint, how often it goes
+    from stuck to moving per second. A joint that holds still by design (a pose held on the
+    surface) is stuck 100 % of the time and breaks away at 0 Hz.
+
+    Parameters
+    ----------
+    t : times [s], (N,).
+    F, F_d : true and desired force along the normal [N], (N,).
+    v : joint velocities [rad/s], (N, n).
+    """
+    window = t >= t[0] + 0.5 * (t[-1] - t[0])
+    duration = float(t[window][-1] - t[window][0]) if window.sum() > 1 else 0.0
+    error = F[window] - F_d[window]
+    amplitude = 0.5 * float(np.ptp(error)) if error.size else 0.0
+    centre = float(np.mean(error)) if error.size else 0.0
+    cycles = _schmitt_cycles(error, centre - 0.5 * amplitude, centre + 0.5 * amplitude)
+    stuck = np.abs(v[window]) <= STUCK_SPEED
+    breakaways = np.sum(stuck[:-1] & ~stuck[1:], axis=0)
+    return {
+        "stick_slip_window_start_s": float(t[window][0]),
+        "stick_slip_force_range_N": [float(np.min(F[window])), float(np.max(F[window]))],
+        "stick_slip_amplitude_N": amplitude,
+        "stick_slip_frequency_Hz": cycles / duration if duration > 0 and amplitude > 0 else 0.0,
+        "joint_stuck_fraction": [float(value) for value in np.mean(stuck, axis=0)],
+        "joint_breakaway_rate_Hz": [
+            float(count / duration) if duration > 0 else 0.0 for count in breakaways
+        ],
+    }
+
+
 def arm_metrics(
     arrays: dict[str, np.ndarray], robot: RobotModel, task: TaskSpace
 ) -> dict[str, Any]:
@@ -111,7 +166,8 @@ def arm_metrics(
     ``null_space_posture_error_*`` are None when n ≤ m (no self-motion). Joint limits are
     the true model's; ``torque_saturated_fraction`` is the fraction of control steps at
     which any joint's torque was clipped at its effort limit (0 with ``torque_limits: none``)
-    and ``torque_saturated_joints`` names the joints clipped at least once.
+    and ``torque_saturated_joints`` names the joints clipped at least once. Then
+    :func:`stick_slip_metrics`.
     """
     q = arrays["q"]
     violation = joint_limit_violation(q, robot.lower_position_limit, robot.upper_position_limit)
@@ -134,6 +190,9 @@ def arm_metrics(
         for name, clipped in zip(robot.joint_names, np.any(saturated, axis=0), strict=True)
         if clipped
     ]
+    metrics.update(
+        stick_slip_metrics(arrays["t"], arrays["F"][:, 0], arrays["F_d"][:, 0], arrays["v"])
+    )
     return metrics
 
 

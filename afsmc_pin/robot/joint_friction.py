@@ -34,7 +34,7 @@ if TYPE_CHECKING:
     from afsmc_pin.robot.robot_model import RobotModel
 
 #: A config value of a per-joint quantity: one for every joint, one per joint, or by name.
-JointValues = float | Sequence[float] | Mapping[str, float]
+JointValues = float | Sequence[float] | np.ndarray | Mapping[str, float]
 
 
 def _frozen(values: np.ndarray) -> np.ndarray:
@@ -113,7 +113,7 @@ def joint_values(
             )
         for name, item in value.items():
             values[names.index(name)] = _number(item, f"{key}.{name}")
-    elif isinstance(value, Sequence) and not isinstance(value, str):
+    elif isinstance(value, (Sequence, np.ndarray)) and not isinstance(value, str):
         if len(value) != len(names):
             raise ConfigError(
                 key,
