@@ -16,7 +16,7 @@ from afsmc_pin.exceptions import AfsmcError
 
 #: Sub-commands, in the order ``--help`` lists them.
 COMMANDS = (
-    "run", "inspect", "compare", "compare-plants", "acceptance", "bench", "sweep",
+    "run", "inspect", "compare", "compare-plants", "acceptance", "friction", "bench", "sweep",
     "montecarlo", "reproduce", "viz",
 )  # fmt: skip
 
