@@ -102,7 +102,9 @@ def test_stiction_a_sliding_joint_keeps_sliding_between_the_two_levels():
     _, v = push(plant, 1.3, duration=0.5)
     np.testing.assert_array_equal(v, 0.0)
     _, v = push(plant, 1.3, duration=0.5, v0=(0.01, 0.0))
-    np.testing.assert_allclose(v[0], 0.01 + 0.5 * 0.3 / inertia_about_joint1(plant.robot), rtol=2e-3)
+    np.testing.assert_allclose(
+        v[0], 0.01 + 0.5 * 0.3 / inertia_about_joint1(plant.robot), rtol=2e-3
+    )
 
 
 def test_a_sliding_joint_stops_and_sticks_when_its_friction_can_hold_it():

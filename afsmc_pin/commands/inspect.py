@@ -17,6 +17,9 @@ START_PENETRATION = 1e-3
 SLOW_MODE_RATIO = 2.0
 #: A joint closer than this fraction of its range to a limit is reported.
 NEAR_LIMIT_FRACTION = 0.05
+#: Joints whose share of J_linᵀ d̂ F_d is below this fraction of the largest are not listed
+#: in the joint-friction warning (they barely carry the force).
+FORCE_JOINT_FRACTION = 0.1
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -28,9 +31,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "solved initial joints and task pose, the singular values of the controller's task "
         "Jacobian, the inertia along the force direction and the contact frequency, the "
         "controller's gains as they will run (derived from its model where the config gives "
-        "none), the torque and joint limits, and warnings: near a singularity, a joint near "
-        "its limit, a control period too long for the contact. Exit code 0, 2 for bad "
-        "input.",
+        "none), the torque and joint limits, the plant's joint friction against the torque "
+        "the force needs, and warnings: near a singularity, a joint near its limit, a "
+        "control period too long for the contact, joint friction that can hold the force "
+        "out of its tolerance. Exit code 0, 2 for bad input.",
     )
     add_config_arguments(parser)
     return parser
@@ -57,6 +61,9 @@ def main(args: argparse.Namespace) -> int:
     start = start_model(controller.context)
     contact_state = experiment.plant.contact_state(experiment.q0, experiment.v0)
     pose = (contact_state.position_world, contact_state.rotation_world)
+    force_peak = _largest_force(experiment)
+    # The torque the desired force needs at q0, joint by joint: J_linᵀ d̂ F_d.
+    force_torque = contact_state.jacobian_linear.T @ (start.direction_world * force_peak)
     lines = [
         f"experiment '{config.name}': robot '{robot.name}', n = {robot.nq} joints "
         f"({', '.join(robot.joint_names)})",
@@ -72,6 +79,9 @@ def main(args: argparse.Namespace) -> int:
         f"  joint inertia m_j [kg m^2]    {_vector(start.joint_inertia)}",
         f"  gravity torque G(q0) [N m]    {_vector(start.G)}",
         f"  effort limits [N m]           {_vector(robot.effort_limit)}",
+        f"  joint friction F_s, F_c [N m] {_vector(robot.joint_friction.static)}, "
+        f"{_vector(robot.joint_friction.coulomb)}",
+        f"  force torque J^T d F_d [N m]  {_vector(force_torque)} (F_d = {force_peak:.4g} N)",
         f"  joint limits [rad]            lower {_vector(robot.lower_position_limit)}",
         f"                                upper {_vector(robot.upper_position_limit)}",
         f"controller '{experiment.controller_label}' as it will run "
@@ -118,6 +128,9 @@ def main(args: argparse.Namespace) -> int:
             f"{start.contact_frequency * start.period:.3g} > {CONTACT_RESOLUTION} (shorten "
             "controller.period or lower estimates.stiffness)"
         )
+    friction_warning = _joint_friction_warning(experiment, force_torque, force_peak)
+    if friction_warning:
+        warnings.append(friction_warning)
     holding = np.abs(start.G) > robot.effort_limit
     if np.any(holding & (robot.effort_limit > 0)):
         warnings.append("gravity at q0 exceeds the effort limit of some joints")
@@ -126,6 +139,62 @@ def main(args: argparse.Namespace) -> int:
         lines.append("no warnings")
     print("\n".join(lines))
     return 0
+
+
+def _largest_force(experiment: Any) -> float:
+    """The largest |F_d| over the run [N], sampled at 1001 instants."""
+    import numpy as np
+
+    force = experiment.references.force
+    times = np.linspace(0.0, experiment.config.simulation.duration, 1001)
+    return float(max(abs(float(force.sample(float(t)).value[0])) for t in times))
+
+
+def _joint_friction_warning(experiment: Any, force_torque: Any, force_peak: float) -> str:
+    """A warning when the plant's joint friction alone can hold the force out of tolerance.
+
+    Joint j meets the force through τ_F,j = (J_linᵀ d̂)_j F_d. With every joint stuck the
+    force can move only by moving some joint, and the cheapest one needs its static
+    friction: the friction holds the force anywhere within ±ΔF, ΔF = min_j F_s,j / |J_d,j|
+    (J_d,j = τ_F,j / F_d). Warned when ΔF exceeds the task's force tolerance (stick-slip of
+    that size, unless the controller knows and compensates); the text lists F_s,j / |τ_F,j|
+    of the joints that carry at least :data:`FORCE_JOINT_FRACTION` of the largest τ_F,j.
+    """
+    import numpy as np
+
+    from afsmc_pin.experiments.verdict import FORCE_TOLERANCE_MIN, FORCE_TOLERANCE_RELATIVE
+
+    robot = experiment.robot
+    static = robot.joint_friction.static
+    lever = np.abs(force_torque) / force_peak if force_peak > 0 else np.zeros(robot.nq)
+    if not np.any(static > 0) or not np.any(lever > 0):
+        return ""
+    band = float(np.min(np.where(lever > 0, static / np.where(lever > 0, lever, 1.0), np.inf)))
+    tolerance = experiment.config.task.force_tolerance or max(
+        FORCE_TOLERANCE_MIN, FORCE_TOLERANCE_RELATIVE * force_peak
+    )
+    if band <= tolerance:
+        return ""
+    carrying = np.flatnonzero(lever >= FORCE_JOINT_FRACTION * lever.max())
+    shares = ", ".join(
+        f"{robot.joint_names[j]} {100 * static[j] / abs(force_torque[j]):.0f} %" for j in carrying
+    )
+    estimate = experiment.estimated_robot.joint_friction
+    known = bool(np.any(estimate.static > 0))
+    compensated = bool(experiment.controller_section.get("friction_compensation"))
+    advice = (
+        "the controller compensates its model's friction"
+        if compensated
+        else "state it in estimates.robot.friction and set controller.friction_compensation"
+        if not known
+        else "set controller.friction_compensation"
+    )
+    return (
+        f"joint friction is a large part of the torque the force needs (F_s / |J^T d F_d|: "
+        f"{shares}): stuck joints hold the force anywhere within +-{band:.3g} N of F_d "
+        f"(min_j F_s,j / |J_d,j|), more than the task's force tolerance {tolerance:.3g} N; "
+        f"expect stick-slip ({advice})"
+    )
 
 
 def _slowest_velocity_mode(controller: Any, start: Any) -> float | None:
