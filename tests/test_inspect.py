@@ -9,12 +9,29 @@ Z1 = str(PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "z1.yaml")
 
 
 def test_inspect_prints_the_start_the_model_and_the_derived_gains(capsys):
-    assert main(["inspect", Z1]) == 0
+    assert main(["inspect", Z1, "--set", "robot.friction.coulomb=0"]) == 0
     out = capsys.readouterr().out
     for line in ("n = 6 joints", "sigma(J) at q0", "inertia along the force m_F",
                  "contact frequency w_c", "K_P0", "K_I0", "theta0", "no warnings"):  # fmt: skip
         assert line in out, line
     assert "None" not in out  # every gain is filled in
+
+
+def test_inspect_warns_of_joint_friction_that_holds_the_force(capsys):
+    """The Z1's URDF declares 1-2 N·m of joint friction: ±4.64 N of F_d = 10 N held stuck."""
+    assert main(["inspect", Z1]) == 0
+    out = capsys.readouterr().out
+    assert "joint friction F_s, F_c [N m] [1, 2, 1, 1, 1, 1], [1, 2, 1, 1, 1, 1]" in out
+    assert "warning: joint friction is a large part of the torque the force needs" in out
+    assert "joint2 284 %" in out and "within +-4.64 N of F_d" in out
+    assert "(set controller.friction_compensation)" in out  # the model has the URDF's
+    assert main(["inspect", Z1, "--set", "controller.friction_compensation=true"]) == 0
+    assert "(the controller compensates its model's friction)" in capsys.readouterr().out
+    unknown = ["--set", "robot.friction.coulomb=1.0", "--set", "estimates.robot.friction.coulomb=0"]
+    assert main(["inspect", Z1, *unknown]) == 0
+    assert "(state it in estimates.robot.friction and set" in capsys.readouterr().out
+    assert main(["inspect", Z1, "--set", "robot.friction.coulomb=0.1"]) == 0
+    assert "joint friction is a large part" not in capsys.readouterr().out
 
 
 def test_inspect_warns_of_a_tool_inside_the_surface(capsys):

@@ -57,6 +57,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     parser.add_argument(
         "--readme", type=Path, default=None, help="write the table into this file's block too"
     )
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the runs OUT already holds (same config), run only the others",
+    )
     add_workers_argument(parser)
     add_override_argument(parser, help="override a config value in every run (repeatable)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -87,7 +92,7 @@ def main(args: argparse.Namespace) -> int:
     with executor_from_args(args) as executor:
         study = run_friction_study(
             paths, dynamics, args.duration, args.known, controllers, args.workers, out,
-            overrides, not args.quiet, executor,
+            overrides, not args.quiet, executor, args.resume,
         )  # fmt: skip
     options = [
         f"--{name} {value:g}"

@@ -1,8 +1,11 @@
 """The joint-friction study: every arm config × every controller with friction on the plant.
 
 Each config runs with the same joint dynamics on the true plant for every joint (Coulomb,
-static and viscous friction, armature: ``robot.friction`` and ``robot.armature``), judged
-as the acceptance runs are (:func:`~afsmc_pin.experiments.acceptance.judge`). By default
+static and viscous friction, armature: ``robot.friction`` and ``robot.armature``). A run
+passes if it passes acceptance (:func:`~afsmc_pin.experiments.acceptance.judge`: mean
+force error over the last 2 s, path after 3 s...) and meets its task (the run's ``task``
+verdict: max |F − F_d| over its last second within tolerance, which a stick-slip cycle
+that averages out does not). By default
 the controller does not know them (its model is the URDF's); with ``known`` it is told
 (``estimates.robot.friction`` and ``estimates.robot.armature`` the plant's) and compensates
 (``controller.friction_compensation``). The runs go through the acceptance sweeps (one
@@ -19,15 +22,9 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.acceptance import (
-    DEFAULT_CONTROLLERS,
-    AcceptanceTable,
-    Verdict,
-    judge,
-    run_acceptance,
-)
+from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS, AcceptanceTable, Verdict, judge
 from afsmc_pin.experiments.executor import Executor
-from afsmc_pin.experiments.sweep import CaseResult
+from afsmc_pin.experiments.sweep import CaseResult, Sweep, run_sweeps
 
 #: A joint counts in a failing cell's note when it sticks this share of the window or more.
 STUCK_NOTE_FRACTION = 0.2
@@ -134,7 +131,7 @@ class FrictionStudy(NamedTuple):
     @property
     def counts(self) -> tuple[int, int]:
         """(runs that pass, runs)."""
-        verdicts = [v for _, row in self.table.verdicts() for v in row]
+        verdicts = [study_verdict(r) for t in self.table.tables for r in t.results]
         return sum(v.passed for v in verdicts), len(verdicts)
 
     def markdown(self) -> str:
@@ -157,15 +154,33 @@ class FrictionStudy(NamedTuple):
             "",
             f"{passed} of {total} runs pass; {self.dynamics.describe()}, {told}; "
             f"{self.duration:g} s each. ✓: force error % of F_d over the last 2 s / largest "
-            "tangential error after 3 s in mm; ✗: what failed, then the force over the "
-            "second half of the run (range, ± half its peak-to-peak at the rate of its "
-            f"cycles) and the joints stuck ≥ {100 * STUCK_NOTE_FRACTION:.0f} % of that time.",
+            "tangential error after 3 s in mm; ✗: what failed (the acceptance criteria, and "
+            "max |F − F_d| over the last second against the task's tolerance), then the force "
+            "over the second half of the run (range, ± half its peak-to-peak at the rate of "
+            f"its cycles) and the joints stuck ≥ {100 * STUCK_NOTE_FRACTION:.0f} % of that "
+            "time.",
         ]
         return "\n".join(lines)
 
 
+def study_verdict(result: CaseResult) -> Verdict:
+    """Acceptance's verdict, failed too when the run missed its task (max |F − F_d|)."""
+    verdict = judge(result)
+    metrics = result.metrics
+    if metrics.get("task") != "missed" or result.status != "completed":
+        return verdict  # met; or a run that did not complete, which acceptance fails already
+    force = metrics.get("task_force_error_max_N")
+    tolerance = metrics.get("task_force_tolerance_N")
+    reason = (
+        f"max |F − F_d| {force:.3g} N > {tolerance:.3g} N"
+        if force is not None and tolerance is not None and force > tolerance
+        else "task missed"
+    )
+    return verdict._replace(passed=False, failures=(*verdict.failures, reason))
+
+
 def _cell(result: CaseResult) -> str:
-    verdict: Verdict = judge(result)
+    verdict = study_verdict(result)
     if verdict.passed:
         return (
             f"✓ {verdict.force_error_percent:.2g} % / {verdict.tangential_error_mm:.2g} mm"
@@ -187,6 +202,7 @@ def run_friction_study(
     overrides: dict[str, Any] | None = None,
     progress: bool = True,
     executor: Executor | None = None,
+    resume: bool = False,
 ) -> FrictionStudy:
     """Run every controller on every config with ``dynamics`` on the plant's joints.
 
@@ -199,6 +215,7 @@ def run_friction_study(
     controllers, workers, out_dir, progress, executor : as for
         :func:`~afsmc_pin.experiments.acceptance.run_acceptance`.
     overrides : more dotted overrides, applied after the study's.
+    resume : keep the runs ``out_dir`` already holds (same config); run the others.
     """
     dynamics = dynamics if dynamics is not None else JointDynamics()
     if duration <= 0:
@@ -207,7 +224,16 @@ def run_friction_study(
         if value is not None and not value >= 0:
             raise ConfigError(f"--{name}", f"must be >= 0 (got {value})")
     every = {**study_overrides(dynamics, duration, known), **(overrides or {})}
-    table = run_acceptance(config_paths, controllers, workers, out_dir, every, progress, executor)
+    sweeps = [
+        Sweep(path, grid={"controller.type": list(controllers)}, overrides=every, name=path.stem)
+        for path in map(Path, config_paths)
+    ]
+    out_dirs = [None if out_dir is None else Path(out_dir) / sweep.name for sweep in sweeps]
+    tables = run_sweeps(
+        sweeps, workers, out_dirs, progress, log_selection=None, label="friction",
+        executor=executor, resume=resume,
+    )  # fmt: skip
+    table = AcceptanceTable(tuple(controllers), tuple(tables))
     return FrictionStudy(dynamics, known, duration, table)
 
 
