@@ -32,3 +32,20 @@ def test_mujoco_stiffness_example_measures_k_within_5_percent():
     assert process.returncode == 0, process.stderr
     row = process.stdout.strip().splitlines()[-1].strip("|").split("|")
     assert float(row[0]) == 1e4 and abs(float(row[-1])) < 5.0
+
+
+def test_joint_friction_example_prints_both_plants_beside_the_exact_motion():
+    pytest.importorskip("mujoco")
+    script = PROJECT_ROOT / "examples" / "joint_friction_two_link.py"
+    process = subprocess.run(
+        [sys.executable, str(script), "--step", "5e-4"], capture_output=True, text=True,
+        check=False,
+    )  # fmt: skip
+    assert process.returncode == 0, process.stderr
+    rows = [line.strip("|").split("|") for line in process.stdout.splitlines()
+            if line.startswith("| 1 |")]  # fmt: skip
+    assert len(rows) == 6
+    for _, _, exact, pinocchio, mujoco in rows:
+        scale = max(float(exact), 1e-3)
+        assert abs(float(pinocchio) - float(exact)) < 0.02 * scale
+        assert abs(float(mujoco) - float(exact)) < 0.02 * scale
