@@ -118,13 +118,23 @@ def test_a_sliding_joint_stops_and_sticks_when_its_friction_can_hold_it():
     np.testing.assert_array_equal(v, 0.0)
 
 
-def test_viscous_friction_decays_the_velocity_exponentially():
-    """Joint 2 held by stiction, joint 1 with viscous b only: q̇_1 = q̇_0 e^(−b t / M_11)."""
+def test_viscous_friction_decays_the_velocity_stably_at_any_rate():
+    """Joint 2 held by stiction, joint 1 with viscous b only: q̇_1 = q̇_0 e^(−b t / M_11).
+
+    The viscous torque is linearly implicit, b v⁺ held over the step: exactly the geometric
+    decay (1 + h b/M_11)⁻ᵏ, within h b²t/(2 M_11²) of the exponential, and stable where
+    explicit RK4 (h b/M_11 < 2.78) is not.
+    """
+    for viscous, steps in ((3.0, 5000), (2e5, 10)):  # h b / M_11 ≈ 5·10⁻⁵ and 3.7
+        plant = two_link(coulomb=[0.0, 1e6], viscous=[viscous, 0.0])
+        M_11 = inertia_about_joint1(plant.robot)
+        _, v = push(plant, 0.0, duration=steps * STEP, v0=(0.2, 0.0))
+        np.testing.assert_allclose(v[0], 0.2 * (1 + STEP * viscous / M_11) ** -steps, rtol=1e-9)
+        assert v[1] == 0.0
     plant = two_link(coulomb=[0.0, 50.0], viscous=[3.0, 0.0])
-    M_11 = inertia_about_joint1(plant.robot)
     _, v = push(plant, 0.0, duration=1.0, v0=(0.2, 0.0))
-    np.testing.assert_allclose(v[0], 0.2 * np.exp(-3.0 / M_11), rtol=1e-9)
-    assert v[1] == 0.0
+    M_11 = inertia_about_joint1(plant.robot)
+    np.testing.assert_allclose(v[0], 0.2 * np.exp(-3.0 / M_11), rtol=STEP * 9.0 / M_11**2)
 
 
 def test_armature_makes_the_joint_heavier():

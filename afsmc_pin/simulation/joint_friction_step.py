@@ -1,23 +1,24 @@
-r"""Coulomb friction with stiction in the Pinocchio plant: an implicit (Moreau) friction step.
+r"""Joint friction in the Pinocchio plant: an implicit (Moreau) friction step around RK4.
 
-The plant's joints obey M q̈ = τ − b(q, q̇) − Jᵀ F̄ − B q̇ − f, with B the viscous friction
-(smooth: it stays inside the integrator's stages) and f the dry friction, set-valued:
-f_j = F_c,j sign(q̇_j) while joint j slides, any f_j in [−F_s,j, F_s,j] while it sticks.
+The plant's joints obey M q̈ = τ − C q̇ − G − Jᵀ F̄ − B q̇ − f, with B = diag(b) the viscous
+friction and f the dry friction, set-valued: f_j = F_c,j sign(q̇_j) while joint j slides,
+any f_j in [−F_s,j, F_s,j] while it sticks.
 
-**The step.** Over one plant step h the smooth forces give the free acceleration
-a_free = M⁻¹(τ − b − Jᵀ F̄ − B q̇) (ABA with f = 0), and the friction is the one at the
-velocity *at the end of the step* (implicit in f, Moreau's sweeping process at the velocity
-level, as in Stewart–Trinkle time stepping):
+**The step.** Over one plant step h the other forces give the free acceleration
+a_free = M⁻¹(τ − C q̇ − G − Jᵀ F̄) (ABA without friction), and the friction is the one at the
+velocity *at the end of the step* (implicit in f and in B q̇: Moreau's sweeping process at
+the velocity level, as in Stewart–Trinkle time stepping):
 
-    v⁺ = v + h a_free − h M⁻¹ f,     f_j ∈ F_j ∂|v⁺_j|,     (1)
+    (M + hB) v⁺ = M (v + h a_free) − h f,     f_j ∈ F_j ∂|v⁺_j|,     (1)
 
 F_j = F_s,j if joint j is at rest at the start of the step (v_j = 0) and F_c,j if it
 slides. (1) says: f_j = F_j sign(v⁺_j) if the joint still moves at the end of the step,
 |f_j| ≤ F_j if it stops there. It is the optimality condition of the strictly convex
-problem min ½ (v⁺ − v_free)ᵀ M (v⁺ − v_free) + h Σ F_j |v⁺_j| (maximal dissipation), whose
-dual is the box-constrained quadratic programme (QP)
+problem min ½ (v⁺ − v_free)ᵀ (M + hB) (v⁺ − v_free) + h Σ F_j |v⁺_j| (maximal
+dissipation), whose dual is the box-constrained quadratic programme (QP)
 
-    min_f ½ fᵀ A f − fᵀ v_free,   |f_j| ≤ F_j,   A = h M⁻¹ > 0,  v_free = v + h a_free,   (2)
+    min_f ½ fᵀ A f − fᵀ v_free,  |f_j| ≤ F_j,  A = h (M + hB)⁻¹ > 0,
+    v_free = (M + hB)⁻¹ M (v + h a_free),                                           (2)
 
 with one solution: v⁺ = v_free − A f is the multiplier (v⁺_j ≥ 0 where f_j = F_j, ≤ 0 where
 f_j = −F_j, 0 in between). :func:`dry_friction_torque` solves (2) exactly by a primal-dual
@@ -26,29 +27,35 @@ upper bound when v⁺_j + A_jj f_j, the velocity it would have without its own f
 exceeds A_jj F_j, the most its friction can take off in one step (for f = 0 this is
 Karnopp's per-joint stick test); the others stick and their f solves A_SS f_S = v_free,S −
 A_S,¬S f_¬S (one Cholesky). It stops when the sets repeat, in one to three passes on the
-arms here; projected Gauss–Seidel takes over if it has not after 4n + 4 passes.
+arms here; projected Gauss–Seidel takes over if it has not after 4n + 4 passes. With
+N = M⁻¹ and D = diag(√(h b)), (M + hB)⁻¹ = N − N D S⁻¹ D N and (M + hB)⁻¹ M = I − N D S⁻¹ D,
+S = I + D N D symmetric positive definite (Woodbury): one Cholesky, no inverse of M.
 
-**With RK4.** f is held over the step like τ (:meth:`PinocchioPlant.step`): while a joint
-slides F_c sign(q̇) is constant, so the integrator keeps its order. ABA is affine in τ, so
-the integrator's first stage is a_free − M⁻¹ f, no second ABA. A stuck joint ends the RK4
-step with q̇ = O(h²), not 0 (the torque it needs changes as the others move within the
-step); :func:`hold_stuck_joints` applies the impulse that the stick constraint would, p =
-((M⁻¹)_SS)⁻¹ v_S and v ← v − M⁻¹_:,S p, which sets v_S = 0 exactly and moves the sliding
-joints consistently. The next step then finds those joints at rest (v_j = 0, no velocity
-threshold) and gives them F_s: breakaway at F_s, sliding at F_c, sticking again when a
-sliding joint's velocity would cross zero within a step and F_c suffices to hold it.
+**With RK4.** The friction torque f + B v⁺ is held over the step like τ
+(:meth:`PinocchioPlant.step`): while a joint slides F_c sign(q̇) is constant, so RK4 keeps its
+order for the dry friction; the viscous torque B v⁺ is first-order (linearly implicit
+Euler), which keeps the step stable for any b: the xArm 7's URDF declares 2 N·m·s/rad on a
+wrist of 1.4·10⁻⁴ kg·m², h b/m = 7.3 at 0.5 ms, where explicit RK4 (stable below 2.78)
+diverges. ABA is affine in τ, so the integrator's first stage is a_free − M⁻¹(f + B v⁺), no
+second ABA. A stuck joint ends the RK4 step with q̇ = O(h²), not 0 (the torque it needs
+changes as the others move within the step); :func:`hold_stuck_joints` applies the impulse
+the stick constraint would, p = ((M⁻¹)_SS)⁻¹ v_S and v ← v − M⁻¹_:,S p, which sets v_S = 0
+exactly and moves the sliding joints consistently. The next step then finds those joints at
+rest (v_j = 0, no velocity threshold) and gives them F_s: breakaway at F_s, sliding at F_c,
+sticking again when a sliding joint's velocity would cross zero within a step and F_c
+suffices to hold it.
 
 **Why not a smooth law.** A regularised Coulomb law F_c tanh(q̇/v_s) creeps at stick
-(q̇ ≈ v_s τ/F_c under a torque τ < F_c) and is stiff: its slope F_c/v_s on a joint of
-inertia m adds a rate F_c/(v_s m), and explicit RK4 needs h · rate < 2.8. With F_c = 1 N·m,
-m = 0.1 kg·m² and v_s = 10⁻⁴ rad/s that is h < 28 µs, 7 to 18 times shorter than the
-0.2–0.5 ms steps the configs use; at those steps v_s ≥ 1–2 mrad/s and the "stuck" joint
-creeps at 10⁻³ rad/s under half its breakaway torque. LuGre's bristles are a stiff spring
-(σ₀ ≈ 10⁴–10⁵ N·m/rad) with the same limit. The implicit step has no stiffness and no creep:
-a joint pushed below its breakaway torque does not move (``tests/test_joint_friction.py``
-measures |Δq| < 10⁻¹² rad over 1 s at 0.99 F_s), one pushed above it accelerates at
-(τ − F_c)/I from the first step. The price is first-order accuracy at the instants a joint
-sticks or breaks away (the transition is located within one step).
+(q̇ ≈ v_s artanh(τ/F_c) under a torque τ < F_c) and is stiff: its slope F_c/v_s on a joint
+of inertia m adds a rate F_c/(v_s m), and explicit RK4 needs h · rate < 2.78. On a
+0.1 kg·m² joint with F_c = 1 N·m at h = 0.2 ms that is v_s ≥ 0.72 mrad/s, and pushed at
+95 % of F_c the joint creeps at 1.3 mrad/s instead of sticking
+(``examples/joint_friction_two_link.py``). LuGre's bristles are a stiff spring with the
+same limit. The implicit step has no stiffness and no creep: a joint pushed below its
+breakaway torque does not move (``tests/test_joint_friction_step.py``: |Δq| < 10⁻¹² rad
+over 1 s at 0.99 F_s), one pushed above it accelerates at (τ − F_c)/I from the first step.
+The price is first-order accuracy at the instants a joint sticks or breaks away (the
+transition is located within one step) and in the viscous torque.
 """
 
 from __future__ import annotations
@@ -59,16 +66,17 @@ import numpy as np
 
 from afsmc_pin.compiled import kernel
 
-#: Columns of the float work array of :func:`friction_step_torque`, (n, 2n + WORK_COLUMNS):
-#: A = h M⁻¹ (n), a Cholesky factor (n), then v_free, F, v⁺, a right-hand side, new sets.
-WORK_COLUMNS = 5
+#: Columns of the float work array of :func:`friction_step_torque`, (n, 4n + WORK_COLUMNS):
+#: A (n), the solver's Cholesky factor (n) and v⁺, right-hand side, new sets (3), S and
+#: S⁻¹ D N (n each), then v_free, F, D, S⁻¹ D u (4).
+WORK_COLUMNS = 7
 #: Sweeps of projected Gauss–Seidel if the active-set passes have not settled.
 GAUSS_SEIDEL_SWEEPS = 500
 
 
 def friction_work(n: int) -> tuple[np.ndarray, np.ndarray]:
     """The float and index scratch of the friction kernels for n joints."""
-    return np.zeros((n, 2 * n + WORK_COLUMNS)), np.zeros(n, dtype=np.int64)
+    return np.zeros((n, 4 * n + WORK_COLUMNS)), np.zeros(n, dtype=np.int64)
 
 
 @kernel(inline=True)
@@ -193,20 +201,24 @@ def dry_friction_torque(A, v_free, bound, torque, state, work, indices):
 
 
 @kernel
-def friction_step_torque(M_inv, v, a_free, h, coulomb, static, torque, state, work, indices):
-    """The dry friction f of one plant step; a_free becomes the first stage's a_free − M⁻¹ f.
+def friction_step_torque(
+    M_inv, v, a_free, h, coulomb, static, viscous, friction, held, state, work, indices
+):
+    """The joint friction of one plant step (module docstring, (1)-(2)).
 
-    F_j = F_s,j where v_j = 0 (at rest), F_c,j elsewhere; A = h M⁻¹, v_free = v + h a_free
-    (module docstring, (1)-(2)).
+    F_j = F_s,j where v_j = 0 (at rest), F_c,j elsewhere.
 
     Parameters
     ----------
-    M_inv : M⁻¹ at the step's start [1/(kg·m²)], (n, n), symmetric.
+    M_inv : N = M⁻¹ at the step's start [1/(kg·m²)], (n, n), symmetric.
     v : q̇ at the step's start [rad/s], (n,).
-    a_free : q̈ without dry friction [rad/s²], (n,); overwritten with q̈ with it.
+    a_free : q̈ without joint friction [rad/s²], (n,); overwritten with the first stage's
+        q̈ with it, a_free − M⁻¹ (f + B v⁺).
     h : plant step [s].
-    coulomb, static : F_c, F_s [N·m], (n,).
-    torque, state : as in :func:`dry_friction_torque`, written.
+    coulomb, static, viscous : F_c, F_s [N·m], b [N·m·s/rad], (n,).
+    friction : the dry friction f [N·m], (n,), written.
+    held : f + B v⁺ [N·m], the friction torque held over the step, (n,), written.
+    state : as in :func:`dry_friction_torque`, written.
     work, indices : :func:`friction_work` (n).
 
     Returns
@@ -214,18 +226,55 @@ def friction_step_torque(M_inv, v, a_free, h, coulomb, static, torque, state, wo
     The active-set passes (:func:`dry_friction_torque`).
     """
     n = v.size
-    A, solver_work = work[:, 0:n], work[:, n:]
-    v_free, bound = work[:, 2 * n + 3], work[:, 2 * n + 4]  # past the solver's n + 3 columns
+    A, solver_work = work[:, 0:n], work[:, n : 2 * n + 3]
+    S, X = work[:, 2 * n + 3 : 3 * n + 3], work[:, 3 * n + 3 : 4 * n + 3]
+    v_free, bound = work[:, 4 * n + 3], work[:, 4 * n + 4]
+    d, z = work[:, 4 * n + 5], work[:, 4 * n + 6]
+    factor, rhs = solver_work[:, 0:n], solver_work[:, n + 1]
+    damped = False
+    for i in range(n):
+        v_free[i] = v[i] + h * a_free[i]  # u
+        bound[i] = static[i] if v[i] == 0.0 else coulomb[i]
+        d[i] = math.sqrt(h * viscous[i])
+        if viscous[i] > 0.0:
+            damped = True
     for i in range(n):
         for j in range(n):
             A[i, j] = h * M_inv[i, j]
-        v_free[i] = v[i] + h * a_free[i]
-        bound[i] = static[i] if v[i] == 0.0 else coulomb[i]
-    passes = dry_friction_torque(A, v_free, bound, torque, state, solver_work, indices)
+    if damped:  # (M + hB)⁻¹ = N − N D S⁻¹ D N, (M + hB)⁻¹ M u = u − N D S⁻¹ D u
+        for i in range(n):
+            indices[i] = i
+            for j in range(n):
+                S[i, j] = d[i] * M_inv[i, j] * d[j] + (1.0 if i == j else 0.0)
+        for j in range(n):  # X = S⁻¹ D N, column by column
+            for i in range(n):
+                rhs[i] = d[i] * M_inv[i, j]
+            _solve_on_subset(S, indices, n, rhs, factor, X[:, j])
+        for i in range(n):
+            rhs[i] = d[i] * v_free[i]
+        _solve_on_subset(S, indices, n, rhs, factor, z)
+        for i in range(n):
+            total = 0.0
+            for k in range(n):
+                total += M_inv[i, k] * d[k] * z[k]
+            rhs[i] = total
+            for j in range(n):
+                correction = 0.0
+                for k in range(n):
+                    correction += M_inv[i, k] * d[k] * X[k, j]
+                A[i, j] -= h * correction
+        for i in range(n):
+            v_free[i] -= rhs[i]
+    passes = dry_friction_torque(A, v_free, bound, friction, state, solver_work, indices)
+    for i in range(n):  # held = f + B v⁺, v⁺ = v_free − A f
+        total = v_free[i]
+        for j in range(n):
+            total -= A[i, j] * friction[j]
+        held[i] = friction[i] + viscous[i] * total
     for i in range(n):
         total = 0.0
         for j in range(n):
-            total += M_inv[i, j] * torque[j]
+            total += M_inv[i, j] * held[j]
         a_free[i] -= total
     return passes
 
@@ -234,7 +283,8 @@ def friction_step_torque(M_inv, v, a_free, h, coulomb, static, torque, state, wo
 def hold_stuck_joints(M_inv, state, v_next, work, indices):
     """Set the stuck joints' (state 0) velocities to 0 by the stick constraint's impulse.
 
-    p = ((M⁻¹)_SS)⁻¹ v_S, v ← v − M⁻¹_:,S p; then v_S = 0 exactly (module docstring).
+    p = ((M⁻¹)_SS)⁻¹ v_S, v ← v − M⁻¹_:,S p; then v_S = 0 exactly (module docstring). The
+    work array's first 2n + 1 columns are used.
 
     Parameters
     ----------

@@ -11,9 +11,9 @@ user plugin, a sphere, a withdrawn plane) is called through its Python ``contact
 between the frame and wrench kernels.
 
 Joint friction and armature are the robot's (:mod:`~afsmc_pin.robot.joint_friction`):
-armature is in Pinocchio's M (``model.armature``, which ABA uses), viscous friction −B q̇ is
-added to τ at every stage, and Coulomb friction with stiction is an implicit friction step
-around the integrator (:mod:`~afsmc_pin.simulation.joint_friction_step`).
+armature is in Pinocchio's M (``model.armature``, which ABA uses); Coulomb friction with
+stiction and viscous friction are an implicit friction step around the integrator
+(:mod:`~afsmc_pin.simulation.joint_friction_step`).
 """
 
 from __future__ import annotations
@@ -253,12 +253,15 @@ class PinocchioPlant(Plant):
         #: the contact state whose −F̄ ABA's external forces hold (its stage ran last), if any
         self._wrench_of: ContactState | None = None
         friction = robot.joint_friction
-        #: viscous friction B [N·m·s/rad] (None: none) and τ − B q̇, the torque ABA gets
-        self._viscous = np.array(friction.viscous) if friction.has_viscous else None
-        self._joint_torque = np.zeros(robot.nq)
-        #: Coulomb and static friction [N·m] and the friction step's buffers, if any
-        self._dry_friction = (friction.coulomb, friction.static) if friction.dry else None
-        self.friction_torque, self.friction_state = np.zeros(robot.nq), np.zeros(robot.nq)
+        #: F_c, F_s [N·m] and b [N·m·s/rad] of the joints, or None without joint friction
+        self._joint_friction = (
+            (np.array(friction.coulomb), np.array(friction.static), np.array(friction.viscous))
+            if friction.dry or friction.has_viscous
+            else None
+        )
+        #: the last step's dry friction f [N·m], f + B v⁺ [N·m] and sets (0: the joint sticks)
+        self.friction_torque, self.held_friction = np.zeros(robot.nq), np.zeros(robot.nq)
+        self.friction_state = np.zeros(robot.nq)
         self._friction_work, self._friction_indices = friction_work(robot.nq)
         self._bind(contact_model)
         self._load_kernels()
@@ -321,27 +324,15 @@ class PinocchioPlant(Plant):
         forward_kinematics, aba = pin.forwardKinematics, pin.aba
         continuous, configuration_of = self._continuous, self.robot.configuration
         plant = self
-        joint_torque = self.joint_torque
 
         def stage_acceleration(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
             configuration = configuration_of(q) if continuous else q
             forward_kinematics(model, data, configuration, v)
             stage()
             plant._wrench_of = None
-            return aba(model, data, configuration, v, joint_torque(tau, v), fext)
+            return aba(model, data, configuration, v, tau, fext)
 
         return stage_acceleration
-
-    def joint_torque(self, tau: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """τ − B q̇ [N·m], the torque ABA gets (``tau`` itself without viscous friction).
-
-        A buffer of the plant, overwritten by the next call.
-        """
-        if self._viscous is None:
-            return tau
-        out = self._joint_torque
-        np.multiply(self._viscous, v, out=out)
-        return np.subtract(tau, out, out=out)
 
     def _python_stage(self) -> None:
         """:func:`contact_stage` with the model's Python ``contact_force`` as the law."""
@@ -396,6 +387,8 @@ class PinocchioPlant(Plant):
     ) -> np.ndarray:
         """Joint accelerations q̈ = ABA(q, q̇, τ, f_ext = −F̄) [rad/s^2], eq. (1).
 
+        Without joint friction (set-valued, applied by :meth:`step`).
+
         Returns Pinocchio's own buffer (``data.ddq``), overwritten by the next call of this
         plant: copy it to keep it.
 
@@ -411,8 +404,7 @@ class PinocchioPlant(Plant):
         if contact is not self._wrench_of:  # else ABA's f_ext is still the one of its stage
             frame_wrench_on_joint(contact.frame, self._frame_in_joint, self._contact_wrench)
             self._wrench_of = contact
-        torque = self.joint_torque(tau, v)
-        return pin.aba(self._model, self._data, configuration, v, torque, self._fext)
+        return pin.aba(self._model, self._data, configuration, v, tau, self._fext)
 
     def step(
         self,
@@ -424,20 +416,23 @@ class PinocchioPlant(Plant):
     ) -> tuple[np.ndarray, np.ndarray]:
         """One step of the configured integrator (see :mod:`afsmc_pin.simulation.integrators`).
 
-        With Coulomb friction, the implicit friction step around it
-        (:mod:`~afsmc_pin.simulation.joint_friction_step`): the friction torque f of the step
-        (:attr:`friction_torque`, and :attr:`friction_state`: 0 where a joint sticks) is held
-        with τ over the step, then the stuck joints' velocities are set to 0.
+        With joint friction, the implicit friction step around it
+        (:mod:`~afsmc_pin.simulation.joint_friction_step`): the friction torque f + B v⁺ of
+        the step (:attr:`held_friction`; the dry part in :attr:`friction_torque`, and
+        :attr:`friction_state`: 0 where a joint sticks) is held with τ over the step, then the
+        stuck joints' velocities are set to 0. (:meth:`acceleration` is q̈ without it.)
         """
-        if self._dry_friction is None:
+        if self._joint_friction is None:
             return self.integrate(self, q, v, tau, h, contact)
-        coulomb, static = self._dry_friction
+        coulomb, static, viscous = self._joint_friction
         first = np.array(self.acceleration(q, v, tau, contact))
         configuration = self.robot.configuration(q) if self._continuous else q
         M_inv = pin.computeMinverse(self._model, self._data, configuration)
-        work, indices = self._friction_work, self._friction_indices
-        friction, state = self.friction_torque, self.friction_state
-        friction_step_torque(M_inv, v, first, h, coulomb, static, friction, state, work, indices)
-        q_next, v_next = self.integrate(self, q, v, tau - friction, h, contact, first)
+        work, indices, state = self._friction_work, self._friction_indices, self.friction_state
+        friction_step_torque(
+            M_inv, v, first, h, coulomb, static, viscous, self.friction_torque,
+            self.held_friction, state, work, indices,
+        )  # fmt: skip
+        q_next, v_next = self.integrate(self, q, v, tau - self.held_friction, h, contact, first)
         hold_stuck_joints(M_inv, state, v_next, work, indices)
         return q_next, v_next
