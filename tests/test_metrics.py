@@ -66,3 +66,23 @@ def test_metrics_of_a_run_shorter_than_the_variation_window_are_strict_json():
     json.dumps(metrics, allow_nan=False)  # raises on NaN
     assert metrics["torque_total_variation_after_0.1s_Nm_per_s"] == [None, None]
     assert metrics["force_overshoot_percent"] is None  # F_d(end) = 0: undefined
+
+
+def test_stick_slip_metrics_of_a_sticking_joint_and_a_force_cycle():
+    """F = 10 + 2 sin(π t); joint 1 stuck while sin(π t + 0.3) > 0, joint 2 moving.
+
+    In the window [5, 10] s joint 1 sticks from 5.905 to 6.905, 7.905 to 8.905 and 9.905 s
+    on (2.095 s of 5) and breaks away twice.
+    """
+    from afsmc_pin.experiments.metrics import stick_slip_metrics
+
+    t = np.arange(0.0, 10.0 + 1e-9, 1e-3)
+    F = 10.0 + 2.0 * np.sin(2 * np.pi * 0.5 * t)
+    v = np.column_stack([np.where(np.sin(np.pi * t + 0.3) > 0, 0.0, 0.1), np.full(t.size, 0.2)])
+    m = stick_slip_metrics(t, F, np.full(t.size, 10.0), v)
+    assert m["stick_slip_window_start_s"] == 5.0
+    np.testing.assert_allclose(m["stick_slip_force_range_N"], [8.0, 12.0], atol=1e-6)
+    np.testing.assert_allclose(m["stick_slip_amplitude_N"], 2.0, atol=1e-6)
+    assert m["stick_slip_frequency_Hz"] == pytest.approx(0.5, rel=1e-3)
+    np.testing.assert_allclose(m["joint_stuck_fraction"], [2.095 / 5, 0.0], atol=1e-3)
+    np.testing.assert_allclose(m["joint_breakaway_rate_Hz"], [0.4, 0.0], atol=1e-3)

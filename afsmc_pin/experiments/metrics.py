@@ -106,16 +106,16 @@ def null_space_posture_error(
     return rows, errors
 
 
-def _schmitt_cycles(signal: np.ndarray, low: float, high: float) -> int:
-    """Upward crossings of ``high`` each after a visit below ``low``: the cycles of a signal."""
-    cycles, below = 0, False
-    for value in signal:
+def _schmitt_rises(signal: np.ndarray, low: float, high: float) -> np.ndarray:
+    """Indices where ``signal`` rises through ``high`` after a visit below ``low``: its cycles."""
+    rises, below = [], False
+    for index, value in enumerate(signal):
         if value < low:
             below = True
         elif value > high and below:
-            cycles += 1
+            rises.append(index)
             below = False
-    return cycles
+    return np.array(rises, dtype=int)
 
 
 def stick_slip_metrics(
@@ -127,7 +127,8 @@ def stick_slip_metrics(
     ``stick_slip_amplitude_N``: half the peak-to-peak of F − F_d there;
     ``stick_slip_frequency_Hz``: cycles of F − F_d per second, a cycle being a rise through
     mean + a/2 after a fall below mean − a/2 (a the amplitude; hysteresis so that noise does
-    not count); ``joint_stuck_fraction``: per joint, the share of control steps with
+    not count): (k − 1) over the time from the first to the k-th rise, or k per window when
+    k < 2; ``joint_stuck_fraction``: per joint, the share of control steps with
     |q̇_j| ≤ :data:`STUCK_SPEED`; ``joint_breakaway_rate_Hz``: per joint, how often it goes
     from stuck to moving per second. A joint that holds still by design (a pose held on the
     surface) is stuck 100 % of the time and breaks away at 0 Hz.
@@ -143,14 +144,21 @@ def stick_slip_metrics(
     error = F[window] - F_d[window]
     amplitude = 0.5 * float(np.ptp(error)) if error.size else 0.0
     centre = float(np.mean(error)) if error.size else 0.0
-    cycles = _schmitt_cycles(error, centre - 0.5 * amplitude, centre + 0.5 * amplitude)
+    rises = _schmitt_rises(error, centre - 0.5 * amplitude, centre + 0.5 * amplitude)
+    times = t[window][rises]
+    if amplitude <= 0 or duration <= 0:
+        frequency = 0.0
+    elif rises.size >= 2:
+        frequency = (rises.size - 1) / float(times[-1] - times[0])
+    else:
+        frequency = rises.size / duration
     stuck = np.abs(v[window]) <= STUCK_SPEED
     breakaways = np.sum(stuck[:-1] & ~stuck[1:], axis=0)
     return {
         "stick_slip_window_start_s": float(t[window][0]),
         "stick_slip_force_range_N": [float(np.min(F[window])), float(np.max(F[window]))],
         "stick_slip_amplitude_N": amplitude,
-        "stick_slip_frequency_Hz": cycles / duration if duration > 0 and amplitude > 0 else 0.0,
+        "stick_slip_frequency_Hz": frequency,
         "joint_stuck_fraction": [float(value) for value in np.mean(stuck, axis=0)],
         "joint_breakaway_rate_Hz": [
             float(count / duration) if duration > 0 else 0.0 for count in breakaways
