@@ -71,7 +71,7 @@ def test_it_is_off_by_default_and_needs_a_model_with_friction():
 
 
 def test_the_task_space_laws_keep_the_compensation_slope_below_their_damping():
-    """v_s,j ≥ 2 F̂_c,j / d_j, d_j = (Jᵀ D_x J)_jj (+ D_q,j): at rest at most half of d_j."""
+    """v_s,j = max(v_s, 2 F̂_c,j / d_j), d_j = (Jᵀ D_x J)_jj (+ D_q,j): at most half of d_j."""
     experiment = build(
         "controller.type=hybrid_pid", "estimates.robot.friction.coulomb=50.0",
         "controller.friction_compensation=true",
@@ -84,9 +84,9 @@ def test_the_task_space_laws_keep_the_compensation_slope_below_their_damping():
     assert np.any(controller.friction_compensation.smoothing > 0.01)  # raised from the default
     given = build(
         "controller.type=hybrid_pid", "estimates.robot.friction.coulomb=50.0",
-        "controller.friction_compensation=true", "controller.friction_velocity=0.3",
+        "controller.friction_compensation=true", "controller.friction_velocity=100.0",
     )  # fmt: skip
-    np.testing.assert_array_equal(given.controller.friction_compensation.smoothing, [0.3, 0.3])
+    np.testing.assert_array_equal(given.controller.friction_compensation.smoothing, [100, 100])
 
 
 @pytest.mark.parametrize("controller", ["ideal", "afsmc", "hybrid_pid"])

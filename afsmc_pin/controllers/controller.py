@@ -148,9 +148,9 @@ class ControllerParams(StrictModel):
     ``friction_compensation`` (off by default) adds the joint friction of the controller's
     model (``estimates.robot.friction``) to the torque, F̂_c tanh(w/v_s) + b̂ w, at the
     reference velocity q̇_r (sliding-mode family) or the measured q̇ (task-space laws);
-    ``friction_velocity`` is the smooth zone v_s [rad/s], left out
-    :data:`DEFAULT_FRICTION_VELOCITY` (task-space laws: at least 2 F̂_c,j / d_j per joint,
-    d_j the law's joint damping; :mod:`~afsmc_pin.controllers.friction_compensation`).
+    ``friction_velocity`` is the smooth zone v_s [rad/s] (task-space laws: at least
+    2 F̂_c,j / d_j per joint, d_j the law's joint damping;
+    :mod:`~afsmc_pin.controllers.friction_compensation`).
     """
 
     period: float = pydantic.Field(1e-3, gt=0, description="control period [s]")
@@ -160,13 +160,9 @@ class ControllerParams(StrictModel):
     friction_compensation: bool = pydantic.Field(
         False, description="add the model's joint friction (estimates.robot.friction)"
     )
-    friction_velocity: float | None = pydantic.Field(
-        None, gt=0, description="smooth zone v_s of the friction compensation [rad/s]"
+    friction_velocity: float = pydantic.Field(
+        0.01, gt=0, description="smooth zone v_s of the friction compensation [rad/s]"
     )
-
-
-#: Smooth zone v_s of the friction compensation when ``friction_velocity`` is left out [rad/s].
-DEFAULT_FRICTION_VELOCITY = 0.01
 
 
 CONTROLLERS: Registry[type[Controller]] = Registry("controller", Controller)

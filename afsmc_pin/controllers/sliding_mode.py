@@ -15,12 +15,7 @@ from afsmc_pin.compiled import (
     matrix_part,
     vector_part,
 )
-from afsmc_pin.controllers.controller import (
-    DEFAULT_FRICTION_VELOCITY,
-    Controller,
-    ControllerContext,
-    ControllerParams,
-)
+from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.decomposition import Decomposition, decompose_into, recombine_into
 from afsmc_pin.controllers.feedback import Feedback, feedback_size
 from afsmc_pin.controllers.friction_compensation import friction_compensation
@@ -385,7 +380,7 @@ class SlidingModeController(Controller):
         self.friction_compensation = friction_compensation(
             self.robot,
             params.friction_compensation,
-            params.friction_velocity or DEFAULT_FRICTION_VELOCITY,
+            params.friction_velocity,
         )
 
     @abstractmethod

@@ -10,12 +10,7 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import fill_vector, kernel, layout, matrix_part, vector_part
-from afsmc_pin.controllers.controller import (
-    DEFAULT_FRICTION_VELOCITY,
-    Controller,
-    ControllerContext,
-    ControllerParams,
-)
+from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.decomposition import right_pseudo_inverse_into, singular_damping
 from afsmc_pin.controllers.feedback import (
     Feedback,
@@ -441,17 +436,16 @@ class TaskSpaceController(Controller):
         )
 
     def _friction_velocity(self, context: ControllerContext) -> float | np.ndarray:
-        """v_s: ``friction_velocity``, or the default raised to 2 F̂_c,j / d_j per joint.
+        """v_s,j = max(``friction_velocity``, 2 F̂_c,j / d_j) per joint.
 
         d_j = (Jᵀ D_x J)_jj (+ D_q,j on a redundant arm) at q0: the compensation's slope at
-        rest F̂_c/v_s is then at most half the law's joint damping
+        rest F̂_c/v_s is then at most half the law's joint damping; a joint the law does not
+        damp (d_j = 0) gets no Coulomb compensation (v_s = ∞)
         (:mod:`~afsmc_pin.controllers.friction_compensation`).
         """
         params = self.params
-        if params.friction_velocity is not None:
-            return params.friction_velocity
         if not params.friction_compensation:
-            return DEFAULT_FRICTION_VELOCITY
+            return params.friction_velocity
         start = start_model(context)
         damping = np.diag(start.J.T @ self.task_damping(start) @ start.J).copy()
         if start.J.shape[1] > start.J.shape[0]:
@@ -459,7 +453,7 @@ class TaskSpaceController(Controller):
         coulomb = self.robot.joint_friction.coulomb
         floor = np.divide(2.0 * coulomb, damping, out=np.full(damping.size, np.inf),
                           where=damping > 0)  # fmt: skip
-        return np.maximum(DEFAULT_FRICTION_VELOCITY, np.where(coulomb > 0, floor, 0.0))
+        return np.maximum(params.friction_velocity, np.where(coulomb > 0, floor, 0.0))
 
     @abstractmethod
     def task_damping(self, start: StartModel) -> np.ndarray:
