@@ -139,3 +139,45 @@ def test_compiled_step_is_the_python_methods_on_a_redundant_arm():
             tau = controller.compute_torque(t, q, v, wrench)
             np.testing.assert_allclose(tau, expected, rtol=1e-12, atol=1e-12)
             np.testing.assert_allclose(controller.force_error_integral, 0.3 + force_error * 1e-3)
+
+
+def test_hybrid_position_integral_is_derived_from_the_stiffness_and_the_paper_has_none():
+    derived = build("controller.type=hybrid_pid", path=PLANAR3)
+    np.testing.assert_allclose(
+        derived.position_ki, derived.position_stiffness * derived.params.bandwidth, rtol=1e-12
+    )
+    assert np.all(build("controller.type=hybrid_pid").position_ki == 0.0)  # the paper's baseline
+
+
+def test_hybrid_position_integral_acts_on_the_free_directions_only():
+    """One step: ∫S_x x̃ += S_x x̃ Δt; the next step's F_task has −S_x K_I ∫S_x x̃ more."""
+    q, v, t = np.array([-0.9, 1.4, 0.6]), np.array([0.1, -0.2, 0.3]), 0.4
+    with_integral = build("controller.type=hybrid_pid", "controller.position_ki=500", path=PLANAR3)
+    without = build("controller.type=hybrid_pid", "controller.position_ki=0", path=PLANAR3)
+    for controller in (with_integral, without):
+        controller.compute_torque(t, q, v, WRENCH)
+    feedback = with_integral.last.feedback
+    selection = force_selection(feedback.K_hat)
+    _, position_ref, _ = with_integral.references.samples(with_integral.references.row(t))
+    error = with_integral.task.error(feedback.x, position_ref.value)
+    expected = selection.S_position @ error * 1e-3
+    np.testing.assert_allclose(with_integral.position_error_integral, expected, rtol=1e-12)
+    tau_with = with_integral.compute_torque(t, q, v, WRENCH).copy()
+    tau_without = without.compute_torque(t, q, v, WRENCH).copy()
+    J = with_integral.last.feedback.state.J
+    np.testing.assert_allclose(
+        tau_with - tau_without, J.T @ (-selection.S_position @ (500.0 * expected)), atol=1e-9
+    )
+    with_integral.reset()
+    assert not with_integral.position_error_integral.any()
+
+
+def test_hybrid_position_integral_holds_the_path_against_joint_friction():
+    """Planar 3-link arm, 2 N·m Coulomb friction per joint: a spring alone stops short."""
+    friction = ("controller.type=hybrid_pid", "robot.friction.coulomb=2.0", "simulation.duration=4")
+    errors = {}
+    for label, extra in (("pid", ()), ("pd", ("controller.position_ki=0",))):
+        config, base_dir = load_config(PLANAR3, [*COARSE, *friction, *extra])
+        metrics = run_experiment(config, base_dir, plots=False).metrics
+        errors[label] = metrics["position_max_abs_error_after_3s_m"]["z"]
+    assert errors["pid"] < 0.2 * errors["pd"], errors

@@ -16,7 +16,7 @@ from afsmc_pin.controllers.feedback import (
     measured_views,
 )
 from afsmc_pin.controllers.gains import Gain, gain_vector
-from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
+from afsmc_pin.controllers.model_gains import INTEGRAL_FRACTION, sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode import (
     SlidingModeController,
@@ -228,27 +228,29 @@ class AFSMCParams(SlidingModeParams):
 
     Left out (None), the initial gains come from the estimated model at q0 (see
     :mod:`~afsmc_pin.controllers.model_gains`): K_P0_j = κ m_j, the inner rate κ times the
-    inertia joint j feels, inside the sampled-loop bound; K_I0 = 0 (below); θ0_j = −τ_0j on
-    every rule, with τ_0 = Ĝ(q0) + J_linᵀ d̂ F_d(0), so that θ̂ᵀW = −τ_0 whatever s
-    (ΣW = 1): the fuzzy system starts as the torque that holds the arm and the first
-    set-point, and adapts from there.
+    inertia joint j feels, inside the sampled-loop bound; K_I0 = K_P0 κ/4 (the PI pair of
+    M ṡ = −K_P s − K_I∫s critically damped); θ0_j = −τ_0j on every rule, with
+    τ_0 = Ĝ(q0) + J_linᵀ d̂ F_d(0), so that θ̂ᵀW = −τ_0 whatever s (ΣW = 1): the fuzzy system
+    starts as the torque that holds the arm and the first set-point, and adapts from there.
 
-    **Why K_I0 = 0.** The surfaces of eq. (13) hold λ²∫η̃ already: a constant disturbance
-    leaves s constant, ṡ_η = 0, and η̃̈ + 2λη̃̇ + λ²η̃ = 0 takes η̃ to 0 without K_I. K_I∫s
-    is a second integrator in series, and with Coulomb friction on a joint it makes a limit
-    cycle. One joint of inertia I, s = q̇ + 2λq + λ²∫q (a joint-space surface), τ = −(K_P +
-    K_I/p) s − F sign(q̇): the friction, a relay on q̇, meets the linear part
-    1/D(p), D(p) = I p + (K_P + K_I/p)(1 + λ/p)². A relay (describing function 4F/(πA), any
-    positive value) oscillates where D(jω) is real and negative. Im D(jω) = 0 at
+    **K_I and joint friction.** K_I∫s is an integrator in series with the surfaces' own
+    λ²∫η̃ (eq. 13), and with Coulomb friction on a joint the pair makes a stick-slip cycle.
+    One joint of inertia I, s = q̇ + 2λq + λ²∫q (a joint-space surface), τ = −(K_P +
+    K_I/p) s − F sign(q̇): the friction, a relay on q̇, meets the linear part 1/D(p),
+    D(p) = I p + (K_P + K_I/p)(1 + λ/p)². A relay (describing function 4F/(πA), any positive
+    value) oscillates where D(jω) is real and negative. Im D(jω) = 0 at
     I ω⁴ − (2λK_P + K_I) ω² + K_I λ² = 0, whose smaller root is ω² ≈ K_I λ² / (2λK_P + K_I)
     < λ², and there Re D = K_P (1 − λ²/ω²) − 2λK_I/ω² < 0: for every K_I > 0 there is a
-    stick-slip cycle near ω, of an amplitude proportional to F. With K_I = 0, Im D = 0 at
-    ω² = 2λK_P/I and Re D < 0 needs ω < λ, i.e. K_P/I < λ/2, which the derived gains
-    (K_P/I = κ ≥ 20λ on the model) exclude while the model's inertia is right. The earlier
-    default K_I0 = K_P0 κ/4 (κ = 265 1/s, λ = 10 on the xArm 7: ω ≈ 8.8 rad/s predicted)
-    stick-slipped between 8.3 and 11.9 N at 0.6 Hz with 1 N·m friction on every joint; with
-    K_I0 = 0 the cycle is gone (``afsmc-pin friction``, README "Joint friction"). K_I still
-    adapts by eq. (44) from 0.
+    cycle near ω, with an amplitude proportional to F. With K_I = 0, Im D = 0 at
+    ω² = 2λK_P/I and Re D < 0 needs K_P/I < λ/2, which the derived gains (K_P/I = κ ≥ 20λ)
+    exclude while the model's inertia is right. On the xArm 7 with 1 N·m friction per joint
+    the derived K_I0 (κ = 265 1/s, λ = 10 1/s: ω ≈ 8.8 rad/s predicted for one joint)
+    stick-slips between 8.3 and 11.9 N at 0.78 Hz, and ``K_I0: 0`` removes the cycle
+    (``afsmc-pin friction``). K_I0 = 0 is not the default: without the PI pair s converges
+    only as fast as θ̂ adapts, and on arms without friction the force error over the last
+    2 s of the acceptance runs grows to 14 % (asr_twodof), 11 % (kinova) and 5.4 %
+    (panda_table_circle). Where friction is known, ``friction_compensation`` removes the
+    cycle instead (README, "Joint friction and armature").
     """
 
     gamma: tuple[float, float, float] = (1.0, 1.0, 1.0)
@@ -352,8 +354,9 @@ class AFSMC(SlidingModeController):
         K_P0 = params.K_P0
         if K_P0 is None:
             K_P0 = update["K_P0"] = tuple(float(gain) for gain in rates.joint_gain)
-        if params.K_I0 is None:  # no second integrator: the class docstring
-            update["K_I0"] = 0.0
+        if params.K_I0 is None:
+            K_P = gain_vector(K_P0, context.robot.nq, "controller.K_P0")
+            update["K_I0"] = tuple(float(g) for g in K_P * rates.inner * INTEGRAL_FRACTION)
         if params.theta0 is None:
             n_rules = len(_membership_functions(params.membership))
             update["theta0"] = tuple((float(-torque),) * n_rules for torque in start.holding_torque)

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import copy_vector, kernel
+from afsmc_pin.compiled import copy_vector, kernel, layout
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.feedback import Feedback
 from afsmc_pin.controllers.gains import Gain, gain_vector
@@ -17,7 +17,9 @@ from afsmc_pin.controllers.model_gains import (
     start_model,
     task_space_gains,
 )
+from afsmc_pin.controllers.sliding_surface import advance_integral
 from afsmc_pin.controllers.task_space_controller import (
+    PERIOD,
     TaskSpaceController,
     TaskSpaceParams,
     force_selection,
@@ -25,14 +27,24 @@ from afsmc_pin.controllers.task_space_controller import (
     law_views,
     measure_task_space,
     measured_task_space,
+    posture_views,
     step_views,
     task_space_errors,
 )
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_grid import reference_views
 
-#: Scalars of the hybrid law's gains after K_P, K_D (:func:`law_views`).
+#: Scalars of the hybrid law's gains after K_P, K_D (:func:`law_views`), then K_I and
+#: ∫S_x x̃ (m each, :func:`hybrid_law_views`).
 FORCE_KP, FORCE_KI, FORCE_DAMPING = range(3)
+SCALARS = 3
+
+
+@layout
+def hybrid_law_views(gains, m):
+    """K_P, K_D, K_I (m each), the scalars k_pF, k_iF, c_F and ∫S_x x̃ (m) of a gains array."""
+    K_P, K_D, rest = law_views(gains, m)
+    return K_P, K_D, rest[SCALARS : SCALARS + m], rest[0:SCALARS], rest[SCALARS + m :]
 
 
 @kernel(inline=True)
@@ -42,18 +54,21 @@ def hybrid_task_force_into(
 ):  # fmt: skip
     """F_task of the selection-matrix law (:class:`HybridPID`) into ``out`` [N], (m,).
 
-    ``gains``: K_P, K_D (m each), k_pF, k_iF, c_F (:func:`law_views`); ``command`` (m + l)
-    is scratch.
+    ``gains``: K_P, K_D, K_I, k_pF, k_iF, c_F and ∫S_x x̃ (:func:`hybrid_law_views`);
+    ``command`` (m + l) is scratch.
     """
     l, m = directions.shape
-    K_P, K_D, scalars = law_views(gains, m)
+    K_P, K_D, K_I, scalars, position_integral = hybrid_law_views(gains, m)
     force_command, position_command = command[0:l], command[l : l + m]
     for i in range(l):
         force_command[i] = (
             F_d[i] - scalars[FORCE_KP] * force_error[i] - scalars[FORCE_KI] * integral[i]
         )
     for i in range(m):
-        position_command[i] = -(K_P[i] * position_error[i] + K_D[i] * position_error_rate[i])
+        position_command[i] = -(
+            K_P[i] * position_error[i] + K_D[i] * position_error_rate[i]
+            + K_I[i] * position_integral[i]
+        )  # fmt: skip
     for i in range(m):
         commanded = 0.0
         for k in range(l):
@@ -87,6 +102,15 @@ def hybrid_step(
     )  # fmt: skip
     copy_vector(model_torque, G)  # τ_model = Ĝ
     joint_torque_into(J, q, v, M, references, row, integral, settings, vectors, matrices, tau)
+    # ∫S_x x̃ += S_x x̃ Δt, after the torque (the free directions' error only)
+    position_integral = hybrid_law_views(gains, m)[4]
+    projected = command[l : l + m]
+    for i in range(m):
+        total = 0.0
+        for k in range(m):
+            total += S_position[i, k] * position_error[k]
+        projected[i] = total
+    advance_integral(position_integral, projected, posture_views(settings, n)[2][PERIOD])
 
 
 @kernel
@@ -127,16 +151,27 @@ class HybridPIDParams(TaskSpaceParams):
     surface). Position loop on the free directions: ``position_stiffness`` K_P [N/m] and
     ``position_damping`` K_D [N·s/m], one value or one per task axis.
 
+    ``position_ki`` K_I [N/(m·s)], one value or one per task axis: the integral of the
+    free-direction error, −S_x K_I ∫S_x x̃ dt (advanced after the torque).
+
     Left out, they come from the estimated model at q0
     (:mod:`~afsmc_pin.controllers.model_gains`): along d̂ the tool of inertia m_F on the
     surface k̂ is the loop m_F ẍ + c_F ẋ + (1 + k_pF) k̂ x = …, critically damped by
     c_F = 2 √(m_F k̂ (1 + k_pF)); the integral makes F̃ decay at min(ω_b, ω_f/5) with
     ω_f = √((1 + k_pF) k̂ / m_F), so k_iF = (1 + k_pF) min(ω_b, ω_f/5); the free axes are
     critically damped springs of natural frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on the
-    task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii. One factor lowers ω_p and c_F if the period cannot
-    hold them. The paper configs give the gains tuned on the paper's arm (force_kp 5,
-    force_ki 5, force_damping 600, position 2000 N/m and 300 N·s/m: the lowest overshoot
-    among those that settle within 2 s on a grid, nominal case at 1 ms). Posture gains: see
+    task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii, with K_I = K_P ω_b (the PID axis
+    m s³ + K_D s² + K_P s + K_I is stable as 2ω_p > ω_b). One factor lowers ω_p and c_F if
+    the period cannot hold them. The integral is what holds the path against joint friction:
+    a spring alone stops short by the friction over its stiffness (7 to 21 mm on the arm
+    configs with 1 N·m per joint, ``afsmc-pin friction``). With Coulomb friction, a relay on
+    the axis velocity, the loop D(p) = m p + K_D + K_P/p + K_I/p² is real at ω² = K_P/m,
+    where Re D = K_D − K_I m/K_P < 0 would mean a stick-slip cycle: K_I < K_D K_P/m = 2ω_p K_P
+    excludes it (the same condition as the PID axis' stability), and K_I = K_P ω_b keeps a
+    margin of 2ω_p/ω_b = 6. The paper configs give the gains tuned on the paper's arm
+    (force_kp 5, force_ki 5, force_damping 600, position 2000 N/m and 300 N·s/m: the lowest
+    overshoot among those that settle within 2 s on a grid, nominal case at 1 ms) and
+    position_ki 0 (the baseline as the paper's comparisons ran it). Posture gains: see
     :class:`TaskSpaceParams`.
     """
 
@@ -145,6 +180,7 @@ class HybridPIDParams(TaskSpaceParams):
     force_damping: float | None = pydantic.Field(None, ge=0, description="[N·s/m]")
     position_stiffness: Gain | None = pydantic.Field(None, description="[N/m]")
     position_damping: Gain | None = pydantic.Field(None, description="[N·s/m]")
+    position_ki: Gain | None = pydantic.Field(None, description="[N/(m·s)]")
 
 
 @CONTROLLERS.register("hybrid_pid")
@@ -154,7 +190,8 @@ class HybridPID(TaskSpaceController):
     With the selection matrices S_F = K⁺K̂ and S_x = I − S_F = K⁻ of the estimated K̂, the
     unit force direction d̂ (task coordinates) and F̃ = F − F_d:
 
-        F_task = d̂ᵀ (F_d − k_pF F̃ − k_iF ∫F̃ dt) − c_F S_F ẋ + S_x (−K_P x̃ − K_D x̃̇)
+        F_task = d̂ᵀ (F_d − k_pF F̃ − k_iF ∫F̃ dt) − c_F S_F ẋ
+                 + S_x (−K_P x̃ − K_D x̃̇ − K_I ∫S_x x̃ dt)
         τ = Jᵀ F_task + Ĝ + N τ_0,
 
     with Ĝ from the estimated model and N τ_0 the null-space posture term of redundant
@@ -170,20 +207,25 @@ class HybridPID(TaskSpaceController):
 
     params: HybridPIDParams
 
-    LAW_SCALARS = 3
+    LAW_SCALARS = SCALARS
+    LAW_SCALARS_PER_AXIS = 2  # K_I and ∫S_x x̃
     step_on_fixed_surface = staticmethod(hybrid_step_on_fixed_surface)
     measured_step = staticmethod(hybrid_measured_step)
 
     def __init__(self, context: ControllerContext, params: HybridPIDParams) -> None:
         super().__init__(context, params)
         m = context.task.m
-        self.position_stiffness, self.position_damping, scalars = law_views(self.law_gains, m)
+        (
+            self.position_stiffness, self.position_damping, self.position_ki, scalars,
+            self.position_error_integral,
+        ) = hybrid_law_views(self.law_gains, m)  # fmt: skip
         self.position_stiffness[:] = gain_vector(
             self.params.position_stiffness, m, "controller.position_stiffness"
         )
         self.position_damping[:] = gain_vector(
             self.params.position_damping, m, "controller.position_damping"
         )
+        self.position_ki[:] = gain_vector(self.params.position_ki, m, "controller.position_ki")
         scalars[FORCE_KP] = self.params.force_kp
         scalars[FORCE_KI] = self.params.force_ki
         scalars[FORCE_DAMPING] = self.params.force_damping
@@ -192,7 +234,9 @@ class HybridPID(TaskSpaceController):
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
         """Force and position gains left out: from the model at q0 (class docstring)."""
         params = super().with_model_gains(params, context)
-        names = ("force_ki", "force_damping", "position_stiffness", "position_damping")
+        names = (
+            "force_ki", "force_damping", "position_stiffness", "position_damping", "position_ki"
+        )  # fmt: skip
         if all(getattr(params, name) is not None for name in names):
             return params
         start = start_model(context)
@@ -212,9 +256,20 @@ class HybridPID(TaskSpaceController):
             "position_stiffness": tuple(float(k) for k in gains.stiffness),
             "position_damping": tuple(float(c) for c in gains.damping),
         }
+        stiffness = (
+            gains.stiffness
+            if params.position_stiffness is None
+            else gain_vector(params.position_stiffness, len(d), "controller.position_stiffness")
+        )
+        derived["position_ki"] = tuple(float(k) for k in stiffness * params.bandwidth)
         return params.model_copy(
             update={name: derived[name] for name in names if getattr(params, name) is None}
         )
+
+    def reset(self) -> None:
+        """Zero the force-error and position-error integrals."""
+        super().reset()
+        self.position_error_integral[:] = 0.0
 
     def task_damping(self, start: StartModel) -> np.ndarray:
         """D_x = S_x diag(K_D) S_x + c_F d̂ d̂ᵀ at q0 [N·s/m], (m, m)."""

@@ -37,6 +37,9 @@ from afsmc_pin.robot.robot_state import RobotState
 SAMPLED_LOOP_MARGIN = 0.5
 #: Ratio of the inner (velocity-loop) rate to the outer (task-error) rate.
 LOOP_SEPARATION = 20.0
+#: Integral rate of the AFSMC PI term as a fraction of the inner rate: K_I = K_P κ / 4
+#: (M ṡ = −K_P s − K_I ∫s critically damped for K_P = κ M).
+INTEGRAL_FRACTION = 0.25
 #: Position-loop natural frequency of the task-space baselines, in units of ω_b.
 POSITION_BANDWIDTH_RATIO = 3.0
 #: Largest ω_c Δt before the period is too long to resolve the contact oscillation.

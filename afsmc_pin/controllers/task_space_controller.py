@@ -375,8 +375,10 @@ class TaskSpaceController(Controller):
     params : posture gains and null-space kind.
     """
 
-    #: scalars of the law after its two task-axis gains (:func:`law_views`)
+    #: scalars of the law after its two task-axis gains (:func:`law_views`), per task axis
+    #: and in all: ``LAW_SCALARS + LAW_SCALARS_PER_AXIS * m``
     LAW_SCALARS = 0
+    LAW_SCALARS_PER_AXIS = 0
     #: the model terms τ_model needs at every step (:meth:`RobotState.prefetch`)
     MODEL_TERMS: frozenset[str] = frozenset({"G"})
 
@@ -385,7 +387,8 @@ class TaskSpaceController(Controller):
         params = type(self).with_model_gains(params, context)
         self.params = params
         n, m, l = self.robot.nq, self.task.m, context.references.force.size
-        law_size = 2 * m + self.LAW_SCALARS
+        law_scalars = self.LAW_SCALARS + self.LAW_SCALARS_PER_AXIS * m
+        law_size = 2 * m + law_scalars
         #: every float buffer of the controller (:func:`task_space_workspace`)
         self.workspace = np.zeros(task_space_workspace_size(n, m, l, law_size))
         (
@@ -416,7 +419,7 @@ class TaskSpaceController(Controller):
         state.prefetch(self.MODEL_TERMS | ({"M"} if dynamic and n > m else set()))
         views = step_views(self.step_vectors, self.step_matrices, n, m, l)
         #: sizes, support columns, task rows (:func:`~afsmc_pin.controllers.feedback.index_views`)
-        self.indices = self.feedback.indices(self.LAW_SCALARS)
+        self.indices = self.feedback.indices(law_scalars)
         M, C, G, _ = state.dynamics_views
         joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views
         self._update_state, self._grid_row = state.update, self.references.row

@@ -38,7 +38,7 @@ controllers:
   smc1: {lambda: 1.0, K_D: 1000.0, K_p: 20.0, switching: sign}  # eq. (25), φ = sign
   smc2: {lambda: 1.0, K_D: 1000.0, K_p: 20.0, switching: tanh, boundary_layer: 0.05}
   ideal: {lambda: 1.0, K_D: 1000.0}  # eq. (22): SMC with K_p = 0
-  hybrid_pid: {force_kp: 5.0, force_ki: 5.0, force_damping: 600.0}
+  hybrid_pid: {force_kp: 5.0, force_ki: 5.0, force_damping: 600.0, position_ki: 0.0}
   impedance: {stiffness: 3000.0, damping: 800.0, force_ki: 2.0}
 references:
   force: {type: constant, value: 20.0}

@@ -46,6 +46,7 @@ controllers:
     force_damping: 600.0
     position_stiffness: 2000.0
     position_damping: 300.0
+    position_ki: 0.0
     posture_stiffness: 20.0
     posture_damping: 5.0
   impedance:
