@@ -9,6 +9,7 @@ from typing import Any
 from afsmc_pin.commands.common import (
     add_override_argument,
     add_workers_argument,
+    arm_study_inputs,
     executor_from_args,
 )
 
@@ -48,17 +49,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run, judge, print and write the table."""
-    from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS, run_acceptance
-    from afsmc_pin.experiments.config import PROJECT_ROOT, parse_override
+    from afsmc_pin.experiments.acceptance import run_acceptance
+    from afsmc_pin.experiments.config import parse_override
 
-    paths = [Path(path) for path in args.configs] or sorted(
-        path for pattern in DEFAULT_GLOBS for path in PROJECT_ROOT.glob(pattern)
-    )
-    controllers = (
-        tuple(DEFAULT_CONTROLLERS)
-        if args.controllers is None
-        else tuple(name.strip() for name in args.controllers.split(",") if name.strip())
-    )
+    paths, controllers = arm_study_inputs(args, DEFAULT_GLOBS)
     overrides = dict(parse_override(text) for text in args.overrides)
     with executor_from_args(args) as executor:
         table = run_acceptance(

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from afsmc_pin.exceptions import ConfigError
@@ -62,6 +63,28 @@ def executor_from_args(args: argparse.Namespace) -> Executor:
 
     checked_workers(args.workers)
     return make_executor(args.workers, args.scheduler, args.dask)
+
+
+def arm_study_inputs(
+    args: argparse.Namespace, default_globs: tuple[str, ...]
+) -> tuple[list[Path], tuple[str, ...]]:
+    """The configs and controllers of an arms × controllers study.
+
+    ``args.configs`` or the files of ``default_globs`` under the project; ``--controllers
+    A,B`` or acceptance's six.
+    """
+    from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS
+    from afsmc_pin.experiments.config import PROJECT_ROOT
+
+    paths = [Path(path) for path in args.configs] or sorted(
+        path for pattern in default_globs for path in PROJECT_ROOT.glob(pattern)
+    )
+    controllers = (
+        tuple(DEFAULT_CONTROLLERS)
+        if args.controllers is None
+        else tuple(name.strip() for name in args.controllers.split(",") if name.strip())
+    )
+    return paths, controllers
 
 
 def checked_workers(workers: int) -> int:

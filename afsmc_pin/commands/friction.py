@@ -10,6 +10,7 @@ from afsmc_pin.commands.acceptance import DEFAULT_GLOBS
 from afsmc_pin.commands.common import (
     add_override_argument,
     add_workers_argument,
+    arm_study_inputs,
     executor_from_args,
 )
 
@@ -70,22 +71,14 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run, judge, print and write the table."""
-    from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS
-    from afsmc_pin.experiments.config import PROJECT_ROOT, parse_override
+    from afsmc_pin.experiments.config import parse_override
     from afsmc_pin.experiments.friction_study import (
         JointDynamics,
         replace_block,
         run_friction_study,
     )
 
-    paths = [Path(path) for path in args.configs] or sorted(
-        path for pattern in DEFAULT_GLOBS for path in PROJECT_ROOT.glob(pattern)
-    )
-    controllers = (
-        tuple(DEFAULT_CONTROLLERS)
-        if args.controllers is None
-        else tuple(name.strip() for name in args.controllers.split(",") if name.strip())
-    )
+    paths, controllers = arm_study_inputs(args, DEFAULT_GLOBS)
     overrides = dict(parse_override(text) for text in args.overrides)
     dynamics = JointDynamics(args.coulomb, args.static, args.viscous, args.armature)
     out = args.out or Path("runs") / ("friction_known" if args.known else "friction")
