@@ -19,7 +19,8 @@ def build(*overrides):
     [
         (["bogus=1"], r"^bogus: unknown key \(allowed in 'top level': name, description, seed"),
         (["environment.contact.stifness=1e4"], r"^environment.contact.stifness: unknown key"),
-        (["controller.lamda=2"], r"^controller.lamda: unknown key \(allowed in 'controller': period, bandwidth, lambda"),
+        (["controller.lamda=2"], r"^controller.lamda: unknown key \(allowed in 'controller': period, bandwidth, "
+         r"friction_compensation, friction_velocity, lambda"),
         (["simulation.duration=abc"], r"^simulation.duration: Input should be a valid number"),
         (["simulation.duration=-1"], r"^simulation.duration: Input should be greater than 0"),
         (["simulation.integrator=euler"], r"^simulation.integrator: Input should be 'rk4' or"),

@@ -46,6 +46,7 @@ def test_the_overrides_put_the_joints_on_the_plant_and_tell_the_controller_if_kn
         "simulation.duration": 10.0,
         "robot.friction": {"coulomb": 1.0, "viscous": 0.1, "static": 1.5},
         "robot.armature": 0.2,
+        "controller.friction_compensation": False,
     }
     known = study_overrides(dynamics, 10.0, known=True)
     assert known["estimates.robot.friction"] == unknown["robot.friction"]

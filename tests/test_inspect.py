@@ -24,10 +24,10 @@ def test_inspect_warns_of_joint_friction_that_holds_the_force(capsys):
     assert "joint friction F_s, F_c [N m] [1, 2, 1, 1, 1, 1], [1, 2, 1, 1, 1, 1]" in out
     assert "warning: joint friction is a large part of the torque the force needs" in out
     assert "joint2 284 %" in out and "within +-4.64 N of F_d" in out
-    assert "(set controller.friction_compensation)" in out  # the model has the URDF's
-    assert main(["inspect", Z1, "--set", "controller.friction_compensation=true"]) == 0
-    assert "(the controller compensates its model's friction)" in capsys.readouterr().out
-    unknown = ["--set", "robot.friction.coulomb=1.0", "--set", "estimates.robot.friction.coulomb=0"]
+    assert "(the controller compensates its model's friction)" in out  # the config's choice
+    assert main(["inspect", Z1, "--set", "controller.friction_compensation=false"]) == 0
+    assert "(set controller.friction_compensation)" in capsys.readouterr().out  # URDF's model
+    unknown = ["--set", "estimates.robot.friction.coulomb=0"]
     assert main(["inspect", Z1, *unknown]) == 0
     assert "(state it in estimates.robot.friction and set" in capsys.readouterr().out
     assert main(["inspect", Z1, "--set", "robot.friction.coulomb=0.1"]) == 0

@@ -25,6 +25,7 @@ from afsmc_pin.contacts import (
     UnilateralContact,
 )
 from afsmc_pin.robot import RobotModel, TaskSpace
+from afsmc_pin.robot.joint_friction import apply_joint_dynamics
 from afsmc_pin.simulation import PinocchioPlant
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -66,6 +67,8 @@ def arm(request):
     rng = np.random.default_rng(7)
     if request.param == "panda":
         robot = RobotModel.from_example_robot_data("panda")
+        # Its URDF's 0.003 N·m·s/rad damping would take the friction step (its own tests).
+        apply_joint_dynamics(robot, viscous=0.0)
         frame = "panda_hand_tcp"
     else:
         robot = RobotModel.from_example_robot_data("kinova")

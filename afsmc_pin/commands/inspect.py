@@ -179,16 +179,14 @@ def _joint_friction_warning(experiment: Any, force_torque: Any, force_peak: floa
     shares = ", ".join(
         f"{robot.joint_names[j]} {100 * static[j] / abs(force_torque[j]):.0f} %" for j in carrying
     )
-    estimate = experiment.estimated_robot.joint_friction
-    known = bool(np.any(estimate.static > 0))
+    known = bool(np.any(experiment.estimated_robot.joint_friction.coulomb > 0))
     compensated = bool(experiment.controller_section.get("friction_compensation"))
-    advice = (
-        "the controller compensates its model's friction"
-        if compensated
-        else "state it in estimates.robot.friction and set controller.friction_compensation"
-        if not known
-        else "set controller.friction_compensation"
-    )
+    if compensated and known:
+        advice = "the controller compensates its model's friction"
+    elif known:
+        advice = "set controller.friction_compensation"
+    else:
+        advice = "state it in estimates.robot.friction and set controller.friction_compensation"
     return (
         f"joint friction is a large part of the torque the force needs (F_s / |J^T d F_d|: "
         f"{shares}): stuck joints hold the force anywhere within +-{band:.3g} N of F_d "

@@ -63,7 +63,10 @@ class JointDynamics(NamedTuple):
 
 
 def study_overrides(dynamics: JointDynamics, duration: float, known: bool) -> dict[str, Any]:
-    """The dotted overrides of every run: the plant's joints, the duration, what is known."""
+    """The dotted overrides of every run: the plant's joints, the duration, what is known.
+
+    Unknown, the controller's model keeps its URDF's friction but does not compensate it.
+    """
     overrides: dict[str, Any] = {
         "simulation.duration": duration,
         "robot.friction": dynamics.friction_section(),
@@ -72,7 +75,8 @@ def study_overrides(dynamics: JointDynamics, duration: float, known: bool) -> di
     if known:
         overrides["estimates.robot.friction"] = dynamics.friction_section()
         overrides["estimates.robot.armature"] = dynamics.armature
-        overrides["controller.friction_compensation"] = True
+    # Unknown: no compensation, whatever the config says (its URDF may declare friction).
+    overrides["controller.friction_compensation"] = known
     return overrides
 
 

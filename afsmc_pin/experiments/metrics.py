@@ -198,9 +198,10 @@ def arm_metrics(
         for name, clipped in zip(robot.joint_names, np.any(saturated, axis=0), strict=True)
         if clipped
     ]
-    metrics.update(
-        stick_slip_metrics(arrays["t"], arrays["F"][:, 0], arrays["F_d"][:, 0], arrays["v"])
-    )
+    if all(name in arrays for name in ("t", "F", "F_d", "v")) and arrays["t"].size:
+        metrics.update(
+            stick_slip_metrics(arrays["t"], arrays["F"][:, 0], arrays["F_d"][:, 0], arrays["v"])
+        )
     return metrics
 
 

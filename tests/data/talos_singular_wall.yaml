@@ -8,6 +8,8 @@ robot:
   locked_joints: [gripper_left_joint]
   frame: gripper_left_base_link
   task_axes: [x, y, z, rx, ry, rz]
+  # Without the URDF's 1 N·m joint friction: this case is about the singularity.
+  friction: {coulomb: 0.0, viscous: 0.0}
 initial:
   q: [0.17, 0.0, -1.57, 0.0, 0.0, 0.0]
 environment:

@@ -17,7 +17,9 @@ environment:
     point: [0.180196, 0.055109, 0.056489]
     normal: [-0.4336, -0.729, 0.5296]
   contact: {type: kelvin_voigt, stiffness: 10000.0, damping: 20.0}
-controller: {type: afsmc, period: 0.001}
+# The URDF declares joint friction (<dynamics friction damping>): the plant has it, the
+# controller's model reads it, and the controller compensates it (README, "Joint friction").
+controller: {type: afsmc, period: 0.001, friction_compensation: true}
 references:
   force: {type: minimum_jerk, final: 10.0, duration: 0.5}
   position:
