@@ -52,3 +52,20 @@ def test_realtime_loop_runs_the_panda_in_another_process_and_reports_its_timing(
         p50, p99, peak = map(float, row.rsplit("|", 2)[1].split("/"))
         assert 0 < p50 <= p99 <= peak
     assert lines[-1] == "task: not judged (a run shorter than 3 s)"
+
+
+def test_joint_friction_example_prints_both_plants_beside_the_exact_motion():
+    pytest.importorskip("mujoco")
+    script = PROJECT_ROOT / "examples" / "joint_friction_two_link.py"
+    process = subprocess.run(
+        [sys.executable, str(script), "--step", "5e-4"], capture_output=True, text=True,
+        check=False,
+    )  # fmt: skip
+    assert process.returncode == 0, process.stderr
+    rows = [line.strip("|").split("|") for line in process.stdout.splitlines()
+            if line.startswith("| 1 |")]  # fmt: skip
+    assert len(rows) == 6
+    for _, _, exact, pinocchio, mujoco in rows:
+        scale = max(float(exact), 1e-3)
+        assert abs(float(pinocchio) - float(exact)) < 0.02 * scale
+        assert abs(float(mujoco) - float(exact)) < 0.02 * scale

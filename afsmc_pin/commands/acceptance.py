@@ -10,6 +10,7 @@ from afsmc_pin.commands.common import (
     add_out_argument,
     add_override_argument,
     add_workers_argument,
+    arm_study_inputs,
     executor_from_args,
     positive_number,
 )
@@ -58,19 +59,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run, judge, print and write the table."""
-    from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS, run_acceptance
+    from afsmc_pin.experiments.acceptance import run_acceptance
     from afsmc_pin.experiments.config import parse_override
     from afsmc_pin.output_files import atomic_write_text, locked_output_dir
-    from afsmc_pin.shipped import SHIPPED_CONFIGS, find_config
 
-    paths = [find_config(path) for path in args.configs] or sorted(
-        path for pattern in DEFAULT_GLOBS for path in SHIPPED_CONFIGS.glob(pattern)
-    )
-    controllers = (
-        tuple(DEFAULT_CONTROLLERS)
-        if args.controllers is None
-        else tuple(name.strip() for name in args.controllers.split(",") if name.strip())
-    )
+    paths, controllers = arm_study_inputs(args, DEFAULT_GLOBS)
     overrides = dict(parse_override(text) for text in args.overrides)
     out = args.out if args.out is not None else Path("runs") / "acceptance"
     tasks = len(paths) * len(controllers)

@@ -13,15 +13,26 @@ if TYPE_CHECKING:
     from afsmc_pin.experiments.executor import Executor
 
 
-def positive_number(text: str) -> float:
-    """A command-line number that must be finite and > 0."""
+def _finite_number(text: str, lowest: float, strict: bool) -> float:
+    """``text`` as a finite float above ``lowest`` (or at least it), else an argparse error."""
     try:
         value = float(text)
     except ValueError:
         value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"invalid value '{text}': give a number > 0")
+    if not (math.isfinite(value) and (value > lowest if strict else value >= lowest)):
+        bound = f"> {lowest:g}" if strict else f">= {lowest:g}"
+        raise argparse.ArgumentTypeError(f"invalid value '{text}': give a number {bound}")
     return value
+
+
+def positive_number(text: str) -> float:
+    """A command-line number that must be finite and > 0."""
+    return _finite_number(text, 0.0, strict=True)
+
+
+def non_negative_number(text: str) -> float:
+    """A command-line number that must be finite and >= 0."""
+    return _finite_number(text, 0.0, strict=False)
 
 
 def add_config_arguments(parser: argparse.ArgumentParser) -> None:
@@ -111,6 +122,28 @@ def executor_from_args(args: argparse.Namespace, tasks: int | None = None) -> Ex
     from afsmc_pin.experiments.executor import make_executor
 
     return make_executor(args.workers, args.scheduler, args.dask, tasks)
+
+
+def arm_study_inputs(
+    args: argparse.Namespace, default_globs: tuple[str, ...]
+) -> tuple[list[Path], tuple[str, ...]]:
+    """The configs and controllers of an arms × controllers study.
+
+    ``args.configs`` (files or shipped names) or the shipped configs matching
+    ``default_globs``; ``--controllers A,B`` or acceptance's six.
+    """
+    from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS
+    from afsmc_pin.shipped import SHIPPED_CONFIGS, find_config
+
+    paths = [find_config(path) for path in args.configs] or sorted(
+        path for pattern in default_globs for path in SHIPPED_CONFIGS.glob(pattern)
+    )
+    controllers = (
+        tuple(DEFAULT_CONTROLLERS)
+        if args.controllers is None
+        else tuple(name.strip() for name in args.controllers.split(",") if name.strip())
+    )
+    return paths, controllers
 
 
 def progress_bar(

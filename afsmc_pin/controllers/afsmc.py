@@ -298,6 +298,25 @@ class AFSMCParams(SlidingModeParams):
     per mode); θ0 = −T⁻¹ τ_0 on every rule, with τ_0 = Ĝ(q0) + J_linᵀ d̂ F_d(0), so that
     −T θ̂ᵀW = τ_0 whatever s (ΣW = 1): the fuzzy system starts as the torque that holds the
     arm and the first set-point, and adapts from there.
+
+    **K_I and joint friction.** K_I∫s is an integrator in series with the surfaces' own
+    λ²∫η̃ (eq. 13), and with Coulomb friction on a joint the pair makes a stick-slip cycle.
+    One joint of inertia I, s = q̇ + 2λq + λ²∫q (a joint-space surface), τ = −(K_P +
+    K_I/p) s − F sign(q̇): the friction, a relay on q̇, meets the linear part 1/D(p),
+    D(p) = I p + (K_P + K_I/p)(1 + λ/p)². A relay (describing function 4F/(πA), any positive
+    value) oscillates where D(jω) is real and negative. Im D(jω) = 0 at
+    I ω⁴ − (2λK_P + K_I) ω² + K_I λ² = 0, whose smaller root is ω² ≈ K_I λ² / (2λK_P + K_I)
+    < λ², and there Re D = K_P (1 − λ²/ω²) − 2λK_I/ω² < 0: for every K_I > 0 there is a
+    cycle near ω, with an amplitude proportional to F. With K_I = 0, Im D = 0 at
+    ω² = 2λK_P/I and Re D < 0 needs K_P/I < λ/2, which the derived gains (K_P/I = κ ≥ 20λ)
+    exclude while the model's inertia is right. On the xArm 7 with 1 N·m friction per joint
+    the derived K_I0 (κ = 265 1/s, λ = 10 1/s: ω ≈ 8.8 rad/s predicted for one joint)
+    stick-slips between 8.3 and 11.9 N at 0.78 Hz, and ``K_I0: 0`` removes the cycle
+    (``afsmc-pin friction``). K_I0 = 0 is not the default: without the PI pair s converges
+    only as fast as θ̂ adapts, and on arms without friction the force error over the last
+    2 s of the acceptance runs grows to 14 % (asr_twodof), 11 % (kinova) and 5.4 %
+    (panda_table_circle). Where friction is known, ``friction_compensation`` removes the
+    cycle instead (README, "Joint friction and armature").
     """
 
     gamma: tuple[float, float, float] = (1.0, 1.0, 1.0)
@@ -466,14 +485,19 @@ class AFSMC(SlidingModeController):
             sliding = self.last = self.sliding
             sliding.t, sliding.row = t, self._grid_row(t)
             afsmc_step_on_fixed_surface(q, v, force_world, sliding.row, *self._fixed_surface_step)
-            return self._tau
-        sliding = self.measure(t, q, v, force_world, measured_task)
-        afsmc_measured_step(sliding.row, self.workspace, self.indices, sliding.feedback.K_hat)
-        self.last = sliding
+        else:
+            sliding = self.measure(t, q, v, force_world, measured_task)
+            afsmc_measured_step(sliding.row, self.workspace, self.indices, sliding.feedback.K_hat)
+            self.last = sliding
+        if self.friction_compensation is not None:  # at q̇_r = q̇ − s
+            self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, self._tau)
         return self._tau
 
     def control_law(self, sliding: SlidingVariable) -> np.ndarray:
-        """Eqs. (42)-(43): τ = −T (θ̂ᵀW(σ) + K_P σ + K_I ∫σ), σ = Tᵀ s (T = I: per joint)."""
+        """Eqs. (42)-(43): τ = −T (θ̂ᵀW(σ) + K_P σ + K_I ∫σ), σ = Tᵀ s (T = I: per joint).
+
+        Plus the friction compensation, when the controller has one.
+        """
         n = self.robot.nq
         tau, sigma, u = np.empty(n), np.empty(n), np.empty(n)
         coupled = float(self.law_settings[COUPLED])
@@ -482,6 +506,8 @@ class AFSMC(SlidingModeController):
             sigma, self.fuzzy.rules, self.adapted, self.adapted_matrices,
             float(self.params.sign), tau, self.T, coupled, u,
         )  # fmt: skip
+        if self.friction_compensation is not None:
+            self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, tau)
         return tau
 
     def adapt(self, sliding: SlidingVariable) -> None:

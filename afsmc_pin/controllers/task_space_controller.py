@@ -27,9 +27,11 @@ from afsmc_pin.controllers.feedback import (
     measure_on_fixed_surface,
     measured_views,
 )
+from afsmc_pin.controllers.friction_compensation import friction_compensation
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import (
     POSITION_BANDWIDTH_RATIO,
+    StartModel,
     sampled_rate_limit,
     start_model,
 )
@@ -380,8 +382,10 @@ class TaskSpaceController(Controller):
     params : posture gains and null-space kind.
     """
 
-    #: scalars of the law after its two task-axis gains (:func:`law_views`)
+    #: scalars of the law after its two task-axis gains (:func:`law_views`), per task axis
+    #: and in all: ``LAW_SCALARS + LAW_SCALARS_PER_AXIS * m``
     LAW_SCALARS = 0
+    LAW_SCALARS_PER_AXIS = 0
     #: the model terms τ_model needs at every step (:meth:`RobotState.prefetch`)
     MODEL_TERMS: frozenset[str] = frozenset({"G"})
 
@@ -390,7 +394,8 @@ class TaskSpaceController(Controller):
         params = type(self).with_model_gains(params, context)
         self.params = params
         n, m, l = self.robot.nq, self.task.m, context.references.force.size
-        law_size = 2 * m + self.LAW_SCALARS
+        law_scalars = self.LAW_SCALARS + self.LAW_SCALARS_PER_AXIS * m
+        law_size = 2 * m + law_scalars
         #: every float buffer of the controller (:func:`task_space_workspace`)
         self.workspace = new_workspace(task_space_workspace_size(n, m, l, law_size))
         (
@@ -421,7 +426,7 @@ class TaskSpaceController(Controller):
         state.prefetch(self.MODEL_TERMS | ({"M"} if dynamic and n > m else set()))
         views = step_views(self.step_vectors, self.step_matrices, n, m, l)
         #: sizes, support columns, task rows (:func:`~afsmc_pin.controllers.feedback.index_views`)
-        self.indices = self.feedback.indices(self.LAW_SCALARS)
+        self.indices = self.feedback.indices(law_scalars)
         M, C, G, _ = state.dynamics_views
         joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views
         self._update_state, self._grid_row = state.update, self.references.row
@@ -435,6 +440,34 @@ class TaskSpaceController(Controller):
         )  # fmt: skip
         self._step = TaskSpaceStep(self.feedback, views[0], views[3], views[5])
         self.last: TaskSpaceStep | None = None
+        #: the model's joint friction at the measured q̇, added to τ, or None
+        self.friction_compensation = friction_compensation(
+            self.robot, params.friction_compensation, self._friction_velocity(context)
+        )
+
+    def _friction_velocity(self, context: ControllerContext) -> float | np.ndarray:
+        """v_s,j = max(``friction_velocity``, 2 F̂_c,j / d_j) per joint.
+
+        d_j = (Jᵀ D_x J)_jj (+ D_q,j on a redundant arm) at q0: the compensation's slope at
+        rest F̂_c/v_s is then at most half the law's joint damping; a joint the law does not
+        damp (d_j = 0) gets no Coulomb compensation (v_s = ∞)
+        (:mod:`~afsmc_pin.controllers.friction_compensation`).
+        """
+        params = self.params
+        if not params.friction_compensation:
+            return params.friction_velocity
+        start = start_model(context)
+        damping = np.diag(start.J.T @ self.task_damping(start) @ start.J).copy()
+        if start.J.shape[1] > start.J.shape[0]:
+            damping += gain_vector(params.posture_damping, damping.size, "posture_damping")
+        coulomb = self.robot.joint_friction.coulomb
+        floor = np.divide(2.0 * coulomb, damping, out=np.full(damping.size, np.inf),
+                          where=damping > 0)  # fmt: skip
+        return np.maximum(params.friction_velocity, np.where(coulomb > 0, floor, 0.0))
+
+    @abstractmethod
+    def task_damping(self, start: StartModel) -> np.ndarray:
+        """The law's task-space damping D_x at q0 [N·s/m], (m, m) (friction compensation)."""
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -476,6 +509,8 @@ class TaskSpaceController(Controller):
             feedback = self.feedback.measure(q, v, force_world, measured_task)
             self.measured_step(self._grid_row(t), feedback.K_hat, *self._measured_arguments)
         self.last = self._step
+        if self.friction_compensation is not None:  # at the measured q̇
+            self.friction_compensation.add(self.feedback.state.v, self._tau)
         return self._tau
 
     @staticmethod

@@ -9,6 +9,11 @@ law, and −F̄ in the joint frame. That needs a built-in law on a plane
 (:func:`~afsmc_pin.contacts.compiled_contact.plane_contact`); any other contact model (a
 user plugin, a sphere, a withdrawn plane) is called through its Python ``contact_force``
 between the frame and wrench kernels.
+
+Joint friction and armature are the robot's (:mod:`~afsmc_pin.robot.joint_friction`):
+armature is in Pinocchio's M (``model.armature``, which ABA uses); Coulomb friction with
+stiction and viscous friction are an implicit friction step around the integrator
+(:mod:`~afsmc_pin.simulation.joint_friction_step`).
 """
 
 from __future__ import annotations
@@ -25,6 +30,11 @@ from afsmc_pin.contacts.compiled_contact import plane_contact, plane_contact_par
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.simulation.integrators import RK4_WORK_ROWS, get_integrator
+from afsmc_pin.simulation.joint_friction_step import (
+    friction_step_torque,
+    friction_work,
+    hold_stuck_joints,
+)
 from afsmc_pin.simulation.plant import (
     FORCE,
     FRAME_ROWS,
@@ -242,6 +252,17 @@ class PinocchioPlant(Plant):
         self._jacobian_at = self.contact_jacobian
         #: the contact state whose −F̄ ABA's external forces hold (its stage ran last), if any
         self._wrench_of: ContactState | None = None
+        friction = robot.joint_friction
+        #: F_c, F_s [N·m] and b [N·m·s/rad] of the joints, or None without joint friction
+        self._joint_friction = (
+            (np.array(friction.coulomb), np.array(friction.static), np.array(friction.viscous))
+            if friction.dry or friction.has_viscous
+            else None
+        )
+        #: the last step's dry friction f [N·m], f + B v⁺ [N·m] and sets (0: the joint sticks)
+        self.friction_torque, self.held_friction = np.zeros(robot.nq), np.zeros(robot.nq)
+        self.friction_state = np.zeros(robot.nq)
+        self._friction_work, self._friction_indices = friction_work(robot.nq)
         self._bind(contact_model)
         self._load_kernels()
 
@@ -366,6 +387,8 @@ class PinocchioPlant(Plant):
     ) -> np.ndarray:
         """Joint accelerations q̈ = ABA(q, q̇, τ, f_ext = −F̄) [rad/s^2], eq. (1).
 
+        Without joint friction (set-valued, applied by :meth:`step`).
+
         Returns Pinocchio's own buffer (``data.ddq``), overwritten by the next call of this
         plant: copy it to keep it.
 
@@ -391,5 +414,25 @@ class PinocchioPlant(Plant):
         h: float,
         contact: ContactState | None = None,
     ) -> tuple[np.ndarray, np.ndarray]:
-        """One step of the configured integrator (see :mod:`afsmc_pin.simulation.integrators`)."""
-        return self.integrate(self, q, v, tau, h, contact)
+        """One step of the configured integrator (see :mod:`afsmc_pin.simulation.integrators`).
+
+        With joint friction, the implicit friction step around it
+        (:mod:`~afsmc_pin.simulation.joint_friction_step`): the friction torque f + B v⁺ of
+        the step (:attr:`held_friction`; the dry part in :attr:`friction_torque`, and
+        :attr:`friction_state`: 0 where a joint sticks) is held with τ over the step, then the
+        stuck joints' velocities are set to 0. (:meth:`acceleration` is q̈ without it.)
+        """
+        if self._joint_friction is None:
+            return self.integrate(self, q, v, tau, h, contact)
+        coulomb, static, viscous = self._joint_friction
+        first = np.array(self.acceleration(q, v, tau, contact))
+        configuration = self.robot.configuration(q) if self._continuous else q
+        M_inv = pin.computeMinverse(self._model, self._data, configuration)
+        work, indices, state = self._friction_work, self._friction_indices, self.friction_state
+        friction_step_torque(
+            M_inv, v, first, h, coulomb, static, viscous, self.friction_torque,
+            self.held_friction, state, work, indices,
+        )  # fmt: skip
+        q_next, v_next = self.integrate(self, q, v, tau - self.held_friction, h, contact, first)
+        hold_stuck_joints(M_inv, state, v_next, work, indices)
+        return q_next, v_next
