@@ -133,10 +133,15 @@ def test_per_joint_gains_leave_a_slow_coupled_mode_where_two_axes_align():
 
 @pytest.mark.parametrize(("coordinates", "completes"), [("joints", False), ("inertia", True)])
 def test_afsmc_keeps_the_table_where_two_axes_align(coordinates, completes):
-    """Per joint AFSMC leaves the table at 1.55 s; in inertia coordinates it holds 10 N."""
+    """Per joint AFSMC leaves the table at 1.55 s; in inertia coordinates it holds 10 N.
+
+    Without the joint friction the xArm's URDF declares: its damping hides the slow coupled
+    mode for a while (per joint, 9.82 N at 2.5 s with it).
+    """
     experiment = build(
         ARMS / "xarm7.yaml", *XARM7_ALIGNED, f"controller.coordinates={coordinates}",
-        "simulation.duration=2.5",
+        "simulation.duration=2.5", "robot.friction={coulomb: 0.0, viscous: 0.0}",
+        "controller.friction_compensation=false",
     )  # fmt: skip
     result = simulate_experiment(experiment)
     assert (result.status == "completed") is completes, result.message

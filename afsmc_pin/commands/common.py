@@ -13,26 +13,15 @@ if TYPE_CHECKING:
     from afsmc_pin.experiments.executor import Executor
 
 
-def _finite_number(text: str, lowest: float, strict: bool) -> float:
-    """``text`` as a finite float above ``lowest`` (or at least it), else an argparse error."""
+def positive_number(text: str) -> float:
+    """A command-line number that must be finite and > 0."""
     try:
         value = float(text)
     except ValueError:
         value = math.nan
-    if not (math.isfinite(value) and (value > lowest if strict else value >= lowest)):
-        bound = f"> {lowest:g}" if strict else f">= {lowest:g}"
-        raise argparse.ArgumentTypeError(f"invalid value '{text}': give a number {bound}")
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"invalid value '{text}': give a number > 0")
     return value
-
-
-def positive_number(text: str) -> float:
-    """A command-line number that must be finite and > 0."""
-    return _finite_number(text, 0.0, strict=True)
-
-
-def non_negative_number(text: str) -> float:
-    """A command-line number that must be finite and >= 0."""
-    return _finite_number(text, 0.0, strict=False)
 
 
 def add_config_arguments(parser: argparse.ArgumentParser) -> None:

@@ -13,7 +13,6 @@ from afsmc_pin.commands.common import (
     add_workers_argument,
     arm_study_inputs,
     executor_from_args,
-    non_negative_number,
     positive_number,
 )
 
@@ -33,21 +32,15 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "file. Exit code 0 if every run passes, 1 if one fails, 2 for bad input.",
     )
     parser.add_argument("configs", nargs="*", metavar="CONFIG")
-    parser.add_argument(
-        "--coulomb", type=non_negative_number, default=1.0, help="F_c [N·m] (default 1)"
-    )
+    parser.add_argument("--coulomb", type=float, default=1.0, help="F_c [N·m] (default 1)")
     parser.add_argument(
         "--static",
-        type=non_negative_number,
+        type=float,
         default=None,
         help="breakaway F_s [N·m] (default: F_c)",
     )
-    parser.add_argument(
-        "--viscous", type=non_negative_number, default=0.1, help="b [N·m·s/rad] (default 0.1)"
-    )
-    parser.add_argument(
-        "--armature", type=non_negative_number, default=0.1, help="I_a [kg·m²] (default 0.1)"
-    )
+    parser.add_argument("--viscous", type=float, default=0.1, help="b [N·m·s/rad] (default 0.1)")
+    parser.add_argument("--armature", type=float, default=0.1, help="I_a [kg·m²] (default 0.1)")
     parser.add_argument(
         "--duration",
         type=positive_number,
