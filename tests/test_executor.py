@@ -109,6 +109,7 @@ def test_tasks_go_to_an_existing_scheduler_which_outlives_the_executor():
     with distributed.LocalCluster(
         n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None,
         protocol="tcp",  # an address the CLI can give: checked, then probed for a handshake
+        scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
     ) as cluster:  # fmt: skip
         executor = make_executor(1, scheduler=cluster.scheduler_address)
         assert cluster.scheduler_address in executor.description
