@@ -142,10 +142,22 @@ def test_compiled_step_is_the_python_methods_on_a_redundant_arm():
 
 
 def test_hybrid_position_integral_is_derived_from_the_stiffness_and_the_paper_has_none():
+    """K_I = K_P ω_i, ω_i = min(ω_b, c μ_min / 6): μ_min the slowest free mode of K on Λ̂."""
+    import scipy.linalg
+
+    from afsmc_pin.controllers.model_gains import start_model
+
     derived = build("controller.type=hybrid_pid", path=PLANAR3)
-    np.testing.assert_allclose(
-        derived.position_ki, derived.position_stiffness * derived.params.bandwidth, rtol=1e-12
-    )
+    start = start_model(derived.context)
+    d = start.direction_task
+    values, vectors = np.linalg.eigh(np.eye(len(d)) - np.outer(d, d))
+    B = vectors[:, values > 0.5]
+    K, D = np.asarray(derived.position_stiffness), np.asarray(derived.position_damping)
+    mu = scipy.linalg.eigh(B.T @ np.diag(K) @ B, B.T @ start.Lambda @ B, eigvals_only=True)
+    c = float(np.min((D / K)[np.abs(B).sum(axis=1) > 0]))
+    rate = min(derived.params.bandwidth, c * mu[0] / 6.0)
+    assert rate < derived.params.bandwidth  # the 3-link arm's free directions are coupled
+    np.testing.assert_allclose(derived.position_ki, K * rate, rtol=1e-9)
     assert np.all(build("controller.type=hybrid_pid").position_ki == 0.0)  # the paper's baseline
 
 

@@ -10,6 +10,7 @@ from afsmc_pin.controllers.model_gains import (
     generalised_rates,
     inertia_coordinates,
     largest_rate,
+    position_integral_rate,
     sliding_mode_rates,
     start_model,
 )
@@ -108,6 +109,68 @@ def test_derived_gains_hold_the_force_on_a_7_joint_arm(label):
     force = result.arrays["F"][:, 0]
     assert abs(force[-1] - 10.0) < 0.5, force[-1]
     assert result.metrics["torque_saturated_fraction"] == 0.0
+
+
+def free_direction_poles(controller):
+    """Closed-loop poles of the hybrid PID's free directions at q0, the contact holding d̂.
+
+    Λ_f e⃛ + D_f ë + K_f ė + K_I,f e = 0 on the free subspace (B: orthonormal basis of
+    I − d̂d̂ᵀ), as a first-order system of (∫e, e, ė).
+    """
+    start = start_model(controller.context)
+    d = start.direction_task
+    values, vectors = np.linalg.eigh(np.eye(len(d)) - np.outer(d, d))
+    B = vectors[:, values > 0.5]
+
+    def free(gain):
+        return B.T @ np.diag(np.asarray(gain)) @ B
+
+    L_inv = np.linalg.inv(B.T @ start.Lambda @ B)
+    Z, I = np.zeros_like(L_inv), np.eye(len(L_inv))
+    K_I, K, D = (
+        free(controller.position_ki),
+        free(controller.position_stiffness),
+        free(controller.position_damping),
+    )
+    A = np.block([[Z, I, Z], [Z, Z, I], [-L_inv @ K_I, -L_inv @ K, -L_inv @ D]])
+    return np.linalg.eigvals(A)
+
+
+@pytest.mark.parametrize(
+    "path", [ARMS / "panda.yaml", ARMS / "xarm7.yaml", ARMS.parent / "panda_table_circle.yaml"]
+)
+def test_the_hybrid_pid_position_integral_keeps_the_coupled_free_modes_stable(path):
+    """Per-axis gains leave the coupled translation-rotation modes of a 7-joint arm far below
+    ω_p² (Panda: μ_min 39 1/s² against 900): K_I = K_P ω_b made them unstable (a pole at
+    +1.8 1/s), K_I = K_P ω_i with ω_i = c μ_min / 6 keeps every pole in the left half-plane."""
+    controller = build(path, "controller.type=hybrid_pid").controller
+    poles = free_direction_poles(controller)
+    assert poles.real.max() < 0, poles.real.max()
+    ratio = np.asarray(controller.position_ki) / np.asarray(controller.position_stiffness)
+    assert np.allclose(ratio, ratio[0]) and ratio[0] < controller.params.bandwidth / 5
+
+
+def test_the_position_integral_runs_at_the_bandwidth_on_decoupled_axes():
+    """Λ diagonal (μ = ω_p² on every axis, c = 2/ω_p): ω_i = ω_p/3 = ω_b."""
+    controller = build(ARMS / "xarm7.yaml", "controller.type=hybrid_pid").controller
+    start = start_model(controller.context)._replace(Lambda=np.diag([2.0, 3.0, 4.0, 0.1, 0.2, 0.3]))
+    omega_p = 30.0
+    stiffness = np.diag(start.Lambda) * omega_p**2
+    damping = 2.0 * np.diag(start.Lambda) * omega_p
+    d = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+    rate = position_integral_rate(start, stiffness, damping, np.eye(6) - np.outer(d, d), 10.0)
+    assert rate == pytest.approx(10.0)
+    assert position_integral_rate(start, stiffness, damping, np.eye(6) - np.outer(d, d), 5.0) == 5.0
+
+
+def test_the_derived_hybrid_pid_holds_the_panda_wiping_its_circle():
+    """With K_I = K_P ω_b the Panda's circle lost contact at 4.37 s (a growing x-ry cycle)."""
+    result = simulate_experiment(
+        build(ARMS.parent / "panda_table_circle.yaml", "controller.type=hybrid_pid",
+              "simulation.duration=6.0")
+    )  # fmt: skip
+    assert result.status == "completed", result.message
+    assert abs(result.arrays["F"][-1, 0] - 10.0) < 0.5
 
 
 #: The xArm 7 pose the example config had before it was moved (joint 2 at 0.04 rad: the axes

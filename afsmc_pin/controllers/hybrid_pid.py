@@ -14,6 +14,7 @@ from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import (
     POSITION_BANDWIDTH_RATIO,
     StartModel,
+    position_integral_rate,
     start_model,
     task_space_gains,
 )
@@ -160,19 +161,19 @@ class HybridPIDParams(TaskSpaceParams):
     c_F = 2 √(m_F k̂ (1 + k_pF)); the integral makes F̃ decay at min(ω_b, ω_f/5) with
     ω_f = √((1 + k_pF) k̂ / m_F), so k_iF = (1 + k_pF) min(ω_b, ω_f/5); the free axes are
     critically damped springs of natural frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on the
-    task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii, with K_I = K_P ω_b (the PID axis
-    m s³ + K_D s² + K_P s + K_I is stable as 2ω_p > ω_b). One factor lowers ω_p and c_F if
+    task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii, with K_I = K_P ω_i. One factor lowers ω_p and c_F if
     the period cannot hold them. The integral is what holds the path against joint friction:
     a spring alone stops short by the friction over its stiffness (7 to 21 mm on the arm
-    configs with 1 N·m per joint, ``afsmc-pin friction``). With Coulomb friction, a relay on
-    the axis velocity, the loop D(p) = m p + K_D + K_P/p + K_I/p² is real at ω² = K_P/m,
-    where Re D = K_D − K_I m/K_P < 0 would mean a stick-slip cycle: K_I < K_D K_P/m = 2ω_p K_P
-    excludes it (the same condition as the PID axis' stability), and K_I = K_P ω_b keeps a
-    margin of 2ω_p/ω_b = 6. The paper configs give the gains tuned on the paper's arm
-    (force_kp 5, force_ki 5, force_damping 600, position 2000 N/m and 300 N·s/m: the lowest
-    overshoot among those that settle within 2 s on a grid, nominal case at 1 ms) and
-    position_ki 0 (the baseline as the paper's comparisons ran it). Posture gains: see
-    :class:`TaskSpaceParams`.
+    configs with 1 N·m per joint, ``afsmc-pin friction``). ω_i
+    (:func:`~afsmc_pin.controllers.model_gains.position_integral_rate`) is ω_b on decoupled
+    axes and stays a factor 6 below the rate at which the PID loop on the coupled free
+    directions m s³ + K_D s² + K_P s + K_I loses stability, which is also where a Coulomb
+    relay starts a stick-slip cycle: on the 7-joint arms the coupled translation-rotation
+    modes are 10-50 times slower than ω_p² and ω_i is 0.2-0.9 1/s there. The paper configs
+    give the gains tuned on the paper's arm (force_kp 5, force_ki 5, force_damping 600,
+    position 2000 N/m and 300 N·s/m: the lowest overshoot among those that settle within 2 s
+    on a grid, nominal case at 1 ms) and position_ki 0 (the baseline as the paper's
+    comparisons ran it). Posture gains: see :class:`TaskSpaceParams`.
     """
 
     force_kp: float = pydantic.Field(1.0, ge=0, description="[-]")
@@ -261,7 +262,15 @@ class HybridPID(TaskSpaceController):
             if params.position_stiffness is None
             else gain_vector(params.position_stiffness, len(d), "controller.position_stiffness")
         )
-        derived["position_ki"] = tuple(float(k) for k in stiffness * params.bandwidth)
+        position_damping = (
+            gains.damping
+            if params.position_damping is None
+            else gain_vector(params.position_damping, len(d), "controller.position_damping")
+        )
+        rate = position_integral_rate(
+            start, stiffness, position_damping, np.eye(len(d)) - np.outer(d, d), params.bandwidth
+        )
+        derived["position_ki"] = tuple(float(k) for k in stiffness * rate)
         return params.model_copy(
             update={name: derived[name] for name in names if getattr(params, name) is None}
         )

@@ -51,6 +51,9 @@ LOOP_SEPARATION = 20.0
 INTEGRAL_FRACTION = 0.25
 #: Position-loop natural frequency of the task-space baselines, in units of ω_b.
 POSITION_BANDWIDTH_RATIO = 3.0
+#: How far a derived position integral stays below the rate at which its PID loop loses
+#: stability (:func:`position_integral_rate`).
+INTEGRAL_STABILITY_MARGIN = 6.0
 #: Largest ω_c Δt before the period is too long to resolve the contact oscillation.
 CONTACT_RESOLUTION = 0.5
 
@@ -296,3 +299,47 @@ def task_space_gains(
     return TaskSpaceGains(
         inertia * (omega * scale) ** 2, damping * scale, force_damping * scale, scale
     )
+
+
+def position_integral_rate(
+    start: StartModel,
+    stiffness: np.ndarray,
+    damping: np.ndarray,
+    selection: np.ndarray,
+    bandwidth: float,
+) -> float:
+    """ω_i [1/s] of a free-direction integral K_I = ω_i K_P: min(ω_b, c μ_min / 6).
+
+    The contact holds d̂, so the free directions move on the task-space inertia restricted
+    to them, Λ_f = Bᵀ Λ̂ B (B an orthonormal basis of the range of ``selection``), with
+    K_f = Bᵀ diag(K_P) B and D_f = Bᵀ diag(K_D) B. Where D = c K (the derived gains:
+    c = 2/ω_p on every axis) and K_I = ω_i K, each mode φ of K_f φ = μ Λ_f φ is the PID axis
+    s³ + cμ s² + μ s + μ ω_i, stable (Routh) iff ω_i < cμ; the same bound keeps a Coulomb
+    relay on the axis velocity from a stick-slip cycle (the loop m p + K_D + K_P/p + K_I/p²
+    is real and negative at ω² = μ only for ω_i > cμ). :data:`INTEGRAL_STABILITY_MARGIN`
+    below the slowest mode: ω_i = min(ω_b, c μ_min / 6), c = min_i K_D,i / K_P,i (exact
+    where D = cK). On decoupled axes μ = ω_p² and c μ / 6 = ω_p / 3 = ω_b. Per-axis gains
+    sized on 1/(J M̂⁻¹ Jᵀ)_ii put μ at ω_p² only where Λ̂ is diagonal: on a 7-joint arm the
+    coupled translation-rotation modes sit far lower (Panda at q0 of panda_table_circle:
+    μ_min = 42 1/s² against ω_p² = 900), where ω_i = ω_b made the loop unstable (contact lost
+    at 4.4 s).
+
+    Parameters
+    ----------
+    start : the estimated model at q0.
+    stiffness, damping : K_P and K_D per task axis, (m,).
+    selection : projector onto the free directions (S_x = I − d̂d̂ᵀ), (m, m).
+    bandwidth : ω_b [1/s], the rate the integral is asked for.
+    """
+    values, vectors = np.linalg.eigh(selection)
+    basis = vectors[:, values > 0.5]
+    free = np.flatnonzero(np.abs(selection).sum(axis=1) > 0)
+    if basis.shape[1] == 0 or not np.all(stiffness[free] > 0):
+        return float(bandwidth)
+    ratio = float(np.min(damping[free] / stiffness[free]))
+    inertia = basis.T @ start.Lambda @ basis
+    try:
+        mu_min = float(generalised_rates(inertia, basis.T @ np.diag(stiffness) @ basis)[0])
+    except np.linalg.LinAlgError:  # Λ̂ singular on the free directions: per axis
+        mu_min = float(np.min(stiffness[free] / start.task_axis_inertia[free]))
+    return float(min(bandwidth, ratio * mu_min / INTEGRAL_STABILITY_MARGIN))
