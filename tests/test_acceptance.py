@@ -102,6 +102,9 @@ def test_the_command_writes_the_arm_by_controller_table(tmp_path, capsys):
     table = (tmp_path / "acceptance.md").read_text()
     assert "| experiment | smc2 |" in table and "| ur5 | ✓ " in table
     assert "1 of 1 runs pass" in table
+    # The recorded command makes the table again: the overrides are part of it.
+    assert table.startswith(f"`afsmc-pin acceptance {config} --controllers smc2 --set "
+                            "simulation.duration=3.2 --set references.position=null`")  # fmt: skip
     assert (tmp_path / "ur5" / "results.csv").is_file()
 
 

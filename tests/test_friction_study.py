@@ -97,7 +97,9 @@ def test_the_command_writes_the_table_and_the_readme_block(tmp_path, capsys):
     assert "| nominal | ✗" in printed
     assert "Coulomb 2 N·m, viscous 0.1 N·m·s/rad, armature 0.1 kg·m² on every joint" in printed
     table = (out / "friction.md").read_text()
-    assert table.startswith("`afsmc-pin friction --coulomb 2 --duration 0.3`")
+    # The line beside the numbers makes them again: configs, options and --set overrides.
+    assert table.startswith(f"`afsmc-pin friction {NOMINAL} --coulomb 2 --duration 0.3 "
+                            "--controllers hybrid_pid`")  # fmt: skip
     assert table in readme.read_text() and readme.read_text().endswith("end\n")
     assert (out / "nominal" / "results.csv").is_file()
     assert main(["friction", NOMINAL, "--coulomb", "-1", "--out", str(out), "--quiet"]) == 2

@@ -13,6 +13,7 @@ from afsmc_pin.commands.common import (
     arm_study_inputs,
     executor_from_args,
     positive_number,
+    recorded_command,
 )
 
 #: The arm configs judged by default (in the shipped configs): the arms and one per
@@ -73,13 +74,10 @@ def main(args: argparse.Namespace) -> int:
             args.duration,
         )  # fmt: skip
         text = table.markdown()
-        command = "afsmc-pin acceptance" + "".join(f" {path}" for path in args.configs)
-        if args.controllers is not None:
-            command += f" --controllers {args.controllers}"
-        if args.workers > 1:
-            command += f" --workers {args.workers}"
-        if args.duration is not None:
-            command += f" --duration {args.duration:g}"
+        options = [] if args.controllers is None else ["--controllers", args.controllers]
+        options += [] if args.workers == 1 else ["--workers", str(args.workers)]
+        options += [] if args.duration is None else ["--duration", f"{args.duration:g}"]
+        command = recorded_command("acceptance", args, options)
         atomic_write_text(out / "acceptance.md", f"`{command}`\n\n{text}\n")
     print(text)
     print(f"table in {out / 'acceptance.md'}")

@@ -135,6 +135,19 @@ def arm_study_inputs(
     return paths, controllers
 
 
+def recorded_command(name: str, args: argparse.Namespace, options: list[str]) -> str:
+    """The command line that made a table: ``afsmc-pin NAME CONFIG... OPTIONS --set k=v...``.
+
+    ``args.configs`` and ``args.overrides`` (shell-quoted) around ``options``, so the line
+    written beside the numbers makes them again.
+    """
+    import shlex
+
+    words = ["afsmc-pin", name, *map(str, args.configs), *options]
+    words += [word for text in args.overrides for word in ("--set", shlex.quote(text))]
+    return " ".join(words)
+
+
 def progress_bar(
     duration: float, label: str, enabled: bool
 ) -> tuple[Callable[[float], None] | None, Any]:

@@ -14,6 +14,7 @@ from afsmc_pin.commands.common import (
     arm_study_inputs,
     executor_from_args,
     positive_number,
+    recorded_command,
 )
 
 
@@ -103,7 +104,8 @@ def main(args: argparse.Namespace) -> int:
     if args.duration != 10.0:
         options.append(f"--duration {args.duration:g}")
     options += ["--known"] if args.known else []
-    command = " ".join(["afsmc-pin friction", *options])
+    options += [] if args.controllers is None else [f"--controllers {args.controllers}"]
+    command = recorded_command("friction", args, options)
     text = f"`{command}`\n\n{study.markdown()}\n"
     atomic_write_text(out / "friction.md", text)
     print(study.markdown())
