@@ -71,7 +71,8 @@ CASES: dict[str, tuple[str, list[str]]] = {
     "link_length": (NOMINAL, ["simulation.duration=2.0", "estimates.robot.link_length_scale=1.2"]),
     "fig10_smc2": ("configs/paper/fig10_comparison.yaml", ["simulation.duration=2.0"]),
 }
-TIMING_METRICS = ("wall_time_s", "wall_time_per_simulated_second")
+#: not results: how long a run took (and compiled), ignored in the record and the compare
+TIMING_METRICS = ("wall_time_s", "wall_time_per_simulated_second", "compile_time_s")
 
 
 def run_case(name: str) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
@@ -107,7 +108,11 @@ def differences(
             found.append(f"{key}: differs by up to {gap:.3g}")
     for key, value in recorded_outcome.items():
         if key == "metrics":  # a metric added since the record is not a changed result
-            changed = [name for name in value if outcome[key].get(name, object()) != value[name]]
+            changed = [
+                name
+                for name in value
+                if name not in TIMING_METRICS and outcome[key].get(name, object()) != value[name]
+            ]
             if changed:
                 found.append(f"metrics differ: {', '.join(changed)}")
         elif outcome[key] != value:

@@ -9,15 +9,15 @@ import pytest
 import yaml
 
 from afsmc_pin.cli import main
-from afsmc_pin.contacts.surface import SURFACES
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.geometry.surface import SURFACES
 from afsmc_pin.registry import PluginImportRefused
 
 MARKER_MODULE = "afsmc_test_marker_plugin"
 MARKER_SOURCE = """
 from pathlib import Path
 Path(__file__).with_name("imported").write_text("the plugin's code ran")
-from afsmc_pin.contacts.plane import Plane as MarkedPlane
+from afsmc_pin.geometry.plane import Plane as MarkedPlane
 """
 
 

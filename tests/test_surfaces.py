@@ -129,7 +129,7 @@ def test_controller_force_direction_follows_the_estimated_normal_at_the_contact_
 )
 def test_closest_point_and_normal_rates_match_the_interface_from_distance_and_normal(surface):
     """The closed forms equal what Surface derives from signed_distance and normal_at."""
-    from afsmc_pin.contacts.surface import Surface
+    from afsmc_pin.geometry.surface import Surface
 
     rng = np.random.default_rng(4)
     for _ in range(5):

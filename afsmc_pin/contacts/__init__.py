@@ -1,17 +1,19 @@
-"""Contact models (plugins registered by name) and surface geometry."""
+"""Contact models: the wrench the environment applies (plugins registered by name).
+
+The surfaces they act on live in :mod:`afsmc_pin.geometry`; ``Plane``, ``Sphere``,
+``Cylinder``, ``Surface`` and ``SURFACES`` are re-exported here so that
+``from afsmc_pin.contacts import LinearSpring, Plane`` keeps working.
+"""
 
 from afsmc_pin.contacts.compiled_contact import contact_response
 from afsmc_pin.contacts.compiled_law import CompiledLawContact
 from afsmc_pin.contacts.contact_model import CONTACT_MODELS, ContactForce, ContactModel
-from afsmc_pin.contacts.cylinder import Cylinder
 from afsmc_pin.contacts.friction import FrictionalContact, FrictionParams, build_contact_model
 from afsmc_pin.contacts.hunt_crossley import HuntCrossley
 from afsmc_pin.contacts.kelvin_voigt import KelvinVoigt
 from afsmc_pin.contacts.linear_spring import LinearSpring
-from afsmc_pin.contacts.plane import Plane
-from afsmc_pin.contacts.sphere import Sphere
-from afsmc_pin.contacts.surface import SURFACES, Surface
 from afsmc_pin.contacts.unilateral_contact import UnilateralContact
+from afsmc_pin.geometry import SURFACES, Cylinder, Plane, Sphere, Surface
 
 __all__ = [
     "CONTACT_MODELS",

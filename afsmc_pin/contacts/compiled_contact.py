@@ -16,8 +16,6 @@ from afsmc_pin.compiled import kernel
 from afsmc_pin.contacts.compiled_law import (
     FRICTION,
     FRICTION_PARAMS,
-    HUNT_CROSSLEY,
-    KELVIN_VOIGT,
     KIND,
     LAW_PARAMS,
     PRESCRIBED,
@@ -26,11 +24,13 @@ from afsmc_pin.contacts.compiled_law import (
 )
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
 from afsmc_pin.contacts.friction import add_friction
+from afsmc_pin.contacts.hunt_crossley import KIND as HUNT_CROSSLEY
 from afsmc_pin.contacts.hunt_crossley import hunt_crossley_law
+from afsmc_pin.contacts.kelvin_voigt import KIND as KELVIN_VOIGT
 from afsmc_pin.contacts.kelvin_voigt import kelvin_voigt_law
 from afsmc_pin.contacts.linear_spring import linear_spring_law
-from afsmc_pin.contacts.plane import plane_signed_distance
-from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.geometry.plane import plane_signed_distance
+from afsmc_pin.geometry.surface import Surface
 
 #: entries of a plane's geometry (p, n̂) ahead of the law in a plane contact's parameters
 PLANE_SIZE = 6
@@ -38,7 +38,11 @@ PLANE_SIZE = 6
 
 @kernel(inline=True)
 def normal_force(law: np.ndarray, penetration: float, penetration_rate: float) -> float:
-    """The unclipped normal force F_n(δ, δ̇) [N] of the law ``law[KIND]``."""
+    """The unclipped normal force F_n(δ, δ̇) [N] of the law ``law[KIND]``.
+
+    The one place that names every compiled law (a new law adds its import and branch here; see
+    ``docs/developer/adding_a_contact_law.md`` for why the dispatch is closed).
+    """
     kind = law[KIND]
     parameters = law[LAW_PARAMS:]
     if kind == KELVIN_VOIGT:

@@ -7,7 +7,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.registry import Plugin, Registry
 
 

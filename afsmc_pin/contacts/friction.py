@@ -20,8 +20,8 @@ import pydantic
 from afsmc_pin.compiled import kernel
 from afsmc_pin.contacts.compiled_law import FRICTION, FRICTION_PARAMS
 from afsmc_pin.contacts.contact_model import CONTACT_MODELS, ContactForce, ContactModel
-from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.validation import StrictModel, validate
 

@@ -8,11 +8,14 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import kernel
-from afsmc_pin.contacts.compiled_law import HUNT_CROSSLEY, law_parameters
+from afsmc_pin.contacts.compiled_law import law_parameters
 from afsmc_pin.contacts.contact_model import CONTACT_MODELS
-from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.contacts.unilateral_contact import UnilateralContact
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.validation import StrictModel
+
+#: ``[KIND]`` of the Hunt-Crossley law (:mod:`~afsmc_pin.contacts.compiled_law`)
+KIND = 2
 
 
 @kernel(inline=True)
@@ -65,7 +68,7 @@ class HuntCrossley(UnilateralContact):
 
     def compiled_law(self) -> np.ndarray:
         """:func:`hunt_crossley_law` with (k, λ, n), unilateral."""
-        return law_parameters(HUNT_CROSSLEY, self._law_values())
+        return law_parameters(KIND, self._law_values())
 
     def normal_force(self, penetration: float, penetration_rate: float) -> float:
         """F_n = δⁿ (k + λ δ̇) [N] (:func:`hunt_crossley_law`)."""

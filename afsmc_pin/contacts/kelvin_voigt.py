@@ -8,11 +8,14 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import kernel
-from afsmc_pin.contacts.compiled_law import KELVIN_VOIGT, law_parameters
+from afsmc_pin.contacts.compiled_law import law_parameters
 from afsmc_pin.contacts.contact_model import CONTACT_MODELS
-from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.contacts.unilateral_contact import UnilateralContact
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.validation import StrictModel
+
+#: ``[KIND]`` of the Kelvin-Voigt law (:mod:`~afsmc_pin.contacts.compiled_law`)
+KIND = 1
 
 
 @kernel(inline=True)
@@ -53,7 +56,7 @@ class KelvinVoigt(UnilateralContact):
 
     def compiled_law(self) -> np.ndarray:
         """:func:`kelvin_voigt_law` with (k, c), unilateral."""
-        return law_parameters(KELVIN_VOIGT, (self.stiffness, self.damping))
+        return law_parameters(KIND, (self.stiffness, self.damping))
 
     def normal_force(self, penetration: float, penetration_rate: float) -> float:
         """F_n = k δ + c δ̇ [N] (:func:`kelvin_voigt_law`)."""

@@ -8,10 +8,13 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import kernel
-from afsmc_pin.contacts.compiled_law import LINEAR_SPRING, CompiledLawContact, law_parameters
+from afsmc_pin.contacts.compiled_law import CompiledLawContact, law_parameters
 from afsmc_pin.contacts.contact_model import CONTACT_MODELS
-from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.validation import StrictModel
+
+#: ``[KIND]`` of the linear spring law (:mod:`~afsmc_pin.contacts.compiled_law`)
+KIND = 0
 
 
 @kernel(inline=True)
@@ -50,4 +53,4 @@ class LinearSpring(CompiledLawContact):
 
     def compiled_law(self) -> np.ndarray:
         """:func:`linear_spring_law` with (k,); F̄ = k δ (−n̂), clipped at δ ≤ 0 when unilateral."""
-        return law_parameters(LINEAR_SPRING, (self.stiffness,), self.unilateral)
+        return law_parameters(KIND, (self.stiffness,), self.unilateral)

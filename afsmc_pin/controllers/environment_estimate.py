@@ -6,8 +6,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.exceptions import DimensionError
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.robot.task_space import TaskSpace
 
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.online_estimator import OnlineEstimator
+from afsmc_pin.geometry.surface import Surface
 
 
 class OnlineEnvironmentEstimate(EnvironmentEstimate):

@@ -18,7 +18,6 @@ import numpy as np
 
 from afsmc_pin.contacts.contact_model import ContactModel
 from afsmc_pin.contacts.friction import build_contact_model
-from afsmc_pin.contacts.surface import SURFACES, Surface
 from afsmc_pin.controllers.controller import Controller
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
 from afsmc_pin.exceptions import AmbiguousFrame, ConfigError, FrameNotFound
@@ -36,6 +35,7 @@ from afsmc_pin.experiments.controller_build import (
     joint_vector,
     load_robot,
 )
+from afsmc_pin.geometry.surface import SURFACES, Surface
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.robot.robot_model import RobotModel

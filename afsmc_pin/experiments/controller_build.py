@@ -20,7 +20,6 @@ from typing import Any
 
 import numpy as np
 
-from afsmc_pin.contacts.surface import SURFACES, Surface
 from afsmc_pin.controllers.controller import (
     CONTROLLERS,
     Controller,
@@ -39,6 +38,7 @@ from afsmc_pin.experiments.config import (
     read_yaml,
     resolve_path,
 )
+from afsmc_pin.geometry.surface import SURFACES, Surface
 from afsmc_pin.references.reference import REFERENCES, Reference
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.registry import build_plugin

@@ -10,7 +10,7 @@ from typing import Any, ClassVar
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.references.raster import RasterPath
 from afsmc_pin.references.reference import REFERENCES
 from afsmc_pin.references.surface_path import SurfacePathParams

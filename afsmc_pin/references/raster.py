@@ -7,7 +7,7 @@ from typing import Any, ClassVar
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.references.minimum_jerk import minimum_jerk_through
 from afsmc_pin.references.reference import REFERENCES, ReferenceSample
 from afsmc_pin.references.surface_path import SurfacePath, SurfacePathParams

@@ -25,7 +25,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.references.reference import ReferenceSample
 
 #: Largest integration step of the rolling ODE [s].

@@ -25,8 +25,8 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.references.reference import Reference, ReferenceSample
 from afsmc_pin.references.rolled_curve import RolledCurve
 from afsmc_pin.references.tool_orientation import (

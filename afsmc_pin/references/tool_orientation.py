@@ -29,8 +29,8 @@ from typing import NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import NormalRates
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.geometry.surface import NormalRates
 from afsmc_pin.references.minimum_jerk import minimum_jerk_profile
 from afsmc_pin.robot.so3 import exp3_into, rotation_vector_into
 from afsmc_pin.validation import StrictModel

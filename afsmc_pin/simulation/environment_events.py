@@ -7,8 +7,8 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.simulation.event import EVENTS, EnvironmentChange, EventTiming
 
 

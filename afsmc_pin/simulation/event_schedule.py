@@ -9,8 +9,8 @@ import numpy as np
 
 from afsmc_pin.contacts.contact_model import CONTACT_MODELS, ContactModel
 from afsmc_pin.contacts.friction import FrictionParams, build_contact_model
-from afsmc_pin.contacts.surface import SURFACES, Surface
 from afsmc_pin.exceptions import AfsmcError, ConfigError
+from afsmc_pin.geometry.surface import SURFACES, Surface
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.simulation import (  # noqa: F401 (the modules register the event kinds)

@@ -17,8 +17,8 @@ from operator import is_
 import numpy as np
 
 from afsmc_pin.compiled import kernel
-from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.controllers.controller import Controller
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.references.reference import Reference
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.robot.task_space import TaskSpace

@@ -25,11 +25,11 @@ import pinocchio as pin
 import pydantic
 
 from afsmc_pin.contacts.contact_model import ContactModel
-from afsmc_pin.contacts.cylinder import Cylinder
-from afsmc_pin.contacts.plane import Plane
-from afsmc_pin.contacts.sphere import Sphere
-from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.exceptions import ConfigError, RobotLoadError
+from afsmc_pin.geometry.cylinder import Cylinder
+from afsmc_pin.geometry.plane import Plane
+from afsmc_pin.geometry.sphere import Sphere
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.validation import StrictModel
 

@@ -23,10 +23,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
-from afsmc_pin.contacts.cylinder import Cylinder
-from afsmc_pin.contacts.plane import Plane
-from afsmc_pin.contacts.sphere import Sphere
-from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.geometry.cylinder import Cylinder
+from afsmc_pin.geometry.plane import Plane
+from afsmc_pin.geometry.sphere import Sphere
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.simulation.environment_events import WithdrawnSurface
 from afsmc_pin.simulation.mujoco_model import (

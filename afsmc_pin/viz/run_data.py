@@ -9,10 +9,10 @@ from typing import Any
 
 import numpy as np
 
-from afsmc_pin.contacts.surface import SURFACES, Surface
 from afsmc_pin.exceptions import RunDirectoryError
 from afsmc_pin.experiments.build import load_robot
 from afsmc_pin.experiments.config import ExperimentConfig, parse_config, read_yaml
+from afsmc_pin.geometry.surface import SURFACES, Surface
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.task_space import AXIS_ROWS, POSITION_AXES

@@ -29,8 +29,8 @@ import numpy as np
 import pinocchio as pin
 from pinocchio.visualize import MeshcatVisualizer
 
-from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.exceptions import AfsmcWarning, RobotLoadError
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.native_output import captured_native_stderr
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.viz.camera import SceneExtent, set_camera, view_direction

@@ -13,8 +13,8 @@ import meshcat
 import meshcat.geometry as mg
 import numpy as np
 
-from afsmc_pin.contacts.surface import Surface
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.viz.camera import SceneExtent
 from afsmc_pin.viz.shapes import rotation_aiming_y
 

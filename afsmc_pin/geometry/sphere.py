@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import SURFACES, NormalRates, Surface, radial_normal_rates
+from afsmc_pin.geometry.surface import SURFACES, NormalRates, Surface, radial_normal_rates
 from afsmc_pin.validation import StrictModel
 
 #: Normal returned at the exact centre, where every direction is as close [-].

@@ -8,7 +8,7 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import kernel
-from afsmc_pin.contacts.surface import (
+from afsmc_pin.geometry.surface import (
     SURFACES,
     NormalRates,
     Surface,

@@ -91,7 +91,7 @@ class Surface(Plugin):
     def compiled_geometry(self) -> np.ndarray | None:
         """Parameters of this surface's compiled distance kernel, or None (none: a plugin).
 
-        Only :class:`~afsmc_pin.contacts.plane.Plane` has one (``plane_signed_distance``);
+        Only :class:`~afsmc_pin.geometry.plane.Plane` has one (``plane_signed_distance``);
         a plant composes it with a compiled law (:mod:`afsmc_pin.contacts.compiled_contact`).
         """
         return None

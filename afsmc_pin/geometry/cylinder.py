@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.contacts.surface import (
+from afsmc_pin.geometry.surface import (
     SURFACES,
     NormalRates,
     Surface,
