@@ -40,6 +40,10 @@ from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.simulation import (  # noqa: F401 (the modules register the built-in plants)
+    mujoco_plant,
+    pinocchio_plant,
+)
 from afsmc_pin.simulation.event_schedule import build_event_schedule
 from afsmc_pin.simulation.plant import PLANTS, Plant
 from afsmc_pin.simulation.reference_change import switch_references

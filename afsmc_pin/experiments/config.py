@@ -9,10 +9,10 @@ from typing import Any, Literal
 import pydantic
 import yaml
 
-from afsmc_pin.controllers.sensing import SensingOptions
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.sensing_options import SensingOptions
 from afsmc_pin.shipped import DEFAULT_CONFIG, find_config
-from afsmc_pin.simulation.simulator import SimulationOptions
+from afsmc_pin.simulation.options import SimulationOptions
 from afsmc_pin.validation import StrictModel, validate
 
 #: The repository root in a source checkout (``tests/``, ``examples/``); the shipped configs

@@ -18,11 +18,10 @@ from __future__ import annotations
 
 import re
 import xml.etree.ElementTree as ElementTree
-from typing import TYPE_CHECKING, Any, Literal, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
-import pydantic
 
 from afsmc_pin.contacts.contact_model import ContactModel
 from afsmc_pin.exceptions import ConfigError, RobotLoadError
@@ -31,7 +30,7 @@ from afsmc_pin.geometry.plane import Plane
 from afsmc_pin.geometry.sphere import Sphere
 from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.robot.robot_model import RobotModel
-from afsmc_pin.validation import StrictModel
+from afsmc_pin.simulation.options import MujocoOptions
 
 if TYPE_CHECKING:
     import mujoco
@@ -47,29 +46,6 @@ CYLINDER_HALF_LENGTH = 50.0
 #: with MuJoCo's default (0.9, 0.95) on a 0.19 kg·m² joint at 0.2 ms, 5·10⁻⁶ rad with this
 #: (``tests/test_joint_friction.py`` compares both plants at 95 % and 105 %).
 FRICTION_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
-
-
-class MujocoOptions(StrictModel):
-    """The ``simulation.mujoco`` section (used when ``simulation.plant: mujoco``).
-
-    ``contact: model`` turns MuJoCo's contacts off and applies the project's contact law
-    (``environment.contact``) at the tool; ``native`` lets MuJoCo's soft contact act between
-    a sphere of ``tool_radius`` at the task frame and the surface, with ``solref``/``solimp``
-    derived from the configured stiffness and damping (:func:`native_solref`).
-    """
-
-    contact: Literal["model", "native"] = "model"
-    tool_radius: float = pydantic.Field(
-        0.01, gt=0, description="radius of the tool sphere at the task frame [m] (native)"
-    )
-    integrator: Literal["RK4", "implicitfast", "implicit", "Euler"] = "RK4"
-    impedance: float = pydantic.Field(
-        1e-3,
-        ge=1e-4,
-        lt=1,
-        description="constant solimp impedance d [-] (native); the contact adds a mass "
-        "d/(1-d) times the effective mass along the normal",
-    )
 
 
 class NativeContactParameters(NamedTuple):

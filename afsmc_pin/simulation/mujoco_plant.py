@@ -18,7 +18,7 @@ order: joint angles, as configs and logs speak (a continuous joint is one angle,
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -35,10 +35,8 @@ from afsmc_pin.simulation.mujoco_model import (
     build_mujoco_model,
     import_mujoco,
 )
+from afsmc_pin.simulation.options import SimulationOptions
 from afsmc_pin.simulation.plant import PLANTS, ContactState, Plant
-
-if TYPE_CHECKING:
-    from afsmc_pin.simulation.simulator import SimulationOptions
 
 
 @PLANTS.register("mujoco")

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -35,6 +34,7 @@ from afsmc_pin.simulation.joint_friction_step import (
     friction_work,
     hold_stuck_joints,
 )
+from afsmc_pin.simulation.options import SimulationOptions
 from afsmc_pin.simulation.plant import (
     FORCE,
     FRAME_ROWS,
@@ -46,9 +46,6 @@ from afsmc_pin.simulation.plant import (
     ContactState,
     Plant,
 )
-
-if TYPE_CHECKING:
-    from afsmc_pin.simulation.simulator import SimulationOptions
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 

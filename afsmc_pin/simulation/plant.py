@@ -10,17 +10,14 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
 from afsmc_pin.registry import Registry
 from afsmc_pin.robot.robot_model import RobotModel
-
-if TYPE_CHECKING:
-    from afsmc_pin.simulation.simulator import SimulationOptions
-
+from afsmc_pin.simulation.options import SimulationOptions
 
 #: Rows of a contact state's :attr:`ContactState.frame`, shape (FRAME_ROWS, 3): the contact
 #: frame's position x [m] (POSITION), linear velocity ẋ [m/s] (VELOCITY), orientation R

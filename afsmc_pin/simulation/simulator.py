@@ -9,10 +9,9 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Literal, NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
-import pydantic
 
 from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import Controller
@@ -25,57 +24,14 @@ from afsmc_pin.simulation.event_schedule import EventSchedule
 from afsmc_pin.simulation.log import Log
 from afsmc_pin.simulation.log_writer import LogWriter
 from afsmc_pin.simulation.log_writer import load_kernels as load_row_kernel
-from afsmc_pin.simulation.mujoco_model import MujocoOptions
+from afsmc_pin.simulation.options import SimulationOptions
 from afsmc_pin.simulation.plant import FORCE, FRAME_ROWS, POSITION, STATUS, Plant
-from afsmc_pin.validation import StrictModel
 
 #: Most control steps (log rows) one run may have: 2000 s at the paper's 0.2 ms period, a
 #: log of about 1 GB for a 7-joint arm. Longer runs are split or run at a longer period.
 MAX_CONTROL_STEPS = 10_000_000
 #: Most plant steps per control period (``controller.period / simulation.step``).
 MAX_SUBSTEPS = 10_000
-
-
-class Guards(StrictModel):
-    """Divergence guards: the run stops with a clear error when one fires."""
-
-    max_joint_velocity: float = pydantic.Field(100.0, gt=0, description="[rad/s]")
-    max_torque: float = pydantic.Field(1e6, gt=0, description="[N·m]")
-    max_penetration: float = pydantic.Field(0.5, gt=0, description="[m]")
-    max_distance: float = pydantic.Field(
-        5.0, gt=0, description="task frame distance from its start [m]"
-    )
-
-
-class SimulationOptions(StrictModel):
-    """Simulation settings.
-
-    ``joint_limits``: ``stop`` (default) ends the run as diverged when a joint leaves its
-    URDF range (log kept); ``warn`` lets it go on and reports it (metrics
-    ``joint_limit_violations``, a warning). ``max_saturated_fraction``: a run whose torque
-    is clipped at the effort limits in more than this fraction of the control steps is
-    reported (a warning in its metrics and from ``afsmc-pin run``).
-    ``on_contact_loss``: after contact was established, if the environment exerts no force
-    for ``contact_loss_debounce`` seconds, ``stop`` ends the run (log kept, status
-    ``contact_lost``; the safe default: with the force loop open the arm would run away) and
-    ``continue`` only reports it. ``torque_limits``: ``urdf`` clips the commanded torque at
-    the URDF effort limits before it reaches the plant (logged in ``saturated``); ``none``
-    applies it as commanded. ``plant`` names the physics engine (``pinocchio``: ABA with
-    ``integrator``; ``mujoco``: MuJoCo with the ``mujoco`` section).
-    """
-
-    plant: str = pydantic.Field("pinocchio", description="pinocchio | mujoco")
-
-    duration: float = pydantic.Field(10.0, gt=0, description="simulated time [s]")
-    step: float = pydantic.Field(2e-4, gt=0, description="plant integration step [s]")
-    integrator: Literal["rk4", "semi_implicit_euler"] = "rk4"
-    torque_limits: Literal["none", "urdf"] = "none"
-    on_contact_loss: Literal["stop", "continue"] = "stop"
-    joint_limits: Literal["stop", "warn"] = "stop"
-    max_saturated_fraction: float = pydantic.Field(0.05, ge=0, le=1, description="[-]")
-    contact_loss_debounce: float = pydantic.Field(0.05, ge=0, description="[s]")
-    guards: Guards = Guards()
-    mujoco: MujocoOptions = MujocoOptions()
 
 
 class SimulationResult(NamedTuple):
