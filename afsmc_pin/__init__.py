@@ -18,7 +18,7 @@ __all__ = ["AfsmcError", "__version__", "load_controller"]
 def __getattr__(name: str) -> Any:
     """``afsmc_pin.load_controller``, imported on first use (``--help`` stays light)."""
     if name == "load_controller":
-        from afsmc_pin.experiments.controller_build import load_controller
+        from afsmc_pin.experiments.runs.controller_build import load_controller
 
         return load_controller
     raise AttributeError(f"module 'afsmc_pin' has no attribute {name!r}")

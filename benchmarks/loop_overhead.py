@@ -27,7 +27,7 @@ from collections.abc import Callable
 from typing import Any
 
 from afsmc_pin.experiments import load_config
-from afsmc_pin.experiments.build import build_experiment
+from afsmc_pin.experiments.runs.build import build_experiment
 from afsmc_pin.simulation.simulator import Simulator
 
 CONFIGS = ("configs/paper/nominal.yaml", "configs/arms/panda_table_circle.yaml")

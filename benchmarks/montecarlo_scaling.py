@@ -19,8 +19,8 @@ from pathlib import Path
 import yaml
 
 from afsmc_pin.experiments.config import DEFAULT_CONFIG
-from afsmc_pin.experiments.executor import Task, make_executor
-from afsmc_pin.experiments.montecarlo import MonteCarloStudy, run_study
+from afsmc_pin.experiments.executors.executor import Task, make_executor
+from afsmc_pin.experiments.studies.montecarlo import MonteCarloStudy, run_study
 
 
 def study_file(directory: Path, samples: int) -> Path:

@@ -15,8 +15,9 @@ from typing import Any
 import numpy as np
 
 from afsmc_pin.experiments.config import PROJECT_ROOT
-from afsmc_pin.experiments.markdown import markdown_table
-from afsmc_pin.experiments.sweep import Sweep, run_sweep
+from afsmc_pin.experiments.reports.markdown import markdown_table
+from afsmc_pin.experiments.studies.sweep import Sweep
+from afsmc_pin.experiments.studies.sweep_runner import run_sweep
 
 STUDIES = {
     "two_link": "online_estimation.yaml",
@@ -69,7 +70,7 @@ def step_metrics(arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> dict[st
 
 def events_metrics(arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> dict[str, Any]:
     """One table row per scheduled event: kind, start, error peak, recovery (``events_table``)."""
-    from afsmc_pin.experiments.metrics import event_metrics
+    from afsmc_pin.experiments.runs.metrics import event_metrics
 
     rows = []
     for event in event_metrics(arrays, meta.get("events") or []):

@@ -5,9 +5,10 @@ from __future__ import annotations
 import pytest
 
 from afsmc_pin.cli import main
-from afsmc_pin.experiments.acceptance import judge
 from afsmc_pin.experiments.config import PROJECT_ROOT
-from afsmc_pin.experiments.sweep import CaseResult, SweepCase
+from afsmc_pin.experiments.studies.acceptance import judge
+from afsmc_pin.experiments.studies.sweep import SweepCase
+from afsmc_pin.experiments.studies.sweep_case import CaseResult
 
 CASE = SweepCase(0, {"controller.type": "afsmc"})
 

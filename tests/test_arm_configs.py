@@ -59,7 +59,7 @@ def test_ur5_presses_15_n_on_the_wall_within_2_percent_after_2_s():
 
 
 def test_per_joint_initial_gains_reach_the_controller_and_a_scalar_is_broadcast():
-    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.runs.build import build_experiment
 
     gains = ["controller.K_P0=[569, 101, 9.92]", "controller.K_I0=[5690, 1010, 99.2]"]
     experiment = build_experiment(*load_config(ARMS / "planar3_wall.yaml", gains))

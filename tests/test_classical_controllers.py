@@ -7,8 +7,8 @@ from conftest import closed_form_dynamics
 
 from afsmc_pin.controllers import HybridPID, Impedance, force_selection
 from afsmc_pin.experiments import load_config, run_experiment
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
+from afsmc_pin.experiments.runs.build import build_experiment
 from afsmc_pin.robot import RobotState
 
 COARSE = ("simulation.step=1.0e-3", "controller.period=1.0e-3")

@@ -12,9 +12,9 @@ from afsmc_pin.cli import main
 from afsmc_pin.controllers import CONTROLLERS
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments import load_config
-from afsmc_pin.experiments.build import build_experiment, controller_section
-from afsmc_pin.experiments.compare import compare_controllers, default_labels
 from afsmc_pin.experiments.config import PROJECT_ROOT
+from afsmc_pin.experiments.runs.build import build_experiment, controller_section
+from afsmc_pin.experiments.studies.compare import compare_controllers, default_labels
 
 FIG10 = PROJECT_ROOT / "configs" / "paper" / "fig10_comparison.yaml"
 #: The nominal case on a coarse bench: 1 ms plant step and control period, 6 s.

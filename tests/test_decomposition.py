@@ -73,9 +73,9 @@ def test_a_run_at_a_wrist_singularity_has_smooth_torques_and_keeps_contact():
     step, stay below the effort limits and the tool keeps the wall (the force itself is
     slow along the nearly singular pressing direction: README, "Singularities").
     """
-    from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import PROJECT_ROOT, load_config
-    from afsmc_pin.experiments.run import simulate_experiment
+    from afsmc_pin.experiments.runs.build import build_experiment
+    from afsmc_pin.experiments.runs.run import simulate_experiment
 
     path = PROJECT_ROOT / "tests" / "data" / "talos_singular_wall.yaml"
     experiment = build_experiment(*load_config(path, ["simulation.duration=2.0"]))

@@ -7,7 +7,7 @@ import pytest
 from conftest import run_nominal
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.metrics import event_metrics
+from afsmc_pin.experiments.runs.metrics import event_metrics
 from afsmc_pin.robot import RobotModel, RobotState
 from afsmc_pin.simulation import build_event_schedule
 from afsmc_pin.simulation.event_schedule import EventSchedule
@@ -171,9 +171,9 @@ def test_a_push_moves_the_arm_only_from_its_start():
 def test_a_push_works_on_arms_with_continuous_joints_and_shared_frame_names():
     """Kinova: continuous joints (the Jacobian takes Pinocchio's configuration); Z1: its tool
     frame name is shared by a link and a joint (the push acts at the link)."""
-    from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import PROJECT_ROOT, load_config
-    from afsmc_pin.experiments.run import simulate_experiment
+    from afsmc_pin.experiments.runs.build import build_experiment
+    from afsmc_pin.experiments.runs.run import simulate_experiment
 
     arms = PROJECT_ROOT / "configs" / "arms" / "example_robot_data"
     push = "events=[{type: push, at: 0.02, duration: 0.02, force: [0.0, 0.0, -5.0]}]"

@@ -9,8 +9,8 @@ import pytest
 from example_robot_data.robots_loader import ROBOTS
 
 from afsmc_pin.exceptions import RobotLoadError
-from afsmc_pin.experiments.build import load_robot
 from afsmc_pin.experiments.config import RobotConfig
+from afsmc_pin.experiments.runs.build import load_robot
 from afsmc_pin.robot import RobotModel, RobotState, TaskSpace
 from afsmc_pin.robot.example_arms import EXAMPLE_ARMS
 from afsmc_pin.robot.inertial_check import InertialWarning

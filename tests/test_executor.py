@@ -15,12 +15,17 @@ import pytest
 
 from afsmc_pin.cli import main
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments import dask_executor
 from afsmc_pin.experiments.config import DEFAULT_CONFIG
-from afsmc_pin.experiments.dask_executor import checked_scheduler_address
-from afsmc_pin.experiments.executor import MAX_LOCAL_WORKERS, ExecutorError, Task, make_executor
-from afsmc_pin.experiments.process_executor import ProcessExecutor
-from afsmc_pin.experiments.serial_executor import SerialExecutor
+from afsmc_pin.experiments.executors import dask_cluster as dask_executor
+from afsmc_pin.experiments.executors.dask_cluster import checked_scheduler_address
+from afsmc_pin.experiments.executors.executor import (
+    MAX_LOCAL_WORKERS,
+    ExecutorError,
+    Task,
+    make_executor,
+)
+from afsmc_pin.experiments.executors.process_pool import ProcessExecutor
+from afsmc_pin.experiments.executors.serial import SerialExecutor
 
 
 def square(x):

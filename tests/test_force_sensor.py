@@ -9,8 +9,8 @@ from afsmc_pin.controllers.force_sensor import ForceSensor
 from afsmc_pin.controllers.sensing import ForceSensorOptions, ToolLoad
 from afsmc_pin.exceptions import ConfigError, ImplausibleForce
 from afsmc_pin.experiments import load_config
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
+from afsmc_pin.experiments.runs.build import build_experiment
 
 PANDA = PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "panda.yaml"
 SENSOR = {

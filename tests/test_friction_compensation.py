@@ -10,8 +10,8 @@ from hypothesis import strategies as st
 from afsmc_pin.controllers.friction_compensation import FrictionCompensation
 from afsmc_pin.controllers.model_gains import start_model
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT, load_config
+from afsmc_pin.experiments.runs.build import build_experiment
 from afsmc_pin.robot import RobotModel
 from afsmc_pin.robot.joint_friction import apply_joint_dynamics
 

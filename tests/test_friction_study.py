@@ -7,14 +7,15 @@ import pytest
 from afsmc_pin.cli import main
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.config import PROJECT_ROOT
-from afsmc_pin.experiments.friction_study import (
+from afsmc_pin.experiments.studies.friction_study import (
     JointDynamics,
     replace_block,
     stick_slip_note,
     study_overrides,
     study_verdict,
 )
-from afsmc_pin.experiments.sweep import CaseResult, SweepCase
+from afsmc_pin.experiments.studies.sweep import SweepCase
+from afsmc_pin.experiments.studies.sweep_case import CaseResult
 
 CASE = SweepCase(0, {"controller.type": "afsmc"})
 NOMINAL = str(PROJECT_ROOT / "configs" / "paper" / "nominal.yaml")

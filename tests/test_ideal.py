@@ -9,8 +9,8 @@ from conftest import closed_form_dynamics
 from afsmc_pin.controllers import SMC, IdealSMC
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments import load_config
-from afsmc_pin.experiments.build import Experiment, build_experiment
-from afsmc_pin.experiments.run import simulate_experiment
+from afsmc_pin.experiments.runs.build import Experiment, build_experiment
+from afsmc_pin.experiments.runs.run import simulate_experiment
 from afsmc_pin.robot import RobotState
 
 #: A coarse bench: 1 ms plant step and control period, 1 s.

@@ -6,9 +6,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT, load_config
-from afsmc_pin.experiments.run import simulate_experiment
+from afsmc_pin.experiments.runs.build import build_experiment
+from afsmc_pin.experiments.runs.run import simulate_experiment
 from afsmc_pin.robot import RobotModel, RobotState, TaskSpace
 
 KINOVA = PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "kinova.yaml"

@@ -9,8 +9,8 @@ import pinocchio as pin
 import pytest
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import load_config
+from afsmc_pin.experiments.runs.build import build_experiment
 from afsmc_pin.robot import RobotModel, RobotState, TaskSpace
 from afsmc_pin.robot.joint_friction import apply_joint_dynamics
 

@@ -175,8 +175,8 @@ def test_the_light_schema_still_validates_a_config() -> None:
     code = (
         "import sys; from afsmc_pin.experiments.config import load_config; "
         "from afsmc_pin.exceptions import ConfigError\n"
-        "config, _ = load_config(None, ['controller.period=1e-3'])\n"
-        "assert config.controller['period'] == 1e-3\n"
+        "config, _ = load_config(None, ['controller.period=0.001'])\n"
+        "assert config.controller['period'] == 0.001\n"
         "try:\n"
         "    load_config(None, ['simulation.integrator=leapfrog'])\n"
         "except ConfigError as error:\n"

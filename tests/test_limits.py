@@ -10,7 +10,7 @@ from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments import load_config, run_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
-from afsmc_pin.experiments.metrics import arm_metrics, joint_limit_violation
+from afsmc_pin.experiments.runs.metrics import arm_metrics, joint_limit_violation
 from afsmc_pin.robot import RobotModel, TaskSpace
 
 PLANAR3 = PROJECT_ROOT / "configs" / "arms" / "planar3_wall.yaml"
@@ -92,9 +92,9 @@ def test_arm_metrics_name_the_joints_that_left_their_limits():
 
 def test_a_joint_beyond_its_urdf_range_stops_the_run_as_diverged(tmp_path):
     """simulation.joint_limits: stop (default); the log so far is kept. 'warn' goes on."""
-    from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import load_config
-    from afsmc_pin.experiments.run import simulate_experiment
+    from afsmc_pin.experiments.runs.build import build_experiment
+    from afsmc_pin.experiments.runs.run import simulate_experiment
 
     # The paper's arm at rest with the wall far away and no torque: it falls through -π.
     overrides = [

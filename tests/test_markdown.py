@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from afsmc_pin.experiments.markdown import markdown_table
+from afsmc_pin.experiments.reports.markdown import markdown_table
 
 
 def test_table_lines_and_escaped_cells():

@@ -17,8 +17,8 @@ import pytest
 from afsmc_pin import compiled
 from afsmc_pin.exceptions import MeasurementError
 from afsmc_pin.experiments import load_config
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import DEFAULT_CONFIG
+from afsmc_pin.experiments.runs.build import build_experiment
 
 CONTROLLERS = ["afsmc", "smc1", "smc2", "ideal", "hybrid_pid", "impedance"]
 GUARD = 64

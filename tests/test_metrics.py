@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from afsmc_pin.experiments.metrics import (
+from afsmc_pin.experiments.runs.metrics import (
     compute_metrics,
     first_contact_time,
     force_overshoot_percent,
@@ -86,7 +86,7 @@ def test_stick_slip_metrics_of_a_sticking_joint_and_a_force_cycle():
     In the window [5, 10] s joint 1 sticks from 5.905 to 6.905, 7.905 to 8.905 and 9.905 s
     on (2.095 s of 5) and breaks away twice.
     """
-    from afsmc_pin.experiments.metrics import stick_slip_metrics
+    from afsmc_pin.experiments.runs.metrics import stick_slip_metrics
 
     t = np.arange(0.0, 10.0 + 1e-9, 1e-3)
     F = 10.0 + 2.0 * np.sin(2 * np.pi * 0.5 * t)

@@ -13,9 +13,9 @@ from afsmc_pin.controllers.model_gains import (
     sliding_mode_rates,
     start_model,
 )
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT, load_config
-from afsmc_pin.experiments.run import simulate_experiment
+from afsmc_pin.experiments.runs.build import build_experiment
+from afsmc_pin.experiments.runs.run import simulate_experiment
 
 ARMS = PROJECT_ROOT / "configs" / "arms" / "example_robot_data"
 CONTROLLERS = ("afsmc", "smc1", "smc2", "ideal", "hybrid_pid", "impedance")

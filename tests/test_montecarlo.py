@@ -12,16 +12,16 @@ import yaml
 
 from afsmc_pin.cli import main
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments import montecarlo
-from afsmc_pin.experiments import sweep as sweep_module
 from afsmc_pin.experiments.config import DEFAULT_CONFIG
-from afsmc_pin.experiments.criteria import Criterion
-from afsmc_pin.experiments.executor import make_executor
-from afsmc_pin.experiments.journal import JOURNAL_NAME
-from afsmc_pin.experiments.montecarlo import MonteCarloStudy, run_study
-from afsmc_pin.experiments.process_executor import ProcessExecutor
-from afsmc_pin.experiments.study_report import binned_success
-from afsmc_pin.experiments.study_summary import metric_summary, summarise, wilson_interval
+from afsmc_pin.experiments.executors.executor import make_executor
+from afsmc_pin.experiments.executors.process_pool import ProcessExecutor
+from afsmc_pin.experiments.studies import montecarlo
+from afsmc_pin.experiments.studies import sweep_runner as sweep_module
+from afsmc_pin.experiments.studies.criteria import Criterion
+from afsmc_pin.experiments.studies.journal import JOURNAL_NAME
+from afsmc_pin.experiments.studies.montecarlo import MonteCarloStudy, run_study
+from afsmc_pin.experiments.studies.study_report import binned_success
+from afsmc_pin.experiments.studies.study_summary import metric_summary, summarise, wilson_interval
 
 #: A few 0.2 s runs at a 1 ms step; the controller keeps believing k = 10^4 N/m.
 SHORT = {
@@ -104,7 +104,7 @@ def test_binned_success_rates_follow_the_parameter():
 def test_each_distribution_draws_what_it_says():
     from statistics import NormalDist
 
-    from afsmc_pin.experiments.distributions import (
+    from afsmc_pin.experiments.studies.distributions import (
         Choice,
         LogNormal,
         Normal,

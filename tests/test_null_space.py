@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from afsmc_pin.experiments import load_config, run_experiment
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
-from afsmc_pin.experiments.metrics import null_space_posture_error
+from afsmc_pin.experiments.runs.build import build_experiment
+from afsmc_pin.experiments.runs.metrics import null_space_posture_error
 from afsmc_pin.robot import RobotState
 
 ARMS = PROJECT_ROOT / "configs" / "arms"

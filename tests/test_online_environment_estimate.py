@@ -8,8 +8,8 @@ from conftest import run_nominal
 
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments import load_config
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import DEFAULT_CONFIG
+from afsmc_pin.experiments.runs.build import build_experiment
 
 #: 1 ms step and period (the paper's 0.2 ms is 5× slower; the conclusions are the same).
 FAST = ["controller.period=1e-3", "simulation.step=1e-3"]

@@ -18,7 +18,7 @@ import yaml
 from afsmc_pin.cli import main
 from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.experiments.config import PROJECT_ROOT
-from afsmc_pin.experiments.journal import JOURNAL_NAME
+from afsmc_pin.experiments.studies.journal import JOURNAL_NAME
 from afsmc_pin.output_files import (
     LOCK_NAME,
     TEMPORARY_SUFFIX,

@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 
 from afsmc_pin.experiments import load_config
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import DEFAULT_CONFIG
+from afsmc_pin.experiments.runs.build import build_experiment
 
 CALLS = 500
 TOLERANCE_BYTES = 8192

@@ -6,8 +6,8 @@ import numpy as np
 
 from afsmc_pin.controllers import IdealSMC, reference_motion
 from afsmc_pin.experiments import load_config
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
+from afsmc_pin.experiments.runs.build import build_experiment
 
 PLANAR3 = PROJECT_ROOT / "configs" / "arms" / "planar3_wall.yaml"
 WALL_X, STIFFNESS = 0.6, 1.0e4

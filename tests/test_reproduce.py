@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 from afsmc_pin.cli import main
-from afsmc_pin.experiments.sweep import CaseResult, SweepTable
+from afsmc_pin.experiments.studies.sweep_case import CaseResult
+from afsmc_pin.experiments.studies.sweep_table import SweepTable
 from afsmc_pin.reproduce import (
     CLAIMS,
     FULL,
@@ -27,16 +28,18 @@ from afsmc_pin.reproduce import (
     paper_experiment,
     table3,
 )
+from afsmc_pin.reproduce.claim_evidence import (
+    Evidence,
+    exceeds,
+    overshoots_increase,
+    settling_times_shorten,
+)
 from afsmc_pin.reproduce.claims import (
     DEPENDS,
     NOT_EVALUATED,
     NOT_REPRODUCED,
     REPRODUCED,
     ClaimResult,
-    Evidence,
-    exceeds,
-    overshoots_increase,
-    settling_times_shorten,
 )
 from afsmc_pin.reproduce.paper_experiments import PAPER_CONFIG_DIR
 from afsmc_pin.reproduce.paper_metrics import paper_metrics
@@ -282,7 +285,7 @@ def test_paper_metrics_flag_a_force_still_rising_at_the_end():
 
 
 def test_a_resumed_reproduction_reruns_nothing_already_journaled(quick_report, monkeypatch):
-    from afsmc_pin.experiments import sweep as sweep_module
+    from afsmc_pin.experiments.studies import sweep_runner as sweep_module
 
     monkeypatch.setattr(sweep_module, "run_case", lambda *a: pytest.fail(f"reran {a[2]}"))
     before = read_csv(quick_report / "table3.csv")
@@ -297,8 +300,8 @@ def test_paper_configs_run_afsmc_with_table2(name):
     derived from the model (issue 9) and silently change the reproduced figures."""
     from afsmc_pin.controllers.afsmc import PAPER_TABLE2
     from afsmc_pin.experiments import load_config
-    from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import PROJECT_ROOT
+    from afsmc_pin.experiments.runs.build import build_experiment
 
     config, base_dir = load_config(PROJECT_ROOT / "configs" / "paper" / name, [])
     params = build_experiment(config, base_dir).controller.params

@@ -85,8 +85,8 @@ def test_jacobian_rate_kernel_is_pinocchios_and_prefetched_terms_are_the_lazy_on
     import pinocchio as pin
 
     from afsmc_pin.experiments import load_config
-    from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import PROJECT_ROOT
+    from afsmc_pin.experiments.runs.build import build_experiment
 
     config, base_dir = load_config(PROJECT_ROOT / "configs" / "arms" / f"{arm}.yaml", [])
     experiment = build_experiment(config, base_dir)

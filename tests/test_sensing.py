@@ -40,8 +40,8 @@ def test_filtered_force_rate_reaches_the_sliding_variable():
     """With ``force_rate: filtered_derivative`` the controller's Ḟ is the filter's output
     (not K̂ ẋ, not zero), for every sliding-mode controller on the one-kernel path too."""
     from afsmc_pin.experiments import load_config
-    from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import DEFAULT_CONFIG
+    from afsmc_pin.experiments.runs.build import build_experiment
 
     for controller_type in ("afsmc", "smc2"):
         config, base_dir = load_config(

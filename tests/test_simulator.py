@@ -325,7 +325,7 @@ def test_diagnostics_as_spans_log_the_same_columns_as_diagnostics_read_by_name(
 
 def test_afsmc_diagnostics_as_spans_log_exactly_what_copies_by_name_do():
     """The paper's controller (views of its buffers) against copies of them: the same log."""
-    from afsmc_pin.experiments.build import build_experiment
+    from afsmc_pin.experiments.runs.build import build_experiment
 
     config, base_dir = load_config(DEFAULT_CONFIG, ["simulation.duration=0.05"])
     experiment = build_experiment(config, base_dir)

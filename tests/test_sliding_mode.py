@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from afsmc_pin.experiments import load_config
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import DEFAULT_CONFIG, PROJECT_ROOT
+from afsmc_pin.experiments.runs.build import build_experiment
 
 PANDA = PROJECT_ROOT / "configs" / "arms" / "panda_table_circle.yaml"
 

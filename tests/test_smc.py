@@ -10,8 +10,8 @@ from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.controllers import SMC, SMC2, SWITCHING_FUNCTIONS, IdealSMC, SMCParams
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments import load_config, run_experiment
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
+from afsmc_pin.experiments.runs.build import build_experiment
 from afsmc_pin.simulation import load_log
 from afsmc_pin.validation import validate
 

@@ -11,9 +11,11 @@ import yaml
 
 from afsmc_pin.cli import main
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments import sweep as sweep_module
 from afsmc_pin.experiments.config import DEFAULT_CONFIG
-from afsmc_pin.experiments.sweep import LogSelection, Sweep, run_sweep, run_sweeps
+from afsmc_pin.experiments.studies import sweep_runner as sweep_module
+from afsmc_pin.experiments.studies.sweep import Sweep
+from afsmc_pin.experiments.studies.sweep_case import LogSelection
+from afsmc_pin.experiments.studies.sweep_runner import run_sweep, run_sweeps
 from afsmc_pin.simulation import load_log
 
 #: A few control steps at a coarse step: enough to tell cases apart.

@@ -15,10 +15,11 @@ import pytest
 import yaml
 
 from afsmc_pin.cli import main
-from afsmc_pin.experiments import sweep as sweep_module
 from afsmc_pin.experiments.config import DEFAULT_CONFIG
-from afsmc_pin.experiments.journal import JOURNAL_NAME, Journal
-from afsmc_pin.experiments.sweep import Sweep, run_sweep
+from afsmc_pin.experiments.studies import sweep_runner as sweep_module
+from afsmc_pin.experiments.studies.journal import JOURNAL_NAME, Journal
+from afsmc_pin.experiments.studies.sweep import Sweep
+from afsmc_pin.experiments.studies.sweep_runner import run_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 SHORT = {"simulation.duration": 0.03, "simulation.step": 1e-3, "controller.period": 1e-3}

@@ -6,9 +6,9 @@ import warnings
 
 import pytest
 
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT, load_config
-from afsmc_pin.experiments.run import simulate_experiment
+from afsmc_pin.experiments.runs.build import build_experiment
+from afsmc_pin.experiments.runs.run import simulate_experiment
 from afsmc_pin.robot.inertial_check import InertialWarning
 from afsmc_pin.robot.robot_model import RobotModel
 

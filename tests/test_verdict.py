@@ -10,9 +10,10 @@ import pytest
 from afsmc_pin.cli import main
 from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.experiments.config import DEFAULT_CONFIG, TaskCriteria, load_config
-from afsmc_pin.experiments.run import run_experiment
-from afsmc_pin.experiments.sweep import Sweep, run_sweep
-from afsmc_pin.experiments.verdict import judge_task
+from afsmc_pin.experiments.runs.run import run_experiment
+from afsmc_pin.experiments.runs.verdict import judge_task
+from afsmc_pin.experiments.studies.sweep import Sweep
+from afsmc_pin.experiments.studies.sweep_runner import run_sweep
 
 #: The paper's arm stretched almost straight against a wall at x1 = 0.8635 m (issue 13).
 STRETCHED = [

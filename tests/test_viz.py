@@ -19,9 +19,9 @@ from afsmc_pin.cli import main
 from afsmc_pin.commands.run import EXIT_TASK_MISSED
 from afsmc_pin.contacts import Cylinder, Plane, Sphere
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import load_config
-from afsmc_pin.experiments.run import simulate_experiment
+from afsmc_pin.experiments.runs.build import build_experiment
+from afsmc_pin.experiments.runs.run import simulate_experiment
 from afsmc_pin.simulation.log import load_log, save_log
 from afsmc_pin.viz import LiveView, export_html, load_run
 from afsmc_pin.viz.camera import SceneExtent

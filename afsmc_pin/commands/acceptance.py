@@ -59,8 +59,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run, judge, print and write the table."""
-    from afsmc_pin.experiments.acceptance import run_acceptance
     from afsmc_pin.experiments.config import parse_override
+    from afsmc_pin.experiments.studies.acceptance import run_acceptance
     from afsmc_pin.output_files import atomic_write_text, locked_output_dir
 
     paths, controllers = arm_study_inputs(args, DEFAULT_GLOBS)

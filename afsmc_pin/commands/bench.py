@@ -1,4 +1,4 @@
-"""``afsmc-pin bench``: where the time of a run goes (:mod:`afsmc_pin.experiments.benchmark`)."""
+"""``afsmc-pin bench``: where the time of a run goes (``afsmc_pin.experiments.runs.benchmark``)."""
 
 from __future__ import annotations
 
@@ -57,10 +57,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def main(args: argparse.Namespace) -> int:
     """Benchmark each config and print the tables."""
     from afsmc_pin.exceptions import ConfigError
-    from afsmc_pin.experiments.benchmark import benchmark_experiment
-    from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import load_config
-    from afsmc_pin.experiments.markdown import markdown_table
+    from afsmc_pin.experiments.reports.markdown import markdown_table
+    from afsmc_pin.experiments.runs.benchmark import benchmark_experiment
+    from afsmc_pin.experiments.runs.build import build_experiment
 
     for key, value in (("--duration", args.duration), ("--calls", args.calls),
                        ("--repeats", args.repeats)):  # fmt: skip

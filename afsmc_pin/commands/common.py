@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from afsmc_pin.experiments.executor import Executor
+    from afsmc_pin.experiments.executors.executor import Executor
 
 
 def _finite_number(text: str, lowest: float, strict: bool) -> float:
@@ -106,7 +106,7 @@ def add_workers_argument(parser: argparse.ArgumentParser) -> None:
 def scheduler_argument(text: str) -> str:
     """``--scheduler``: checked to be ``tcp://host:port`` before anything connects."""
     from afsmc_pin.exceptions import ConfigError
-    from afsmc_pin.experiments.dask_executor import checked_scheduler_address
+    from afsmc_pin.experiments.executors.dask_cluster import checked_scheduler_address
 
     try:
         return str(checked_scheduler_address(text))
@@ -119,7 +119,7 @@ def executor_from_args(args: argparse.Namespace, tasks: int | None = None) -> Ex
 
     ``tasks``: how many tasks will run, if known (no more local workers start).
     """
-    from afsmc_pin.experiments.executor import make_executor
+    from afsmc_pin.experiments.executors.executor import make_executor
 
     return make_executor(args.workers, args.scheduler, args.dask, tasks)
 
@@ -132,7 +132,7 @@ def arm_study_inputs(
     ``args.configs`` (files or shipped names) or the shipped configs matching
     ``default_globs``; ``--controllers A,B`` or acceptance's six.
     """
-    from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS
+    from afsmc_pin.experiments.studies.acceptance import DEFAULT_CONTROLLERS
     from afsmc_pin.shipped import SHIPPED_CONFIGS, find_config
 
     paths = [find_config(path) for path in args.configs] or sorted(

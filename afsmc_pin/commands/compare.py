@@ -43,8 +43,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run the comparison and print its table."""
-    from afsmc_pin.experiments.compare import compare_controllers
-    from afsmc_pin.experiments.sweep import STATUS_ERROR
+    from afsmc_pin.experiments.studies.compare import compare_controllers
+    from afsmc_pin.experiments.studies.sweep_case import STATUS_ERROR
 
     labels = None
     if args.controllers is not None:

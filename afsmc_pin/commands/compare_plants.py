@@ -33,7 +33,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run every config on every plant and print the table."""
-    from afsmc_pin.experiments.plant_comparison import compare_plants, plant_comparison_table
+    from afsmc_pin.experiments.studies.plant_comparison import (
+        compare_plants,
+        plant_comparison_table,
+    )
 
     plants = [plant.strip() for plant in args.plants.split(",") if plant.strip()]
     rows = compare_plants(args.configs, args.overrides, plants)

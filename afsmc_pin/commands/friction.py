@@ -85,7 +85,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def main(args: argparse.Namespace) -> int:
     """Run, judge, print and write the table."""
     from afsmc_pin.experiments.config import parse_override
-    from afsmc_pin.experiments.friction_study import (
+    from afsmc_pin.experiments.studies.friction_study import (
         JointDynamics,
         replace_block,
         run_friction_study,

@@ -57,8 +57,8 @@ def main(args: argparse.Namespace) -> int:
     import numpy as np
 
     from afsmc_pin.controllers.model_gains import CONTACT_RESOLUTION, start_model
-    from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import load_config
+    from afsmc_pin.experiments.runs.build import build_experiment
 
     config, base_dir = load_config(args.config, args.overrides)
     experiment = build_experiment(config, base_dir)
@@ -197,7 +197,7 @@ def _joint_friction_warning(experiment: Any, force_torque: Any, force_peak: floa
     """
     import numpy as np
 
-    from afsmc_pin.experiments.verdict import FORCE_TOLERANCE_MIN, FORCE_TOLERANCE_RELATIVE
+    from afsmc_pin.experiments.runs.verdict import FORCE_TOLERANCE_MIN, FORCE_TOLERANCE_RELATIVE
 
     robot = experiment.robot
     static = robot.joint_friction.static

@@ -55,7 +55,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Check the study, run it, write its outputs, print the summary."""
-    from afsmc_pin.experiments.montecarlo import MonteCarloStudy
+    from afsmc_pin.experiments.studies.montecarlo import MonteCarloStudy
     from afsmc_pin.output_files import is_held, locked_output_dir, output_subdirectory
 
     study = MonteCarloStudy.from_yaml(args.study, args.samples)
@@ -71,8 +71,8 @@ def main(args: argparse.Namespace) -> int:
 
 def _run(args: argparse.Namespace, study: Any, out_dir: Path) -> int:
     """Run the study into the locked ``out_dir``, write its outputs, print the summary."""
-    from afsmc_pin.experiments.montecarlo import run_study
-    from afsmc_pin.experiments.study_report import summary_markdown, write_study_outputs
+    from afsmc_pin.experiments.studies.montecarlo import run_study
+    from afsmc_pin.experiments.studies.study_report import summary_markdown, write_study_outputs
 
     runs = study.samples * len(study.controllers)
     with executor_from_args(args, runs) as executor:

@@ -56,9 +56,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run the experiment and print its metrics."""
-    from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import load_config
-    from afsmc_pin.experiments.run import simulate_experiment
+    from afsmc_pin.experiments.runs.build import build_experiment
+    from afsmc_pin.experiments.runs.run import simulate_experiment
     from afsmc_pin.output_files import checked_output_dir, locked_output_dir
 
     if not args.viz and hasattr(args, "viz_speed"):

@@ -53,7 +53,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Run the sweep and print one line per case."""
-    from afsmc_pin.experiments.sweep import STATUS_ERROR, Sweep, run_sweep, status_counts
+    from afsmc_pin.experiments.studies.sweep import Sweep
+    from afsmc_pin.experiments.studies.sweep_case import STATUS_ERROR, status_counts
+    from afsmc_pin.experiments.studies.sweep_runner import run_sweep
     from afsmc_pin.output_files import locked_output_dir
 
     sweep = Sweep.from_yaml(args.sweep, args.overrides)

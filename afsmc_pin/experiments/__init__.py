@@ -1,11 +1,16 @@
-"""Experiments: config schema, building, running, metrics, plots."""
+"""Experiments: the config schema, single runs, studies, their executors and reports.
+
+``config`` (the schema, plain data: it loads no runtime), ``runs/`` (one experiment: build,
+run, metrics, verdict), ``studies/`` (sweeps, comparisons, Monte Carlo, acceptance),
+``executors/`` (serial, process pool, dask) and ``reports/`` (documents, tables, plots).
+The names below are imported on first use (:mod:`afsmc_pin.lazy`).
+"""
 
 from typing import TYPE_CHECKING
 
 from afsmc_pin.lazy import lazy_exports
 
 if TYPE_CHECKING:  # the public names, imported on first use (afsmc_pin.lazy)
-    from afsmc_pin.experiments.build import Experiment, build_experiment
     from afsmc_pin.experiments.config import (
         DEFAULT_CONFIG,
         ControllerConfig,
@@ -14,14 +19,15 @@ if TYPE_CHECKING:  # the public names, imported on first use (afsmc_pin.lazy)
         load_config,
         parse_config,
     )
-    from afsmc_pin.experiments.controller_build import (
+    from afsmc_pin.experiments.runs.build import Experiment, build_experiment
+    from afsmc_pin.experiments.runs.controller_build import (
         ControllerSetup,
         JointInterface,
         build_controller_setup,
         load_controller,
     )
-    from afsmc_pin.experiments.metrics import compute_metrics
-    from afsmc_pin.experiments.run import RunResult, run_experiment, simulate_experiment
+    from afsmc_pin.experiments.runs.metrics import compute_metrics
+    from afsmc_pin.experiments.runs.run import RunResult, run_experiment, simulate_experiment
 
 __all__ = [
     "DEFAULT_CONFIG",

@@ -316,7 +316,7 @@ class ExperimentConfig(ControllerConfig):
     ``controller.type`` names the controller that runs (a registered name or a label of
     ``controllers``); ``controllers`` (optional) maps a label to a controller section
     (``type`` defaults to the label). The section that runs is ``controllers.<label>``
-    updated by the other keys of ``controller`` (``experiments.build.controller_section``);
+    updated by the other keys of ``controller`` (``experiments.runs.build.controller_section``);
     ``afsmc-pin compare`` runs several labels on the same bench. ``environment`` is the
     truth the simulator uses (the controller's beliefs ``estimates.stiffness`` and
     ``estimates.surface`` default to it). ``events`` lists

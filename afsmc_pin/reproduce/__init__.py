@@ -1,6 +1,7 @@
 """Reproduce the paper's section 4: its experiments, claims, Table 3, figures and report."""
 
-from afsmc_pin.reproduce.claims import CLAIMS, Claim, ClaimResult, Evidence, evaluate_claims
+from afsmc_pin.reproduce.claim_evidence import Evidence
+from afsmc_pin.reproduce.claims import CLAIMS, Claim, ClaimResult, evaluate_claims
 from afsmc_pin.reproduce.paper_experiments import (
     FULL,
     PAPER_EXPERIMENTS,

@@ -20,14 +20,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from afsmc_pin.experiments.sweep import CaseResult  # noqa: E402
+from afsmc_pin.experiments.studies.sweep_case import CaseResult
 from afsmc_pin.output_files import atomic_savefig  # noqa: E402
-from afsmc_pin.reproduce.claims import (  # noqa: E402
-    FIG9_LAMBDAS,
-    reading_label,
-    readings,
-    unstable,
-)
+from afsmc_pin.reproduce.claim_evidence import reading_label, readings
+from afsmc_pin.reproduce.claim_tests import FIG9_LAMBDAS, unstable
 from afsmc_pin.reproduce.paper_experiments import (  # noqa: E402
     CONTROLLER,
     LAMBDA,

@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.config import read_yaml
-from afsmc_pin.experiments.sweep import Sweep
+from afsmc_pin.experiments.studies.sweep import Sweep
 from afsmc_pin.shipped import SHIPPED_CONFIGS
 
 #: Where the paper's experiment and sweep files are.

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from afsmc_pin.experiments.metrics import TORQUE_TV_AFTER, settling_time
+from afsmc_pin.experiments.runs.metrics import TORQUE_TV_AFTER, settling_time
 
 #: The force has risen when it first reaches this fraction of its final reference.
 RISE_FRACTION = 0.9

@@ -6,7 +6,7 @@ from collections import Counter
 from pathlib import Path
 from typing import Any, NamedTuple
 
-from afsmc_pin.experiments.document import (
+from afsmc_pin.experiments.reports.document import (
     Block,
     Code,
     Heading,
@@ -16,8 +16,10 @@ from afsmc_pin.experiments.document import (
     to_html,
     to_markdown,
 )
-from afsmc_pin.experiments.sweep import SweepTable
+from afsmc_pin.experiments.studies.sweep_table import SweepTable
 from afsmc_pin.output_files import atomic_write_text, output_subdirectory
+from afsmc_pin.reproduce.claim_evidence import readings
+from afsmc_pin.reproduce.claim_tests import instability_lambda
 from afsmc_pin.reproduce.claims import (
     DEPENDS,
     NOT_EVALUATED,
@@ -25,8 +27,6 @@ from afsmc_pin.reproduce.claims import (
     REPRODUCED,
     ClaimResult,
     evaluate_claims,
-    instability_lambda,
-    readings,
     write_claims_csv,
 )
 from afsmc_pin.reproduce.figures import curve_label, write_figures

@@ -9,7 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from afsmc_pin.experiments.sweep import CaseResult, SweepTable
+from afsmc_pin.experiments.studies.sweep_case import CaseResult
+from afsmc_pin.experiments.studies.sweep_table import SweepTable
 from afsmc_pin.reproduce.paper_experiments import RunMode
 from afsmc_pin.simulation.log import load_log
 

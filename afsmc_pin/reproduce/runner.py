@@ -6,8 +6,9 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from afsmc_pin.experiments.executor import Executor
-from afsmc_pin.experiments.sweep import LogSelection, run_sweeps
+from afsmc_pin.experiments.executors.executor import Executor
+from afsmc_pin.experiments.studies.sweep_case import LogSelection
+from afsmc_pin.experiments.studies.sweep_runner import run_sweeps
 from afsmc_pin.reproduce.paper_experiments import (
     FULL,
     PAPER_CONFIG_DIR,
@@ -49,7 +50,7 @@ def run_reproduction(
     and named in :attr:`Reproduction.skipped`. Identical cases across experiments (the
     exact-model case appears in Figs. 4, 6, 7 and 9) run once. ``executor`` says where
     the runs go (default: ``workers`` local processes, see
-    :func:`~afsmc_pin.experiments.executor.make_executor`); with ``resume`` the runs an
+    :func:`~afsmc_pin.experiments.executors.executor.make_executor`); with ``resume`` the runs an
     interrupted reproduction journaled in ``out_dir/runs`` are kept.
     """
     present = [e for e in experiments if (Path(config_dir) / e.sweep_file).is_file()]

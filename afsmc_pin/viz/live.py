@@ -18,7 +18,7 @@ from typing import Any
 import meshcat
 import numpy as np
 
-from afsmc_pin.experiments.build import Experiment
+from afsmc_pin.experiments.runs.build import Experiment
 from afsmc_pin.viz.frames import DEFAULT_FPS
 from afsmc_pin.viz.meshcat_server import DEFAULT_HOST, start_viewer, stop_viewer
 from afsmc_pin.viz.pose_sink import LiveSink

@@ -26,7 +26,7 @@ import pinocchio as pin
 
 from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.build import Experiment
+from afsmc_pin.experiments.runs.build import Experiment
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -201,7 +201,7 @@ def _first_step_code() -> str:
         "import sys\n"
         "from afsmc_pin.controllers.sensing import TaskMeasurement\n"
         "from afsmc_pin.experiments import load_config\n"
-        "from afsmc_pin.experiments.build import build_experiment\n"
+        "from afsmc_pin.experiments.runs.build import build_experiment\n"
         "config, base = load_config(sys.argv[1] or None, sys.argv[2:])\n"
         "experiment = build_experiment(config, base)\n"
         "q, v = experiment.q0, experiment.v0\n"

@@ -22,7 +22,7 @@ from typing import Any, NamedTuple, TextIO
 
 import numpy as np
 
-from afsmc_pin.experiments.document import (
+from afsmc_pin.experiments.reports.document import (
     Block,
     Code,
     Heading,
@@ -32,9 +32,9 @@ from afsmc_pin.experiments.document import (
     to_html,
     to_markdown,
 )
-from afsmc_pin.experiments.montecarlo import MonteCarloStudy
-from afsmc_pin.experiments.study_summary import PERCENTILES, ControllerSummary
-from afsmc_pin.experiments.sweep import csv_cell
+from afsmc_pin.experiments.studies.montecarlo import MonteCarloStudy
+from afsmc_pin.experiments.studies.study_summary import PERCENTILES, ControllerSummary
+from afsmc_pin.experiments.studies.sweep_table import csv_cell
 from afsmc_pin.output_files import (
     atomic_open,
     atomic_savefig,

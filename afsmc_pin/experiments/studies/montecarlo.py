@@ -50,25 +50,18 @@ import yaml
 from tqdm import tqdm
 
 from afsmc_pin.exceptions import AfsmcError, ConfigError
-from afsmc_pin.experiments.build import build_experiment
-from afsmc_pin.experiments.compare import check_labels
 from afsmc_pin.experiments.config import check_output_name, parse_config, read_yaml, set_dotted
-from afsmc_pin.experiments.criteria import Criterion, check_metrics
-from afsmc_pin.experiments.distributions import Distribution, apply_draw
-from afsmc_pin.experiments.executor import Executor, Task
-from afsmc_pin.experiments.serial_executor import SerialExecutor
-from afsmc_pin.experiments.study_summary import ControllerSummary, summarise
-from afsmc_pin.experiments.sweep import (
-    FULL_LOG,
-    CaseResult,
-    Sweep,
-    SweepCase,
-    SweepTable,
-    check_resumable,
-    flatten_metrics,
-    run_case,
-    run_sweeps,
-)
+from afsmc_pin.experiments.executors.executor import Executor, Task
+from afsmc_pin.experiments.executors.serial import SerialExecutor
+from afsmc_pin.experiments.runs.build import build_experiment
+from afsmc_pin.experiments.studies.compare import check_labels
+from afsmc_pin.experiments.studies.criteria import Criterion, check_metrics
+from afsmc_pin.experiments.studies.distributions import Distribution, apply_draw
+from afsmc_pin.experiments.studies.study_summary import ControllerSummary, summarise
+from afsmc_pin.experiments.studies.sweep import Sweep, SweepCase
+from afsmc_pin.experiments.studies.sweep_case import FULL_LOG, CaseResult, run_case
+from afsmc_pin.experiments.studies.sweep_runner import check_resumable, run_sweeps
+from afsmc_pin.experiments.studies.sweep_table import SweepTable, flatten_metrics
 from afsmc_pin.shipped import find_config
 from afsmc_pin.validation import StrictModel, validate
 

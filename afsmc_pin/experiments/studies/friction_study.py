@@ -2,7 +2,7 @@
 
 Each config runs with the same joint dynamics on the true plant for every joint (Coulomb,
 static and viscous friction, armature: ``robot.friction`` and ``robot.armature``). A run
-passes if it passes acceptance (:func:`~afsmc_pin.experiments.acceptance.judge`: mean
+passes if it passes acceptance (:func:`~afsmc_pin.experiments.studies.acceptance.judge`: mean
 force error over the last 2 s, path after 3 s...) and meets its task (the run's ``task``
 verdict: max |F − F_d| over its last second within tolerance, which a stick-slip cycle
 that averages out does not). By default
@@ -11,7 +11,7 @@ the controller does not know them (its model is the URDF's); with ``known`` it i
 (``controller.friction_compensation``). The runs go through the acceptance sweeps (one
 executor for every run). A cell that fails says why in numbers: the stick-slip of the
 force (range, amplitude and frequency over the second half of the run) and the joints
-that stick (:func:`~afsmc_pin.experiments.metrics.stick_slip_metrics`).
+that stick (:func:`~afsmc_pin.experiments.runs.metrics.stick_slip_metrics`).
 """
 
 from __future__ import annotations
@@ -22,9 +22,16 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS, AcceptanceTable, Verdict, judge
-from afsmc_pin.experiments.executor import Executor
-from afsmc_pin.experiments.sweep import CaseResult, Sweep, run_sweeps
+from afsmc_pin.experiments.executors.executor import Executor
+from afsmc_pin.experiments.studies.acceptance import (
+    DEFAULT_CONTROLLERS,
+    AcceptanceTable,
+    Verdict,
+    judge,
+)
+from afsmc_pin.experiments.studies.sweep import Sweep
+from afsmc_pin.experiments.studies.sweep_case import CaseResult
+from afsmc_pin.experiments.studies.sweep_runner import run_sweeps
 
 #: A joint counts in a failing cell's note when it sticks this share of the window or more.
 STUCK_NOTE_FRACTION = 0.2
@@ -217,7 +224,7 @@ def run_friction_study(
     duration : simulated time of each run [s].
     known : tell the controller (estimates) and switch its friction compensation on.
     controllers, workers, out_dir, progress, executor : as for
-        :func:`~afsmc_pin.experiments.acceptance.run_acceptance`.
+        :func:`~afsmc_pin.experiments.studies.acceptance.run_acceptance`.
     overrides : more dotted overrides, applied after the study's.
     resume : keep the runs ``out_dir`` already holds (same config); run the others.
     """

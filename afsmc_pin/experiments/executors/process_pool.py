@@ -14,7 +14,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from afsmc_pin.experiments.executor import (
+from afsmc_pin.experiments.executors.executor import (
     Executor,
     ExecutorError,
     Task,
@@ -32,7 +32,7 @@ class ProcessExecutor(Executor):
     Parameters
     ----------
     workers : number of worker processes (1 to
-        :data:`~afsmc_pin.experiments.executor.MAX_LOCAL_WORKERS`); no more than there are
+        :data:`~afsmc_pin.experiments.executors.executor.MAX_LOCAL_WORKERS`); no more than there are
         tasks start.
     """
 

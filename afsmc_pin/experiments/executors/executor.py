@@ -6,11 +6,11 @@ arguments (a config mapping, a case), and its result is a small record (status, 
 each finishes; callers order the results by index, so a study's results do not depend on
 the number of workers or on the order tasks finish in. :func:`make_executor` picks one:
 
-- :class:`~afsmc_pin.experiments.serial_executor.SerialExecutor`: in this process
+- :class:`~afsmc_pin.experiments.executors.serial.SerialExecutor`: in this process
   (``--workers 1``).
-- :class:`~afsmc_pin.experiments.process_executor.ProcessExecutor`: a pool of local worker
+- :class:`~afsmc_pin.experiments.executors.process_pool.ProcessExecutor`: a pool of local worker
   processes (``--workers N``); a worker that dies has its tasks run again.
-- :class:`~afsmc_pin.experiments.dask_executor.DaskExecutor`: dask.distributed, a
+- :class:`~afsmc_pin.experiments.executors.dask_cluster.DaskExecutor`: dask.distributed, a
   ``LocalCluster`` (``--dask --workers N``) or an existing scheduler (``--scheduler
   tcp://host:8786``).
 
@@ -109,16 +109,16 @@ def make_executor(
         :data:`MAX_LOCAL_WORKERS`.
     scheduler : a dask scheduler address (``tcp://host:port``); given, the tasks go to that
         cluster (checked and reached before anything runs, see
-        :func:`~afsmc_pin.experiments.dask_executor.checked_scheduler_address`).
+        :func:`~afsmc_pin.experiments.executors.dask_cluster.checked_scheduler_address`).
     dask : use a dask ``LocalCluster`` of ``workers`` processes instead of a process pool.
     tasks : how many tasks will run, if known: no more local workers than that start.
     """
     checked_workers(workers)
     if tasks is not None:
         workers = max(1, min(workers, tasks))
-    from afsmc_pin.experiments.dask_executor import DaskExecutor
-    from afsmc_pin.experiments.process_executor import ProcessExecutor
-    from afsmc_pin.experiments.serial_executor import SerialExecutor
+    from afsmc_pin.experiments.executors.dask_cluster import DaskExecutor
+    from afsmc_pin.experiments.executors.process_pool import ProcessExecutor
+    from afsmc_pin.experiments.executors.serial import SerialExecutor
 
     if scheduler is not None:
         return DaskExecutor(workers, scheduler)

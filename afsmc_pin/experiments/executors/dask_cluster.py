@@ -28,7 +28,7 @@ from typing import Any, NamedTuple
 from urllib.parse import urlsplit
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.executor import Executor, ExecutorError, Task, stop_with_parent
+from afsmc_pin.experiments.executors.executor import Executor, ExecutorError, Task, stop_with_parent
 
 #: Address schemes a scheduler is reached by.
 SCHEMES = ("tcp", "tls")

@@ -1,7 +1,7 @@
 """Several controllers on one bench: same robot, environment, references, metrics.
 
 A comparison is a sweep over ``controller.type`` (one case per controller label, see
-:func:`~afsmc_pin.experiments.build.controller_section`): every case runs the same config
+:func:`~afsmc_pin.experiments.runs.build.controller_section`): every case runs the same config
 with another controller, in worker processes. On top of the sweep's ``results.csv`` (one row
 per controller, every metric) it writes ``comparison.md`` (the summary table) and overlay
 plots of force, force error, position and torques.
@@ -18,17 +18,20 @@ import numpy as np
 
 from afsmc_pin.controllers.controller import CONTROLLERS
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import (
     DEFAULT_CONFIG,
     ExperimentConfig,
     load_config,
     parse_override,
 )
-from afsmc_pin.experiments.executor import Executor
-from afsmc_pin.experiments.markdown import markdown_table
-from afsmc_pin.experiments.metrics import TORQUE_TV_AFTER
-from afsmc_pin.experiments.sweep import CaseResult, Sweep, SweepTable, run_sweep
+from afsmc_pin.experiments.executors.executor import Executor
+from afsmc_pin.experiments.reports.markdown import markdown_table
+from afsmc_pin.experiments.runs.build import build_experiment
+from afsmc_pin.experiments.runs.metrics import TORQUE_TV_AFTER
+from afsmc_pin.experiments.studies.sweep import Sweep
+from afsmc_pin.experiments.studies.sweep_case import CaseResult
+from afsmc_pin.experiments.studies.sweep_runner import run_sweep
+from afsmc_pin.experiments.studies.sweep_table import SweepTable
 from afsmc_pin.output_files import atomic_write_text, locked_output_dir
 from afsmc_pin.robot.task_space import ORIENTATION_AXES
 from afsmc_pin.simulation.log import load_log
@@ -243,7 +246,7 @@ def plot_comparison(comparison: Comparison) -> list[Path]:
     ``position.png`` and ``torques.png`` (torques after :data:`TORQUE_TV_AFTER`, so that the
     initial kick of hundreds of N·m does not hide the chattering); returns their paths.
     """
-    from afsmc_pin.experiments.plots import save_time_figure, time_figure
+    from afsmc_pin.experiments.reports.plots import save_time_figure, time_figure
 
     logs = {
         label: comparison.log(label)

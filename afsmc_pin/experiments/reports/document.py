@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NamedTuple
 
-from afsmc_pin.experiments.markdown import markdown_table
+from afsmc_pin.experiments.reports.markdown import markdown_table
 
 
 class Heading(NamedTuple):

@@ -14,8 +14,8 @@ import numpy as np
 
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.config import load_config, parse_override
-from afsmc_pin.experiments.markdown import markdown_table
-from afsmc_pin.experiments.run import run_experiment
+from afsmc_pin.experiments.reports.markdown import markdown_table
+from afsmc_pin.experiments.runs.run import run_experiment
 
 #: plant variant label → the overrides that select it
 PLANT_VARIANTS: dict[str, tuple[str, ...]] = {

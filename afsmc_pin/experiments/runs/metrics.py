@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 
 from afsmc_pin.experiments.config import TaskCriteria
-from afsmc_pin.experiments.verdict import judge_task
+from afsmc_pin.experiments.runs.verdict import judge_task
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.robot_state import RobotState
 from afsmc_pin.robot.so3 import exp3_into

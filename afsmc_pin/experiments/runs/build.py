@@ -1,7 +1,7 @@
 """Build the objects of one experiment from its validated config.
 
 An experiment composes the controller of its config (built by
-:func:`~afsmc_pin.experiments.controller_build.build_controller_setup`, the path a real
+:func:`~afsmc_pin.experiments.runs.controller_build.build_controller_setup`, the path a real
 robot's controller takes) with the plant, the true environment and the simulator. The
 controller's beliefs ``estimates.stiffness`` and ``estimates.surface`` default to the true
 environment's here, and only here.
@@ -22,7 +22,7 @@ from afsmc_pin.controllers.controller import Controller
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
 from afsmc_pin.exceptions import AmbiguousFrame, ConfigError, FrameNotFound
 from afsmc_pin.experiments.config import ExperimentConfig
-from afsmc_pin.experiments.controller_build import (
+from afsmc_pin.experiments.runs.controller_build import (
     build_controller,
     build_controller_setup,
     build_environment_estimate,

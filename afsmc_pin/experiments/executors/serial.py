@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterator, Sequence
 from typing import Any
 
-from afsmc_pin.experiments.executor import Executor, Task
+from afsmc_pin.experiments.executors.executor import Executor, Task
 
 
 class SerialExecutor(Executor):

@@ -13,7 +13,7 @@ task's force tolerance (``task.force_tolerance``, default 5 % of F_d and at leas
 tangential error ≤ 5 mm, and a null-space posture drift of at most
 :data:`POSTURE_DRIFT_RAD_PER_MIN` (``null_space_posture_drift_rad_per_min``, the
 least-squares slope of J⁻(q − q_d) over the last half,
-:func:`~afsmc_pin.experiments.metrics.posture_drift_rate`; arms with n > m only).
+:func:`~afsmc_pin.experiments.runs.metrics.posture_drift_rate`; arms with n > m only).
 """
 
 from __future__ import annotations
@@ -22,8 +22,11 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
 
-from afsmc_pin.experiments.executor import Executor
-from afsmc_pin.experiments.sweep import CaseResult, Sweep, SweepTable, run_sweeps
+from afsmc_pin.experiments.executors.executor import Executor
+from afsmc_pin.experiments.studies.sweep import Sweep
+from afsmc_pin.experiments.studies.sweep_case import CaseResult
+from afsmc_pin.experiments.studies.sweep_runner import run_sweeps
+from afsmc_pin.experiments.studies.sweep_table import SweepTable
 
 #: Mean |F − F_d| over the last 2 s, as a fraction of the final set-point F_d(end).
 FORCE_ERROR_FRACTION = 0.05

@@ -12,9 +12,9 @@ from typing import Any
 import numpy as np
 import yaml
 
-from afsmc_pin.experiments.build import Experiment, build_experiment
 from afsmc_pin.experiments.config import ExperimentConfig
-from afsmc_pin.experiments.metrics import (
+from afsmc_pin.experiments.runs.build import Experiment, build_experiment
+from afsmc_pin.experiments.runs.metrics import (
     arm_metrics,
     compute_metrics,
     event_metrics,
@@ -192,7 +192,7 @@ def simulate_experiment(
                 yaml.safe_dump(resolved_config(experiment), sort_keys=False),
             )
             if plots and result.arrays:
-                from afsmc_pin.experiments.plots import plot_run
+                from afsmc_pin.experiments.reports.plots import plot_run
 
                 plot_run(result.arrays, list(experiment.task.axes), out_dir, events)
     return RunResult(result.arrays, meta, metrics, out_dir)

@@ -1,7 +1,7 @@
 """Build a controller from its config alone: robot, estimates, references, controller, sensing.
 
 This is the controller as it goes to a real robot (:func:`load_controller`): no plant, no
-simulator, no true environment. An experiment (:mod:`~afsmc_pin.experiments.build`) builds
+simulator, no true environment. An experiment (:mod:`~afsmc_pin.experiments.runs.build`) builds
 its controller through the same :func:`build_controller_setup` and composes it with a
 plant, the true environment and the simulator.
 
