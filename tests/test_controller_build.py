@@ -11,8 +11,9 @@ import pytest
 from afsmc_pin import load_controller
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments import load_config
-from afsmc_pin.experiments.config import PROJECT_ROOT, read_yaml
+from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.experiments.runs.build import build_experiment
+from afsmc_pin.experiments.safe_yaml import read_yaml
 
 PANDA = PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "panda.yaml"
 BELIEFS = [

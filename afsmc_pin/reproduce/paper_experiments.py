@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.config import read_yaml
+from afsmc_pin.experiments.safe_yaml import read_yaml
 from afsmc_pin.experiments.studies.sweep import Sweep
 from afsmc_pin.shipped import SHIPPED_CONFIGS
 

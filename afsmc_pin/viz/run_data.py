@@ -10,8 +10,9 @@ from typing import Any
 import numpy as np
 
 from afsmc_pin.exceptions import RunDirectoryError
-from afsmc_pin.experiments.config import ExperimentConfig, parse_config, read_yaml
+from afsmc_pin.experiments.config import ExperimentConfig, parse_config
 from afsmc_pin.experiments.runs.build import load_robot
+from afsmc_pin.experiments.safe_yaml import read_yaml
 from afsmc_pin.geometry.surface import SURFACES, Surface
 from afsmc_pin.registry import build_plugin
 from afsmc_pin.robot.robot_model import RobotModel

@@ -35,9 +35,9 @@ from afsmc_pin.experiments.config import (
     RobotConfig,
     apply_overrides,
     parse_controller_config,
-    read_yaml,
     resolve_path,
 )
+from afsmc_pin.experiments.safe_yaml import read_yaml
 from afsmc_pin.geometry.surface import SURFACES, Surface
 from afsmc_pin.references.reference import REFERENCES, Reference
 from afsmc_pin.references.reference_set import ReferenceSet

@@ -19,7 +19,7 @@ from typing import Any, cast
 import yaml
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.config import load_yaml_text
+from afsmc_pin.experiments.safe_yaml import load_yaml_text
 
 _OPERATORS: dict[str, Callable[[Any, Any], bool]] = {
     "<=": operator.le,

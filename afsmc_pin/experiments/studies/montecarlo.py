@@ -50,10 +50,11 @@ import yaml
 from tqdm import tqdm
 
 from afsmc_pin.exceptions import AfsmcError, ConfigError
-from afsmc_pin.experiments.config import check_output_name, parse_config, read_yaml, set_dotted
+from afsmc_pin.experiments.config import check_output_name, parse_config, set_dotted
 from afsmc_pin.experiments.executors.executor import Executor, Task
 from afsmc_pin.experiments.executors.serial import SerialExecutor
 from afsmc_pin.experiments.runs.build import build_experiment
+from afsmc_pin.experiments.safe_yaml import read_yaml
 from afsmc_pin.experiments.studies.compare import check_labels
 from afsmc_pin.experiments.studies.criteria import Criterion, check_metrics
 from afsmc_pin.experiments.studies.distributions import Distribution, apply_draw

@@ -48,10 +48,10 @@ from afsmc_pin.experiments.config import (
     check_output_name,
     parse_config,
     parse_override,
-    read_yaml,
     set_dotted,
 )
 from afsmc_pin.experiments.runs.build import controller_section
+from afsmc_pin.experiments.safe_yaml import read_yaml
 from afsmc_pin.shipped import find_config
 from afsmc_pin.validation import StrictModel, validate
 

@@ -16,11 +16,9 @@ from typing import Any
 from tqdm import tqdm
 
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.experiments.config import (
-    ExperimentConfig,
-    read_yaml,
-)
+from afsmc_pin.experiments.config import ExperimentConfig
 from afsmc_pin.experiments.executors.executor import Executor, Task, checked_workers, make_executor
+from afsmc_pin.experiments.safe_yaml import read_yaml
 from afsmc_pin.experiments.studies.journal import JOURNAL_NAME, Journal, task_key
 from afsmc_pin.experiments.studies.sweep import Sweep, SweepCase
 from afsmc_pin.experiments.studies.sweep_case import (
