@@ -199,3 +199,44 @@ def test_the_lazy_packages_export_what_they_declare() -> None:
         for name in package.__all__:
             assert getattr(package, name) is not None, (package.__name__, name)
         assert set(package.__all__) <= set(dir(package))
+
+
+def package_of(module: str) -> str:
+    """The layer a module belongs to: its sub-package (``experiments.runs``) or top module."""
+    parts = module.split(".")
+    if len(parts) == 1:
+        return "afsmc_pin"
+    if (
+        parts[1] == "experiments"
+        and len(parts) > 2
+        and (PACKAGE / "experiments" / parts[2]).is_dir()
+    ):
+        return f"experiments.{parts[2]}"
+    return parts[1]
+
+
+def package_dependencies() -> dict[str, set[str]]:
+    """Package → the packages its modules import at module level (the architecture table)."""
+    dependencies: dict[str, set[str]] = {}
+    for module, targets in import_graph().items():
+        dependencies.setdefault(package_of(module), set()).update(
+            package_of(target) for target in targets if package_of(target) != package_of(module)
+        )
+    return dependencies
+
+
+def test_the_packages_form_layers() -> None:
+    dependencies = package_dependencies()
+    found = cycles(dependencies)
+    assert not found, f"packages that import each other: {found}"
+    # the controller is built without an experiment, and runs on a robot without a simulator
+    assert not dependencies["controllers"] & {"simulation", "experiments", "contacts", "viz"}
+    assert not dependencies["geometry"] & {"contacts", "controllers", "references"}
+    assert not dependencies["experiments.executors"] & {"experiments.runs", "controllers"}
+    assert not dependencies["experiments.reports"] & {"experiments.runs", "experiments.studies"}
+
+
+if __name__ == "__main__":
+    # python tests/test_layout.py: the package table of docs/developer/architecture.md
+    for name, uses in sorted(package_dependencies().items()):
+        print(f"| `{name}` | {', '.join(f'`{use}`' for use in sorted(uses)) or '—'} |")

@@ -24,9 +24,9 @@ from afsmc_pin.contacts.compiled_law import (
 )
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
 from afsmc_pin.contacts.friction import add_friction
-from afsmc_pin.contacts.hunt_crossley import KIND as HUNT_CROSSLEY
+from afsmc_pin.contacts.hunt_crossley import LAW_KIND as HUNT_CROSSLEY
 from afsmc_pin.contacts.hunt_crossley import hunt_crossley_law
-from afsmc_pin.contacts.kelvin_voigt import KIND as KELVIN_VOIGT
+from afsmc_pin.contacts.kelvin_voigt import LAW_KIND as KELVIN_VOIGT
 from afsmc_pin.contacts.kelvin_voigt import kelvin_voigt_law
 from afsmc_pin.contacts.linear_spring import linear_spring_law
 from afsmc_pin.geometry.plane import plane_signed_distance

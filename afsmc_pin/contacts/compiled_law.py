@@ -10,7 +10,7 @@ its :meth:`~ContactModel.compiled_law` is None and the plant calls it.
 Layout of the parameters vector (float64):
 
 ====================  ==========================================================
-``[KIND]``            the normal law: the ``KIND`` its module declares (``linear_spring.KIND``)
+``[KIND]``            the normal law: the ``LAW_KIND`` its module declares
 ``[UNILATERAL]``      1: F̄ = 0 for δ ≤ 0 and F_n clipped at 0 (never pulls); 0: bilateral
 ``[FRICTION]``        1: tangential friction on (``FrictionalContact``)
 ``[FRICTION_PARAMS]`` μ [-], b [N·s/m], v_s [m/s] (3 entries)
@@ -32,7 +32,7 @@ KIND, UNILATERAL, FRICTION, FRICTION_PARAMS, LAW_PARAMS = 0, 1, 2, 3, 6
 SIZE = 9
 
 #: ``[KIND]`` of a normal force given as ``[LAW_PARAMS]`` (a plugin's ``normal_force``,
-#: evaluated in Python). Each built-in law's module declares its own ``KIND`` (a distinct
+#: evaluated in Python). Each built-in law's module declares its ``LAW_KIND`` (a distinct
 #: small integer); :func:`afsmc_pin.contacts.compiled_contact.normal_force` dispatches on it.
 PRESCRIBED = 3
 

@@ -15,7 +15,7 @@ from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.validation import StrictModel
 
 #: ``[KIND]`` of the Hunt-Crossley law (:mod:`~afsmc_pin.contacts.compiled_law`)
-KIND = 2
+LAW_KIND = 2
 
 
 @kernel(inline=True)
@@ -68,7 +68,7 @@ class HuntCrossley(UnilateralContact):
 
     def compiled_law(self) -> np.ndarray:
         """:func:`hunt_crossley_law` with (k, λ, n), unilateral."""
-        return law_parameters(KIND, self._law_values())
+        return law_parameters(LAW_KIND, self._law_values())
 
     def normal_force(self, penetration: float, penetration_rate: float) -> float:
         """F_n = δⁿ (k + λ δ̇) [N] (:func:`hunt_crossley_law`)."""

@@ -15,7 +15,7 @@ from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.validation import StrictModel
 
 #: ``[KIND]`` of the Kelvin-Voigt law (:mod:`~afsmc_pin.contacts.compiled_law`)
-KIND = 1
+LAW_KIND = 1
 
 
 @kernel(inline=True)
@@ -56,7 +56,7 @@ class KelvinVoigt(UnilateralContact):
 
     def compiled_law(self) -> np.ndarray:
         """:func:`kelvin_voigt_law` with (k, c), unilateral."""
-        return law_parameters(KIND, (self.stiffness, self.damping))
+        return law_parameters(LAW_KIND, (self.stiffness, self.damping))
 
     def normal_force(self, penetration: float, penetration_rate: float) -> float:
         """F_n = k δ + c δ̇ [N] (:func:`kelvin_voigt_law`)."""

@@ -14,7 +14,7 @@ from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.validation import StrictModel
 
 #: ``[KIND]`` of the linear spring law (:mod:`~afsmc_pin.contacts.compiled_law`)
-KIND = 0
+LAW_KIND = 0
 
 
 @kernel(inline=True)
@@ -53,4 +53,4 @@ class LinearSpring(CompiledLawContact):
 
     def compiled_law(self) -> np.ndarray:
         """:func:`linear_spring_law` with (k,); F̄ = k δ (−n̂), clipped at δ ≤ 0 when unilateral."""
-        return law_parameters(KIND, (self.stiffness,), self.unilateral)
+        return law_parameters(LAW_KIND, (self.stiffness,), self.unilateral)
