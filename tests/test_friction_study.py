@@ -27,7 +27,6 @@ def metrics(**changes):
         "task_force_error_max_N": 0.2,
         "task_force_tolerance_N": 1.0,
         "force_final_N": 20.0,
-        "force_desired_final_N": 20.0,
         "force_steady_mean_abs_error_N": 0.2,
         "position_max_abs_error_after_3s_m": {"x": 1e-3, "z": 0.0},
         "contact_loss_time_s": None,
