@@ -2,8 +2,9 @@
 
 Adaptive fuzzy sliding-mode control (AFSMC) and its baselines on any URDF arm, with
 Pinocchio supplying M, C, G, J and J̇q̇. ``afsmc_pin.load_controller(config)`` builds a
-controller for a real robot's loop from its config alone. Sub-packages: ``robot``, ``contacts``,
-``controllers``, ``references``, ``simulation``, ``experiments``, ``viz``.
+controller for a real robot's loop from its config alone. Sub-packages: ``robot``,
+``geometry``, ``contacts``, ``controllers``, ``references``, ``simulation``, ``experiments``,
+``reproduce``, ``viz`` (``docs/developer/architecture.md``).
 """
 
 from typing import Any
