@@ -12,12 +12,15 @@ answers anything else (an HTTP server) is a one-line error within
 :data:`HANDSHAKE_TIMEOUT`, before dask's client would wait on it or read a web page's bytes
 as a message length. The worker processes of a ``LocalCluster`` ignore Ctrl-C: the
 terminal's SIGINT reaches the whole process group, and the command, not each worker, stops
-the study (the workers go with the cluster, and with their parent if it dies).
+the study (the workers go with the cluster, and with their parent if it dies). When the
+command closes its cluster, a worker's heartbeat may find the scheduler gone first: that
+expected failure is not logged (:class:`ShutdownHeartbeat`), so a Ctrl-C prints one line.
 """
 
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
 import signal
 import socket
@@ -271,4 +274,19 @@ class ParentWatch(_dask_plugin_base()):  # type: ignore[misc]
         """Start the watch in the worker process; ignore Ctrl-C there."""
         with contextlib.suppress(ValueError):  # not the main thread: nothing to replace
             signal.signal(signal.SIGINT, signal.SIG_IGN)
+        logging.getLogger("distributed.worker").addFilter(ShutdownHeartbeat())
         stop_with_parent(os.getppid())
+
+
+class ShutdownHeartbeat(logging.Filter):
+    """Drops a LocalCluster worker's "Failed to communicate with scheduler during heartbeat".
+
+    The scheduler of a LocalCluster lives in the command's process and goes only when the
+    command closes the cluster (or dies, and the workers with it): a heartbeat that fails
+    then is the shutdown racing the worker's timer, and its traceback is noise. Installed
+    by :class:`ParentWatch`, so only in the workers of a cluster this executor started.
+    """
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        """False for the heartbeat failure, True for every other record."""
+        return not record.getMessage().startswith("Failed to communicate with scheduler")
