@@ -18,15 +18,15 @@ order: joint angles, as configs and logs speak (a continuous joint is one angle,
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from afsmc_pin.contacts.contact_model import ContactForce, ContactModel
-from afsmc_pin.contacts.cylinder import Cylinder
-from afsmc_pin.contacts.plane import Plane
-from afsmc_pin.contacts.sphere import Sphere
-from afsmc_pin.contacts.surface import Surface
+from afsmc_pin.geometry.cylinder import Cylinder
+from afsmc_pin.geometry.plane import Plane
+from afsmc_pin.geometry.sphere import Sphere
+from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.simulation.environment_events import WithdrawnSurface
 from afsmc_pin.simulation.mujoco_model import (
@@ -35,10 +35,8 @@ from afsmc_pin.simulation.mujoco_model import (
     build_mujoco_model,
     import_mujoco,
 )
+from afsmc_pin.simulation.options import SimulationOptions
 from afsmc_pin.simulation.plant import PLANTS, ContactState, Plant
-
-if TYPE_CHECKING:
-    from afsmc_pin.simulation.simulator import SimulationOptions
 
 
 @PLANTS.register("mujoco")
