@@ -28,14 +28,16 @@ recompiles nothing; a checkout's new file times change nothing.
 from __future__ import annotations
 
 import ast
+import collections
 import hashlib
 import json
 import os
 import re
+import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, NamedTuple, TypeVar
 
 import numba
 import numba.core.event
@@ -406,6 +408,172 @@ def matrix_part(workspace, start, rows, columns):
     if part.size != rows * columns:
         raise ValueError("the workspace is too small for this matrix")
     return _matrix_view(part, rows, columns), end
+
+
+class Dims(NamedTuple):
+    """The sizes a layout declaration is written in (:func:`carve`).
+
+    Attributes
+    ----------
+    n : joints.
+    m : task coordinates.
+    l : force directions.
+    own : a controller's own size (its number of fuzzy rules, its law's scalars...).
+    """
+
+    n: int
+    m: int
+    l: int
+    own: int = 0
+
+
+def _field_specs(declaration: type) -> list[tuple[str, Any]]:
+    """The (name, spec) pairs of a layout declaration, in order; TypeError if one has none."""
+    defaults = declaration._field_defaults  # type: ignore[attr-defined]
+    fields = declaration._fields  # type: ignore[attr-defined]
+    missing = [name for name in fields if name not in defaults]
+    if missing:
+        raise TypeError(f"layout {declaration.__name__}: no shape for {', '.join(missing)}")
+    return [(name, defaults[name]) for name in fields]
+
+
+def _is_declaration(spec: Any) -> bool:
+    return isinstance(spec, type) and hasattr(spec, "_field_defaults")
+
+
+def _namespace(declaration: type, dims: Dims) -> dict[str, Any]:
+    """What a declaration's size expressions may name: the dims and its module's globals."""
+    module = sys.modules[getattr(declaration, "names_module", declaration.__module__)]
+    return {**vars(module), "n": dims.n, "m": dims.m, "l": dims.l, "own": dims.own}
+
+
+def _carve_python(declaration: Any, buffer: np.ndarray, start: int, dims: Dims) -> Any:
+    namespace = _namespace(declaration, dims)
+    parts = []
+    at = int(start)
+    for _, spec in _field_specs(declaration):
+        if _is_declaration(spec):
+            part, at = _carve_python(spec, buffer, at, dims)
+        elif isinstance(spec, tuple):
+            rows, columns = (int(eval(expression, namespace)) for expression in spec)
+            part = buffer[at : at + rows * columns].reshape((rows, columns))
+            at += rows * columns
+        else:
+            size = int(eval(spec, namespace))
+            part = buffer[at : at + size]
+            at += size
+        parts.append(part)
+    if at > buffer.shape[0]:
+        raise ValueError(f"the buffer is too small for layout {declaration.__name__}")
+    return declaration(*parts), at
+
+
+def carve(declaration: Any, buffer: np.ndarray, start: int, dims: Dims) -> Any:
+    """The named views of a layout declaration in ``buffer`` from ``start``, and the end.
+
+    A declaration is a ``NamedTuple`` class whose fields' defaults give their shapes, in
+    the names of :class:`Dims` (n, m, l, own) and of the declaring module's globals:
+
+    * ``"2 * n"``: a vector of that many floats;
+    * ``("m", "n")``: a C-contiguous (rows, columns) matrix;
+    * another declaration: its views, nested (``ws.sliding.s``).
+
+    The parts follow each other in field order with no gap, and an instance of the
+    declaration holding the views is returned: the same function lays a buffer out for
+    Python (NumPy views) and for the kernels (numba views, the code generated per
+    declaration when the kernel is compiled, :func:`_carve_in_kernels`). Its size is
+    :func:`layout_size`. Adding a buffer to a layout is one line in its declaration.
+    """
+    return _carve_python(declaration, buffer, start, dims)
+
+
+def layout_size(declaration: Any, dims: Dims) -> int:
+    """Floats a layout declaration takes (:func:`carve`)."""
+    namespace = _namespace(declaration, dims)
+    total = 0
+    for _, spec in _field_specs(declaration):
+        if _is_declaration(spec):
+            total += layout_size(spec, dims)
+        elif isinstance(spec, tuple):
+            rows, columns = (int(eval(expression, namespace)) for expression in spec)
+            total += rows * columns
+        else:
+            total += int(eval(spec, namespace))
+    return total
+
+
+def layout_spans(declaration: Any, dims: Dims, start: int = 0) -> list[tuple[str, int, int]]:
+    """(dotted name, start, end) of every buffer of a layout, in order (for tests)."""
+    namespace = _namespace(declaration, dims)
+    spans = []
+    at = start
+    for name, spec in _field_specs(declaration):
+        if _is_declaration(spec):
+            inner = layout_spans(spec, dims, at)
+            spans += [(f"{name}.{inner_name}", a, b) for inner_name, a, b in inner]
+            at += layout_size(spec, dims)
+            continue
+        if isinstance(spec, tuple):
+            rows, columns = (int(eval(expression, namespace)) for expression in spec)
+            size = rows * columns
+        else:
+            size = int(eval(spec, namespace))
+        spans.append((name, at, at + size))
+        at += size
+    return spans
+
+
+def declare(name: str, module: str, names: str, **specs: Any) -> Any:
+    """A layout declaration built from parts (a family's workspace with a law's own parts).
+
+    ``module`` is where the class lives (numba's cache finds it there by name: assign it to
+    a module global of that name), ``names`` the module whose globals the size expressions
+    name (:func:`carve`).
+    """
+    declaration = collections.namedtuple(  # noqa: PYI024 - the specs are its defaults
+        name, list(specs), defaults=list(specs.values()), module=module
+    )
+    declaration.names_module = names  # type: ignore[attr-defined]
+    return declaration
+
+
+@overload(carve, jit_options={"forceinline": True})
+def _carve_in_kernels(declaration, buffer, start, dims):
+    """:func:`carve` in a kernel: straight-line slicing generated from the declaration."""
+    if not isinstance(declaration, types.NamedTupleClass):
+        return None
+    cls = declaration.instance_class
+    lines = [
+        "def carve_impl(declaration, buffer, start, dims):",
+        "    n, m, l, own = dims.n, dims.m, dims.l, dims.own",
+        "    at = start",
+    ]
+    namespace = dict(vars(sys.modules[getattr(cls, "names_module", cls.__module__)]))
+    namespace.update(_matrix_view=_matrix_view, carve=carve)
+    parts = []
+    for index, (_, spec) in enumerate(_field_specs(cls)):
+        part = f"part{index}"
+        if _is_declaration(spec):
+            namespace[f"_nested{index}"] = spec
+            lines.append(f"    {part}, at = carve(_nested{index}, buffer, at, dims)")
+        elif isinstance(spec, tuple):
+            rows, columns = spec
+            lines.append(f"    rows, columns = ({rows}), ({columns})")
+            lines.append(
+                f"    {part} = _matrix_view(buffer[at : at + rows * columns], rows, columns)"
+            )
+            lines.append("    at = at + rows * columns")
+        else:
+            lines.append(f"    size = ({spec})")
+            lines.append(f"    {part} = buffer[at : at + size]")
+            lines.append("    at = at + size")
+        parts.append(part)
+    lines.append("    if at > buffer.shape[0]:")
+    lines.append('        raise ValueError("the buffer is too small for its layout")')
+    namespace[f"_{cls.__name__}"] = cls
+    lines.append(f"    return _{cls.__name__}({', '.join(parts)}), at")
+    exec("\n".join(lines), namespace)  # noqa: S102 - code generated from a declaration
+    return namespace["carve_impl"]
 
 
 def new_workspace(size: int) -> np.ndarray:

@@ -29,7 +29,8 @@ from afsmc_pin.controllers.sliding_mode import (
     SlidingVariable,
 )
 from afsmc_pin.controllers.sliding_surface import SlidingSurface
-from afsmc_pin.controllers.smc import SMC, SMC2, SWITCHING_FUNCTIONS, SMC2Params, SMCParams
+from afsmc_pin.controllers.smc import SMC, SMC2, SMC2Params, SMCParams
+from afsmc_pin.controllers.switching import SWITCHING_FUNCTIONS
 from afsmc_pin.controllers.task_space_controller import (
     ForceSelection,
     TaskSpaceController,

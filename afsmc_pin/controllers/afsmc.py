@@ -12,26 +12,14 @@ T⁻¹(z + JᵀF̄) along its own coordinate (``docs/theory/aligned_axes.md``).
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import (
-    copy_vector,
-    fill_vector,
-    kernel,
-    layout,
-    matrix_part,
-    vector_part,
-)
+from afsmc_pin.compiled import carve, copy_vector, fill_vector, kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.feedback import (
-    feedback_parts,
-    index_views,
-    measure_on_fixed_surface,
-    measured_views,
-)
+from afsmc_pin.controllers.feedback import index_views, measure_state, state_views
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import (
     INTEGRAL_FRACTION,
@@ -43,23 +31,20 @@ from afsmc_pin.controllers.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode import (
     SlidingModeController,
     SlidingModeParams,
-    SlidingVariable,
     advance_surfaces,
-    sliding_mode_workspace,
+    sliding_mode_layout,
     sliding_variable_into,
-    sliding_views,
 )
 from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.controllers.tsk_fuzzy import (
     MEMBERSHIP_PRESETS,
-    RULE_ROWS,
+    RULE_ROWS,  # noqa: F401 - named in AFSMCLaw
     MembershipFunction,
     TSKFuzzy,
     fuzzy_output,
     fuzzy_weights,
 )
 from afsmc_pin.exceptions import ConfigError
-from afsmc_pin.robot.robot_state import state_parts
 
 #: Table 2 of the paper: AFSMC's design on its 2-link arm (``configs/paper/nominal.yaml``).
 PAPER_TABLE2: dict[str, Any] = {
@@ -80,49 +65,33 @@ LAW_SETTINGS = 6
 COORDINATES = ("joints", "inertia")
 
 
-@layout
-def afsmc_sizes(n, n_rules):
-    """Floats of AFSMC's own signals (ê, K_P, K_I, ∫σ; θ̂, W) and of its other buffers.
+class AFSMCState(NamedTuple):
+    """AFSMC's adapted state, per coordinate of σ (own = n_r, the number of fuzzy rules).
 
-    The other buffers: the rule base (RULE_ROWS, n_r), the law's settings, τ (n), σ (n), a
-    scratch u (n) and T (n, n).
+    The logged signals: they lie next to the sliding variable's (:func:`sliding_mode_layout`).
     """
-    return 4 * n + 2 * n * n_rules, RULE_ROWS * n_rules + LAW_SETTINGS + 3 * n + n * n
+
+    theta_hat: Any = ("n", "own")  # θ̂ of eqs. (37), (44)
+    W: Any = ("n", "own")  # W(σ) of eq. (31), from the torque, for eq. (44)
+    e_hat: Any = "n"  # ê (adapted, never in the law: ERRATA 4)
+    K_P: Any = "n"
+    K_I: Any = "n"
+    s_integral: Any = "n"  # ∫σ
 
 
-@layout
-def afsmc_parts(signals, rest, n, n_rules):
-    """AFSMC's buffers in its parts of the workspace (:func:`afsmc_sizes`).
+class AFSMCLaw(NamedTuple):
+    """The rest of AFSMC's buffers: the rule base, its settings, τ, σ = Tᵀ s, a scratch, T."""
 
-    The adapted vectors and matrices (:func:`afsmc_views`), the rule base, the law's
-    settings, τ, σ = Tᵀ s, a scratch u and T.
-    """
-    adapted, at = vector_part(signals, 0, 4 * n)
-    adapted_matrices, _ = matrix_part(signals, at, n, 2 * n_rules)
-    rules, at = matrix_part(rest, 0, RULE_ROWS, n_rules)
-    law_settings, at = vector_part(rest, at, LAW_SETTINGS)
-    tau, at = vector_part(rest, at, n)
-    sigma, at = vector_part(rest, at, n)
-    u, at = vector_part(rest, at, n)
-    T, _ = matrix_part(rest, at, n, n)
-    return adapted, adapted_matrices, rules, law_settings, tau, sigma, u, T
+    rules: Any = ("RULE_ROWS", "own")
+    settings: Any = "LAW_SETTINGS"
+    tau: Any = "n"
+    sigma: Any = "n"
+    u: Any = "n"
+    T: Any = ("n", "n")
 
 
-@layout
-def afsmc_views(vectors, matrices, n_rules):
-    """AFSMC's adapted state as views.
-
-    θ̂, W (n, n_r) of ``matrices`` (n, 2 n_r); ê, K_P, K_I, ∫σ (n each) of ``vectors`` (4n).
-    """
-    n = matrices.shape[0]
-    return (
-        matrices[:, 0:n_rules],
-        matrices[:, n_rules : 2 * n_rules],
-        vectors[0:n],
-        vectors[n : 2 * n],
-        vectors[2 * n : 3 * n],
-        vectors[3 * n : 4 * n],
-    )
+#: AFSMC's workspace (:func:`~afsmc_pin.compiled.carve`): the sliding-mode parts and its own.
+AFSMCWorkspace = sliding_mode_layout("AFSMCWorkspace", __name__, AFSMCState, AFSMCLaw)
 
 
 @kernel(inline=True)
@@ -139,18 +108,17 @@ def law_coordinates(s, T, coupled, sigma):
 
 
 @kernel(inline=True)
-def afsmc_torque(s, rules, adapted, adapted_matrices, sign, tau, T, coupled, u):
+def afsmc_torque(s, rules, state, sign, tau, T, coupled, u):
     """Eqs. (42)-(43) into ``tau``: τ = −sign T (θ̂ᵀW(σ) + K_P σ + K_I ∫σ); W (eq. 31) is kept.
 
-    ``s`` is σ = Tᵀ s (:func:`law_coordinates`); where not ``coupled`` T = I and the
-    product is skipped (``u`` is then unused).
+    ``s`` is σ = Tᵀ s (:func:`law_coordinates`), ``state`` the :class:`AFSMCState`; where
+    not ``coupled`` T = I and the product is skipped (``u`` is then unused).
     """
     n = s.size
-    theta, W, _, K_P, K_I, s_integral = afsmc_views(adapted, adapted_matrices, rules.shape[1])
-    fuzzy_weights(s, rules, W)
-    fuzzy_output(theta, W, tau)  # eq. (37)
+    fuzzy_weights(s, rules, state.W)
+    fuzzy_output(state.theta_hat, state.W, tau)  # eq. (37)
     for j in range(n):
-        robust = K_P[j] * s[j] + K_I[j] * s_integral[j]  # eq. (43)
+        robust = state.K_P[j] * s[j] + state.K_I[j] * state.s_integral[j]  # eq. (43)
         tau[j] = -sign * (tau[j] + robust)
     if coupled != 0.0:  # τ = T u, u the law of each coordinate σ_j
         copy_vector(u, tau)
@@ -159,17 +127,19 @@ def afsmc_torque(s, rules, adapted, adapted_matrices, sign, tau, T, coupled, u):
 
 
 @kernel(inline=True)
-def afsmc_adapt(s, adapted, adapted_matrices, n_rules, settings):
+def afsmc_adapt(s, state, settings):
     """Eq. (44) over one period Δt with the W of the torque, then ∫σ += σ Δt.
 
-    ``s`` is σ (:func:`law_coordinates`; s itself for ``coordinates: joints``):
+    ``s`` is σ (:func:`law_coordinates`; s itself for ``coordinates: joints``), ``state``
+    the :class:`AFSMCState`:
     θ̂_j += Δt γ1 σ_j W_j;  ê_j += Δt γ2 |σ_j|;  [K_Pj, K_Ij] += Δt γ3 σ_j [σ_j, ∫σ_j].
     """
-    theta, W, e_hat, K_P, K_I, s_integral = afsmc_views(adapted, adapted_matrices, n_rules)
+    theta, W, e_hat, K_P, K_I = state.theta_hat, state.W, state.e_hat, state.K_P, state.K_I
+    s_integral = state.s_integral
     dt = settings[PERIOD]
     gamma1, gamma2, gamma3 = settings[GAMMA1], settings[GAMMA2], settings[GAMMA3]
     for j in range(s.size):
-        for r in range(n_rules):
+        for r in range(theta.shape[1]):
             theta[j, r] = theta[j, r] + dt * gamma1 * s[j] * W[j, r]
         e_hat[j] = e_hat[j] + dt * gamma2 * abs(s[j])
         K_P_rate = gamma3 * s[j] * s[j]
@@ -179,99 +149,39 @@ def afsmc_adapt(s, adapted, adapted_matrices, n_rules, settings):
         s_integral[j] = s_integral[j] + dt * s[j]
 
 
-@kernel(inline=True)
+@kernel
 def afsmc_step(
-    sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row, integrals,
-    settings, rows, rules, adapted, adapted_matrices, law_settings, tau, sigma, u, T,
+    q, v, measured_wrench, row, K_hat, measure, workspace, indices, joint_jacobians,
+    frame_translation, frame_rotation,
 ):  # fmt: skip
-    """One AFSMC control step after the measurement, in one compiled call.
+    """One AFSMC control step in one compiled call: the only compiled copy of the law.
 
-    s (eqs. 13, 16), σ = Tᵀ s, τ (eqs. 42-43), the adaptation (eq. 44) and the surfaces'
-    integrals.
+    With ``measure`` (d̂, K̂ known before the measurement) it first measures
+    (:func:`~afsmc_pin.controllers.feedback.measure_on_fixed_surface`, from q, q̇, F̄ and
+    Pinocchio's joint Jacobians and frame placement); without, the measurement was made in
+    Python (:meth:`AFSMC.measure`: an online estimate's K̂, a curved surface's) and q, q̇,
+    F̄ are not read. Then s (eqs. 13, 16), σ = Tᵀ s, τ (eqs. 42-43), the adaptation
+    (eq. 44) and the surfaces' integrals, on the views of :data:`AFSMCWorkspace`.
     """
+    dims, columns, rows = index_views(indices)
+    ws = carve(AFSMCWorkspace, workspace, 0, dims)[0]
+    state = state_views(ws.state, dims.n, dims.m)
+    feedback, law = ws.feedback, ws.rest
+    if measure:
+        measure_state(
+            q, v, measured_wrench, feedback, state, joint_jacobians, frame_translation,
+            frame_rotation, columns, rows,
+        )  # fmt: skip
     sliding_variable_into(
-        sliding, sliding_matrices, J, x, xdot, q, v, force, K_hat, references, row,
-        integrals, settings, rows,
+        ws.sliding, ws.projectors, state.J, feedback.x, feedback.xdot, state.q, state.v,
+        feedback.force, K_hat, ws.table, row, ws.integrals, ws.settings, rows,
     )  # fmt: skip
-    l, m = K_hat.shape
-    n = q.size
-    s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
-    coupled = law_settings[COUPLED]
-    law_coordinates(s, T, coupled, sigma)
-    afsmc_torque(sigma, rules, adapted, adapted_matrices, law_settings[SIGN], tau, T, coupled, u)
-    afsmc_adapt(sigma, adapted, adapted_matrices, rules.shape[1], law_settings)
-    advance_surfaces(integrals, sliding, sliding_matrices, n, m, l, law_settings[PERIOD])
-
-
-@layout
-def afsmc_workspace(workspace, indices):
-    """The arrays of AFSMC's step from its workspace and index array (:class:`AFSMC`).
-
-    The measurement's buffers (feedback vectors, d̂, K̂, the state's kinematics vectors and
-    matrices, R_o), the sliding variable's, the integrals, settings, reference table, the
-    frame's support columns and task rows, and AFSMC's own (:func:`afsmc_parts`).
-    """
-    n, m, l, n_rules, columns, rows = index_views(indices)
-    signal_size, rest_size = afsmc_sizes(n, n_rules)
-    (
-        feedback, sliding, signals, state, sliding_matrices, integrals, settings, rest, table, _,
-    ) = sliding_mode_workspace(workspace, n, m, l, signal_size, rest_size)  # fmt: skip
-    feedback_vectors, direction, K_hat, _ = feedback_parts(feedback, 0, m, l)
-    kinematics, kinematic_matrices, _, orientation_origin, _ = state_parts(state, 0, n, m)
-    adapted, adapted_matrices, rules, law_settings, tau, sigma, u, T = afsmc_parts(
-        signals, rest, n, n_rules
-    )
-    return (
-        feedback_vectors, direction, K_hat, kinematics, kinematic_matrices, orientation_origin,
-        sliding, sliding_matrices, integrals, settings, table, columns, rows, rules, adapted,
-        adapted_matrices, law_settings, tau, sigma, u, T,
-    )  # fmt: skip
-
-
-@kernel
-def afsmc_step_on_fixed_surface(
-    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
-    frame_rotation,
-):  # fmt: skip
-    """Measurement and control step in one compiled call (d̂, K̂ known before it).
-
-    :func:`measure_on_fixed_surface` on the buffers of :func:`afsmc_workspace` and
-    Pinocchio's joint Jacobians and frame placement, then :func:`afsmc_measured_step`
-    (called, not inlined: numba's inlining would compile the law twice, ≈ 20 s more on a
-    fresh machine).
-    """
-    (
-        feedback, direction, K_hat, kinematics, kinematic_matrices, orientation_origin, _, _, _,
-        _, _, columns, rows, _, _, _, _, _, _, _, _,
-    ) = afsmc_workspace(workspace, indices)  # fmt: skip
-    measure_on_fixed_surface(
-        feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
-        frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
-    )  # fmt: skip
-    afsmc_measured_step(row, workspace, indices, K_hat)
-
-
-@kernel
-def afsmc_measured_step(row, workspace, indices, K_hat):
-    """The control step after a measurement made in Python (:meth:`AFSMC.measure`).
-
-    :func:`afsmc_step` on the buffers of :func:`afsmc_workspace`, with the K̂ of this
-    measurement (an online estimate's, a curved surface's).
-    """
-    (
-        feedback, _, _, kinematics, kinematic_matrices, _, sliding, sliding_matrices,
-        integrals, settings, references, _, rows, rules, adapted, adapted_matrices,
-        law_settings, tau, sigma, u, T,
-    ) = afsmc_workspace(workspace, indices)  # fmt: skip
-    n, m = indices[0], rows.size
-    own_q, own_v, J, x, xdot, _, force = measured_views(
-        feedback, kinematics, kinematic_matrices, n, m
-    )
-    afsmc_step(
-        sliding, sliding_matrices, J, x, xdot, own_q, own_v, force, K_hat, references, row,
-        integrals, settings, rows, rules, adapted, adapted_matrices, law_settings, tau, sigma,
-        u, T,
-    )  # fmt: skip
+    coupled = law.settings[COUPLED]
+    law_coordinates(ws.sliding.s, law.T, coupled, law.sigma)
+    afsmc_torque(law.sigma, law.rules, ws.signals, law.settings[SIGN], law.tau, law.T, coupled,
+                 law.u)  # fmt: skip
+    afsmc_adapt(law.sigma, ws.signals, law.settings)
+    advance_surfaces(ws.integrals, ws.sliding, law.settings[PERIOD])
 
 
 class AFSMCParams(SlidingModeParams):
@@ -385,22 +295,20 @@ class AFSMC(SlidingModeController):
 
     params: AFSMCParams
 
+    Workspace = AFSMCWorkspace
+
     def __init__(self, context: ControllerContext, params: AFSMCParams) -> None:
         super().__init__(context, params)
         params = self.params
         functions = _membership_functions(params.membership)
         n, n_rules = self.robot.nq, len(functions)
-        #: ê, K_P, K_I, ∫σ and θ̂, W in two arrays (:func:`afsmc_views`), the rule base, the
-        #: law's settings, τ, σ = Tᵀ s, a scratch and T: parts of the workspace
-        #: (:func:`afsmc_parts`)
-        (
-            self.adapted, self.adapted_matrices, rules, self.law_settings, self._tau,
-            self.sigma, self._u, self.T,
-        ) = afsmc_parts(self.own_signals, self.own_rest, n, n_rules)  # fmt: skip
-        self.fuzzy = TSKFuzzy(functions, rules)
-        self.theta_hat, self._W, self.e_hat, self.K_P, self.K_I, self.s_integral = afsmc_views(
-            self.adapted, self.adapted_matrices, n_rules
-        )
+        #: the adapted state θ̂, W, ê, K_P, K_I, ∫σ (:class:`AFSMCState`) and the rule base,
+        #: the law's settings, τ, σ = Tᵀ s, a scratch and T (:class:`AFSMCLaw`)
+        state, law = self.buffers.signals, self.buffers.rest
+        self.law_settings, self._tau, self.sigma, self.T = law.settings, law.tau, law.sigma, law.T
+        self.fuzzy = TSKFuzzy(functions, law.rules)
+        self.theta_hat, self._W, self.e_hat = state.theta_hat, state.W, state.e_hat
+        self.K_P, self.K_I, self.s_integral = state.K_P, state.K_I, state.s_integral
         self._theta0 = _initial_theta(params.theta0, n, n_rules)
         self.law_settings[[PERIOD, SIGN]] = self.period, params.sign
         self.law_settings[[GAMMA1, GAMMA2, GAMMA3]] = params.gamma
@@ -413,19 +321,16 @@ class AFSMC(SlidingModeController):
         self.law_settings[COUPLED] = float(params.coordinates == "inertia")
         self._diagnostics: dict[str, np.ndarray] | None = None
         self._update_state, self._grid_row = self.feedback.state.update, self.references.row
-        state = self.feedback.state
-        joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views
-        #: the arrays of :func:`afsmc_step_on_fixed_surface` after (q, v, wrench, row), or
-        #: None when the measurement must come first (online estimates, curved surfaces,
-        #: an external position measurement, Ḟ from the filtered force derivative)
-        self._fixed_surface_step = None if not self.measures_in_kernel else (
-            self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation
-        )  # fmt: skip
+        joint_jacobians, frame_translation, frame_rotation, _ = self.feedback.state.pinocchio_views
+        #: the arrays of :func:`afsmc_step` after (q, v, wrench, row, K̂, measure)
+        self._step_arrays = (
+            self.workspace,
+            self.indices,
+            joint_jacobians,
+            frame_translation,
+            frame_rotation,
+        )
         self.reset()
-
-    def own_sizes(self, n: int, m: int, l: int) -> tuple[int, int]:
-        """Floats of the adapted state, and of the rules, settings and τ (:func:`afsmc_sizes`)."""
-        return afsmc_sizes(n, self.own_index())
 
     def own_index(self) -> int:
         """The number of fuzzy rules n_r."""
@@ -459,8 +364,8 @@ class AFSMC(SlidingModeController):
         """Table 2 initial values for θ̂, ê, K_P, K_I; zero integrals, W and τ."""
         super().reset()
         n = self.robot.nq
-        self.adapted[:] = 0.0
-        self.adapted_matrices[:] = 0.0
+        for part in self.buffers.signals:
+            part[...] = 0.0
         self.theta_hat[:] = self._theta0
         self.e_hat[:] = float(self.params.e_hat0)
         self.K_P[:] = _initial_gain(self.params.K_P0, n, "controller.K_P0")
@@ -477,46 +382,22 @@ class AFSMC(SlidingModeController):
     ) -> np.ndarray:
         """Measure, then s → τ → adaptation → integrals as one kernel (:func:`afsmc_step`).
 
-        The same kernels as :meth:`sliding_variable`, :meth:`control_law` and :meth:`adapt`;
-        the returned torque is the controller's buffer, overwritten by the next call.
+        The returned torque is the controller's buffer, overwritten by the next call.
         """
-        if self._fixed_surface_step is not None:  # d̂, K̂ fixed: one kernel measures too
+        if self.measures_in_kernel:  # d̂, K̂ fixed: the kernel measures too
             self._update_state(q, v, False)  # the Pinocchio calls; the kernel does the rest
             sliding = self.last = self.sliding
             sliding.t, sliding.row = t, self._grid_row(t)
-            afsmc_step_on_fixed_surface(q, v, force_world, sliding.row, *self._fixed_surface_step)
+            afsmc_step(q, v, force_world, sliding.row, self.feedback.buffers.K_hat, True,
+                       *self._step_arrays)  # fmt: skip
         else:
             sliding = self.measure(t, q, v, force_world, measured_task)
-            afsmc_measured_step(sliding.row, self.workspace, self.indices, sliding.feedback.K_hat)
+            afsmc_step(q, v, force_world, sliding.row, sliding.feedback.K_hat, False,
+                       *self._step_arrays)  # fmt: skip
             self.last = sliding
         if self.friction_compensation is not None:  # at q̇_r = q̇ − s
             self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, self._tau)
         return self._tau
-
-    def control_law(self, sliding: SlidingVariable) -> np.ndarray:
-        """Eqs. (42)-(43): τ = −T (θ̂ᵀW(σ) + K_P σ + K_I ∫σ), σ = Tᵀ s (T = I: per joint).
-
-        Plus the friction compensation, when the controller has one.
-        """
-        n = self.robot.nq
-        tau, sigma, u = np.empty(n), np.empty(n), np.empty(n)
-        coupled = float(self.law_settings[COUPLED])
-        law_coordinates(sliding.s, self.T, coupled, sigma)
-        afsmc_torque(
-            sigma, self.fuzzy.rules, self.adapted, self.adapted_matrices,
-            float(self.params.sign), tau, self.T, coupled, u,
-        )  # fmt: skip
-        if self.friction_compensation is not None:
-            self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, tau)
-        return tau
-
-    def adapt(self, sliding: SlidingVariable) -> None:
-        """Eq. (44) over one control period on σ = Tᵀ s, then ∫σ += σ Δt."""
-        sigma = np.empty(self.robot.nq)
-        law_coordinates(sliding.s, self.T, float(self.law_settings[COUPLED]), sigma)
-        afsmc_adapt(
-            sigma, self.adapted, self.adapted_matrices, self.fuzzy.n_rules, self.law_settings
-        )
 
     @property
     def joint_damping(self) -> np.ndarray:

@@ -2,74 +2,91 @@
 
 from __future__ import annotations
 
+from typing import Any, NamedTuple
+
 import numpy as np
 
-from afsmc_pin.compiled import (
-    copy_vector,
-    kernel,
-    layout,
-    matrix_part,
-    own_workspace,
-    vector_part,
-)
+from afsmc_pin.compiled import Dims, carve, copy_vector, kernel, layout, layout_size
 from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.exceptions import DimensionError
 from afsmc_pin.robot.robot_model import RobotModel
-from afsmc_pin.robot.robot_state import RobotState, frame_kinematics, kinematics_views
+from afsmc_pin.robot.robot_state import (
+    RobotState,
+    frame_kinematics,
+    kinematics_views,
+    state_parts,
+)
 from afsmc_pin.robot.task_space import TaskSpace
 
 
-@layout
-def feedback_views(vectors, m):
-    """The named arrays of a feedback buffer of ``9 + 2m + l`` floats (:class:`Feedback`).
+class FeedbackBuffers(NamedTuple):
+    """The layout of a feedback's buffers (:func:`~afsmc_pin.compiled.carve`).
 
-    Position (3), linear velocity (3), x (m), ẋ (m), measured wrench (3) and F (the rest).
+    d̂ and K̂ are copies of the estimate's where they cannot change
+    (:attr:`Feedback.directions_fixed`).
     """
-    return (
-        vectors[0:3],
-        vectors[3:6],
-        vectors[6 : 6 + m],
-        vectors[6 + m : 6 + 2 * m],
-        vectors[6 + 2 * m : 9 + 2 * m],
-        vectors[9 + 2 * m :],
-    )
 
-
-@layout
-def feedback_size(m, l):
-    """Floats of a feedback's buffers (:func:`feedback_parts`), m task axes, l forces."""
-    return 9 + 2 * m + l + 3 * l + l * m
-
-
-@layout
-def feedback_parts(workspace, start, m, l):
-    """A feedback's buffers in a workspace from ``start``, and the offset after them.
-
-    Its vector buffer (:func:`feedback_views`), d̂ (l, 3) and K̂ (l, m) (copies of the
-    estimate's where they cannot change, :attr:`Feedback.directions_fixed`).
-    """
-    vectors, at = vector_part(workspace, start, 9 + 2 * m + l)
-    direction, at = matrix_part(workspace, at, l, 3)
-    K_hat, at = matrix_part(workspace, at, l, m)
-    return vectors, direction, K_hat, at
+    position_world: Any = "3"
+    velocity_world: Any = "3"
+    x: Any = "m"
+    xdot: Any = "m"
+    wrench_world: Any = "3"
+    force: Any = "l"
+    direction: Any = ("l", "3")
+    K_hat: Any = ("l", "m")
 
 
 #: Entries before the support columns in an index array (:func:`index_views`).
 INDEX_HEADER = 5
 
 
+class Indices(NamedTuple):
+    """The integers a step kernel needs (:func:`index_views`)."""
+
+    dims: Dims
+    columns: Any
+    rows: Any
+
+
 @layout
 def index_views(indices):
-    """n, m, l, a controller's own size, the frame's support columns and the task rows.
+    """The :class:`~afsmc_pin.compiled.Dims`, support columns and task rows of an index array.
 
-    The integers a step kernel needs, in one int64 array (:meth:`Feedback.indices`): n, m,
-    l, the number of support columns, the controller's own size (its number of fuzzy rules,
-    say), the columns, the rows.
+    One int64 array (:meth:`Feedback.indices`): n, m, l, the number of support columns, the
+    controller's own size (its number of fuzzy rules, say), the columns, the rows.
     """
     n, m, l, count = indices[0], indices[1], indices[2], indices[3]
     start = INDEX_HEADER + count
-    return n, m, l, indices[4], indices[INDEX_HEADER:start], indices[start : start + m]
+    return Indices(
+        Dims(n, m, l, indices[4]), indices[INDEX_HEADER:start], indices[start : start + m]
+    )
+
+
+class StateViews(NamedTuple):
+    """What a step kernel reads of the robot state's buffers (:func:`state_views`)."""
+
+    q: Any
+    v: Any
+    J: Any
+    jacobian_world: Any
+    kinematics: Any
+    kinematic_matrices: Any
+    rate_matrices: Any
+    orientation_origin: Any
+
+
+@layout
+def state_views(state, n, m):
+    """The robot state's buffers in its workspace part, by name (:func:`state_parts`)."""
+    kinematics, kinematic_matrices, rate_matrices, orientation_origin, _ = state_parts(
+        state, 0, n, m
+    )
+    views = kinematics_views(kinematics, kinematic_matrices, n, m)
+    return StateViews(
+        views[0], views[1], views[10], views[9], kinematics, kinematic_matrices, rate_matrices,
+        orientation_origin,
+    )  # fmt: skip
 
 
 @kernel(inline=True)
@@ -83,13 +100,13 @@ def project_force(direction, wrench, force):
 
 @kernel(inline=True)
 def measure_on_fixed_surface(
-    vectors, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
-    frame_rotation, columns, rows, orientation_origin, measured_wrench, direction,
+    feedback, kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
+    frame_rotation, columns, rows, orientation_origin, measured_wrench,
 ):  # fmt: skip
     """A whole measurement when d̂ is known before it.
 
     The estimated model's kinematics (:func:`frame_kinematics`), x and ẋ from them, the
-    wrench and F = d̂ · F̄.
+    wrench and F = d̂ · F̄, into the :class:`FeedbackBuffers` ``feedback``.
     """
     frame_kinematics(
         kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
@@ -99,24 +116,23 @@ def measure_on_fixed_surface(
     _, _, position_fk, _, twist, x_fk, xdot_fk, _, _, _, _ = kinematics_views(
         kinematics, kinematic_matrices, q.size, m
     )
-    position, velocity, x, xdot, wrench, force = feedback_views(vectors, m)
-    copy_vector(position, position_fk)
-    copy_vector(velocity, twist[0:3])
-    copy_vector(x, x_fk)
-    copy_vector(xdot, xdot_fk)
-    copy_vector(wrench, measured_wrench)
-    project_force(direction, wrench, force)
+    copy_vector(feedback.position_world, position_fk)
+    copy_vector(feedback.velocity_world, twist[0:3])
+    copy_vector(feedback.x, x_fk)
+    copy_vector(feedback.xdot, xdot_fk)
+    copy_vector(feedback.wrench_world, measured_wrench)
+    project_force(feedback.direction, feedback.wrench_world, feedback.force)
 
 
-@layout
-def measured_views(vectors, kinematics, kinematic_matrices, n, m):
-    """What a step kernel reads of a measurement, as views of its two buffers.
-
-    The state's q, q̇, J and the feedback's x, ẋ, wrench and F.
-    """
-    own_q, own_v, _, _, _, _, _, _, _, _, J = kinematics_views(kinematics, kinematic_matrices, n, m)
-    _, _, x, xdot, wrench, force = feedback_views(vectors, m)
-    return own_q, own_v, J, x, xdot, wrench, force
+@kernel(inline=True)
+def measure_state(q, v, measured_wrench, feedback, state, joint_jacobians, frame_translation,
+                  frame_rotation, columns, rows):  # fmt: skip
+    """:func:`measure_on_fixed_surface` into a step's feedback and state views."""
+    measure_on_fixed_surface(
+        feedback, state.kinematics, state.kinematic_matrices, q, v, joint_jacobians,
+        frame_translation, frame_rotation, columns, rows, state.orientation_origin,
+        measured_wrench,
+    )  # fmt: skip
 
 
 class Feedback:
@@ -138,8 +154,8 @@ class Feedback:
     robot, task : the controller's estimated robot model and its task space.
     environment : the controller's estimated surface and stiffness.
     sensing : how x is obtained.
-    workspace : ``feedback_size(m, l)`` floats to hold the feedback's buffers
-        (:func:`feedback_parts`), or None for an array of its own.
+    buffers : the views of :class:`FeedbackBuffers` (a part of a controller's workspace), or
+        None for buffers of its own.
     state_workspace : the same for its robot state
         (:func:`~afsmc_pin.robot.robot_state.state_parts`).
 
@@ -163,7 +179,7 @@ class Feedback:
         task: TaskSpace,
         environment: EnvironmentEstimate,
         sensing: SensingOptions,
-        workspace: np.ndarray | None = None,
+        buffers: FeedbackBuffers | None = None,
         state_workspace: np.ndarray | None = None,
     ) -> None:
         self.task = task
@@ -173,16 +189,18 @@ class Feedback:
         self.state = RobotState(robot, task, zeros, zeros, state_workspace)
         directions = environment.force_directions(self.state.position_world, task)
         m, l = task.m, directions.K_hat.shape[0]
-        workspace = own_workspace(workspace, feedback_size(m, l), "a feedback")
-        #: the feedback buffer (:func:`feedback_views`), d̂ and K̂ (:func:`feedback_parts`)
-        self.workspace = workspace
-        self.vectors, direction, K_hat, _ = feedback_parts(workspace, 0, m, l)
-        direction[:], K_hat[:] = directions.direction_world, directions.K_hat
-        self.force_direction_world, self.K_hat = direction, K_hat
-        (
-            self.position_world, self.velocity_world, self.x, self.xdot, self.wrench_world,
-            self.force,
-        ) = feedback_views(self.vectors, m)  # fmt: skip
+        dims = Dims(robot.nq, m, l)
+        if buffers is None:
+            buffers = carve(FeedbackBuffers, np.zeros(layout_size(FeedbackBuffers, dims)), 0, dims)[
+                0
+            ]
+        #: the feedback's buffers (:class:`FeedbackBuffers`)
+        self.buffers = buffers
+        buffers.direction[:], buffers.K_hat[:] = directions.direction_world, directions.K_hat
+        self.force_direction_world, self.K_hat = buffers.direction, buffers.K_hat
+        self.position_world, self.velocity_world = buffers.position_world, buffers.velocity_world
+        self.x, self.xdot, self.wrench_world = buffers.x, buffers.xdot, buffers.wrench_world
+        self.force = buffers.force
         self._measured_position = sensing.position == "measured"
         #: whether d̂ and K̂ are the same at every measurement (one kernel measures)
         self.directions_fixed = not self._measured_position and (
@@ -217,9 +235,8 @@ class Feedback:
         if self.directions_fixed:
             state.update(q, v, kinematics=False)  # the kernel below does the kinematics
             measure_on_fixed_surface(
-                self.vectors, state.vectors, state.matrices, q, v, *state.pinocchio_views,
+                self.buffers, state.vectors, state.matrices, q, v, *state.pinocchio_views,
                 self.task.rows, state.orientation_origin, measured_wrench,
-                self.force_direction_world,
             )  # fmt: skip
             return self
         state.update(q, v)

@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import copy_vector, kernel, layout
+from afsmc_pin.compiled import carve, copy_vector, kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.feedback import Feedback
+from afsmc_pin.controllers.feedback import index_views, state_views
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import (
     POSITION_BANDWIDTH_RATIO,
@@ -22,29 +22,27 @@ from afsmc_pin.controllers.task_space_controller import (
     PERIOD,
     TaskSpaceController,
     TaskSpaceParams,
-    force_selection,
     joint_torque_into,
-    law_views,
     measure_task_space,
-    measured_task_space,
-    posture_views,
-    step_views,
-    task_space_errors,
+    task_space_layout,
 )
-from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_grid import reference_views
 
-#: Scalars of the hybrid law's gains after K_P, K_D (:func:`law_views`), then K_I and
-#: ∫S_x x̃ (m each, :func:`hybrid_law_views`).
-FORCE_KP, FORCE_KI, FORCE_DAMPING = range(3)
-SCALARS = 3
+
+class HybridGains(NamedTuple):
+    """The hybrid law's gains (m task axes) and the free directions' error integral."""
+
+    K_P: Any = "m"
+    K_D: Any = "m"
+    K_I: Any = "m"
+    force_kp: Any = "1"  # k_pF
+    force_ki: Any = "1"  # k_iF
+    force_damping: Any = "1"  # c_F
+    position_integral: Any = "m"  # ∫S_x x̃
 
 
-@layout
-def hybrid_law_views(gains, m):
-    """K_P, K_D, K_I (m each), the scalars k_pF, k_iF, c_F and ∫S_x x̃ (m) of a gains array."""
-    K_P, K_D, rest = law_views(gains, m)
-    return K_P, K_D, rest[SCALARS : SCALARS + m], rest[0:SCALARS], rest[SCALARS + m :]
+#: The hybrid law's workspace (:func:`~afsmc_pin.compiled.carve`).
+HybridWorkspace = task_space_layout("HybridWorkspace", __name__, HybridGains)
 
 
 @kernel(inline=True)
@@ -54,15 +52,15 @@ def hybrid_task_force_into(
 ):  # fmt: skip
     """F_task of the selection-matrix law (:class:`HybridPID`) into ``out`` [N], (m,).
 
-    ``gains``: K_P, K_D, K_I, k_pF, k_iF, c_F and ∫S_x x̃ (:func:`hybrid_law_views`);
+    ``gains``: K_P, K_D, K_I, k_pF, k_iF, c_F and ∫S_x x̃ (:class:`HybridGains`);
     ``command`` (m + l) is scratch.
     """
     l, m = directions.shape
-    K_P, K_D, K_I, scalars, position_integral = hybrid_law_views(gains, m)
+    K_P, K_D, K_I, position_integral = gains.K_P, gains.K_D, gains.K_I, gains.position_integral
     force_command, position_command = command[0:l], command[l : l + m]
     for i in range(l):
         force_command[i] = (
-            F_d[i] - scalars[FORCE_KP] * force_error[i] - scalars[FORCE_KI] * integral[i]
+            F_d[i] - gains.force_kp[0] * force_error[i] - gains.force_ki[0] * integral[i]
         )
     for i in range(m):
         position_command[i] = -(
@@ -79,68 +77,48 @@ def hybrid_task_force_into(
         position = 0.0
         for k in range(m):
             position += S_position[i, k] * position_command[k]
-        out[i] = (commanded - scalars[FORCE_DAMPING] * damping) + position
+        out[i] = (commanded - gains.force_damping[0] * damping) + position
 
 
-@kernel(inline=True)
+@kernel
 def hybrid_step(
-    x, xdot, force, K_hat, J, q, v, row, references, rows, settings, gains, M, C, G, integral,
-    vectors, matrices, tau,
+    q, v, measured_wrench, row, K_hat, measure, workspace, indices, joint_jacobians,
+    frame_translation, frame_rotation, M, C, G,
 ):  # fmt: skip
-    """One hybrid PID step after the measurement: F̃, x̃, the selection, F_task, τ, ∫F̃."""
-    l, m = K_hat.shape
-    n = q.size
-    task_space_errors(x, xdot, force, K_hat, references, row, rows, settings, vectors, matrices, n)
-    (
-        force_error, position_error, position_error_rate, task_force, model_torque, _, _,
-        command, _, _, _, directions, S_force, S_position, _, _, _, _, _, _, _, _,
-    ) = step_views(vectors, matrices, n, m, l)  # fmt: skip
-    F_d = reference_views(references, row, l, m, n)[0]
-    hybrid_task_force_into(
-        directions, S_force, S_position, F_d, force_error, integral, xdot, position_error,
-        position_error_rate, gains, command, task_force,
+    """One hybrid PID step in one compiled call (:attr:`TaskSpaceController.step`).
+
+    The measurement when ``measure``, F̃, x̃, the selection (:func:`measure_task_space`),
+    F_task, τ (:func:`joint_torque_into`), ∫F̃ and ∫S_x x̃, on the views of
+    :data:`HybridWorkspace`.
+    """
+    dims, columns, rows = index_views(indices)
+    ws = carve(HybridWorkspace, workspace, 0, dims)[0]
+    state = state_views(ws.state, dims.n, dims.m)
+    measure_task_space(
+        q, v, measured_wrench, row, K_hat, measure, ws, state, joint_jacobians,
+        frame_translation, frame_rotation, columns, rows,
     )  # fmt: skip
-    copy_vector(model_torque, G)  # τ_model = Ĝ
-    joint_torque_into(J, q, v, M, references, row, integral, settings, vectors, matrices, tau)
+    step, selection, gains = ws.step, ws.matrices, ws.gains
+    l, m, n = dims.l, dims.m, dims.n
+    F_d = reference_views(ws.table, row, l, m, n)[0]
+    hybrid_task_force_into(
+        selection.directions, selection.S_force, selection.S_position, F_d, step.force_error,
+        ws.integral, ws.feedback.xdot, step.position_error, step.position_error_rate, gains,
+        step.command, step.task_force,
+    )  # fmt: skip
+    copy_vector(step.model_torque, G)  # τ_model = Ĝ
+    joint_torque_into(
+        state.J, state.q, state.v, M, ws.table, row, ws.integral, ws.settings, step,
+        selection, ws.tau,
+    )  # fmt: skip
     # ∫S_x x̃ += S_x x̃ Δt, after the torque (the free directions' error only)
-    position_integral = hybrid_law_views(gains, m)[4]
-    projected = command[l : l + m]
+    projected = step.command[l : l + m]
     for i in range(m):
         total = 0.0
         for k in range(m):
-            total += S_position[i, k] * position_error[k]
+            total += selection.S_position[i, k] * step.position_error[k]
         projected[i] = total
-    advance_integral(position_integral, projected, posture_views(settings, n)[2][PERIOD])
-
-
-@kernel
-def hybrid_step_on_fixed_surface(
-    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
-    frame_rotation, M, C, G,
-):  # fmt: skip
-    """Measurement, then :func:`hybrid_measured_step`, in one call (d̂, K̂ known before it).
-
-    The law is compiled once, in :func:`hybrid_measured_step`, and called from here (not
-    inlined: numba's inlining would compile it twice, ≈ 15 s more on a fresh machine).
-    """
-    K_hat = measure_task_space(
-        q, v, measured_wrench, workspace, indices, joint_jacobians, frame_translation,
-        frame_rotation,
-    )  # fmt: skip
-    hybrid_measured_step(row, K_hat, workspace, indices, M, C, G)
-
-
-@kernel
-def hybrid_measured_step(row, K_hat, workspace, indices, M, C, G):
-    """:func:`hybrid_step` after a measurement made in Python, with its K̂."""
-    (
-        x, xdot, force, _, J, own_q, own_v, references, rows, settings, gains, integral,
-        vectors, matrices, tau,
-    ) = measured_task_space(workspace, indices)  # fmt: skip
-    hybrid_step(
-        x, xdot, force, K_hat, J, own_q, own_v, row, references, rows, settings, gains, M, C, G,
-        integral, vectors, matrices, tau,
-    )  # fmt: skip
+    advance_integral(gains.position_integral, projected, ws.settings.scalars[PERIOD])
 
 
 class HybridPIDParams(TaskSpaceParams):
@@ -207,18 +185,15 @@ class HybridPID(TaskSpaceController):
 
     params: HybridPIDParams
 
-    LAW_SCALARS = SCALARS
-    LAW_SCALARS_PER_AXIS = 2  # K_I and ∫S_x x̃
-    step_on_fixed_surface = staticmethod(hybrid_step_on_fixed_surface)
-    measured_step = staticmethod(hybrid_measured_step)
+    Workspace = HybridWorkspace
+    step = staticmethod(hybrid_step)
 
     def __init__(self, context: ControllerContext, params: HybridPIDParams) -> None:
         super().__init__(context, params)
         m = context.task.m
-        (
-            self.position_stiffness, self.position_damping, self.position_ki, scalars,
-            self.position_error_integral,
-        ) = hybrid_law_views(self.law_gains, m)  # fmt: skip
+        gains = self.law_gains
+        self.position_stiffness, self.position_damping = gains.K_P, gains.K_D
+        self.position_ki, self.position_error_integral = gains.K_I, gains.position_integral
         self.position_stiffness[:] = gain_vector(
             self.params.position_stiffness, m, "controller.position_stiffness"
         )
@@ -226,9 +201,9 @@ class HybridPID(TaskSpaceController):
             self.params.position_damping, m, "controller.position_damping"
         )
         self.position_ki[:] = gain_vector(self.params.position_ki, m, "controller.position_ki")
-        scalars[FORCE_KP] = self.params.force_kp
-        scalars[FORCE_KI] = self.params.force_ki
-        scalars[FORCE_DAMPING] = self.params.force_damping
+        gains.force_kp[0] = self.params.force_kp
+        gains.force_ki[0] = self.params.force_ki
+        gains.force_damping[0] = self.params.force_damping
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -278,23 +253,3 @@ class HybridPID(TaskSpaceController):
         K_D = gain_vector(self.params.position_damping, d.size, "controller.position_damping")
         force_damping = float(self.params.force_damping or 0.0)
         return S_position @ np.diag(K_D) @ S_position + force_damping * np.outer(d, d)
-
-    def task_force(
-        self,
-        feedback: Feedback,
-        force_reference: ReferenceSample,
-        position_reference: ReferenceSample,
-        force_error: np.ndarray,
-    ) -> np.ndarray:
-        """F_task of the selection-matrix law [N], shape (m,), by :func:`hybrid_task_force_into`."""
-        selection = force_selection(feedback.K_hat)
-        position_error = self.task.error(feedback.x, position_reference.value)
-        position_error_rate = feedback.xdot - position_reference.rate
-        m, l = self.task.m, selection.directions.shape[0]
-        out = np.empty(m)
-        hybrid_task_force_into(
-            *selection, np.asarray(force_reference.value, dtype=float),
-            np.asarray(force_error, dtype=float), self.force_error_integral, feedback.xdot,
-            position_error, position_error_rate, self.law_gains, np.empty(m + l), out,
-        )  # fmt: skip
-        return out

@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import kernel
+from afsmc_pin.compiled import carve, kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.feedback import Feedback
+from afsmc_pin.controllers.feedback import index_views, state_views
 from afsmc_pin.controllers.gains import Gain, gain_vector
 from afsmc_pin.controllers.model_gains import (
     POSITION_BANDWIDTH_RATIO,
@@ -20,20 +20,23 @@ from afsmc_pin.controllers.model_gains import (
 from afsmc_pin.controllers.task_space_controller import (
     TaskSpaceController,
     TaskSpaceParams,
-    force_selection,
     joint_torque_into,
-    law_views,
     measure_task_space,
-    measured_task_space,
-    step_views,
-    task_space_errors,
+    task_space_layout,
 )
-from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_grid import reference_views
-from afsmc_pin.robot.robot_state import RobotState
 
-#: The scalar of the impedance law's gains after K, D (:func:`law_views`).
-FORCE_KI = 0
+
+class ImpedanceGains(NamedTuple):
+    """The impedance law's gains: K, D (m task axes each) and k_iF."""
+
+    K: Any = "m"
+    D: Any = "m"
+    force_ki: Any = "1"
+
+
+#: The impedance law's workspace (:func:`~afsmc_pin.compiled.carve`).
+ImpedanceWorkspace = task_space_layout("ImpedanceWorkspace", __name__, ImpedanceGains)
 
 
 @kernel(inline=True)
@@ -42,14 +45,14 @@ def impedance_task_force_into(
 ):
     """F_task = −K x̃ − D x̃̇ + d̂ᵀ (F_d − k_iF ∫F̃) (:class:`Impedance`) into ``out`` [N].
 
-    ``gains``: K, D (m each) and k_iF (:func:`law_views`).
+    ``gains``: K, D (m each) and k_iF (:class:`ImpedanceGains`).
     """
     l, m = directions.shape
-    K, D, scalars = law_views(gains, m)
+    K, D, force_ki = gains.K, gains.D, gains.force_ki[0]
     for i in range(m):
         commanded = 0.0
         for k in range(l):
-            commanded += directions[k, i] * (F_d[k] - scalars[FORCE_KI] * integral[k])
+            commanded += directions[k, i] * (F_d[k] - force_ki * integral[k])
         out[i] = -(K[i] * position_error[i] + D[i] * position_error_rate[i]) + commanded
 
 
@@ -63,54 +66,34 @@ def coriolis_gravity_into(G, C, v, out):
         out[i] = G[i] + total
 
 
-@kernel(inline=True)
+@kernel
 def impedance_step(
-    x, xdot, force, K_hat, J, q, v, row, references, rows, settings, gains, M, C, G, integral,
-    vectors, matrices, tau,
+    q, v, measured_wrench, row, K_hat, measure, workspace, indices, joint_jacobians,
+    frame_translation, frame_rotation, M, C, G,
 ):  # fmt: skip
-    """One impedance step after the measurement: F̃, x̃, d̂, F_task, Ĝ + Ĉq̇, τ, ∫F̃."""
-    l, m = K_hat.shape
-    n = q.size
-    task_space_errors(x, xdot, force, K_hat, references, row, rows, settings, vectors, matrices, n)
-    (
-        _, position_error, position_error_rate, task_force, model_torque, _, _, _, _, _, _,
-        directions, _, _, _, _, _, _, _, _, _, _,
-    ) = step_views(vectors, matrices, n, m, l)  # fmt: skip
-    F_d = reference_views(references, row, l, m, n)[0]
-    impedance_task_force_into(
-        directions, F_d, integral, position_error, position_error_rate, gains, task_force
-    )
-    coriolis_gravity_into(G, C, v, model_torque)
-    joint_torque_into(J, q, v, M, references, row, integral, settings, vectors, matrices, tau)
+    """One impedance step in one compiled call (:attr:`TaskSpaceController.step`).
 
-
-@kernel
-def impedance_step_on_fixed_surface(
-    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
-    frame_rotation, M, C, G,
-):  # fmt: skip
-    """Measurement, then :func:`impedance_measured_step`, in one call (d̂, K̂ known before it).
-
-    The law is compiled once, in :func:`impedance_measured_step`, and called from here (not
-    inlined: numba's inlining would compile it twice, ≈ 15 s more on a fresh machine).
+    The measurement when ``measure``, F̃, x̃, d̂ (:func:`measure_task_space`), F_task,
+    Ĝ + Ĉq̇, τ (:func:`joint_torque_into`) and ∫F̃, on the views of
+    :data:`ImpedanceWorkspace`.
     """
-    K_hat = measure_task_space(
-        q, v, measured_wrench, workspace, indices, joint_jacobians, frame_translation,
-        frame_rotation,
+    dims, columns, rows = index_views(indices)
+    ws = carve(ImpedanceWorkspace, workspace, 0, dims)[0]
+    state = state_views(ws.state, dims.n, dims.m)
+    measure_task_space(
+        q, v, measured_wrench, row, K_hat, measure, ws, state, joint_jacobians,
+        frame_translation, frame_rotation, columns, rows,
     )  # fmt: skip
-    impedance_measured_step(row, K_hat, workspace, indices, M, C, G)
-
-
-@kernel
-def impedance_measured_step(row, K_hat, workspace, indices, M, C, G):
-    """:func:`impedance_step` after a measurement made in Python, with its K̂."""
-    (
-        x, xdot, force, _, J, own_q, own_v, references, rows, settings, gains, integral,
-        vectors, matrices, tau,
-    ) = measured_task_space(workspace, indices)  # fmt: skip
-    impedance_step(
-        x, xdot, force, K_hat, J, own_q, own_v, row, references, rows, settings, gains, M, C, G,
-        integral, vectors, matrices, tau,
+    step = ws.step
+    F_d = reference_views(ws.table, row, dims.l, dims.m, dims.n)[0]
+    impedance_task_force_into(
+        ws.matrices.directions, F_d, ws.integral, step.position_error, step.position_error_rate,
+        ws.gains, step.task_force,
+    )  # fmt: skip
+    coriolis_gravity_into(G, C, state.v, step.model_torque)
+    joint_torque_into(
+        state.J, state.q, state.v, M, ws.table, row, ws.integral, ws.settings, step,
+        ws.matrices, ws.tau,
     )  # fmt: skip
 
 
@@ -159,18 +142,17 @@ class Impedance(TaskSpaceController):
 
     params: ImpedanceParams
 
-    LAW_SCALARS = 1
     MODEL_TERMS = frozenset({"G", "C"})
-    step_on_fixed_surface = staticmethod(impedance_step_on_fixed_surface)
-    measured_step = staticmethod(impedance_measured_step)
+    Workspace = ImpedanceWorkspace
+    step = staticmethod(impedance_step)
 
     def __init__(self, context: ControllerContext, params: ImpedanceParams) -> None:
         super().__init__(context, params)
         m = context.task.m
-        self.stiffness, self.damping, scalars = law_views(self.law_gains, m)
+        self.stiffness, self.damping = self.law_gains.K, self.law_gains.D
         self.stiffness[:] = gain_vector(self.params.stiffness, m, "controller.stiffness")
         self.damping[:] = gain_vector(self.params.damping, m, "controller.damping")
-        scalars[FORCE_KI] = self.params.force_ki
+        self.law_gains.force_ki[0] = self.params.force_ki
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -196,30 +178,3 @@ class Impedance(TaskSpaceController):
     def task_damping(self, start: StartModel) -> np.ndarray:
         """D_x = diag(D) [N·s/m], (m, m)."""
         return np.diag(gain_vector(self.params.damping, start.J.shape[0], "controller.damping"))
-
-    def task_force(
-        self,
-        feedback: Feedback,
-        force_reference: ReferenceSample,
-        position_reference: ReferenceSample,
-        force_error: np.ndarray,
-    ) -> np.ndarray:
-        """F_task of the impedance law with force feed-forward and integral [N], shape (m,).
-
-        By the step's kernel, :func:`impedance_task_force_into`.
-        """
-        selection = force_selection(feedback.K_hat)
-        position_error = self.task.error(feedback.x, position_reference.value)
-        position_error_rate = feedback.xdot - position_reference.rate
-        out = np.empty(self.task.m)
-        impedance_task_force_into(
-            selection.directions, np.asarray(force_reference.value, dtype=float),
-            self.force_error_integral, position_error, position_error_rate, self.law_gains, out,
-        )  # fmt: skip
-        return out
-
-    def model_compensation(self, state: RobotState) -> np.ndarray:
-        """Ĝ(q) + Ĉ(q, q̇) q̇ from the estimated model [N·m], shape (n,)."""
-        out = np.empty(self.robot.nq)
-        coriolis_gravity_into(state.G, state.C, state.v, out)
-        return out

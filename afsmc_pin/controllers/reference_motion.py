@@ -19,13 +19,13 @@ control period (exact for a plane, whose normal does not change).
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from afsmc_pin.compiled import fill_vector, kernel, layout
+from afsmc_pin.compiled import Dims, carve, fill_vector, kernel, layout_size
 from afsmc_pin.controllers.decomposition import recombine_into
-from afsmc_pin.controllers.sliding_mode import SlidingVariable, sliding_views
+from afsmc_pin.controllers.sliding_mode import SlidingVariable
 from afsmc_pin.controllers.sliding_surface import (
     SlidingSurface,
     reference_acceleration_into,
@@ -54,40 +54,25 @@ class ReferenceMotion(NamedTuple):
     J_minus_rate: np.ndarray
 
 
-@layout
-def motion_views(vectors, matrices, n, m, l):
-    """The named arrays of a reference-motion buffer pair (n joints, m task axes, l forces).
+class MotionBuffers(NamedTuple):
+    """The layout of a reference motion's buffers (:func:`reference_motion_into`)."""
 
-    Returns q̇_r, q̈_r (n each); Ḟ_r, ẋ_r, q̇_{r,q} and F̈_r, ẍ_r, q̈_{r,q} of eq. (17);
-    K⁺Ḟ_r + K⁻ẋ_r, K⁺F̈_r + K⁻ẍ_r (m each) — views of ``vectors``
-    (:func:`motion_size`) — and d(J⁺)/dt (n, m), d(J⁻)/dt (n, n), then the scratch of
-    :func:`pseudo_inverse_rate_into`: J⁺J̇J⁺ (n, m), J⁻J̇ᵀ(JJᵀ)⁻¹ (n, m), J⁺J̇ (n, n),
-    J⁺ᵀJ⁺ (m, m) — views of ``matrices`` (n, 4m + 2n).
-    """
-    a = 2 * n
-    b = a + 2 * (l + m + n)
-    return (
-        vectors[0:n], vectors[n:a],
-        vectors[a : a + l], vectors[a + l : a + l + m], vectors[a + l + m : a + l + m + n],
-        vectors[a + l + m + n : a + 2 * l + m + n],
-        vectors[a + 2 * l + m + n : a + 2 * l + 2 * m + n], vectors[a + 2 * l + 2 * m + n : b],
-        vectors[b : b + m], vectors[b + m : b + 2 * m],
-        matrices[:, 0:m], matrices[:, m : m + n],
-        matrices[:, m + n : 2 * m + n], matrices[:, 2 * m + n : 3 * m + n],
-        matrices[:, 3 * m + n : 3 * m + 2 * n], matrices[0:m, 3 * m + 2 * n : 4 * m + 2 * n],
-    )  # fmt: skip
-
-
-@layout
-def motion_size(n, m, l):
-    """Floats in the vector buffer of a reference motion (see :func:`motion_views`)."""
-    return 4 * n + 2 * l + 4 * m
-
-
-@layout
-def motion_columns(n, m):
-    """Columns of the (n, ·) matrix buffer of a reference motion (see :func:`motion_views`)."""
-    return 4 * m + 2 * n
+    qdot_r: Any = "n"
+    qddot_r: Any = "n"
+    force_rate_r: Any = "l"  # Ḟ_r of eq. (17)
+    position_rate_r: Any = "m"  # ẋ_r
+    posture_rate_r: Any = "n"  # q̇_{r,q}
+    force_acceleration_r: Any = "l"  # F̈_r
+    position_acceleration_r: Any = "m"  # ẍ_r
+    posture_acceleration_r: Any = "n"  # q̈_{r,q}
+    task_rate_r: Any = "m"  # K⁺Ḟ_r + K⁻ẋ_r
+    task_acceleration_r: Any = "m"  # K⁺F̈_r + K⁻ẍ_r
+    J_plus_rate: Any = ("n", "m")  # d(J⁺)/dt
+    J_minus_rate: Any = ("n", "n")  # d(J⁻)/dt
+    first: Any = ("n", "m")  # scratch of pseudo_inverse_rate_into: J⁺J̇J⁺
+    second: Any = ("n", "m")  # J⁻J̇ᵀ(JJᵀ)⁻¹
+    J_plus_Jdot: Any = ("n", "n")  # J⁺J̇
+    gram_inverse: Any = ("m", "m")  # J⁺ᵀJ⁺
 
 
 @kernel(inline=True)
@@ -144,37 +129,40 @@ def pseudo_inverse_rate(Jdot: np.ndarray, J_plus: np.ndarray, J_minus: np.ndarra
 
 
 @kernel(inline=True)
-def reference_motion_into(
-    sliding, sliding_matrices, J, Jdot, references, row, integrals, lam, vectors, matrices
-):
-    """q̇_r, q̈_r (module docstring) and d(J⁺)/dt, d(J⁻)/dt into a reference-motion buffer.
+def reference_motion_into(sliding, projectors, J, Jdot, references, row, integrals, lam, motion):
+    """q̇_r, q̈_r (module docstring) and d(J⁺)/dt, d(J⁻)/dt into a reference motion's buffers.
 
     Parameters
     ----------
-    sliding, sliding_matrices : the step's sliding variable (:func:`sliding_views`): the
-        errors, their rates and J⁺, J⁻, K⁺, K⁻.
+    sliding, projectors : the step's sliding variable
+        (:class:`~afsmc_pin.controllers.sliding_mode.SlidingSignals`, ``SlidingMatrices``):
+        the errors, their rates and J⁺, J⁻, K⁺, K⁻.
     J, Jdot : task Jacobian and its rate (m, n).
     references, row : a reference-grid table and the row of this instant.
     integrals : I_F, I_x, I_q before this step's advance, in one array (l + m + n).
     lam : λ of eq. (13) [1/s].
-    vectors, matrices : the reference-motion buffers (:func:`motion_views`).
+    motion : the reference motion's buffers (:class:`MotionBuffers`).
     """
     m, n = J.shape
     l = integrals.size - m - n
-    (
-        force_error, force_error_rate, _, position_error, position_error_rate,
-        posture_error, posture_error_rate, _, _, _, _, _, position_integrand, posture_integrand,
-        J_plus, J_minus, K_plus, K_minus, _,
-    ) = sliding_views(sliding, sliding_matrices, n, m, l)  # fmt: skip
+    S, P, R = sliding, projectors, motion
+    force_error, force_error_rate = S.force_error, S.force_error_rate
+    position_error, position_error_rate = S.position_error, S.position_error_rate
+    posture_error, posture_error_rate = S.posture_error, S.posture_error_rate
+    position_integrand, posture_integrand = S.position_integrand, S.posture_integrand
+    J_plus, J_minus, K_plus, K_minus = P.J_plus, P.J_minus, P.K_plus, P.K_minus
     _, F_d_rate, F_d_acceleration, _, x_d_rate, x_d_acceleration, _, q_d_rate, q_d_acceleration = (
         reference_views(references, row, l, m, n)
     )
-    (
-        qdot_r, qddot_r, force_rate_r, position_rate_r, posture_rate_r,
-        force_acceleration_r, position_acceleration_r, posture_acceleration_r,
-        task_rate_r, task_acceleration_r,
-        J_plus_rate, J_minus_rate, first, second, J_plus_Jdot, gram_inverse,
-    ) = motion_views(vectors, matrices, n, m, l)  # fmt: skip
+    qdot_r, qddot_r = R.qdot_r, R.qddot_r
+    force_rate_r, position_rate_r, posture_rate_r = (
+        R.force_rate_r, R.position_rate_r, R.posture_rate_r,
+    )  # fmt: skip
+    force_acceleration_r, position_acceleration_r, posture_acceleration_r = (
+        R.force_acceleration_r, R.position_acceleration_r, R.posture_acceleration_r,
+    )  # fmt: skip
+    task_rate_r, task_acceleration_r = R.task_rate_r, R.task_acceleration_r
+    J_plus_rate, J_minus_rate, J_plus_Jdot = R.J_plus_rate, R.J_minus_rate, R.J_plus_Jdot
     # Eq. (17): η̇_r = η̇_d − 2λη̃ − λ² I_η and its derivative η̈_r = η̈_d − 2λη̃̇ − λ² İ_η,
     # İ_η the integrand of I_η: F̃, K⁻x̃, J⁻q̃ (the sliding variable's, advance_surfaces').
     reference_rate_into(F_d_rate, force_error, integrals[0:l], lam, force_rate_r)
@@ -198,8 +186,8 @@ def reference_motion_into(
     fill_vector(task_acceleration_r, 0.0)
     matvec_add(K_plus, force_acceleration_r, task_acceleration_r)
     matvec_add(K_minus, position_acceleration_r, task_acceleration_r)
-    pseudo_inverse_rate_into(Jdot, J_plus, J_minus, J_plus_rate, first, second, J_plus_Jdot,
-                             gram_inverse)  # fmt: skip
+    pseudo_inverse_rate_into(Jdot, J_plus, J_minus, J_plus_rate, R.first, R.second, J_plus_Jdot,
+                             R.gram_inverse)  # fmt: skip
     product_into(J_plus_rate, J, J_minus_rate)
     for i in range(n):  # d/dt (I − J⁺J) = −(d(J⁺)/dt J + J⁺ J̇)
         for j in range(n):
@@ -211,10 +199,9 @@ def reference_motion_into(
     matvec_add(J_minus, posture_acceleration_r, qddot_r)
 
 
-def motion_of(vectors: np.ndarray, matrices: np.ndarray, n: int, m: int, l: int) -> ReferenceMotion:
-    """The :class:`ReferenceMotion` views of a reference-motion buffer pair."""
-    views = motion_views(vectors, matrices, n, m, l)
-    return ReferenceMotion(views[0], views[1], views[10], views[11])
+def motion_of(motion: MotionBuffers) -> ReferenceMotion:
+    """The :class:`ReferenceMotion` views of a reference motion's buffers."""
+    return ReferenceMotion(motion.qdot_r, motion.qddot_r, motion.J_plus_rate, motion.J_minus_rate)
 
 
 def reference_motion(
@@ -239,9 +226,10 @@ def reference_motion(
     state = sliding.state
     l, m, n = force_surface.size, position_surface.size, posture_surface.size
     integrals = np.concatenate([surface.error_integral for surface in surfaces])
-    vectors, matrices = np.zeros(motion_size(n, m, l)), np.zeros((n, motion_columns(n, m)))
+    dims = Dims(n, m, l)
+    motion = carve(MotionBuffers, np.zeros(layout_size(MotionBuffers, dims)), 0, dims)[0]
     reference_motion_into(
-        sliding.vectors, sliding.matrices, state.J, state.Jdot, sliding.grid.table, sliding.row,
-        integrals, force_surface.lam, vectors, matrices,
+        sliding.buffers, sliding.projectors, state.J, state.Jdot, sliding.grid.table,
+        sliding.row, integrals, force_surface.lam, motion,
     )  # fmt: skip
-    return motion_of(vectors, matrices, n, m, l)
+    return motion_of(motion)

@@ -2,37 +2,32 @@
 
 from __future__ import annotations
 
-from abc import abstractmethod
-from typing import Any
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import (
+    Dims,
+    carve,
     copy_vector,
+    declare,
     fill_vector,
     kernel,
-    layout,
-    matrix_part,
+    layout_size,
     new_workspace,
-    vector_part,
 )
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.decomposition import Decomposition, decompose_into, recombine_into
-from afsmc_pin.controllers.feedback import Feedback, feedback_size
+from afsmc_pin.controllers.feedback import Feedback, FeedbackBuffers
 from afsmc_pin.controllers.friction_compensation import friction_compensation
 from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.sensing import FilteredDerivative, TaskMeasurement
 from afsmc_pin.controllers.sliding_surface import SlidingSurface, advance_integral, sliding_surface
 from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.references.reference import ReferenceSample
-from afsmc_pin.references.reference_grid import (
-    ReferenceGrid,
-    reference_views,
-    table_part,
-    table_size,
-)
-from afsmc_pin.robot.robot_state import RobotState, state_size
+from afsmc_pin.references.reference_grid import BLOCK, ReferenceGrid, reference_views  # noqa: F401 - named in layouts
+from afsmc_pin.robot.robot_state import RobotState, state_size  # noqa: F401 - named in layouts
 from afsmc_pin.robot.task_space import task_error_into
 
 
@@ -59,84 +54,60 @@ LAMBDA, SINGULAR_THRESHOLD, MAX_DAMPING, POSTURE_TERM, FORCE_RATE_GIVEN, LOG_ERR
 SETTINGS = 6
 
 
-@layout
-def sliding_views(vectors, matrices, n, m, l):
-    """The named arrays of a sliding-variable buffer pair (n joints, m task axes, l forces).
+class SlidingSignals(NamedTuple):
+    """The vectors of a sliding variable (:func:`sliding_variable_into`), in their layout."""
 
-    Returns F̃, F̃̇, Ḟ (l each), x̃, x̃̇ (m each), q̃, q̃̇ (n each), s_F (l), s_x (m), s_q (n),
-    s (n), a task-rate scratch (m), the integrands İ_x (m) and İ_q (n) of
-    :func:`sliding_variable_into` — views of ``vectors`` (``sliding_size(n, m, l)``) — and
-    J⁺ (n, m), J⁻ (n, n), K⁺ (m, l), K⁻ (m, m), a solver scratch (m, 2m + 9) — views of
-    ``matrices`` (n, 4m + n + l + 9), for Python (:class:`SlidingVariable`) and kernels.
-    """
-    a = 3 * l  # F̃, F̃̇, Ḟ
-    b = a + 2 * m  # x̃, x̃̇
-    c = b + 2 * n  # q̃, q̃̇
-    d = c + l + m + 2 * n  # s_F, s_x, s_q, s
-    e = m + n  # J⁺, J⁻
-    f = d + 2 * m  # task-rate scratch, İ_x
-    return (
-        vectors[0:l], vectors[l : 2 * l], vectors[2 * l : a],
-        vectors[a : a + m], vectors[a + m : b],
-        vectors[b : b + n], vectors[b + n : c],
-        vectors[c : c + l], vectors[c + l : c + l + m], vectors[c + l + m : c + l + m + n],
-        vectors[c + l + m + n : d], vectors[d : d + m], vectors[d + m : f], vectors[f : f + n],
-        matrices[:, 0:m], matrices[:, m:e], matrices[0:m, e : e + l],
-        matrices[0:m, e + l : e + l + m], matrices[0:m, e + l + m : e + l + 3 * m + 9],
-    )  # fmt: skip
+    force_error: Any = "l"  # F̃ = F − F_d
+    force_error_rate: Any = "l"
+    force_rate: Any = "l"  # Ḟ
+    position_error: Any = "m"  # x̃
+    position_error_rate: Any = "m"
+    posture_error: Any = "n"  # q̃
+    posture_error_rate: Any = "n"
+    s_F: Any = "l"  # eq. (13), η = F
+    s_x: Any = "m"
+    s_q: Any = "n"
+    s: Any = "n"  # eq. (16)
+    task_rate: Any = "m"  # K⁺ s_F + K⁻ s_x (scratch)
+    position_integrand: Any = "m"  # İ_x = K⁻ x̃
+    posture_integrand: Any = "n"  # İ_q = J⁻ q̃
 
 
-@layout
-def sliding_size(n, m, l):
-    """Floats in the vector buffer of a sliding variable (see :func:`sliding_views`)."""
-    return 4 * l + 5 * m + 5 * n
+class SlidingMatrices(NamedTuple):
+    """The projectors of eq. (6) and the scratch of a sliding variable, in their layout."""
+
+    J_plus: Any = ("n", "m")
+    J_minus: Any = ("n", "n")
+    K_plus: Any = ("m", "l")
+    K_minus: Any = ("m", "m")
+    scratch: Any = ("m", "2 * m")  # decompose_into's
+    phi: Any = "3"  # task_error_into's SO(3) scratch
+    phi_desired: Any = "3"
+    rotation_error: Any = "3"
+    rotation_scratch: Any = ("3", "9")
 
 
-@layout
-def sliding_columns(n, m, l):
-    """Columns of the (n, ·) matrix buffer of a sliding variable (see :func:`sliding_views`)."""
-    return 4 * m + n + l + 9
+def sliding_mode_layout(name: str, module: str, signals: Any, rest: Any) -> Any:
+    """The workspace declaration of a sliding-mode controller with its own parts.
 
-
-@layout
-def sliding_mode_workspace(workspace, n, m, l, signal_size, rest_size):
-    """The parts of a sliding-mode controller's workspace (:attr:`SlidingModeController.workspace`).
-
-    In this order (the logged signals first, compact): the feedback's buffers
-    (:func:`~afsmc_pin.controllers.feedback.feedback_parts`), the sliding variable's vectors,
-    ``signal_size`` floats of the controller's own signals; then the robot state's buffers
+    In this order (the logged signals first, compact): the feedback's buffers, the sliding
+    variable's vectors, the law's ``signals``; then the robot state's buffers
     (:func:`~afsmc_pin.robot.robot_state.state_parts`), the sliding variable's matrices,
-    the integral states I_F, I_x, I_q, the settings, ``rest_size`` floats of the
-    controller's own and the reference table
-    (:func:`~afsmc_pin.references.reference_grid.table_part`). Returns the ten parts and the
-    offset after them.
+    the integral states I_F, I_x, I_q, the settings, the law's ``rest`` and the reference
+    table (:func:`~afsmc_pin.references.reference_grid.table_part`).
     """
-    feedback, at = vector_part(workspace, 0, feedback_size(m, l))
-    sliding, at = vector_part(workspace, at, sliding_size(n, m, l))
-    signals, at = vector_part(workspace, at, signal_size)
-    state, at = vector_part(workspace, at, state_size(n, m))
-    sliding_matrices, at = matrix_part(workspace, at, n, sliding_columns(n, m, l))
-    integrals, at = vector_part(workspace, at, l + m + n)
-    settings, at = vector_part(workspace, at, SETTINGS)
-    rest, at = vector_part(workspace, at, rest_size)
-    table, at = table_part(workspace, at, l, m, n)
-    return (
-        feedback, sliding, signals, state, sliding_matrices, integrals, settings, rest, table, at
-    )  # fmt: skip
-
-
-def sliding_mode_workspace_size(n: int, m: int, l: int, signal_size: int, rest_size: int) -> int:
-    """Floats of a sliding-mode controller's workspace (:func:`sliding_mode_workspace`)."""
-    return (
-        feedback_size(m, l) + sliding_size(n, m, l) + signal_size + state_size(n, m)
-        + n * sliding_columns(n, m, l) + (l + m + n) + SETTINGS + rest_size + table_size(l, m, n)
+    return declare(
+        name, module, __name__, feedback=FeedbackBuffers, sliding=SlidingSignals,
+        signals=signals, state="state_size(n, m)", projectors=SlidingMatrices,
+        integrals="l + m + n", settings="SETTINGS", rest=rest,
+        table=("BLOCK + 1", "3 * (l + m + n)"),
     )  # fmt: skip
 
 
 @kernel(inline=True)
 def sliding_variable_into(
-    vectors,
-    matrices,
+    sliding,
+    projectors,
     J,
     x,
     xdot,
@@ -179,7 +150,8 @@ def sliding_variable_into(
 
     Parameters
     ----------
-    vectors, matrices : sliding-variable buffers (:func:`sliding_views`).
+    sliding, projectors : the sliding variable's views (:class:`SlidingSignals`,
+        :class:`SlidingMatrices`).
     J, x, xdot, q, v : the estimated model's task Jacobian (m, n), x, ẋ (m), q, q̇ (n).
     force : measured F along d̂ [N], (l,).
     K_hat : K̂ (l, m).
@@ -190,54 +162,51 @@ def sliding_variable_into(
     """
     l, m = K_hat.shape
     n = q.size
-    (
-        force_error, force_error_rate, force_rate, position_error, position_error_rate,
-        posture_error, posture_error_rate, s_F, s_x, s_q, s, task_rate, position_integrand,
-        posture_integrand, J_plus, J_minus, K_plus, K_minus, scratch,
-    ) = sliding_views(vectors, matrices, n, m, l)  # fmt: skip
+    S, P = sliding, projectors
     F_d, F_d_rate, _, x_d, x_d_rate, _, q_d, q_d_rate, _ = reference_views(references, row, l, m, n)
     if settings[FORCE_RATE_GIVEN] == 0.0:
-        fill_vector(force_rate, 0.0)
-        matvec_add(K_hat, xdot, force_rate)  # Ḟ = K̂ ẋ, eq. (8)
+        fill_vector(S.force_rate, 0.0)
+        matvec_add(K_hat, xdot, S.force_rate)  # Ḟ = K̂ ẋ, eq. (8)
     for i in range(l):
-        force_error[i] = force[i] - F_d[i]
-        force_error_rate[i] = force_rate[i] - F_d_rate[i]
+        S.force_error[i] = force[i] - F_d[i]
+        S.force_error_rate[i] = S.force_rate[i] - F_d_rate[i]
     task_error_into(
-        x, x_d, rows, settings[LOG_ERROR], scratch[0, 0:3], scratch[1, 0:3], scratch[2, 0:3],
-        scratch[0:3, 3:12], position_error,
+        x, x_d, rows, settings[LOG_ERROR], P.phi, P.phi_desired, P.rotation_error,
+        P.rotation_scratch, S.position_error,
     )  # fmt: skip
     for i in range(m):
-        position_error_rate[i] = xdot[i] - x_d_rate[i]
+        S.position_error_rate[i] = xdot[i] - x_d_rate[i]
     for j in range(n):
-        posture_error[j] = q[j] - q_d[j]
-        posture_error_rate[j] = v[j] - q_d_rate[j]
+        S.posture_error[j] = q[j] - q_d[j]
+        S.posture_error_rate[j] = v[j] - q_d_rate[j]
     lam = settings[LAMBDA]
-    sliding_surface(force_error, force_error_rate, integrals[0:l], lam, s_F)
-    sliding_surface(position_error, position_error_rate, integrals[l : l + m], lam, s_x)
-    sliding_surface(posture_error, posture_error_rate, integrals[l + m :], lam, s_q)
+    sliding_surface(S.force_error, S.force_error_rate, integrals[0:l], lam, S.s_F)
+    sliding_surface(S.position_error, S.position_error_rate, integrals[l : l + m], lam, S.s_x)
+    sliding_surface(S.posture_error, S.posture_error_rate, integrals[l + m :], lam, S.s_q)
     decompose_into(
         J, K_hat, settings[SINGULAR_THRESHOLD], settings[MAX_DAMPING],
-        J_plus, J_minus, K_plus, K_minus, scratch,
+        P.J_plus, P.J_minus, P.K_plus, P.K_minus, P.scratch,
     )  # fmt: skip
-    posture = s_q if settings[POSTURE_TERM] != 0.0 else s_q[0:0]
-    recombine_into(J_plus, J_minus, K_plus, K_minus, s_F, s_x, posture, task_rate, s)  # eq. (16)
-    fill_vector(position_integrand, 0.0)
-    matvec_add(K_minus, position_error, position_integrand)  # İ_x = K⁻ x̃
+    posture = S.s_q if settings[POSTURE_TERM] != 0.0 else S.s_q[0:0]
+    recombine_into(
+        P.J_plus, P.J_minus, P.K_plus, P.K_minus, S.s_F, S.s_x, posture, S.task_rate, S.s
+    )  # eq. (16)
+    fill_vector(S.position_integrand, 0.0)
+    matvec_add(P.K_minus, S.position_error, S.position_integrand)  # İ_x = K⁻ x̃
     if n > m:
-        fill_vector(posture_integrand, 0.0)
-        matvec_add(J_minus, posture_error, posture_integrand)  # İ_q = J⁻ q̃
+        fill_vector(S.posture_integrand, 0.0)
+        matvec_add(P.J_minus, S.posture_error, S.posture_integrand)  # İ_q = J⁻ q̃
     else:
-        copy_vector(posture_integrand, posture_error)  # no null space: the paper's q̃
+        copy_vector(S.posture_integrand, S.posture_error)  # no null space: the paper's q̃
 
 
 @kernel(inline=True)
-def advance_surfaces(integrals, vectors, matrices, n, m, l, dt):
+def advance_surfaces(integrals, sliding, dt):
     """I_F, I_x, I_q += (F̃, K⁻x̃, J⁻q̃) dt (:func:`sliding_variable_into`), after the torque."""
-    views = sliding_views(vectors, matrices, n, m, l)
-    force_error, position_integrand, posture_integrand = views[0], views[12], views[13]
-    advance_integral(integrals[0:l], force_error, dt)
-    advance_integral(integrals[l : l + m], position_integrand, dt)
-    advance_integral(integrals[l + m :], posture_integrand, dt)
+    l, m = sliding.force_error.size, sliding.position_error.size
+    advance_integral(integrals[0:l], sliding.force_error, dt)
+    advance_integral(integrals[l : l + m], sliding.position_integrand, dt)
+    advance_integral(integrals[l + m :], sliding.posture_integrand, dt)
 
 
 class SlidingVariable:
@@ -263,17 +232,16 @@ class SlidingVariable:
     Parameters
     ----------
     feedback, grid : the controller's measurement and reference grid.
-    vectors, matrices : the buffers (``sliding_size(n, m, l)`` floats and an
-        (n, ``sliding_columns(n, m, l)``) array, parts of a controller's workspace), or
-        None for arrays of its own.
+    sliding, projectors : its views (:class:`SlidingSignals`, :class:`SlidingMatrices`,
+        parts of a controller's workspace), or None for buffers of its own.
     """
 
     def __init__(
         self,
         feedback: Feedback,
         grid: ReferenceGrid,
-        vectors: np.ndarray | None = None,
-        matrices: np.ndarray | None = None,
+        sliding: SlidingSignals | None = None,
+        projectors: SlidingMatrices | None = None,
     ) -> None:
         self.feedback = feedback
         self.grid = grid
@@ -281,19 +249,27 @@ class SlidingVariable:
         self.row = 0
         self._samples_row = -1
         l, m, n = grid.sizes
-        self.vectors = np.zeros(sliding_size(n, m, l)) if vectors is None else vectors
-        self.matrices = np.zeros((n, sliding_columns(n, m, l))) if matrices is None else matrices
-        if self.vectors.shape != (sliding_size(n, m, l),) or self.matrices.shape != (
-            n, sliding_columns(n, m, l)
-        ):  # fmt: skip
-            raise ValueError("sliding-variable buffers of the wrong shape")
-        (
-            self.force_error, self.force_error_rate, self.force_rate, self.position_error,
-            self.position_error_rate, self.posture_error, self.posture_error_rate,
-            self.s_F, self.s_x, self.s_q, self.s, _, self.position_integrand,
-            self.posture_integrand, *projectors, _,
-        ) = sliding_views(self.vectors, self.matrices, n, m, l)  # fmt: skip
-        self.decomposition = Decomposition(*projectors)
+        dims = Dims(n, m, l)
+        if sliding is None:
+            sliding = carve(SlidingSignals, np.zeros(layout_size(SlidingSignals, dims)), 0, dims)[0]
+        if projectors is None:
+            buffer = np.zeros(layout_size(SlidingMatrices, dims))
+            projectors = carve(SlidingMatrices, buffer, 0, dims)[0]
+        #: the views of the step kernel (:class:`SlidingSignals`, :class:`SlidingMatrices`)
+        self.buffers, self.projectors = sliding, projectors
+        self.force_error, self.force_error_rate = sliding.force_error, sliding.force_error_rate
+        self.force_rate = sliding.force_rate
+        self.position_error = sliding.position_error
+        self.position_error_rate = sliding.position_error_rate
+        self.posture_error, self.posture_error_rate = (
+            sliding.posture_error, sliding.posture_error_rate,
+        )  # fmt: skip
+        self.s_F, self.s_x, self.s_q, self.s = sliding.s_F, sliding.s_x, sliding.s_q, sliding.s
+        self.position_integrand = sliding.position_integrand
+        self.posture_integrand = sliding.posture_integrand
+        self.decomposition = Decomposition(
+            projectors.J_plus, projectors.J_minus, projectors.K_plus, projectors.K_minus
+        )
 
     @property
     def state(self) -> RobotState:
@@ -355,16 +331,20 @@ class SlidingModeController(Controller):
     """Base of AFSMC, SMC and the ideal law: computes s, leaves the law to subclasses.
 
     Every float buffer of the controller (its feedback, robot state, sliding variable,
-    integrals, settings, reference table and a subclass's own, :meth:`own_sizes`) is a part
-    of one array, :attr:`workspace` (:func:`sliding_mode_workspace`), and every integer a
-    step kernel needs is in :attr:`indices`: a step kernel takes those two arrays (and
-    Pinocchio's) where it took one per buffer.
+    integrals, settings, reference table and a subclass's own) is a part of one array,
+    :attr:`workspace`, laid out by the subclass's :attr:`Workspace` declaration
+    (:func:`sliding_mode_layout`), and every integer a step kernel needs is in
+    :attr:`indices`: a subclass's one step kernel takes those two arrays (and Pinocchio's)
+    and carves the same named views (:func:`~afsmc_pin.compiled.carve`).
 
     Parameters
     ----------
     context : estimated models, references, period, sensing.
     params : λ and the J⁺ damping.
     """
+
+    #: the layout of :attr:`workspace` (:func:`sliding_mode_layout` with the law's own parts)
+    Workspace: ClassVar[Any]
 
     def __init__(self, context: ControllerContext, params: SlidingModeParams) -> None:
         super().__init__(context)
@@ -373,16 +353,17 @@ class SlidingModeController(Controller):
         n, m = self.robot.nq, self.task.m
         l = context.references.force.size
         lam = float(params.lam)  # derived above when the config leaves it out
-        signal_size, rest_size = self.own_sizes(n, m, l)
-        #: every float buffer of the controller (:func:`sliding_mode_workspace`)
-        self.workspace = new_workspace(sliding_mode_workspace_size(n, m, l, signal_size, rest_size))
-        (
-            feedback_workspace, sliding_vectors, self.own_signals, state_workspace,
-            sliding_matrices, integrals, self.settings, self.own_rest, table, _,
-        ) = sliding_mode_workspace(self.workspace, n, m, l, signal_size, rest_size)  # fmt: skip
+        #: the sizes the workspace is laid out in (:class:`~afsmc_pin.compiled.Dims`)
+        self.dims = dims = Dims(n, m, l, self.own_index())
+        #: every float buffer of the controller (:attr:`Workspace`)
+        self.workspace = new_workspace(layout_size(self.Workspace, dims))
+        #: the named views of :attr:`workspace` (an instance of :attr:`Workspace`)
+        self.buffers = buffers = carve(self.Workspace, self.workspace, 0, dims)[0]
+        self.own_signals, self.own_rest = buffers.signals, buffers.rest
+        self.settings = buffers.settings
         #: the integral states I_F, I_x, I_q of eq. (13) in one array (:func:`advance_surfaces`);
         #: the surfaces hold views of it
-        self.integrals = integrals
+        self.integrals = buffers.integrals
         self.force_surface = SlidingSurface(l, lam, self.integrals[:l])
         self.position_surface = SlidingSurface(m, lam, self.integrals[l : l + m])
         self.posture_surface = SlidingSurface(n, lam, self.integrals[l + m :])
@@ -390,14 +371,14 @@ class SlidingModeController(Controller):
             1, self.period, context.sensing.force_rate_cutoff
         )
         self.feedback = Feedback(
-            self.robot, self.task, context.environment, context.sensing, feedback_workspace,
-            state_workspace,
+            self.robot, self.task, context.environment, context.sensing,
+            buffers.feedback, buffers.state,
         )  # fmt: skip
-        self.references = ReferenceGrid(context.references, self.period, table)
+        self.references = ReferenceGrid(context.references, self.period, buffers.table)
         #: environment changes already answered (:meth:`preload_force_integral`)
         self._changes_seen = self.feedback.environment.changes
         self.sliding = SlidingVariable(
-            self.feedback, self.references, sliding_vectors, sliding_matrices
+            self.feedback, self.references, buffers.sliding, buffers.projectors
         )
         self.settings[[LAMBDA, SINGULAR_THRESHOLD, MAX_DAMPING]] = (
             lam, params.singular_threshold, params.max_damping,
@@ -419,14 +400,6 @@ class SlidingModeController(Controller):
             params.friction_compensation,
             params.friction_velocity,
         )
-
-    @abstractmethod
-    def own_sizes(self, n: int, m: int, l: int) -> tuple[int, int]:
-        """Floats of the subclass's signals and of its other buffers in :attr:`workspace`.
-
-        The signals (what :meth:`diagnostics` gives) lie next to the sliding variable's
-        vectors; a subclass lays both parts out (:attr:`own_signals`, :attr:`own_rest`).
-        """
 
     def own_index(self) -> int:
         """The subclass's own size in :attr:`indices` (0: none)."""
@@ -467,42 +440,6 @@ class SlidingModeController(Controller):
             sliding.force_rate[:] = self._force_rate_filter.update(feedback.force)
         return sliding
 
-    def sliding_variable(
-        self,
-        t: float,
-        q: np.ndarray,
-        v: np.ndarray,
-        measured_wrench: np.ndarray,
-        measured_task: TaskMeasurement | None = None,
-    ) -> SlidingVariable:
-        """Compute s and its parts from one measurement (eqs. 13, 16, 17)."""
-        sliding = self.measure(t, q, v, measured_wrench, measured_task)
-        feedback = sliding.feedback
-        state = feedback.state
-        sliding_variable_into(
-            sliding.vectors, sliding.matrices, state.J, feedback.x, feedback.xdot, state.q, state.v,
-            feedback.force, feedback.K_hat, self.references.table, sliding.row,
-            self.integrals, self.settings, self.task.rows,
-        )  # fmt: skip
-        return sliding
-
-    # ------------------------------------------------------------------ control loop
-    def control_step(
-        self,
-        t: float,
-        q: np.ndarray,
-        v: np.ndarray,
-        force_world: np.ndarray,
-        measured_task: TaskMeasurement | None = None,
-    ) -> np.ndarray:
-        """Sliding variable → control law → adaptation → advance the integrals."""
-        sliding = self.sliding_variable(t, q, v, force_world, measured_task)
-        tau = self.control_law(sliding)
-        self.adapt(sliding)
-        self.advance_surfaces(sliding)
-        self.last = sliding
-        return tau
-
     def preload_force_integral(self, force: np.ndarray, row: int, step: float) -> None:
         """∫F̃ −= ΔF/λ: a detected change of the environment, answered at the rate λ.
 
@@ -533,19 +470,6 @@ class SlidingModeController(Controller):
         )
         self.force_surface.error_integral[:] -= shown / self.force_surface.lam
 
-    def advance_surfaces(self, sliding: SlidingVariable) -> None:
-        """I_F, I_x, I_q += (F̃, K⁻x̃, J⁻q̃) Δt (:func:`advance_surfaces`), after the torque."""
-        l, m, n = self.references.sizes
-        advance_surfaces(self.integrals, sliding.vectors, sliding.matrices, n, m, l, self.period)
-
-    @abstractmethod
-    def control_law(self, sliding: SlidingVariable) -> np.ndarray:
-        """Joint torques from the sliding variable [N·m], shape (n,)."""
-
-    @abstractmethod
-    def adapt(self, sliding: SlidingVariable) -> None:
-        """Advance the controller's own states over one period, after the torque is computed."""
-
     def reset(self) -> None:
         """Zero the sliding-surface integrals and the force-rate filter."""
         super().reset()
@@ -558,8 +482,8 @@ class SlidingModeController(Controller):
         """Sliding variables and the controller's own x of the last step.
 
         NumPy views of :attr:`workspace` (their ``base``), the same every step: the
-        feedback's x and the sliding variable's s_F, s_x, s_q, s lie in its first
-        ``feedback_size + sliding_size`` floats, a subclass's signals right after them.
+        feedback's x and the sliding variable's s_F, s_x, s_q, s lie at its start, a
+        subclass's signals right after them (:func:`sliding_mode_layout`).
         """
         if self.last is None:
             return {}

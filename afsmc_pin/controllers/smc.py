@@ -1,111 +1,18 @@
-"""Model-based sliding-mode control of eq. (25): SMC1 (sign) and SMC2 (boundary layer)."""
+"""Model-based sliding-mode control of eq. (25): SMC1 (sign) and SMC2 (boundary layer).
+
+φ and its kernels: :mod:`~afsmc_pin.controllers.switching`.
+"""
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
-from functools import partial
 from typing import Any, Literal
 
-import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains import Gain, gain_vector
-from afsmc_pin.controllers.ideal import (
-    SWITCHING,
-    WIDTH,
-    IdealParams,
-    IdealSMC,
-    ideal_measured_step,
-    ideal_step_on_fixed_surface,
-    ideal_workspace,
-    law_views,
-)
-from afsmc_pin.controllers.sliding_mode import SlidingVariable, sliding_views
-
-#: Codes of the switching functions φ in a law buffer (:func:`switching_value`).
-SWITCHING_KINDS: dict[str, int] = {"sign": 0, "tanh": 1, "saturation": 2}
-
-
-@kernel(inline=True)
-def switching_value(s, kind, width):
-    """φ(s; w) of eq. (25), in [−1, 1]: sign(s) (kind 0), tanh(s/w) (1) or sat(s/w) (2)."""
-    if kind == 0.0:
-        if s > 0.0:
-            return 1.0
-        if s < 0.0:
-            return -1.0
-        return s * 0.0  # 0, or NaN for NaN as np.sign
-    if kind == 1.0:
-        return math.tanh(s / width)
-    return min(max(s / width, -1.0), 1.0)
-
-
-@kernel(inline=True)
-def subtract_switching(s, K_p, kind, width, tau):
-    """Eq. (25): τ ← τ − K_p φ(s), on the ideal law's τ of eq. (22)."""
-    for j in range(s.size):
-        tau[j] = tau[j] - K_p[j] * switching_value(s[j], kind, width)
-
-
-@kernel
-def switching_into(s, kind, width, out):
-    """φ(s; w) elementwise into ``out`` (:func:`switching_value`)."""
-    for j in range(s.size):
-        out[j] = switching_value(s[j], kind, width)
-
-
-def _switching(name: str, s: np.ndarray, width: float) -> np.ndarray:
-    s = np.asarray(s, dtype=float)
-    out = np.empty(s.shape)
-    switching_into(s, float(SWITCHING_KINDS[name]), float(width), out)
-    return out
-
-
-#: φ(s; width) of eq. (25), elementwise, each with values in [−1, 1].
-SWITCHING_FUNCTIONS: dict[str, Callable[[np.ndarray, float], np.ndarray]] = {
-    name: partial(_switching, name) for name in SWITCHING_KINDS
-}
-
-
-@kernel(inline=True)
-def switching_step(workspace, indices):
-    """Eq. (25)'s switching term on the τ of the ideal law's step, in its workspace."""
-    n, m, l = indices[0], indices[1], indices[2]
-    arrays = ideal_workspace(workspace, indices)
-    sliding, sliding_matrices, law = arrays[7], arrays[8], arrays[14]
-    _, K_p, _, _, tau, law_settings = law_views(law, n)
-    s = sliding_views(sliding, sliding_matrices, n, m, l)[10]
-    subtract_switching(s, K_p, law_settings[SWITCHING], law_settings[WIDTH], tau)
-
-
-@kernel
-def smc_measured_step(row, K_hat, workspace, indices, joint_jacobians, M, C, G,
-                      joint_jacobian_rates):  # fmt: skip
-    """One SMC step after a measurement made in Python, in one compiled call.
-
-    :func:`~afsmc_pin.controllers.ideal.ideal_measured_step`, then eq. (25)'s switching term.
-    """
-    ideal_measured_step(
-        row, K_hat, workspace, indices, joint_jacobians, M, C, G, joint_jacobian_rates
-    )
-    switching_step(workspace, indices)
-
-
-@kernel
-def smc_step_on_fixed_surface(
-    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
-    frame_rotation, M, C, G, joint_jacobian_rates,
-):  # fmt: skip
-    """Measurement and SMC step in one compiled call (d̂, K̂ known before it)."""
-    ideal_step_on_fixed_surface(
-        q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
-        frame_rotation, M, C, G, joint_jacobian_rates,
-    )  # fmt: skip
-    switching_step(workspace, indices)
-
+from afsmc_pin.controllers.ideal import SWITCHING, WIDTH, IdealParams, IdealSMC
+from afsmc_pin.controllers.switching import SWITCHING_FUNCTIONS, SWITCHING_KINDS
 
 #: Default width w of the boundary layer of SMC2 [rad/s].
 DEFAULT_BOUNDARY_LAYER = 0.05
@@ -160,7 +67,9 @@ class SMC(IdealSMC):
     """Eq. (25): τ = τ_e + ẑ − K_D s − K_p φ(s), the ideal law plus a switching term.
 
     Registered as ``smc1`` with φ = sign (the paper's SMC1, which chatters) and, through
-    :class:`SMC2`, as ``smc2`` with a tanh boundary layer. ẑ comes from the controller's
+    :class:`SMC2`, as ``smc2`` with a tanh boundary layer. The step is the ideal law's
+    kernel (:func:`~afsmc_pin.controllers.ideal.ideal_step`), which subtracts the switching
+    term when the law's settings name a switching function. ẑ comes from the controller's
     estimated model (see :class:`~afsmc_pin.controllers.ideal.IdealSMC`).
 
     Parameters
@@ -173,16 +82,12 @@ class SMC(IdealSMC):
 
     params: SMCParams
 
-    measured_step = staticmethod(smc_measured_step)
-    step_on_fixed_surface = staticmethod(smc_step_on_fixed_surface)
-
     def __init__(self, context: ControllerContext, params: SMCParams) -> None:
         super().__init__(context, params)
         self.K_p[:] = gain_vector(self.params.K_p, self.robot.nq, "controller.K_p")
         self.switching = SWITCHING_FUNCTIONS[self.params.switching]
-        law_settings = law_views(self.law, self.robot.nq)[5]
-        law_settings[SWITCHING] = SWITCHING_KINDS[self.params.switching]
-        law_settings[WIDTH] = self.params.width
+        self.law.settings[SWITCHING] = SWITCHING_KINDS[self.params.switching]
+        self.law.settings[WIDTH] = self.params.width
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -193,13 +98,6 @@ class SMC(IdealSMC):
         width = DEFAULT_BOUNDARY_LAYER if params.boundary_layer is None else params.boundary_layer
         K_D = gain_vector(params.K_D, context.robot.nq, "controller.K_D")
         return params.model_copy(update={"K_p": tuple(float(g) for g in 0.5 * K_D * width)})
-
-    def control_law(self, sliding: SlidingVariable) -> np.ndarray:
-        """Eq. (25): the ideal law of eq. (22) minus K_p φ(s)."""
-        tau = super().control_law(sliding)
-        law_settings = law_views(self.law, self.robot.nq)[5]
-        subtract_switching(sliding.s, self.K_p, law_settings[SWITCHING], law_settings[WIDTH], tau)
-        return tau
 
 
 class SMC2Params(SMCParams):
