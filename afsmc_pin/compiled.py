@@ -530,10 +530,9 @@ def declare(name: str, module: str, names: str, **specs: Any) -> Any:
     a module global of that name), ``names`` the module whose globals the size expressions
     name (:func:`carve`).
     """
-    declaration = collections.namedtuple(  # noqa: PYI024 - the specs are its defaults
-        name, list(specs), defaults=list(specs.values()), module=module
-    )
-    declaration.names_module = names  # type: ignore[attr-defined]
+    make: Any = collections.namedtuple  # built from the parts: no static field list
+    declaration = make(name, list(specs), defaults=list(specs.values()), module=module)
+    declaration.names_module = names
     return declaration
 
 

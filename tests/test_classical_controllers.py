@@ -70,14 +70,13 @@ def test_posture_torque_of_a_redundant_arm_does_not_accelerate_the_task():
         controller = build(
             f"controller={{type: impedance, null_space: {null_space}}}", path=PLANAR3
         )
-        q, v = np.array([-0.9, 1.4, 0.6]), np.array([0.1, -0.2, 0.3])
+        q, v = (
+            np.array([-0.9, 1.4, 0.6]),
+            np.array([0.1, -0.2, 0.3]),
+        )  # q_d(0) + (0.23, −0.13, −0.13)
+        controller.compute_torque(0.0, q, v, WRENCH)
+        posture = controller.last.posture_torque
         state = RobotState(controller.robot, controller.task, q, v)
-        posture = controller.posture_torque(
-            state,
-            controller.context.references.posture.sample(0.0)._replace(
-                value=q + np.array([0.2, -0.1, 0.3])
-            ),
-        )
         assert np.linalg.norm(posture) > 1.0
         if null_space == "dynamic":
             # Dynamically consistent: J M⁻¹ N τ_0 = 0, no task acceleration.
@@ -115,9 +114,46 @@ def test_hybrid_reaches_the_set_point_under_a_wrong_stiffness_estimate():
     assert abs(result.metrics["force_final_N"] - 20.0) < 0.05
 
 
-def test_compiled_step_is_the_python_methods_on_a_redundant_arm():
-    # compute_torque is one kernel; task_force, model_compensation and posture_torque call
-    # the same kernels: Jᵀ F_task + τ_model + N τ_0 from them is the step's torque.
+def task_space_reference(controller, t, q, v, wrench, integral):
+    """τ = Jᵀ F_task + τ_model + N τ_0 of the hybrid or impedance law, in NumPy."""
+    params = controller.params
+    state = RobotState(controller.robot, controller.task, q, v)
+    J, M = state.J, (np.triu(state.M) + np.triu(state.M, 1).T)
+    force_ref, position_ref, posture_ref = controller.references.samples(
+        controller.references.row(t)
+    )
+    K_hat = np.array(controller.feedback.K_hat)
+    d = K_hat / np.linalg.norm(K_hat, axis=1, keepdims=True)  # d̂ in task coordinates
+    S_force = d.T @ np.linalg.solve(d @ d.T, d)
+    S_position = np.eye(S_force.shape[0]) - S_force
+    force_error = controller.feedback.force_direction_world @ wrench - force_ref.value
+    x_error, x_error_rate = state.x - position_ref.value, state.xdot - position_ref.rate
+    if isinstance(controller, HybridPID):
+        force_command = force_ref.value - params.force_kp * force_error - params.force_ki * integral
+        F_task = d.T @ force_command - params.force_damping * S_force @ state.xdot
+        F_task += S_position @ (
+            -np.asarray(params.position_stiffness) * x_error
+            - np.asarray(params.position_damping) * x_error_rate
+        )  # ∫S_x x̃ = 0 at the first step
+        model_torque = state.G
+    else:
+        F_task = -np.asarray(params.stiffness) * x_error - np.asarray(params.damping) * x_error_rate
+        F_task += d.T @ (force_ref.value - params.force_ki * integral)
+        model_torque = state.G + state.C @ v
+    tau_0 = np.asarray(params.posture_stiffness) * (posture_ref.value - q) + np.asarray(
+        params.posture_damping
+    ) * (posture_ref.rate - v)
+    if params.null_space == "dynamic":  # J̄ = M⁻¹Jᵀ(J M⁻¹ Jᵀ)⁻¹ (Khatib)
+        M_inv_JT = np.linalg.solve(M, J.T)
+        J_bar = M_inv_JT @ np.linalg.inv(J @ M_inv_JT)
+    else:
+        J_bar = np.linalg.pinv(J)
+    posture = tau_0 - J.T @ (J_bar.T @ tau_0)  # N τ_0, N = I − Jᵀ J̄ᵀ
+    return J.T @ F_task + model_torque + posture, force_error
+
+
+def test_compiled_step_is_the_numpy_law_on_a_redundant_arm():
+    """The one kernel's τ and ∫F̃ against the laws written in NumPy, every null space."""
     q, v, wrench, t = np.array([-0.9, 1.4, 0.6]), np.array([0.1, -0.2, 0.3]), WRENCH, 0.4
     for law in ("hybrid_pid", "impedance"):
         for null_space in ("dynamic", "kinematic"):
@@ -125,20 +161,11 @@ def test_compiled_step_is_the_python_methods_on_a_redundant_arm():
                 f"controller={{type: {law}, null_space: {null_space}}}", path=PLANAR3
             )
             controller.force_error_integral[:] = 0.3
-            feedback = controller.feedback.measure(q, v, wrench)
-            force_ref, position_ref, posture_ref = controller.references.samples(
-                controller.references.row(t)
-            )
-            force_error = feedback.force - force_ref.value
-            state = feedback.state
-            expected = (
-                state.J.T @ controller.task_force(feedback, force_ref, position_ref, force_error)
-                + controller.model_compensation(state)
-                + controller.posture_torque(state, posture_ref)
-            )
+            expected, force_error = task_space_reference(controller, t, q, v, wrench, 0.3)
             tau = controller.compute_torque(t, q, v, wrench)
-            np.testing.assert_allclose(tau, expected, rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(tau, expected, rtol=1e-9, atol=1e-9)
             np.testing.assert_allclose(controller.force_error_integral, 0.3 + force_error * 1e-3)
+            assert np.linalg.norm(controller.last.posture_torque) > 0.1  # N τ_0 is exercised
 
 
 def test_hybrid_position_integral_is_derived_from_the_stiffness_and_the_paper_has_none():

@@ -78,7 +78,6 @@ def test_afsmc_starts_with_the_torque_that_holds_the_arm(coordinates):
     torque = -controller.T @ controller.fuzzy.output(controller.theta_hat, W)
     np.testing.assert_allclose(torque, holding, rtol=1e-9, atol=1e-9)
     assert np.abs(holding).max() > 5.0  # the shoulder carries the arm
-    np.testing.assert_allclose(controller.control_law(controller.sliding), holding, atol=1e-9)
 
 
 def test_explicit_gains_win_and_the_rest_follow_them():

@@ -126,7 +126,7 @@ def test_afsmc_step_calls_no_numpy(path):
         "measurement_inputs.py:accept",
         "measurement_inputs.py:stage_inputs",  # its kernel
         "afsmc.py:control_step",
-        "afsmc.py:afsmc_step_on_fixed_surface",  # the kernel (numba's dispatch)
+        "afsmc.py:afsmc_step",  # the kernel (numba's dispatch)
         "robot_state.py:update",
         "reference_grid.py:row",
         "builtins.round",

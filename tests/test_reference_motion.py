@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from afsmc_pin.controllers import IdealSMC, reference_motion
+from afsmc_pin.controllers import IdealSMC
 from afsmc_pin.experiments import load_config
 from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
@@ -25,23 +25,26 @@ def redundant_ideal() -> IdealSMC:
 
 def wall_wrench(controller: IdealSMC, q: np.ndarray) -> np.ndarray:
     """The linear spring's force on the wall at q (so that Ḟ = k ẋ1 holds exactly) [N]."""
-    sliding = controller.sliding_variable(0.0, q, np.zeros(3), np.zeros(3))
-    return np.array([STIFFNESS * (sliding.x[0] - WALL_X), 0.0, 0.0])
+    x = controller.robot.frame_position(q, controller.task.frame_id)
+    return np.array([STIFFNESS * (x[0] - WALL_X), 0.0, 0.0])
 
 
 def qdot_r_at(controller: IdealSMC, t: float, q: np.ndarray, v: np.ndarray, integrals):
-    """q̇_r and q̈_r with the surfaces' integrals set to ``integrals``."""
+    """The step's sliding variable and reference motion (q̇_r, q̈_r) at (t, q, q̇).
+
+    The surfaces' integrals are set to ``integrals`` first; copies, as the next step
+    overwrites the controller's buffers.
+    """
     for surface, integral in zip(
         (controller.force_surface, controller.position_surface, controller.posture_surface),
         integrals,
         strict=True,
     ):
         surface.error_integral[:] = integral  # a view of the controller's integrals
-    sliding = controller.sliding_variable(t, q, v, wall_wrench(controller, q))
-    motion = reference_motion(
-        sliding, controller.force_surface, controller.position_surface, controller.posture_surface
-    )
-    return sliding, motion
+    controller.compute_torque(t, q, v, wall_wrench(controller, q))
+    sliding, motion = controller.last, controller.motion
+    assert sliding is not None and motion is not None
+    return sliding, type(motion)(*(np.copy(part) for part in motion))
 
 
 def test_qddot_r_is_the_time_derivative_of_qdot_r_on_a_redundant_arm():
@@ -74,7 +77,9 @@ def test_pseudo_inverse_rate_matches_finite_differences():
     integrals = ([0.0], [0.0, 0.0], [0.0, 0.0, 0.0])
     _, motion = qdot_r_at(controller, 0.0, q, v, integrals)
     J_plus = [
-        qdot_r_at(controller, 0.0, q + sign * h * v, v, integrals)[0].decomposition.J_plus.copy()
+        qdot_r_at(controller, sign * h, q + sign * h * v, v, integrals)[
+            0
+        ].decomposition.J_plus.copy()
         for sign in (1.0, -1.0)
     ]
     np.testing.assert_allclose(motion.J_plus_rate, (J_plus[0] - J_plus[1]) / (2 * h), atol=1e-6)

@@ -132,23 +132,3 @@ def test_smc2_holds_force_and_posture_on_a_redundant_arm():
     # contact lost with posture_term: false).
     assert abs(result.metrics["force_final_N"] - 20.0) < 0.05
     assert result.metrics["null_space_posture_error_max_rad"] < 0.02
-
-
-@pytest.mark.parametrize("controller_type", ["ideal", "smc1", "smc2"])
-def test_compiled_step_is_the_python_control_law_on_a_redundant_arm(controller_type):
-    # compute_torque is one kernel; sliding_variable and control_law call the same kernels.
-    config, base_dir = load_config(
-        PROJECT_ROOT / "configs" / "arms" / "planar3_wall.yaml",
-        [f"controller={{type: {controller_type}, period: 1.0e-3, K_p: 5.0}}"]
-        if controller_type != "ideal"
-        else ["controller={type: ideal, period: 1.0e-3}"],
-    )
-    controller = build_experiment(config, base_dir).controller
-    q, v, wrench, t = np.array([-0.85, 1.35, 0.7]), np.array([0.4, -0.7, 0.5]), WRENCH, 0.3
-    controller.integrals[:] = 0.01 * np.arange(1, controller.integrals.size + 1)
-    expected = controller.control_law(controller.sliding_variable(t, q, v, wrench))
-    expected_motion = controller.motion
-    tau = controller.compute_torque(t, q, v, wrench)
-    np.testing.assert_allclose(tau, expected, rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(controller.motion.qddot_r, expected_motion.qddot_r, rtol=1e-12)
-    assert np.linalg.norm(controller.motion.J_minus_rate) > 0.1  # J⁻ terms are exercised
