@@ -287,7 +287,7 @@ def kernel(function: F | None = None, *, inline: bool = False, signature: Any = 
     module is imported and never another: arguments of other types (a list, an int32, a
     strided or read-only array) raise ``TypeError`` at once instead of compiling a new
     version inside the call (20-40 s). A boundary catches it and converts
-    (:mod:`~afsmc_pin.controllers.measurement_inputs`).
+    (:mod:`~afsmc_pin.controllers.measurement.measurement_inputs`).
     """
     options: dict[str, Any] = {
         "cache": True, "nogil": True, "error_model": "numpy", "forceinline": bool(inline),

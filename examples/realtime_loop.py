@@ -59,8 +59,8 @@ def _robot_process(config_path: str, duration: float, connection: socket.socket,
     """The robot: MuJoCo on its own 1 kHz clock; sends states, applies the τ it gets."""
     from afsmc_pin.contacts.friction import build_contact_model
     from afsmc_pin.contacts.surface import SURFACES
-    from afsmc_pin.controllers.force_sensor import ForceSensor
-    from afsmc_pin.controllers.sensing import ForceSensorOptions
+    from afsmc_pin.controllers.measurement.force_sensor import ForceSensor
+    from afsmc_pin.controllers.measurement.sensing import ForceSensorOptions
     from afsmc_pin.experiments.build import initial_state, load_robot
     from afsmc_pin.experiments.config import load_config
     from afsmc_pin.registry import build_plugin

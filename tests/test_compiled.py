@@ -26,9 +26,9 @@ def _copy_package(tmp_path):
 
 def test_an_edit_recompiles_the_edited_module_and_its_dependents_only(tmp_path):
     package = _copy_package(tmp_path)
-    afsmc = package / "controllers" / "afsmc.py"
+    afsmc = package / "controllers" / "sliding_mode" / "afsmc.py"
     plant = package / "simulation" / "pinocchio_plant.py"
-    callee = package / "controllers" / "sliding_surface.py"
+    callee = package / "controllers" / "sliding_mode" / "sliding_surface.py"
     # afsmc's kernels call sliding_surface's through sliding_mode (a kernel module).
     assert callee in module_dependencies(afsmc, package)
     assert callee not in module_dependencies(plant, package)
@@ -42,15 +42,15 @@ def test_an_edit_recompiles_the_edited_module_and_its_dependents_only(tmp_path):
 
 def test_docstrings_comments_and_file_times_recompile_nothing(tmp_path):
     package = _copy_package(tmp_path)
-    afsmc = package / "controllers" / "afsmc.py"
-    callee = package / "controllers" / "sliding_surface.py"
+    afsmc = package / "controllers" / "sliding_mode" / "afsmc.py"
+    callee = package / "controllers" / "sliding_mode" / "sliding_surface.py"
     before = module_stamp(afsmc, package)
     text = callee.read_text()
     callee.write_text(text.replace('"""', '"""A new first line. ', 1) + "# a comment\n")
     os.utime(afsmc, (1.0, 1.0))
     assert module_stamp(afsmc, package) == before
     # A constant of a plain module a kernel module imports is part of the stamp.
-    gains = package / "controllers" / "model_gains.py"
+    gains = package / "controllers" / "gains" / "model_gains.py"
     assert gains in module_dependencies(afsmc, package)
     gains.write_text(gains.read_text() + "\nNEW_CONSTANT = 1.0\n")
     assert module_stamp(afsmc, package) != before
@@ -61,8 +61,8 @@ def test_package_kernels_are_cached_per_module_under_the_cache_root():
 
     cache = sliding_surface.sliding_surface._cache
     assert isinstance(cache._impl.locator, KernelCacheLocator)
-    stamp = module_stamp(PACKAGE / "controllers" / "sliding_surface.py")
-    directory = cache_root() / "controllers" / "sliding_surface" / stamp[:16]
+    stamp = module_stamp(PACKAGE / "controllers" / "sliding_mode" / "sliding_surface.py")
+    directory = cache_root() / "controllers" / "sliding_mode" / "sliding_surface" / stamp[:16]
     assert cache.cache_path == str(directory)
     # numba's own cached functions keep numba's locators.
     assert KernelCacheLocator.from_function(np.zeros, numba.__file__) is None

@@ -140,7 +140,7 @@ def test_warm_up_leaves_every_kind_of_controller_as_built(overrides):
     q, v = setup.q0 + 0.01, np.full(7, 0.01)
     measured = None
     if "sensing.position=measured" in overrides:
-        from afsmc_pin.controllers.sensing import TaskMeasurement
+        from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 
         measured = TaskMeasurement(np.array([0.18, -0.03, 0.553]), np.zeros(3))
     for k in range(5):

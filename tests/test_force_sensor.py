@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from afsmc_pin.controllers.force_sensor import ForceSensor
-from afsmc_pin.controllers.sensing import ForceSensorOptions, ToolLoad
+from afsmc_pin.controllers.measurement.force_sensor import ForceSensor
+from afsmc_pin.controllers.measurement.sensing import ForceSensorOptions, ToolLoad
 from afsmc_pin.exceptions import ConfigError, ImplausibleForce
 from afsmc_pin.experiments import load_config
 from afsmc_pin.experiments.build import build_experiment

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from afsmc_pin.controllers.friction_compensation import FrictionCompensation
-from afsmc_pin.controllers.model_gains import start_model
+from afsmc_pin.controllers.gains.model_gains import start_model
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.build import build_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT, load_config

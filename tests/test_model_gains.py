@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from afsmc_pin.controllers.model_gains import (
+from afsmc_pin.controllers.gains.model_gains import (
     SAMPLED_LOOP_MARGIN,
     generalised_rates,
     inertia_coordinates,

@@ -295,7 +295,7 @@ def test_a_resumed_reproduction_reruns_nothing_already_journaled(quick_report, m
 def test_paper_configs_run_afsmc_with_table2(name):
     """The paper's experiments keep Table 2 written out: a left-out θ0 or gain would be
     derived from the model (issue 9) and silently change the reproduced figures."""
-    from afsmc_pin.controllers.afsmc import PAPER_TABLE2
+    from afsmc_pin.controllers.sliding_mode.afsmc import PAPER_TABLE2
     from afsmc_pin.experiments import load_config
     from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import PROJECT_ROOT

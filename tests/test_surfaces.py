@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from afsmc_pin.contacts import SURFACES, Cylinder, KelvinVoigt, Plane, Sphere
-from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
+from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.registry import build_plugin

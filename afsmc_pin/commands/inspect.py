@@ -56,7 +56,7 @@ def main(args: argparse.Namespace) -> int:
     """Build the experiment and print its report."""
     import numpy as np
 
-    from afsmc_pin.controllers.model_gains import CONTACT_RESOLUTION, start_model
+    from afsmc_pin.controllers.gains.model_gains import CONTACT_RESOLUTION, start_model
     from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import load_config
 
@@ -245,7 +245,7 @@ def _slowest_velocity_mode(controller: Any, start: Any) -> float | None:
     """
     import numpy as np
 
-    from afsmc_pin.controllers.model_gains import smallest_rate
+    from afsmc_pin.controllers.gains.model_gains import smallest_rate
 
     damping = getattr(controller, "joint_damping", None)
     if damping is None:

@@ -10,10 +10,10 @@ import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import numpy_view
-from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
-from afsmc_pin.controllers.force_sensor import ForceSensor
-from afsmc_pin.controllers.measurement_inputs import MeasurementInputs
-from afsmc_pin.controllers.sensing import SensingOptions, TaskMeasurement
+from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
+from afsmc_pin.controllers.measurement.force_sensor import ForceSensor
+from afsmc_pin.controllers.measurement.measurement_inputs import MeasurementInputs
+from afsmc_pin.controllers.measurement.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.exceptions import ImplausibleForce
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.registry import Plugin, Registry
@@ -35,7 +35,7 @@ class ControllerContext:
     period : control period [s]; the torque is held between updates.
     sensing : how x and Ḟ are obtained.
     initial_q : the measured joint angles at start [rad], (n,): gains a config leaves out are
-        derived from the estimated model there (:mod:`~afsmc_pin.controllers.model_gains`).
+        derived from the estimated model there (:mod:`~afsmc_pin.controllers.gains.model_gains`).
     """
 
     robot: RobotModel
@@ -53,8 +53,9 @@ class Controller(Plugin):
     :meth:`compute_torque` is called once per control period with what a real robot
     measures; the controller keeps its own state (integrals, adapted parameters) between
     calls, so the same object runs in a real 1 kHz loop. It checks what it is handed
-    (:mod:`~afsmc_pin.controllers.measurement_inputs`), converts a force/torque sensor's
-    reading when ``sensing.force_sensor`` is set (:mod:`~afsmc_pin.controllers.force_sensor`)
+    (:mod:`~afsmc_pin.controllers.measurement.measurement_inputs`), converts a force/torque
+    sensor's reading when ``sensing.force_sensor`` is set
+    (:mod:`~afsmc_pin.controllers.measurement.force_sensor`)
     and hands a subclass's :meth:`control_step` the checked measurement.
 
     Before a real-time loop starts, :meth:`warm_up` loads every compiled kernel the calls
@@ -102,7 +103,7 @@ class Controller(Plugin):
 
         Called by the constructors of controllers whose gains have model-derived defaults;
         a subclass fills its own fields after ``super().with_model_gains`` (see
-        :mod:`~afsmc_pin.controllers.model_gains`). The default derives nothing.
+        :mod:`~afsmc_pin.controllers.gains.model_gains`). The default derives nothing.
         """
         return params
 
@@ -256,7 +257,7 @@ class ControllerParams(StrictModel):
 
     ``bandwidth`` ω_b [1/s] (default 10) is the one knob of the gains a config leaves out:
     force and position errors are meant to decay as e^(−ω_b t); every gain not given is
-    derived from it and the estimated model (:mod:`~afsmc_pin.controllers.model_gains`).
+    derived from it and the estimated model (:mod:`~afsmc_pin.controllers.gains.model_gains`).
     ``friction_compensation`` (off by default) adds the joint friction of the controller's
     model (``estimates.robot.friction``) to the torque, F̂_c tanh(w/v_s) + b̂ w, at the
     reference velocity q̇_r (sliding-mode family) or the measured q̇ (task-space laws);

@@ -24,7 +24,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from afsmc_pin.controllers.sensing import TaskMeasurement
+from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.build import Experiment
 
@@ -199,7 +199,7 @@ def startup_seconds(config: str | None, overrides: list[str]) -> float:
 def _first_step_code() -> str:
     return (
         "import sys\n"
-        "from afsmc_pin.controllers.sensing import TaskMeasurement\n"
+        "from afsmc_pin.controllers.measurement.sensing import TaskMeasurement\n"
         "from afsmc_pin.experiments import load_config\n"
         "from afsmc_pin.experiments.build import build_experiment\n"
         "config, base = load_config(sys.argv[1] or None, sys.argv[2:])\n"

@@ -20,7 +20,7 @@ from afsmc_pin.contacts.contact_model import ContactModel
 from afsmc_pin.contacts.friction import build_contact_model
 from afsmc_pin.contacts.surface import SURFACES, Surface
 from afsmc_pin.controllers.controller import Controller
-from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
+from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
 from afsmc_pin.exceptions import AmbiguousFrame, ConfigError, FrameNotFound
 from afsmc_pin.experiments.config import ExperimentConfig
 from afsmc_pin.experiments.controller_build import (

@@ -9,7 +9,7 @@ from typing import Any, Literal
 import pydantic
 import yaml
 
-from afsmc_pin.controllers.sensing import SensingOptions
+from afsmc_pin.controllers.measurement.sensing import SensingOptions
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.shipped import DEFAULT_CONFIG, find_config
 from afsmc_pin.simulation.simulator import SimulationOptions
@@ -262,7 +262,7 @@ class EstimatesConfig(StrictModel):
 
     ``stiffness`` [N/m] defaults to the true stiffness times ``stiffness_scale``; ``surface``
     defaults to the true surface. ``online`` (off by default) names an online estimator
-    (``{type: rls, ...}``, see ``afsmc_pin.controllers.rls_environment``) that starts from
+    (``{type: rls, ...}``, see ``controllers.estimation.rls_environment``) that starts from
     these beliefs and learns k̂, the surface point and normal from the measurements.
     """
 

@@ -27,9 +27,9 @@ from afsmc_pin.controllers.controller import (
     ControllerContext,
     ControllerParams,
 )
-from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
-from afsmc_pin.controllers.online_environment_estimate import OnlineEnvironmentEstimate
-from afsmc_pin.controllers.online_estimator import ESTIMATORS, EnvironmentPrior
+from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
+from afsmc_pin.controllers.estimation.online_environment_estimate import OnlineEnvironmentEstimate
+from afsmc_pin.controllers.estimation.online_estimator import ESTIMATORS, EnvironmentPrior
 from afsmc_pin.exceptions import AmbiguousFrame, ConfigError, DimensionError, FrameNotFound
 from afsmc_pin.experiments.config import (
     ControllerConfig,

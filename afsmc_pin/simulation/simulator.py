@@ -16,8 +16,8 @@ import pydantic
 
 from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import Controller
-from afsmc_pin.controllers.force_sensor import ForceSensor
-from afsmc_pin.controllers.sensing import TaskMeasurement
+from afsmc_pin.controllers.measurement.force_sensor import ForceSensor
+from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.exceptions import ConfigError, ImplausibleForce, SimulationDiverged
 from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.robot.task_space import TaskSpace

@@ -27,7 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 from afsmc_pin.compiled import kernel, layout, new_workspace
-from afsmc_pin.controllers.sensing import ForceSensorOptions
+from afsmc_pin.controllers.measurement.sensing import ForceSensorOptions
 from afsmc_pin.exceptions import AmbiguousFrame, ConfigError, FrameNotFound, ImplausibleForce
 from afsmc_pin.robot.robot_model import RobotModel
 

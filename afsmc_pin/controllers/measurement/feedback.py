@@ -7,8 +7,8 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from afsmc_pin.compiled import Dims, carve, copy_vector, kernel, layout, layout_size
-from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
-from afsmc_pin.controllers.sensing import SensingOptions, TaskMeasurement
+from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
+from afsmc_pin.controllers.measurement.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.exceptions import DimensionError
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.robot_state import (

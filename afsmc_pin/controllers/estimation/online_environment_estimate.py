@@ -5,15 +5,15 @@ from __future__ import annotations
 import numpy as np
 
 from afsmc_pin.contacts.surface import Surface
-from afsmc_pin.controllers.environment_estimate import EnvironmentEstimate
-from afsmc_pin.controllers.online_estimator import OnlineEstimator
+from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
+from afsmc_pin.controllers.estimation.online_estimator import OnlineEstimator
 
 
 class OnlineEnvironmentEstimate(EnvironmentEstimate):
     """k̂, the surface point and n̂ read from an :class:`OnlineEstimator` at every step.
 
     Every controller that measures through
-    :meth:`~afsmc_pin.controllers.feedback.Feedback.measure` gets K̂ = k̂ d̂ᵀ (so K⁺, K⁻ of
+    :meth:`~afsmc_pin.controllers.measurement.feedback.Feedback.measure` gets K̂ = k̂ d̂ᵀ (so K⁺, K⁻ of
     eq. 6 and Ḟ = K̂ẋ of ``sensing.force_rate: model``) and the force direction d̂ = −n̂
     from the current estimate.
 

@@ -12,18 +12,21 @@ import pydantic
 
 from afsmc_pin.compiled import Dims, carve, declare, fill_vector, kernel, layout_size, new_workspace
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
-from afsmc_pin.controllers.decomposition import right_pseudo_inverse_into, singular_damping
-from afsmc_pin.controllers.feedback import Feedback, FeedbackBuffers, measure_state
 from afsmc_pin.controllers.friction_compensation import friction_compensation
-from afsmc_pin.controllers.gains import Gain, gain_vector
-from afsmc_pin.controllers.model_gains import (
+from afsmc_pin.controllers.gains.gain import Gain, gain_vector
+from afsmc_pin.controllers.gains.model_gains import (
     POSITION_BANDWIDTH_RATIO,
     StartModel,
     sampled_rate_limit,
     start_model,
 )
-from afsmc_pin.controllers.sensing import TaskMeasurement
-from afsmc_pin.controllers.sliding_surface import advance_integral
+from afsmc_pin.controllers.measurement.feedback import Feedback, FeedbackBuffers, measure_state
+from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
+from afsmc_pin.controllers.sliding_mode.decomposition import (
+    right_pseudo_inverse_into,
+    singular_damping,
+)
+from afsmc_pin.controllers.sliding_mode.sliding_surface import advance_integral
 from afsmc_pin.controllers.small_linalg import cholesky_solve_transposed, gram_into
 from afsmc_pin.references.reference_grid import BLOCK, ReferenceGrid, reference_views  # noqa: F401 - named in layouts
 from afsmc_pin.robot.robot_state import state_size  # noqa: F401 - named in layouts
@@ -97,7 +100,7 @@ def measure_task_space(q, v, measured_wrench, row, K_hat, measure, ws, state, jo
                        frame_translation, frame_rotation, columns, rows):  # fmt: skip
     """The measurement of a task-space step, when ``measure``; then F̃, x̃ and the selection.
 
-    :func:`~afsmc_pin.controllers.feedback.measure_on_fixed_surface` into the workspace
+    :func:`~afsmc_pin.controllers.measurement.feedback.measure_on_fixed_surface` into the workspace
     views ``ws`` (d̂, K̂ known before it), or nothing (measured in Python, its ``K_hat``),
     then :func:`task_space_errors`.
     """
@@ -227,7 +230,7 @@ class TaskSpaceParams(ControllerParams):
     ``posture_stiffness`` K_q [N·m/rad] and ``posture_damping`` D_q [N·m·s/rad], one value
     or one per joint; left out, K_q = m_j ω_p², D_q = 2 m_j ω_p (critically damped joint j
     of inertia m_j = 1/(M̂⁻¹)_jj at q0, ω_p = POSITION_BANDWIDTH_RATIO ω_b inside the sampled
-    bound; :mod:`~afsmc_pin.controllers.model_gains`). For n = m (the paper's arm) the null
+    bound; :mod:`~afsmc_pin.controllers.gains.model_gains`). For n = m (the paper's arm) the null
     space is empty and N = 0.
     """
 
@@ -340,7 +343,7 @@ class TaskSpaceController(Controller):
         self.references = ReferenceGrid(context.references, self.period, buffers.table)
         state = self.feedback.state
         state.prefetch(self.MODEL_TERMS | ({"M"} if dynamic and n > m else set()))
-        #: sizes, support columns, task rows (:func:`~afsmc_pin.controllers.feedback.index_views`)
+        #: sizes, support columns, task rows (:func:`.index_views`)
         self.indices = self.feedback.indices()
         M, C, G, _ = state.dynamics_views
         joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views

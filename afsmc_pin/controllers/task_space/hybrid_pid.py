@@ -9,16 +9,16 @@ import pydantic
 
 from afsmc_pin.compiled import carve, copy_vector, kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.feedback import index_views, state_views
-from afsmc_pin.controllers.gains import Gain, gain_vector
-from afsmc_pin.controllers.model_gains import (
+from afsmc_pin.controllers.gains.gain import Gain, gain_vector
+from afsmc_pin.controllers.gains.model_gains import (
     POSITION_BANDWIDTH_RATIO,
     StartModel,
     start_model,
     task_space_gains,
 )
-from afsmc_pin.controllers.sliding_surface import advance_integral
-from afsmc_pin.controllers.task_space_controller import (
+from afsmc_pin.controllers.measurement.feedback import index_views, state_views
+from afsmc_pin.controllers.sliding_mode.sliding_surface import advance_integral
+from afsmc_pin.controllers.task_space.task_space_controller import (
     PERIOD,
     TaskSpaceController,
     TaskSpaceParams,
@@ -133,7 +133,7 @@ class HybridPIDParams(TaskSpaceParams):
     free-direction error, −S_x K_I ∫S_x x̃ dt (advanced after the torque).
 
     Left out, they come from the estimated model at q0
-    (:mod:`~afsmc_pin.controllers.model_gains`): along d̂ the tool of inertia m_F on the
+    (:mod:`~afsmc_pin.controllers.gains.model_gains`): along d̂ the tool of inertia m_F on the
     surface k̂ is the loop m_F ẍ + c_F ẋ + (1 + k_pF) k̂ x = …, critically damped by
     c_F = 2 √(m_F k̂ (1 + k_pF)); the integral makes F̃ decay at min(ω_b, ω_f/5) with
     ω_f = √((1 + k_pF) k̂ / m_F), so k_iF = (1 + k_pF) min(ω_b, ω_f/5); the free axes are

@@ -7,8 +7,12 @@ import math
 import numpy as np
 import pydantic
 
-from afsmc_pin.controllers.online_estimator import ESTIMATORS, EnvironmentPrior, OnlineEstimator
-from afsmc_pin.controllers.sensing import FilteredDerivative
+from afsmc_pin.controllers.estimation.online_estimator import (
+    ESTIMATORS,
+    EnvironmentPrior,
+    OnlineEstimator,
+)
+from afsmc_pin.controllers.measurement.sensing import FilteredDerivative
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.validation import StrictModel
 

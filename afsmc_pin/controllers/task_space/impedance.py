@@ -9,15 +9,15 @@ import pydantic
 
 from afsmc_pin.compiled import carve, kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.feedback import index_views, state_views
-from afsmc_pin.controllers.gains import Gain, gain_vector
-from afsmc_pin.controllers.model_gains import (
+from afsmc_pin.controllers.gains.gain import Gain, gain_vector
+from afsmc_pin.controllers.gains.model_gains import (
     POSITION_BANDWIDTH_RATIO,
     StartModel,
     start_model,
     task_space_gains,
 )
-from afsmc_pin.controllers.task_space_controller import (
+from afsmc_pin.controllers.measurement.feedback import index_views, state_views
+from afsmc_pin.controllers.task_space.task_space_controller import (
     TaskSpaceController,
     TaskSpaceParams,
     joint_torque_into,
@@ -106,7 +106,7 @@ class ImpedanceParams(TaskSpaceParams):
     the integral force loop that removes the spring's share of the contact force.
 
     Left out, they come from the estimated model at q0
-    (:mod:`~afsmc_pin.controllers.model_gains`): critically damped springs of natural
+    (:mod:`~afsmc_pin.controllers.gains.model_gains`): critically damped springs of natural
     frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on the task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii
     (lowered if the period cannot hold them), the spring of axis i scaled by 1 − d̂_i² (along
     the force direction the force loop, not a spring, sets the contact), and force_ki = ω_b.

@@ -1,6 +1,6 @@
 """Model-based sliding-mode control of eq. (25): SMC1 (sign) and SMC2 (boundary layer).
 
-φ and its kernels: :mod:`~afsmc_pin.controllers.switching`.
+φ and its kernels: :mod:`~afsmc_pin.controllers.sliding_mode.switching`.
 """
 
 from __future__ import annotations
@@ -10,9 +10,9 @@ from typing import Any, Literal
 import pydantic
 
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.gains import Gain, gain_vector
-from afsmc_pin.controllers.ideal import SWITCHING, WIDTH, IdealParams, IdealSMC
-from afsmc_pin.controllers.switching import SWITCHING_FUNCTIONS, SWITCHING_KINDS
+from afsmc_pin.controllers.gains.gain import Gain, gain_vector
+from afsmc_pin.controllers.sliding_mode.ideal import SWITCHING, WIDTH, IdealParams, IdealSMC
+from afsmc_pin.controllers.sliding_mode.switching import SWITCHING_FUNCTIONS, SWITCHING_KINDS
 
 #: Default width w of the boundary layer of SMC2 [rad/s].
 DEFAULT_BOUNDARY_LAYER = 0.05
@@ -68,9 +68,10 @@ class SMC(IdealSMC):
 
     Registered as ``smc1`` with φ = sign (the paper's SMC1, which chatters) and, through
     :class:`SMC2`, as ``smc2`` with a tanh boundary layer. The step is the ideal law's
-    kernel (:func:`~afsmc_pin.controllers.ideal.ideal_step`), which subtracts the switching
+    kernel (:func:`~afsmc_pin.controllers.sliding_mode.ideal.ideal_step`), which subtracts the
+    switching
     term when the law's settings name a switching function. ẑ comes from the controller's
-    estimated model (see :class:`~afsmc_pin.controllers.ideal.IdealSMC`).
+    estimated model (see :class:`~afsmc_pin.controllers.sliding_mode.ideal.IdealSMC`).
 
     Parameters
     ----------

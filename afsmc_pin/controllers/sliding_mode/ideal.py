@@ -9,17 +9,17 @@ import pydantic
 
 from afsmc_pin.compiled import carve, kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.feedback import index_views, measure_state, state_views
-from afsmc_pin.controllers.gains import Gain, gain_vector
-from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
-from afsmc_pin.controllers.reference_motion import (
+from afsmc_pin.controllers.gains.gain import Gain, gain_vector
+from afsmc_pin.controllers.gains.model_gains import sliding_mode_rates, start_model
+from afsmc_pin.controllers.measurement.feedback import index_views, measure_state, state_views
+from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
+from afsmc_pin.controllers.sliding_mode.reference_motion import (
     MotionBuffers,
     ReferenceMotion,
     motion_of,
     reference_motion_into,
 )
-from afsmc_pin.controllers.sensing import TaskMeasurement
-from afsmc_pin.controllers.sliding_mode import (
+from afsmc_pin.controllers.sliding_mode.sliding_mode_controller import (
     LAMBDA,
     SlidingModeController,
     SlidingModeParams,
@@ -27,11 +27,12 @@ from afsmc_pin.controllers.sliding_mode import (
     sliding_mode_layout,
     sliding_variable_into,
 )
-from afsmc_pin.controllers.switching import NO_SWITCHING, subtract_switching
+from afsmc_pin.controllers.sliding_mode.switching import NO_SWITCHING, subtract_switching
 from afsmc_pin.robot.robot_state import frame_jacobian_rate, rate_views
 
 #: Entries of a model-based law's settings (:class:`ModelLaw`): Δt, the switching
-#: function's code (:data:`~afsmc_pin.controllers.switching.SWITCHING_KINDS`, negative for
+#: function's code (:data:`~afsmc_pin.controllers.sliding_mode.switching.SWITCHING_KINDS`,
+#: negative for
 #: none: the ideal law) and its width w.
 PERIOD, SWITCHING, WIDTH = range(3)
 LAW_SETTINGS = 3
@@ -138,7 +139,7 @@ class IdealParams(SlidingModeParams):
     value, ERRATA). With the exact model M ṡ + C s = −K_D s, and the sampled loop needs
     μ_max(K_D, M) Δt < 2. Left out, K_D_j = κ m_j, the inner rate κ times the inertia joint j
     feels with the others free, inside a quarter of that bound
-    (:func:`~afsmc_pin.controllers.model_gains.sliding_mode_rates`); the paper configs give
+    (:func:`~afsmc_pin.controllers.gains.model_gains.sliding_mode_rates`); the paper configs give
     K_D = 1000 (M's eigenvalues lie between 0.75 and 12 kg·m² on the paper's path, so s
     decays within 0.75 ms to 12 ms). λ (``lambda``) and the J⁺ damping are those of every
     sliding-mode controller.
@@ -154,7 +155,7 @@ class IdealSMC(SlidingModeController):
     M̂, Ĉ, Ĝ and J come from the controller's *estimated* model at the measured (q, q̇);
     F̄ is the measured force on the environment (the plant feels −Jᵀ F̄, eq. 1), mapped
     through the world-aligned linear Jacobian of the task frame. q̇_r and q̈_r are those of
-    :func:`~afsmc_pin.controllers.reference_motion.reference_motion` (J̇, d(J⁺)/dt and
+    :func:`~afsmc_pin.controllers.sliding_mode.reference_motion.reference_motion` (J̇, d(J⁺)/dt and
     d(J⁻)/dt included). With the exact model, eq. (24) gives dL/dt = −sᵀK_D s for
     L = ½ sᵀ M s: the law is "ideal" because it needs the model to be exact.
 

@@ -10,7 +10,7 @@ Its time derivative is
     q̈_r = d(J⁺)/dt (K⁺ Ḟ_r + K⁻ ẋ_r) + J⁺ (K⁺ F̈_r + K⁻ ẍ_r) + d(J⁻)/dt q̇_{r,q} + J⁻ q̈_{r,q},
 
 with η̈_r = η̈_d − 2λη̃̇ − λ² İ_η, İ_η the integrand the controller integrates (F̃, K⁻x̃,
-J⁻q̃: :func:`~afsmc_pin.controllers.sliding_mode.sliding_variable_into`), so that q̈_r is
+J⁻q̃: :func:`.sliding_variable_into`), so that q̈_r is
 the exact time derivative of q̇_r whatever part of the error is integrated. The dynamics
 read M ṡ + C s = τ − Jᵀ F̄ − z with z = M q̈_r + C q̇_r + G (eqs. 19-20). The reference
 accelerations use the error rates (never a measured q̈), and K̂ is taken constant over a
@@ -24,9 +24,9 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from afsmc_pin.compiled import Dims, carve, fill_vector, kernel, layout_size
-from afsmc_pin.controllers.decomposition import recombine_into
-from afsmc_pin.controllers.sliding_mode import SlidingVariable
-from afsmc_pin.controllers.sliding_surface import (
+from afsmc_pin.controllers.sliding_mode.decomposition import recombine_into
+from afsmc_pin.controllers.sliding_mode.sliding_mode_controller import SlidingVariable
+from afsmc_pin.controllers.sliding_mode.sliding_surface import (
     SlidingSurface,
     reference_acceleration_into,
     reference_rate_into,
@@ -108,7 +108,8 @@ def pseudo_inverse_rate(Jdot: np.ndarray, J_plus: np.ndarray, J_minus: np.ndarra
 
     d(J⁺)/dt = −J⁺ J̇ J⁺ + J⁻ J̇ᵀ (JJᵀ)⁻¹, with (JJᵀ)⁻¹ = J⁺ᵀ J⁺ (product rule on Jᵀ and
     (JJᵀ)⁻¹, d(A⁻¹) = −A⁻¹ Ȧ A⁻¹). Exact where J⁺ is undamped; inside the damping band of
-    :func:`~afsmc_pin.controllers.decomposition.damped_pseudo_inverse` (σ_min(J) below its
+    :func:`~afsmc_pin.controllers.sliding_mode.decomposition.damped_pseudo_inverse`
+    (σ_min(J) below its
     threshold) the rate of the damping factor is neglected. The kernel is
     :func:`pseudo_inverse_rate_into`.
 
@@ -135,7 +136,7 @@ def reference_motion_into(sliding, projectors, J, Jdot, references, row, integra
     Parameters
     ----------
     sliding, projectors : the step's sliding variable
-        (:class:`~afsmc_pin.controllers.sliding_mode.SlidingSignals`, ``SlidingMatrices``):
+        (:class:`.SlidingSignals`, :class:`.SlidingMatrices`):
         the errors, their rates and J⁺, J⁻, K⁺, K⁻.
     J, Jdot : task Jacobian and its rate (m, n).
     references, row : a reference-grid table and the row of this instant.

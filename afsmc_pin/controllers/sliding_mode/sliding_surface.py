@@ -5,7 +5,7 @@ the part of it that its sliding vector can act on (d/dt I_η = P_η η̃, :func:
 with the integrand P_η η̃): the reference acceleration then uses the same integrand,
 η̈_r = η̈_d − 2λη̃̇ − λ² P_η η̃, so that it stays the exact time derivative of
 η̇_r = η̇_d − 2λη̃ − λ² I_η. Why and which P_η: ``docs/theory/integral_states.md`` and
-:func:`~afsmc_pin.controllers.sliding_mode.sliding_variable_into`.
+:func:`~afsmc_pin.controllers.sliding_mode.sliding_mode_controller.sliding_variable_into`.
 """
 
 from __future__ import annotations

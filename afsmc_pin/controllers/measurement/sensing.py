@@ -42,7 +42,7 @@ class ForceSensorOptions(StrictModel):
     ``on_robot`` (default) is the wrench the tool side exerts on the sensor (an ATI-style
     reading; Franka's external wrench), ``on_environment`` its opposite. ``bias`` is the
     reading with nothing attached (the tare), subtracted; the weight of ``tool`` is taken
-    out at every pose (:mod:`~afsmc_pin.controllers.force_sensor`).
+    out at every pose (:mod:`~afsmc_pin.controllers.measurement.force_sensor`).
 
     Plausibility: a contact only pushes, so a measured force pulling the tool out of the
     material (below −``pull_limit`` [N] along the force direction d̂) for ``pull_time`` [s]

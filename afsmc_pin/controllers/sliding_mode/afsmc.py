@@ -2,7 +2,7 @@
 
 The law acts per coordinate of σ = Tᵀ s. With T = I (``coordinates: joints``, the paper's)
 σ = s and the law is per joint. With ``coordinates: inertia``, T = M̂₀^{1/2} diag(m_j)^{-1/2}
-(:func:`~afsmc_pin.controllers.model_gains.inertia_coordinates`, M̂₀ = M̂(q0)), the
+(:func:`~afsmc_pin.controllers.gains.model_gains.inertia_coordinates`, M̂₀ = M̂(q0)), the
 kinetic energy is ½ Σ_j m_j σ_j² and the robust term's damping T diag(K_P) Tᵀ = κ M̂₀: every
 mode of the velocity loop at κ, where per-joint gains leave a mode of two nearly aligned
 joint axes 100 times slower. Theorem 1 holds in σ unchanged: τ = −T u(σ) gives
@@ -19,24 +19,23 @@ import pydantic
 
 from afsmc_pin.compiled import carve, copy_vector, fill_vector, kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.feedback import index_views, measure_state, state_views
-from afsmc_pin.controllers.gains import Gain, gain_vector
-from afsmc_pin.controllers.model_gains import (
+from afsmc_pin.controllers.gains.gain import Gain, gain_vector
+from afsmc_pin.controllers.gains.model_gains import (
     INTEGRAL_FRACTION,
     inertia_coordinates,
     sliding_mode_rates,
     start_model,
 )
-from afsmc_pin.controllers.sensing import TaskMeasurement
-from afsmc_pin.controllers.sliding_mode import (
+from afsmc_pin.controllers.measurement.feedback import index_views, measure_state, state_views
+from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
+from afsmc_pin.controllers.sliding_mode.sliding_mode_controller import (
     SlidingModeController,
     SlidingModeParams,
     advance_surfaces,
     sliding_mode_layout,
     sliding_variable_into,
 )
-from afsmc_pin.controllers.small_linalg import matvec_add
-from afsmc_pin.controllers.tsk_fuzzy import (
+from afsmc_pin.controllers.sliding_mode.tsk_fuzzy import (
     MEMBERSHIP_PRESETS,
     RULE_ROWS,  # noqa: F401 - named in AFSMCLaw
     MembershipFunction,
@@ -44,6 +43,7 @@ from afsmc_pin.controllers.tsk_fuzzy import (
     fuzzy_output,
     fuzzy_weights,
 )
+from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.exceptions import ConfigError
 
 #: Table 2 of the paper: AFSMC's design on its 2-link arm (``configs/paper/nominal.yaml``).
@@ -157,7 +157,7 @@ def afsmc_step(
     """One AFSMC control step in one compiled call: the only compiled copy of the law.
 
     With ``measure`` (d̂, K̂ known before the measurement) it first measures
-    (:func:`~afsmc_pin.controllers.feedback.measure_on_fixed_surface`, from q, q̇, F̄ and
+    (:func:`~afsmc_pin.controllers.measurement.feedback.measure_on_fixed_surface`, from q, q̇, F̄ and
     Pinocchio's joint Jacobians and frame placement); without, the measurement was made in
     Python (:meth:`AFSMC.measure`: an online estimate's K̂, a curved surface's) and q, q̇,
     F̄ are not read. Then s (eqs. 13, 16), σ = Tᵀ s, τ (eqs. 42-43), the adaptation
@@ -201,7 +201,7 @@ class AFSMCParams(SlidingModeParams):
     ``joints`` when the config gives K_P0. The gains, θ̂, ê and ∫σ are per coordinate.
 
     Left out (None), the initial gains come from the estimated model at q0 (see
-    :mod:`~afsmc_pin.controllers.model_gains`): K_P0_j = κ m_j, the inner rate κ times the
+    :mod:`~afsmc_pin.controllers.gains.model_gains`): K_P0_j = κ m_j, the inner rate κ times the
     inertia of coordinate j (joint j with the others free), κ the largest rate inside the
     sampled-loop bound for the coordinates' damping T diag(m) Tᵀ (κ = 0.5/Δt for
     ``inertia``, where it is κ M̂₀); K_I0 = K_P0 κ/4 (M ṡ = −K_P s − K_I∫s critically damped

@@ -28,7 +28,7 @@ class EnvironmentEstimate:
     """Estimated surface and stiffness; K̂ is built at the current contact point.
 
     These beliefs are fixed: :meth:`observe` leaves them as they are. An
-    :class:`~afsmc_pin.controllers.online_environment_estimate.OnlineEnvironmentEstimate`
+    :class:`~afsmc_pin.controllers.estimation.online_environment_estimate.OnlineEnvironmentEstimate`
     learns them from the measurements instead.
 
     Parameters
@@ -50,7 +50,8 @@ class EnvironmentEstimate:
     ) -> None:
         """Take one measurement into account; fixed beliefs do not change.
 
-        Called by :meth:`~afsmc_pin.controllers.feedback.Feedback.measure` once per control
+        Called by :meth:`~afsmc_pin.controllers.measurement.feedback.Feedback.measure` once per
+        control
         step, before :meth:`force_directions`.
 
         Parameters

@@ -18,12 +18,20 @@ from afsmc_pin.compiled import (
     new_workspace,
 )
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
-from afsmc_pin.controllers.decomposition import Decomposition, decompose_into, recombine_into
-from afsmc_pin.controllers.feedback import Feedback, FeedbackBuffers
 from afsmc_pin.controllers.friction_compensation import friction_compensation
-from afsmc_pin.controllers.model_gains import sliding_mode_rates, start_model
-from afsmc_pin.controllers.sensing import FilteredDerivative, TaskMeasurement
-from afsmc_pin.controllers.sliding_surface import SlidingSurface, advance_integral, sliding_surface
+from afsmc_pin.controllers.gains.model_gains import sliding_mode_rates, start_model
+from afsmc_pin.controllers.measurement.feedback import Feedback, FeedbackBuffers
+from afsmc_pin.controllers.measurement.sensing import FilteredDerivative, TaskMeasurement
+from afsmc_pin.controllers.sliding_mode.decomposition import (
+    Decomposition,
+    decompose_into,
+    recombine_into,
+)
+from afsmc_pin.controllers.sliding_mode.sliding_surface import (
+    SlidingSurface,
+    advance_integral,
+    sliding_surface,
+)
 from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_grid import BLOCK, ReferenceGrid, reference_views  # noqa: F401 - named in layouts
@@ -36,7 +44,7 @@ class SlidingModeParams(ControllerParams):
 
     ``lambda`` is λ of eq. (13) [1/s]; left out, it is the bandwidth ω_b, lowered if the
     control period cannot give the inner loop LOOP_SEPARATION times that rate
-    (:func:`~afsmc_pin.controllers.model_gains.sliding_mode_rates`). ``singular_threshold``
+    (:func:`~afsmc_pin.controllers.gains.model_gains.sliding_mode_rates`). ``singular_threshold``
     and ``max_damping`` set the
     damping of J⁺ near singularities (see :func:`damped_pseudo_inverse`). ``posture_term``
     keeps the null-space term J⁻ s_q of eq. (16) (default); false drops it, leaving the
@@ -391,7 +399,7 @@ class SlidingModeController(Controller):
         self.measures_in_kernel = (
             self.feedback.directions_fixed and not self.settings[FORCE_RATE_GIVEN]
         )
-        #: sizes, support columns, task rows (:func:`~afsmc_pin.controllers.feedback.index_views`)
+        #: sizes, support columns, task rows (:func:`.index_views`)
         self.indices = self.feedback.indices(self.own_index())
         self.last: SlidingVariable | None = None
         #: the model's joint friction at q̇_r, added to τ (``friction_compensation``), or None
@@ -455,7 +463,7 @@ class SlidingModeController(Controller):
         as the error shows it (same sign, at most |F̃|): a change detected while the force
         was away from F_d for another reason moves the integral by no more than the error
         itself. Called once per change the controller's online estimator reports
-        (:attr:`~afsmc_pin.controllers.online_estimator.OnlineEstimator.changes`).
+        (:attr:`~afsmc_pin.controllers.estimation.online_estimator.OnlineEstimator.changes`).
 
         Parameters
         ----------
