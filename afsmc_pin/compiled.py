@@ -448,6 +448,8 @@ def _namespace(declaration: type, dims: Dims) -> dict[str, Any]:
 
 
 def _carve_python(declaration: Any, buffer: np.ndarray, start: int, dims: Dims) -> Any:
+    if int(start) + layout_size(declaration, dims) > buffer.shape[0]:
+        raise ValueError(f"the buffer is too small for layout {declaration.__name__}")
     namespace = _namespace(declaration, dims)
     parts = []
     at = int(start)
@@ -463,8 +465,6 @@ def _carve_python(declaration: Any, buffer: np.ndarray, start: int, dims: Dims) 
             part = buffer[at : at + size]
             at += size
         parts.append(part)
-    if at > buffer.shape[0]:
-        raise ValueError(f"the buffer is too small for layout {declaration.__name__}")
     return declaration(*parts), at
 
 

@@ -22,39 +22,39 @@ same conversion is tested end to end.
 from __future__ import annotations
 
 import math
+from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
-from afsmc_pin.compiled import kernel, layout, new_workspace
+from afsmc_pin.compiled import Dims, carve, kernel, layout_size, new_workspace
 from afsmc_pin.controllers.measurement.sensing import ForceSensorOptions
 from afsmc_pin.exceptions import AmbiguousFrame, ConfigError, FrameNotFound, ImplausibleForce
 from afsmc_pin.robot.robot_model import RobotModel
 
 KEY = "sensing.force_sensor"
 
-#: Entries of a sensor's settings (:func:`sensor_views`).
+#: Entries of a sensor's settings (:class:`SensorBuffers`).
 SIGN, MASS, PULL_LIMIT, PULL_STEPS, PULLING = range(5)
 SCALARS = 5
 
 
-@layout
-def sensor_views(buffer):
-    """Scalars (module constants), tare b (6), tool c (3), gravity (3), the wrench (6).
+class SensorBuffers(NamedTuple):
+    """The layout of a sensor's buffer (:func:`~afsmc_pin.compiled.carve`).
 
     The wrench is the last conversion's (F̄, M̄_t), world axes, at the task frame.
     """
-    return (
-        buffer[0:SCALARS],
-        buffer[SCALARS : SCALARS + 6],
-        buffer[SCALARS + 6 : SCALARS + 9],
-        (buffer[SCALARS + 9 : SCALARS + 12]),
-        buffer[SCALARS + 12 : SCALARS + 18],
-    )
+
+    scalars: Any = "SCALARS"  # the settings (module constants)
+    bias: Any = "6"  # tare b
+    com: Any = "3"  # tool c
+    gravity: Any = "3"
+    wrench: Any = "6"
 
 
-#: Floats of a sensor's buffer.
-SENSOR_SIZE = SCALARS + 18
+#: The sizes of a sensor's buffer (it has no n, m, l) and its floats.
+SENSOR_DIMS = Dims(0, 0, 0)
+SENSOR_SIZE = layout_size(SensorBuffers, SENSOR_DIMS)
 
 
 @kernel(inline=True)
@@ -73,7 +73,10 @@ def wrench_on_environment(reading, rotation, sensor_position, task_position, buf
     Plausibility: the count of consecutive calls whose force along d̂ (the first row of
     ``direction``, world) is below −pull limit; 1 once it reaches the pull steps.
     """
-    scalars, bias, com, gravity, wrench = sensor_views(buffer)
+    views = carve(SensorBuffers, buffer, 0, Dims(0, 0, 0, 0))[0]
+    scalars, bias, com, gravity, wrench = (
+        views.scalars, views.bias, views.com, views.gravity, views.wrench,
+    )  # fmt: skip
     sign = scalars[SIGN]
     w0, w1, w2 = _weight_in_sensor_axes(rotation, gravity, scalars[MASS])
     f0 = w0 - sign * (reading[0] - bias[0])
@@ -103,7 +106,8 @@ def sensor_reading(wrench_world, rotation, sensor_position, task_position, buffe
     The inverse of :func:`wrench_on_environment`: u_f = m Rᵀg − Rᵀ F̄,
     u_τ = c × (m Rᵀg) − Rᵀ(M̄_t + (p_t − p_s) × F̄), r = σ u + b.
     """
-    scalars, bias, com, gravity, _ = sensor_views(buffer)
+    views = carve(SensorBuffers, buffer, 0, Dims(0, 0, 0, 0))[0]
+    scalars, bias, com, gravity = views.scalars, views.bias, views.com, views.gravity
     sign = scalars[SIGN]
     F0, F1, F2 = wrench_world[0], wrench_world[1], wrench_world[2]
     r0 = task_position[0] - sensor_position[0]
@@ -174,7 +178,9 @@ class ForceSensor:
         self._model, self._data = robot.model, robot.model.createData()
         self._task_frame_id = task_frame_id
         self.buffer = new_workspace(SENSOR_SIZE)
-        scalars, bias, com, gravity, self.wrench_world = sensor_views(self.buffer)
+        views = carve(SensorBuffers, self.buffer, 0, SENSOR_DIMS)[0]
+        scalars, bias, com, gravity = views.scalars, views.bias, views.com, views.gravity
+        self.wrench_world = views.wrench
         self.force_world = self.wrench_world[0:3]
         scalars[SIGN] = 1.0 if options.convention == "on_robot" else -1.0
         scalars[MASS] = options.tool.mass

@@ -24,12 +24,12 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Sequence
-from typing import Any, cast
+from typing import Any, NamedTuple, cast
 
 import numpy as np
 from numba import types
 
-from afsmc_pin.compiled import kernel, layout, new_workspace
+from afsmc_pin.compiled import Dims, carve, kernel, layout_size, new_workspace
 from afsmc_pin.exceptions import MeasurementError
 
 #: Calls over which the mean spacing of the calls is compared with the period.
@@ -37,7 +37,7 @@ SPACING_WINDOW = 100
 #: Largest relative difference of that mean spacing from the period before a warning.
 SPACING_TOLERANCE = 0.2
 
-#: Entries of the clock part of an inputs buffer (:func:`input_views`).
+#: Entries of the clock part of an inputs buffer (:class:`InputBuffers`).
 PERIOD, WINDOW_START, CALLS, WARNED, MEAN_SPACING = range(5)
 CLOCK_SIZE = 5
 
@@ -55,15 +55,18 @@ _ANY_VECTOR = types.Array(types.float64, 1, "A", readonly=True)
 CONVERT_FIRST_CALLS = 1000
 
 
-@layout
-def input_views(buffer, n):
-    """Q (n), q̇ (n), the wrench (6: force, torque) and the clock of an inputs buffer."""
-    return buffer[0:n], buffer[n : 2 * n], buffer[2 * n : 2 * n + 6], buffer[2 * n + 6 :]
+class InputBuffers(NamedTuple):
+    """The layout of an inputs buffer (:func:`~afsmc_pin.compiled.carve`)."""
+
+    q: Any = "n"
+    v: Any = "n"
+    wrench: Any = "6"  # force, torque
+    clock: Any = "CLOCK_SIZE"
 
 
 def input_size(n: int) -> int:
-    """Floats of the inputs buffer of an n-joint controller (:func:`input_views`)."""
-    return 2 * n + 6 + CLOCK_SIZE
+    """Floats of the inputs buffer of an n-joint controller (:class:`InputBuffers`)."""
+    return layout_size(InputBuffers, Dims(n, 0, 0))
 
 
 @kernel(
@@ -96,12 +99,13 @@ def stage_inputs(t, q, v, wrench, buffer):
     for i in range(k):
         if not math.isfinite(wrench[i]):
             return WRENCH_NOT_FINITE
+    staged = carve(InputBuffers, buffer, 0, Dims(n, 0, 0, 0))[0]
     for i in range(n):
-        buffer[i] = q[i]
-        buffer[n + i] = v[i]
+        staged.q[i] = q[i]
+        staged.v[i] = v[i]
     for i in range(6):
-        buffer[2 * n + i] = wrench[i] if i < k else 0.0
-    clock = buffer[2 * n + 6 :]
+        staged.wrench[i] = wrench[i] if i < k else 0.0
+    clock = staged.clock
     if clock[CALLS] == 0.0:
         clock[WINDOW_START] = t
     clock[CALLS] += 1.0
@@ -130,14 +134,15 @@ class MeasurementInputs:
     wrench : the staged wrench (force [N], torque [N·m]), (6,); the torque is 0 after a
         (3,) force.
     force : its force part, (3,).
-    buffer : the one array all of them are views of (:func:`input_views`).
+    buffer : the one array all of them are views of (:class:`InputBuffers`).
     """
 
     def __init__(self, joint_names: Sequence[str], period: float) -> None:
         self.joint_names = tuple(joint_names)
         n = len(self.joint_names)
         self.buffer = new_workspace(input_size(n))
-        self.q, self.v, self.wrench, self.clock = input_views(self.buffer, n)
+        views = carve(InputBuffers, self.buffer, 0, Dims(n, 0, 0))[0]
+        self.q, self.v, self.wrench, self.clock = views.q, views.v, views.wrench, views.clock
         self.force = self.wrench[0:3]
         self.clock[PERIOD] = period
         self.period = float(period)
