@@ -31,11 +31,7 @@ from afsmc_pin.controllers.sliding_mode.decomposition import (
     decompose,
 )
 from afsmc_pin.controllers.sliding_mode.ideal import IdealParams, IdealSMC
-from afsmc_pin.controllers.sliding_mode.reference_motion import (
-    ReferenceMotion,
-    pseudo_inverse_rate,
-    reference_motion,
-)
+from afsmc_pin.controllers.sliding_mode.reference_motion import ReferenceMotion
 from afsmc_pin.controllers.sliding_mode.sliding_mode_controller import (
     SlidingModeController,
     SlidingModeParams,
@@ -110,6 +106,4 @@ __all__ = [
     "decompose",
     "force_selection",
     "gain_vector",
-    "pseudo_inverse_rate",
-    "reference_motion",
 ]

@@ -11,6 +11,8 @@ grid costs, where evaluating the references at that time alone cost 16 times as 
 
 from __future__ import annotations
 
+from typing import Any, NamedTuple
+
 import numpy as np
 
 from afsmc_pin.compiled import kernel, layout, matrix_part
@@ -23,6 +25,20 @@ BLOCK = 1024
 ON_GRID_TOLERANCE = 1e-9
 
 
+class ReferenceRow(NamedTuple):
+    """The references of one instant: views of a row of a grid table (:func:`reference_views`)."""
+
+    F_d: Any
+    F_d_rate: Any
+    F_d_acceleration: Any
+    x_d: Any
+    x_d_rate: Any
+    x_d_acceleration: Any
+    q_d: Any
+    q_d_rate: Any
+    q_d_acceleration: Any
+
+
 @layout
 def reference_views(table, row, l, m, n):
     """One row of a grid table as F_d, Ḟ_d, F̈_d, x_d, ẋ_d, ẍ_d, q_d, q̇_d, q̈_d (views).
@@ -32,7 +48,7 @@ def reference_views(table, row, l, m, n):
     """
     values = table[row]
     force, position, posture = 3 * l, 3 * l + 3 * m, 3 * l + 3 * m + 3 * n
-    return (
+    return ReferenceRow(
         values[0:l],
         values[l : 2 * l],
         values[2 * l : force],

@@ -13,7 +13,7 @@ calls, and its kernels read Pinocchio's arrays through :attr:`RobotState.dynamic
 from __future__ import annotations
 
 from collections.abc import Callable, Set
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -35,6 +35,29 @@ from afsmc_pin.robot.task_space import TaskSpace
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
+class Kinematics(NamedTuple):
+    """The named views of a kinematics buffer pair (:func:`kinematics_views`)."""
+
+    q: Any
+    v: Any
+    position: Any
+    rotation_vector: Any
+    twist: Any
+    x: Any
+    xdot: Any
+    rotation: Any
+    scratch: Any
+    jacobian_world: Any
+    J: Any
+
+
+class JacobianRates(NamedTuple):
+    """J̇ world-aligned (6, n) and of the task rows (m, n) (:func:`rate_views`)."""
+
+    world: Any
+    task: Any
+
+
 @layout
 def kinematics_views(vectors, matrices, n, m):
     """The named arrays of a kinematics buffer pair of n joints and m task coordinates.
@@ -46,7 +69,7 @@ def kinematics_views(vectors, matrices, n, m):
     (:class:`RobotState`) and for the kernels.
     """
     a = 2 * n + 12
-    return (
+    return Kinematics(
         vectors[0:n],
         vectors[n : 2 * n],
         vectors[2 * n : 2 * n + 3],
@@ -150,7 +173,7 @@ def frame_kinematics(
 def rate_views(matrices, m):
     """J̇ world-aligned (6, n) and J̇ of the task rows (m, n): views of a (6, 2n) buffer."""
     n = matrices.shape[1] // 2
-    return matrices[:, 0:n], matrices[0:m, n : 2 * n]
+    return JacobianRates(matrices[:, 0:n], matrices[0:m, n : 2 * n])
 
 
 @kernel(inline=True)

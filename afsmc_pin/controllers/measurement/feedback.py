@@ -84,8 +84,8 @@ def state_views(state, n, m):
     )
     views = kinematics_views(kinematics, kinematic_matrices, n, m)
     return StateViews(
-        views[0], views[1], views[10], views[9], kinematics, kinematic_matrices, rate_matrices,
-        orientation_origin,
+        views.q, views.v, views.J, views.jacobian_world, kinematics, kinematic_matrices,
+        rate_matrices, orientation_origin,
     )  # fmt: skip
 
 
@@ -112,14 +112,11 @@ def measure_on_fixed_surface(
         kinematics, kinematic_matrices, q, v, joint_jacobians, frame_translation,
         frame_rotation, columns, rows, orientation_origin,
     )  # fmt: skip
-    m = rows.size
-    _, _, position_fk, _, twist, x_fk, xdot_fk, _, _, _, _ = kinematics_views(
-        kinematics, kinematic_matrices, q.size, m
-    )
-    copy_vector(feedback.position_world, position_fk)
-    copy_vector(feedback.velocity_world, twist[0:3])
-    copy_vector(feedback.x, x_fk)
-    copy_vector(feedback.xdot, xdot_fk)
+    fk = kinematics_views(kinematics, kinematic_matrices, q.size, rows.size)
+    copy_vector(feedback.position_world, fk.position)
+    copy_vector(feedback.velocity_world, fk.twist[0:3])
+    copy_vector(feedback.x, fk.x)
+    copy_vector(feedback.xdot, fk.xdot)
     copy_vector(feedback.wrench_world, measured_wrench)
     project_force(feedback.direction, feedback.wrench_world, feedback.force)
 

@@ -116,7 +116,7 @@ def ideal_step(
         state.rate_matrices, state.kinematics, state.kinematic_matrices, joint_jacobians,
         joint_jacobian_rates, columns, rows,
     )  # fmt: skip
-    Jdot = rate_views(state.rate_matrices, dims.m)[1]
+    Jdot = rate_views(state.rate_matrices, dims.m).task
     reference_motion_into(
         ws.sliding, ws.projectors, state.J, Jdot, ws.table, row, ws.integrals,
         ws.settings[LAMBDA], motion,

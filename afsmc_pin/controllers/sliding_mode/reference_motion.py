@@ -23,11 +23,9 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from afsmc_pin.compiled import Dims, carve, fill_vector, kernel, layout_size
+from afsmc_pin.compiled import fill_vector, kernel
 from afsmc_pin.controllers.sliding_mode.decomposition import recombine_into
-from afsmc_pin.controllers.sliding_mode.sliding_mode_controller import SlidingVariable
 from afsmc_pin.controllers.sliding_mode.sliding_surface import (
-    SlidingSurface,
     reference_acceleration_into,
     reference_rate_into,
 )
@@ -90,6 +88,11 @@ def product_into(A, B, out):
 def pseudo_inverse_rate_into(Jdot, J_plus, J_minus, out, first, second, J_plus_Jdot, gram_inverse):
     """d(J⁺)/dt = −J⁺ J̇ J⁺ + J⁻ J̇ᵀ (JJᵀ)⁻¹ into ``out`` (n, m), (JJᵀ)⁻¹ = J⁺ᵀ J⁺.
 
+    The time derivative of J⁺ = Jᵀ(JJᵀ)⁻¹ for a full-row-rank J (product rule on Jᵀ and
+    (JJᵀ)⁻¹, d(A⁻¹) = −A⁻¹ Ȧ A⁻¹). Exact where J⁺ is undamped; inside the damping band of
+    :func:`~afsmc_pin.controllers.sliding_mode.decomposition.damped_pseudo_inverse`
+    (σ_min(J) below its threshold) the rate of the damping factor is neglected.
+
     ``first``, ``second`` (n, m), ``J_plus_Jdot`` (n, n) and ``gram_inverse`` (m, m) are
     scratch; ``J_plus_Jdot`` keeps J⁺ J̇ (d(J⁻)/dt needs it).
     """
@@ -101,32 +104,6 @@ def pseudo_inverse_rate_into(Jdot, J_plus, J_minus, out, first, second, J_plus_J
     for i in range(out.shape[0]):
         for j in range(out.shape[1]):
             out[i, j] = second[i, j] - first[i, j]
-
-
-def pseudo_inverse_rate(Jdot: np.ndarray, J_plus: np.ndarray, J_minus: np.ndarray) -> np.ndarray:
-    """Time derivative of J⁺ = Jᵀ(JJᵀ)⁻¹ for a full-row-rank J.
-
-    d(J⁺)/dt = −J⁺ J̇ J⁺ + J⁻ J̇ᵀ (JJᵀ)⁻¹, with (JJᵀ)⁻¹ = J⁺ᵀ J⁺ (product rule on Jᵀ and
-    (JJᵀ)⁻¹, d(A⁻¹) = −A⁻¹ Ȧ A⁻¹). Exact where J⁺ is undamped; inside the damping band of
-    :func:`~afsmc_pin.controllers.sliding_mode.decomposition.damped_pseudo_inverse`
-    (σ_min(J) below its
-    threshold) the rate of the damping factor is neglected. The kernel is
-    :func:`pseudo_inverse_rate_into`.
-
-    Parameters
-    ----------
-    Jdot : J̇ [m/(rad·s)], shape (m, n).
-    J_plus : J⁺ [rad/m], shape (n, m).
-    J_minus : J⁻ = I − J⁺J, shape (n, n).
-    """
-    n, m = J_plus.shape
-    out, first, second = np.empty((n, m)), np.empty((n, m)), np.empty((n, m))
-    pseudo_inverse_rate_into(
-        np.asarray(Jdot, dtype=float), np.asarray(J_plus, dtype=float),
-        np.asarray(J_minus, dtype=float), out, first, second, np.empty((n, n)),
-        np.empty((m, m)),
-    )  # fmt: skip
-    return out
 
 
 @kernel(inline=True)
@@ -152,9 +129,10 @@ def reference_motion_into(sliding, projectors, J, Jdot, references, row, integra
     posture_error, posture_error_rate = S.posture_error, S.posture_error_rate
     position_integrand, posture_integrand = S.position_integrand, S.posture_integrand
     J_plus, J_minus, K_plus, K_minus = P.J_plus, P.J_minus, P.K_plus, P.K_minus
-    _, F_d_rate, F_d_acceleration, _, x_d_rate, x_d_acceleration, _, q_d_rate, q_d_acceleration = (
-        reference_views(references, row, l, m, n)
-    )
+    reference = reference_views(references, row, l, m, n)
+    F_d_rate, F_d_acceleration = reference.F_d_rate, reference.F_d_acceleration
+    x_d_rate, x_d_acceleration = reference.x_d_rate, reference.x_d_acceleration
+    q_d_rate, q_d_acceleration = reference.q_d_rate, reference.q_d_acceleration
     qdot_r, qddot_r = R.qdot_r, R.qddot_r
     force_rate_r, position_rate_r, posture_rate_r = (
         R.force_rate_r, R.position_rate_r, R.posture_rate_r,
@@ -203,34 +181,3 @@ def reference_motion_into(sliding, projectors, J, Jdot, references, row, integra
 def motion_of(motion: MotionBuffers) -> ReferenceMotion:
     """The :class:`ReferenceMotion` views of a reference motion's buffers."""
     return ReferenceMotion(motion.qdot_r, motion.qddot_r, motion.J_plus_rate, motion.J_minus_rate)
-
-
-def reference_motion(
-    sliding: SlidingVariable,
-    force_surface: SlidingSurface,
-    position_surface: SlidingSurface,
-    posture_surface: SlidingSurface,
-) -> ReferenceMotion:
-    """q̇_r and q̈_r at the instant of ``sliding``, before the integrals are advanced.
-
-    New arrays, from the kernel of the control step (:func:`reference_motion_into`).
-
-    Parameters
-    ----------
-    sliding : the sliding variable of this control step (errors, references, J, K̂).
-    force_surface, position_surface, posture_surface : the controller's sliding surfaces
-        (λ and the integral states I_F, I_x, I_q of eq. 13), one λ.
-    """
-    surfaces = (force_surface, position_surface, posture_surface)
-    if len({surface.lam for surface in surfaces}) != 1:
-        raise ValueError(f"the surfaces have different lambdas {[s.lam for s in surfaces]}")
-    state = sliding.state
-    l, m, n = force_surface.size, position_surface.size, posture_surface.size
-    integrals = np.concatenate([surface.error_integral for surface in surfaces])
-    dims = Dims(n, m, l)
-    motion = carve(MotionBuffers, np.zeros(layout_size(MotionBuffers, dims)), 0, dims)[0]
-    reference_motion_into(
-        sliding.buffers, sliding.projectors, state.J, state.Jdot, sliding.grid.table,
-        sliding.row, integrals, force_surface.lam, motion,
-    )  # fmt: skip
-    return motion_of(motion)

@@ -171,7 +171,14 @@ def sliding_variable_into(
     l, m = K_hat.shape
     n = q.size
     S, P = sliding, projectors
-    F_d, F_d_rate, _, x_d, x_d_rate, _, q_d, q_d_rate, _ = reference_views(references, row, l, m, n)
+    reference = reference_views(references, row, l, m, n)
+    F_d, F_d_rate, x_d, x_d_rate = (
+        reference.F_d,
+        reference.F_d_rate,
+        reference.x_d,
+        reference.x_d_rate,
+    )
+    q_d, q_d_rate = reference.q_d, reference.q_d_rate
     if settings[FORCE_RATE_GIVEN] == 0.0:
         fill_vector(S.force_rate, 0.0)
         matvec_add(K_hat, xdot, S.force_rate)  # Ḟ = K̂ ẋ, eq. (8)

@@ -100,7 +100,7 @@ def hybrid_step(
     )  # fmt: skip
     step, selection, gains = ws.step, ws.matrices, ws.gains
     l, m, n = dims.l, dims.m, dims.n
-    F_d = reference_views(ws.table, row, l, m, n)[0]
+    F_d = reference_views(ws.table, row, l, m, n).F_d
     hybrid_task_force_into(
         selection.directions, selection.S_force, selection.S_position, F_d, step.force_error,
         ws.integral, ws.feedback.xdot, step.position_error, step.position_error_rate, gains,

@@ -85,7 +85,7 @@ def impedance_step(
         frame_translation, frame_rotation, columns, rows,
     )  # fmt: skip
     step = ws.step
-    F_d = reference_views(ws.table, row, dims.l, dims.m, dims.n)[0]
+    F_d = reference_views(ws.table, row, dims.l, dims.m, dims.n).F_d
     impedance_task_force_into(
         ws.matrices.directions, F_d, ws.integral, step.position_error, step.position_error_rate,
         ws.gains, step.task_force,

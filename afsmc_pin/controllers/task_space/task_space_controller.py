@@ -191,7 +191,8 @@ def task_space_errors(x, xdot, force, K_hat, references, row, rows, settings, st
     l, m = K_hat.shape
     n = settings.K_q.size
     S, P = step, matrices
-    F_d, _, _, x_d, x_d_rate, _, _, _, _ = reference_views(references, row, l, m, n)
+    reference = reference_views(references, row, l, m, n)
+    F_d, x_d, x_d_rate = reference.F_d, reference.x_d, reference.x_d_rate
     for i in range(l):
         S.force_error[i] = force[i] - F_d[i]
     task_error_into(
@@ -208,10 +209,10 @@ def joint_torque_into(J, q, v, M, references, row, integral, settings, step, mat
     """τ = Jᵀ F_task + τ_model + N τ_0 from the step's views, then ∫F̃ += F̃ Δt."""
     m, n = J.shape
     l = integral.size
-    _, _, _, _, _, _, q_d, q_d_rate, _ = reference_views(references, row, l, m, n)
+    reference = reference_views(references, row, l, m, n)
     posture_torque_into(
-        J, M, q, v, q_d, q_d_rate, settings, step.tau_0, matrices.J_M_inv, matrices.J_bar,
-        matrices.pair, matrices.factor_M, step.posture,
+        J, M, q, v, reference.q_d, reference.q_d_rate, settings, step.tau_0, matrices.J_M_inv,
+        matrices.J_bar, matrices.pair, matrices.factor_M, step.posture,
     )  # fmt: skip
     for j in range(n):
         total = 0.0
