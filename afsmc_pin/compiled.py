@@ -395,6 +395,58 @@ def _matrix_view_intrinsic(typingctx, vector, rows, columns):
     return matrix(vector, rows, columns), codegen
 
 
+@intrinsic
+def _borrowed_vector(typingctx, buffer, start, size):
+    """The ``size`` floats of a 1-D C buffer from ``start``, a view without reference counting.
+
+    Its meminfo is null: creating and dropping it costs no atomic operation (a numba slice
+    increfs and decrefs the buffer's meminfo, ≈ 4 ns a view, and a workspace has ~60). For
+    :func:`carve` in kernels only: the views live inside the kernel, while the caller's
+    buffer does. The caller checks the size.
+    """
+    if not (isinstance(buffer, types.Array) and buffer.ndim == 1 and buffer.layout == "C"):
+        return None
+
+    def codegen(context, builder, signature, arguments):
+        source = make_array(buffer)(context, builder, arguments[0])
+        offset = context.cast(builder, arguments[1], signature.args[1], types.intp)
+        count = context.cast(builder, arguments[2], signature.args[2], types.intp)
+        out = make_array(buffer)(context, builder)
+        populate_array(
+            out, data=builder.gep(source.data, [offset]), shape=[count],
+            strides=[source.itemsize], itemsize=source.itemsize, meminfo=None, parent=None,
+        )  # fmt: skip
+        return out._getvalue()
+
+    return buffer(buffer, start, size), codegen
+
+
+@intrinsic
+def _borrowed_matrix(typingctx, buffer, start, rows, columns):
+    """A C-contiguous (rows, columns) view of a 1-D C buffer from ``start``, not refcounted.
+
+    As :func:`_borrowed_vector`; the caller checks the size.
+    """
+    if not (isinstance(buffer, types.Array) and buffer.ndim == 1 and buffer.layout == "C"):
+        return None
+    matrix = buffer.copy(ndim=2, layout="C")
+
+    def codegen(context, builder, signature, arguments):
+        source = make_array(buffer)(context, builder, arguments[0])
+        offset = context.cast(builder, arguments[1], signature.args[1], types.intp)
+        row_count = context.cast(builder, arguments[2], signature.args[2], types.intp)
+        column_count = context.cast(builder, arguments[3], signature.args[3], types.intp)
+        out = make_array(matrix)(context, builder)
+        populate_array(
+            out, data=builder.gep(source.data, [offset]), shape=[row_count, column_count],
+            strides=[builder.mul(column_count, source.itemsize), source.itemsize],
+            itemsize=source.itemsize, meminfo=None, parent=None,
+        )  # fmt: skip
+        return out._getvalue()
+
+    return matrix(buffer, start, rows, columns), codegen
+
+
 @overload(_matrix_view, jit_options={"forceinline": True})
 def _matrix_view_in_kernels(vector, rows, columns):
     return lambda vector, rows, columns: _matrix_view_intrinsic(vector, rows, columns)
@@ -548,7 +600,9 @@ def _carve_in_kernels(declaration, buffer, start, dims):
         "    at = start",
     ]
     namespace = dict(vars(sys.modules[getattr(cls, "names_module", cls.__module__)]))
-    namespace.update(_matrix_view=_matrix_view, carve=carve)
+    namespace.update(
+        _borrowed_vector=_borrowed_vector, _borrowed_matrix=_borrowed_matrix, carve=carve
+    )
     parts = []
     for index, (_, spec) in enumerate(_field_specs(cls)):
         part = f"part{index}"
@@ -558,13 +612,11 @@ def _carve_in_kernels(declaration, buffer, start, dims):
         elif isinstance(spec, tuple):
             rows, columns = spec
             lines.append(f"    rows, columns = ({rows}), ({columns})")
-            lines.append(
-                f"    {part} = _matrix_view(buffer[at : at + rows * columns], rows, columns)"
-            )
+            lines.append(f"    {part} = _borrowed_matrix(buffer, at, rows, columns)")
             lines.append("    at = at + rows * columns")
         else:
             lines.append(f"    size = ({spec})")
-            lines.append(f"    {part} = buffer[at : at + size]")
+            lines.append(f"    {part} = _borrowed_vector(buffer, at, size)")
             lines.append("    at = at + size")
         parts.append(part)
     lines.append("    if at > buffer.shape[0]:")

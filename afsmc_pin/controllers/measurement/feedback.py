@@ -38,7 +38,7 @@ class FeedbackBuffers(NamedTuple):
 
 
 #: Entries before the support columns in an index array (:func:`index_views`).
-INDEX_HEADER = 5
+INDEX_HEADER = 6
 
 
 class Indices(NamedTuple):
@@ -47,6 +47,7 @@ class Indices(NamedTuple):
     dims: Dims
     columns: Any
     rows: Any
+    measure: Any  # 1 where the step kernel measures (d̂, K̂ known before the measurement)
 
 
 @layout
@@ -54,13 +55,15 @@ def index_views(indices):
     """The :class:`~afsmc_pin.compiled.Dims`, support columns and task rows of an index array.
 
     One int64 array (:meth:`Feedback.indices`): n, m, l, the number of support columns, the
-    controller's own size (its number of fuzzy rules, say), the columns, the rows.
+    controller's own size (its number of fuzzy rules, say), whether the step kernel measures,
+    the columns, the rows.
     """
     n, m, l, count = indices[0], indices[1], indices[2], indices[3]
     start = INDEX_HEADER + count
     return Indices(
-        Dims(n, m, l, indices[4]), indices[INDEX_HEADER:start], indices[start : start + m]
-    )
+        Dims(n, m, l, indices[4]), indices[INDEX_HEADER:start], indices[start : start + m],
+        indices[5],
+    )  # fmt: skip
 
 
 class StateViews(NamedTuple):
@@ -204,11 +207,14 @@ class Feedback:
             environment.force_directions(self.state.position_world, task) is directions
         )
 
-    def indices(self, own_size: int = 0) -> np.ndarray:
-        """The int64 array of :func:`index_views`: sizes, support columns, task rows."""
+    def indices(self, own_size: int = 0, measure: bool = False) -> np.ndarray:
+        """The int64 array of :func:`index_views`: sizes, support columns, task rows.
+
+        ``measure``: the step kernel measures (``measure_state``) before its law.
+        """
         state, rows = self.state, self.task.rows
         n, m, l = state.robot.nq, rows.size, self.K_hat.shape[0]
-        header = [n, m, l, state.columns.size, own_size]
+        header = [n, m, l, state.columns.size, own_size, int(measure)]
         return np.array([*header, *state.columns, *rows], dtype=np.int64)
 
     def measure(

@@ -151,30 +151,32 @@ def afsmc_adapt(s, state, settings):
 
 @kernel
 def afsmc_step(
-    q, v, measured_wrench, row, K_hat, measure, workspace, indices, joint_jacobians,
-    frame_translation, frame_rotation,
+    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
+    frame_rotation,
 ):  # fmt: skip
     """One AFSMC control step in one compiled call: the only compiled copy of the law.
 
-    With ``measure`` (d̂, K̂ known before the measurement) it first measures
+    Where the index array says so (d̂, K̂ known before the measurement) it first measures
     (:func:`~afsmc_pin.controllers.measurement.feedback.measure_on_fixed_surface`, from q, q̇, F̄ and
     Pinocchio's joint Jacobians and frame placement); without, the measurement was made in
-    Python (:meth:`AFSMC.measure`: an online estimate's K̂, a curved surface's) and q, q̇,
-    F̄ are not read. Then s (eqs. 13, 16), σ = Tᵀ s, τ (eqs. 42-43), the adaptation
-    (eq. 44) and the surfaces' integrals, on the views of :data:`AFSMCWorkspace`.
+    Python (:meth:`AFSMC.measure`: an online estimate's K̂, a curved surface's, copied into
+    the workspace) and q, q̇, F̄ are not read. Then s (eqs. 13, 16), σ = Tᵀ s, τ
+    (eqs. 42-43), the adaptation (eq. 44) and the surfaces' integrals, on the views of
+    :data:`AFSMCWorkspace`.
     """
-    dims, columns, rows = index_views(indices)
+    index = index_views(indices)
+    dims, columns, rows = index.dims, index.columns, index.rows
     ws = carve(AFSMCWorkspace, workspace, 0, dims)[0]
     state = state_views(ws.state, dims.n, dims.m)
     feedback, law = ws.feedback, ws.rest
-    if measure:
+    if index.measure:
         measure_state(
             q, v, measured_wrench, feedback, state, joint_jacobians, frame_translation,
             frame_rotation, columns, rows,
         )  # fmt: skip
     sliding_variable_into(
         ws.sliding, ws.projectors, state.J, feedback.x, feedback.xdot, state.q, state.v,
-        feedback.force, K_hat, ws.table, row, ws.integrals, ws.settings, rows,
+        feedback.force, feedback.K_hat, ws.table, row, ws.integrals, ws.settings, rows,
     )  # fmt: skip
     coupled = law.settings[COUPLED]
     law_coordinates(ws.sliding.s, law.T, coupled, law.sigma)
@@ -322,7 +324,7 @@ class AFSMC(SlidingModeController):
         self._diagnostics: dict[str, np.ndarray] | None = None
         self._update_state, self._grid_row = self.feedback.state.update, self.references.row
         joint_jacobians, frame_translation, frame_rotation, _ = self.feedback.state.pinocchio_views
-        #: the arrays of :func:`afsmc_step` after (q, v, wrench, row, K̂, measure)
+        #: the arrays of :func:`afsmc_step` after (q, v, wrench, row)
         self._step_arrays = (
             self.workspace,
             self.indices,
@@ -388,12 +390,11 @@ class AFSMC(SlidingModeController):
             self._update_state(q, v, False)  # the Pinocchio calls; the kernel does the rest
             sliding = self.last = self.sliding
             sliding.t, sliding.row = t, self._grid_row(t)
-            afsmc_step(q, v, force_world, sliding.row, self.feedback.buffers.K_hat, True,
-                       *self._step_arrays)  # fmt: skip
+            afsmc_step(q, v, force_world, sliding.row, *self._step_arrays)
         else:
             sliding = self.measure(t, q, v, force_world, measured_task)
-            afsmc_step(q, v, force_world, sliding.row, sliding.feedback.K_hat, False,
-                       *self._step_arrays)  # fmt: skip
+            self.feedback.buffers.K_hat[:] = sliding.feedback.K_hat  # this measurement's
+            afsmc_step(q, v, force_world, sliding.row, *self._step_arrays)
             self.last = sliding
         if self.friction_compensation is not None:  # at q̇_r = q̇ − s
             self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, self._tau)

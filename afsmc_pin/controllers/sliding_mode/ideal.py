@@ -86,31 +86,33 @@ def ideal_torque_into(tau_e, z_hat, s, K_D, tau):
 
 @kernel
 def ideal_step(
-    q, v, measured_wrench, row, K_hat, measure, workspace, indices, joint_jacobians,
-    frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
+    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
+    frame_rotation, M, C, G, joint_jacobian_rates,
 ):  # fmt: skip
     """One step of the ideal law (eq. 22) or SMC (eq. 25) in one compiled call.
 
-    With ``measure`` (d̂, K̂ known before the measurement) it first measures from q, q̇, F̄
-    and Pinocchio's joint Jacobians and frame placement; without, the measurement was made
-    in Python and q, q̇, F̄ are not read. Then s (eqs. 13, 16), J̇
+    Where the index array says so (d̂, K̂ known before the measurement) it first measures
+    from q, q̇, F̄ and Pinocchio's joint Jacobians and frame placement; without, the
+    measurement was made in Python (K̂ copied into the workspace) and q, q̇, F̄ are not
+    read. Then s (eqs. 13, 16), J̇
     (:func:`frame_jacobian_rate`), q̇_r and q̈_r (:func:`reference_motion_into`), ẑ and τ_e
     (eq. 20), τ (eq. 22), the switching term of eq. (25) when the law's settings name one,
     and the surfaces' integrals. M, C, G and Pinocchio's joint-Jacobian rates are those of
     the same (q, q̇). The law is compiled once, for the ideal law, SMC1 and SMC2.
     """
-    dims, columns, rows = index_views(indices)
+    index = index_views(indices)
+    dims, columns, rows = index.dims, index.columns, index.rows
     ws = carve(IdealWorkspace, workspace, 0, dims)[0]
     state = state_views(ws.state, dims.n, dims.m)
     feedback, law, motion = ws.feedback, ws.signals, ws.rest
-    if measure:
+    if index.measure:
         measure_state(
             q, v, measured_wrench, feedback, state, joint_jacobians, frame_translation,
             frame_rotation, columns, rows,
         )  # fmt: skip
     sliding_variable_into(
         ws.sliding, ws.projectors, state.J, feedback.x, feedback.xdot, state.q, state.v,
-        feedback.force, K_hat, ws.table, row, ws.integrals, ws.settings, rows,
+        feedback.force, feedback.K_hat, ws.table, row, ws.integrals, ws.settings, rows,
     )  # fmt: skip
     frame_jacobian_rate(
         state.rate_matrices, state.kinematics, state.kinematic_matrices, joint_jacobians,
@@ -189,7 +191,7 @@ class IdealSMC(SlidingModeController):
         state.prefetch({"M", "C", "G", "Jdot"})
         joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views
         M, C, G, joint_jacobian_rates = state.dynamics_views
-        #: the arrays of :func:`ideal_step` after (q, v, wrench, row, K̂, measure)
+        #: the arrays of :func:`ideal_step` after (q, v, wrench, row)
         self._step_arrays = (
             self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation, M,
             C, G, joint_jacobian_rates,
@@ -220,12 +222,11 @@ class IdealSMC(SlidingModeController):
         if self.measures_in_kernel:  # d̂, K̂ fixed: the kernel measures too
             self.feedback.state.update(q, v, kinematics=False)
             sliding.t, sliding.row = t, self.references.row(t)
-            K_hat = self.feedback.buffers.K_hat
-            ideal_step(q, v, force_world, sliding.row, K_hat, True, *self._step_arrays)
+            ideal_step(q, v, force_world, sliding.row, *self._step_arrays)
         else:
             sliding = self.measure(t, q, v, force_world, measured_task)
-            K_hat = sliding.feedback.K_hat
-            ideal_step(q, v, force_world, sliding.row, K_hat, False, *self._step_arrays)
+            self.feedback.buffers.K_hat[:] = sliding.feedback.K_hat  # this measurement's
+            ideal_step(q, v, force_world, sliding.row, *self._step_arrays)
         self.last, self.motion = sliding, self._step_motion
         if self.friction_compensation is not None:  # after eq. (22)/(25): at q̇_r
             self.friction_compensation.add(self._step_motion.qdot_r, self._tau)

@@ -407,7 +407,7 @@ class SlidingModeController(Controller):
             self.feedback.directions_fixed and not self.settings[FORCE_RATE_GIVEN]
         )
         #: sizes, support columns, task rows (:func:`.index_views`)
-        self.indices = self.feedback.indices(self.own_index())
+        self.indices = self.feedback.indices(self.own_index(), self.measures_in_kernel)
         self.last: SlidingVariable | None = None
         #: the model's joint friction at q̇_r, added to τ (``friction_compensation``), or None
         self.friction_compensation = friction_compensation(

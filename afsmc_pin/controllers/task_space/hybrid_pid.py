@@ -82,20 +82,21 @@ def hybrid_task_force_into(
 
 @kernel
 def hybrid_step(
-    q, v, measured_wrench, row, K_hat, measure, workspace, indices, joint_jacobians,
-    frame_translation, frame_rotation, M, C, G,
+    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
+    frame_rotation, M, C, G,
 ):  # fmt: skip
     """One hybrid PID step in one compiled call (:attr:`TaskSpaceController.step`).
 
-    The measurement when ``measure``, F̃, x̃, the selection (:func:`measure_task_space`),
-    F_task, τ (:func:`joint_torque_into`), ∫F̃ and ∫S_x x̃, on the views of
-    :data:`HybridWorkspace`.
+    The measurement (where the index array says so), F̃, x̃, the selection
+    (:func:`measure_task_space`), F_task, τ (:func:`joint_torque_into`), ∫F̃ and ∫S_x x̃,
+    on the views of :data:`HybridWorkspace`.
     """
-    dims, columns, rows = index_views(indices)
+    index = index_views(indices)
+    dims, columns, rows = index.dims, index.columns, index.rows
     ws = carve(HybridWorkspace, workspace, 0, dims)[0]
     state = state_views(ws.state, dims.n, dims.m)
     measure_task_space(
-        q, v, measured_wrench, row, K_hat, measure, ws, state, joint_jacobians,
+        q, v, measured_wrench, row, index.measure, ws, state, joint_jacobians,
         frame_translation, frame_rotation, columns, rows,
     )  # fmt: skip
     step, selection, gains = ws.step, ws.matrices, ws.gains

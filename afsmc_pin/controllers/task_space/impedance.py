@@ -68,20 +68,21 @@ def coriolis_gravity_into(G, C, v, out):
 
 @kernel
 def impedance_step(
-    q, v, measured_wrench, row, K_hat, measure, workspace, indices, joint_jacobians,
-    frame_translation, frame_rotation, M, C, G,
+    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
+    frame_rotation, M, C, G,
 ):  # fmt: skip
     """One impedance step in one compiled call (:attr:`TaskSpaceController.step`).
 
-    The measurement when ``measure``, F̃, x̃, d̂ (:func:`measure_task_space`), F_task,
+    The measurement (where the index array says so), F̃, x̃, d̂ (:func:`measure_task_space`), F_task,
     Ĝ + Ĉq̇, τ (:func:`joint_torque_into`) and ∫F̃, on the views of
     :data:`ImpedanceWorkspace`.
     """
-    dims, columns, rows = index_views(indices)
+    index = index_views(indices)
+    dims, columns, rows = index.dims, index.columns, index.rows
     ws = carve(ImpedanceWorkspace, workspace, 0, dims)[0]
     state = state_views(ws.state, dims.n, dims.m)
     measure_task_space(
-        q, v, measured_wrench, row, K_hat, measure, ws, state, joint_jacobians,
+        q, v, measured_wrench, row, index.measure, ws, state, joint_jacobians,
         frame_translation, frame_rotation, columns, rows,
     )  # fmt: skip
     step = ws.step

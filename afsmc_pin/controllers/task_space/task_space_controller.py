@@ -96,12 +96,12 @@ def task_space_layout(name: str, module: str, gains: Any) -> Any:
 
 
 @kernel(inline=True)
-def measure_task_space(q, v, measured_wrench, row, K_hat, measure, ws, state, joint_jacobians,
+def measure_task_space(q, v, measured_wrench, row, measure, ws, state, joint_jacobians,
                        frame_translation, frame_rotation, columns, rows):  # fmt: skip
     """The measurement of a task-space step, when ``measure``; then F̃, x̃ and the selection.
 
     :func:`~afsmc_pin.controllers.measurement.feedback.measure_on_fixed_surface` into the workspace
-    views ``ws`` (d̂, K̂ known before it), or nothing (measured in Python, its ``K_hat``),
+    views ``ws`` (d̂, K̂ known before it), or nothing (measured in Python, K̂ copied in),
     then :func:`task_space_errors`.
     """
     feedback = ws.feedback
@@ -111,7 +111,7 @@ def measure_task_space(q, v, measured_wrench, row, K_hat, measure, ws, state, jo
             frame_rotation, columns, rows,
         )  # fmt: skip
     task_space_errors(
-        feedback.x, feedback.xdot, feedback.force, K_hat, ws.table, row, rows,
+        feedback.x, feedback.xdot, feedback.force, feedback.K_hat, ws.table, row, rows,
         ws.settings, ws.step, ws.matrices,
     )  # fmt: skip
 
@@ -305,9 +305,9 @@ class TaskSpaceController(Controller):
     MODEL_TERMS: frozenset[str] = frozenset({"G"})
     #: the layout of :attr:`workspace` (:func:`task_space_layout` with the law's gains)
     Workspace: ClassVar[Any]
-    #: the law's one compiled step: (q, q̇, F̄, the reference row, K̂, measure, the
-    #: workspace, the index array, Pinocchio's joint Jacobians, frame translation and
-    #: rotation, M, C, G); with ``measure`` false the measurement was made in Python
+    #: the law's one compiled step: (q, q̇, F̄, the reference row, the workspace, the index
+    #: array, Pinocchio's joint Jacobians, frame translation and rotation, M, C, G); where
+    #: the index array says it does not measure, the measurement was made in Python
     step: ClassVar[Callable[..., None]]
 
     def __init__(self, context: ControllerContext, params: TaskSpaceParams) -> None:
@@ -345,11 +345,11 @@ class TaskSpaceController(Controller):
         state = self.feedback.state
         state.prefetch(self.MODEL_TERMS | ({"M"} if dynamic and n > m else set()))
         #: sizes, support columns, task rows (:func:`.index_views`)
-        self.indices = self.feedback.indices()
+        self.indices = self.feedback.indices(measure=self.feedback.directions_fixed)
         M, C, G, _ = state.dynamics_views
         joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views
         self._update_state, self._grid_row = state.update, self.references.row
-        #: the arrays of :attr:`step` after (q, v, wrench, row, K̂, measure)
+        #: the arrays of :attr:`step` after (q, v, wrench, row)
         self._step_arrays = (
             self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation, M,
             C, G,
@@ -418,12 +418,11 @@ class TaskSpaceController(Controller):
         """
         if self.feedback.directions_fixed:  # d̂, K̂ fixed: the kernel measures too
             self._update_state(q, v, False)
-            K_hat = self.feedback.buffers.K_hat
-            self.step(q, v, force_world, self._grid_row(t), K_hat, True, *self._step_arrays)
+            self.step(q, v, force_world, self._grid_row(t), *self._step_arrays)
         else:
             feedback = self.feedback.measure(q, v, force_world, measured_task)
-            K_hat = feedback.K_hat
-            self.step(q, v, force_world, self._grid_row(t), K_hat, False, *self._step_arrays)
+            self.feedback.buffers.K_hat[:] = feedback.K_hat  # this measurement's
+            self.step(q, v, force_world, self._grid_row(t), *self._step_arrays)
         self.last = self._step
         if self.friction_compensation is not None:  # at the measured q̇
             self.friction_compensation.add(self.feedback.state.v, self._tau)
