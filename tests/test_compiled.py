@@ -57,7 +57,7 @@ def test_docstrings_comments_and_file_times_recompile_nothing(tmp_path):
 
 
 def test_package_kernels_are_cached_per_module_under_the_cache_root():
-    from afsmc_pin.controllers import sliding_surface
+    from afsmc_pin.controllers.sliding_mode import sliding_surface
 
     cache = sliding_surface.sliding_surface._cache
     assert isinstance(cache._impl.locator, KernelCacheLocator)
