@@ -1,7 +1,7 @@
 """The ``sensing`` section of a config: what the controller measures and how (plain data).
 
 Pydantic models only, no runtime: the config schema imports them without loading the
-controllers. The controllers' measurement code (``afsmc_pin.controllers.sensing``,
+controllers. The controllers' measurement code (``afsmc_pin.controllers.measurement.sensing``,
 ``force_sensor``, ``feedback``) and the simulator's sensor models read them.
 """
 
@@ -33,7 +33,7 @@ class ForceSensorOptions(StrictModel):
     ``on_robot`` (default) is the wrench the tool side exerts on the sensor (an ATI-style
     reading; Franka's external wrench), ``on_environment`` its opposite. ``bias`` is the
     reading with nothing attached (the tare), subtracted; the weight of ``tool`` is taken
-    out at every pose (:mod:`~afsmc_pin.controllers.force_sensor`).
+    out at every pose (:mod:`~afsmc_pin.controllers.measurement.force_sensor`).
 
     Plausibility: a contact only pushes, so a measured force pulling the tool out of the
     material (below −``pull_limit`` [N] along the force direction d̂) for ``pull_time`` [s]

@@ -18,9 +18,8 @@ from pathlib import Path
 PACKAGE = Path(__file__).resolve().parents[1] / "afsmc_pin"
 #: Hard limit on a module's length [lines] ("no module much over 500 lines").
 MAX_LINES = 600
-#: Not yet split: the kernels branch splits ``controllers/`` into sub-packages (the lead
-#: removes this exemption at the merge).
-EXEMPT = ("controllers/",)
+#: Modules allowed over the limit (none).
+EXEMPT: tuple[str, ...] = ()
 #: What the config schema must not load (the runtime: kernels, dynamics, controllers).
 RUNTIME = ("numba", "pinocchio", "mujoco", "matplotlib", "yourdfpy", "afsmc_pin.controllers")
 

@@ -165,7 +165,7 @@ class EstimatesConfig(StrictModel):
 
     ``stiffness`` [N/m] defaults to the true stiffness times ``stiffness_scale``; ``surface``
     defaults to the true surface. ``online`` (off by default) names an online estimator
-    (``{type: rls, ...}``, see ``afsmc_pin.controllers.rls_environment``) that starts from
+    (``{type: rls, ...}``, see ``controllers.estimation.rls_environment``) that starts from
     these beliefs and learns k̂, the surface point and normal from the measurements.
     """
 
