@@ -12,10 +12,10 @@ from afsmc_pin.compiled import (
     PACKAGE,
     KernelCacheLocator,
     cache_root,
-    matrix_part,
     module_dependencies,
     module_stamp,
 )
+from afsmc_pin.workspace import matrix_part
 
 
 def _copy_package(tmp_path):

@@ -1,8 +1,8 @@
 """Workspace layouts: each declared once; its size and views tile the buffer exactly.
 
-A layout declaration is a ``NamedTuple`` of shapes (:func:`afsmc_pin.compiled.carve`). These
+A layout declaration is a ``NamedTuple`` of shapes (:func:`afsmc_pin.workspace.carve`). These
 tests find every declaration of the controllers, check that its parts follow each other
-with no gap and no overlap and fill :func:`~afsmc_pin.compiled.layout_size` floats, that the
+with no gap and no overlap and fill :func:`~afsmc_pin.workspace.layout_size` floats, that the
 views carved in a kernel are those carved in Python, that each built-in controller's
 workspace is its declaration, and that the nominal run works with the JIT off (pdb, coverage).
 """
@@ -20,13 +20,13 @@ import numpy as np
 import pytest
 
 import afsmc_pin.controllers
-from afsmc_pin.compiled import Dims, carve, layout_size, layout_spans
 from afsmc_pin.controllers.sliding_mode.afsmc import AFSMCWorkspace
 from afsmc_pin.controllers.task_space.hybrid_pid import HybridWorkspace
 from afsmc_pin.experiments import load_config, run_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.experiments.runs.build import build_experiment
 from afsmc_pin.simulation import load_log
+from afsmc_pin.workspace import Dims, carve, layout_size, layout_spans
 
 
 def _declarations():

@@ -9,7 +9,6 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import numpy_view
 from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.measurement.force_sensor import ForceSensor
 from afsmc_pin.controllers.measurement.measurement_inputs import MeasurementInputs
@@ -20,6 +19,7 @@ from afsmc_pin.registry import Plugin, Registry
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.task_space import TaskSpace
 from afsmc_pin.validation import StrictModel
+from afsmc_pin.workspace import numpy_view
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import math
 
-from afsmc_pin.compiled import copy_matrix, kernel
+from afsmc_pin.compiled import kernel
+from afsmc_pin.workspace import copy_matrix
 
 
 @kernel(inline=True)

@@ -15,9 +15,10 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from afsmc_pin.compiled import kernel, layout, matrix_part
+from afsmc_pin.compiled import kernel, layout
 from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_set import ReferenceSet
+from afsmc_pin.workspace import matrix_part
 
 #: Control instants tabulated at once (0.2 s at the paper's 0.2 ms period).
 BLOCK = 1024

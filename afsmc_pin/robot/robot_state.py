@@ -18,19 +18,18 @@ from typing import Any, NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from afsmc_pin.compiled import (
+from afsmc_pin.compiled import kernel, layout
+from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.robot.so3 import rotation_vector_into
+from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.workspace import (
     copy_matrix,
     copy_vector,
     fill_vector,
-    kernel,
-    layout,
     matrix_part,
     own_workspace,
     vector_part,
 )
-from afsmc_pin.robot.robot_model import RobotModel
-from afsmc_pin.robot.so3 import rotation_vector_into
-from afsmc_pin.robot.task_space import TaskSpace
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 

@@ -6,7 +6,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from afsmc_pin.compiled import Dims, carve, copy_vector, kernel, layout, layout_size
+from afsmc_pin.compiled import kernel, layout
 from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.measurement.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.exceptions import DimensionError
@@ -18,10 +18,11 @@ from afsmc_pin.robot.robot_state import (
     state_parts,
 )
 from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.workspace import Dims, carve, copy_vector, layout_size
 
 
 class FeedbackBuffers(NamedTuple):
-    """The layout of a feedback's buffers (:func:`~afsmc_pin.compiled.carve`).
+    """The layout of a feedback's buffers (:func:`~afsmc_pin.workspace.carve`).
 
     d̂ and K̂ are copies of the estimate's where they cannot change
     (:attr:`Feedback.directions_fixed`).
@@ -52,7 +53,7 @@ class Indices(NamedTuple):
 
 @layout
 def index_views(indices):
-    """The :class:`~afsmc_pin.compiled.Dims`, support columns and task rows of an index array.
+    """The :class:`~afsmc_pin.workspace.Dims`, support columns and task rows of an index array.
 
     One int64 array (:meth:`Feedback.indices`): n, m, l, the number of support columns, the
     controller's own size (its number of fuzzy rules, say), whether the step kernel measures,

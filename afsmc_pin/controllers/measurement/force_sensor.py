@@ -27,10 +27,11 @@ from typing import Any, NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from afsmc_pin.compiled import Dims, carve, kernel, layout_size, new_workspace
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.measurement.sensing import ForceSensorOptions
 from afsmc_pin.exceptions import AmbiguousFrame, ConfigError, FrameNotFound, ImplausibleForce
 from afsmc_pin.robot.robot_model import RobotModel
+from afsmc_pin.workspace import Dims, carve, layout_size, new_workspace
 
 KEY = "sensing.force_sensor"
 
@@ -40,7 +41,7 @@ SCALARS = 5
 
 
 class SensorBuffers(NamedTuple):
-    """The layout of a sensor's buffer (:func:`~afsmc_pin.compiled.carve`).
+    """The layout of a sensor's buffer (:func:`~afsmc_pin.workspace.carve`).
 
     The wrench is the last conversion's (F̄, M̄_t), world axes, at the task frame.
     """

@@ -29,8 +29,9 @@ from typing import Any, NamedTuple, cast
 import numpy as np
 from numba import types
 
-from afsmc_pin.compiled import Dims, carve, kernel, layout_size, new_workspace
+from afsmc_pin.compiled import kernel
 from afsmc_pin.exceptions import MeasurementError
+from afsmc_pin.workspace import Dims, carve, layout_size, new_workspace
 
 #: Calls over which the mean spacing of the calls is compared with the period.
 SPACING_WINDOW = 100
@@ -56,7 +57,7 @@ CONVERT_FIRST_CALLS = 1000
 
 
 class InputBuffers(NamedTuple):
-    """The layout of an inputs buffer (:func:`~afsmc_pin.compiled.carve`)."""
+    """The layout of an inputs buffer (:func:`~afsmc_pin.workspace.carve`)."""
 
     q: Any = "n"
     v: Any = "n"

@@ -17,7 +17,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import carve, copy_vector, fill_vector, kernel
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import (
@@ -45,6 +45,7 @@ from afsmc_pin.controllers.sliding_mode.tsk_fuzzy import (
 )
 from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.workspace import carve, copy_vector, fill_vector
 
 #: Table 2 of the paper: AFSMC's design on its 2-link arm (``configs/paper/nominal.yaml``).
 PAPER_TABLE2: dict[str, Any] = {
@@ -90,7 +91,7 @@ class AFSMCLaw(NamedTuple):
     T: Any = ("n", "n")
 
 
-#: AFSMC's workspace (:func:`~afsmc_pin.compiled.carve`): the sliding-mode parts and its own.
+#: AFSMC's workspace (:func:`~afsmc_pin.workspace.carve`): the sliding-mode parts and its own.
 AFSMCWorkspace = sliding_mode_layout("AFSMCWorkspace", __name__, AFSMCState, AFSMCLaw)
 
 

@@ -11,13 +11,14 @@ from typing import NamedTuple
 
 import numpy as np
 
-from afsmc_pin.compiled import fill_vector, kernel
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.small_linalg import (
     cholesky_solve_transposed,
     gram_into,
     matvec_add,
     smallest_eigenvalue,
 )
+from afsmc_pin.workspace import fill_vector
 
 
 class Decomposition(NamedTuple):

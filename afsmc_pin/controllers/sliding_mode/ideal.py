@@ -7,7 +7,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import carve, kernel
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import sliding_mode_rates, start_model
@@ -29,6 +29,7 @@ from afsmc_pin.controllers.sliding_mode.sliding_mode_controller import (
 )
 from afsmc_pin.controllers.sliding_mode.switching import NO_SWITCHING, subtract_switching
 from afsmc_pin.robot.robot_state import frame_jacobian_rate, rate_views
+from afsmc_pin.workspace import carve
 
 #: Entries of a model-based law's settings (:class:`ModelLaw`): Δt, the switching
 #: function's code (:data:`~afsmc_pin.controllers.sliding_mode.switching.SWITCHING_KINDS`,
@@ -49,7 +50,7 @@ class ModelLaw(NamedTuple):
     settings: Any = "LAW_SETTINGS"
 
 
-#: The model-based laws' workspace (:func:`~afsmc_pin.compiled.carve`): the sliding-mode
+#: The model-based laws' workspace (:func:`~afsmc_pin.workspace.carve`): the sliding-mode
 #: parts, the law (logged) and the reference motion.
 IdealWorkspace = sliding_mode_layout("IdealWorkspace", __name__, ModelLaw, MotionBuffers)
 

@@ -23,7 +23,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from afsmc_pin.compiled import fill_vector, kernel
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.sliding_mode.decomposition import recombine_into
 from afsmc_pin.controllers.sliding_mode.sliding_surface import (
     reference_acceleration_into,
@@ -31,6 +31,7 @@ from afsmc_pin.controllers.sliding_mode.sliding_surface import (
 )
 from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.references.reference_grid import reference_views
+from afsmc_pin.workspace import fill_vector
 
 
 class ReferenceMotion(NamedTuple):

@@ -7,16 +7,7 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import (
-    Dims,
-    carve,
-    copy_vector,
-    declare,
-    fill_vector,
-    kernel,
-    layout_size,
-    new_workspace,
-)
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.friction_compensation import friction_compensation
 from afsmc_pin.controllers.gains.model_gains import sliding_mode_rates, start_model
@@ -37,6 +28,15 @@ from afsmc_pin.references.reference import ReferenceSample
 from afsmc_pin.references.reference_grid import BLOCK, ReferenceGrid, reference_views  # noqa: F401 - named in layouts
 from afsmc_pin.robot.robot_state import RobotState, state_size  # noqa: F401 - named in layouts
 from afsmc_pin.robot.task_space import task_error_into
+from afsmc_pin.workspace import (
+    Dims,
+    carve,
+    copy_vector,
+    declare,
+    fill_vector,
+    layout_size,
+    new_workspace,
+)
 
 
 class SlidingModeParams(ControllerParams):
@@ -350,7 +350,7 @@ class SlidingModeController(Controller):
     :attr:`workspace`, laid out by the subclass's :attr:`Workspace` declaration
     (:func:`sliding_mode_layout`), and every integer a step kernel needs is in
     :attr:`indices`: a subclass's one step kernel takes those two arrays (and Pinocchio's)
-    and carves the same named views (:func:`~afsmc_pin.compiled.carve`).
+    and carves the same named views (:func:`~afsmc_pin.workspace.carve`).
 
     Parameters
     ----------
@@ -368,7 +368,7 @@ class SlidingModeController(Controller):
         n, m = self.robot.nq, self.task.m
         l = context.references.force.size
         lam = float(params.lam)  # derived above when the config leaves it out
-        #: the sizes the workspace is laid out in (:class:`~afsmc_pin.compiled.Dims`)
+        #: the sizes the workspace is laid out in (:class:`~afsmc_pin.workspace.Dims`)
         self.dims = dims = Dims(n, m, l, self.own_index())
         #: every float buffer of the controller (:attr:`Workspace`)
         self.workspace = new_workspace(layout_size(self.Workspace, dims))

@@ -7,7 +7,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import carve, copy_vector, kernel
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import (
@@ -28,6 +28,7 @@ from afsmc_pin.controllers.task_space.task_space_controller import (
     task_space_layout,
 )
 from afsmc_pin.references.reference_grid import reference_views
+from afsmc_pin.workspace import carve, copy_vector
 
 
 class HybridGains(NamedTuple):
@@ -42,7 +43,7 @@ class HybridGains(NamedTuple):
     position_integral: Any = "m"  # ∫S_x x̃
 
 
-#: The hybrid law's workspace (:func:`~afsmc_pin.compiled.carve`).
+#: The hybrid law's workspace (:func:`~afsmc_pin.workspace.carve`).
 HybridWorkspace = task_space_layout("HybridWorkspace", __name__, HybridGains)
 
 

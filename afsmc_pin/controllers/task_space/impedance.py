@@ -7,7 +7,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import carve, kernel
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import (
@@ -25,6 +25,7 @@ from afsmc_pin.controllers.task_space.task_space_controller import (
     task_space_layout,
 )
 from afsmc_pin.references.reference_grid import reference_views
+from afsmc_pin.workspace import carve
 
 
 class ImpedanceGains(NamedTuple):
@@ -35,7 +36,7 @@ class ImpedanceGains(NamedTuple):
     force_ki: Any = "1"
 
 
-#: The impedance law's workspace (:func:`~afsmc_pin.compiled.carve`).
+#: The impedance law's workspace (:func:`~afsmc_pin.workspace.carve`).
 ImpedanceWorkspace = task_space_layout("ImpedanceWorkspace", __name__, ImpedanceGains)
 
 

@@ -10,7 +10,7 @@ from typing import Any, ClassVar, Literal, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import Dims, carve, declare, fill_vector, kernel, layout_size, new_workspace
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.friction_compensation import friction_compensation
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
@@ -31,6 +31,7 @@ from afsmc_pin.controllers.small_linalg import cholesky_solve_transposed, gram_i
 from afsmc_pin.references.reference_grid import BLOCK, ReferenceGrid, reference_views  # noqa: F401 - named in layouts
 from afsmc_pin.robot.robot_state import state_size  # noqa: F401 - named in layouts
 from afsmc_pin.robot.task_space import task_error_into
+from afsmc_pin.workspace import Dims, carve, declare, fill_vector, layout_size, new_workspace
 
 #: Entries of a task-space controller's scalar settings (:class:`PostureSettings`).
 PERIOD, DYNAMIC_NULL_SPACE, LOG_ERROR = range(3)
@@ -315,7 +316,7 @@ class TaskSpaceController(Controller):
         params = type(self).with_model_gains(params, context)
         self.params = params
         n, m, l = self.robot.nq, self.task.m, context.references.force.size
-        #: the sizes the workspace is laid out in (:class:`~afsmc_pin.compiled.Dims`)
+        #: the sizes the workspace is laid out in (:class:`~afsmc_pin.workspace.Dims`)
         self.dims = dims = Dims(n, m, l)
         #: every float buffer of the controller (:attr:`Workspace`)
         self.workspace = new_workspace(layout_size(self.Workspace, dims))
