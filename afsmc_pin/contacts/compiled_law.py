@@ -9,13 +9,13 @@ its :meth:`~ContactModel.compiled_law` is None and the plant calls it.
 
 Layout of the parameters vector (float64):
 
-====================  ==========================================================
-``[KIND]``            the normal law (``LINEAR_SPRING``, ``KELVIN_VOIGT``, ...)
-``[UNILATERAL]``      1: F̄ = 0 for δ ≤ 0 and F_n clipped at 0 (never pulls); 0: bilateral
-``[FRICTION]``        1: tangential friction on (``FrictionalContact``)
-``[FRICTION_PARAMS]`` μ [-], b [N·s/m], v_s [m/s] (3 entries)
-``[LAW_PARAMS]``      the normal law's own parameters (3 entries, see each law)
-====================  ==========================================================
+=====================  ==========================================================
+``[KIND]``             the normal law (``LINEAR_SPRING``, ``KELVIN_VOIGT``, ...)
+``[UNILATERAL]``       1: F̄ = 0 for δ ≤ 0 and F_n clipped at 0 (never pulls); 0: bilateral
+``[FRICTION]``         1: tangential friction on (``FrictionalContact``)
+``[FRICTION_PARAMS]``  μ [-], b [N·s/m], v_s [m/s] (3 entries)
+``[LAW_PARAMS]``       the normal law's own parameters (3 entries, see each law)
+=====================  ==========================================================
 """
 
 from __future__ import annotations

@@ -188,7 +188,7 @@ class HybridPID(TaskSpaceController):
     """PI on force along d̂, PD on position along the free directions, through Jᵀ.
 
     With the selection matrices S_F = K⁺K̂ and S_x = I − S_F = K⁻ of the estimated K̂, the
-    unit force direction d̂ (task coordinates) and F̃ = F − F_d:
+    unit force direction d̂ (task coordinates) and F̃ = F − F_d::
 
         F_task = d̂ᵀ (F_d − k_pF F̃ − k_iF ∫F̃ dt) − c_F S_F ẋ
                  + S_x (−K_P x̃ − K_D x̃̇ − K_I ∫S_x x̃ dt)

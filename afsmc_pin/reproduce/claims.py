@@ -139,7 +139,7 @@ class ClaimResult(NamedTuple):
 
     @property
     def numbers(self) -> str:
-        """The evidence as one line: ``reading: numbers (holds)``; readings joined by ``; ``."""
+        """The evidence as one line: ``reading: numbers (holds)``; readings joined by ``"; "``."""
         parts = []
         for item in self.evidence:
             mark = {True: "holds", False: "fails", None: "undecided"}[item.holds]

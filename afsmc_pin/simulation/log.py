@@ -75,7 +75,7 @@ class Log:
     ) -> np.ndarray:
         """Allocate the column ``name`` for values of the shape and dtype of ``like``.
 
-        Returns the column, shape (capacity, *shape of like), filled with ``fill``; its
+        Returns the column, shape (capacity,) + like's shape, filled with ``fill``; its
         rows are written in place.
         """
         value = np.asarray(like)
