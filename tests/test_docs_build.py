@@ -46,12 +46,21 @@ def test_table_blocks_are_well_formed():
     assert len(names) == len(set(names)) > 20
 
 
-def numeric_share(table: str) -> float:
-    """Share of the body cells that hold a measured number (a digit and not code)."""
-    rows = [line for line in table.splitlines()[2:]]
-    cells = [cell.strip() for row in rows for cell in row.strip().strip("|").split("|")[1:]]
-    numbers = [cell for cell in cells if re.search(r"\d", cell) and not cell.startswith("`")]
-    return len(numbers) / max(len(cells), 1)
+def is_number(cell: str) -> bool:
+    """A measured number: starts with one (or a ✓) and holds at most two words
+    (``0.0081 % / 0.001 mm``, not ``1 MiB; 10⁶ nodes once its aliases ...``)."""
+    return bool(re.match(r"^[✓✗(+−-]?\s*\**\d", cell)) and len(re.findall(r"[A-Za-z]{3,}", cell)) <= 2
+
+
+def of_numbers(table: str) -> bool:
+    """Whether a table reports numbers: two columns (after the first) mostly of numbers, or
+    at least half of them when its rows are not config keys (a first column of code)."""
+    rows = [row.strip().strip("|").split("|") for row in table.splitlines()[2:]]
+    width = max(len(row) for row in rows)
+    columns = [[row[k].strip() for row in rows if k < len(row)] for k in range(width)]
+    numeric = sum(sum(map(is_number, column)) > len(column) / 2 for column in columns[1:])
+    keys = sum(cell.startswith("`") for cell in columns[0]) > len(columns[0]) / 2
+    return numeric >= 2 or (numeric >= 1 and 2 * numeric >= width - 1 and not keys)
 
 
 def test_every_table_of_numbers_is_a_generated_block():
@@ -62,7 +71,7 @@ def test_every_table_of_numbers_is_a_generated_block():
         for match in reversed(tables.unfenced(text)):
             text = text[: match.start()] + text[match.end() :]
         for table in tables.markdown_tables(tables.FENCE.sub("", text)):
-            if numeric_share(table) > 0.5:
+            if of_numbers(table):
                 outside.append(f"{path.relative_to(ROOT)}: {table.splitlines()[0][:80]}")
     assert outside == [], "tables of numbers outside a <!-- table: NAME --> block"
 
@@ -78,6 +87,7 @@ def test_generator_rewrites_a_block_with_its_command_and_date(tmp_path, monkeypa
         encoding="utf-8",
     )
     monkeypatch.setattr(tables, "pages", lambda: [page])
+    monkeypatch.setattr(tables, "ROOT", tmp_path)
     assert tables.main(["demo"]) == 0
     text = page.read_text(encoding="utf-8")
     assert "| 1 | 2 |" in text and "| 0 | 0 |" not in text
@@ -93,3 +103,14 @@ def test_errata_items_the_code_cites_exist():
     for path in (ROOT / "afsmc_pin").rglob("*.py"):
         cited |= set(re.findall(r"ERRATA (\d+)", path.read_text(encoding="utf-8")))
     assert cited and cited <= items
+
+
+def test_readme_links_point_at_pages_that_exist():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    lines = len(readme.splitlines())
+    assert lines <= 300, f"the README has {lines} lines; details belong in docs/"
+    links = re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", readme)
+    local = [link for link in links if "://" not in link]
+    assert len(local) > 20
+    missing = [link for link in local if not (ROOT / link).exists()]
+    assert missing == []

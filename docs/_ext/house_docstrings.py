@@ -166,8 +166,37 @@ def missing_reference(app: Sphinx, env: Any, node: nodes.Element, contnode: node
     return None
 
 
+def modules_first() -> None:
+    """autosummary: a dotted name that is a module means the module.
+
+    ``afsmc_pin.controllers`` re-exports the function ``reference_motion`` of the module
+    ``afsmc_pin.controllers.reference_motion``; autosummary's lookup tries the attribute
+    first and documented the module as that function. A name importable as a module is the
+    module here, as Python's import system says.
+    """
+    import importlib
+    import importlib.util
+    import sys
+
+    from sphinx.ext import autosummary
+
+    original = autosummary._import_by_name
+
+    def import_by_name(name: str, grouped_exception: bool = True) -> tuple[Any, Any, str]:
+        try:
+            if importlib.util.find_spec(name) is not None:
+                importlib.import_module(name)
+                return sys.modules[name], None, name
+        except (ImportError, ValueError):
+            pass
+        return original(name, grouped_exception)
+
+    autosummary._import_by_name = import_by_name
+
+
 def setup(app: Sphinx) -> dict[str, Any]:
     """Connect the hooks."""
+    modules_first()
     app.connect("autodoc-process-docstring", process_docstring, priority=100)
     app.connect("autodoc-skip-member", skip_member)
     app.connect("missing-reference", missing_reference, priority=900)
