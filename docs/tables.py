@@ -113,7 +113,9 @@ def blocks() -> list[Block]:
         text = path.read_text(encoding="utf-8")
         for match in unfenced(text):
             where = f"{path.relative_to(ROOT)}: table '{match['name']}'"
-            found.append(Block(match["name"], path, parse_meta(match["meta"], where), match["body"]))
+            found.append(
+                Block(match["name"], path, parse_meta(match["meta"], where), match["body"])
+            )
     return found
 
 

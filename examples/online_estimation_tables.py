@@ -1,4 +1,4 @@
-"""The README tables of online environment estimation (issue 14), from the study sweeps.
+"""The docs tables of online environment estimation (issue 14), from the study sweeps.
 
 Run: ``python examples/online_estimation_tables.py --study two_link|panda|step|events
 [--workers 2] [--set KEY=VALUE ...]``; prints a markdown table. The sweeps are

@@ -71,7 +71,7 @@ def test_a_run_at_a_wrist_singularity_has_smooth_torques_and_keeps_contact():
 
     With J⁺ damped smoothly the torques change by less than 1 % of their peak per control
     step, stay below the effort limits and the tool keeps the wall (the force itself is
-    slow along the nearly singular pressing direction: README, "Singularities").
+    slow along the nearly singular pressing direction: docs: "Singularities", user/your_own_arm.md).
     """
     from afsmc_pin.experiments.build import build_experiment
     from afsmc_pin.experiments.config import PROJECT_ROOT, load_config

@@ -33,7 +33,9 @@ def test_docs_build_without_warnings(tmp_path):
     assert result.returncode == 0, result.stderr[-6000:]
     html = (tmp_path / "html" / "theory" / "equations.html").read_text(encoding="utf-8")
     # eq. (44) links to the function that implements it
-    assert re.search(r'href="[^"]*afsmc_pin\.controllers\.[\w.]*#afsmc_pin\.[\w.]*afsmc_adapt"', html)
+    assert re.search(
+        r'href="[^"]*afsmc_pin\.controllers\.[\w.]*#afsmc_pin\.[\w.]*afsmc_adapt"', html
+    )
     config = (tmp_path / "html" / "user" / "configuration.html").read_text(encoding="utf-8")
     for key in ("simulation.duration", "estimates.robot.mass_scale", "task.window", "K_P0"):
         assert key in config
@@ -49,7 +51,9 @@ def test_table_blocks_are_well_formed():
 def is_number(cell: str) -> bool:
     """A measured number: starts with one (or a ✓) and holds at most two words
     (``0.0081 % / 0.001 mm``, not ``1 MiB; 10⁶ nodes once its aliases ...``)."""
-    return bool(re.match(r"^[✓✗(+−-]?\s*\**\d", cell)) and len(re.findall(r"[A-Za-z]{3,}", cell)) <= 2
+    return (
+        bool(re.match(r"^[✓✗(+−-]?\s*\**\d", cell)) and len(re.findall(r"[A-Za-z]{3,}", cell)) <= 2
+    )
 
 
 def of_numbers(table: str) -> bool:
@@ -79,7 +83,9 @@ def test_every_table_of_numbers_is_a_generated_block():
 def test_generator_rewrites_a_block_with_its_command_and_date(tmp_path, monkeypatch):
     tables = load_tables()
     page = tmp_path / "page.md"
-    command = f"{sys.executable} -c \"print('| a | b |'); print('| --- | --- |'); print('| 1 | 2 |')\""
+    command = (
+        f"{sys.executable} -c \"print('| a | b |'); print('| --- | --- |'); print('| 1 | 2 |')\""
+    )
     page.write_text(
         f"text\n\n<!-- table: demo\ncommand: {command}\nrecorded: 2026-01-01 abc1234\n-->\n"
         "*As recorded: `x`, 2026-01-01 (commit abc1234).*\n\n| a | b |\n| --- | --- |\n| 0 | 0 |\n"

@@ -6,7 +6,7 @@ buffers) grows by less than 8 kB in all, i.e. by less than 17 bytes per call. A 
 left one array behind (a growing history, a cache that fills) would keep at least ~100
 bytes per call, 50 kB here; the tolerance is for the interpreter's own small-object
 bookkeeping. Temporaries that a call allocates and frees again are NOT asserted on (NumPy
-expressions allocate them): the test measures the largest, and the README's speed section
+expressions allocate them): the test measures the largest, and the docs' dated speed measurements (docs/developer/speed_history.md)
 reports it.
 """
 

@@ -21,6 +21,7 @@ from typing import Any
 import pydantic
 from docutils import nodes
 from docutils.statemachine import StringList
+from house_docstrings import escape_bars, split_entries
 from pydantic.fields import FieldInfo
 from pydantic_core import PydanticUndefined
 from sphinx.application import Sphinx
@@ -28,8 +29,6 @@ from sphinx.ext.napoleon import Config as NapoleonConfig
 from sphinx.ext.napoleon.docstring import NumpyDocstring
 from sphinx.util.docutils import SphinxDirective
 from sphinx.util.nodes import nested_parse_with_titles
-
-from house_docstrings import escape_bars, split_entries
 
 #: Where in a config each registry's sections go, by the registry's ``kind``.
 PLUGIN_KEYS = {
@@ -101,7 +100,9 @@ def constraints_text(field: FieldInfo) -> str:
         for name, symbol in symbols.items():
             value = getattr(item, name, None)
             if value is not None:
-                parts.append(f"{symbol} {value:g}" if isinstance(value, float) else f"{symbol} {value}")
+                parts.append(
+                    f"{symbol} {value:g}" if isinstance(value, float) else f"{symbol} {value}"
+                )
     return ", ".join(parts)
 
 
@@ -145,7 +146,9 @@ def _absolute(match: re.Match[str], module: Any) -> str:
     return f":{role}:`{tilde or '~'}{full}`"
 
 
-def field_table(model: type[pydantic.BaseModel], prefix: str) -> tuple[list[str], list[tuple[str, type]]]:
+def field_table(
+    model: type[pydantic.BaseModel], prefix: str
+) -> tuple[list[str], list[tuple[str, type]]]:
     """A list-table of ``model``'s fields, and the nested sections to describe after it."""
     lines = [
         ".. list-table::",
@@ -166,7 +169,9 @@ def field_table(model: type[pydantic.BaseModel], prefix: str) -> tuple[list[str]
         )
         if section is not None and section is not model:
             nested.append((key, section))
-            description = f"section: see ``{key}`` below" + (f"; {description}" if description else "")
+            description = f"section: see ``{key}`` below" + (
+                f"; {description}" if description else ""
+            )
         lines += [
             f"   * - ``{key}``",
             f"     - {cell(type_name(field.annotation))}",
@@ -195,9 +200,8 @@ def section_lines(key: str, model: type[pydantic.BaseModel], level: str) -> list
 
 def registries() -> list[Any]:
     """Every plugin registry of the package, found in its sub-packages' namespaces."""
-    from afsmc_pin.registry import Registry
-
     import afsmc_pin
+    from afsmc_pin.registry import Registry
 
     found: dict[int, Any] = {}
     for info in pkgutil.walk_packages(afsmc_pin.__path__, "afsmc_pin."):

@@ -44,8 +44,10 @@ def split_entries(lines: list[str]) -> list[str]:
             section_indent = line[: len(line) - len(line.lstrip())] if named else None
             out.append(line)
             continue
-        at_section_indent = section_indent is not None and line.strip() and (
-            line[: len(line) - len(line.lstrip())] == section_indent
+        at_section_indent = (
+            section_indent is not None
+            and line.strip()
+            and (line[: len(line) - len(line.lstrip())] == section_indent)
         )
         if at_section_indent and out and not out[-1].strip() and not _ENTRY.match(line):
             # Prose after the last entry: two blank lines end napoleon's section.
@@ -134,8 +136,10 @@ def link_errata(line: str) -> str:
     return "".join(pieces)
 
 
-def process_docstring(app: Sphinx, what: str, name: str, obj: Any, options: Any, lines: list[str]) -> None:
-    """autodoc hook, before napoleon: entries split, bars escaped, ERRATA linked.
+def process_docstring(
+    app: Sphinx, what: str, name: str, obj: Any, options: Any, lines: list[str]
+) -> None:
+    """Autodoc hook, before napoleon: entries split, bars escaped, ERRATA linked.
 
     An attribute's first line is never ``type: description`` here (napoleon would read the
     text before a colon as a type): a blank line in front keeps it a description.
@@ -145,7 +149,9 @@ def process_docstring(app: Sphinx, what: str, name: str, obj: Any, options: Any,
         lines.insert(0, "")
 
 
-def skip_member(app: Sphinx, what: str, name: str, obj: Any, skip: bool, options: Any) -> bool | None:
+def skip_member(
+    app: Sphinx, what: str, name: str, obj: Any, skip: bool, options: Any
+) -> bool | None:
     """Skip a named tuple's field accessors: its ``Attributes`` section documents them."""
     if what == "class" and (getattr(obj, "__doc__", "") or "").startswith("Alias for field number"):
         return True

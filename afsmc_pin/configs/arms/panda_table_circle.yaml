@@ -22,7 +22,7 @@ environment:
     friction: {coulomb: 0.2, viscous: 1.0, regularization_velocity: 1.0e-3}
 controller:
   type: afsmc
-  # No gains: derived from the controller's model at q0 (README, "Gains from the model").
+  # No gains: derived from the controller's model at q0 (docs: "Gains from the model").
   period: 5.0e-4
 references:
   force: {type: minimum_jerk, final: 10.0, duration: 0.5}

@@ -3,7 +3,7 @@
 #  - t = 3 s: the wall withdraws by 5 mm for 10 ms (the tool crosses a gap; contact opens),
 #  - t = 5 s: the force sensor drops out for 50 ms (it repeats its last value),
 #  - t = 7 s: the stiffness steps ×5 (foam → wood) and stays.
-# What happens per event is in metrics.json ("events") and in README "Scheduled events".
+# What happens per event is in metrics.json ("events") and in the docs, "Scheduled events".
 name: paper_events
 description: "AFSMC on the paper's arm with scheduled faults - a 10 ms gap, a ×5 stiffness step, a 50 ms sensor dropout"
 seed: 0

@@ -35,7 +35,7 @@ controllers:
     theta0: [-7.5, -5.0, -2.5, 0.0, 2.5, 5.0]
     membership: paper_steep
   # The paper gives no gains for its baselines (ERRATA); these are ours, sized for its heavy
-  # arm. Left out, every controller derives its gains from its model at q0 (README, "Gains
+  # arm. Left out, every controller derives its gains from its model at q0 (docs: "Gains
   # from the model"); here they are fixed so that the paper's comparisons stay as reported.
   smc1: {lambda: 1.0, K_D: 1000.0, K_p: 20.0}
   smc2: {lambda: 1.0, K_D: 1000.0, K_p: 20.0}

@@ -1,7 +1,7 @@
 # Issue 14: does learning the environment online help when the controller's beliefs are
 # wrong? Fig. 6's stiffness cases (k̂ = 0.5k, k, 1.5k, 2k, Ḟ = k̂ẋ) and a wall 5 mm farther
 # or nearer than believed, each without and with `estimates.online: {type: rls}`.
-# 1 ms step and period (the paper's 0.2 ms changes none of the conclusions; see README
+# 1 ms step and period (the paper's 0.2 ms changes none of the conclusions; see the docs,
 # "Online environment estimation"). Table: examples/online_estimation_tables.py --study two_link.
 name: online_estimation
 description: Fig. 6 stiffness cases and a wall ±5 mm off, without and with online estimation

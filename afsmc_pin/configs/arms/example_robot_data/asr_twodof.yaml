@@ -1,6 +1,6 @@
 # asr_twodof from example-robot-data, n = 2 (a small planar arm, no gravity in its plane):
 # presses 5 N along x on a plane 0.1 mm beyond the tip's start point, then draws a 1 cm line
-# along y. No gains: every controller derives its own from its model at q0 (README, "Gains
+# along y. No gains: every controller derives its own from its model at q0 (docs: "Gains
 # from the model").
 name: asr_twodof_press
 description: asr_twodof (example-robot-data) pressing 5 N on a plane, 1 cm line, no gains given

@@ -1,6 +1,6 @@
 # baxter's left arm from example-robot-data, n = 7 (the head, the right arm and the grippers
 # locked): presses 10 N down on a table 0.1 mm below the gripper's start point, then draws a
-# 3 cm line. No gains: every controller derives its own from its model at q0 (README, "Gains
+# 3 cm line. No gains: every controller derives its own from its model at q0 (docs: "Gains
 # from the model").
 name: baxter_left_press
 description: baxter left arm (example-robot-data) pressing 10 N on a table, 3 cm line, no gains given

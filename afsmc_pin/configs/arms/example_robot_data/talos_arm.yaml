@@ -1,6 +1,6 @@
 # talos_arm from example-robot-data, n = 6: presses 10 N along its tool axis on a plane
 # 0.1 mm beyond the tool's start point, then draws a 3 cm line, orientation held. No gains: every
-# controller derives its own from its model at q0 (README, "Gains from the model").
+# controller derives its own from its model at q0 (docs: "Gains from the model").
 name: talos_arm_press
 description: talos_arm (example-robot-data) pressing 10 N along its tool axis on a plane, 3 cm line, no
   gains given
@@ -18,7 +18,7 @@ environment:
     normal: [0.3419, -0.0863, 0.9358]
   contact: {type: kelvin_voigt, stiffness: 10000.0, damping: 20.0}
 # The URDF declares joint friction (<dynamics friction damping>): the plant has it, the
-# controller's model reads it, and the controller compensates it (README, "Joint friction").
+# controller's model reads it, and the controller compensates it (docs: "Joint friction").
 controller: {type: afsmc, period: 0.001, friction_compensation: true}
 references:
   force: {type: minimum_jerk, final: 10.0, duration: 0.5}

@@ -1,6 +1,6 @@
 # ur3_gripper from example-robot-data, n = 6: presses 10 N along its tool axis on a plane
 # 0.1 mm beyond the tool's start point, then draws a 3 cm line, orientation held. No gains: every
-# controller derives its own from its model at q0 (README, "Gains from the model").
+# controller derives its own from its model at q0 (docs: "Gains from the model").
 name: ur3_gripper_press
 description: ur3_gripper (example-robot-data) pressing 10 N along its tool axis on a plane, 3 cm line,
   no gains given
