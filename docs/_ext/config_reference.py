@@ -1,12 +1,13 @@
 """The configuration reference, generated from the pydantic schema at build time.
 
-``{config-reference}`` (a MyST directive) walks :class:`afsmc_pin.experiments.config.
-ExperimentConfig` field by field, nested sections included, and then every plugin
-registry of the package (controllers, contact models, surfaces, references, online
-estimators, events, plants), found by scanning the sub-packages for
-:class:`afsmc_pin.registry.Registry` instances: a new registry or plugin joins the page
-without an edit here. Each field gives its key, type, default (or *required*), constraints
-and description; each section its docstring, through napoleon as autodoc would.
+``.. config-reference::`` (a reST directive; in a MyST page, inside ``{eval-rst}``) walks
+:class:`afsmc_pin.experiments.config.ExperimentConfig` field by field, nested sections
+included, and then every plugin registry of the package (controllers, contact models,
+surfaces, references, online estimators, events, plants), found by scanning the
+sub-packages for :class:`afsmc_pin.registry.Registry` instances: a new registry or plugin
+joins the page without an edit here. Each field gives its key, type, default (or
+*required*), constraints and description; each section its docstring, through napoleon as
+autodoc would.
 """
 
 from __future__ import annotations
@@ -51,6 +52,8 @@ def type_name(annotation: Any) -> str:
     args = typing.get_args(annotation)
     if annotation is type(None):
         return "None"
+    if origin is typing.Annotated:
+        return type_name(args[0])
     if origin is typing.Literal:
         return " | ".join(repr(arg) for arg in args)
     if origin in (typing.Union, types.UnionType):
@@ -108,7 +111,7 @@ def constraints_text(field: FieldInfo) -> str:
 
 def cell(text: str) -> str:
     """One list-table cell: never empty, one line."""
-    return " ".join(text.split()) or "\\-"
+    return escape_bars(" ".join(text.split())) or "\\-"
 
 
 def docstring_lines(obj: Any) -> list[str]:
@@ -230,7 +233,7 @@ def plugin_lines(registry: Any) -> list[str]:
         lines += [f"Class: :class:`~{cls.__module__}.{cls.__qualname__}`.", ""]
         summary = (cls.__doc__ or "").strip().split("\n\n")[0]
         if summary:
-            lines += [" ".join(summary.split()), ""]
+            lines += [escape_bars(" ".join(summary.split())), ""]
         params = getattr(cls, "Params", None)
         if isinstance(params, type) and issubclass(params, pydantic.BaseModel):
             if params.model_fields:
@@ -244,7 +247,7 @@ def plugin_lines(registry: Any) -> list[str]:
 
 
 class ConfigReference(SphinxDirective):
-    """``{config-reference}``: the experiment schema, then every plugin registry."""
+    """``.. config-reference::``: the experiment schema, then every plugin registry."""
 
     has_content = False
 
