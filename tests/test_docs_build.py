@@ -120,3 +120,49 @@ def test_readme_links_point_at_pages_that_exist():
     assert len(local) > 20
     missing = [link for link in local if not (ROOT / link).exists()]
     assert missing == []
+
+
+def house_docstrings():
+    sys.path.insert(0, str(ROOT / "docs" / "_ext"))
+    try:
+        import house_docstrings as module
+    finally:
+        sys.path.pop(0)
+    return module
+
+
+@pytest.mark.skipif(importlib.util.find_spec("sphinx") is None, reason="needs the [docs] extra")
+def test_a_reference_to_a_moved_function_fails_the_build(tmp_path):
+    (tmp_path / "conf.py").write_text(
+        "import sys\n"
+        f"sys.path.insert(0, {str(ROOT / 'docs' / '_ext')!r})\n"
+        "extensions = ['myst_parser', 'house_docstrings']\n",
+        encoding="utf-8",
+    )
+    (tmp_path / "index.md").write_text(
+        "# Page\n\nEq. (44) is {py:func}`afsmc_pin.controllers.moved_away.afsmc_adapt`.\n",
+        encoding="utf-8",
+    )
+    result = subprocess.run(
+        [sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", str(tmp_path),
+         str(tmp_path / "html")],
+        capture_output=True, text=True, check=False,
+    )  # fmt: skip
+    assert result.returncode != 0
+    assert "unresolved Python reference func:afsmc_pin.controllers.moved_away" in result.stderr
+
+
+def test_house_docstrings_are_read_as_written():
+    module = house_docstrings()
+    lines = ["Parameters", "----------", "q : joint positions [rad], (n,).", "", "Prose after."]
+    assert module.split_entries(lines) == [
+        "Parameters", "----------", "q", "    joint positions [rad], (n,).", "", "", "Prose after.",
+    ]  # fmt: skip
+    assert module.escape_bars("max |F − F_d| and ``a|b``") == "max \\|F − F_d\\| and ``a|b``"
+    assert module.link_errata("eq. 55 (ERRATA 1); ERRATA_CHOICES") == (
+        "eq. 55 (:ref:`ERRATA 1 <errata-1>`); ERRATA_CHOICES"
+    )
+    returns = module.returns_as_field(
+        ["Returns", "-------", "Joint torques τ [N·m], (n,): a", "view."]
+    )
+    assert returns == ["", "", ":returns: Joint torques τ [N·m], (n,): a", "    view.", ""]

@@ -201,7 +201,8 @@ def modules_first() -> None:
 
 
 def setup(app: Sphinx) -> dict[str, Any]:
-    """Connect the hooks."""
+    """Connect the hooks (autodoc's events need autodoc)."""
+    app.setup_extension("sphinx.ext.autodoc")
     modules_first()
     app.connect("autodoc-process-docstring", process_docstring, priority=100)
     app.connect("autodoc-skip-member", skip_member)
