@@ -158,10 +158,52 @@ def skip_member(
     return None
 
 
-def missing_reference(app: Sphinx, env: Any, node: nodes.Element, contnode: nodes.Node) -> None:
-    """Warn of an unresolved Python reference made by a hand-written page."""
+def canonical_name(target: str) -> str | None:
+    """Where the object a dotted public name gives is defined, or None if it gives nothing.
+
+    ``afsmc_pin.controllers.AFSMC`` → ``afsmc_pin.controllers.afsmc.AFSMC``.
+    """
+    import importlib
+
+    parts = target.split(".")
+    for split in range(len(parts), 0, -1):
+        try:
+            value: Any = importlib.import_module(".".join(parts[:split]))
+        except ImportError:
+            continue
+        try:
+            for name in parts[split:]:
+                value = getattr(value, name)
+        except AttributeError:
+            return None
+        module, qualname = getattr(value, "__module__", None), getattr(value, "__qualname__", None)
+        if isinstance(module, str) and isinstance(qualname, str):
+            return f"{module}.{qualname}"
+        return None
+    return None
+
+
+def missing_reference(
+    app: Sphinx, env: Any, node: nodes.Element, contnode: nodes.Node
+) -> nodes.Node | None:
+    """A public name resolves to its definition; else warn, from a hand-written page.
+
+    The API reference documents each object where it is defined; a page may name it by the
+    path users import (``afsmc_pin.controllers.Feedback``): that resolves to the definition.
+    A name that gives no object, or one that is not documented, is a warning.
+    """
     if node.get("refdomain") != "py":
         return None
+    target = node.get("reftarget", "")
+    canonical = canonical_name(target) if target.startswith("afsmc_pin") else None
+    if canonical is not None and canonical != target:
+        domain = env.get_domain("py")
+        found = domain.resolve_xref(
+            env, node.get("refdoc", ""), app.builder, node.get("reftype"), canonical, node,
+            contnode,
+        )  # fmt: skip
+        if found is not None:
+            return found
     document = node.get("refdoc", "")
     if document.startswith("api/"):
         return None
