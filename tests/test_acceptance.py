@@ -5,9 +5,10 @@ from __future__ import annotations
 import pytest
 
 from afsmc_pin.cli import main
-from afsmc_pin.experiments.acceptance import judge
 from afsmc_pin.experiments.config import PROJECT_ROOT
-from afsmc_pin.experiments.sweep import CaseResult, SweepCase
+from afsmc_pin.experiments.studies.acceptance import judge
+from afsmc_pin.experiments.studies.sweep import SweepCase
+from afsmc_pin.experiments.studies.sweep_case import CaseResult
 
 CASE = SweepCase(0, {"controller.type": "afsmc"})
 
@@ -102,6 +103,9 @@ def test_the_command_writes_the_arm_by_controller_table(tmp_path, capsys):
     table = (tmp_path / "acceptance.md").read_text()
     assert "| experiment | smc2 |" in table and "| ur5 | ✓ " in table
     assert "1 of 1 runs pass" in table
+    # The recorded command makes the table again: the overrides are part of it.
+    assert table.startswith(f"`afsmc-pin acceptance {config} --controllers smc2 --set "
+                            "simulation.duration=3.2 --set references.position=null`")  # fmt: skip
     assert (tmp_path / "ur5" / "results.csv").is_file()
 
 

@@ -7,14 +7,15 @@ import pytest
 from afsmc_pin.cli import main
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.config import PROJECT_ROOT
-from afsmc_pin.experiments.friction_study import (
+from afsmc_pin.experiments.studies.friction_study import (
     JointDynamics,
     replace_block,
     stick_slip_note,
     study_overrides,
     study_verdict,
 )
-from afsmc_pin.experiments.sweep import CaseResult, SweepCase
+from afsmc_pin.experiments.studies.sweep import SweepCase
+from afsmc_pin.experiments.studies.sweep_case import CaseResult
 
 CASE = SweepCase(0, {"controller.type": "afsmc"})
 NOMINAL = str(PROJECT_ROOT / "configs" / "paper" / "nominal.yaml")
@@ -26,6 +27,7 @@ def metrics(**changes):
         "task_force_error_max_N": 0.2,
         "task_force_tolerance_N": 1.0,
         "force_final_N": 20.0,
+        "force_desired_final_N": 20.0,
         "force_steady_mean_abs_error_N": 0.2,
         "position_max_abs_error_after_3s_m": {"x": 1e-3, "z": 0.0},
         "contact_loss_time_s": None,
@@ -96,7 +98,9 @@ def test_the_command_writes_the_table_and_the_readme_block(tmp_path, capsys):
     assert "| nominal | ✗" in printed
     assert "Coulomb 2 N·m, viscous 0.1 N·m·s/rad, armature 0.1 kg·m² on every joint" in printed
     table = (out / "friction.md").read_text()
-    assert table.startswith("`afsmc-pin friction --coulomb 2 --duration 0.3`")
+    # The line beside the numbers makes them again: configs, options and --set overrides.
+    assert table.startswith(f"`afsmc-pin friction {NOMINAL} --coulomb 2 --duration 0.3 "
+                            "--controllers hybrid_pid`")  # fmt: skip
     assert table in readme.read_text() and readme.read_text().endswith("end\n")
     assert (out / "nominal" / "results.csv").is_file()
     assert main(["friction", NOMINAL, "--coulomb", "-1", "--out", str(out), "--quiet"]) == 2

@@ -10,29 +10,18 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from afsmc_pin.experiments.executor import Executor
-
-
-def _finite_number(text: str, lowest: float, strict: bool) -> float:
-    """``text`` as a finite float above ``lowest`` (or at least it), else an argparse error."""
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and (value > lowest if strict else value >= lowest)):
-        bound = f"> {lowest:g}" if strict else f">= {lowest:g}"
-        raise argparse.ArgumentTypeError(f"invalid value '{text}': give a number {bound}")
-    return value
+    from afsmc_pin.experiments.executors.executor import Executor
 
 
 def positive_number(text: str) -> float:
     """A command-line number that must be finite and > 0."""
-    return _finite_number(text, 0.0, strict=True)
-
-
-def non_negative_number(text: str) -> float:
-    """A command-line number that must be finite and >= 0."""
-    return _finite_number(text, 0.0, strict=False)
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"invalid value '{text}': give a number > 0")
+    return value
 
 
 def add_config_arguments(parser: argparse.ArgumentParser) -> None:
@@ -106,7 +95,7 @@ def add_workers_argument(parser: argparse.ArgumentParser) -> None:
 def scheduler_argument(text: str) -> str:
     """``--scheduler``: checked to be ``tcp://host:port`` before anything connects."""
     from afsmc_pin.exceptions import ConfigError
-    from afsmc_pin.experiments.dask_executor import checked_scheduler_address
+    from afsmc_pin.experiments.executors.dask_cluster import checked_scheduler_address
 
     try:
         return str(checked_scheduler_address(text))
@@ -119,7 +108,7 @@ def executor_from_args(args: argparse.Namespace, tasks: int | None = None) -> Ex
 
     ``tasks``: how many tasks will run, if known (no more local workers start).
     """
-    from afsmc_pin.experiments.executor import make_executor
+    from afsmc_pin.experiments.executors.executor import make_executor
 
     return make_executor(args.workers, args.scheduler, args.dask, tasks)
 
@@ -132,7 +121,7 @@ def arm_study_inputs(
     ``args.configs`` (files or shipped names) or the shipped configs matching
     ``default_globs``; ``--controllers A,B`` or acceptance's six.
     """
-    from afsmc_pin.experiments.acceptance import DEFAULT_CONTROLLERS
+    from afsmc_pin.experiments.studies.acceptance import DEFAULT_CONTROLLERS
     from afsmc_pin.shipped import SHIPPED_CONFIGS, find_config
 
     paths = [find_config(path) for path in args.configs] or sorted(
@@ -144,6 +133,19 @@ def arm_study_inputs(
         else tuple(name.strip() for name in args.controllers.split(",") if name.strip())
     )
     return paths, controllers
+
+
+def recorded_command(name: str, args: argparse.Namespace, options: list[str]) -> str:
+    """The command line that made a table: ``afsmc-pin NAME CONFIG... OPTIONS --set k=v...``.
+
+    ``args.configs`` and ``args.overrides`` (shell-quoted) around ``options``, so the line
+    written beside the numbers makes them again.
+    """
+    import shlex
+
+    words = ["afsmc-pin", name, *map(str, args.configs), *options]
+    words += [word for text in args.overrides for word in ("--set", shlex.quote(text))]
+    return " ".join(words)
 
 
 def progress_bar(

@@ -13,8 +13,8 @@ from afsmc_pin.commands.common import (
     add_workers_argument,
     arm_study_inputs,
     executor_from_args,
-    non_negative_number,
     positive_number,
+    recorded_command,
 )
 
 
@@ -33,21 +33,15 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "file. Exit code 0 if every run passes, 1 if one fails, 2 for bad input.",
     )
     parser.add_argument("configs", nargs="*", metavar="CONFIG")
-    parser.add_argument(
-        "--coulomb", type=non_negative_number, default=1.0, help="F_c [N·m] (default 1)"
-    )
+    parser.add_argument("--coulomb", type=float, default=1.0, help="F_c [N·m] (default 1)")
     parser.add_argument(
         "--static",
-        type=non_negative_number,
+        type=float,
         default=None,
         help="breakaway F_s [N·m] (default: F_c)",
     )
-    parser.add_argument(
-        "--viscous", type=non_negative_number, default=0.1, help="b [N·m·s/rad] (default 0.1)"
-    )
-    parser.add_argument(
-        "--armature", type=non_negative_number, default=0.1, help="I_a [kg·m²] (default 0.1)"
-    )
+    parser.add_argument("--viscous", type=float, default=0.1, help="b [N·m·s/rad] (default 0.1)")
+    parser.add_argument("--armature", type=float, default=0.1, help="I_a [kg·m²] (default 0.1)")
     parser.add_argument(
         "--duration",
         type=positive_number,
@@ -85,7 +79,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def main(args: argparse.Namespace) -> int:
     """Run, judge, print and write the table."""
     from afsmc_pin.experiments.config import parse_override
-    from afsmc_pin.experiments.friction_study import (
+    from afsmc_pin.experiments.studies.friction_study import (
         JointDynamics,
         replace_block,
         run_friction_study,
@@ -110,7 +104,8 @@ def main(args: argparse.Namespace) -> int:
     if args.duration != 10.0:
         options.append(f"--duration {args.duration:g}")
     options += ["--known"] if args.known else []
-    command = " ".join(["afsmc-pin friction", *options])
+    options += [] if args.controllers is None else [f"--controllers {args.controllers}"]
+    command = recorded_command("friction", args, options)
     text = f"`{command}`\n\n{study.markdown()}\n"
     atomic_write_text(out / "friction.md", text)
     print(study.markdown())
