@@ -21,7 +21,8 @@ class MujocoOptions(StrictModel):
     ``contact: model`` turns MuJoCo's contacts off and applies the project's contact law
     (``environment.contact``) at the tool; ``native`` lets MuJoCo's soft contact act between
     a sphere of ``tool_radius`` at the task frame and the surface, with ``solref``/``solimp``
-    derived from the configured stiffness and damping (:func:`native_solref`).
+    derived from the configured stiffness and damping
+    (:func:`~afsmc_pin.simulation.mujoco_model.native_solref`).
     """
 
     contact: Literal["model", "native"] = "model"
