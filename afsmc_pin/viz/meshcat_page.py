@@ -1,6 +1,6 @@
 """A meshcat page in headless Chromium: wait until drawn, seek the replay, hide nodes, shoot.
 
-Used to check exports in a real browser and to render the README's screenshot.
+Used to check exports in a real browser and to render the screenshots in the README and docs/img.
 """
 
 from __future__ import annotations
