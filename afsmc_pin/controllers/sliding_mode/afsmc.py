@@ -223,7 +223,8 @@ class AFSMCParams(SlidingModeParams):
     cycle near ω, with an amplitude proportional to F. With K_I = 0, Im D = 0 at
     ω² = 2λK_P/I and Re D < 0 needs K_P/I < λ/2, which the derived gains (K_P/I = κ ≥ 20λ)
     exclude while the model's inertia is right. On the xArm 7 with 1 N·m friction per joint
-    (per-joint coordinates, measured before ``inertia`` became the default) the derived K_I0 (κ = 265 1/s, λ = 10 1/s: ω ≈ 8.8 rad/s predicted for one joint)
+    (per-joint coordinates, measured before ``inertia`` became the default) the derived K_I0
+    (κ = 265 1/s, λ = 10 1/s: ω ≈ 8.8 rad/s predicted for one joint)
     stick-slips between 8.3 and 11.9 N at 0.78 Hz, and ``K_I0: 0`` removes the cycle
     (``afsmc-pin friction``). K_I0 = 0 is not the default: without the PI pair s converges
     only as fast as θ̂ adapts, and on arms without friction the force error over the last
