@@ -221,8 +221,9 @@ def test_a_closed_port_is_a_one_line_error():
         make_executor(1, scheduler=f"tcp://127.0.0.1:{port}")
 
 
+#: Long enough (6 runs of 30 s) that a warm cache cannot finish the sweep before the Ctrl-C.
 CTRL_C_SWEEP = """base: {base}
-overrides: {{simulation.duration: 3.0, simulation.step: 1.0e-3, controller.period: 1.0e-3}}
+overrides: {{simulation.duration: 30.0, simulation.step: 1.0e-3, controller.period: 1.0e-3}}
 grid: {{seed: [1, 2, 3, 4, 5, 6]}}
 """
 

@@ -14,7 +14,7 @@ import numba
 import numpy as np
 import pytest
 
-from afsmc_pin import compiled
+from afsmc_pin import workspace
 from afsmc_pin.exceptions import MeasurementError
 from afsmc_pin.experiments import load_config
 from afsmc_pin.experiments.config import DEFAULT_CONFIG
@@ -37,7 +37,7 @@ def guarded_buffers(monkeypatch):
         inside[:] = 0.0
         return inside
 
-    original = compiled.new_workspace
+    original = workspace.new_workspace
     for module in list(sys.modules.values()):
         if getattr(module, "new_workspace", None) is original:
             monkeypatch.setattr(module, "new_workspace", guarded)
