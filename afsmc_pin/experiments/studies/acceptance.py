@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from afsmc_pin.experiments.executors.executor import Executor
+from afsmc_pin.experiments.reports.markdown import markdown_table
 from afsmc_pin.experiments.studies.sweep import Sweep
 from afsmc_pin.experiments.studies.sweep_case import CaseResult
 from afsmc_pin.experiments.studies.sweep_runner import run_sweeps
@@ -153,11 +154,10 @@ class AcceptanceTable(NamedTuple):
 
     def markdown(self) -> str:
         """One row per experiment: per controller ✓ with (force error %, path error mm) or ✗ why."""
-        header = "| experiment | " + " | ".join(self.controllers) + " |"
-        lines = [header, "| --- |" + " --- |" * len(self.controllers)]
-        for name, verdicts in self.verdicts():
-            cells = [_cell(verdict) for verdict in verdicts]
-            lines.append(f"| {name} | " + " | ".join(cells) + " |")
+        lines = markdown_table(
+            ["experiment", *self.controllers],
+            ([name, *map(_cell, verdicts)] for name, verdicts in self.verdicts()),
+        )
         passed = sum(v.passed for _, verdicts in self.verdicts() for v in verdicts)
         total = sum(len(verdicts) for _, verdicts in self.verdicts())
         lines.append("")

@@ -23,6 +23,7 @@ from typing import Any, NamedTuple
 
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.executors.executor import Executor
+from afsmc_pin.experiments.reports.markdown import markdown_table
 from afsmc_pin.experiments.studies.acceptance import (
     DEFAULT_CONTROLLERS,
     AcceptanceTable,
@@ -148,13 +149,10 @@ class FrictionStudy(NamedTuple):
     def markdown(self) -> str:
         """One row per arm config, one column per controller; a failing cell says why."""
         controllers = self.table.controllers
-        lines = [
-            "| experiment | " + " | ".join(controllers) + " |",
-            "| --- |" + " --- |" * len(controllers),
-        ]
-        for sweep_table in self.table.tables:
-            cells = [_cell(result) for result in sweep_table.results]
-            lines.append(f"| {sweep_table.sweep.name} | " + " | ".join(cells) + " |")
+        lines = markdown_table(
+            ["experiment", *controllers],
+            ([t.sweep.name, *map(_cell, t.results)] for t in self.table.tables),
+        )
         passed, total = self.counts
         told = (
             "told to the controller, compensated (friction_compensation)"
