@@ -16,7 +16,11 @@ environment:
     point: [0.367981, 0.206726, 0.251436]
     normal: [-0.2593, 0.3349, 0.9059]
   contact: {type: kelvin_voigt, stiffness: 10000.0, damping: 20.0}
-controller: {type: afsmc, period: 0.001}
+# The URDF declares joint friction (<dynamics friction damping>): the plant has it, the
+# controller's model reads it, and the controller compensates it, as arms/example_robot_data/
+# xarm7 does (uncompensated, AFSMC's torques on joints 1 and 3 grew 2 -> 12 N m over 110 s and
+# the force was lost at 119 s; compensated it holds 120 s within 0.037 N).
+controller: {type: afsmc, period: 0.001, friction_compensation: true}
 references:
   force: {type: minimum_jerk, final: 10.0, duration: 0.5}
   position:
