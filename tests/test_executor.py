@@ -242,9 +242,11 @@ def test_ctrl_c_of_a_dask_study_prints_one_line_and_no_worker_traceback(tmp_path
     except OSError:
         pass  # already held by someone else: the same situation
     # A terminal's Ctrl-C reaches the whole process group: the command and its workers.
+    # As a foreground job: SIGINT at its default (a shell's background job, e.g. a suite
+    # started with `&`, hands its children SIGINT ignored, and Python then keeps ignoring it).
     process = subprocess.Popen(
         command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        start_new_session=True,
+        start_new_session=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )  # fmt: skip
     try:
         assert "on dask LocalCluster" in process.stdout.readline()
