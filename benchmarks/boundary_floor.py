@@ -84,7 +84,9 @@ def rows(n: int = 7) -> dict[str, Callable[[], object]]:
         "numba call, 1 array": lambda: _one(q),
         "numba call, 3 arrays": lambda: _three(q, v, w),
         "numba call, t + 4 arrays": lambda: _five(0.5, q, v, w, buffer),
-        "numba call, t + 4 arrays (3 any-layout read-only)": lambda: _five_any(0.5, q, v, w, buffer),
+        "numba call, t + 4 arrays (3 any-layout read-only)": (
+            lambda: _five_any(0.5, q, v, w, buffer)
+        ),
         "numba call, 10 arrays": lambda: _ten(q, v, w, q, v, w, q, v, w, buffer),
         "stage_inputs (checks and copies, n = 7)": (
             lambda: stage_inputs(next(clock) * 1e-3, q, v, w, buffer)
