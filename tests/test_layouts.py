@@ -103,7 +103,7 @@ def _mark_in_a_kernel(workspace, dims):
     ws.sliding.s[:] = 1.0
     ws.signals.theta_hat[1, :] = 2.0
     ws.signals.s_integral[:] = 3.0
-    ws.rest.T[0, 1] = 4.0
+    ws.rest.coordinates.T[0, 1] = 4.0
     ws.feedback.K_hat[0, 0] = 5.0
     ws.table[-1, -1] = 6.0
     return carve(AFSMCWorkspace, workspace, 0, dims)[1]
@@ -127,7 +127,7 @@ def test_a_kernel_carves_the_views_python_carves():
     ws.sliding.s[:] = 1.0
     ws.signals.theta_hat[1, :] = 2.0
     ws.signals.s_integral[:] = 3.0
-    ws.rest.T[0, 1] = 4.0
+    ws.rest.coordinates.T[0, 1] = 4.0
     ws.feedback.K_hat[0, 0] = 5.0
     ws.table[-1, -1] = 6.0
     np.testing.assert_array_equal(in_kernel, in_python)

@@ -1,13 +1,14 @@
 """Adaptive fuzzy sliding-mode controller, Theorem 1 (eqs. 42-44).
 
-The law acts per coordinate of σ = Tᵀ s. With T = I (``coordinates: joints``, the paper's)
-σ = s and the law is per joint. With ``coordinates: inertia``, T = M̂₀^{1/2} diag(m_j)^{-1/2}
-(:func:`~afsmc_pin.controllers.gains.model_gains.inertia_coordinates`, M̂₀ = M̂(q0)), the
-kinetic energy is ½ Σ_j m_j σ_j² and the robust term's damping T diag(K_P) Tᵀ = κ M̂₀: every
-mode of the velocity loop at κ, where per-joint gains leave a mode of two nearly aligned
-joint axes 100 times slower. Theorem 1 holds in σ unchanged: τ = −T u(σ) gives
-sᵀτ = −σᵀu, and sᵀ(z + JᵀF̄) = σᵀ T⁻¹(z + JᵀF̄), so each u_j(σ_j) meets the torque
-T⁻¹(z + JᵀF̄) along its own coordinate (``docs/theory/aligned_axes.md``).
+The law acts per coordinate of σ = Tᵀ s
+(:mod:`~afsmc_pin.controllers.sliding_mode.law_coordinates`, shared with the ideal law and
+SMC). With T = I (``coordinates: joints``, the paper's) σ = s and the law is per joint. With
+``coordinates: inertia``, T = M̂₀^{1/2} diag(m_j)^{-1/2} (M̂₀ = M̂(q0)), the kinetic energy is
+½ Σ_j m_j σ_j² and the robust term's damping T diag(K_P) Tᵀ = κ M̂₀: every mode of the
+velocity loop at κ, where per-joint gains leave a mode of two nearly aligned joint axes
+100 times slower. Theorem 1 holds in σ unchanged: τ = −T u(σ) gives sᵀτ = −σᵀu, and
+sᵀ(z + JᵀF̄) = σᵀ T⁻¹(z + JᵀF̄), so each u_j(σ_j) meets the torque T⁻¹(z + JᵀF̄) along its
+own coordinate (``docs/theory/aligned_axes.md``).
 """
 
 from __future__ import annotations
@@ -28,6 +29,14 @@ from afsmc_pin.controllers.gains.model_gains import (
 )
 from afsmc_pin.controllers.measurement.feedback import index_views, measure_state, state_views
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
+from afsmc_pin.controllers.sliding_mode.law_coordinates import (
+    CoordinateBuffers,
+    add_joint_torque,
+    coordinate_matrix,
+    joint_damping,
+    law_coordinates,
+    law_coordinates_for,
+)
 from afsmc_pin.controllers.sliding_mode.sliding_mode_controller import (
     SlidingModeController,
     SlidingModeParams,
@@ -43,7 +52,6 @@ from afsmc_pin.controllers.sliding_mode.tsk_fuzzy import (
     fuzzy_output,
     fuzzy_weights,
 )
-from afsmc_pin.controllers.small_linalg import matvec_add
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.workspace import carve, copy_vector, fill_vector
 
@@ -62,8 +70,6 @@ PAPER_TABLE2: dict[str, Any] = {
 #: law acts on σ = Tᵀ s with T ≠ I (``coordinates: inertia``), 0 for σ = s.
 PERIOD, SIGN, GAMMA1, GAMMA2, GAMMA3, COUPLED = range(6)
 LAW_SETTINGS = 6
-#: The coordinates σ = Tᵀ s the law can act on (module docstring).
-COORDINATES = ("joints", "inertia")
 
 
 class AFSMCState(NamedTuple):
@@ -81,31 +87,16 @@ class AFSMCState(NamedTuple):
 
 
 class AFSMCLaw(NamedTuple):
-    """The rest of AFSMC's buffers: the rule base, its settings, τ, σ = Tᵀ s, a scratch, T."""
+    """The rest of AFSMC's buffers: the rule base, its settings, τ, and σ = Tᵀ s, u, T."""
 
     rules: Any = ("RULE_ROWS", "own")
     settings: Any = "LAW_SETTINGS"
     tau: Any = "n"
-    sigma: Any = "n"
-    u: Any = "n"
-    T: Any = ("n", "n")
+    coordinates: Any = CoordinateBuffers
 
 
 #: AFSMC's workspace (:func:`~afsmc_pin.workspace.carve`): the sliding-mode parts and its own.
 AFSMCWorkspace = sliding_mode_layout("AFSMCWorkspace", __name__, AFSMCState, AFSMCLaw)
-
-
-@kernel(inline=True)
-def law_coordinates(s, T, coupled, sigma):
-    """σ = Tᵀ s into ``sigma`` (module docstring); σ = s where not ``coupled``."""
-    if coupled == 0.0:
-        copy_vector(sigma, s)
-        return
-    for j in range(s.size):
-        total = 0.0
-        for k in range(s.size):
-            total += T[k, j] * s[k]
-        sigma[j] = total
 
 
 @kernel(inline=True)
@@ -124,7 +115,7 @@ def afsmc_torque(s, rules, state, sign, tau, T, coupled, u):
     if coupled != 0.0:  # τ = T u, u the law of each coordinate σ_j
         copy_vector(u, tau)
         fill_vector(tau, 0.0)
-        matvec_add(T, u, tau)
+        add_joint_torque(T, u, tau)
 
 
 @kernel(inline=True)
@@ -179,11 +170,11 @@ def afsmc_step(
         ws.sliding, ws.projectors, state.J, feedback.x, feedback.xdot, state.q, state.v,
         feedback.force, feedback.K_hat, ws.table, row, ws.integrals, ws.settings, rows,
     )  # fmt: skip
-    coupled = law.settings[COUPLED]
-    law_coordinates(ws.sliding.s, law.T, coupled, law.sigma)
-    afsmc_torque(law.sigma, law.rules, ws.signals, law.settings[SIGN], law.tau, law.T, coupled,
-                 law.u)  # fmt: skip
-    afsmc_adapt(law.sigma, ws.signals, law.settings)
+    coupled, coordinates = law.settings[COUPLED], law.coordinates
+    law_coordinates(ws.sliding.s, coordinates.T, coupled, coordinates.sigma)
+    afsmc_torque(coordinates.sigma, law.rules, ws.signals, law.settings[SIGN], law.tau,
+                 coordinates.T, coupled, coordinates.u)  # fmt: skip
+    afsmc_adapt(coordinates.sigma, ws.signals, law.settings)
     advance_surfaces(ws.integrals, ws.sliding, law.settings[PERIOD])
 
 
@@ -197,11 +188,10 @@ class AFSMCParams(SlidingModeParams):
     the stable law τ = −(θ̂ᵀW + K_P s + K_I ∫s); −1 flips the overall sign (ERRATA: it
     diverges; kept to demonstrate the guard).
 
-    ``coordinates`` is what the law acts on, per coordinate of σ = Tᵀ s (module docstring):
-    ``joints`` (T = I, σ = s: the paper's law, per joint) or ``inertia``
-    (T = M̂₀^{1/2} diag(m_j)^{-1/2}: every velocity-loop mode at one rate, also where two
-    joint axes nearly align). Left out, it is ``inertia`` when K_P0 is derived and
-    ``joints`` when the config gives K_P0. The gains, θ̂, ê and ∫σ are per coordinate.
+    ``coordinates`` (every sliding-mode law's, :class:`SlidingModeParams`) is what the law
+    acts on, per coordinate of σ = Tᵀ s (module docstring): ``joints`` (T = I, σ = s: the
+    paper's law, per joint) or ``inertia``. Left out, it is ``inertia`` when K_P0 is derived
+    and ``joints`` when the config gives K_P0. The gains, θ̂, ê and ∫σ are per coordinate.
 
     Left out (None), the initial gains come from the estimated model at q0 (see
     :mod:`~afsmc_pin.controllers.gains.model_gains`): K_P0_j = κ m_j, the inner rate κ times the
@@ -244,18 +234,6 @@ class AFSMCParams(SlidingModeParams):
     theta0: tuple[float, ...] | tuple[tuple[float, ...], ...] | None = None
     membership: str | tuple[MembershipFunction, ...] = "paper_steep"
     sign: int = pydantic.Field(1, description="+1 (stable) or -1 (diverges)")
-    coordinates: str | None = pydantic.Field(
-        None, description="joints (the paper's) or inertia; left out: inertia if K_P0 is"
-    )
-
-    @pydantic.field_validator("coordinates")
-    @classmethod
-    def _known_coordinates(cls, coordinates: str | None) -> str | None:
-        if coordinates is not None and coordinates not in COORDINATES:
-            raise ValueError(
-                f"unknown coordinates '{coordinates}' (known: {', '.join(COORDINATES)})"
-            )
-        return coordinates
 
     @classmethod
     def paper_table2(cls, **overrides: Any) -> AFSMCParams:
@@ -309,7 +287,8 @@ class AFSMC(SlidingModeController):
         #: the adapted state θ̂, W, ê, K_P, K_I, ∫σ (:class:`AFSMCState`) and the rule base,
         #: the law's settings, τ, σ = Tᵀ s, a scratch and T (:class:`AFSMCLaw`)
         state, law = self.buffers.signals, self.buffers.rest
-        self.law_settings, self._tau, self.sigma, self.T = law.settings, law.tau, law.sigma, law.T
+        self.law_settings, self._tau = law.settings, law.tau
+        self.sigma, self.T = law.coordinates.sigma, law.coordinates.T
         self.fuzzy = TSKFuzzy(functions, law.rules)
         self.theta_hat, self._W, self.e_hat = state.theta_hat, state.W, state.e_hat
         self.K_P, self.K_I, self.s_integral = state.K_P, state.K_I, state.s_integral
@@ -317,11 +296,7 @@ class AFSMC(SlidingModeController):
         self.law_settings[[PERIOD, SIGN]] = self.period, params.sign
         self.law_settings[[GAMMA1, GAMMA2, GAMMA3]] = params.gamma
         #: T of σ = Tᵀ s (module docstring): I for ``coordinates: joints``
-        self.T[:] = (
-            inertia_coordinates(start_model(context))
-            if params.coordinates == "inertia"
-            else np.eye(n)
-        )
+        self.T[:] = coordinate_matrix(params.coordinates, context)
         self.law_settings[COUPLED] = float(params.coordinates == "inertia")
         self._diagnostics: dict[str, np.ndarray] | None = None
         self._update_state, self._grid_row = self.feedback.state.update, self.references.row
@@ -344,7 +319,7 @@ class AFSMC(SlidingModeController):
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
         """K_P0, K_I0, θ0 and the coordinates left out: from the model at q0 (class docstring)."""
         params = super().with_model_gains(params, context)
-        coordinates = params.coordinates or ("inertia" if params.K_P0 is None else "joints")
+        coordinates = law_coordinates_for(params.coordinates, params.K_P0 is None)
         update: dict[str, Any] = {"coordinates": coordinates}
         if params.K_P0 is not None and params.K_I0 is not None and params.theta0 is not None:
             return params.model_copy(update=update)
@@ -405,7 +380,7 @@ class AFSMC(SlidingModeController):
     @property
     def joint_damping(self) -> np.ndarray:
         """T diag(K_P) Tᵀ, the robust term's damping of s in joint space now [N·m·s/rad], (n, n)."""
-        return self.T @ np.diag(self.K_P) @ self.T.T
+        return joint_damping(self.T, self.K_P)
 
     def diagnostics(self) -> dict[str, np.ndarray]:
         """Sliding variables plus the adapted parameters θ̂, ê, K_P, K_I.

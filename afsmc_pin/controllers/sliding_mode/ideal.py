@@ -1,4 +1,22 @@
-"""The ideal (computed-torque) sliding-mode law of eq. (22), the base of SMC1/SMC2 (eq. 25)."""
+"""The ideal (computed-torque) sliding-mode law of eq. (22), the base of SMC1/SMC2 (eq. 25).
+
+The feedback part −K_D s (and SMC's −K_p φ(s)) acts per coordinate of σ = Tᵀ s
+(:mod:`~afsmc_pin.controllers.sliding_mode.law_coordinates`, shared with AFSMC):
+
+    τ = τ_e + ẑ − T (K_D σ + K_p φ(σ)),    σ = Tᵀ s.
+
+With T = I (``coordinates: joints``, the paper's) this is eq. (22)/(25) per joint. With the
+inertia coordinates T = M̂₀^{1/2} diag(m_j)^{-1/2} and the derived K_D = κ m_j the damping
+of s is T diag(K_D) Tᵀ = κ M̂₀, so M̂ ṡ ≈ −κ M̂₀ s: every mode of the velocity loop decays at
+κ = 0.5/Δt, where per-joint K_D = κ m_j leave the mode of two nearly aligned joint axes at
+2.5 1/s (``docs/theory/aligned_axes.md``). The proofs hold per coordinate: with
+L = ½ sᵀ M s and M ṡ + C s = τ − τ_e − z (eqs. 19-20), Δz = ẑ − z,
+
+    L̇ = sᵀ Δz − σᵀ K_D σ − σᵀ K_p φ(σ) = Σ_j [σ_j (T⁻¹Δz)_j − K_Dj σ_j² − K_pj σ_j φ(σ_j)],
+
+since sᵀ T u = σᵀ u and sᵀ Δz = σᵀ T⁻¹ Δz: eq. (24) (Δz = 0) gives L̇ = −σᵀ K_D σ ≤ 0, and
+eq. (27)'s condition reads K_pj ≥ |(T⁻¹ Δz)_j| per coordinate.
+"""
 
 from __future__ import annotations
 
@@ -13,6 +31,14 @@ from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.measurement.feedback import index_views, measure_state, state_views
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
+from afsmc_pin.controllers.sliding_mode.law_coordinates import (
+    CoordinateBuffers,
+    add_joint_torque,
+    coordinate_matrix,
+    joint_damping,
+    law_coordinates,
+    law_coordinates_for,
+)
 from afsmc_pin.controllers.sliding_mode.reference_motion import (
     MotionBuffers,
     ReferenceMotion,
@@ -33,10 +59,10 @@ from afsmc_pin.workspace import carve
 
 #: Entries of a model-based law's settings (:class:`ModelLaw`): Δt, the switching
 #: function's code (:data:`~afsmc_pin.controllers.sliding_mode.switching.SWITCHING_KINDS`,
-#: negative for
-#: none: the ideal law) and its width w.
-PERIOD, SWITCHING, WIDTH = range(3)
-LAW_SETTINGS = 3
+#: negative for none: the ideal law), its width w, and 1 where the feedback acts on
+#: σ = Tᵀ s with T ≠ I (``coordinates: inertia``), 0 for σ = s.
+PERIOD, SWITCHING, WIDTH, COUPLED = range(4)
+LAW_SETTINGS = 4
 
 
 class ModelLaw(NamedTuple):
@@ -50,9 +76,16 @@ class ModelLaw(NamedTuple):
     settings: Any = "LAW_SETTINGS"
 
 
+class ModelRest(NamedTuple):
+    """The model-based laws' other buffers: the reference motion, σ = Tᵀ s, u and T."""
+
+    motion: Any = MotionBuffers
+    coordinates: Any = CoordinateBuffers
+
+
 #: The model-based laws' workspace (:func:`~afsmc_pin.workspace.carve`): the sliding-mode
-#: parts, the law (logged) and the reference motion.
-IdealWorkspace = sliding_mode_layout("IdealWorkspace", __name__, ModelLaw, MotionBuffers)
+#: parts, the law (logged), the reference motion and the law's coordinates.
+IdealWorkspace = sliding_mode_layout("IdealWorkspace", __name__, ModelLaw, ModelRest)
 
 
 @kernel(inline=True)
@@ -85,6 +118,29 @@ def ideal_torque_into(tau_e, z_hat, s, K_D, tau):
         tau[j] = (tau_e[j] + z_hat[j]) - K_D[j] * s[j]
 
 
+@kernel(inline=True)
+def model_law_into(s, law, coordinates):
+    """Eq. (22), and eq. (25)'s switching term where the settings name one, into ``law.tau``.
+
+    Per joint (not ``COUPLED``): τ = τ_e + ẑ − K_D s − K_p φ(s). In coordinates σ = Tᵀ s
+    (module docstring): u = −K_D σ − K_p φ(σ), τ = τ_e + ẑ + T u.
+    """
+    settings = law.settings
+    if settings[COUPLED] == 0.0:
+        ideal_torque_into(law.tau_e, law.z_hat, s, law.K_D, law.tau)
+        if settings[SWITCHING] >= 0.0:  # eq. (25)
+            subtract_switching(s, law.K_p, settings[SWITCHING], settings[WIDTH], law.tau)
+        return
+    sigma, u, tau = coordinates.sigma, coordinates.u, law.tau
+    law_coordinates(s, coordinates.T, 1.0, sigma)
+    for j in range(s.size):
+        u[j] = -law.K_D[j] * sigma[j]
+        tau[j] = law.tau_e[j] + law.z_hat[j]
+    if settings[SWITCHING] >= 0.0:  # eq. (25), per coordinate
+        subtract_switching(sigma, law.K_p, settings[SWITCHING], settings[WIDTH], u)
+    add_joint_torque(coordinates.T, u, tau)
+
+
 @kernel
 def ideal_step(
     q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
@@ -95,17 +151,18 @@ def ideal_step(
     Where the index array says so (d̂, K̂ known before the measurement) it first measures
     from q, q̇, F̄ and Pinocchio's joint Jacobians and frame placement; without, the
     measurement was made in Python (K̂ copied into the workspace) and q, q̇, F̄ are not
-    read. Then s (eqs. 13, 16), J̇
-    (:func:`frame_jacobian_rate`), q̇_r and q̈_r (:func:`reference_motion_into`), ẑ and τ_e
-    (eq. 20), τ (eq. 22), the switching term of eq. (25) when the law's settings name one,
-    and the surfaces' integrals. M, C, G and Pinocchio's joint-Jacobian rates are those of
-    the same (q, q̇). The law is compiled once, for the ideal law, SMC1 and SMC2.
+    read. Then s (eqs. 13, 16), J̇ (:func:`frame_jacobian_rate`), q̇_r and q̈_r
+    (:func:`reference_motion_into`), ẑ and τ_e (eq. 20), τ (eq. 22), the switching term of
+    eq. (25) when the law's settings name one (both per coordinate of σ = Tᵀ s,
+    :func:`model_law_into`), and the surfaces' integrals. M, C, G and Pinocchio's
+    joint-Jacobian rates are those of the same (q, q̇). The law is compiled once, for the
+    ideal law, SMC1 and SMC2.
     """
     index = index_views(indices)
     dims, columns, rows = index.dims, index.columns, index.rows
     ws = carve(IdealWorkspace, workspace, 0, dims)[0]
     state = state_views(ws.state, dims.n, dims.m)
-    feedback, law, motion = ws.feedback, ws.signals, ws.rest
+    feedback, law, motion = ws.feedback, ws.signals, ws.rest.motion
     if index.measure:
         measure_state(
             q, v, measured_wrench, feedback, state, joint_jacobians, frame_translation,
@@ -128,10 +185,7 @@ def ideal_step(
         M, C, G, motion.qdot_r, motion.qddot_r, state.jacobian_world[0:3],
         feedback.wrench_world, law.z_hat, law.tau_e,
     )  # fmt: skip
-    s = ws.sliding.s
-    ideal_torque_into(law.tau_e, law.z_hat, s, law.K_D, law.tau)
-    if law.settings[SWITCHING] >= 0.0:  # eq. (25)
-        subtract_switching(s, law.K_p, law.settings[SWITCHING], law.settings[WIDTH], law.tau)
+    model_law_into(ws.sliding.s, law, ws.rest.coordinates)
     advance_surfaces(ws.integrals, ws.sliding, law.settings[PERIOD])
 
 
@@ -139,10 +193,12 @@ class IdealParams(SlidingModeParams):
     """Parameters of the ideal law of eq. (22).
 
     ``K_D`` [N·m·s/rad], one value for every joint or one per joint (the paper gives no
-    value, ERRATA). With the exact model M ṡ + C s = −K_D s, and the sampled loop needs
-    μ_max(K_D, M) Δt < 2. Left out, K_D_j = κ m_j, the inner rate κ times the inertia joint j
-    feels with the others free, inside a quarter of that bound
-    (:func:`~afsmc_pin.controllers.gains.model_gains.sliding_mode_rates`); the paper configs give
+    value, ERRATA): per coordinate of σ = Tᵀ s (``coordinates``, module docstring). With the
+    exact model M ṡ + C s = −T diag(K_D) Tᵀ s, and the sampled loop needs
+    μ_max(T diag(K_D) Tᵀ, M) Δt < 2. Left out, K_D_j = κ m_j, the inner rate κ times the
+    inertia joint j feels with the others free, inside a quarter of that bound
+    (:func:`~afsmc_pin.controllers.gains.model_gains.sliding_mode_rates`), and the
+    coordinates are ``inertia`` (damping κ M̂₀, κ = 0.5/Δt); the paper configs give
     K_D = 1000 (M's eigenvalues lie between 0.75 and 12 kg·m² on the paper's path, so s
     decays within 0.75 ms to 12 ms). λ (``lambda``) and the J⁺ damping are those of every
     sliding-mode controller.
@@ -178,14 +234,18 @@ class IdealSMC(SlidingModeController):
         super().__init__(context, params)
         n = self.robot.nq
         #: K_D, K_p, ẑ, τ_e, τ and the law's settings (:class:`ModelLaw`); q̇_r, q̈_r and the
-        #: projector rates of the step (:class:`MotionBuffers`): workspace parts
-        self.law, self.motion_buffers = self.buffers.signals, self.buffers.rest
+        #: projector rates of the step (:class:`MotionBuffers`); σ, u and T of σ = Tᵀ s
+        #: (:class:`CoordinateBuffers`): workspace parts
+        self.law, self.motion_buffers = self.buffers.signals, self.buffers.rest.motion
+        self.T = self.buffers.rest.coordinates.T
         law = self.law
         self.K_D, self.K_p, self.z_hat, self.tau_e, self._tau = (
             law.K_D, law.K_p, law.z_hat, law.tau_e, law.tau,
         )  # fmt: skip
         self.K_D[:] = gain_vector(self.params.K_D, n, "controller.K_D")
         law.settings[PERIOD], law.settings[SWITCHING] = self.period, NO_SWITCHING
+        self.T[:] = coordinate_matrix(self.params.coordinates, context)
+        law.settings[COUPLED] = float(self.params.coordinates == "inertia")
         self.motion: ReferenceMotion | None = None
         self._step_motion = motion_of(self.motion_buffers)
         state = self.feedback.state
@@ -200,12 +260,20 @@ class IdealSMC(SlidingModeController):
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
-        """K_D left out: κ m_j from the estimated model at q0 (class docstring)."""
+        """K_D and the coordinates left out: κ m_j in inertia coordinates (class docstring)."""
         params = super().with_model_gains(params, context)
-        if params.K_D is not None:
-            return params
-        rates = sliding_mode_rates(start_model(context), params.bandwidth, params.lam)
-        return params.model_copy(update={"K_D": tuple(float(g) for g in rates.joint_gain)})
+        coordinates = law_coordinates_for(params.coordinates, params.K_D is None)
+        update: dict[str, Any] = {"coordinates": coordinates}
+        if params.K_D is None:
+            start = start_model(context)
+            rates = sliding_mode_rates(start, params.bandwidth, params.lam, coordinates)
+            update["K_D"] = tuple(float(g) for g in rates.joint_gain)
+        return params.model_copy(update=update)
+
+    @property
+    def joint_damping(self) -> np.ndarray:
+        """T diag(K_D) Tᵀ, the damping of s in joint space [N·m·s/rad], (n, n)."""
+        return joint_damping(self.T, self.K_D)
 
     def control_step(
         self,

@@ -18,6 +18,7 @@ from afsmc_pin.controllers.sliding_mode.decomposition import (
     decompose_into,
     recombine_into,
 )
+from afsmc_pin.controllers.sliding_mode.law_coordinates import COORDINATES
 from afsmc_pin.controllers.sliding_mode.sliding_surface import (
     SlidingSurface,
     advance_integral,
@@ -49,12 +50,30 @@ class SlidingModeParams(ControllerParams):
     damping of J⁺ near singularities (see :func:`damped_pseudo_inverse`). ``posture_term``
     keeps the null-space term J⁻ s_q of eq. (16) (default); false drops it, leaving the
     self-motion of a redundant arm (n > m) uncontrolled (to show that the term matters).
+    ``coordinates`` is what the law's velocity-loop part acts on, per coordinate of
+    σ = Tᵀ s: ``joints`` (T = I, the paper's per-joint law) or ``inertia``
+    (T = M̂₀^{1/2} diag(m_j)^{-1/2}: every mode of the velocity loop at one rate, also where
+    two joint axes nearly align); left out, ``inertia`` where the law derives that gain
+    (AFSMC's K_P0, K_D of the ideal law and SMC) and ``joints`` where the config gives it
+    (:mod:`~afsmc_pin.controllers.sliding_mode.law_coordinates`).
     """
 
     lam: float | None = pydantic.Field(None, gt=0, alias="lambda", description="λ [1/s]")
     singular_threshold: float = pydantic.Field(0.05, gt=0, description="ε [task units]")
     max_damping: float = pydantic.Field(0.05, ge=0, description="μ at σ_min = 0")
     posture_term: bool = pydantic.Field(True, description="keep J⁻ s_q in eq. (16)")
+    coordinates: str | None = pydantic.Field(
+        None, description="joints (the paper's) or inertia; left out: inertia if the gain is"
+    )
+
+    @pydantic.field_validator("coordinates")
+    @classmethod
+    def _known_coordinates(cls, coordinates: str | None) -> str | None:
+        if coordinates is not None and coordinates not in COORDINATES:
+            raise ValueError(
+                f"unknown coordinates '{coordinates}' (known: {', '.join(COORDINATES)})"
+            )
+        return coordinates
 
 
 #: Entries of a sliding-mode settings array (:attr:`SlidingModeController.settings`).
