@@ -65,6 +65,16 @@ def test_inspect_warns_of_a_slow_coupled_mode(capsys):
     assert main(["inspect", xarm7, "--set", aligned]) == 0
     out = capsys.readouterr().out
     assert "slowest mode" not in out and "coordinates                   inertia" in out
+    # The model-based laws derive K_D in the same coordinates.
+    smc = ["--set", "controller.type=smc1"]
+    assert main(["inspect", xarm7, "--set", aligned, *smc]) == 0
+    out = capsys.readouterr().out
+    assert "slowest mode" not in out and "coordinates                   inertia" in out
+    assert (
+        main(["inspect", xarm7, "--set", aligned, *smc, "--set", "controller.coordinates=joints"])
+        == 0
+    )
+    assert "warning: the slowest mode of the velocity loop is 2.5" in capsys.readouterr().out
 
 
 def test_inspect_prints_the_tool_orientation_in_the_world_and_the_distance_to_the_surface(capsys):

@@ -14,6 +14,7 @@ import pinocchio as pin
 import pytest
 
 from afsmc_pin.controllers import AFSMC, SMC, IdealSMC
+from afsmc_pin.controllers.gains.model_gains import start_model
 from afsmc_pin.experiments import load_config
 from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.experiments.runs.build import build_experiment
@@ -85,10 +86,17 @@ def dynamics(controller, q, v):
     return M, C, G
 
 
+@pytest.mark.parametrize("coordinates", ["joints", "inertia"])
 @pytest.mark.parametrize("controller_type", ["ideal", "smc1", "smc2"])
-def test_eq16_s_and_eqs_14_22_25_torque_match_numpy_on_a_redundant_arm(controller_type):
-    """s of eq. (16); q̇_r = q̇ − s (eq. 14); τ = J_linᵀF̄ + M q̈_r + C q̇_r + G − K_D s − K_p φ(s)."""
-    section = f"controller={{type: {controller_type}, period: 1.0e-3"
+def test_eq16_s_and_eqs_14_22_25_torque_match_numpy_on_a_redundant_arm(
+    controller_type, coordinates
+):
+    """s of eq. (16); q̇_r = q̇ − s (eq. 14); τ = J_linᵀF̄ + M q̈_r + C q̇_r + G − T u(Tᵀs).
+
+    u(σ) = K_D σ + K_p φ(σ) per coordinate of σ = Tᵀ s (eqs. 22, 25): T = I per joint, the
+    inertia coordinates of M̂(q0) where the law derives K_D (``law_coordinates``).
+    """
+    section = f"controller={{type: {controller_type}, period: 1.0e-3, coordinates: {coordinates}"
     section += ", K_p: 5.0}" if controller_type != "ideal" else "}"
     controller = build(PLANAR3, section)
     assert isinstance(controller, IdealSMC)
@@ -119,11 +127,19 @@ def test_eq16_s_and_eqs_14_22_25_torque_match_numpy_on_a_redundant_arm(controlle
         model, data, controller.task.frame_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     )
     expected = J_world[:3].T @ WRENCH + M @ motion.qddot_r + C @ motion.qdot_r + G  # eq. (20)
-    expected -= controller.K_D * s  # eq. (22)
+    T = controller.T
+    if coordinates == "joints":
+        np.testing.assert_array_equal(T, np.eye(3))
+    else:  # T diag(m_j) Tᵀ = M̂(q0)
+        start = start_model(controller.context)
+        np.testing.assert_allclose(T @ np.diag(start.joint_inertia) @ T.T, start.M, rtol=1e-9)
+    sigma = T.T @ s
+    u = controller.K_D * sigma  # eq. (22)
     if isinstance(controller, SMC):  # eq. (25)
         width = controller.params.width
-        phi = {"sign": np.sign(s), "tanh": np.tanh(s / width)}[controller.params.switching]
-        expected -= controller.K_p * phi
+        phi = {"sign": np.sign(sigma), "tanh": np.tanh(sigma / width)}[controller.params.switching]
+        u += controller.K_p * phi
+    expected -= T @ u
     np.testing.assert_allclose(tau, expected, rtol=1e-6, atol=1e-5)
 
 

@@ -153,9 +153,9 @@ def main(args: argparse.Namespace) -> int:
         warnings.append(
             f"the slowest mode of the velocity loop is {slowest:.3g} 1/s < {SLOW_MODE_RATIO:g} "
             f"lambda = {SLOW_MODE_RATIO * lam:.3g} 1/s: per-joint gains barely move a "
-            "coupled mode (two joint axes nearly aligned?); let AFSMC derive its gains or set "
-            "controller.coordinates=inertia, lower controller.bandwidth or start from another "
-            "posture"
+            "coupled mode (two joint axes nearly aligned?); let the law derive its gains or "
+            "set controller.coordinates=inertia, lower controller.bandwidth or start from "
+            "another posture"
         )
     if start.contact_frequency * start.period > CONTACT_RESOLUTION:
         warnings.append(
@@ -239,20 +239,16 @@ def _angle(a: Any, b: Any) -> float:
 
 
 def _slowest_velocity_mode(controller: Any, start: Any) -> float | None:
-    """Smallest eigenvalue of M̂⁻¹ D [1/s], D a sliding-mode law's damping of s.
+    """Smallest eigenvalue of M̂⁻¹ D [1/s], D a sliding-mode law's damping of s, or None.
 
-    AFSMC's ``joint_damping`` (T diag(K_P) Tᵀ), else diag(K_D).
+    D is the law's ``joint_damping``: T diag(K_P) Tᵀ (AFSMC), T diag(K_D) Tᵀ (the ideal law,
+    SMC), T the law's coordinates (:mod:`~afsmc_pin.controllers.sliding_mode.law_coordinates`).
     """
-    import numpy as np
-
     from afsmc_pin.controllers.gains.model_gains import smallest_rate
 
     damping = getattr(controller, "joint_damping", None)
     if damping is None:
-        gain = getattr(controller, "K_D", None)
-        if gain is None:
-            return None
-        damping = np.diag(np.asarray(gain, dtype=float))
+        return None
     return smallest_rate(start.M, damping)
 
 
