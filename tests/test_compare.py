@@ -84,8 +84,8 @@ def test_compare_cli_prints_the_table(tmp_path, capsys):
             ["--controllers", "afsmc,smc1", "--set", "controller.K_P0=150"],
             "controller.K_P0: unknown key (allowed in 'controller': period, bandwidth, "
             "friction_compensation, friction_velocity, lambda, singular_threshold, max_damping, "
-            "posture_term, K_D, K_p, switching, boundary_layer), for 'smc1' (keys under "
-            "'controller' apply to every compared",
+            "posture_term, coordinates, K_D, K_p, switching, boundary_layer), for 'smc1' (keys "
+            "under 'controller' apply to every compared",
         ),
     ],
 )

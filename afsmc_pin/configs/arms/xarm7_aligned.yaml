@@ -1,7 +1,8 @@
 # The xArm 7 pose the example config had before commit b1de8b2: joint 2 at 0.04 rad, so the
 # axes of joints 1 and 3 nearly align. Per-joint gains leave a velocity-loop mode at 2.5 1/s
-# (against 500 1/s) and per-joint AFSMC (controller.coordinates=joints) leaves the table at
-# 1.55 s; AFSMC's derived inertia coordinates hold it (docs/theory/aligned_axes.md).
+# (against 500 1/s): per-joint AFSMC (controller.coordinates=joints) leaves the table at
+# 1.55 s, per-joint SMC1/SMC2/ideal at 1.48-1.56 s with the friction uncompensated; the
+# derived inertia coordinates of every sliding-mode law hold it (docs/theory/aligned_axes.md).
 name: xarm7_aligned
 description: xarm7 where joints 1 and 3 nearly align (joint 2 at 0.04 rad), 10 N on a plane, 3 cm line, no gains
 robot:
