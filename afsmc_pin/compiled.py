@@ -23,6 +23,13 @@ module's code and of the code of the package modules it imports (kernel modules
 transitively), with docstrings and comments left out. Editing one module recompiles that
 module's kernels and those of its dependents, nothing else; a docstring or comment edit
 recompiles nothing; a checkout's new file times change nothing.
+
+**Kernels can be shipped compiled.** A kernel missing from the machine's cache is looked up
+in :func:`prebuilt_root` (``afsmc_pin/prebuilt_kernels``, built for a generic x86-64 CPU
+with ``python benchmarks/prebuild_kernels.py`` before the wheel is built) before it is
+compiled: a fresh machine's first run then loads instead of compiling. The same source
+stamps, numba version and Python bytecode must match, else the kernel compiles as usual
+(:class:`KernelCache`).
 """
 
 from __future__ import annotations
@@ -39,7 +46,7 @@ from typing import Any, TypeVar
 
 import numba
 import numba.core.event
-from numba.core import caching
+from numba.core import caching, typeinfer
 from numba.core.registry import CPUDispatcher
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -61,6 +68,22 @@ def cache_root() -> Path:
         return Path(os.environ["NUMBA_CACHE_DIR"]) / "afsmc_pin"
     base = os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache")
     return Path(base) / "afsmc_pin" / "kernels"
+
+
+def prebuilt_root() -> Path | None:
+    """Where kernels compiled ahead of time are shipped, if anywhere (same layout as the cache).
+
+    ``$AFSMC_PIN_PREBUILT_KERNELS`` if set (empty: none), else ``afsmc_pin/prebuilt_kernels``.
+    """
+    chosen = os.environ.get("AFSMC_PIN_PREBUILT_KERNELS")
+    if chosen is not None:
+        return Path(chosen) if chosen else None
+    return PACKAGE / "prebuilt_kernels"
+
+
+#: The CPU the shipped kernels are compiled for (``NUMBA_CPU_NAME``; no ISA extension beyond
+#: x86-64's SSE2: they run on any CPU of their architecture).
+PREBUILT_CPU = "generic"
 
 
 def _code_digest(path: Path, package: Path) -> tuple[str, list[str], bool]:
@@ -190,8 +213,9 @@ class KernelCacheLocator(caching._CacheLocator):
         if path not in self._stamps:
             self._stamps[path] = module_stamp(path)
         self._stamp = self._stamps[path]
-        relative = path.relative_to(PACKAGE).with_suffix("")
-        self._cache_path = str(cache_root().joinpath(*relative.parts, self._stamp[:16]))
+        #: the module's path in the package, without ``.py``: its directory in a cache
+        self.relative_parts = path.relative_to(PACKAGE).with_suffix("").parts
+        self._cache_path = str(cache_root().joinpath(*self.relative_parts, self._stamp[:16]))
 
     def get_cache_path(self) -> str:
         """The directory of this version of the module."""
@@ -224,6 +248,46 @@ class KernelCacheLocator(caching._CacheLocator):
         except OSError:  # not writable: numba falls back to its own locators
             return None
         return locator
+
+
+class KernelCache(caching.FunctionCache):
+    """numba's disk cache of a kernel, falling back on the kernels shipped compiled.
+
+    A load that misses the machine's cache (:class:`KernelCacheLocator`) reads the same
+    module directory under :func:`prebuilt_root`, for the key numba gives code compiled for
+    :data:`PREBUILT_CPU` on this machine's architecture and OS. The index there must carry
+    the module's source stamp and this numba version, the key this Python's bytecode of the
+    kernel: anything else misses, and the kernel compiles into the machine's cache. The
+    shipped files are only read.
+    """
+
+    def __init__(self, py_func: Callable[..., Any]) -> None:
+        super().__init__(py_func)
+        self._prebuilt: caching.IndexDataCacheFile | None = None
+        locator = self._impl.locator
+        root = prebuilt_root()
+        if isinstance(locator, KernelCacheLocator) and root is not None:
+            path = root.joinpath(*locator.relative_parts, locator.get_source_stamp()[:16])
+            if path.is_dir():
+                self._prebuilt = caching.IndexDataCacheFile(
+                    cache_path=str(path),
+                    filename_base=self._impl.filename_base,
+                    source_stamp=locator.get_source_stamp(),
+                )
+
+    def _load_overload(self, sig: Any, target_context: Any) -> Any:
+        data = super()._load_overload(sig, target_context)
+        if data is not None or not self._enabled or self._prebuilt is None:
+            return data
+        signature, (triple, _, _), code = self._index_key(sig, target_context.codegen())
+        data = self._prebuilt.load((signature, (triple, PREBUILT_CPU, ""), code))
+        return None if data is None else self._impl.rebuild(target_context, data)
+
+
+def _cached(dispatcher: Any) -> Any:
+    """``dispatcher`` with :class:`KernelCache` as its disk cache."""
+    dispatcher._cache = KernelCache(dispatcher.py_func)
+    return dispatcher
 
 
 _CACHE_IMPL: Any = getattr(caching, "CacheImpl", None) or caching._CacheImpl  # type: ignore[attr-defined]
@@ -263,9 +327,11 @@ def compile_seconds() -> float:
 
 
 def cache_is_empty() -> bool:
-    """Whether no kernel has been compiled into this machine's cache yet."""
-    root = cache_root()
-    return not root.is_dir() or not any(root.rglob("*.nbi"))
+    """Whether no kernel is in this machine's cache yet, nor shipped compiled (a first run)."""
+    return not any(
+        root is not None and root.is_dir() and any(root.rglob("*.nbi"))
+        for root in (cache_root(), prebuilt_root())
+    )
 
 
 def kernel(function: F | None = None, *, inline: bool = False, signature: Any = None) -> Any:
@@ -283,10 +349,19 @@ def kernel(function: F | None = None, *, inline: bool = False, signature: Any = 
     version inside the call (20-40 s). A boundary catches it and converts
     (:mod:`~afsmc_pin.controllers.measurement.measurement_inputs`).
     """
-    options: dict[str, Any] = {
-        "cache": True, "nogil": True, "error_model": "numpy", "forceinline": bool(inline),
-    }  # fmt: skip
-    compile_: Any = numba.njit(**options) if signature is None else numba.njit(signature, **options)
+    options: dict[str, Any] = {"nogil": True, "error_model": "numpy", "forceinline": bool(inline)}
+
+    def compile_(function: F) -> Any:
+        dispatcher = numba.njit(**options)(function)
+        if numba.config.DISABLE_JIT:  # type: ignore[attr-defined]
+            return dispatcher
+        _cached(dispatcher)  # numba's cache=True, with the shipped kernels behind it
+        if signature is not None:  # as numba.njit(signature) does, with that cache
+            with typeinfer.register_dispatcher(dispatcher):
+                dispatcher.compile(signature)
+            dispatcher.disable_compile()
+        return dispatcher
+
     return compile_ if function is None else compile_(function)
 
 
@@ -314,5 +389,4 @@ def layout(function: F) -> F:
         return function
     options = {"nopython": True, "nogil": True, "error_model": "numpy", "forceinline": True}
     dispatcher = LayoutDispatcher(py_func=function, locals={}, targetoptions=options)
-    dispatcher.enable_caching()
-    return dispatcher  # type: ignore[return-value]
+    return _cached(dispatcher)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import os
 import shutil
+import subprocess
+import sys
 
 import numba
 import numpy as np
@@ -81,3 +83,48 @@ def test_a_layout_called_from_python_gives_numpy_views_of_the_buffer():
         return part[1, 2]
 
     assert inside(workspace) == 7.0
+
+
+#: Compiles (or loads) small_linalg.matvec_add, checks it, prints the seconds it compiled.
+_CALL_A_KERNEL = """
+import numpy as np
+from afsmc_pin.compiled import compile_seconds
+from afsmc_pin.controllers.small_linalg import matvec_add
+out = np.zeros(2)
+matvec_add(np.array([[1.0, 2.0], [3.0, 4.0]]), np.array([1.0, 1.0]), out)
+assert out.tolist() == [3.0, 7.0], out
+print(compile_seconds())
+"""
+
+
+def _call_a_kernel(cache, prebuilt, **environment):
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "AFSMC_PIN_PREBUILT_KERNELS": prebuilt}
+    env.pop("NUMBA_CPU_NAME", None)
+    env.pop("NUMBA_CPU_FEATURES", None)
+    result = subprocess.run(
+        [sys.executable, "-c", _CALL_A_KERNEL], env={**env, **environment},
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    return float(result.stdout.split()[-1])
+
+
+def _kernel_indexes(cache):
+    return list((cache / "afsmc_pin" / "controllers" / "small_linalg").rglob("*.nbi"))
+
+
+def test_a_kernel_missing_from_the_cache_loads_from_the_shipped_generic_kernels(tmp_path):
+    built, fresh = tmp_path / "built", tmp_path / "fresh"
+    assert _call_a_kernel(built, "", NUMBA_CPU_NAME="generic") > 0.0
+    shipped = tmp_path / "shipped"
+    shutil.copytree(built / "afsmc_pin", shipped)
+    assert _call_a_kernel(fresh, str(shipped)) == 0.0  # loaded, not compiled
+    assert _kernel_indexes(built) and not _kernel_indexes(fresh)
+
+
+def test_shipped_kernels_of_this_machines_cpu_are_not_loaded(tmp_path):
+    # Only code for the generic CPU is shipped: code for a given CPU may not run on another.
+    built, fresh = tmp_path / "built", tmp_path / "fresh"
+    _call_a_kernel(built, "")
+    shipped = tmp_path / "shipped"
+    shutil.copytree(built / "afsmc_pin", shipped)
+    assert _call_a_kernel(fresh, str(shipped)) > 0.0
