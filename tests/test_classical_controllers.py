@@ -140,6 +140,8 @@ def task_space_reference(controller, t, q, v, wrench, integral):
         F_task = -np.asarray(params.stiffness) * x_error - np.asarray(params.damping) * x_error_rate
         F_task += d.T @ (force_ref.value - params.force_ki * integral)
         model_torque = state.G + state.C @ v
+        if params.inertia_feedforward:  # M̂ J⁺ (ẍ_d − J̇q̇)
+            model_torque += M @ np.linalg.pinv(J) @ (position_ref.acceleration - state.Jdot_v)
     tau_0 = np.asarray(params.posture_stiffness) * (posture_ref.value - q) + np.asarray(
         params.posture_damping
     ) * (posture_ref.rate - v)
@@ -220,3 +222,36 @@ def test_hybrid_position_integral_holds_the_path_against_joint_friction():
         metrics = run_experiment(config, base_dir, plots=False).metrics
         errors[label] = metrics["position_max_abs_error_after_3s_m"]["z"]
     assert errors["pid"] < 0.2 * errors["pd"], errors
+
+
+PANDA_CYLINDER = PROJECT_ROOT / "configs" / "arms" / "panda_cylinder_circle.yaml"
+
+
+def test_impedance_feed_forward_gives_the_task_the_references_acceleration():
+    """τ_on − τ_off = M̂ J⁺ ẍ_d, and J M̂⁻¹ of it is ẍ_d: the spring no longer pays for it."""
+    on = build("controller.type=impedance", path=PANDA_CYLINDER)
+    off = build("controller.type=impedance", "controller.inertia_feedforward=false",
+                path=PANDA_CYLINDER)  # fmt: skip
+    q, v, t = on.context.initial_q, np.zeros(7), 2.2  # on the circle, ẍ_d ≠ 0
+    extra = on.compute_torque(t, q, v, np.zeros(3)) - off.compute_torque(t, q, v, np.zeros(3))
+    state = RobotState(on.robot, on.task, q, v)
+    x_d_acceleration = on.references.references.position.sample(t).acceleration
+    assert np.linalg.norm(x_d_acceleration[:3]) > 0.05
+    np.testing.assert_allclose(
+        state.J @ np.linalg.solve(state.M, extra), x_d_acceleration, rtol=1e-6, atol=1e-9
+    )
+
+
+def test_derived_impedance_holds_the_panda_on_its_cylinder():
+    """Without the feed-forward the circle's x̃ ≈ K⁻¹Λ̂ẍ_d: 6.9 mm and 0.67 N off in 2-4 s."""
+    config, base_dir = load_config(
+        PANDA_CYLINDER, ["controller.type=impedance", "simulation.duration=4.0"]
+    )
+    result = run_experiment(config, base_dir, plots=False)
+    arrays = result.arrays
+    late = arrays["t"] >= 2.0
+    force_error = np.abs(arrays["F"][late, 0] - arrays["F_d"][late, 0])
+    path_error = np.linalg.norm((arrays["x"] - arrays["x_d"])[late, :3], axis=1)
+    assert result.meta["status"] == "completed"
+    assert force_error.max() < 0.5
+    assert path_error.max() < 5e-3

@@ -8,15 +8,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from afsmc_pin.controllers.friction_compensation import FrictionCompensation
-from afsmc_pin.controllers.gains.model_gains import start_model
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.experiments.config import PROJECT_ROOT, load_config
 from afsmc_pin.experiments.runs.build import build_experiment
+from afsmc_pin.experiments.runs.run import simulate_experiment
 from afsmc_pin.robot import RobotModel
 from afsmc_pin.robot.joint_friction import apply_joint_dynamics
 
 NOMINAL = PROJECT_ROOT / "configs" / "paper" / "nominal.yaml"
 Z1 = PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "z1.yaml"
+TALOS = Z1.parent / "talos_arm.yaml"
 
 
 def two_link(**dynamics) -> RobotModel:
@@ -70,28 +71,26 @@ def test_it_is_off_by_default_and_needs_a_model_with_friction():
         assert experiment.controller_section["friction_compensation"] is True
 
 
-def test_the_task_space_laws_keep_the_compensation_slope_below_their_damping():
-    """v_s,j = max(v_s, 2 F̂_c,j / d_j), d_j = (Jᵀ D_x J)_jj (+ D_q,j): at most half of d_j."""
-    experiment = build(
-        "controller.type=hybrid_pid", "estimates.robot.friction.coulomb=50.0",
-        "controller.friction_compensation=true",
-    )  # fmt: skip
-    controller = experiment.controller
-    start = start_model(controller.context)
-    damping = np.diag(start.J.T @ controller.task_damping(start) @ start.J)
-    slope = controller.friction_compensation.coulomb / controller.friction_compensation.smoothing
-    assert np.all(slope <= 0.5 * damping * (1 + 1e-12))
-    assert np.any(controller.friction_compensation.smoothing > 0.01)  # raised from the default
-    given = build(
-        "controller.type=hybrid_pid", "estimates.robot.friction.coulomb=50.0",
-        "controller.friction_compensation=true", "controller.friction_velocity=100.0",
-    )  # fmt: skip
-    np.testing.assert_array_equal(given.controller.friction_compensation.smoothing, [100, 100])
+def test_the_task_space_laws_hold_a_press_without_a_friction_cycle():
+    """Compensated at the measured q̇, hybrid PID stick-slipped between 5 and 15 N on TALOS.
+
+    F̂_c tanh(q̇/v_s) is 0 at rest and F̂_c sliding: the loop met F_s to break a joint away
+    and almost nothing once it slid, an effective stiction its integrals hunted on (4.8 N
+    off F_d within 2 s of the line's end). At the planned velocity the compensation is a
+    function of time; once the line ends it is 0 and the stuck arm holds the force.
+    """
+    result = simulate_experiment(
+        build("controller.type=hybrid_pid", "simulation.duration=6.0", path=TALOS)
+    )
+    held = result.arrays["t"] >= 4.0
+    error = np.abs(result.arrays["F"][held, 0] - result.arrays["F_d"][held, 0])
+    assert result.status == "completed", result.message
+    assert error.max() < 0.1
 
 
 @pytest.mark.parametrize("controller", ["ideal", "afsmc", "hybrid_pid"])
 def test_the_compensation_is_added_where_the_law_says(controller):
-    """τ with compensation − τ without = F̂_c tanh(w/v_s) + b̂ w at w = q̇_r or q̇."""
+    """τ with compensation − τ without = F̂_c tanh(w/v_s) + b̂ w at w = q̇_r or J⁺ẋ_d."""
     friction = "estimates.robot.friction={coulomb: 2.0, viscous: 0.5}"
     common = [f"controller.type={controller}", friction, "controller.friction_velocity=0.05"]
     off = build(*common)
@@ -101,8 +100,10 @@ def test_the_compensation_is_added_where_the_law_says(controller):
     wrench = np.array([5.0, 0.0, 0.0])
     tau_off = np.array(off.controller.compute_torque(0.0, q, v, wrench))
     tau_on = np.array(on.controller.compute_torque(0.0, q, v, wrench))
-    if controller == "hybrid_pid":
-        w = v
+    if controller == "hybrid_pid":  # w = J⁺ ẋ_d: ẋ_d = (0, 0.5 e^−t) on the nominal path
+        J = on.controller.last.feedback.state.J
+        w = np.linalg.solve(J, [0.0, 0.5])
+        np.testing.assert_allclose(on.controller.planned_velocity, w, rtol=1e-12, atol=1e-12)
     elif controller == "ideal":
         w = on.controller.motion.qdot_r
     else:

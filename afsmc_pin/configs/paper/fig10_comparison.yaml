@@ -39,7 +39,7 @@ controllers:
   smc2: {lambda: 1.0, K_D: 1000.0, K_p: 20.0, switching: tanh, boundary_layer: 0.05}
   ideal: {lambda: 1.0, K_D: 1000.0}  # eq. (22): SMC with K_p = 0
   hybrid_pid: {force_kp: 5.0, force_ki: 5.0, force_damping: 600.0, position_ki: 0.0}
-  impedance: {stiffness: 3000.0, damping: 800.0, force_ki: 2.0}
+  impedance: {stiffness: 3000.0, damping: 800.0, force_ki: 2.0, inertia_feedforward: false}
 references:
   force: {type: constant, value: 20.0}
   position: {type: exponential, initial: [0.61, 0.0], final: [0.61, 0.5], time_constant: 1.0}

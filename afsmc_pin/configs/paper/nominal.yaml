@@ -53,6 +53,7 @@ controllers:
     stiffness: 3000.0
     damping: 800.0
     force_ki: 2.0
+    inertia_feedforward: false
     posture_stiffness: 20.0
     posture_damping: 5.0
 references:

@@ -12,7 +12,6 @@ from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import (
     POSITION_BANDWIDTH_RATIO,
-    StartModel,
     position_integral_rate,
     start_model,
     task_space_gains,
@@ -85,7 +84,7 @@ def hybrid_task_force_into(
 @kernel
 def hybrid_step(
     q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
-    frame_rotation, M, C, G,
+    frame_rotation, M, C, G, joint_jacobian_rates,
 ):  # fmt: skip
     """One hybrid PID step in one compiled call (:attr:`TaskSpaceController.step`).
 
@@ -256,11 +255,3 @@ class HybridPID(TaskSpaceController):
         """Zero the force-error and position-error integrals."""
         super().reset()
         self.position_error_integral[:] = 0.0
-
-    def task_damping(self, start: StartModel) -> np.ndarray:
-        """D_x = S_x diag(K_D) S_x + c_F d̂ d̂ᵀ at q0 [N·s/m], (m, m)."""
-        d = start.direction_task
-        S_position = np.eye(d.size) - np.outer(d, d)
-        K_D = gain_vector(self.params.position_damping, d.size, "controller.position_damping")
-        force_damping = float(self.params.force_damping or 0.0)
-        return S_position @ np.diag(K_D) @ S_position + force_damping * np.outer(d, d)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from typing import Any, NamedTuple
 
-import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import kernel
@@ -12,12 +11,12 @@ from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import (
     POSITION_BANDWIDTH_RATIO,
-    StartModel,
     start_model,
     task_space_gains,
 )
 from afsmc_pin.controllers.measurement.feedback import index_views, state_views
 from afsmc_pin.controllers.task_space.task_space_controller import (
+    INERTIA_FEEDFORWARD,
     TaskSpaceController,
     TaskSpaceParams,
     joint_torque_into,
@@ -25,6 +24,7 @@ from afsmc_pin.controllers.task_space.task_space_controller import (
     task_space_layout,
 )
 from afsmc_pin.references.reference_grid import reference_views
+from afsmc_pin.robot.robot_state import frame_jacobian_rate, rate_views
 from afsmc_pin.workspace import carve
 
 
@@ -70,13 +70,14 @@ def coriolis_gravity_into(G, C, v, out):
 @kernel
 def impedance_step(
     q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
-    frame_rotation, M, C, G,
+    frame_rotation, M, C, G, joint_jacobian_rates,
 ):  # fmt: skip
     """One impedance step in one compiled call (:attr:`TaskSpaceController.step`).
 
     The measurement (where the index array says so), F̃, x̃, d̂ (:func:`measure_task_space`), F_task,
-    Ĝ + Ĉq̇, τ (:func:`joint_torque_into`) and ∫F̃, on the views of
-    :data:`ImpedanceWorkspace`.
+    Ĝ + Ĉq̇, J̇q̇ for the inertia feed-forward (:func:`frame_jacobian_rate`, from the joint
+    Jacobians' rates that Ĉ's Pinocchio call filled), τ (:func:`joint_torque_into`) and ∫F̃,
+    on the views of :data:`ImpedanceWorkspace`.
     """
     index = index_views(indices)
     dims, columns, rows = index.dims, index.columns, index.rows
@@ -93,6 +94,17 @@ def impedance_step(
         ws.gains, step.task_force,
     )  # fmt: skip
     coriolis_gravity_into(G, C, state.v, step.model_torque)
+    if ws.settings.scalars[INERTIA_FEEDFORWARD] != 0.0:
+        frame_jacobian_rate(
+            state.rate_matrices, state.kinematics, state.kinematic_matrices, joint_jacobians,
+            joint_jacobian_rates, columns, rows,
+        )  # fmt: skip
+        Jdot = rate_views(state.rate_matrices, dims.m).task
+        for i in range(dims.m):
+            total = 0.0
+            for j in range(dims.n):
+                total += Jdot[i, j] * state.v[j]
+            step.jdot_v[i] = total
     joint_torque_into(
         state.J, state.q, state.v, M, ws.table, row, ws.integral, ws.settings, step,
         ws.matrices, ws.tau,
@@ -114,12 +126,22 @@ class ImpedanceParams(TaskSpaceParams):
     the force direction the force loop, not a spring, sets the contact), and force_ki = ω_b.
     The paper configs give the gains tuned on the paper's arm (3000 N/m, 800 N·s/m, force_ki
     2: the lowest overshoot among those that settle within 2 s on a grid, nominal case at
-    1 ms). Posture gains: see :class:`TaskSpaceParams`.
+    1 ms) and no inertia feed-forward (the baseline as the paper's comparisons ran it).
+    Posture gains: see :class:`TaskSpaceParams`.
+
+    ``inertia_feedforward`` (default on) adds τ_ff = M̂ J⁺ (ẍ_d − J̇q̇): without it the spring
+    pays the reference's acceleration with an error, x̃ ≈ K⁻¹ Λ̂ (ẍ_d − J̇q̇), and on a 7-joint arm Λ̂
+    couples translation into rotations whose derived springs are 25-150 times softer (a
+    Panda's 5 cm circle at 3 s a lap: 5.3 mm and 2.2° without surface friction, 6.9 mm with;
+    docs/theory/gains_from_the_model.md).
     """
 
     stiffness: Gain | None = pydantic.Field(None, description="[N/m]")
     damping: Gain | None = pydantic.Field(None, description="[N·s/m]")
     force_ki: float | None = pydantic.Field(None, ge=0, description="[1/s]")
+    inertia_feedforward: bool = pydantic.Field(
+        True, description="add M̂ J⁺ ẍ_d, the torque of the reference's acceleration"
+    )
 
 
 @CONTROLLERS.register("impedance")
@@ -129,9 +151,11 @@ class Impedance(TaskSpaceController):
     With F̃ = F − F_d, x̃ = x − x_d (``task.error``) and the unit force direction d̂:
 
         F_task = −K x̃ − D x̃̇ + d̂ᵀ (F_d − k_iF ∫F̃ dt)
-        τ = Jᵀ F_task + Ĝ + Ĉ q̇ + N τ_0,
+        τ = Jᵀ F_task + Ĝ + Ĉ q̇ + M̂ J⁺ (ẍ_d − J̇q̇) + N τ_0,
 
-    Ĝ and Ĉ from the estimated model; N τ_0 is the null-space posture term of redundant arms
+    Ĝ, Ĉ and M̂ from the estimated model, J⁺ damped near singularities (the feed-forward
+    only with ``inertia_feedforward``: with it the task accelerates as ẍ_d does, and K, D
+    act on the errors alone); N τ_0 is the null-space posture term of redundant arms
     (dynamically consistent by default).
 
     Parameters
@@ -155,6 +179,9 @@ class Impedance(TaskSpaceController):
         self.stiffness[:] = gain_vector(self.params.stiffness, m, "controller.stiffness")
         self.damping[:] = gain_vector(self.params.damping, m, "controller.damping")
         self.law_gains.force_ki[0] = self.params.force_ki
+        if self.params.inertia_feedforward:
+            self.settings.scalars[INERTIA_FEEDFORWARD] = 1.0
+            self.feedback.state.prefetch(self.MODEL_TERMS | {"M"})
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -176,7 +203,3 @@ class Impedance(TaskSpaceController):
         return params.model_copy(
             update={name: derived[name] for name in names if getattr(params, name) is None}
         )
-
-    def task_damping(self, start: StartModel) -> np.ndarray:
-        """D_x = diag(D) [N·s/m], (m, m)."""
-        return np.diag(gain_vector(self.params.damping, start.J.shape[0], "controller.damping"))

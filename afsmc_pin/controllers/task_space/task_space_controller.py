@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from abc import abstractmethod
 from collections.abc import Callable
 from typing import Any, ClassVar, Literal, NamedTuple
 
@@ -16,7 +15,6 @@ from afsmc_pin.controllers.friction_compensation import friction_compensation
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import (
     POSITION_BANDWIDTH_RATIO,
-    StartModel,
     sampled_rate_limit,
     start_model,
 )
@@ -33,9 +31,11 @@ from afsmc_pin.robot.robot_state import state_size  # noqa: F401 - named in layo
 from afsmc_pin.robot.task_space import task_error_into
 from afsmc_pin.workspace import Dims, carve, declare, fill_vector, layout_size, new_workspace
 
-#: Entries of a task-space controller's scalar settings (:class:`PostureSettings`).
-PERIOD, DYNAMIC_NULL_SPACE, LOG_ERROR = range(3)
-SCALAR_SETTINGS = 3
+#: Entries of a task-space controller's scalar settings (:class:`PostureSettings`): Δt, the
+#: null space's kind, the orientation error's kind, and whether the step computes the planned
+#: joint velocity w (friction compensation) and the inertia feed-forward M̂ J⁺ (ẍ_d − J̇q̇).
+PERIOD, DYNAMIC_NULL_SPACE, LOG_ERROR, PLANNED_VELOCITY, INERTIA_FEEDFORWARD = range(5)
+SCALAR_SETTINGS = 5
 
 #: J⁺ damping of the kinematic null space (the defaults of ``damped_pseudo_inverse``).
 _SINGULAR_THRESHOLD = _MAX_DAMPING = 0.05
@@ -51,6 +51,11 @@ class StepSignals(NamedTuple):
     model_torque: Any = "n"  # τ_model
     posture: Any = "n"  # N τ_0
     tau_0: Any = "n"
+    planned_velocity: Any = "n"  # w = J⁺ẋ_d + (I − J⁺J) q̇_d
+    feedforward: Any = "n"  # M̂ J⁺ (ẍ_d − J̇q̇)
+    jdot_v: Any = "m"  # J̇q̇, where a law's step computes it (else 0)
+    joint_scratch: Any = "n"
+    task_scratch: Any = "m"
     command: Any = "m + l"  # scratch of a law
     phi: Any = "3"  # task_error_into's SO(3) scratch
     phi_desired: Any = "3"
@@ -68,6 +73,7 @@ class StepMatrices(NamedTuple):
     solved: Any = ("m", "l")
     J_M_inv: Any = ("m", "n")  # J M⁻¹
     J_bar: Any = ("n", "m")  # J̄
+    J_pinv: Any = ("n", "m")  # damped J⁺ of the planned motion
     pair: Any = ("m", "2 * m")  # J M⁻¹ Jᵀ beside its factor
     factor_M: Any = ("n", "n")  # the factor of M
     rotation_scratch: Any = ("3", "9")
@@ -206,11 +212,62 @@ def task_space_errors(x, xdot, force, K_hat, references, row, rows, settings, st
 
 
 @kernel(inline=True)
+def planned_motion_into(J, M, reference, settings, step, matrices):
+    """The joint motion the references plan, where the settings ask for it.
+
+    With the damped J⁺ (:func:`singular_damping`, the posture's defaults):
+    ``step.planned_velocity`` w = J⁺ẋ_d + (I − J⁺J) q̇_d = q̇_d + J⁺(ẋ_d − J q̇_d), the
+    velocity at which the task-space laws compensate joint friction (a function of time,
+    not of the measured q̇: :class:`TaskSpaceController`); ``step.feedforward``
+    τ_ff = M̂ J⁺ (ẍ_d − J̇q̇) (M̂ read from its upper triangle, J̇q̇ from ``step.jdot_v``),
+    the torque that gives the task the reference's acceleration: with Ĉq̇ + Ĝ compensated,
+    ẍ = J q̈ + J̇q̇ = J J⁺ (ẍ_d − J̇q̇) + J̇q̇ = ẍ_d off singularities. Else τ_ff = 0.
+    """
+    m, n = J.shape
+    scalars = settings.scalars
+    velocity, feedforward = scalars[PLANNED_VELOCITY] != 0.0, scalars[INERTIA_FEEDFORWARD] != 0.0
+    fill_vector(step.feedforward, 0.0)
+    if not (velocity or feedforward):
+        return
+    J_pinv, pair, residual = matrices.J_pinv, matrices.pair, step.task_scratch
+    damping = singular_damping(J, _SINGULAR_THRESHOLD, _MAX_DAMPING, pair)
+    right_pseudo_inverse_into(J, damping, J_pinv, pair)
+    if velocity:
+        q_d_rate, w = reference.q_d_rate, step.planned_velocity
+        for i in range(m):
+            total = reference.x_d_rate[i]
+            for k in range(n):
+                total -= J[i, k] * q_d_rate[k]
+            residual[i] = total
+        for j in range(n):
+            total = q_d_rate[j]
+            for i in range(m):
+                total += J_pinv[j, i] * residual[i]
+            w[j] = total
+    if feedforward:
+        acceleration = step.joint_scratch  # J⁺ (ẍ_d − J̇q̇)
+        for j in range(n):
+            total = 0.0
+            for i in range(m):
+                total += J_pinv[j, i] * (reference.x_d_acceleration[i] - step.jdot_v[i])
+            acceleration[j] = total
+        for i in range(n):
+            total = 0.0
+            for j in range(n):
+                total += (M[i, j] if i <= j else M[j, i]) * acceleration[j]
+            step.feedforward[i] = total
+
+
+@kernel(inline=True)
 def joint_torque_into(J, q, v, M, references, row, integral, settings, step, matrices, tau):
-    """τ = Jᵀ F_task + τ_model + N τ_0 from the step's views, then ∫F̃ += F̃ Δt."""
+    """τ = Jᵀ F_task + τ_model + N τ_0 (+ τ_ff) from the step's views, then ∫F̃ += F̃ Δt.
+
+    τ_ff and the planned velocity w: :func:`planned_motion_into`.
+    """
     m, n = J.shape
     l = integral.size
     reference = reference_views(references, row, l, m, n)
+    planned_motion_into(J, M, reference, settings, step, matrices)
     posture_torque_into(
         J, M, q, v, reference.q_d, reference.q_d_rate, settings, step.tau_0, matrices.J_M_inv,
         matrices.J_bar, matrices.pair, matrices.factor_M, step.posture,
@@ -219,7 +276,7 @@ def joint_torque_into(J, q, v, M, references, row, integral, settings, step, mat
         total = 0.0
         for i in range(m):
             total += J[i, j] * step.task_force[i]
-        tau[j] = (total + step.model_torque[j]) + step.posture[j]
+        tau[j] = ((total + step.model_torque[j]) + step.posture[j]) + step.feedforward[j]
     advance_integral(integral, step.force_error, settings.scalars[PERIOD])
 
 
@@ -307,7 +364,8 @@ class TaskSpaceController(Controller):
     #: the layout of :attr:`workspace` (:func:`task_space_layout` with the law's gains)
     Workspace: ClassVar[Any]
     #: the law's one compiled step: (q, q̇, F̄, the reference row, the workspace, the index
-    #: array, Pinocchio's joint Jacobians, frame translation and rotation, M, C, G); where
+    #: array, Pinocchio's joint Jacobians, frame translation and rotation, M, C, G and the
+    #: joint Jacobians' rates, valid where the law prefetched C or J̇); where
     #: the index array says it does not measure, the measurement was made in Python
     step: ClassVar[Callable[..., None]]
 
@@ -347,45 +405,24 @@ class TaskSpaceController(Controller):
         state.prefetch(self.MODEL_TERMS | ({"M"} if dynamic and n > m else set()))
         #: sizes, support columns, task rows (:func:`.index_views`)
         self.indices = self.feedback.indices(measure=self.feedback.directions_fixed)
-        M, C, G, _ = state.dynamics_views
+        M, C, G, joint_jacobian_rates = state.dynamics_views
         joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views
         self._update_state, self._grid_row = state.update, self.references.row
         #: the arrays of :attr:`step` after (q, v, wrench, row)
         self._step_arrays = (
             self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation, M,
-            C, G,
+            C, G, joint_jacobian_rates,
         )  # fmt: skip
         step = buffers.step
         self._step = TaskSpaceStep(self.feedback, step.force_error, step.task_force, step.posture)
         self.last: TaskSpaceStep | None = None
-        #: the model's joint friction at the measured q̇, added to τ, or None
+        #: the model's joint friction at the planned velocity w, added to τ, or None
         self.friction_compensation = friction_compensation(
-            self.robot, params.friction_compensation, self._friction_velocity(context)
+            self.robot, params.friction_compensation, params.friction_velocity
         )
-
-    def _friction_velocity(self, context: ControllerContext) -> float | np.ndarray:
-        """v_s,j = max(``friction_velocity``, 2 F̂_c,j / d_j) per joint.
-
-        d_j = (Jᵀ D_x J)_jj (+ D_q,j on a redundant arm) at q0: the compensation's slope at
-        rest F̂_c/v_s is then at most half the law's joint damping; a joint the law does not
-        damp (d_j = 0) gets no Coulomb compensation (v_s = ∞)
-        (:mod:`~afsmc_pin.controllers.friction_compensation`).
-        """
-        params = self.params
-        if not params.friction_compensation:
-            return params.friction_velocity
-        start = start_model(context)
-        damping = np.diag(start.J.T @ self.task_damping(start) @ start.J).copy()
-        if start.J.shape[1] > start.J.shape[0]:
-            damping += gain_vector(params.posture_damping, damping.size, "posture_damping")
-        coulomb = self.robot.joint_friction.coulomb
-        floor = np.divide(2.0 * coulomb, damping, out=np.full(damping.size, np.inf),
-                          where=damping > 0)  # fmt: skip
-        return np.maximum(params.friction_velocity, np.where(coulomb > 0, floor, 0.0))
-
-    @abstractmethod
-    def task_damping(self, start: StartModel) -> np.ndarray:
-        """The law's task-space damping D_x at q0 [N·s/m], (m, m) (friction compensation)."""
+        settings.scalars[PLANNED_VELOCITY] = float(self.friction_compensation is not None)
+        #: w = J⁺ẋ_d + (I − J⁺J) q̇_d of the last step (:func:`planned_motion_into`) [rad/s]
+        self.planned_velocity = step.planned_velocity
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -425,8 +462,8 @@ class TaskSpaceController(Controller):
             self.feedback.buffers.K_hat[:] = feedback.K_hat  # this measurement's
             self.step(q, v, force_world, self._grid_row(t), *self._step_arrays)
         self.last = self._step
-        if self.friction_compensation is not None:  # at the measured q̇
-            self.friction_compensation.add(self.feedback.state.v, self._tau)
+        if self.friction_compensation is not None:  # at the planned w, not the measured q̇
+            self.friction_compensation.add(self.planned_velocity, self._tau)
         return self._tau
 
     def reset(self) -> None:
