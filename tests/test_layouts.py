@@ -22,6 +22,7 @@ import pytest
 import afsmc_pin.controllers
 from afsmc_pin.controllers.sliding_mode.afsmc import AFSMCWorkspace
 from afsmc_pin.controllers.task_space.hybrid_pid import HybridWorkspace
+from afsmc_pin.controllers.task_space.task_space_controller import SCALAR_SETTINGS
 from afsmc_pin.experiments import load_config, run_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.experiments.runs.build import build_experiment
@@ -141,7 +142,7 @@ def test_a_kernel_carves_the_views_python_carves():
     assert hybrid[spans["gains.force_damping"][0]] == 7.0
     assert hybrid[spans["matrices.rotation_scratch"][1] - 1] == 8.0
     np.testing.assert_array_equal(hybrid[slice(*spans["settings.scalars"])], 9.0)
-    assert np.count_nonzero(hybrid) == 1 + 1 + 3
+    assert np.count_nonzero(hybrid) == 1 + 1 + SCALAR_SETTINGS
 
 
 CONTROLLER_TYPES = ["afsmc", "smc1", "smc2", "ideal", "hybrid_pid", "impedance"]

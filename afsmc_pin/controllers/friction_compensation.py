@@ -16,11 +16,16 @@ task errors, without the joint's noise or its stick), and it is a torque the law
 otherwise have to build up through its integrals while the joint sticks.
 
 **The task-space laws (hybrid PID, impedance) have no joint reference velocity**: their law
-is a task force through Jᵀ. They compensate at the measured w = q̇. Near rest the slope of
-F̂_c tanh(q̇/v_s) is F̂_c/v_s, a negative damping the law's own joint damping d_j must
-outweigh; the smooth zone is therefore at least v_s,j = 2 F̂_c,j / d_j (the compensation
-takes at most half of the law's damping at rest), d_j the joint-space damping
-(Jᵀ D_x J)_jj + D_q,j of the law at q0.
+is a task force through Jᵀ. They compensate at the joint velocity the references plan,
+w = J⁺ẋ_d + (I − J⁺J) q̇_d, a function of time only (``planned_motion_into`` in
+:mod:`~afsmc_pin.controllers.task_space.task_space_controller`). At the measured q̇ the
+friction the law met, f(q̇) − F̂_c tanh(q̇/v_s), was F_s at rest and F_c − F̂_c ≈ 0 once
+sliding: an effective stiction of F̂_c, on which the law's integrals (∫F̃, ∫S_x x̃)
+hunt, breaking a joint away and overshooting past the set-point (TALOS pressing 10 N:
+5.1 to 15.2 N at 0.26 Hz for 120 s). At the planned w the residual f(q̇) − f̂(w(t)) is
+the plant's own monotone friction shifted by a known time-varying torque: no friction
+level drops when a joint starts to slide, and with the references at rest w = 0 and the
+stuck arm holds (docs/theory/joint_friction.md).
 
 The static (breakaway) level is not compensated: F̂_s > F̂_c matters only at rest, where
 a compensation has no velocity to take the direction from.
