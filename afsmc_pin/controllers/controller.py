@@ -260,10 +260,10 @@ class ControllerParams(StrictModel):
     derived from it and the estimated model (:mod:`~afsmc_pin.controllers.gains.model_gains`).
     ``friction_compensation`` (off by default) adds the joint friction of the controller's
     model (``estimates.robot.friction``) to the torque, F̂_c tanh(w/v_s) + b̂ w, at the
-    reference velocity q̇_r (sliding-mode family) or the measured q̇ (task-space laws);
-    ``friction_velocity`` is the smooth zone v_s [rad/s] (task-space laws: at least
-    2 F̂_c,j / d_j per joint, d_j the law's joint damping;
-    :mod:`~afsmc_pin.controllers.friction_compensation`).
+    reference velocity q̇_r (sliding-mode family) or the joint velocity the references plan,
+    J⁺ẋ_d + (I − J⁺J) q̇_d (task-space laws: at the measured q̇ it was a stiction their
+    integrals hunted on); ``friction_velocity`` is the smooth zone v_s [rad/s]
+    (:mod:`~afsmc_pin.controllers.friction_compensation`).
     """
 
     period: float = pydantic.Field(1e-3, gt=0, description="control period [s]")
