@@ -135,39 +135,26 @@ def test_panda_replay_draws_its_meshes(browser, panda_run, tmp_path):
         assert near(robot, page.pixel_of(ROBOT + ["visuals", link])), link
 
 
-def test_plain_chromium_plays_the_export_to_its_end(browser, two_link_run, tmp_path):
+def test_the_export_plays_on_its_own_and_stops_on_its_last_frame(browser, two_link_run, tmp_path):
     html = export_html(load_run(two_link_run), tmp_path / "replay.html").path
-    shot = tmp_path / "plain.png"
-    # Opened with no driver (headless Chromium's own screenshot, 800 x 600: larger windows make
-    # its virtual time crawl in software WebGL):
-    # the page must play its animation on its own and stop on the last frame.
-    subprocess.run(
-        [
-            find_chromium(),
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--use-gl=swiftshader",
-            "--enable-unsafe-swiftshader",
-            f"--user-data-dir={tmp_path / 'profile'}",
-            "--window-size=800,600",
-            f"--screenshot={shot}",
-            "--virtual-time-budget=8000",
-            html.resolve().as_uri(),
-        ],
-        capture_output=True,
+    page = open_export(browser, html)
+    # Nothing drives the page: it plays its animation on its own, and meshcat pauses a clip
+    # that has run to its end. Wait for that state of the page itself. (Headless Chromium's
+    # --screenshot --virtual-time-budget=8000 shot the first or a middle frame 11 of 12 times
+    # at load 11-18: virtual time ran out while the loaded machine had rendered few frames.)
+    animator = "viewer.animator"
+    browser.wait_for(
+        f"{animator}.duration > 0 && !{animator}.playing"
+        f" && {animator}.mixer.time >= {animator}.duration",
         timeout=60,
-        check=True,
     )
-    plain = image(shot)
-    with HeadlessChromium(window=(800, 600)) as small:
-        page = open_export(small, html)
-        page.show_time(0.0)
-        start = image(page.screenshot(tmp_path / "start.png"))
-        page.show_time(SHORT_DURATION)
-        end = image(page.screenshot(tmp_path / "end.png"))
-    assert (np.abs(plain - end).sum(axis=2) > CHANGED).sum() < 50
-    assert (np.abs(plain - start).sum(axis=2) > CHANGED).sum() > 500
+    played = image(browser.screenshot(tmp_path / "played.png"))
+    page.show_time(0.0)
+    start = image(page.screenshot(tmp_path / "start.png"))
+    page.show_time(SHORT_DURATION)
+    end = image(page.screenshot(tmp_path / "end.png"))
+    assert (np.abs(played - end).sum(axis=2) > CHANGED).sum() < 50
+    assert (np.abs(played - start).sum(axis=2) > CHANGED).sum() > 500
 
 
 def test_run_viz_shows_the_run_live(browser, two_link_run, tmp_path):
