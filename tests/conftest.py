@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+import compile_lock  # noqa: F401  (first: kernels with a signature compile at import)
 import numpy as np
 import pytest
 
