@@ -13,8 +13,9 @@ from afsmc_pin.experiments import ExperimentConfig, RunResult, load_config, run_
 from afsmc_pin.experiments.config import DEFAULT_CONFIG, PROJECT_ROOT
 from afsmc_pin.robot import RobotModel, TaskSpace
 
-#: Fixtures defined in other modules (run directories for the viewer tests).
-pytest_plugins = ["viz_runs"]
+#: Fixtures defined in other modules (run directories for the viewer tests), and how
+#: xdist shares the tests between its workers.
+pytest_plugins = ["viz_runs", "scheduling"]
 
 PAPER_URDF = PROJECT_ROOT / "urdf" / "two_link_planar.urdf"
 #: Table 1.
