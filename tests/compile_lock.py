@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import fcntl
 import os
-import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -28,12 +27,12 @@ from typing import Any
 
 from numba.core import dispatcher as numba_dispatcher
 from numba.core import sigutils
+from numba.core.compiler_lock import global_compiler_lock
 
 from afsmc_pin.compiled import cache_root
 
 #: Lock paths this process holds, with how many times (a compile inside a compile).
 _held: dict[Path, int] = {}
-_guard = threading.RLock()
 
 
 def _lock_path(function: Any) -> Path:
@@ -43,25 +42,29 @@ def _lock_path(function: Any) -> Path:
 
 @contextmanager
 def _exclusive(path: Path) -> Iterator[None]:
-    with _guard:
-        if path in _held:
-            _held[path] += 1
-            descriptor = None
-        else:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            descriptor = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
-            fcntl.flock(descriptor, fcntl.LOCK_EX)
-            _held[path] = 1
+    """The lock of ``path`` for this process; called under numba's (re-entrant) compiler lock.
+
+    numba's lock first: the threads of one process compile one at a time anyway, so only
+    processes wait on the file lock, and a thread never holds it while another thread of
+    its process holds the compiler lock.
+    """
+    descriptor = None
+    if path in _held:
+        _held[path] += 1
+    else:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        descriptor = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        fcntl.flock(descriptor, fcntl.LOCK_EX)
+        _held[path] = 1
     try:
         yield
     finally:
-        with _guard:
-            _held[path] -= 1
-            if _held[path] == 0:
-                del _held[path]
-                if descriptor is not None:
-                    fcntl.flock(descriptor, fcntl.LOCK_UN)
-                    os.close(descriptor)
+        _held[path] -= 1
+        if _held[path] == 0:
+            del _held[path]
+        if descriptor is not None:
+            fcntl.flock(descriptor, fcntl.LOCK_UN)
+            os.close(descriptor)
 
 
 _compile = numba_dispatcher.Dispatcher.compile
@@ -76,7 +79,7 @@ def _compile_once(self: Any, sig: Any) -> Any:
         or tuple(sigutils.normalize_signature(sig)[0]) in self.overloads
     ):
         return _compile(self, sig)
-    with _exclusive(_lock_path(function)):
+    with global_compiler_lock, _exclusive(_lock_path(function)):
         return _compile(self, sig)
 
 
