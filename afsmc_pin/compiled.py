@@ -356,13 +356,45 @@ def kernel(function: F | None = None, *, inline: bool = False, signature: Any = 
         if numba.config.DISABLE_JIT:  # type: ignore[attr-defined]
             return dispatcher
         _cached(dispatcher)  # numba's cache=True, with the shipped kernels behind it
-        if signature is not None:  # as numba.njit(signature) does, with that cache
-            with typeinfer.register_dispatcher(dispatcher):
-                dispatcher.compile(signature)
-            dispatcher.disable_compile()
+        if signature is not None:
+            fixed_signature(dispatcher, signature)
         return dispatcher
 
     return compile_ if function is None else compile_(function)
+
+
+def jit_disabled() -> bool:
+    """Whether kernels run as plain Python (``NUMBA_DISABLE_JIT=1``: no dispatch, no types)."""
+    return bool(numba.config.DISABLE_JIT)  # type: ignore[attr-defined]
+
+
+def load_for(dispatcher: Any, *arguments: Any) -> None:
+    """Load (or compile) now the version of a lazily compiled kernel that ``arguments`` call.
+
+    For a kernel a controller calls only on a rarer path (the step on converted inputs,
+    beside its checked step): its first such call then does not load it from the disk cache
+    (milliseconds) inside a real-time loop.
+    """
+    if not jit_disabled():
+        dispatcher.compile(tuple(numba.typeof(argument) for argument in arguments))
+
+
+def fixed_signature(dispatcher: Any, signature: Any) -> Any:
+    """Compile (or load) one ``signature`` of a kernel now, and never another version.
+
+    As ``@kernel(signature=...)`` does at import, for a kernel whose signature is known only
+    when its first user is built (a law's checked step, typed by its buffers: compiled when
+    a controller of that law is, not when its module is imported). A signature it holds
+    already costs nothing; another one (a robot whose arrays numba types otherwise) is
+    added; with JIT off nothing is compiled.
+    """
+    if jit_disabled() or tuple(signature.args) in dispatcher.overloads:
+        return dispatcher
+    dispatcher.disable_compile(False)
+    with typeinfer.register_dispatcher(dispatcher):  # as numba.njit(signature) does
+        dispatcher.compile(signature)
+    dispatcher.disable_compile()
+    return dispatcher
 
 
 class LayoutDispatcher(CPUDispatcher):

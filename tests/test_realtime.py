@@ -122,11 +122,9 @@ def test_afsmc_step_calls_no_numpy(path):
     assert not {call for call in calls if "numpy" in call}, calls
     allowed = {
         "sys.setprofile",
-        "controller.py:compute_torque",  # the boundary: checks and stages the inputs
-        "measurement_inputs.py:accept",
-        "measurement_inputs.py:stage_inputs",  # its kernel
-        "afsmc.py:control_step",
-        "afsmc.py:afsmc_step",  # the kernel (numba's dispatch)
+        "controller.py:compute_torque",  # the boundary
+        "afsmc.py:_checked_step",  # the step, its kernel checks and stages the inputs
+        "afsmc.py:afsmc_checked_step",  # that kernel (numba's dispatch): one compiled call
         "robot_state.py:update",
         "reference_grid.py:row",
         "builtins.round",

@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 from abc import abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import pydantic
 
+from afsmc_pin.compiled import jit_disabled
 from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.measurement.force_sensor import ForceSensor
-from afsmc_pin.controllers.measurement.measurement_inputs import MeasurementInputs
+from afsmc_pin.controllers.measurement.measurement_inputs import ACCEPTED, MeasurementInputs
 from afsmc_pin.controllers.measurement.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.exceptions import ImplausibleForce
 from afsmc_pin.references.reference_set import ReferenceSet
@@ -73,6 +75,11 @@ class Controller(Plugin):
 
     #: the controller's measurement (x, ẋ, d̂, K̂, F), set by a subclass
     feedback: Any
+    #: the joint torque buffer :meth:`compute_torque` returns [N·m] (n,), set by a subclass
+    _tau: np.ndarray
+    #: :meth:`control_step` with the boundary's checks inside its kernel, or None (a
+    #: subclass sets it where it may: :meth:`checks_in_step`)
+    checked_step: Callable[[Any, Any, Any, Any], int] | None = None
 
     def __init__(self, context: ControllerContext) -> None:
         self.context = context
@@ -153,6 +160,16 @@ class Controller(Plugin):
             robot; the controller refuses every call until :meth:`reset`.
         """
         inputs = self.inputs
+        checked_step = self.checked_step
+        if checked_step is not None and not inputs.converts_first:
+            try:  # one compiled call: the law's step kernel checks, stages, then steps
+                code = checked_step(t, q, v, measured_wrench)
+            except (TypeError, ValueError, ArithmeticError):
+                pass  # what it cannot take (types, a size Pinocchio refuses): accept() says why
+            else:
+                if code != ACCEPTED:  # refused (nothing staged nor stepped): raises; or warns
+                    inputs.report(code, t, q, v, measured_wrench, stacklevel=3)
+                return self._tau
         inputs.accept(t, q, v, measured_wrench)
         t = float(t)  # a NumPy scalar (a driver's buffer) costs 3 µs of scalar arithmetic below
         force = inputs.force
@@ -167,6 +184,25 @@ class Controller(Plugin):
                 self._stopped = error
                 raise
         return self.control_step(t, inputs.q, inputs.v, force, measured_task)
+
+    def checks_in_step(self) -> bool:
+        """Whether the boundary's checks may run inside the law's step kernel.
+
+        :attr:`checked_step` is one compiled call where the boundary made two
+        (:func:`~afsmc_pin.controllers.measurement.measurement_inputs.stage_inputs`, then the
+        step kernel; ``docs/developer/performance.md``, "The boundary's cost"). It hands the
+        Pinocchio calls the caller's q, q̇ before its kernel checks them, which is safe
+        where nothing else reads them first: no force sensor adapter (it reads the staged
+        wrench in Python), every joint with one coordinate (q is then Pinocchio's
+        configuration as given; a refused call overwrote only Pinocchio's data, which the
+        next update rewrites), compiled kernels (numba's dispatch is the type gate). A
+        subclass adds its own condition (the measurement made in the kernel).
+        """
+        return (
+            self.force_sensor is None
+            and not self.robot.joint_coordinates.has_continuous
+            and not jit_disabled()
+        )
 
     @abstractmethod
     def control_step(

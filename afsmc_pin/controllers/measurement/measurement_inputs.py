@@ -27,9 +27,9 @@ from collections.abc import Sequence
 from typing import Any, NamedTuple, cast
 
 import numpy as np
-from numba import types
+from numba import typeof, types
 
-from afsmc_pin.compiled import kernel
+from afsmc_pin.compiled import kernel, layout
 from afsmc_pin.exceptions import MeasurementError
 from afsmc_pin.workspace import Dims, carve, layout_size, new_workspace
 
@@ -52,6 +52,8 @@ WRENCH_EXPECTED = "(3,) force [N] or (6,) wrench (force [N], torque [N·m])"
 
 #: A float64 vector of any layout, writeable or not: what :func:`stage_inputs` takes.
 _ANY_VECTOR = types.Array(types.float64, 1, "A", readonly=True)
+#: The numba types of (t, q, q̇, wrench, inputs buffer) in every checked call.
+CHECKED_INPUTS = (types.float64, _ANY_VECTOR, _ANY_VECTOR, _ANY_VECTOR, types.float64[::1])
 #: Calls after a converted one that convert first, before the compiled call is tried again.
 CONVERT_FIRST_CALLS = 1000
 
@@ -70,16 +72,23 @@ def input_size(n: int) -> int:
     return layout_size(InputBuffers, Dims(n, 0, 0))
 
 
-@kernel(
-    signature=types.int64(types.float64, _ANY_VECTOR, _ANY_VECTOR, _ANY_VECTOR, types.float64[::1])
-)
-def stage_inputs(t, q, v, wrench, buffer):
+@layout
+def staged_inputs(buffer):
+    """The named views of an inputs buffer (:class:`InputBuffers`) of an n-joint controller."""
+    n = (buffer.shape[0] - 6 - CLOCK_SIZE) // 2
+    return carve(InputBuffers, buffer, 0, Dims(n, 0, 0, 0))[0]
+
+
+@kernel(inline=True)
+def check_and_stage(t, q, v, wrench, buffer):
     """Check (t, q, q̇, wrench), then copy them into ``buffer``; returns what it found.
 
     Nothing is written unless every check passes: t finite, q and q̇ of n entries, the
     wrench of 3 (a force; the torque is then 0) or 6 (force, torque), every value finite.
     An accepted call advances the clock of :data:`SPACING_WINDOW` calls and returns
-    ``SPACING_OFF`` (once) when their mean spacing is off the period.
+    ``SPACING_OFF`` (once) when their mean spacing is off the period. The one copy of the
+    checks: :func:`stage_inputs` runs it alone, a law's checked step kernel runs it first
+    (:func:`accepted` tells whether the step may follow).
     """
     n = (buffer.shape[0] - 6 - CLOCK_SIZE) // 2
     if not math.isfinite(t):
@@ -100,7 +109,7 @@ def stage_inputs(t, q, v, wrench, buffer):
     for i in range(k):
         if not math.isfinite(wrench[i]):
             return WRENCH_NOT_FINITE
-    staged = carve(InputBuffers, buffer, 0, Dims(n, 0, 0, 0))[0]
+    staged = staged_inputs(buffer)
     for i in range(n):
         staged.q[i] = q[i]
         staged.v[i] = v[i]
@@ -119,6 +128,29 @@ def stage_inputs(t, q, v, wrench, buffer):
             clock[WARNED] = 1.0
             return SPACING_OFF
     return ACCEPTED
+
+
+@kernel(inline=True)
+def accepted(code):
+    """Whether :func:`check_and_stage` staged the call (the step may run on it)."""
+    return code == ACCEPTED or code == SPACING_OFF
+
+
+@kernel(signature=types.int64(*CHECKED_INPUTS))
+def stage_inputs(t, q, v, wrench, buffer):
+    """:func:`check_and_stage` as a compiled call of its own (one fixed signature)."""
+    return check_and_stage(t, q, v, wrench, buffer)
+
+
+def checked_step_signature(*arrays: np.ndarray) -> Any:
+    """The one signature of a law's checked step kernel: (t, q, q̇, wrench, row, inputs, ...).
+
+    (t, q, q̇, wrench) as :func:`stage_inputs` takes them, the reference row, then the numba
+    types of ``arrays``: the inputs buffer and the step kernel's own arrays (its workspace,
+    indices, Pinocchio's arrays). A call of any other types is a ``TypeError`` at
+    dispatch, never a compile (:func:`~afsmc_pin.compiled.fixed_signature`).
+    """
+    return types.int64(*CHECKED_INPUTS[:4], types.int64, *(typeof(array) for array in arrays))
 
 
 class MeasurementInputs:
@@ -172,7 +204,7 @@ class MeasurementInputs:
                 self.converts_first = CONVERT_FIRST_CALLS
                 code = stage_inputs(*self.converted(t, q, v, measured_wrench), self.buffer)
         if code != ACCEPTED:
-            self._report(code, t, q, v, measured_wrench)
+            self.report(code, t, q, v, measured_wrench, stacklevel=4)
 
     def converted(
         self, t: object, q: object, v: object, measured_wrench: object
@@ -191,8 +223,14 @@ class MeasurementInputs:
         listed = ", ".join(names) if len(names) <= 8 else f"{names[0]} … {names[-1]}"
         return f"({len(names)},), one value per joint in the order {listed}"
 
-    def _report(self, code: int, t: object, q: object, v: object, wrench: object) -> None:
-        """Raise the error of ``code`` (or warn about the calls' spacing)."""
+    def report(
+        self, code: int, t: object, q: object, v: object, wrench: object, stacklevel: int
+    ) -> None:
+        """Raise the error of ``code`` (or warn about the calls' spacing).
+
+        ``code`` is what :func:`check_and_stage` found; ``stacklevel`` that of the warning
+        from here (the driver's line that called ``compute_torque``).
+        """
         if code == SPACING_OFF:
             warnings.warn(
                 f"compute_torque: the calls are {self.clock[MEAN_SPACING]:.4g} s apart on "
@@ -201,7 +239,7 @@ class MeasurementInputs:
                 "the integrals and the adaptation advance by the period at every call (set "
                 "controller.period to the loop's period)",
                 RuntimeWarning,
-                stacklevel=4,
+                stacklevel=stacklevel,
             )
             return
         if code == BAD_TIME:

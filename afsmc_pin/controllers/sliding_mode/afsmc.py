@@ -18,7 +18,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import kernel
+from afsmc_pin.compiled import fixed_signature, kernel, load_for
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import (
@@ -28,6 +28,13 @@ from afsmc_pin.controllers.gains.model_gains import (
     start_model,
 )
 from afsmc_pin.controllers.measurement.feedback import index_views, measure_state, state_views
+from afsmc_pin.controllers.measurement.measurement_inputs import (
+    SPACING_OFF,
+    accepted,
+    check_and_stage,
+    checked_step_signature,
+    staged_inputs,
+)
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.law_coordinates import (
     CoordinateBuffers,
@@ -178,6 +185,27 @@ def afsmc_step(
     advance_surfaces(ws.integrals, ws.sliding, law.settings[PERIOD])
 
 
+@kernel
+def afsmc_checked_step(
+    t, q, v, measured_wrench, row, inputs, workspace, indices, joint_jacobians,
+    frame_translation, frame_rotation,
+):  # fmt: skip
+    """:func:`afsmc_step` behind the boundary's checks, in one compiled call; returns their code.
+
+    :func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage` checks the
+    caller's (t, q, q̇, wrench) and copies them into ``inputs``; only if it accepted them
+    does the step run, on that copy. One fixed signature (:meth:`AFSMC.checked_step`).
+    """
+    code = check_and_stage(t, q, v, measured_wrench, inputs)
+    if accepted(code):
+        staged = staged_inputs(inputs)
+        afsmc_step(
+            staged.q, staged.v, staged.wrench[0:3], row, workspace, indices, joint_jacobians,
+            frame_translation, frame_rotation,
+        )  # fmt: skip
+    return code
+
+
 class AFSMCParams(SlidingModeParams):
     """AFSMC design parameters; the paper's Table 2 is ``configs/paper/nominal.yaml``.
 
@@ -309,6 +337,13 @@ class AFSMC(SlidingModeController):
             frame_translation,
             frame_rotation,
         )
+        if self.measures_in_kernel and self.checks_in_step():
+            #: the arrays of :func:`afsmc_checked_step` after (t, q, v, wrench, row)
+            self._checked_arrays = (self.inputs.buffer, *self._step_arrays)
+            fixed_signature(afsmc_checked_step, checked_step_signature(*self._checked_arrays))
+            self.checked_step = self._checked_step
+            inputs = self.inputs  # the step on converted inputs (:meth:`control_step`) too
+            load_for(afsmc_step, inputs.q, inputs.v, inputs.force, 0, *self._step_arrays)
         self.reset()
 
     def own_index(self) -> int:
@@ -376,6 +411,23 @@ class AFSMC(SlidingModeController):
         if self.friction_compensation is not None:  # at q̇_r = q̇ − s
             self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, self._tau)
         return self._tau
+
+    def _checked_step(self, t: Any, q: Any, v: Any, measured_wrench: Any) -> int:
+        """:meth:`control_step` on the caller's arrays, checked in its kernel; returns the code.
+
+        The Pinocchio calls read the caller's q, q̇ (a refused call overwrote only
+        Pinocchio's data); :func:`afsmc_checked_step` checks, stages and steps.
+        """
+        self._update_state(q, v, False)
+        time = float(t)
+        row = self._grid_row(time)
+        code = afsmc_checked_step(t, q, v, measured_wrench, row, *self._checked_arrays)
+        if code <= SPACING_OFF:  # accepted: the step ran
+            sliding = self.last = self.sliding
+            sliding.t, sliding.row = time, row
+            if self.friction_compensation is not None:  # at q̇_r = q̇ − s
+                self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, self._tau)
+        return code
 
     @property
     def joint_damping(self) -> np.ndarray:

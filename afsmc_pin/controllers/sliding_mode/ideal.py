@@ -25,11 +25,18 @@ from typing import Any, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import kernel
+from afsmc_pin.compiled import fixed_signature, kernel, load_for
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.measurement.feedback import index_views, measure_state, state_views
+from afsmc_pin.controllers.measurement.measurement_inputs import (
+    SPACING_OFF,
+    accepted,
+    check_and_stage,
+    checked_step_signature,
+    staged_inputs,
+)
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.law_coordinates import (
     CoordinateBuffers,
@@ -189,6 +196,27 @@ def ideal_step(
     advance_surfaces(ws.integrals, ws.sliding, law.settings[PERIOD])
 
 
+@kernel
+def ideal_checked_step(
+    t, q, v, measured_wrench, row, inputs, workspace, indices, joint_jacobians,
+    frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
+):  # fmt: skip
+    """:func:`ideal_step` behind the boundary's checks, in one compiled call; returns their code.
+
+    :func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage` checks the
+    caller's (t, q, q̇, wrench) and copies them into ``inputs``; only if it accepted them
+    does the step run, on that copy. One fixed signature (:meth:`IdealSMC.checked_step`).
+    """
+    code = check_and_stage(t, q, v, measured_wrench, inputs)
+    if accepted(code):
+        staged = staged_inputs(inputs)
+        ideal_step(
+            staged.q, staged.v, staged.wrench[0:3], row, workspace, indices, joint_jacobians,
+            frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
+        )  # fmt: skip
+    return code
+
+
 class IdealParams(SlidingModeParams):
     """Parameters of the ideal law of eq. (22).
 
@@ -257,6 +285,13 @@ class IdealSMC(SlidingModeController):
             self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation, M,
             C, G, joint_jacobian_rates,
         )  # fmt: skip
+        if self.measures_in_kernel and self.checks_in_step():
+            #: the arrays of :func:`ideal_checked_step` after (t, q, v, wrench, row)
+            self._checked_arrays = (self.inputs.buffer, *self._step_arrays)
+            fixed_signature(ideal_checked_step, checked_step_signature(*self._checked_arrays))
+            self.checked_step = self._checked_step
+            inputs = self.inputs  # the step on converted inputs (:meth:`control_step`) too
+            load_for(ideal_step, inputs.q, inputs.v, inputs.force, 0, *self._step_arrays)
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -300,6 +335,24 @@ class IdealSMC(SlidingModeController):
         if self.friction_compensation is not None:  # after eq. (22)/(25): at q̇_r
             self.friction_compensation.add(self._step_motion.qdot_r, self._tau)
         return self._tau
+
+    def _checked_step(self, t: Any, q: Any, v: Any, measured_wrench: Any) -> int:
+        """:meth:`control_step` on the caller's arrays, checked in its kernel; returns the code.
+
+        The Pinocchio calls read the caller's q, q̇ (a refused call overwrote only
+        Pinocchio's data); :func:`ideal_checked_step` checks, stages and steps.
+        """
+        self.feedback.state.update(q, v, kinematics=False)
+        time = float(t)
+        row = self.references.row(time)
+        code = ideal_checked_step(t, q, v, measured_wrench, row, *self._checked_arrays)
+        if code <= SPACING_OFF:  # accepted: the step ran
+            sliding = self.sliding
+            sliding.t, sliding.row = time, row
+            self.last, self.motion = sliding, self._step_motion
+            if self.friction_compensation is not None:  # after eq. (22)/(25): at q̇_r
+                self.friction_compensation.add(self._step_motion.qdot_r, self._tau)
+        return code
 
     def reset(self) -> None:
         """Zero the integrals and forget the last reference motion."""

@@ -17,6 +17,11 @@ from afsmc_pin.controllers.gains.model_gains import (
     task_space_gains,
 )
 from afsmc_pin.controllers.measurement.feedback import index_views, state_views
+from afsmc_pin.controllers.measurement.measurement_inputs import (
+    accepted,
+    check_and_stage,
+    staged_inputs,
+)
 from afsmc_pin.controllers.sliding_mode.sliding_surface import advance_integral
 from afsmc_pin.controllers.task_space.task_space_controller import (
     PERIOD,
@@ -123,6 +128,27 @@ def hybrid_step(
     advance_integral(gains.position_integral, projected, ws.settings.scalars[PERIOD])
 
 
+@kernel
+def hybrid_checked_step(
+    t, q, v, measured_wrench, row, inputs, workspace, indices, joint_jacobians,
+    frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
+):  # fmt: skip
+    """:func:`hybrid_step` behind the boundary's checks, in one compiled call; returns their code.
+
+    :func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage` checks the
+    caller's (t, q, q̇, wrench) and copies them into ``inputs``; only if it accepted them
+    does the step run, on that copy (:attr:`TaskSpaceController.checked_kernel`).
+    """
+    code = check_and_stage(t, q, v, measured_wrench, inputs)
+    if accepted(code):
+        staged = staged_inputs(inputs)
+        hybrid_step(
+            staged.q, staged.v, staged.wrench[0:3], row, workspace, indices, joint_jacobians,
+            frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
+        )  # fmt: skip
+    return code
+
+
 class HybridPIDParams(TaskSpaceParams):
     """Gains of the hybrid force/position baseline.
 
@@ -189,6 +215,7 @@ class HybridPID(TaskSpaceController):
 
     Workspace = HybridWorkspace
     step = staticmethod(hybrid_step)
+    checked_kernel = staticmethod(hybrid_checked_step)
 
     def __init__(self, context: ControllerContext, params: HybridPIDParams) -> None:
         super().__init__(context, params)

@@ -15,6 +15,11 @@ from afsmc_pin.controllers.gains.model_gains import (
     task_space_gains,
 )
 from afsmc_pin.controllers.measurement.feedback import index_views, state_views
+from afsmc_pin.controllers.measurement.measurement_inputs import (
+    accepted,
+    check_and_stage,
+    staged_inputs,
+)
 from afsmc_pin.controllers.task_space.task_space_controller import (
     INERTIA_FEEDFORWARD,
     TaskSpaceController,
@@ -111,6 +116,27 @@ def impedance_step(
     )  # fmt: skip
 
 
+@kernel
+def impedance_checked_step(
+    t, q, v, measured_wrench, row, inputs, workspace, indices, joint_jacobians,
+    frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
+):  # fmt: skip
+    """:func:`impedance_step` behind the boundary's checks in one compiled call; returns their code.
+
+    :func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage` checks the
+    caller's (t, q, q̇, wrench) and copies them into ``inputs``; only if it accepted them
+    does the step run, on that copy (:attr:`TaskSpaceController.checked_kernel`).
+    """
+    code = check_and_stage(t, q, v, measured_wrench, inputs)
+    if accepted(code):
+        staged = staged_inputs(inputs)
+        impedance_step(
+            staged.q, staged.v, staged.wrench[0:3], row, workspace, indices, joint_jacobians,
+            frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
+        )  # fmt: skip
+    return code
+
+
 class ImpedanceParams(TaskSpaceParams):
     """Gains of the impedance baseline.
 
@@ -171,6 +197,7 @@ class Impedance(TaskSpaceController):
     MODEL_TERMS = frozenset({"G", "C"})
     Workspace = ImpedanceWorkspace
     step = staticmethod(impedance_step)
+    checked_kernel = staticmethod(impedance_checked_step)
 
     def __init__(self, context: ControllerContext, params: ImpedanceParams) -> None:
         super().__init__(context, params)

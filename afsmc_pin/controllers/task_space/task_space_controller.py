@@ -9,7 +9,7 @@ from typing import Any, ClassVar, Literal, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import kernel
+from afsmc_pin.compiled import fixed_signature, kernel, load_for
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.friction_compensation import friction_compensation
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
@@ -19,6 +19,10 @@ from afsmc_pin.controllers.gains.model_gains import (
     start_model,
 )
 from afsmc_pin.controllers.measurement.feedback import Feedback, FeedbackBuffers, measure_state
+from afsmc_pin.controllers.measurement.measurement_inputs import (
+    SPACING_OFF,
+    checked_step_signature,
+)
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.decomposition import (
     right_pseudo_inverse_into,
@@ -368,6 +372,9 @@ class TaskSpaceController(Controller):
     #: joint Jacobians' rates, valid where the law prefetched C or J̇); where
     #: the index array says it does not measure, the measurement was made in Python
     step: ClassVar[Callable[..., None]]
+    #: :attr:`step` behind the boundary's checks (``<law>_checked_step``): (t, q, q̇, the
+    #: wrench, the row, the inputs buffer, then :attr:`step`'s arrays); returns their code
+    checked_kernel: ClassVar[Callable[..., int]]
 
     def __init__(self, context: ControllerContext, params: TaskSpaceParams) -> None:
         super().__init__(context)
@@ -413,6 +420,13 @@ class TaskSpaceController(Controller):
             self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation, M,
             C, G, joint_jacobian_rates,
         )  # fmt: skip
+        if self.feedback.directions_fixed and self.checks_in_step():
+            #: the arrays of :attr:`checked_kernel` after (t, q, v, wrench, row)
+            self._checked_arrays = (self.inputs.buffer, *self._step_arrays)
+            fixed_signature(self.checked_kernel, checked_step_signature(*self._checked_arrays))
+            self.checked_step = self._checked_step
+            inputs = self.inputs  # the step on converted inputs (:meth:`control_step`) too
+            load_for(self.step, inputs.q, inputs.v, inputs.force, 0, *self._step_arrays)
         step = buffers.step
         self._step = TaskSpaceStep(self.feedback, step.force_error, step.task_force, step.posture)
         self.last: TaskSpaceStep | None = None
@@ -465,6 +479,21 @@ class TaskSpaceController(Controller):
         if self.friction_compensation is not None:  # at the planned w, not the measured q̇
             self.friction_compensation.add(self.planned_velocity, self._tau)
         return self._tau
+
+    def _checked_step(self, t: Any, q: Any, v: Any, measured_wrench: Any) -> int:
+        """:meth:`control_step` on the caller's arrays, checked in its kernel; returns the code.
+
+        The Pinocchio calls read the caller's q, q̇ (a refused call overwrote only
+        Pinocchio's data); :attr:`checked_kernel` checks, stages and steps.
+        """
+        self._update_state(q, v, False)
+        row = self._grid_row(float(t))
+        code = self.checked_kernel(t, q, v, measured_wrench, row, *self._checked_arrays)
+        if code <= SPACING_OFF:  # accepted: the step ran
+            self.last = self._step
+            if self.friction_compensation is not None:  # at the planned w
+                self.friction_compensation.add(self.planned_velocity, self._tau)
+        return code
 
     def reset(self) -> None:
         """Zero the force-error integral."""
