@@ -122,9 +122,8 @@ def test_afsmc_step_calls_no_numpy(path):
     assert not {call for call in calls if "numpy" in call}, calls
     allowed = {
         "sys.setprofile",
-        "controller.py:compute_torque",  # the boundary
-        "afsmc.py:_checked_step",  # the step, its kernel checks and stages the inputs
-        "afsmc.py:afsmc_checked_step",  # that kernel (numba's dispatch): one compiled call
+        "controller.py:compute_torque",  # the boundary, then the step's Python part
+        "afsmc.py:afsmc_checked_step",  # one compiled call: checks, stages, steps
         "robot_state.py:update",
         "reference_grid.py:row",
         "builtins.round",

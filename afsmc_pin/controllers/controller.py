@@ -10,10 +10,14 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import jit_disabled
+from afsmc_pin.compiled import fixed_signature, jit_disabled, load_for
 from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.measurement.force_sensor import ForceSensor
-from afsmc_pin.controllers.measurement.measurement_inputs import ACCEPTED, MeasurementInputs
+from afsmc_pin.controllers.measurement.measurement_inputs import (
+    ACCEPTED,
+    MeasurementInputs,
+    checked_step_signature,
+)
 from afsmc_pin.controllers.measurement.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.exceptions import ImplausibleForce
 from afsmc_pin.references.reference_set import ReferenceSet
@@ -77,9 +81,12 @@ class Controller(Plugin):
     feedback: Any
     #: the joint torque buffer :meth:`compute_torque` returns [N·m] (n,), set by a subclass
     _tau: np.ndarray
-    #: :meth:`control_step` with the boundary's checks inside its kernel, or None (a
-    #: subclass sets it where it may: :meth:`checks_in_step`)
-    checked_step: Callable[[Any, Any, Any, Any], int] | None = None
+    #: what the last step computed (for the log and :meth:`diagnostics`), or None
+    last: Any = None
+    #: the joint friction compensation a subclass adds to τ (:meth:`compensate_friction`)
+    friction_compensation: Any = None
+    #: the law's step behind the boundary's checks, or None (:meth:`use_checked_step`)
+    _checked_kernel: Callable[..., int] | None = None
 
     def __init__(self, context: ControllerContext) -> None:
         self.context = context
@@ -160,15 +167,23 @@ class Controller(Plugin):
             robot; the controller refuses every call until :meth:`reset`.
         """
         inputs = self.inputs
-        checked_step = self.checked_step
-        if checked_step is not None and not inputs.converts_first:
-            try:  # one compiled call: the law's step kernel checks, stages, then steps
-                code = checked_step(t, q, v, measured_wrench)
+        checked_kernel = self._checked_kernel
+        if checked_kernel is not None and not inputs.converts_first:
+            # One compiled call (use_checked_step): the step kernel checks, stages and steps.
+            try:
+                self._update_state(q, v, False)  # Pinocchio on the caller's q, q̇
+                time = float(t)
+                row = self._reference_row(time)
+                code = checked_kernel(t, q, v, measured_wrench, row, *self._checked_arrays)
             except (TypeError, ValueError, ArithmeticError):
                 pass  # what it cannot take (types, a size Pinocchio refuses): accept() says why
             else:
                 if code != ACCEPTED:  # refused (nothing staged nor stepped): raises; or warns
                     inputs.report(code, t, q, v, measured_wrench, stacklevel=3)
+                last = self.last = self._step_record
+                last.t, last.row = time, row
+                if self.friction_compensation is not None:
+                    self.compensate_friction()
                 return self._tau
         inputs.accept(t, q, v, measured_wrench)
         t = float(t)  # a NumPy scalar (a driver's buffer) costs 3 µs of scalar arithmetic below
@@ -185,24 +200,64 @@ class Controller(Plugin):
                 raise
         return self.control_step(t, inputs.q, inputs.v, force, measured_task)
 
-    def checks_in_step(self) -> bool:
-        """Whether the boundary's checks may run inside the law's step kernel.
+    def use_checked_step(
+        self,
+        checked_kernel: Callable[..., int],
+        step: Callable[..., None],
+        step_arrays: tuple[np.ndarray, ...],
+        record: Any,
+        update_state: Callable[[np.ndarray, np.ndarray, bool], None],
+        reference_row: Callable[[float], int],
+    ) -> None:
+        """Let :meth:`compute_torque` make one compiled call: ``checked_kernel``, where it may.
 
-        :attr:`checked_step` is one compiled call where the boundary made two
-        (:func:`~afsmc_pin.controllers.measurement.measurement_inputs.stage_inputs`, then the
-        step kernel; ``docs/developer/performance.md``, "The boundary's cost"). It hands the
-        Pinocchio calls the caller's q, q̇ before its kernel checks them, which is safe
-        where nothing else reads them first: no force sensor adapter (it reads the staged
-        wrench in Python), every joint with one coordinate (q is then Pinocchio's
-        configuration as given; a refused call overwrote only Pinocchio's data, which the
-        next update rewrites), compiled kernels (numba's dispatch is the type gate). A
-        subclass adds its own condition (the measurement made in the kernel).
+        ``checked_kernel(t, q, q̇, wrench, row, inputs buffer, *step_arrays)`` is the law's
+        ``step`` behind the boundary's checks
+        (:func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage`, then
+        ``step`` on the staged copy if it accepted them; it returns their code), where the
+        boundary made two calls (``stage_inputs``, then the step: 0.5 µs more,
+        ``docs/developer/performance.md``). Its one signature is compiled now from the
+        arrays: numba's dispatch is the type gate. ``update_state(q, q̇, False)`` makes the
+        step's Pinocchio calls, ``reference_row(t)`` gives the reference row; after an
+        accepted step :attr:`last` is ``record``, its ``t`` and ``row`` set, and
+        :meth:`compensate_friction` runs if the law compensates friction.
+
+        The Pinocchio calls read the caller's q, q̇ before the kernel checks them. That is
+        safe where nothing else reads them first (:meth:`checks_in_step`): a refused call
+        then overwrote only Pinocchio's data, which the next update rewrites. Elsewhere
+        nothing changes: :meth:`compute_torque` checks, then calls :meth:`control_step`.
+        """
+        if not self.checks_in_step():
+            return
+        inputs = self.inputs
+        arrays = (inputs.buffer, *step_arrays)
+        fixed_signature(checked_kernel, checked_step_signature(*arrays))
+        # the step on converted inputs (control_step) too: a converted call loads nothing
+        load_for(step, inputs.q, inputs.v, inputs.force, 0, *step_arrays)
+        self._checked_kernel, self._checked_arrays = checked_kernel, arrays
+        self._step_record = record
+        self._update_state, self._reference_row = update_state, reference_row
+
+    def checks_in_step(self) -> bool:
+        """Whether the boundary's checks may run inside the law's step (:meth:`use_checked_step`).
+
+        No force sensor adapter (it reads the staged wrench in Python), every joint with one
+        coordinate (q is then Pinocchio's configuration as given), compiled kernels (numba's
+        dispatch is the type gate). A subclass asks only where its kernel measures too.
         """
         return (
             self.force_sensor is None
             and not self.robot.joint_coordinates.has_continuous
             and not jit_disabled()
         )
+
+    def compensate_friction(self) -> None:
+        """Add :attr:`friction_compensation` to τ after a step, at the law's velocity.
+
+        Called after a checked step (:meth:`use_checked_step`) of a law that compensates
+        friction; a subclass that does overrides it.
+        """
+        raise NotImplementedError(f"{type(self).__name__} compensates no friction")
 
     @abstractmethod
     def control_step(

@@ -18,7 +18,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import fixed_signature, kernel, load_for
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import (
@@ -29,10 +29,8 @@ from afsmc_pin.controllers.gains.model_gains import (
 )
 from afsmc_pin.controllers.measurement.feedback import index_views, measure_state, state_views
 from afsmc_pin.controllers.measurement.measurement_inputs import (
-    SPACING_OFF,
     accepted,
     check_and_stage,
-    checked_step_signature,
     staged_inputs,
 )
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
@@ -194,7 +192,8 @@ def afsmc_checked_step(
 
     :func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage` checks the
     caller's (t, q, q̇, wrench) and copies them into ``inputs``; only if it accepted them
-    does the step run, on that copy. One fixed signature (:meth:`AFSMC.checked_step`).
+    does the step run, on that copy
+    (:meth:`~afsmc_pin.controllers.controller.Controller.use_checked_step`).
     """
     code = check_and_stage(t, q, v, measured_wrench, inputs)
     if accepted(code):
@@ -337,13 +336,11 @@ class AFSMC(SlidingModeController):
             frame_translation,
             frame_rotation,
         )
-        if self.measures_in_kernel and self.checks_in_step():
-            #: the arrays of :func:`afsmc_checked_step` after (t, q, v, wrench, row)
-            self._checked_arrays = (self.inputs.buffer, *self._step_arrays)
-            fixed_signature(afsmc_checked_step, checked_step_signature(*self._checked_arrays))
-            self.checked_step = self._checked_step
-            inputs = self.inputs  # the step on converted inputs (:meth:`control_step`) too
-            load_for(afsmc_step, inputs.q, inputs.v, inputs.force, 0, *self._step_arrays)
+        if self.measures_in_kernel:  # d̂, K̂ fixed: the kernel may check the inputs too
+            self.use_checked_step(
+                afsmc_checked_step, afsmc_step, self._step_arrays, self.sliding,
+                self._update_state, self._grid_row,
+            )  # fmt: skip
         self.reset()
 
     def own_index(self) -> int:
@@ -409,25 +406,13 @@ class AFSMC(SlidingModeController):
             afsmc_step(q, v, force_world, sliding.row, *self._step_arrays)
             self.last = sliding
         if self.friction_compensation is not None:  # at q̇_r = q̇ − s
-            self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, self._tau)
+            self.compensate_friction()
         return self._tau
 
-    def _checked_step(self, t: Any, q: Any, v: Any, measured_wrench: Any) -> int:
-        """:meth:`control_step` on the caller's arrays, checked in its kernel; returns the code.
-
-        The Pinocchio calls read the caller's q, q̇ (a refused call overwrote only
-        Pinocchio's data); :func:`afsmc_checked_step` checks, stages and steps.
-        """
-        self._update_state(q, v, False)
-        time = float(t)
-        row = self._grid_row(time)
-        code = afsmc_checked_step(t, q, v, measured_wrench, row, *self._checked_arrays)
-        if code <= SPACING_OFF:  # accepted: the step ran
-            sliding = self.last = self.sliding
-            sliding.t, sliding.row = time, row
-            if self.friction_compensation is not None:  # at q̇_r = q̇ − s
-                self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, self._tau)
-        return code
+    def compensate_friction(self) -> None:
+        """Add the model's joint friction to τ at q̇_r = q̇ − s (after a checked step)."""
+        sliding = self.sliding
+        self.friction_compensation.add_at_reference(sliding.state.v, sliding.s, self._tau)
 
     @property
     def joint_damping(self) -> np.ndarray:

@@ -25,16 +25,14 @@ from typing import Any, NamedTuple
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import fixed_signature, kernel, load_for
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.measurement.feedback import index_views, measure_state, state_views
 from afsmc_pin.controllers.measurement.measurement_inputs import (
-    SPACING_OFF,
     accepted,
     check_and_stage,
-    checked_step_signature,
     staged_inputs,
 )
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
@@ -205,7 +203,8 @@ def ideal_checked_step(
 
     :func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage` checks the
     caller's (t, q, q̇, wrench) and copies them into ``inputs``; only if it accepted them
-    does the step run, on that copy. One fixed signature (:meth:`IdealSMC.checked_step`).
+    does the step run, on that copy
+    (:meth:`~afsmc_pin.controllers.controller.Controller.use_checked_step`).
     """
     code = check_and_stage(t, q, v, measured_wrench, inputs)
     if accepted(code):
@@ -274,7 +273,6 @@ class IdealSMC(SlidingModeController):
         law.settings[PERIOD], law.settings[SWITCHING] = self.period, NO_SWITCHING
         self.T[:] = coordinate_matrix(self.params.coordinates, context)
         law.settings[COUPLED] = float(self.params.coordinates == "inertia")
-        self.motion: ReferenceMotion | None = None
         self._step_motion = motion_of(self.motion_buffers)
         state = self.feedback.state
         state.prefetch({"M", "C", "G", "Jdot"})
@@ -285,13 +283,11 @@ class IdealSMC(SlidingModeController):
             self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation, M,
             C, G, joint_jacobian_rates,
         )  # fmt: skip
-        if self.measures_in_kernel and self.checks_in_step():
-            #: the arrays of :func:`ideal_checked_step` after (t, q, v, wrench, row)
-            self._checked_arrays = (self.inputs.buffer, *self._step_arrays)
-            fixed_signature(ideal_checked_step, checked_step_signature(*self._checked_arrays))
-            self.checked_step = self._checked_step
-            inputs = self.inputs  # the step on converted inputs (:meth:`control_step`) too
-            load_for(ideal_step, inputs.q, inputs.v, inputs.force, 0, *self._step_arrays)
+        if self.measures_in_kernel:  # d̂, K̂ fixed: the kernel may check the inputs too
+            self.use_checked_step(
+                ideal_checked_step, ideal_step, self._step_arrays, self.sliding, state.update,
+                self.references.row,
+            )  # fmt: skip
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -331,33 +327,19 @@ class IdealSMC(SlidingModeController):
             sliding = self.measure(t, q, v, force_world, measured_task)
             self.feedback.buffers.K_hat[:] = sliding.feedback.K_hat  # this measurement's
             ideal_step(q, v, force_world, sliding.row, *self._step_arrays)
-        self.last, self.motion = sliding, self._step_motion
+        self.last = sliding
         if self.friction_compensation is not None:  # after eq. (22)/(25): at q̇_r
-            self.friction_compensation.add(self._step_motion.qdot_r, self._tau)
+            self.compensate_friction()
         return self._tau
 
-    def _checked_step(self, t: Any, q: Any, v: Any, measured_wrench: Any) -> int:
-        """:meth:`control_step` on the caller's arrays, checked in its kernel; returns the code.
+    def compensate_friction(self) -> None:
+        """Add the model's joint friction to τ at q̇_r, after eq. (22)/(25)."""
+        self.friction_compensation.add(self._step_motion.qdot_r, self._tau)
 
-        The Pinocchio calls read the caller's q, q̇ (a refused call overwrote only
-        Pinocchio's data); :func:`ideal_checked_step` checks, stages and steps.
-        """
-        self.feedback.state.update(q, v, kinematics=False)
-        time = float(t)
-        row = self.references.row(time)
-        code = ideal_checked_step(t, q, v, measured_wrench, row, *self._checked_arrays)
-        if code <= SPACING_OFF:  # accepted: the step ran
-            sliding = self.sliding
-            sliding.t, sliding.row = time, row
-            self.last, self.motion = sliding, self._step_motion
-            if self.friction_compensation is not None:  # after eq. (22)/(25): at q̇_r
-                self.friction_compensation.add(self._step_motion.qdot_r, self._tau)
-        return code
-
-    def reset(self) -> None:
-        """Zero the integrals and forget the last reference motion."""
-        super().reset()
-        self.motion = None
+    @property
+    def motion(self) -> ReferenceMotion | None:
+        """q̇_r, q̈_r of the last step (views of the workspace), or None before the first."""
+        return None if self.last is None else self._step_motion
 
     def diagnostics(self) -> dict[str, np.ndarray]:
         """Sliding variables plus q̇_r, q̈_r, ẑ and τ_e of the last step."""

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any, ClassVar, Literal, NamedTuple
 
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import fixed_signature, kernel, load_for
+from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import Controller, ControllerContext, ControllerParams
 from afsmc_pin.controllers.friction_compensation import friction_compensation
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
@@ -19,10 +20,6 @@ from afsmc_pin.controllers.gains.model_gains import (
     start_model,
 )
 from afsmc_pin.controllers.measurement.feedback import Feedback, FeedbackBuffers, measure_state
-from afsmc_pin.controllers.measurement.measurement_inputs import (
-    SPACING_OFF,
-    checked_step_signature,
-)
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.decomposition import (
     right_pseudo_inverse_into,
@@ -319,7 +316,8 @@ class ForceSelection(NamedTuple):
     S_position: np.ndarray
 
 
-class TaskSpaceStep(NamedTuple):
+@dataclass(slots=True)
+class TaskSpaceStep:
     """What the controller computed at one control instant (for the log).
 
     Attributes
@@ -328,12 +326,15 @@ class TaskSpaceStep(NamedTuple):
     force_error : F̃ = F − F_d [N], shape (l,).
     task_force : commanded force at the task frame F_task [N], shape (m,).
     posture_torque : null-space posture torque N τ_0 [N·m], shape (n,).
+    t : the instant [s] and row : its row of the reference table (set by each step).
     """
 
     feedback: Feedback
     force_error: np.ndarray
     task_force: np.ndarray
     posture_torque: np.ndarray
+    t: float = 0.0
+    row: int = 0
 
 
 def force_selection(K_hat: np.ndarray) -> ForceSelection:
@@ -420,15 +421,13 @@ class TaskSpaceController(Controller):
             self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation, M,
             C, G, joint_jacobian_rates,
         )  # fmt: skip
-        if self.feedback.directions_fixed and self.checks_in_step():
-            #: the arrays of :attr:`checked_kernel` after (t, q, v, wrench, row)
-            self._checked_arrays = (self.inputs.buffer, *self._step_arrays)
-            fixed_signature(self.checked_kernel, checked_step_signature(*self._checked_arrays))
-            self.checked_step = self._checked_step
-            inputs = self.inputs  # the step on converted inputs (:meth:`control_step`) too
-            load_for(self.step, inputs.q, inputs.v, inputs.force, 0, *self._step_arrays)
         step = buffers.step
         self._step = TaskSpaceStep(self.feedback, step.force_error, step.task_force, step.posture)
+        if self.feedback.directions_fixed:  # d̂, K̂ fixed: the kernel may check the inputs too
+            self.use_checked_step(
+                self.checked_kernel, self.step, self._step_arrays, self._step,
+                self._update_state, self._grid_row,
+            )  # fmt: skip
         self.last: TaskSpaceStep | None = None
         #: the model's joint friction at the planned velocity w, added to τ, or None
         self.friction_compensation = friction_compensation(
@@ -470,30 +469,22 @@ class TaskSpaceController(Controller):
         """
         if self.feedback.directions_fixed:  # d̂, K̂ fixed: the kernel measures too
             self._update_state(q, v, False)
-            self.step(q, v, force_world, self._grid_row(t), *self._step_arrays)
+            row = self._grid_row(t)
+            self.step(q, v, force_world, row, *self._step_arrays)
         else:
             feedback = self.feedback.measure(q, v, force_world, measured_task)
             self.feedback.buffers.K_hat[:] = feedback.K_hat  # this measurement's
-            self.step(q, v, force_world, self._grid_row(t), *self._step_arrays)
-        self.last = self._step
+            row = self._grid_row(t)
+            self.step(q, v, force_world, row, *self._step_arrays)
+        last = self.last = self._step
+        last.t, last.row = t, row
         if self.friction_compensation is not None:  # at the planned w, not the measured q̇
-            self.friction_compensation.add(self.planned_velocity, self._tau)
+            self.compensate_friction()
         return self._tau
 
-    def _checked_step(self, t: Any, q: Any, v: Any, measured_wrench: Any) -> int:
-        """:meth:`control_step` on the caller's arrays, checked in its kernel; returns the code.
-
-        The Pinocchio calls read the caller's q, q̇ (a refused call overwrote only
-        Pinocchio's data); :attr:`checked_kernel` checks, stages and steps.
-        """
-        self._update_state(q, v, False)
-        row = self._grid_row(float(t))
-        code = self.checked_kernel(t, q, v, measured_wrench, row, *self._checked_arrays)
-        if code <= SPACING_OFF:  # accepted: the step ran
-            self.last = self._step
-            if self.friction_compensation is not None:  # at the planned w
-                self.friction_compensation.add(self.planned_velocity, self._tau)
-        return code
+    def compensate_friction(self) -> None:
+        """Add the model's joint friction to τ at the planned w, not the measured q̇."""
+        self.friction_compensation.add(self.planned_velocity, self._tau)
 
     def reset(self) -> None:
         """Zero the force-error integral."""
