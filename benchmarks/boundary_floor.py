@@ -12,7 +12,11 @@ compare rows, not runs), what that budget is made of:
 - a Python type gate (class, dtype and stride of three arrays), the cheapest check that
   could keep a wrong type from reaching a lazily compiled kernel if the checks moved into
   the step kernel's own dispatch;
-- an empty Python call, the timer's and the loop's own cost, which every row includes.
+- an empty Python call, the timer's and the loop's own cost, which every row includes;
+- where the checks are now: AFSMC's step kernel on the Panda (``afsmc_step``, on checked
+  inputs) and the same step behind the checks in one compiled call
+  (``afsmc_checked_step``), and ``compute_torque`` against ``control_step`` on checked
+  inputs (what ``afsmc-pin bench`` calls a checked and an unchecked call).
 
     python benchmarks/boundary_floor.py [--samples 3000] [--calls 10]
 
@@ -24,6 +28,7 @@ from __future__ import annotations
 import argparse
 import os
 import time
+import warnings
 from collections.abc import Callable
 
 import numba
@@ -32,6 +37,7 @@ from numba import types
 
 from afsmc_pin.controllers.measurement.measurement_inputs import MeasurementInputs, stage_inputs
 
+PANDA = "configs/arms/example_robot_data/panda.yaml"
 ANY = types.Array(types.float64, 1, "A", readonly=True)
 C = types.float64[::1]
 
@@ -93,6 +99,42 @@ def rows(n: int = 7) -> dict[str, Callable[[], object]]:
         ),
         "MeasurementInputs.accept (n = 7)": lambda: inputs.accept(next(clock) * 1e-3, q, v, w),
         "Python type gate, 3 arrays": lambda: _type_gate(q, v, w),
+        **_panda_rows(clock),
+    }
+
+
+def _panda_rows(clock) -> dict[str, Callable[[], object]]:
+    """The step kernel and the checked step of AFSMC on the Panda, and the calls around them."""
+    from afsmc_pin.controllers.sliding_mode.afsmc import afsmc_checked_step, afsmc_step
+    from afsmc_pin.experiments import load_config
+    from afsmc_pin.experiments.runs.build import build_experiment
+
+    # the rows share one clock of t: the calls' spacing is off the period (warned once)
+    warnings.filterwarnings("ignore", "compute_torque: the calls are", RuntimeWarning)
+    config, base_dir = load_config(PANDA, [])
+    experiment = build_experiment(config, base_dir)
+    controller = experiment.controller
+    controller.warm_up()
+    q, v, wrench = experiment.q0, np.zeros(controller.robot.nq), np.array([0.0, 0.0, 5.0])
+    inputs, period = controller.inputs, controller.period
+    controller.compute_torque(0.0, q, v, wrench)  # stages the inputs the unchecked rows read
+    staged_q, staged_v, force = inputs.q.copy(), inputs.v.copy(), inputs.force.copy()
+    step_arrays = controller._step_arrays
+    checked_arrays = (inputs.buffer, *step_arrays)
+    row = controller.references.row(0.0)
+    return {
+        "AFSMC step kernel (Panda, n = 7)": lambda: afsmc_step(
+            staged_q, staged_v, force, row, *step_arrays
+        ),
+        "AFSMC checked step kernel (Panda)": lambda: afsmc_checked_step(
+            next(clock) * period, q, v, wrench, row, *checked_arrays
+        ),
+        "control_step, checked inputs (Panda)": lambda: controller.control_step(
+            next(clock) * period, staged_q, staged_v, force, None
+        ),
+        "compute_torque (Panda)": lambda: controller.compute_torque(
+            next(clock) * period, q, v, wrench
+        ),
     }
 
 

@@ -184,3 +184,27 @@ def test_a_refused_call_does_not_count_in_the_clock():
     with pytest.raises(MeasurementError):
         controller.compute_torque(0.0, q, v, np.zeros(4))
     np.testing.assert_array_equal(controller.inputs.clock, clock)
+
+
+@pytest.mark.parametrize("controller_type", CONTROLLERS)
+def test_every_law_checks_in_its_step_kernel_one_compiled_call(controller_type):
+    """On fixed surfaces without a sensor adapter, a call is the law's checked step kernel
+    alone: no separate ``stage_inputs``, no second dispatch of the plain step."""
+    experiment = build(controller_type)
+    controller = experiment.controller
+    q, v, wrench = experiment.q0, np.full(controller.robot.nq, 0.01), np.array([3.0, 0.0, 0.0])
+    controller.compute_torque(0.0, q, v, wrench)
+    kernels = []
+
+    def record(frame, event, arg):
+        if event == "call" and "/afsmc_pin/" in frame.f_code.co_filename:
+            kernels.append(frame.f_code.co_name)
+
+    sys.setprofile(record)
+    try:
+        controller.compute_torque(controller.period, q, v, wrench)
+    finally:
+        sys.setprofile(None)
+    compiled = [name for name in kernels if name.endswith("_step") or name == "stage_inputs"]
+    assert len(compiled) == 1 and compiled[0].endswith("_checked_step"), kernels
+    np.testing.assert_array_equal(controller.inputs.q, q)

@@ -62,7 +62,9 @@ class Controller(Plugin):
     (:mod:`~afsmc_pin.controllers.measurement.measurement_inputs`), converts a force/torque
     sensor's reading when ``sensing.force_sensor`` is set
     (:mod:`~afsmc_pin.controllers.measurement.force_sensor`)
-    and hands a subclass's :meth:`control_step` the checked measurement.
+    and hands a subclass's :meth:`control_step` the checked measurement. A law whose step
+    kernel can check the inputs itself registers it (:meth:`use_checked_step`): a call is
+    then one compiled call, checks included.
 
     Before a real-time loop starts, :meth:`warm_up` loads every compiled kernel the calls
     need: after it, the first call costs what the hundredth does.

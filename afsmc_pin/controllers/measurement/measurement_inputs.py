@@ -1,14 +1,18 @@
 """What crosses ``compute_torque``: t, q, q̇ and the measured wrench, checked once at the edge.
 
 A driver hands a controller its own arrays: a list, a float32 array, a strided view of a
-bigger state vector, a read-only array, a (6,) wrench. One compiled call
-(:func:`stage_inputs`, one fixed signature: it never compiles inside a call) takes float64
-arrays of any layout, writeable or not, checks the lengths and that every value is finite,
-and only then copies q, q̇ and the wrench into the controller's own buffer
-(:class:`MeasurementInputs`); the kernels past the edge read that buffer and may trust it.
-Anything else (a list, another dtype) is converted once in Python and checked again: numba
-refuses it with a ``TypeError`` that costs 0.1-0.3 ms to build, so after one such call the
-next ones are converted first without trying (:attr:`MeasurementInputs.converts_first`).
+bigger state vector, a read-only array, a (6,) wrench. One inlined kernel,
+:func:`check_and_stage`, the only copy of the checks, takes float64 arrays of any layout,
+writeable or not, checks the lengths and that every value is finite, and only then copies
+q, q̇ and the wrench into the controller's own buffer (:class:`MeasurementInputs`); the
+kernels past the edge read that buffer and may trust it. It runs inside each law's checked
+step kernel (``afsmc_checked_step``..., one fixed signature each:
+:meth:`~afsmc_pin.controllers.controller.Controller.use_checked_step`), so that a call is one
+compiled call, or alone as :func:`stage_inputs` (one fixed signature) before a step that
+needs the staged inputs in Python first (a force sensor adapter). Neither compiles inside a
+call. Anything else (a list, another dtype) is converted once in Python and checked again:
+numba refuses it with a ``TypeError`` that costs 0.1-0.3 ms to build, so after one such call
+the next ones are converted first without trying (:attr:`MeasurementInputs.converts_first`).
 What cannot be converted is a one-line :class:`~afsmc_pin.exceptions.MeasurementError`
 (a ``ValueError``) naming the argument, what was received and what is expected. A refused
 call writes nothing.
