@@ -213,8 +213,10 @@ class Controller(Plugin):
     ) -> None:
         """Let :meth:`compute_torque` make one compiled call: ``checked_kernel``, where it may.
 
-        ``checked_kernel(t, q, q̇, wrench, row, inputs buffer, *step_arrays)`` is the law's
-        ``step`` behind the boundary's checks
+        ``checked_kernel(t, q, q̇, wrench, row, *step_arrays)`` is the law's ``step`` behind
+        the boundary's checks, staging into the ``inputs`` part of the workspace
+        ``step_arrays[0]`` (where :attr:`inputs` keeps them:
+        :meth:`~afsmc_pin.controllers.measurement.measurement_inputs.MeasurementInputs.use_buffer`)
         (:func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage`, then
         ``step`` on the staged copy if it accepted them; it returns their code), where the
         boundary made two calls (``stage_inputs``, then the step: 0.5 µs more,
@@ -232,11 +234,15 @@ class Controller(Plugin):
         if not self.checks_in_step():
             return
         inputs = self.inputs
-        arrays = (inputs.buffer, *step_arrays)
-        fixed_signature(checked_kernel, checked_step_signature(*arrays))
+        if not np.shares_memory(inputs.buffer, step_arrays[0]):
+            raise TypeError(
+                f"{type(self).__name__}: the inputs buffer is not a part of the step's workspace "
+                "(inputs.use_buffer(its inputs part) before use_checked_step)"
+            )
+        fixed_signature(checked_kernel, checked_step_signature(*step_arrays))
         # the step on converted inputs (control_step) too: a converted call loads nothing
         load_for(step, inputs.q, inputs.v, inputs.force, 0, *step_arrays)
-        self._checked_kernel, self._checked_arrays = checked_kernel, arrays
+        self._checked_kernel, self._checked_arrays = checked_kernel, step_arrays
         self._step_record = record
         self._update_state, self._reference_row = update_state, reference_row
 

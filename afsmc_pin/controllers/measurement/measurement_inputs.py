@@ -147,11 +147,11 @@ def stage_inputs(t, q, v, wrench, buffer):
 
 
 def checked_step_signature(*arrays: np.ndarray) -> Any:
-    """The one signature of a law's checked step kernel: (t, q, q̇, wrench, row, inputs, ...).
+    """The one signature of a law's checked step kernel: (t, q, q̇, wrench, row, ...).
 
     (t, q, q̇, wrench) as :func:`stage_inputs` takes them, the reference row, then the numba
-    types of ``arrays``: the inputs buffer and the step kernel's own arrays (its workspace,
-    indices, Pinocchio's arrays). A call of any other types is a ``TypeError`` at
+    types of ``arrays``: the step kernel's own (its workspace, which holds the inputs buffer,
+    its indices, Pinocchio's arrays). A call of any other types is a ``TypeError`` at
     dispatch, never a compile (:func:`~afsmc_pin.compiled.fixed_signature`).
     """
     return types.int64(*CHECKED_INPUTS[:4], types.int64, *(typeof(array) for array in arrays))
@@ -176,15 +176,26 @@ class MeasurementInputs:
 
     def __init__(self, joint_names: Sequence[str], period: float) -> None:
         self.joint_names = tuple(joint_names)
-        n = len(self.joint_names)
-        self.buffer = new_workspace(input_size(n))
-        views = carve(InputBuffers, self.buffer, 0, Dims(n, 0, 0))[0]
-        self.q, self.v, self.wrench, self.clock = views.q, views.v, views.wrench, views.clock
-        self.force = self.wrench[0:3]
-        self.clock[PERIOD] = period
         self.period = float(period)
+        self.use_buffer(new_workspace(input_size(len(self.joint_names))))
         #: calls left that convert before staging (after a call numba's signature refused)
         self.converts_first = 0
+
+    def use_buffer(self, buffer: np.ndarray) -> None:
+        """Keep the inputs in ``buffer`` (``input_size(n)`` floats, a controller's workspace part).
+
+        What the old buffer held (the clock of the calls) is carried over.
+        """
+        old = getattr(self, "buffer", None)
+        if old is not None:
+            buffer[:] = old
+        else:
+            buffer[:] = 0.0
+        self.buffer = buffer
+        views = staged_inputs(buffer)
+        self.q, self.v, self.wrench, self.clock = views.q, views.v, views.wrench, views.clock
+        self.force = self.wrench[0:3]
+        self.clock[PERIOD] = self.period
 
     def reset(self) -> None:
         """Start the clock of the calls afresh (the next call opens a new window)."""

@@ -196,16 +196,17 @@ def ideal_step(
 
 @kernel
 def ideal_checked_step(
-    t, q, v, measured_wrench, row, inputs, workspace, indices, joint_jacobians,
+    t, q, v, measured_wrench, row, workspace, indices, joint_jacobians,
     frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
 ):  # fmt: skip
     """:func:`ideal_step` behind the boundary's checks, in one compiled call; returns their code.
 
     :func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage` checks the
-    caller's (t, q, q̇, wrench) and copies them into ``inputs``; only if it accepted them
-    does the step run, on that copy
+    caller's (t, q, q̇, wrench) and copies them into the workspace's ``inputs``; only if it
+    accepted them does the step run, on that copy
     (:meth:`~afsmc_pin.controllers.controller.Controller.use_checked_step`).
     """
+    inputs = carve(IdealWorkspace, workspace, 0, index_views(indices).dims)[0].inputs
     code = check_and_stage(t, q, v, measured_wrench, inputs)
     if accepted(code):
         staged = staged_inputs(inputs)

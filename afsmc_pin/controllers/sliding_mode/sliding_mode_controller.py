@@ -12,6 +12,7 @@ from afsmc_pin.controllers.controller import Controller, ControllerContext, Cont
 from afsmc_pin.controllers.friction_compensation import friction_compensation
 from afsmc_pin.controllers.gains.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.measurement.feedback import Feedback, FeedbackBuffers
+from afsmc_pin.controllers.measurement.measurement_inputs import CLOCK_SIZE  # noqa: F401 - named in layouts
 from afsmc_pin.controllers.measurement.sensing import FilteredDerivative, TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.decomposition import (
     Decomposition,
@@ -120,14 +121,15 @@ def sliding_mode_layout(name: str, module: str, signals: Any, rest: Any) -> Any:
     In this order (the logged signals first, compact): the feedback's buffers, the sliding
     variable's vectors, the law's ``signals``; then the robot state's buffers
     (:func:`~afsmc_pin.robot.robot_state.state_parts`), the sliding variable's matrices,
-    the integral states I_F, I_x, I_q, the settings, the law's ``rest`` and the reference
-    table (:func:`~afsmc_pin.references.reference_grid.table_part`).
+    the integral states I_F, I_x, I_q, the settings, the law's ``rest``, the reference
+    table (:func:`~afsmc_pin.references.reference_grid.table_part`) and the checked inputs
+    (:class:`~afsmc_pin.controllers.measurement.measurement_inputs.InputBuffers`).
     """
     return declare(
         name, module, __name__, feedback=FeedbackBuffers, sliding=SlidingSignals,
         signals=signals, state="state_size(n, m)", projectors=SlidingMatrices,
         integrals="l + m + n", settings="SETTINGS", rest=rest,
-        table=("BLOCK + 1", "3 * (l + m + n)"),
+        table=("BLOCK + 1", "3 * (l + m + n)"), inputs="2 * n + 6 + CLOCK_SIZE",
     )  # fmt: skip
 
 
@@ -393,6 +395,7 @@ class SlidingModeController(Controller):
         self.workspace = new_workspace(layout_size(self.Workspace, dims))
         #: the named views of :attr:`workspace` (an instance of :attr:`Workspace`)
         self.buffers = buffers = carve(self.Workspace, self.workspace, 0, dims)[0]
+        self.inputs.use_buffer(buffers.inputs)  # the checked step kernel finds them there
         self.own_signals, self.own_rest = buffers.signals, buffers.rest
         self.settings = buffers.settings
         #: the integral states I_F, I_x, I_q of eq. (13) in one array (:func:`advance_surfaces`);

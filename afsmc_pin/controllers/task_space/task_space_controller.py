@@ -20,6 +20,7 @@ from afsmc_pin.controllers.gains.model_gains import (
     start_model,
 )
 from afsmc_pin.controllers.measurement.feedback import Feedback, FeedbackBuffers, measure_state
+from afsmc_pin.controllers.measurement.measurement_inputs import CLOCK_SIZE  # noqa: F401 - named in layouts
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.decomposition import (
     right_pseudo_inverse_into,
@@ -93,13 +94,15 @@ def task_space_layout(name: str, module: str, gains: Any) -> Any:
 
     In this order (the logged signals first, compact): the feedback's buffers, the step's
     vectors, ∫F̃ (l), the law's gains, the settings, τ (n); then the robot state's buffers
-    (:func:`~afsmc_pin.robot.robot_state.state_parts`), the step's matrices and the
-    reference table.
+    (:func:`~afsmc_pin.robot.robot_state.state_parts`), the step's matrices, the reference
+    table and the checked inputs
+    (:class:`~afsmc_pin.controllers.measurement.measurement_inputs.InputBuffers`).
     """
     return declare(
         name, module, __name__, feedback=FeedbackBuffers, step=StepSignals, integral="l",
         gains=gains, settings=PostureSettings, tau="n", state="state_size(n, m)",
         matrices=StepMatrices, table=("BLOCK + 1", "3 * (l + m + n)"),
+        inputs="2 * n + 6 + CLOCK_SIZE",
     )  # fmt: skip
 
 
@@ -374,7 +377,7 @@ class TaskSpaceController(Controller):
     #: the index array says it does not measure, the measurement was made in Python
     step: ClassVar[Callable[..., None]]
     #: :attr:`step` behind the boundary's checks (``<law>_checked_step``): (t, q, q̇, the
-    #: wrench, the row, the inputs buffer, then :attr:`step`'s arrays); returns their code
+    #: wrench, the row, then :attr:`step`'s arrays); returns their code
     checked_kernel: ClassVar[Callable[..., int]]
 
     def __init__(self, context: ControllerContext, params: TaskSpaceParams) -> None:
@@ -388,6 +391,7 @@ class TaskSpaceController(Controller):
         self.workspace = new_workspace(layout_size(self.Workspace, dims))
         #: the named views of :attr:`workspace` (an instance of :attr:`Workspace`)
         self.buffers = buffers = carve(self.Workspace, self.workspace, 0, dims)[0]
+        self.inputs.use_buffer(buffers.inputs)  # the checked step kernel finds them there
         self._tau = buffers.tau
         #: K_q, D_q and the scalar settings (:class:`PostureSettings`), read by the kernels
         self.settings = settings = buffers.settings
