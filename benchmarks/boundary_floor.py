@@ -120,14 +120,13 @@ def _panda_rows(clock) -> dict[str, Callable[[], object]]:
     controller.compute_torque(0.0, q, v, wrench)  # stages the inputs the unchecked rows read
     staged_q, staged_v, force = inputs.q.copy(), inputs.v.copy(), inputs.force.copy()
     step_arrays = controller._step_arrays
-    checked_arrays = (inputs.buffer, *step_arrays)
     row = controller.references.row(0.0)
     return {
         "AFSMC step kernel (Panda, n = 7)": lambda: afsmc_step(
             staged_q, staged_v, force, row, *step_arrays
         ),
         "AFSMC checked step kernel (Panda)": lambda: afsmc_checked_step(
-            next(clock) * period, q, v, wrench, row, *checked_arrays
+            next(clock) * period, q, v, wrench, row, *step_arrays
         ),
         "control_step, checked inputs (Panda)": lambda: controller.control_step(
             next(clock) * period, staged_q, staged_v, force, None
