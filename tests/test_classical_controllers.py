@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from conftest import closed_form_dynamics
 
-from afsmc_pin.controllers import HybridPID, Impedance, force_selection
+from afsmc_pin.controllers import HybridPID, Impedance, force_selection, gain_matrix
 from afsmc_pin.experiments import load_config, run_experiment
 from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.experiments.runs.build import build_experiment
@@ -132,12 +132,13 @@ def task_space_reference(controller, t, q, v, wrench, integral):
         force_command = force_ref.value - params.force_kp * force_error - params.force_ki * integral
         F_task = d.T @ force_command - params.force_damping * S_force @ state.xdot
         F_task += S_position @ (
-            -np.asarray(params.position_stiffness) * x_error
-            - np.asarray(params.position_damping) * x_error_rate
+            -gain_matrix(params.position_stiffness, len(x_error), "K_P") @ x_error
+            - gain_matrix(params.position_damping, len(x_error), "K_D") @ x_error_rate
         )  # ∫S_x x̃ = 0 at the first step
         model_torque = state.G
     else:
-        F_task = -np.asarray(params.stiffness) * x_error - np.asarray(params.damping) * x_error_rate
+        K = gain_matrix(params.stiffness, len(x_error), "K")
+        F_task = -K @ x_error - gain_matrix(params.damping, len(x_error), "D") @ x_error_rate
         F_task += d.T @ (force_ref.value - params.force_ki * integral)
         model_torque = state.G + state.C @ v
         if params.inertia_feedforward:  # M̂ J⁺ (ẍ_d − J̇q̇)
@@ -171,22 +172,35 @@ def test_compiled_step_is_the_numpy_law_on_a_redundant_arm():
 
 
 def test_hybrid_position_integral_is_derived_from_the_stiffness_and_the_paper_has_none():
-    """K_I = K_P ω_i, ω_i = min(ω_b, c μ_min / 6): μ_min the slowest free mode of K on Λ̂."""
+    """K_I = K_P ω_i, ω_i = min(ω_b, c μ_min / 6): μ_min the slowest free mode of K on Λ̂.
+
+    The derived K_P = ω_p² S_x Λ̂ S_x puts every free mode at ω_p (ω_i = ω_b); per-axis gains
+    on the 3-link arm's coupled free directions put μ_min lower and ω_i with it.
+    """
     import scipy.linalg
 
     from afsmc_pin.controllers.gains.model_gains import start_model
 
     derived = build("controller.type=hybrid_pid", path=PLANAR3)
+    bandwidth = derived.params.bandwidth
+    np.testing.assert_allclose(derived.position_ki, derived.position_stiffness * bandwidth)
     start = start_model(derived.context)
     d = start.direction_task
     values, vectors = np.linalg.eigh(np.eye(len(d)) - np.outer(d, d))
     B = vectors[:, values > 0.5]
-    K, D = np.asarray(derived.position_stiffness), np.asarray(derived.position_damping)
+    omega_p = 3.0 * bandwidth  # per-axis gains on the task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii
+    K, D = start.task_axis_inertia * omega_p**2, 2.0 * start.task_axis_inertia * omega_p
+    given = (
+        f"controller.position_stiffness={K.tolist()}",
+        f"controller.position_damping={D.tolist()}",
+    )
+    per_axis = build("controller.type=hybrid_pid", *given, path=PLANAR3)
     mu = scipy.linalg.eigh(B.T @ np.diag(K) @ B, B.T @ start.Lambda @ B, eigvals_only=True)
-    c = float(np.min((D / K)[np.abs(B).sum(axis=1) > 0]))
-    rate = min(derived.params.bandwidth, c * mu[0] / 6.0)
-    assert rate < derived.params.bandwidth  # the 3-link arm's free directions are coupled
-    np.testing.assert_allclose(derived.position_ki, K * rate, rtol=1e-9)
+    free = np.abs(B).sum(axis=1) > 0
+    c = float(np.min(D[free] / K[free]))
+    rate = min(bandwidth, c * mu[0] / 6.0)
+    assert rate < bandwidth  # the 3-link arm's free directions are coupled
+    np.testing.assert_allclose(per_axis.position_ki, np.diag(K * rate), rtol=1e-9)
     assert np.all(build("controller.type=hybrid_pid").position_ki == 0.0)  # the paper's baseline
 
 
@@ -255,3 +269,19 @@ def test_derived_impedance_holds_the_panda_on_its_cylinder():
     assert result.meta["status"] == "completed"
     assert force_error.max() < 0.5
     assert path_error.max() < 5e-3
+
+
+def test_a_diagonal_gain_matrix_is_the_per_axis_gain():
+    """Per-axis gains are the diagonal of the (m, m) gain: the same torque to the last bit."""
+    q, v, t = np.array([-0.9, 1.4, 0.6]), np.array([0.1, -0.2, 0.3]), 0.4
+    vector = ("controller.position_stiffness=[800, 900]", "controller.position_damping=[40, 50]")
+    matrix = (
+        "controller.position_stiffness=[[800, 0], [0, 900]]",
+        "controller.position_damping=[[40, 0], [0, 50]]",
+    )
+    torques = []
+    for gains in (vector, matrix):
+        controller = build("controller.type=hybrid_pid", *gains, path=PLANAR3)
+        torques.append(controller.compute_torque(t, q, v, WRENCH).copy())
+        np.testing.assert_array_equal(controller.position_stiffness, np.diag([800.0, 900.0]))
+    np.testing.assert_array_equal(torques[0], torques[1])

@@ -46,6 +46,19 @@ SET_CASES: list[tuple[str, str]] = [
     ("controller.period=.inf", "controller.period"),
     ("controller.period=3e-4", "whole multiple"),
     ("controller.K_P0=.inf", "controller.K_P0"),
+    (
+        "controller={type: hybrid_pid, position_stiffness: [[1, 2], [3, 4]]}",
+        "controller.position_stiffness: position_stiffness must be a symmetric matrix",
+    ),
+    (
+        "controller={type: hybrid_pid, position_damping: [[1, 0, 0], [0, 1, 0]]}",
+        "must be a number, 2 numbers or a 2x2 matrix",
+    ),
+    (
+        "controller={type: impedance, stiffness: [[1, 2], [2, 1]]}",
+        "controller.stiffness: stiffness must be positive semi-definite",
+    ),
+    ("controller={type: impedance, damping: [[1, .nan], [0, 1]]}", "controller.damping"),
     ("controller.lambda=.nan", "controller.lambda"),
     ("controller.membership=[]", "controller.membership: has 0 membership function(s)"),
     (

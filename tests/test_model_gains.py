@@ -110,43 +110,83 @@ def test_derived_gains_hold_the_force_on_a_7_joint_arm(label):
     assert result.metrics["torque_saturated_fraction"] == 0.0
 
 
-def free_direction_poles(controller):
+def free_basis(start):
+    """B: an orthonormal basis of the free directions I − d̂d̂ᵀ at q0, (m, m − 1)."""
+    d = start.direction_task
+    values, vectors = np.linalg.eigh(np.eye(len(d)) - np.outer(d, d))
+    return vectors[:, values > 0.5]
+
+
+def free_direction_poles(controller, stiffness=None, damping=None, integral=None):
     """Closed-loop poles of the hybrid PID's free directions at q0, the contact holding d̂.
 
     Λ_f e⃛ + D_f ë + K_f ė + K_I,f e = 0 on the free subspace (B: orthonormal basis of
-    I − d̂d̂ᵀ), as a first-order system of (∫e, e, ė).
+    I − d̂d̂ᵀ), as a first-order system of (∫e, e, ė); gains (m, m), the controller's if None.
     """
     start = start_model(controller.context)
-    d = start.direction_task
-    values, vectors = np.linalg.eigh(np.eye(len(d)) - np.outer(d, d))
-    B = vectors[:, values > 0.5]
+    B = free_basis(start)
 
-    def free(gain):
-        return B.T @ np.diag(np.asarray(gain)) @ B
+    def free(gain, own):
+        return B.T @ np.asarray(own if gain is None else gain) @ B
 
     L_inv = np.linalg.inv(B.T @ start.Lambda @ B)
     Z, I = np.zeros_like(L_inv), np.eye(len(L_inv))
-    K_I, K, D = (
-        free(controller.position_ki),
-        free(controller.position_stiffness),
-        free(controller.position_damping),
-    )
+    K_I = free(integral, controller.position_ki)
+    K = free(stiffness, controller.position_stiffness)
+    D = free(damping, controller.position_damping)
     A = np.block([[Z, I, Z], [Z, Z, I], [-L_inv @ K_I, -L_inv @ K, -L_inv @ D]])
     return np.linalg.eigvals(A)
+
+
+TIAGO = PROJECT_ROOT / "configs" / "arms" / "new_user" / "tiago_arm_circle.yaml"
+FRICTIONLESS = ("robot.armature=0.0", "robot.friction={coulomb: 0.0, viscous: 0.0}")
+
+
+@pytest.mark.parametrize("label", ["hybrid_pid", "impedance"])
+@pytest.mark.parametrize("path", [TIAGO, ARMS.parent / "panda_table_circle.yaml"])
+def test_derived_task_space_gains_put_every_free_mode_at_the_position_bandwidth(path, label):
+    """K = ω_p² S_x Λ̂ S_x: every mode of K_f φ = μ Λ_f φ at μ = ω_p² (TIAGo at q0 had
+    √μ = 5.2 … 50.6 rad/s with per-axis gains on 1/(J M̂⁻¹ Jᵀ)_ii, against ω_p = 30)."""
+    controller = build(path, f"controller.type={label}").controller
+    start = start_model(controller.context)
+    B = free_basis(start)
+    stiffness = controller.position_stiffness if label == "hybrid_pid" else controller.stiffness
+    damping = controller.position_damping if label == "hybrid_pid" else controller.damping
+    omega_p = 3.0 * controller.params.bandwidth
+    inertia = B.T @ start.Lambda @ B
+    np.testing.assert_allclose(
+        generalised_rates(inertia, B.T @ stiffness @ B), omega_p**2, rtol=1e-9
+    )
+    np.testing.assert_allclose(
+        generalised_rates(inertia, B.T @ damping @ B), 2 * omega_p, rtol=1e-9
+    )
+    # The joint damping Jᵀ D J stays inside the sampled-loop bound on the lightest wrist.
+    D_joint = start.J.T @ damping @ start.J
+    assert largest_rate(start.M, D_joint) * controller.period < SAMPLED_LOOP_MARGIN
 
 
 @pytest.mark.parametrize(
     "path", [ARMS / "panda.yaml", ARMS / "xarm7.yaml", ARMS.parent / "panda_table_circle.yaml"]
 )
 def test_the_hybrid_pid_position_integral_keeps_the_coupled_free_modes_stable(path):
-    """Per-axis gains leave the coupled translation-rotation modes of a 7-joint arm far below
-    ω_p² (Panda: μ_min 39 1/s² against 900): K_I = K_P ω_b made them unstable (a pole at
-    +1.8 1/s), K_I = K_P ω_i with ω_i = c μ_min / 6 keeps every pole in the left half-plane."""
+    """Derived gains: every free mode at ω_p, so ω_i = ω_b and every pole is stable. Per-axis
+    gains on 1/(J M̂⁻¹ Jᵀ)_ii leave the coupled translation-rotation modes of a 7-joint arm far
+    below ω_p² (Panda: μ_min 39 1/s² against 900): K_I = K_P ω_b made them unstable, K_I =
+    K_P ω_i with ω_i = c μ_min / 6 keeps every pole in the left half-plane."""
     controller = build(path, "controller.type=hybrid_pid").controller
-    poles = free_direction_poles(controller)
-    assert poles.real.max() < 0, poles.real.max()
-    ratio = np.asarray(controller.position_ki) / np.asarray(controller.position_stiffness)
-    assert np.allclose(ratio, ratio[0]) and ratio[0] < controller.params.bandwidth / 5
+    assert free_direction_poles(controller).real.max() < 0
+    bandwidth = controller.params.bandwidth
+    np.testing.assert_allclose(controller.position_ki, bandwidth * controller.position_stiffness)
+    start = start_model(controller.context)
+    d = start.direction_task
+    selection = np.eye(6) - np.outer(d, d)
+    omega_p = 3.0 * bandwidth
+    inertia = start.task_axis_inertia
+    K, D = np.diag(inertia * omega_p**2), np.diag(2.0 * inertia * omega_p)
+    rate = position_integral_rate(start, K, D, selection, bandwidth)
+    assert rate < bandwidth / 5
+    assert free_direction_poles(controller, K, D, rate * K).real.max() < 0
+    assert free_direction_poles(controller, K, D, bandwidth * K).real.max() > 0
 
 
 def test_the_position_integral_runs_at_the_bandwidth_on_decoupled_axes():
@@ -154,12 +194,25 @@ def test_the_position_integral_runs_at_the_bandwidth_on_decoupled_axes():
     controller = build(ARMS / "xarm7.yaml", "controller.type=hybrid_pid").controller
     start = start_model(controller.context)._replace(Lambda=np.diag([2.0, 3.0, 4.0, 0.1, 0.2, 0.3]))
     omega_p = 30.0
-    stiffness = np.diag(start.Lambda) * omega_p**2
-    damping = 2.0 * np.diag(start.Lambda) * omega_p
+    stiffness = start.Lambda * omega_p**2
+    damping = 2.0 * start.Lambda * omega_p
     d = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
     rate = position_integral_rate(start, stiffness, damping, np.eye(6) - np.outer(d, d), 10.0)
     assert rate == pytest.approx(10.0)
     assert position_integral_rate(start, stiffness, damping, np.eye(6) - np.outer(d, d), 5.0) == 5.0
+
+
+@pytest.mark.parametrize("label", ["hybrid_pid", "impedance"])
+def test_derived_task_space_gains_hold_tiagos_tool_roll(label):
+    """TIAGo without joint friction, the model exact: per-axis gains left a 0.8 Hz roll that
+    the circle drove from 0.22 to 0.80 rad between 1.8 and 2.16 s (hybrid_pid; arm_7_joint
+    left its range at 2.54 s). In the task-space inertia the roll stays within 5 mrad."""
+    result = simulate_experiment(
+        build(TIAGO, f"controller.type={label}", *FRICTIONLESS, "simulation.duration=2.5")
+    )
+    assert result.status == "completed", result.message
+    error = np.abs(result.arrays["x"] - result.arrays["x_d"])[result.arrays["t"] >= 1.0]
+    assert error[:, 3:].max() < 5e-3, error[:, 3:].max(axis=0)
 
 
 def test_the_derived_hybrid_pid_holds_the_panda_wiping_its_circle():

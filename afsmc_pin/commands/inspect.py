@@ -106,7 +106,13 @@ def main(args: argparse.Namespace) -> int:
         "(gains not in the config derived from the model at q0):",
     ]
     for key, value in experiment.controller_section.items():
-        lines.append(f"  {key:28s}  {_format(value)}")
+        lines.extend(_parameter_lines(key, value, experiment.task.axes))
+    modes = _free_direction_modes(controller, start)
+    if modes is not None:
+        lines.append(
+            f"  free-direction modes [rad/s]  {_vector(modes)} (sqrt(mu) of K_f phi = mu "
+            "Lambda_f phi at q0, the contact holding d)"
+        )
     warnings = []
     sigma_min = float(start.singular_values[-1])
     if sigma_min < NEAR_SINGULAR:
@@ -250,6 +256,49 @@ def _slowest_velocity_mode(controller: Any, start: Any) -> float | None:
     if damping is None:
         return None
     return smallest_rate(start.M, damping)
+
+
+def _parameter_lines(key: str, value: Any, axes: Any) -> list[str]:
+    """One parameter's report lines: a task-space gain matrix row by row, named by axis."""
+    rows = len(axes)
+    matrix = (
+        isinstance(value, (list, tuple))
+        and len(value) == rows
+        and all(isinstance(row, (list, tuple)) and len(row) == rows for row in value)
+    )
+    if not matrix:
+        return [f"  {key:28s}  {_format(value)}"]
+    return [
+        f"  {key if i == 0 else '':28s}  {axis:>2s} {_vector(row)}"
+        for i, (axis, row) in enumerate(zip(axes, value, strict=True))
+    ]
+
+
+def _free_direction_modes(controller: Any, start: Any) -> Any:
+    """√μ of K_f φ = μ Λ_f φ on the free directions at q0 [rad/s], or None.
+
+    K the task-space law's spring (``position_stiffness`` of the hybrid law, ``stiffness``
+    of the impedance law), K_f = Bᵀ K B and Λ_f = Bᵀ Λ̂ B, B an orthonormal basis of the
+    directions across d̂ (:func:`~afsmc_pin.controllers.gains.model_gains.task_space_gains`).
+    """
+    import numpy as np
+
+    from afsmc_pin.controllers.gains.model_gains import generalised_rates
+    from afsmc_pin.controllers.task_space.task_space_controller import TaskSpaceController
+
+    if not isinstance(controller, TaskSpaceController):
+        return None
+    stiffness = getattr(controller, "position_stiffness", getattr(controller, "stiffness", None))
+    if stiffness is None or np.ndim(stiffness) != 2:
+        return None
+    d = start.direction_task
+    values, vectors = np.linalg.eigh(np.eye(len(d)) - np.outer(d, d))
+    basis = vectors[:, values > 0.5]
+    try:
+        mu = generalised_rates(basis.T @ start.Lambda @ basis, basis.T @ stiffness @ basis)
+    except np.linalg.LinAlgError:
+        return None
+    return np.sqrt(np.clip(mu, 0.0, None))
 
 
 def _format(value: Any) -> str:

@@ -17,7 +17,13 @@ from afsmc_pin.controllers.estimation.online_estimator import (
     OnlineEstimator,
 )
 from afsmc_pin.controllers.estimation.rls_environment import RLSEnvironment
-from afsmc_pin.controllers.gains.gain import Gain, gain_vector
+from afsmc_pin.controllers.gains.gain import (
+    Gain,
+    MatrixGain,
+    gain_matrix,
+    gain_rows,
+    gain_vector,
+)
 from afsmc_pin.controllers.measurement.feedback import Feedback
 from afsmc_pin.controllers.measurement.sensing import (
     FilteredDerivative,
@@ -82,6 +88,7 @@ __all__ = [
     "ForceDirections",
     "ForceSelection",
     "Gain",
+    "MatrixGain",
     "HybridPID",
     "HybridPIDParams",
     "IdealParams",
@@ -105,5 +112,7 @@ __all__ = [
     "damped_pseudo_inverse",
     "decompose",
     "force_selection",
+    "gain_matrix",
+    "gain_rows",
     "gain_vector",
 ]

@@ -24,6 +24,22 @@ errors are to decay; everything else follows from the model:
   σ = Tᵀ s, T = M̂^{1/2} diag(m_j)^{-1/2} (:func:`inertia_coordinates`) keep the gain κ m_j
   of each coordinate and make the damping T diag(κ m_j) Tᵀ = κ M̂: every mode at κ, and
   κ_max = 0.5/Δt.
+- **Task-space gains in the task-space inertia** (Khatib's operational space; the task-space
+  analogue of the inertia coordinates). The contact holds d̂, so the free directions move on
+  the task-space inertia restricted to them, Λ_f = Bᵀ Λ̂ B (B an orthonormal basis of the
+  range of S_x = I − d̂d̂ᵀ), and a free-direction spring K and damper D have the modes
+  K_f φ = μ Λ_f φ, K_f = Bᵀ K B. Per-axis gains m_i ω² on m_i = 1/(J M̂⁻¹ Jᵀ)_ii
+  (:attr:`StartModel.task_axis_inertia`) put μ at ω² only where Λ̂ is diagonal: TIAGo at q0
+  has diag Λ̂ = 1.7 … 5.7e-5 against m_i = 0.70 … 4.0e-6 and √μ = 5.2, 9.8, 24.8, 34, 50.6
+  rad/s against ω = 30 (a 0.8 Hz roll the circle's accelerations drive). The derived gains
+  are matrices, K = ω² S_x Λ̂ S_x and D = 2ω S_x Λ̂ S_x (:func:`task_space_gains`): K_f =
+  ω² Λ_f, every free mode at ω, critically damped. Through the arm they act as Jᵀ D J: for
+  S_x = I, Jᵀ Λ̂ J = M̂^{1/2} P M̂^{1/2} ≤ M̂ in the Loewner order (P the orthogonal projector
+  onto the range of M̂^{-1/2} Jᵀ), so μ_max(Jᵀ D J, M̂) ≤ 2ω however light the wrist; with
+  the selection, μ_max = 2ω ‖Λ̂^{1/2} S_x Λ̂^{-1/2}‖² (an oblique projector's norm, 1 where d̂
+  is an eigenvector of Λ̂; 1.17 on TIAGo at q0). The force direction keeps its own damping
+  (c_F of the hybrid law, 2 m_F ω of the impedance law) and the one factor f ≤ 1 of the
+  sampled-loop bound (:func:`task_space_damping_limit`) covers both.
 - **Task-space inertia** Λ = (J M̂⁻¹ Jᵀ)⁻¹ and the inertia along the force direction,
   m_F = 1 / (d̂ᵀ J M̂⁻¹ Jᵀ d̂) [kg]; with k̂ they give the contact frequency
   ω_c = √(k̂ / m_F), which the period must resolve (ω_c Δt ≤ :data:`CONTACT_RESOLUTION`).
@@ -253,13 +269,12 @@ def task_space_damping_limit(start: StartModel, damping_task: np.ndarray) -> flo
 
 
 class TaskSpaceGains(NamedTuple):
-    """Critically damped task-space gains, inside the sampled-loop bound.
+    """Critically damped task-space gains in the task-space inertia, inside the sampled bound.
 
     Attributes
     ----------
-    stiffness : K_i = m_i ω² f² per task axis [N/m, N·m/rad], (m,), m_i the task-axis
-        inertia :attr:`StartModel.task_axis_inertia`.
-    damping : D_i = 2 m_i ω f per task axis [N·s/m, N·m·s/rad], (m,).
+    stiffness : K = (ω f)² S Λ̂ S [N/m, N·m/rad], (m, m), S the selection.
+    damping : D = 2 ω f S Λ̂ S [N·s/m, N·m·s/rad], (m, m).
     force_damping : the damping along the force direction, times f [N·s/m].
     scale : f ≤ 1, the factor on ω the sampled-loop bound imposed [-].
     """
@@ -276,12 +291,12 @@ def task_space_gains(
     force_damping: float = 0.0,
     selection: np.ndarray | None = None,
 ) -> TaskSpaceGains:
-    """Per-axis spring and damper of natural frequency ω on the task-axis inertia m_i.
+    """Spring and damper of natural frequency ω on the task-space inertia (module docstring).
 
-    With the damping acting through ``selection`` (the free directions of a hybrid law;
-    all axes if None) and ``force_damping`` along d̂, the joint-space damping
-    Jᵀ D_x J is kept inside the sampled-loop bound by scaling ω (and the force damping)
-    by one factor f ≤ 1.
+    K = ω² S Λ̂ S and D = 2ω S Λ̂ S act on the axes ``selection`` S keeps (the free
+    directions of a hybrid law; all axes if None): every mode of K_f φ = μ Λ_f φ at ω. With
+    ``force_damping`` along d̂, the joint-space damping Jᵀ (D + c d̂d̂ᵀ) J is kept inside the
+    sampled-loop bound by scaling ω (and the force damping) by one factor f ≤ 1.
 
     Parameters
     ----------
@@ -290,14 +305,15 @@ def task_space_gains(
     force_damping : damping along the force direction d̂ [N·s/m].
     selection : projector onto the axes the spring and damper act on, (m, m).
     """
-    inertia = start.task_axis_inertia
-    damping = 2.0 * inertia * omega
-    S = np.eye(len(inertia)) if selection is None else selection
+    m = start.Lambda.shape[0]
+    S = np.eye(m) if selection is None else selection
+    inertia = S @ start.Lambda @ S.T
+    inertia = 0.5 * (inertia + inertia.T)
     d = start.direction_task
-    damping_task = S @ np.diag(damping) @ S.T + force_damping * np.outer(d, d)
+    damping_task = 2.0 * omega * inertia + force_damping * np.outer(d, d)
     scale = task_space_damping_limit(start, damping_task)
     return TaskSpaceGains(
-        inertia * (omega * scale) ** 2, damping * scale, force_damping * scale, scale
+        inertia * (omega * scale) ** 2, 2.0 * omega * scale * inertia, force_damping * scale, scale
     )
 
 
@@ -310,36 +326,38 @@ def position_integral_rate(
 ) -> float:
     """ω_i [1/s] of a free-direction integral K_I = ω_i K_P: min(ω_b, c μ_min / 6).
 
-    The contact holds d̂, so the free directions move on the task-space inertia restricted
-    to them, Λ_f = Bᵀ Λ̂ B (B an orthonormal basis of the range of ``selection``), with
-    K_f = Bᵀ diag(K_P) B and D_f = Bᵀ diag(K_D) B. Where D = c K (the derived gains:
-    c = 2/ω_p on every axis) and K_I = ω_i K, each mode φ of K_f φ = μ Λ_f φ is the PID axis
-    s³ + cμ s² + μ s + μ ω_i, stable (Routh) iff ω_i < cμ; the same bound keeps a Coulomb
-    relay on the axis velocity from a stick-slip cycle (the loop m p + K_D + K_P/p + K_I/p²
-    is real and negative at ω² = μ only for ω_i > cμ). :data:`INTEGRAL_STABILITY_MARGIN`
-    below the slowest mode: ω_i = min(ω_b, c μ_min / 6), c = min_i K_D,i / K_P,i (exact
-    where D = cK). On decoupled axes μ = ω_p² and c μ / 6 = ω_p / 3 = ω_b. Per-axis gains
-    sized on 1/(J M̂⁻¹ Jᵀ)_ii put μ at ω_p² only where Λ̂ is diagonal: on a 7-joint arm the
-    coupled translation-rotation modes sit far lower (Panda at q0 of panda_table_circle:
-    μ_min = 42 1/s² against ω_p² = 900), where ω_i = ω_b made the loop unstable (contact lost
-    at 4.4 s).
+    On the free directions (B an orthonormal basis of the range of ``selection``) the PID
+    loop is Λ_f ẍ + D_f ẋ + K_f x + ω_i K_f ∫x, with Λ_f = Bᵀ Λ̂ B, K_f = Bᵀ K_P B, D_f =
+    Bᵀ K_D B. Where D_f = c K_f (the derived gains: c = 2/ω_p), each mode φ of
+    K_f φ = μ Λ_f φ is the PID axis s³ + cμ s² + μ s + μ ω_i, stable (Routh) iff ω_i < cμ;
+    the same bound keeps a Coulomb relay on the axis velocity from a stick-slip cycle (the
+    loop m p + K_D + K_P/p + K_I/p² is real and negative at ω² = μ only for ω_i > cμ).
+    :data:`INTEGRAL_STABILITY_MARGIN` below the slowest mode: ω_i = min(ω_b, c μ_min / 6), c
+    the smallest generalised eigenvalue of (D_f, K_f) (min_i K_D,i / K_P,i for per-axis
+    gains; exact where D = cK). With the derived gains in the task-space inertia
+    (:func:`task_space_gains`) μ = ω_p² on every free mode and c μ / 6 = ω_p / 3 = ω_b. With
+    per-axis gains on 1/(J M̂⁻¹ Jᵀ)_ii the coupled translation-rotation modes of a 7-joint arm
+    sit far lower (Panda at q0 of panda_table_circle: μ_min = 42 1/s² against ω_p² = 900),
+    where ω_i = ω_b made the loop unstable (contact lost at 4.4 s).
 
     Parameters
     ----------
     start : the estimated model at q0.
-    stiffness, damping : K_P and K_D per task axis, (m,).
+    stiffness, damping : K_P and K_D [N/m, N·s/m], (m, m).
     selection : projector onto the free directions (S_x = I − d̂d̂ᵀ), (m, m).
     bandwidth : ω_b [1/s], the rate the integral is asked for.
     """
     values, vectors = np.linalg.eigh(selection)
     basis = vectors[:, values > 0.5]
-    free = np.flatnonzero(np.abs(selection).sum(axis=1) > 0)
-    if basis.shape[1] == 0 or not np.all(stiffness[free] > 0):
+    if basis.shape[1] == 0:
         return float(bandwidth)
-    ratio = float(np.min(damping[free] / stiffness[free]))
-    inertia = basis.T @ start.Lambda @ basis
+    K_f, D_f = basis.T @ stiffness @ basis, basis.T @ damping @ basis
+    if np.linalg.eigvalsh(K_f)[0] <= 1e-12 * max(float(np.max(np.abs(K_f))), 1e-300):
+        return float(bandwidth)  # a free direction without a spring: no PID loop to keep
+    ratio = float(generalised_rates(K_f, D_f)[0])
     try:
-        mu_min = float(generalised_rates(inertia, basis.T @ np.diag(stiffness) @ basis)[0])
+        mu_min = float(generalised_rates(basis.T @ start.Lambda @ basis, K_f)[0])
     except np.linalg.LinAlgError:  # Λ̂ singular on the free directions: per axis
-        mu_min = float(np.min(stiffness[free] / start.task_axis_inertia[free]))
+        free = np.flatnonzero(np.abs(selection).sum(axis=1) > 0)
+        mu_min = float(np.min(np.diag(stiffness)[free] / start.task_axis_inertia[free]))
     return float(min(bandwidth, ratio * mu_min / INTEGRAL_STABILITY_MARGIN))

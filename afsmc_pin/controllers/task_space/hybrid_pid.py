@@ -9,7 +9,7 @@ import pydantic
 
 from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.gains.gain import Gain, gain_vector
+from afsmc_pin.controllers.gains.gain import MatrixGain, gain_matrix, gain_rows
 from afsmc_pin.controllers.gains.model_gains import (
     POSITION_BANDWIDTH_RATIO,
     position_integral_rate,
@@ -24,11 +24,13 @@ from afsmc_pin.controllers.measurement.measurement_inputs import (
 )
 from afsmc_pin.controllers.sliding_mode.sliding_surface import advance_integral
 from afsmc_pin.controllers.task_space.task_space_controller import (
+    INERTIA_FEEDFORWARD,
     PERIOD,
     TaskSpaceController,
     TaskSpaceParams,
     joint_torque_into,
     measure_task_space,
+    task_rate_term_into,
     task_space_layout,
 )
 from afsmc_pin.references.reference_grid import reference_views
@@ -38,9 +40,9 @@ from afsmc_pin.workspace import carve, copy_vector
 class HybridGains(NamedTuple):
     """The hybrid law's gains (m task axes) and the free directions' error integral."""
 
-    K_P: Any = "m"
-    K_D: Any = "m"
-    K_I: Any = "m"
+    K_P: Any = ("m", "m")
+    K_D: Any = ("m", "m")
+    K_I: Any = ("m", "m")
     force_kp: Any = "1"  # k_pF
     force_ki: Any = "1"  # k_iF
     force_damping: Any = "1"  # c_F
@@ -69,10 +71,13 @@ def hybrid_task_force_into(
             F_d[i] - gains.force_kp[0] * force_error[i] - gains.force_ki[0] * integral[i]
         )
     for i in range(m):
-        position_command[i] = -(
-            K_P[i] * position_error[i] + K_D[i] * position_error_rate[i]
-            + K_I[i] * position_integral[i]
-        )  # fmt: skip
+        total = 0.0
+        for k in range(m):
+            total += (
+                K_P[i, k] * position_error[k] + K_D[i, k] * position_error_rate[k]
+                + K_I[i, k] * position_integral[k]
+            )  # fmt: skip
+        position_command[i] = -total
     for i in range(m):
         commanded = 0.0
         for k in range(l):
@@ -94,8 +99,9 @@ def hybrid_step(
     """One hybrid PID step in one compiled call (:attr:`TaskSpaceController.step`).
 
     The measurement (where the index array says so), F̃, x̃, the selection
-    (:func:`measure_task_space`), F_task, τ (:func:`joint_torque_into`), ∫F̃ and ∫S_x x̃,
-    on the views of :data:`HybridWorkspace`.
+    (:func:`measure_task_space`), F_task, J̇q̇ where the inertia feed-forward is on
+    (:func:`task_rate_term_into`), τ (:func:`joint_torque_into`), ∫F̃ and ∫S_x x̃, on the
+    views of :data:`HybridWorkspace`.
     """
     index = index_views(indices)
     dims, columns, rows = index.dims, index.columns, index.rows
@@ -114,6 +120,10 @@ def hybrid_step(
         step.command, step.task_force,
     )  # fmt: skip
     copy_vector(step.model_torque, G)  # τ_model = Ĝ
+    if ws.settings.scalars[INERTIA_FEEDFORWARD] != 0.0:
+        task_rate_term_into(
+            state, joint_jacobians, joint_jacobian_rates, columns, rows, step.jdot_v
+        )  # fmt: skip
     joint_torque_into(
         state.J, state.q, state.v, M, ws.table, row, ws.integral, ws.settings, step,
         selection, ws.tau,
@@ -185,9 +195,9 @@ class HybridPIDParams(TaskSpaceParams):
     force_kp: float = pydantic.Field(1.0, ge=0, description="[-]")
     force_ki: float | None = pydantic.Field(None, ge=0, description="[1/s]")
     force_damping: float | None = pydantic.Field(None, ge=0, description="[N·s/m]")
-    position_stiffness: Gain | None = pydantic.Field(None, description="[N/m]")
-    position_damping: Gain | None = pydantic.Field(None, description="[N·s/m]")
-    position_ki: Gain | None = pydantic.Field(None, description="[N/(m·s)]")
+    position_stiffness: MatrixGain | None = pydantic.Field(None, description="[N/m]")
+    position_damping: MatrixGain | None = pydantic.Field(None, description="[N·s/m]")
+    position_ki: MatrixGain | None = pydantic.Field(None, description="[N/(m·s)]")
 
 
 @CONTROLLERS.register("hybrid_pid")
@@ -199,10 +209,11 @@ class HybridPID(TaskSpaceController):
 
         F_task = d̂ᵀ (F_d − k_pF F̃ − k_iF ∫F̃ dt) − c_F S_F ẋ
                  + S_x (−K_P x̃ − K_D x̃̇ − K_I ∫S_x x̃ dt)
-        τ = Jᵀ F_task + Ĝ + N τ_0,
+        τ = Jᵀ F_task + Ĝ + N τ_0 (+ M̂ J⁺ (ẍ_d − J̇q̇)),
 
-    with Ĝ from the estimated model and N τ_0 the null-space posture term of redundant
-    arms. x̃ = x − x_d comes from ``task.error``.
+    with Ĝ from the estimated model, N τ_0 the null-space posture term of redundant arms and
+    the inertia feed-forward only with ``inertia_feedforward`` (:class:`TaskSpaceParams`).
+    x̃ = x − x_d comes from ``task.error``; K_P, K_D and K_I are (m, m) matrices.
 
     Parameters
     ----------
@@ -224,13 +235,13 @@ class HybridPID(TaskSpaceController):
         gains = self.law_gains
         self.position_stiffness, self.position_damping = gains.K_P, gains.K_D
         self.position_ki, self.position_error_integral = gains.K_I, gains.position_integral
-        self.position_stiffness[:] = gain_vector(
+        self.position_stiffness[:] = gain_matrix(
             self.params.position_stiffness, m, "controller.position_stiffness"
         )
-        self.position_damping[:] = gain_vector(
+        self.position_damping[:] = gain_matrix(
             self.params.position_damping, m, "controller.position_damping"
         )
-        self.position_ki[:] = gain_vector(self.params.position_ki, m, "controller.position_ki")
+        self.position_ki[:] = gain_matrix(self.params.position_ki, m, "controller.position_ki")
         gains.force_kp[0] = self.params.force_kp
         gains.force_ki[0] = self.params.force_ki
         gains.force_damping[0] = self.params.force_damping
@@ -258,23 +269,23 @@ class HybridPID(TaskSpaceController):
         derived = {
             "force_ki": (1.0 + params.force_kp) * min(params.bandwidth, force_frequency / 5),
             "force_damping": gains.force_damping,
-            "position_stiffness": tuple(float(k) for k in gains.stiffness),
-            "position_damping": tuple(float(c) for c in gains.damping),
+            "position_stiffness": gain_rows(gains.stiffness),
+            "position_damping": gain_rows(gains.damping),
         }
         stiffness = (
             gains.stiffness
             if params.position_stiffness is None
-            else gain_vector(params.position_stiffness, len(d), "controller.position_stiffness")
+            else gain_matrix(params.position_stiffness, len(d), "controller.position_stiffness")
         )
         position_damping = (
             gains.damping
             if params.position_damping is None
-            else gain_vector(params.position_damping, len(d), "controller.position_damping")
+            else gain_matrix(params.position_damping, len(d), "controller.position_damping")
         )
         rate = position_integral_rate(
             start, stiffness, position_damping, np.eye(len(d)) - np.outer(d, d), params.bandwidth
         )
-        derived["position_ki"] = tuple(float(k) for k in stiffness * rate)
+        derived["position_ki"] = gain_rows(stiffness * rate)
         return params.model_copy(
             update={name: derived[name] for name in names if getattr(params, name) is None}
         )

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from typing import Any, NamedTuple
 
+import numpy as np
 import pydantic
 
 from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
-from afsmc_pin.controllers.gains.gain import Gain, gain_vector
+from afsmc_pin.controllers.gains.gain import MatrixGain, gain_matrix, gain_rows
 from afsmc_pin.controllers.gains.model_gains import (
     POSITION_BANDWIDTH_RATIO,
     start_model,
@@ -26,18 +27,18 @@ from afsmc_pin.controllers.task_space.task_space_controller import (
     TaskSpaceParams,
     joint_torque_into,
     measure_task_space,
+    task_rate_term_into,
     task_space_layout,
 )
 from afsmc_pin.references.reference_grid import reference_views
-from afsmc_pin.robot.robot_state import frame_jacobian_rate, rate_views
 from afsmc_pin.workspace import carve
 
 
 class ImpedanceGains(NamedTuple):
     """The impedance law's gains: K, D (m task axes each) and k_iF."""
 
-    K: Any = "m"
-    D: Any = "m"
+    K: Any = ("m", "m")
+    D: Any = ("m", "m")
     force_ki: Any = "1"
 
 
@@ -59,7 +60,10 @@ def impedance_task_force_into(
         commanded = 0.0
         for k in range(l):
             commanded += directions[k, i] * (F_d[k] - force_ki * integral[k])
-        out[i] = -(K[i] * position_error[i] + D[i] * position_error_rate[i]) + commanded
+        spring = 0.0
+        for k in range(m):
+            spring += K[i, k] * position_error[k] + D[i, k] * position_error_rate[k]
+        out[i] = -spring + commanded
 
 
 @kernel(inline=True)
@@ -100,16 +104,9 @@ def impedance_step(
     )  # fmt: skip
     coriolis_gravity_into(G, C, state.v, step.model_torque)
     if ws.settings.scalars[INERTIA_FEEDFORWARD] != 0.0:
-        frame_jacobian_rate(
-            state.rate_matrices, state.kinematics, state.kinematic_matrices, joint_jacobians,
-            joint_jacobian_rates, columns, rows,
+        task_rate_term_into(
+            state, joint_jacobians, joint_jacobian_rates, columns, rows, step.jdot_v
         )  # fmt: skip
-        Jdot = rate_views(state.rate_matrices, dims.m).task
-        for i in range(dims.m):
-            total = 0.0
-            for j in range(dims.n):
-                total += Jdot[i, j] * state.v[j]
-            step.jdot_v[i] = total
     joint_torque_into(
         state.J, state.q, state.v, M, ws.table, row, ws.integral, ws.settings, step,
         ws.matrices, ws.tau,
@@ -163,8 +160,8 @@ class ImpedanceParams(TaskSpaceParams):
     docs/theory/gains_from_the_model.md).
     """
 
-    stiffness: Gain | None = pydantic.Field(None, description="[N/m]")
-    damping: Gain | None = pydantic.Field(None, description="[N·s/m]")
+    stiffness: MatrixGain | None = pydantic.Field(None, description="[N/m]")
+    damping: MatrixGain | None = pydantic.Field(None, description="[N·s/m]")
     force_ki: float | None = pydantic.Field(None, ge=0, description="[1/s]")
     inertia_feedforward: bool = pydantic.Field(
         True, description="add M̂ J⁺ ẍ_d, the torque of the reference's acceleration"
@@ -204,12 +201,9 @@ class Impedance(TaskSpaceController):
         super().__init__(context, params)
         m = context.task.m
         self.stiffness, self.damping = self.law_gains.K, self.law_gains.D
-        self.stiffness[:] = gain_vector(self.params.stiffness, m, "controller.stiffness")
-        self.damping[:] = gain_vector(self.params.damping, m, "controller.damping")
+        self.stiffness[:] = gain_matrix(self.params.stiffness, m, "controller.stiffness")
+        self.damping[:] = gain_matrix(self.params.damping, m, "controller.damping")
         self.law_gains.force_ki[0] = self.params.force_ki
-        if self.params.inertia_feedforward:
-            self.settings.scalars[INERTIA_FEEDFORWARD] = 1.0
-            self.feedback.state.prefetch(self.MODEL_TERMS | {"M"})
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -219,13 +213,15 @@ class Impedance(TaskSpaceController):
         if all(getattr(params, name) is not None for name in names):
             return params
         start = start_model(context)
-        gains = task_space_gains(start, POSITION_BANDWIDTH_RATIO * params.bandwidth)
+        omega, d = POSITION_BANDWIDTH_RATIO * params.bandwidth, start.direction_task
         # Along d̂ the force loop sets the contact; a spring there would only fight it (on a
-        # curved part x_d leaves the surface): the derived spring acts across d̂ only.
-        across = 1.0 - start.direction_task**2
+        # curved part x_d leaves the surface): the derived spring acts across d̂ only, and d̂
+        # keeps its own damper 2 m_F ω.
+        along = 2.0 * start.force_direction_inertia * omega
+        gains = task_space_gains(start, omega, along, np.eye(len(d)) - np.outer(d, d))
         derived = {
-            "stiffness": tuple(float(k) for k in gains.stiffness * across),
-            "damping": tuple(float(c) for c in gains.damping),
+            "stiffness": gain_rows(gains.stiffness),
+            "damping": gain_rows(gains.damping + gains.force_damping * np.outer(d, d)),
             "force_ki": params.bandwidth,
         }
         return params.model_copy(

@@ -29,7 +29,11 @@ from afsmc_pin.controllers.sliding_mode.decomposition import (
 from afsmc_pin.controllers.sliding_mode.sliding_surface import advance_integral
 from afsmc_pin.controllers.small_linalg import cholesky_solve_transposed, gram_into
 from afsmc_pin.references.reference_grid import BLOCK, ReferenceGrid, reference_views  # noqa: F401 - named in layouts
-from afsmc_pin.robot.robot_state import state_size  # noqa: F401 - named in layouts
+from afsmc_pin.robot.robot_state import (  # noqa: F401 - state_size named in layouts
+    frame_jacobian_rate,
+    rate_views,
+    state_size,
+)
 from afsmc_pin.robot.task_space import task_error_into
 from afsmc_pin.workspace import Dims, carve, declare, fill_vector, layout_size, new_workspace
 
@@ -263,6 +267,25 @@ def planned_motion_into(J, M, reference, settings, step, matrices):
 
 
 @kernel(inline=True)
+def task_rate_term_into(state, joint_jacobians, joint_jacobian_rates, columns, rows, out):
+    """J̇q̇ [m/s², rad/s²] into ``out`` (m,): for τ_ff of :func:`planned_motion_into`.
+
+    :func:`frame_jacobian_rate` from the joint Jacobians' rates that Ĉ's Pinocchio call
+    filled (a law with the feed-forward prefetches C).
+    """
+    frame_jacobian_rate(
+        state.rate_matrices, state.kinematics, state.kinematic_matrices, joint_jacobians,
+        joint_jacobian_rates, columns, rows,
+    )  # fmt: skip
+    Jdot = rate_views(state.rate_matrices, out.size).task
+    for i in range(out.size):
+        total = 0.0
+        for j in range(state.v.size):
+            total += Jdot[i, j] * state.v[j]
+        out[i] = total
+
+
+@kernel(inline=True)
 def joint_torque_into(J, q, v, M, references, row, integral, settings, step, matrices, tau):
     """τ = Jᵀ F_task + τ_model + N τ_0 (+ τ_ff) from the step's views, then ∫F̃ += F̃ Δt.
 
@@ -295,11 +318,18 @@ class TaskSpaceParams(ControllerParams):
     of inertia m_j = 1/(M̂⁻¹)_jj at q0, ω_p = POSITION_BANDWIDTH_RATIO ω_b inside the sampled
     bound; :mod:`~afsmc_pin.controllers.gains.model_gains`). For n = m (the paper's arm) the null
     space is empty and N = 0.
+
+    ``inertia_feedforward`` adds τ_ff = M̂ J⁺ (ẍ_d − J̇q̇) (:func:`planned_motion_into`): the
+    task accelerates as ẍ_d does and the law's gains act on the errors alone (the impedance
+    law's default; off for the hybrid law, the classical baseline).
     """
 
     posture_stiffness: Gain | None = pydantic.Field(None, description="[N·m/rad]")
     posture_damping: Gain | None = pydantic.Field(None, description="[N·m·s/rad]")
     null_space: Literal["dynamic", "kinematic"] = "dynamic"
+    inertia_feedforward: bool = pydantic.Field(
+        False, description="add M̂ J⁺ (ẍ_d − J̇q̇), the torque of the reference's acceleration"
+    )
 
 
 class ForceSelection(NamedTuple):
@@ -438,6 +468,9 @@ class TaskSpaceController(Controller):
             self.robot, params.friction_compensation, params.friction_velocity
         )
         settings.scalars[PLANNED_VELOCITY] = float(self.friction_compensation is not None)
+        if params.inertia_feedforward:  # J̇q̇ from Ĉ's call, M̂ for τ_ff
+            settings.scalars[INERTIA_FEEDFORWARD] = 1.0
+            state.prefetch(self.MODEL_TERMS | {"C", "M"})
         #: w = J⁺ẋ_d + (I − J⁺J) q̇_d of the last step (:func:`planned_motion_into`) [rad/s]
         self.planned_velocity = step.planned_velocity
 
