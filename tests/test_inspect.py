@@ -107,3 +107,20 @@ def test_inspect_warns_of_zero_effort_limits(capsys, tmp_path):
     assert "warning: effort limits are 0 (none given in the URDF) for joint_a1, joint_a2" in out
     assert main(["run", str(config), "--set", "simulation.torque_limits=urdf"]) == 2
     assert "simulation.torque_limits: 'urdf' needs an effort limit > 0" in capsys.readouterr().err
+
+
+def test_inspect_prints_task_space_gain_matrices_row_by_row_and_the_free_modes(capsys):
+    """Z1 (m = 6): the derived K_P = ω_p² S_x Λ̂ S_x, one row per axis; every free mode at 30."""
+    assert main(["inspect", Z1, "--set", "controller.type=hybrid_pid"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    first = next(i for i, line in enumerate(lines) if line.startswith("  position_stiffness"))
+    assert lines[first].split()[1] == "x"
+    assert [line.split()[0] for line in lines[first + 1 : first + 6]] == [
+        "y",
+        "z",
+        "rx",
+        "ry",
+        "rz",
+    ]
+    modes = next(line for line in lines if "free-direction modes [rad/s]" in line)
+    assert "[30, 30, 30, 30, 30]" in modes

@@ -37,7 +37,7 @@ errors are to decay; everything else follows from the model:
   S_x = I, Jᵀ Λ̂ J = M̂^{1/2} P M̂^{1/2} ≤ M̂ in the Loewner order (P the orthogonal projector
   onto the range of M̂^{-1/2} Jᵀ), so μ_max(Jᵀ D J, M̂) ≤ 2ω however light the wrist; with
   the selection, μ_max = 2ω ‖Λ̂^{1/2} S_x Λ̂^{-1/2}‖² (an oblique projector's norm, 1 where d̂
-  is an eigenvector of Λ̂; 1.17 on TIAGo at q0). The force direction keeps its own damping
+  is an eigenvector of Λ̂; 1.16 on TIAGo at q0). The force direction keeps its own damping
   (c_F of the hybrid law, 2 m_F ω of the impedance law) and the one factor f ≤ 1 of the
   sampled-loop bound (:func:`task_space_damping_limit`) covers both.
 - **Task-space inertia** Λ = (J M̂⁻¹ Jᵀ)⁻¹ and the inertia along the force direction,
