@@ -13,6 +13,7 @@ from afsmc_pin.controllers.gains.model_gains import (
     position_integral_rate,
     sliding_mode_rates,
     start_model,
+    translational_stiffness,
 )
 from afsmc_pin.experiments.config import PROJECT_ROOT, load_config
 from afsmc_pin.experiments.runs.build import build_experiment
@@ -169,14 +170,21 @@ def test_derived_task_space_gains_put_every_free_mode_at_the_position_bandwidth(
     "path", [ARMS / "panda.yaml", ARMS / "xarm7.yaml", ARMS.parent / "panda_table_circle.yaml"]
 )
 def test_the_hybrid_pid_position_integral_keeps_the_coupled_free_modes_stable(path):
-    """Derived gains: every free mode at ω_p, so ω_i = ω_b and every pole is stable. Per-axis
+    """Derived gains: every free mode at ω_p, so ω_i = ω_b, K_I = ω_i K_t ≤ ω_i K (the
+    translations' Schur complement) and every pole is stable. Per-axis
     gains on 1/(J M̂⁻¹ Jᵀ)_ii leave the coupled translation-rotation modes of a 7-joint arm far
     below ω_p² (Panda: μ_min 39 1/s² against 900): K_I = K_P ω_b made them unstable, K_I =
     K_P ω_i with ω_i = c μ_min / 6 keeps every pole in the left half-plane."""
     controller = build(path, "controller.type=hybrid_pid").controller
-    assert free_direction_poles(controller).real.max() < 0
+    poles = free_direction_poles(controller)
+    assert poles.real[np.abs(poles) > 1e-9].max() < 0  # 0: the rotations' ∫ states, unused
     bandwidth = controller.params.bandwidth
-    np.testing.assert_allclose(controller.position_ki, bandwidth * controller.position_stiffness)
+    K = controller.position_stiffness
+    translational = translational_stiffness(K, np.array([False] * 3 + [True] * 3))
+    scale = np.abs(K).max()
+    np.testing.assert_allclose(controller.position_ki, bandwidth * translational, atol=1e-9 * scale)
+    np.testing.assert_allclose(controller.position_ki[3:], 0.0, atol=1e-9 * scale)
+    assert np.linalg.eigvalsh(K - translational).min() > -1e-9 * scale  # K_t ≤ K
     start = start_model(controller.context)
     d = start.direction_task
     selection = np.eye(6) - np.outer(d, d)
@@ -206,13 +214,16 @@ def test_the_position_integral_runs_at_the_bandwidth_on_decoupled_axes():
 def test_derived_task_space_gains_hold_tiagos_tool_roll(label):
     """TIAGo without joint friction, the model exact: per-axis gains left a 0.8 Hz roll that
     the circle drove from 0.22 to 0.80 rad between 1.8 and 2.16 s (hybrid_pid; arm_7_joint
-    left its range at 2.54 s). In the task-space inertia the roll stays within 5 mrad."""
+    left its range at 2.54 s; impedance reached 9.1 mrad). In the task-space inertia the roll
+    stays within 30 mrad (hybrid: no inertia feed-forward, its integral on the path only) and
+    5 mrad (impedance)."""
     result = simulate_experiment(
         build(TIAGO, f"controller.type={label}", *FRICTIONLESS, "simulation.duration=2.5")
     )
     assert result.status == "completed", result.message
     error = np.abs(result.arrays["x"] - result.arrays["x_d"])[result.arrays["t"] >= 1.0]
-    assert error[:, 3:].max() < 5e-3, error[:, 3:].max(axis=0)
+    bound = 3e-2 if label == "hybrid_pid" else 5e-3
+    assert error[:, 3:].max() < bound, error[:, 3:].max(axis=0)
 
 
 def test_the_derived_hybrid_pid_holds_the_panda_wiping_its_circle():

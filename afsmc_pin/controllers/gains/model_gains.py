@@ -361,3 +361,25 @@ def position_integral_rate(
         free = np.flatnonzero(np.abs(selection).sum(axis=1) > 0)
         mu_min = float(np.min(np.diag(stiffness)[free] / start.task_axis_inertia[free]))
     return float(min(bandwidth, ratio * mu_min / INTEGRAL_STABILITY_MARGIN))
+
+
+def translational_stiffness(stiffness: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+    """K_t = K − K R (R K R)⁺ R K: the stiffness the translations feel with the rotations free.
+
+    The Schur complement of the rotational block (R the 0/1 diagonal selecting the rotation
+    axes) sits in the translational rows and columns only, and 0 ≤ K_t ≤ K in the Loewner
+    order ([K R; R K R] (R K R)⁺ [R K, R K R] ≥ 0). With K = ω_p² Λ_f on the free directions,
+    an integral K_I = ω_i K_t then keeps every mode's Routh condition of
+    :func:`position_integral_rate` (the generalised eigenvalues of (K_I, Λ_f) stay ≤ ω_i ω_p²),
+    while it holds the path (the translations) only: on the xArm 7, whose URDF declares joint
+    friction, an integral on the rotations ratcheted the self-motion through the wrist's
+    friction (20 s: 37 mrad/min with K_I on the rotations alone, 0 on the translations).
+
+    Parameters
+    ----------
+    stiffness : K [N/m, N·m/rad], (m, m), symmetric ≥ 0.
+    rotation : True for the rotation axes, (m,).
+    """
+    R = np.diag(np.asarray(rotation, dtype=float))
+    coupling = stiffness @ R
+    return stiffness - coupling @ np.linalg.pinv(R @ stiffness @ R, rcond=1e-12) @ coupling.T

@@ -15,6 +15,7 @@ from afsmc_pin.controllers.gains.model_gains import (
     position_integral_rate,
     start_model,
     task_space_gains,
+    translational_stiffness,
 )
 from afsmc_pin.controllers.measurement.feedback import index_views, state_views
 from afsmc_pin.controllers.measurement.measurement_inputs import (
@@ -34,6 +35,7 @@ from afsmc_pin.controllers.task_space.task_space_controller import (
     task_space_layout,
 )
 from afsmc_pin.references.reference_grid import reference_views
+from afsmc_pin.robot.task_space import POSITION_AXES
 from afsmc_pin.workspace import carve, copy_vector
 
 
@@ -166,26 +168,28 @@ class HybridPIDParams(TaskSpaceParams):
     Force loop along the constrained direction d̂: ``force_kp`` [-], default 1; ``force_ki``
     [1/s]; ``force_damping`` c_F [N·s/m] (active damping along d̂, needed against a stiff
     surface). Position loop on the free directions: ``position_stiffness`` K_P [N/m] and
-    ``position_damping`` K_D [N·s/m], one value or one per task axis.
+    ``position_damping`` K_D [N·s/m], each one value, one per task axis or an (m, m)
+    symmetric positive semi-definite matrix (:data:`~afsmc_pin.controllers.gains.gain.MatrixGain`).
 
-    ``position_ki`` K_I [N/(m·s)], one value or one per task axis: the integral of the
-    free-direction error, −S_x K_I ∫S_x x̃ dt (advanced after the torque).
+    ``position_ki`` K_I [N/(m·s)], the same forms: the integral of the free-direction error,
+    −S_x K_I ∫S_x x̃ dt (advanced after the torque).
 
     Left out, they come from the estimated model at q0
     (:mod:`~afsmc_pin.controllers.gains.model_gains`): along d̂ the tool of inertia m_F on the
     surface k̂ is the loop m_F ẍ + c_F ẋ + (1 + k_pF) k̂ x = …, critically damped by
     c_F = 2 √(m_F k̂ (1 + k_pF)); the integral makes F̃ decay at min(ω_b, ω_f/5) with
-    ω_f = √((1 + k_pF) k̂ / m_F), so k_iF = (1 + k_pF) min(ω_b, ω_f/5); the free axes are
-    critically damped springs of natural frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on the
-    task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii, with K_I = K_P ω_i. One factor lowers ω_p and c_F if
-    the period cannot hold them. The integral is what holds the path against joint friction:
-    a spring alone stops short by the friction over its stiffness (7 to 21 mm on the arm
-    configs with 1 N·m per joint, ``afsmc-pin friction``). ω_i
-    (:func:`~afsmc_pin.controllers.gains.model_gains.position_integral_rate`) is ω_b on decoupled
-    axes and stays a factor 6 below the rate at which the PID loop on the coupled free
-    directions m s³ + K_D s² + K_P s + K_I loses stability, which is also where a Coulomb
-    relay starts a stick-slip cycle: on the 7-joint arms the coupled translation-rotation
-    modes are 10-50 times slower than ω_p² and ω_i is 0.2-0.9 1/s there. The paper configs
+    ω_f = √((1 + k_pF) k̂ / m_F), so k_iF = (1 + k_pF) min(ω_b, ω_f/5); the free directions
+    get K_P and K_D in the task-space inertia, natural frequency ω_p =
+    POSITION_BANDWIDTH_RATIO ω_b on every free mode
+    (:func:`~afsmc_pin.controllers.gains.model_gains.task_space_gains`), and K_I = ω_i K_t, K_t
+    the translations' part of K_P
+    (:func:`~afsmc_pin.controllers.gains.model_gains.translational_stiffness`). One factor
+    lowers ω_p and c_F if the period cannot hold them. The integral is what holds the path
+    against joint friction: a spring alone stops short by the friction over its stiffness
+    (7 to 21 mm on the arm configs with 1 N·m per joint, ``afsmc-pin friction``). ω_i
+    (:func:`~afsmc_pin.controllers.gains.model_gains.position_integral_rate`) stays a factor 6
+    below the rate at which the PID loop on the free modes loses stability, which is also
+    where a Coulomb relay starts a stick-slip cycle: ω_b with every mode at ω_p. The paper configs
     give the gains tuned on the paper's arm (force_kp 5, force_ki 5, force_damping 600,
     position 2000 N/m and 300 N·s/m: the lowest overshoot among those that settle within 2 s
     on a grid, nominal case at 1 ms) and position_ki 0 (the baseline as the paper's
@@ -285,7 +289,8 @@ class HybridPID(TaskSpaceController):
         rate = position_integral_rate(
             start, stiffness, position_damping, np.eye(len(d)) - np.outer(d, d), params.bandwidth
         )
-        derived["position_ki"] = gain_rows(stiffness * rate)
+        rotation = np.array([axis not in POSITION_AXES for axis in context.task.axes])
+        derived["position_ki"] = gain_rows(rate * translational_stiffness(stiffness, rotation))
         return params.model_copy(
             update={name: derived[name] for name in names if getattr(params, name) is None}
         )

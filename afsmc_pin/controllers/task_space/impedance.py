@@ -138,26 +138,29 @@ def impedance_checked_step(
 class ImpedanceParams(TaskSpaceParams):
     """Gains of the impedance baseline.
 
-    ``stiffness`` K [N/m] and ``damping`` D [N·s/m], one value or one per task axis, act on
-    every task axis, the constrained one included (the surface lies between x_d and the arm,
+    ``stiffness`` K [N/m] and ``damping`` D [N·s/m], one value, one per task axis or an
+    (m, m) symmetric positive semi-definite matrix, act on every task axis, the constrained
+    one included (the surface lies between x_d and the arm,
     so the spring and the force loop act in parallel); ``force_ki`` [1/s] is the gain of
     the integral force loop that removes the spring's share of the contact force.
 
     Left out, they come from the estimated model at q0
-    (:mod:`~afsmc_pin.controllers.gains.model_gains`): critically damped springs of natural
-    frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on the task-axis inertia 1/(J M̂⁻¹ Jᵀ)_ii
-    (lowered if the period cannot hold them), the spring of axis i scaled by 1 − d̂_i² (along
-    the force direction the force loop, not a spring, sets the contact), and force_ki = ω_b.
+    (:mod:`~afsmc_pin.controllers.gains.model_gains`): a critically damped spring of natural
+    frequency ω_p = POSITION_BANDWIDTH_RATIO ω_b on every mode across d̂, in the task-space
+    inertia, K = ω_p² S_x Λ̂ S_x and D = 2ω_p S_x Λ̂ S_x + 2 m_F ω_p d̂d̂ᵀ
+    (:func:`~afsmc_pin.controllers.gains.model_gains.task_space_gains`, lowered if the period
+    cannot hold them; along the force direction the force loop, not a spring, sets the
+    contact, and d̂ keeps its own damper), and force_ki = ω_b.
     The paper configs give the gains tuned on the paper's arm (3000 N/m, 800 N·s/m, force_ki
     2: the lowest overshoot among those that settle within 2 s on a grid, nominal case at
     1 ms) and no inertia feed-forward (the baseline as the paper's comparisons ran it).
     Posture gains: see :class:`TaskSpaceParams`.
 
     ``inertia_feedforward`` (default on) adds τ_ff = M̂ J⁺ (ẍ_d − J̇q̇): without it the spring
-    pays the reference's acceleration with an error, x̃ ≈ K⁻¹ Λ̂ (ẍ_d − J̇q̇), and on a 7-joint arm Λ̂
-    couples translation into rotations whose derived springs are 25-150 times softer (a
-    Panda's 5 cm circle at 3 s a lap: 5.3 mm and 2.2° without surface friction, 6.9 mm with;
-    docs/theory/gains_from_the_model.md).
+    pays the reference's acceleration with an error, x̃ ≈ K⁻¹ Λ̂ (ẍ_d − J̇q̇), and on a 7-joint
+    arm Λ̂ couples translation into rotation (with the per-axis springs the law had before,
+    25-150 times softer in rotation: a Panda's 5 cm circle at 3 s a lap, 5.3 mm and 2.2°
+    without surface friction, 6.9 mm with; docs/theory/gains_from_the_model.md).
     """
 
     stiffness: MatrixGain | None = pydantic.Field(None, description="[N/m]")
