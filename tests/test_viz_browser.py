@@ -189,9 +189,13 @@ def test_run_viz_shows_the_run_live(browser, two_link_run, tmp_path):
             process.kill()
     assert process.returncode == EXIT_TASK_MISSED, stderr  # a short run: force still rising
     assert "results in" in stdout
+    # The viewer stopped only once the browser had read every frame (a ping it answered):
+    # killed 1 s after the last frame instead, it left the browser megabytes behind at load
+    # 10, and the page did not show the last state within 30 s (2 of 10 runs).
+    assert "had not received the last frames" not in stderr, stderr
     # The page shows the run's last logged state, and the two paths. The process has ended,
-    # but a busy browser may still be drawing what it received: wait for it (up to 30 s)
-    # rather than read the page at once (that read failed 3 of 8 times on a busy machine).
+    # and the browser has read everything, but a busy one may still be handling it: wait for
+    # it (up to 30 s) rather than read the page at once.
     arrays, _ = load_log(out / "log.npz")
     tip = f"viewer.scene_tree.find({ROBOT + ['visuals', 'link2_1']!r}).object.matrix.elements"
     expected = [float(x) for x in arrays["position_world"][-1]]

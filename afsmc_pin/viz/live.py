@@ -2,11 +2,12 @@
 
 The simulator calls the view with every logged row (``Simulator.run(on_step=...)``). The view
 sends a frame to meshcat at most ``fps`` times per wall-clock second (robot, tool frame,
-force arrows, target marker), draws the whole desired path before the run (on the surface
-for a path laid on it) and regrows the actual one a few times per second, and, if a
-``speed`` is given,
-sleeps so that simulated time runs at ``speed`` times real time. Without a speed the
-simulation runs as fast as it can and the view shows what it has reached.
+force arrows, target marker), and only once the open browsers have read the frame before (a
+browser that reads slowly skips frames instead of falling behind); it draws the whole
+desired path before the run (on the surface for a path laid on it) and regrows the actual
+one a few times per second, and, if a ``speed`` is given, sleeps so that simulated time
+runs at ``speed`` times real time. Without a speed the simulation runs as fast as it can
+and the view shows what it has reached.
 """
 
 from __future__ import annotations
@@ -20,7 +21,12 @@ import numpy as np
 
 from afsmc_pin.experiments.runs.build import Experiment
 from afsmc_pin.viz.frames import DEFAULT_FPS
-from afsmc_pin.viz.meshcat_server import DEFAULT_HOST, start_viewer, stop_viewer
+from afsmc_pin.viz.meshcat_server import (
+    DEFAULT_HOST,
+    browsers_ready,
+    start_viewer,
+    stop_viewer,
+)
 from afsmc_pin.viz.pose_sink import LiveSink
 from afsmc_pin.viz.replay import check_speed
 from afsmc_pin.viz.run_data import desired_world_positions
@@ -28,10 +34,6 @@ from afsmc_pin.viz.scene import Scene, SceneState, desired_force_world
 
 #: Wall-clock interval between redraws of the growing paths [s].
 PATH_REDRAW_INTERVAL = 0.5
-#: Time the meshcat server gets to send the last frame to the browsers before it stops [s]
-#: (0.5 s was short for a server process waiting for a core on a busy machine).
-SERVER_FLUSH_TIME = 1.0
-
 #: Smallest force the arrow is scaled for [N] (a run whose force reference is zero).
 MIN_ARROW_FORCE = 1.0
 #: Samples of the references per simulated second taken to draw the desired path.
@@ -101,6 +103,8 @@ class LiveView:
         self._unshown: SceneState | None = None
         #: frames sent to meshcat so far
         self.frames_sent = 0
+        #: frames not sent because a browser had not read the one before
+        self.frames_skipped = 0
 
     def __call__(self, row: dict[str, Any]) -> None:
         """Take one logged row (``t``, ``q``, ``x_d``, ``position_world``, ``wrench``)."""
@@ -125,6 +129,10 @@ class LiveView:
             self._unshown = state
             return
         self._last_frame = now
+        if not browsers_ready(self.scene.viewer):  # a browser is still reading: skip a frame
+            self._unshown = state
+            self.frames_skipped += 1
+            return
         self._show(state)
         if now - self._last_paths >= PATH_REDRAW_INTERVAL:
             self._last_paths = now
@@ -139,12 +147,11 @@ class LiveView:
     def close(self) -> None:
         """:meth:`finish`, then stop the meshcat server the view draws into.
 
-        The server acknowledges a drawing command before its websocket has written it out, so
-        it is given :data:`SERVER_FLUSH_TIME` to deliver the last frame to open browsers.
+        :func:`~afsmc_pin.viz.meshcat_server.stop_viewer` first waits until the open browsers
+        have read the last frame (or says on stderr which have not).
         """
         try:
             self.finish()
-            self._sleep(SERVER_FLUSH_TIME)
         finally:
             stop_viewer(self.scene.viewer)
 
