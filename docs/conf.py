@@ -35,6 +35,7 @@ extensions = [
     "sphinx.ext.mathjax",
     "config_reference",
     "house_docstrings",
+    "navigation_once",
 ]
 
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
