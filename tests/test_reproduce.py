@@ -9,6 +9,7 @@ from __future__ import annotations
 import csv
 import math
 import re
+import shutil
 
 import numpy as np
 import pytest
@@ -143,7 +144,17 @@ def test_metric_reads_dotted_indexed_and_dotted_names():
 def quick_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduce")
     assert main(["reproduce", "--quick", "--workers", "2", "--quiet", "--out", str(out)]) == 0
+    # Its figures were drawn in two processes: kept, with the report that captions them,
+    # before a resumed reproduction (below) draws them again in one.
+    kept = drawn_in_two_processes(out)
+    shutil.copytree(out / "figures", kept / "figures")
+    shutil.copy(out / "report.md", kept / "report.md")
     return out
+
+
+def drawn_in_two_processes(quick_report):
+    """Where the quick run's own figures (``--workers 2``) and report are kept."""
+    return quick_report.with_name(quick_report.name + "_two_processes")
 
 
 def read_csv(path):
@@ -316,15 +327,21 @@ def test_figures_drawn_in_two_processes_are_those_drawn_in_one(quick_report, tmp
 
     reproduction = run_reproduction(quick_report, QUICK, progress=False, resume=True)
     serial = write_figures(reproduction, tmp_path / "one", workers=1)
-    parallel = write_figures(reproduction, tmp_path / "two", workers=2)
     names = [[f.path.name for f in figures] for figures in serial.values()]
     assert sum(names, []) == [
         "fig04.png", "fig05.png", "fig06.png", "fig07.png", "fig08.png", "fig09.png",
         "table3.png", "fig10.png",
     ]  # fmt: skip
-    assert [[f.path.name for f in figures] for figures in parallel.values()] == names
-    for one, two in zip(sum(serial.values(), []), sum(parallel.values(), []), strict=True):
-        assert (one.caption, one.path.parent.name, two.path.parent.name) == (
-            two.caption, "one", "two"
-        )  # fmt: skip
-        assert one.path.read_bytes() == two.path.read_bytes(), one.path.name
+    # The quick run (--workers 2) drew the same figures, in the same order and with the same
+    # captions, in two processes.
+    two = drawn_in_two_processes(quick_report)
+    report = (two / "report.md").read_text(encoding="utf-8")
+    captions = {
+        name: caption for caption, name in re.findall(r"!\[([^]]*)\]\(figures/([\w.]+)\)", report)
+    }
+    assert list(captions) == sum(names, [])
+    for one in sum(serial.values(), []):
+        assert one.caption == captions[one.path.name], one.path.name
+        assert one.path.read_bytes() == (two / "figures" / one.path.name).read_bytes(), (
+            one.path.name
+        )
