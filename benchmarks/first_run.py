@@ -33,7 +33,7 @@ PREBUILT = Path(__file__).resolve().parent.parent / "afsmc_pin" / "prebuilt_kern
 def timed_run(
     config: list[str], cache: str, out: Path, prebuilt: bool = False
 ) -> tuple[float, float, float]:
-    """(wall [s], CPU of the child [s], compile_time_s from its metrics) of one run."""
+    """(wall [s], CPU of the child [s], its metrics' compile, building included [s]) of a run."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     subprocess.run(
@@ -47,7 +47,8 @@ def timed_run(
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     metrics = json.loads((out / "metrics.json").read_text())
-    return wall, cpu, float(metrics.get("compile_time_s", 0.0))
+    compiled = metrics.get("compile_time_s", 0.0) + metrics.get("build_compile_time_s", 0.0)
+    return wall, cpu, float(compiled)
 
 
 def main() -> None:

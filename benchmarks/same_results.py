@@ -72,7 +72,12 @@ CASES: dict[str, tuple[str, list[str]]] = {
     "fig10_smc2": ("configs/paper/fig10_comparison.yaml", ["simulation.duration=2.0"]),
 }
 #: not results: how long a run took (and compiled), ignored in the record and the compare
-TIMING_METRICS = ("wall_time_s", "wall_time_per_simulated_second", "compile_time_s")
+TIMING_METRICS = (
+    "wall_time_s",
+    "wall_time_per_simulated_second",
+    "compile_time_s",
+    "build_compile_time_s",
+)
 
 
 def run_case(name: str) -> tuple[dict[str, np.ndarray], dict[str, Any]]:

@@ -98,3 +98,21 @@ def test_stick_slip_metrics_of_a_sticking_joint_and_a_force_cycle():
     assert m["stick_slip_frequency_Hz"] == pytest.approx(0.5, rel=1e-3)
     np.testing.assert_allclose(m["joint_stuck_fraction"], [2.095 / 5, 0.0], atol=1e-3)
     np.testing.assert_allclose(m["joint_breakaway_rate_Hz"], [0.4, 0.0], atol=1e-3)
+
+
+def test_the_compile_while_building_is_reported_apart_from_the_simulations(monkeypatch):
+    """Kernels a controller loads at construction compile before the simulation's clock:
+    ``build_compile_time_s`` reports them (``compile_time_s`` was 0 on a cold first run)."""
+    from afsmc_pin.experiments.config import load_config
+    from afsmc_pin.experiments.runs import build
+    from afsmc_pin.experiments.runs.build import build_experiment
+    from afsmc_pin.experiments.runs.run import simulate_experiment
+
+    clock = iter([10.0, 12.5])  # compile_seconds() before and after the build
+    monkeypatch.setattr(build, "compile_seconds", lambda: next(clock))
+    config, base_dir = load_config(None, ["simulation.duration=0.01"])
+    experiment = build_experiment(config, base_dir)
+    assert experiment.build_compile_time == 2.5
+    metrics = simulate_experiment(experiment, plots=False).metrics
+    assert metrics["build_compile_time_s"] == 2.5
+    assert "compile_time_s" in metrics

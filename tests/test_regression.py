@@ -23,7 +23,12 @@ DATA = Path(__file__).parent / "data" / "regression_nominal.json"
 #: Log fields pinned at a few rows.
 FIELDS = ("t", "q", "v", "F", "tau", "s", "ctrl_theta_hat", "ctrl_K_P", "ctrl_K_I")
 #: Metrics that depend on the machine, not on the results.
-TIMING_METRICS = ("wall_time_s", "compile_time_s", "wall_time_per_simulated_second")
+TIMING_METRICS = (
+    "wall_time_s",
+    "compile_time_s",
+    "build_compile_time_s",
+    "wall_time_per_simulated_second",
+)
 RELATIVE = 1e-9
 HORIZONS = {"short": 1.0, "full": 10.0}
 

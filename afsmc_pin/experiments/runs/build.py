@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from afsmc_pin.compiled import compile_seconds
 from afsmc_pin.contacts.contact_model import ContactModel
 from afsmc_pin.contacts.friction import build_contact_model
 from afsmc_pin.controllers.controller import Controller
@@ -86,6 +87,9 @@ class Experiment:
         :func:`controller_section`).
     controller_section : the controller's section as run: ``type`` and every parameter,
         defaults filled in.
+    build_compile_time : wall time numba spent compiling kernels while the experiment was
+        built [s] (the plant's and the controller's, loaded or compiled at construction;
+        0 once the machine's kernel cache holds them): before the simulation's clock.
     """
 
     config: ExperimentConfig
@@ -103,6 +107,7 @@ class Experiment:
     v0: np.ndarray
     controller_label: str = ""
     controller_section: Mapping[str, Any] = field(default_factory=dict)
+    build_compile_time: float = 0.0
 
 
 def believed_environment(config: ExperimentConfig, contact_model: ContactModel) -> ExperimentConfig:
@@ -157,6 +162,7 @@ def build_experiment(
     controller_label : label of the controller to build (see :func:`controller_section`);
         default ``controller.type``.
     """
+    compiled_before = compile_seconds()
     robot = load_robot(config.robot, base_dir)
     # Orientation task coordinates are measured from the frame's orientation at initial.q.
     q_seed = joint_vector(config.initial.q, robot, "initial.q", "q")
@@ -198,4 +204,5 @@ def build_experiment(
     return Experiment(
         config, robot, task, contact_model, setup.model, setup.task, setup.environment,
         references, controller, plant, simulator, q0, v0, setup.label, setup.section,
+        compile_seconds() - compiled_before,
     )  # fmt: skip

@@ -340,6 +340,7 @@ def compute_metrics(
     criteria: TaskCriteria | None = None,
     tilt_error_deg: np.ndarray | None = None,
     compile_time: float = 0.0,
+    build_compile_time: float = 0.0,
 ) -> dict[str, Any]:
     """All metrics of a run, as JSON-ready values, the task verdict first.
 
@@ -362,6 +363,9 @@ def compute_metrics(
         the tool turns onto the normal at the start; else None.
     compile_time : the part of ``wall_time`` numba spent compiling kernels [s] (a first
         run on a machine); ``wall_time_per_simulated_second`` leaves it out.
+    build_compile_time : what numba spent compiling while the experiment was built [s],
+        before the simulation's clock (the kernels a controller and a plant load at
+        construction); the run's compile in all is the sum of the two.
     """
     criteria = criteria or TaskCriteria()
     if "t" not in arrays or arrays["t"].size == 0:  # stopped before its first row was logged
@@ -372,6 +376,7 @@ def compute_metrics(
             "contact_loss_time_s": contact_loss_time,
             "wall_time_s": float(wall_time),
             "compile_time_s": float(compile_time),
+            "build_compile_time_s": float(build_compile_time),
             "simulated_time_s": 0.0,
         }
     t = arrays["t"]
@@ -414,6 +419,7 @@ def compute_metrics(
         "contact_loss_time_s": contact_loss_time,
         "wall_time_s": float(wall_time),
         "compile_time_s": float(compile_time),
+        "build_compile_time_s": float(build_compile_time),
         "simulated_time_s": simulated,
         "wall_time_per_simulated_second": (
             float((wall_time - compile_time) / simulated) if simulated > 0 else None

@@ -157,6 +157,7 @@ def simulate_experiment(
         config.task,
         tilt_error,
         compile_time,
+        experiment.build_compile_time,
     )
     events = experiment.simulator.events.records()
     if result.arrays:
