@@ -29,8 +29,11 @@ _KEY = re.compile(r"[A-Za-z_][\w\-.]{0,127}|\d{1,6}", re.ASCII)
 
 
 def short_repr(value: Any) -> str:
-    """``repr(value)`` cut short: at most 8 elements per level, 3 levels, 60 characters."""
-    return _SHORT.repr(value)
+    """``repr(value)`` cut short: at most 8 elements per level, 3 levels, 60 characters.
+
+    On one line: NumPy's repr of an array wraps its rows, and an error is one line.
+    """
+    return " ".join(_SHORT.repr(value).split())
 
 
 def shown_key(part: Any) -> str:

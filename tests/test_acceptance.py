@@ -120,3 +120,11 @@ def test_a_long_horizon_acceptance_runs_long_and_judges_the_last_half(tmp_path):
     with pytest.raises(SystemExit) as exit_info:  # a duration must be > 0
         main([*argv[:-1], "0"])
     assert exit_info.value.code == 2
+
+
+def test_the_help_shows_one_percent_sign(capsys):
+    # argparse does not %-format a description: "%%" would be printed as it is
+    with pytest.raises(SystemExit):
+        main(["acceptance", "--help"])
+    out = capsys.readouterr().out
+    assert "%%" not in out and "5 % of F_d" in " ".join(out.split())

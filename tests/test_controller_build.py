@@ -89,6 +89,17 @@ def test_a_wrong_start_pose_is_named():
         load_controller(controller_only(), BELIEFS, q0=np.zeros(6), base_dir=PANDA.parent)
 
 
+START = [3.0e-05, 0.05238, 0.471949, 1.848017, 1.128699, 0.983777, 0.5]
+
+
+@pytest.mark.parametrize("q0", [START[:6], [np.nan, *START[1:]]])
+def test_a_start_pose_error_is_one_line(q0):
+    # NumPy wraps the repr of an array in scientific notation: the error quotes it on one line
+    with pytest.raises(ConfigError, match="q0") as raised:
+        load_controller(controller_only(), BELIEFS, q0=np.array(q0), base_dir=PANDA.parent)
+    assert "\n" not in str(raised.value)
+
+
 WARM_CALLS = """
 import sys, numba, numpy as np
 from afsmc_pin import load_controller

@@ -32,7 +32,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "tangential error after 3 s <= 5 mm, every joint inside its URDF range. Prints a "
         "markdown table (arms x controllers) and writes it to OUT/acceptance.md with one "
         "results.csv per arm. With --duration every run lasts that long and its last half is "
-        "judged: max |F - F_d| within the task's force tolerance (5 %% of F_d, at least "
+        "judged: max |F - F_d| within the task's force tolerance (5 % of F_d, at least "
         "0.5 N), tangential error <= 5 mm, null-space posture drift <= 0.01 rad/min. Exit "
         "code 0 if every run passes, 1 if one fails, 2 for bad input.",
     )
