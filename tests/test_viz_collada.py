@@ -87,3 +87,64 @@ def test_the_cache_directory_is_private_to_its_user(tmp_path, monkeypatch):
     cache.chmod(0o777)  # as if someone else had made it writable for all
     with pytest.raises(RobotLoadError, match="is not a private directory"):
         collada.cache_dir()
+
+
+INCH_ASSET = '<asset><unit meter="0.0254" name="inch"/><up_axis>Z_UP</up_axis></asset>'
+#: One triangle that assimp (Pinocchio's mesh loader) reads.
+TRIANGLE = f"""<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="{NAMESPACE}" version="1.4.1">{INCH_ASSET}
+  <library_geometries>
+    <geometry id="tri-mesh"><mesh>
+      <source id="tri-positions">
+        <float_array id="tri-array" count="9">0 0 0 10 0 0 0 10 0</float_array>
+        <technique_common><accessor source="#tri-array" count="3" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common>
+      </source>
+      <vertices id="tri-vertices"><input semantic="POSITION" source="#tri-positions"/></vertices>
+      <triangles count="1"><input semantic="VERTEX" source="#tri-vertices" offset="0"/><p>0 1 2</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="Scene"><node id="Tri"><instance_geometry url="#tri-mesh"/></node></visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#Scene"/></scene>
+</COLLADA>
+"""
+
+
+def one_link_urdf(mesh: str, scale: str = "1 1 1") -> str:
+    return (
+        '<robot name="one"><link name="base"/><link name="body"><inertial><mass value="1"/>'
+        '<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
+        f'<visual><geometry><mesh filename="{mesh}" scale="{scale}"/></geometry></visual></link>'
+        '<joint name="hinge" type="revolute"><parent link="base"/><child link="body"/>'
+        '<axis xyz="0 0 1"/><limit effort="1" velocity="1" lower="-1" upper="1"/></joint></robot>'
+    )
+
+
+def test_the_unit_of_a_collada_file_is_read_from_its_asset(tmp_path):
+    inches = tmp_path / "inches.dae"
+    inches.write_text(TWO_MATERIALS.replace('version="1.4.1">', f'version="1.4.1">{INCH_ASSET}'))
+    assert collada.unit_scale(inches) == 0.0254
+    plain = tmp_path / "plain.dae"
+    plain.write_text(TWO_MATERIALS)
+    assert collada.unit_scale(plain) == 1.0
+    broken = tmp_path / "broken.dae"
+    broken.write_text(
+        TWO_MATERIALS.replace(
+            'version="1.4.1">', 'version="1.4.1"><asset><unit meter="-2"/></asset>'
+        )
+    )
+    assert collada.unit_scale(broken) == 1.0
+    assert collada.unit_scale(tmp_path / "part.stl") == 1.0
+
+
+@pytest.mark.parametrize(("scale", "expected"), [("1 1 1", 0.0254), ("2 2 2", 0.0508)])
+def test_a_mesh_in_inches_is_drawn_in_metres(tmp_path, scale, expected):
+    # meshcat's viewer ignores <unit>: ROS-Industrial's KUKA KR210 meshes were 39 times too large
+    (tmp_path / "inches.dae").write_text(TRIANGLE)
+    urdf = tmp_path / "one.urdf"
+    urdf.write_text(one_link_urdf("inches.dae", scale))
+    (geometry,) = load_visual_model(RobotModel.from_urdf(urdf)).geometryObjects
+    assert list(geometry.meshScale) == pytest.approx([expected] * 3)

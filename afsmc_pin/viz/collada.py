@@ -5,7 +5,10 @@ group per node (``merge_geometries`` in its ``index.js``); a node whose mesh hol
 ``<triangles>`` groups (one per material) then loses some of them: example-robot-data's UR5
 loses the grey bodies of its shoulder, upper arm and wrists. :func:`split_material_groups`
 rewrites such a file so that every group is a geometry of its own, instanced where the
-original was, with the same material binding.
+original was, with the same material binding. The viewer also ignores the file's
+``<unit meter="...">`` (the merge reads the nodes' matrices, not the scale the loader puts
+on the scene): ROS-Industrial's KUKA KR210 meshes are in inches and were drawn 39 times too
+large. :func:`unit_scale` reads it, and the scene multiplies the mesh's scale by it.
 """
 
 from __future__ import annotations
@@ -13,13 +16,15 @@ from __future__ import annotations
 import copy
 import hashlib
 import os
+import re
 import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from afsmc_pin.exceptions import RobotLoadError
-from afsmc_pin.output_files import atomic_write_text
+from afsmc_pin.output_files import atomic_open, atomic_write_text
 from afsmc_pin.viz.obj_mesh import without_texture_coordinates
+from afsmc_pin.viz.stl_mesh import with_face_normals
 
 NAMESPACE = "http://www.collada.org/2005/11/COLLADASchema"
 #: Primitive elements of a COLLADA <mesh>, each bound to one material.
@@ -27,6 +32,10 @@ PRIMITIVES = {f"{{{NAMESPACE}}}{name}" for name in ("triangles", "polylist", "po
 #: Where rewritten files are kept (one per source file content): one directory per user,
 #: private to them (see :func:`cache_dir`).
 CACHE_DIR = Path(tempfile.gettempdir()) / f"afsmc_pin_collada-{os.getuid()}"
+#: The ``<unit>`` element of a COLLADA ``<asset>`` (near the top of the file).
+_UNIT = re.compile(r"<unit\b[^>]*\bmeter\s*=\s*[\"']([^\"']+)[\"']")
+#: How far into a file its ``<asset>`` is looked for [bytes].
+ASSET_BYTES = 65536
 
 
 def _tag(name: str) -> str:
@@ -83,6 +92,25 @@ def split_material_groups(text: str) -> str | None:
     return ET.tostring(root, encoding="unicode", xml_declaration=True)
 
 
+def unit_scale(path: str | Path) -> float:
+    """Metres per unit of a COLLADA file's coordinates (its ``<unit meter>``; 1 without it).
+
+    1 for any other file, and for a unit that is not a positive finite number.
+    """
+    path = Path(path)
+    if path.suffix.lower() != ".dae":
+        return 1.0
+    with open(path, "rb") as file:
+        head = file.read(ASSET_BYTES).decode("utf-8", errors="replace")
+    asset = head.split("</asset>", 1)[0] if "</asset>" in head else ""
+    match = _UNIT.search(asset)
+    try:
+        meters = float(match.group(1)) if match else 1.0
+    except ValueError:
+        return 1.0
+    return meters if 0.0 < meters < float("inf") else 1.0
+
+
 def cache_dir() -> Path:
     """:data:`CACHE_DIR`, created private (mode 0700); refused if another user owns it.
 
@@ -104,10 +132,13 @@ def drawable_mesh_path(path: str | Path) -> Path:
 
     COLLADA files with several material groups in a node (:func:`split_material_groups`),
     OBJ files whose objects differ in texture coordinates
-    (:func:`~afsmc_pin.viz.obj_mesh.without_texture_coordinates`).
+    (:func:`~afsmc_pin.viz.obj_mesh.without_texture_coordinates`), binary STL files with
+    zero facet normals (:func:`~afsmc_pin.viz.stl_mesh.with_face_normals`).
     """
     path = Path(path)
     suffix = path.suffix.lower()
+    if suffix == ".stl":
+        return _cached_stl(path)
     if suffix not in (".dae", ".obj"):
         return path
     text = path.read_text(encoding="utf-8", errors="replace")
@@ -123,4 +154,18 @@ def drawable_mesh_path(path: str | Path) -> Path:
         # A unique temporary name: concurrent exports of the same mesh do not collide, and
         # the rename makes the cached file appear whole.
         atomic_write_text(target, rewritten)
+    return target
+
+
+def _cached_stl(path: Path) -> Path:
+    if not path.is_file():
+        return path
+    data = path.read_bytes()
+    rewritten = with_face_normals(data)
+    if rewritten is None:
+        return path
+    target = cache_dir() / f"{path.stem}-{hashlib.sha256(data).hexdigest()[:16]}{path.suffix}"
+    if not target.is_file():
+        with atomic_open(target) as file:
+            file.write(rewritten)
     return target

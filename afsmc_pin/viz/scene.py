@@ -34,7 +34,7 @@ from afsmc_pin.geometry.surface import Surface
 from afsmc_pin.native_output import captured_native_stderr
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.viz.camera import SceneExtent, set_camera, view_direction
-from afsmc_pin.viz.collada import drawable_mesh_path
+from afsmc_pin.viz.collada import drawable_mesh_path, unit_scale
 from afsmc_pin.viz.mesh_files import check_mesh_size, check_package_uris
 from afsmc_pin.viz.pose_sink import PoseSink
 from afsmc_pin.viz.shapes import rotation_aiming_y, tube_mesh
@@ -170,6 +170,7 @@ def load_visual_model(robot: RobotModel, meshes: bool = True) -> pin.GeometryMod
     for geometry in visual_model.geometryObjects:
         if geometry.meshPath:
             check_mesh_size(geometry.meshPath)
+            geometry.meshScale = geometry.meshScale * unit_scale(geometry.meshPath)
             geometry.meshPath = str(drawable_mesh_path(geometry.meshPath))
     return visual_model
 
