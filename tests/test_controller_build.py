@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from afsmc_pin import load_controller
-from afsmc_pin.exceptions import ConfigError
+from afsmc_pin.exceptions import AfsmcWarning, ConfigError
 from afsmc_pin.experiments import load_config
 from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.experiments.runs.build import build_experiment
@@ -161,3 +161,24 @@ def test_warm_up_leaves_every_kind_of_controller_as_built(overrides):
             setup.controller.compute_torque(k * 1e-3, q, v, wrench, measured),
             fresh.controller.compute_torque(k * 1e-3, q, v, wrench, measured),
         )
+
+
+def test_effort_limits_of_0_are_inf_for_a_driver_with_a_warning(tmp_path):
+    """ROS-Industrial's KR16 gives effort="0" on every joint: clipping τ at 0 would let it fall."""
+    wild = PROJECT_ROOT / "tests" / "data" / "wild"
+    data = read_yaml(wild / "xarm6_press.yaml")
+    data["robot"].update(urdf=str(wild / "rtb_data/kuka_kr16/kr16_2.urdf"), frame="tool0")
+    data["initial"]["q"] = [0.0, -1.2, 1.9, 0.0, 0.9, 0.0]
+    for key in ("environment", "simulation"):
+        data.pop(key)
+    beliefs = [
+        "estimates.stiffness=1.0e4",
+        "estimates.surface={type: plane, point: [0.9917, 0, 0.6924], normal: [0.0292, 0, 0.9996]}",
+    ]
+    with pytest.warns(AfsmcWarning, match=r"effort limits are 0 .* joint_a1, joint_a2.*inf"):
+        setup = load_controller(data, beliefs, base_dir=tmp_path, warm_up=False)
+    assert np.all(setup.joints.effort == np.inf)
+    q0 = setup.q0
+    tau = setup.controller.compute_torque(0.0, q0, np.zeros(6), np.zeros(3))
+    assert np.all(np.clip(tau, -setup.joints.effort, setup.joints.effort) == tau)
+    assert np.abs(tau).max() > 10.0  # it holds the arm against gravity

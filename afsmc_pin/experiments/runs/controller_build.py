@@ -29,7 +29,13 @@ from afsmc_pin.controllers.controller import (
 from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.estimation.online_environment_estimate import OnlineEnvironmentEstimate
 from afsmc_pin.controllers.estimation.online_estimator import ESTIMATORS, EnvironmentPrior
-from afsmc_pin.exceptions import AmbiguousFrame, ConfigError, DimensionError, FrameNotFound
+from afsmc_pin.exceptions import (
+    AfsmcWarning,
+    AmbiguousFrame,
+    ConfigError,
+    DimensionError,
+    FrameNotFound,
+)
 from afsmc_pin.experiments.config import (
     ControllerConfig,
     RobotConfig,
@@ -331,7 +337,9 @@ class JointInterface:
         [rad or m]: the real ones must be held there.
     lower, upper : position limits [rad or m], (n,) each (±inf where the URDF gives none).
     velocity : velocity limits [rad/s or m/s], (n,).
-    effort : effort limits [N·m or N], (n,): clip τ there (the controller does not).
+    effort : effort limits [N·m or N], (n,): clip τ there (the controller does not); inf
+        where the URDF gives none (``effort="0"``, as ROS-Industrial's URDFs do): clip at
+        the drive's own limits (:func:`load_controller` warns).
     """
 
     names: tuple[str, ...]
@@ -459,10 +467,11 @@ def build_controller_setup(
     )
     check_controller_entries(config)
     sensor = config.sensing.force_sensor
+    effort = model.effort_limit
     joints = JointInterface(
         tuple(model.joint_names), locked_positions(config.robot.locked_joints),
         model.lower_position_limit, model.upper_position_limit,
-        np.array(model.model.velocityLimit, dtype=float), model.effort_limit,
+        np.array(model.model.velocityLimit, dtype=float), np.where(effort > 0, effort, np.inf),
     )  # fmt: skip
     return ControllerSetup(
         controller, joints, controller.period, config.robot.frame_name,
@@ -511,6 +520,17 @@ def load_controller(
     setup = build_controller_setup(
         parsed, Path(base_dir) if base_dir is not None else directory, q0
     )
+    unlimited = [
+        name for name, limit in zip(setup.joints.names, setup.joints.effort, strict=True)
+        if limit == np.inf
+    ]  # fmt: skip
+    if unlimited:
+        warnings.warn(
+            f"effort limits are 0 (none given in the URDF) for {', '.join(unlimited)}: "
+            "joints.effort is inf there; clip τ at the drives' own limits",
+            AfsmcWarning,
+            stacklevel=2,
+        )
     if warm_up:
         setup.controller.warm_up(setup.q0)
     return setup
