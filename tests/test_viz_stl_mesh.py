@@ -45,3 +45,30 @@ def test_the_viewer_is_given_a_copy_with_normals(tmp_path):
     facets = np.frombuffer(path.read_bytes(), dtype=FACET, offset=HEADER_SIZE)
     np.testing.assert_array_equal(facets["normal"], [[0, 0, 1]])
     assert drawable_mesh_path(black) == path  # cached by content
+
+
+def test_a_ros_package_layout_finds_its_meshes_and_each_folder_is_searched_once(tmp_path):
+    """<share>/<package>/urdf/arm.urdf naming package://<package>/meshes/...: found without
+    robot.package_dirs (ROS-Industrial's layout); the URDF's folder is not listed twice."""
+    from afsmc_pin.robot import RobotModel
+    from afsmc_pin.viz.scene import load_visual_model, mesh_package_dirs
+
+    package = tmp_path / "share" / "my_arm_support"
+    (package / "meshes").mkdir(parents=True)
+    (package / "meshes" / "link.stl").write_bytes(binary_stl([[0, 0, 1], [0, 0, 1]]))
+    (package / "urdf").mkdir()
+    urdf = package / "urdf" / "arm.urdf"
+    inertial = '<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>'
+    urdf.write_text(
+        f"""<robot name="arm"><link name="base"/>
+        <link name="link">{inertial}<visual><geometry>
+          <mesh filename="package://my_arm_support/meshes/link.stl"/></geometry></visual></link>
+        <joint name="j1" type="revolute"><parent link="base"/><child link="link"/>
+          <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+        </robot>"""
+    )  # fmt: skip
+    robot = RobotModel.from_urdf(urdf)
+    dirs = mesh_package_dirs(robot)
+    assert dirs == [str(package / "urdf"), str(tmp_path / "share")]
+    meshes = [g.meshPath for g in load_visual_model(robot).geometryObjects if g.meshPath]
+    assert meshes == [str(package / "meshes" / "link.stl")]

@@ -96,14 +96,18 @@ def mesh_package_dirs(robot: RobotModel) -> list[str]:
     """Directories searched for ``package://`` meshes of ``robot``.
 
     example-robot-data URDFs name their meshes ``package://example-robot-data/robots/...``,
-    so the share directory two levels above the recorded robots directory is searched too.
+    so the share directory two levels above the recorded robots directory is searched too;
+    then the URDF's folder and, for ROS's layout (``<share>/<package>/urdf/arm.urdf`` naming
+    ``package://<package>/meshes/...``), the folder two above it. Each once, in that order.
     """
     dirs = [str(directory) for directory in robot.source.package_dirs]
     if robot.source.example_robot_data is not None:
         dirs += [str(directory.parents[1]) for directory in robot.source.package_dirs]
-    if robot.source.urdf_path is not None:
-        dirs.append(str(robot.source.urdf_path.parent))
-    return dirs
+    urdf = robot.source.urdf_path
+    if urdf is not None:
+        # and ROS's layout, <share>/<package>/urdf/arm.urdf naming package://<package>/...
+        dirs += [str(urdf.parent)] + ([str(urdf.parents[2])] if len(urdf.parents) > 2 else [])
+    return list(dict.fromkeys(dirs))
 
 
 def skeleton_model(robot: RobotModel) -> pin.GeometryModel:

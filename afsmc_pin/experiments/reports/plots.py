@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from afsmc_pin.output_files import atomic_savefig  # noqa: E402
+from afsmc_pin.robot.task_space import ORIENTATION_AXES  # noqa: E402
 
 
 def time_figure(rows: int, title: str) -> tuple[Any, np.ndarray]:
@@ -87,7 +88,7 @@ def plot_run(
     for i, (axis, name) in enumerate(zip(position_axes, axes_names, strict=True)):
         axis.plot(t, arrays["x"][:, i], label=name)
         axis.plot(t, arrays["x_d"][:, i], "--", label=name + "_d")
-        axis.set_ylabel(f"{name} [m]")
+        axis.set_ylabel(f"{name} [{'rad' if name in ORIENTATION_AXES else 'm'}]")
         axis.legend()
     paths.append(save_time_figure(figure, out_dir / "position.png"))
 
