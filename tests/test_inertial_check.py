@@ -89,6 +89,20 @@ def test_a_joint_that_moves_no_mass_is_refused_in_every_mode():
     assert RobotModel.from_urdf_string(xml).nq == 2
 
 
+def test_a_kinematic_only_urdf_is_one_sentence_in_every_mode():
+    """rtb-data's ABB IRB140: no <inertial> anywhere (a planning model), one problem, not six."""
+    import re
+
+    xml = re.sub(r"<inertial>.*?</inertial>", "", TWO_LINK.read_text(), flags=re.S)
+    for mode in ("strict", "warn", "repair"):
+        with pytest.raises(RobotLoadError) as error:
+            RobotModel.from_urdf_string(xml, inertial_check=mode)
+        message = str(error.value)
+        assert message.startswith("no link that a joint moves has an <inertial> (link1, link2")
+        assert "kinematic-only URDF" in message and "\n" not in message
+        assert "moved by joint" not in message
+
+
 def test_every_problem_of_a_file_is_reported_at_once():
     with pytest.raises(RobotLoadError) as error:
         RobotModel.from_urdf(XARM6, inertial_check="strict")

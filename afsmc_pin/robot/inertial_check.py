@@ -226,6 +226,16 @@ def check_inertial_parameters(urdf_xml: str, model: pin.Model, mode: InertialChe
         for frame in model.frames
         if frame.type == pin.FrameType.BODY and frame.parentJoint != 0
     }
+    if moved and not any(
+        link.find("inertial") is not None and link.get("name") in moved
+        for link in root.iter("link")
+    ):
+        raise InertialParameterError(
+            "every moving link",
+            f"no link that a joint moves has an <inertial> ({', '.join(sorted(moved))}): a "
+            "kinematic-only URDF, which cannot be simulated or controlled by its dynamics; "
+            "give each a mass and inertia (e.g. from its mesh's volume and a density)",
+        )
     problems: list[InertialProblem] = []
     elements: dict[str, ET.Element] = {}
     for link in root.iter("link"):
