@@ -22,7 +22,9 @@ SHIPPED_URDFS = Path(str(resources.files("afsmc_pin") / "urdf"))
 DEFAULT_CONFIG = SHIPPED_CONFIGS / "paper" / "nominal.yaml"
 
 #: A top-level ``description:`` line of a config file.
-_DESCRIPTION = re.compile(r"^description:\s*(.*)$", re.MULTILINE)
+#: The top-level ``description:`` and its indented continuation lines (a plain scalar that
+#: YAML folds into one line).
+_DESCRIPTION = re.compile(r"^description:[ \t]*(.*(?:\n[ \t]+\S.*)*)", re.MULTILINE)
 #: A line naming a file relative to the config (``urdf: ../../urdf/x.urdf``, ``base: a.yaml``).
 _RELATIVE_FILE = re.compile(r"^(\s*(?:urdf|base):\s*)([^\s#{}\[\]]+)(.*)$", re.MULTILINE)
 
@@ -40,7 +42,7 @@ def shipped_configs() -> list[ShippedConfig]:
     found = []
     for path in sorted(SHIPPED_CONFIGS.rglob("*.yaml")):
         match = _DESCRIPTION.search(path.read_text(encoding="utf-8"))
-        description = match.group(1).strip().strip("'\"") if match else ""
+        description = " ".join(match.group(1).split()).strip("'\"") if match else ""
         name = path.relative_to(SHIPPED_CONFIGS).with_suffix("").as_posix()
         found.append(ShippedConfig(name, path, description))
     return found

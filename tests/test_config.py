@@ -105,3 +105,14 @@ def test_a_short_fixed_length_vector_says_how_many_entries_it_needs():
     with pytest.raises(ConfigError) as error:
         build_experiment(*load_config(None, ["environment.surface.normal=[-1.0, 0.0]"]))
     assert str(error.value) == "environment.surface.normal: has 2 entries, 3 needed"
+
+
+def test_configs_lists_each_shipped_description_whole():
+    """A description folded over two lines in its YAML is listed whole, as YAML reads it."""
+    from afsmc_pin.experiments.safe_yaml import read_yaml
+    from afsmc_pin.shipped import shipped_configs
+
+    configs = shipped_configs()
+    assert any("\n  " in c.path.read_text().split("description:", 1)[-1][:200] for c in configs)
+    for config in configs:
+        assert config.description == read_yaml(config.path).get("description", ""), config.name
