@@ -6,7 +6,12 @@ import pytest
 
 from afsmc_pin.exceptions import ConfigError, UnknownPluginError
 from afsmc_pin.experiments import build_experiment, load_config
-from afsmc_pin.experiments.config import DEFAULT_CONFIG, apply_overrides, dump_config
+from afsmc_pin.experiments.config import (
+    DEFAULT_CONFIG,
+    PROJECT_ROOT,
+    apply_overrides,
+    dump_config,
+)
 
 
 def build(*overrides):
@@ -116,3 +121,13 @@ def test_configs_lists_each_shipped_description_whole():
     assert any("\n  " in c.path.read_text().split("description:", 1)[-1][:200] for c in configs)
     for config in configs:
         assert config.description == read_yaml(config.path).get("description", ""), config.name
+
+
+def test_a_negative_desired_force_names_its_most_negative_value(capsys):
+    from afsmc_pin.cli import main
+
+    panda = PROJECT_ROOT / "configs" / "arms" / "example_robot_data" / "panda.yaml"
+    assert main(["run", str(panda), "--set", "references.force.final=-5"]) == 2
+    error = capsys.readouterr().err.strip()
+    assert error.startswith("afsmc-pin: error: references.force: desires -5 N at t = 0.504 s")
+    assert "(below 0 from t = 0.006 s)" in error and "\n" not in error

@@ -135,19 +135,22 @@ def believed_environment(config: ExperimentConfig, contact_model: ContactModel) 
 def check_force_reference(config: ExperimentConfig, references: ReferenceSet, unilateral: bool):
     """A unilateral contact only pushes: a negative desired force is an input error.
 
-    The force reference is sampled at 1001 instants over the run.
+    The force reference is sampled at 1001 instants over the run; the error names the most
+    negative (a ramp to −5 N is −5 N at its end, not the −1e-4 N of its first step).
     """
     if not unilateral:
         return
-    duration = config.simulation.duration
-    for t in np.linspace(0.0, duration, 1001):
-        value = float(references.force.sample(float(t)).value[0])
-        if value < 0:
-            raise ConfigError(
-                "references.force",
-                f"desires {value:g} N at t = {t:g} s; the contact is unilateral (the surface "
-                "only pushes, the tool cannot pull): give a force ≥ 0",
-            )
+    times = np.linspace(0.0, config.simulation.duration, 1001)
+    values = [float(references.force.sample(float(t)).value[0]) for t in times]
+    lowest = int(np.argmin(values))
+    if values[lowest] < 0:
+        first = next(i for i, value in enumerate(values) if value < 0)
+        raise ConfigError(
+            "references.force",
+            f"desires {values[lowest]:g} N at t = {times[lowest]:g} s (below 0 from t = "
+            f"{times[first]:g} s); the contact is unilateral (the surface only pushes, the "
+            "tool cannot pull): give a force ≥ 0",
+        )
 
 
 def build_experiment(
