@@ -13,7 +13,6 @@ import warnings
 from collections.abc import Mapping
 
 import numpy as np
-import yourdfpy
 
 from afsmc_pin.exceptions import ConfigError
 from afsmc_pin.robot.inertial_check import InertialWarning
@@ -48,6 +47,10 @@ def scale_urdf(xml: str, link_length_scale: Scale = 1.0, mass_scale: Scale = 1.0
     link_length_scale : factor on every link's length [-], or a mapping link name → factor.
     mass_scale : factor on every link's mass and rotational inertia [-], or a mapping.
     """
+    # Imported here: yourdfpy imports trimesh (1-3 s of CPU), which every process importing
+    # afsmc_pin.robot paid, the suite's subprocesses and dask workers included.
+    import yourdfpy
+
     urdf = yourdfpy.URDF.load(
         io.BytesIO(xml.encode()),
         build_scene_graph=False,

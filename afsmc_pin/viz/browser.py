@@ -198,8 +198,10 @@ class HeadlessChromium:
             time.sleep(poll)
 
     def screenshot(self, path: str | Path) -> Path:
-        """Write the page as a PNG file."""
-        data = self.call("Page.captureScreenshot", {"format": "png"})["data"]
+        """Write the page as a PNG file (lossless; encoded for speed, not size)."""
+        data = self.call("Page.captureScreenshot", {"format": "png", "optimizeForSpeed": True})[
+            "data"
+        ]
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(base64.b64decode(data))

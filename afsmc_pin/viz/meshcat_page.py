@@ -68,16 +68,22 @@ class MeshcatPage:
         return PageAnimation([int(n) for n in value[0]], float(value[1]))
 
     def show_time(self, clip_time: float) -> None:
-        """Pause the animation at ``clip_time`` [s of playback] and render."""
-        self.browser.evaluate(
-            f"viewer.animator.pause(); viewer.animator.seek({float(clip_time)}); viewer.render()"
-        )
+        """Pause the animation at ``clip_time`` [s of playback] (the nodes move at once).
+
+        meshcat's seek applies the clip's poses to the nodes and marks the view for drawing:
+        the page's own frame loop draws it, or :meth:`screenshot` does.
+        """
+        self.browser.evaluate(f"viewer.animator.pause(); viewer.animator.seek({float(clip_time)})")
 
     def set_visible(self, path: Sequence[str], visible: bool) -> None:
-        """Show or hide a node, e.g. ``['meshcat', 'afsmc_pin', 'robot']``, and render."""
+        """Show or hide a node, e.g. ``['meshcat', 'afsmc_pin', 'robot']``.
+
+        The view is marked for drawing (drawn by the page's frame loop or :meth:`screenshot`),
+        not drawn here: in software WebGL a draw of a meshed robot costs 0.5-1.5 s.
+        """
         self.browser.evaluate(
             f"viewer.set_property({json.dumps(list(path))}, 'visible', {json.dumps(visible)});"
-            " viewer.render()"
+            " viewer.set_dirty()"
         )
 
     def pixel_of(
@@ -91,9 +97,13 @@ class MeshcatPage:
         local_point : the point in the node's frame (its scale included).
         """
         x, y, z = (float(value) for value in local_point)
+        # What viewer.render() updates before it draws (the camera's controls and projection,
+        # every node's world matrix), without drawing.
         value = self.browser.evaluate(
             f"""(() => {{
-  viewer.render();
+  viewer.controls.update();
+  viewer.camera.updateProjectionMatrix();
+  viewer.scene.updateMatrixWorld(true);
   const node = viewer.scene_tree.find({json.dumps(list(path))}).object;
   node.updateMatrixWorld(true);
   const point = node.localToWorld(new node.position.constructor({x}, {y}, {z}));
@@ -105,8 +115,8 @@ class MeshcatPage:
         return float(value[0]), float(value[1])
 
     def screenshot(self, path: str | Path) -> Path:
-        """Write what the page shows as a PNG file."""
-        self.browser.evaluate("viewer.render()")
+        """Write what the page shows as a PNG file (drawn first if anything changed)."""
+        self.browser.evaluate("if (viewer.needs_render) viewer.render()")
         return self.browser.screenshot(path)
 
 
