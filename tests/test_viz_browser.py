@@ -1,7 +1,7 @@
 """The exported replay and the live view in a real browser: headless Chromium, software WebGL.
 
-Each page is shot three times (everything, robot hidden, surface hidden): the pixels that
-change when a node is hidden are where the browser drew it. Chromium comes from Debian's
+Each page is shot as it is, then once with each node looked at hidden (the robot, the surface,
+an arrow...): the pixels that change when a node is hidden are where the browser drew it. Chromium comes from Debian's
 ``chromium`` package (``.ci/run`` installs it); without it these tests skip and say why.
 """
 
@@ -63,9 +63,17 @@ def image(path: Path) -> np.ndarray:
     return np.asarray(Image.open(path).convert("RGB"), dtype=int)
 
 
-def drawn_where(page: MeshcatPage, path: list[str], shots: Path, name: str) -> np.ndarray:
-    """Pixels that change when node ``path`` is hidden, (H, W) bool."""
-    full = image(page.screenshot(shots / f"{name}_full.png"))
+def drawn_where(
+    page: MeshcatPage, path: list[str], shots: Path, name: str, full: np.ndarray | None = None
+) -> np.ndarray:
+    """Pixels that change when node ``path`` is hidden, (H, W) bool.
+
+    ``full``: the page as it is (node shown), if already shot in this very state: the
+    software renderer draws a state to the same pixels each time, so several nodes of one
+    view are compared with one shot of it.
+    """
+    if full is None:
+        full = image(page.screenshot(shots / f"{name}_full.png"))
     page.set_visible(path, False)
     hidden = image(page.screenshot(shots / f"{name}_without.png"))
     page.set_visible(path, True)
@@ -102,8 +110,9 @@ def test_two_link_replay_draws_robot_and_wall_and_plays_every_frame(
     # The tool climbs the wall by x2_d(0.5 s) = 0.5 (1 - e^-0.5) = 0.197 m: the browser moves it.
     assert tip_at_end[1] < tip_at_start[1] - 20
 
-    robot = drawn_where(page, ROBOT, tmp_path, "robot")
-    wall = drawn_where(page, SURFACE, tmp_path, "wall")
+    full = image(page.screenshot(tmp_path / "full.png"))
+    robot = drawn_where(page, ROBOT, tmp_path, "robot", full)
+    wall = drawn_where(page, SURFACE, tmp_path, "wall", full)
     assert robot.sum() > 5_000 and wall.sum() > 0.1 * wall.size
     for node in [*nodes, tip]:  # every link, joint mass and the base is drawn where FK puts it
         assert near(robot, page.pixel_of(node)), node
@@ -113,7 +122,7 @@ def test_two_link_replay_draws_robot_and_wall_and_plays_every_frame(
     # The tool frame and the force arrows sit on the contact point too, in front of the wall.
     overlays = robot.copy()
     for node, name in ((TOOL_FRAME, "triad"), (FORCE, "force"), (DESIRED_FORCE, "desired")):
-        overlays |= drawn_where(page, node, tmp_path, name)
+        overlays |= drawn_where(page, node, tmp_path, name, full)
     free = ~overlays[around]
     assert wall[around][free].mean() > 0.5  # around the contact point the wall is drawn
     corner = np.s_[:40, :40]
@@ -127,8 +136,9 @@ def test_panda_replay_draws_its_meshes(browser, panda_run, tmp_path):
     # 11 links, the tool frame, two force arrows, the target
     assert page.animation().frame_counts == [SHORT_FRAMES] * 15
     page.show_time(SHORT_DURATION)
-    robot = drawn_where(page, ROBOT, tmp_path, "panda")
-    table = drawn_where(page, SURFACE, tmp_path, "table")
+    full = image(page.screenshot(tmp_path / "full.png"))
+    robot = drawn_where(page, ROBOT, tmp_path, "panda", full)
+    table = drawn_where(page, SURFACE, tmp_path, "table", full)
     assert robot.sum() > 0.05 * robot.size and table.sum() > 0.1 * table.size
     # Link frames inside their meshes (the DH frame of panda_link3 lies off it, at the elbow).
     for link in ("panda_link0_0", "panda_link4_0", "panda_link5_0", "panda_hand_0"):
@@ -301,9 +311,10 @@ def test_the_tool_frame_both_forces_and_the_desired_path_on_the_ball_are_drawn(
     inward = -run.surface.normal_at(run.position_world[row])
     assert np.degrees(np.arccos(matrix[:3, 2] @ inward)) < 1.0
     assert np.degrees(np.arccos(inward @ [0.0, 0.0, -1.0])) > 5.0  # it did turn
+    full = image(page.screenshot(tmp_path / "full.png"))
     for name in "xyz":
         axis = TOOL_FRAME + [name]
-        drawn = drawn_where(page, axis, tmp_path, f"triad_{name}")
+        drawn = drawn_where(page, axis, tmp_path, f"triad_{name}", full)
         assert drawn.sum() > 30, name
         # The rod is drawn where it is: near its outer half (the inner one may be in the wrist).
         length = browser.evaluate(
@@ -314,16 +325,17 @@ def test_the_tool_frame_both_forces_and_the_desired_path_on_the_ball_are_drawn(
     # Both arrows end at the contact point, pointing into the ball along the tool, so the
     # wrist hides them: they are looked at with the robot hidden. The desired one
     # (F_d = 10 N) is wider and translucent, the measured one seen through it.
+    # The desired path is looked at with the robot hidden too.
     page.set_visible(ROBOT, False)
-    measured = drawn_where(page, FORCE, tmp_path, "force")
-    desired = drawn_where(page, DESIRED_FORCE, tmp_path, "desired_force")
+    no_robot = image(page.screenshot(tmp_path / "no_robot.png"))
+    measured = drawn_where(page, FORCE, tmp_path, "force", no_robot)
+    desired = drawn_where(page, DESIRED_FORCE, tmp_path, "desired_force", no_robot)
+    path = drawn_where(page, DESIRED_PATH, tmp_path, "desired_path", no_robot)
     page.set_visible(ROBOT, True)
     assert measured.sum() > 50 and desired.sum() > 50
     for arrow, mask in ((FORCE, measured), (DESIRED_FORCE, desired)):
         assert near(mask, page.pixel_of(arrow, (0.0, 0.9, 0.0)), radius=4), arrow
     # The desired path: drawn, and on the ball (its points are the log's x_d, on the sphere).
-    page.set_visible(ROBOT, False)
-    path = drawn_where(page, DESIRED_PATH, tmp_path, "desired_path")
     assert path.sum() > 30
     along = [
         run.desired_world[i] for i in np.linspace(len(run.t) // 2, len(run.t) - 1, 5, dtype=int)
