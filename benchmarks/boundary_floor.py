@@ -13,10 +13,10 @@ compare rows, not runs), what that budget is made of:
   could keep a wrong type from reaching a lazily compiled kernel if the checks moved into
   the step kernel's own dispatch;
 - an empty Python call, the timer's and the loop's own cost, which every row includes;
-- where the checks are now: AFSMC's step kernel on the Panda (``afsmc_step``, on checked
-  inputs) and the same step behind the checks in one compiled call
-  (``afsmc_checked_step``), and ``compute_torque`` against ``control_step`` on checked
-  inputs (what ``afsmc-pin bench`` calls a checked and an unchecked call).
+- where the checks are now: AFSMC's step kernel on the Panda (``afsmc_step``) with its
+  checks off (on checked inputs) and on (the caller's arrays), and ``compute_torque``
+  against ``control_step`` on checked inputs (what ``afsmc-pin bench`` calls a checked and
+  an unchecked call).
 
     python benchmarks/boundary_floor.py [--samples 3000] [--calls 10]
 
@@ -104,8 +104,8 @@ def rows(n: int = 7) -> dict[str, Callable[[], object]]:
 
 
 def _panda_rows(clock) -> dict[str, Callable[[], object]]:
-    """The step kernel and the checked step of AFSMC on the Panda, and the calls around them."""
-    from afsmc_pin.controllers.sliding_mode.afsmc import afsmc_checked_step, afsmc_step
+    """AFSMC's step kernel on the Panda, its checks off and on, and the calls around it."""
+    from afsmc_pin.controllers.sliding_mode.afsmc import afsmc_step
     from afsmc_pin.experiments import load_config
     from afsmc_pin.experiments.runs.build import build_experiment
 
@@ -122,11 +122,11 @@ def _panda_rows(clock) -> dict[str, Callable[[], object]]:
     step_arrays = controller._step_arrays
     row = controller.references.row(0.0)
     return {
-        "AFSMC step kernel (Panda, n = 7)": lambda: afsmc_step(
-            staged_q, staged_v, force, row, *step_arrays
+        "AFSMC step kernel, checks off (Panda, n = 7)": lambda: afsmc_step(
+            next(clock) * period, staged_q, staged_v, force, row, False, *step_arrays
         ),
-        "AFSMC checked step kernel (Panda)": lambda: afsmc_checked_step(
-            next(clock) * period, q, v, wrench, row, *step_arrays
+        "AFSMC step kernel, checks on (Panda)": lambda: afsmc_step(
+            next(clock) * period, q, v, wrench, row, True, *step_arrays
         ),
         "control_step, checked inputs (Panda)": lambda: controller.control_step(
             next(clock) * period, staged_q, staged_v, force, None

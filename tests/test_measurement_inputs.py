@@ -188,8 +188,8 @@ def test_a_refused_call_does_not_count_in_the_clock():
 
 @pytest.mark.parametrize("controller_type", CONTROLLERS)
 def test_every_law_checks_in_its_step_kernel_one_compiled_call(controller_type):
-    """On fixed surfaces without a sensor adapter, a call is the law's checked step kernel
-    alone: no separate ``stage_inputs``, no second dispatch of the plain step."""
+    """On fixed surfaces without a sensor adapter, a call is the law's one step kernel
+    alone, its checks inside: no separate ``stage_inputs``, no second kernel."""
     experiment = build(controller_type)
     controller = experiment.controller
     q, v, wrench = experiment.q0, np.full(controller.robot.nq, 0.01), np.array([3.0, 0.0, 0.0])
@@ -206,5 +206,6 @@ def test_every_law_checks_in_its_step_kernel_one_compiled_call(controller_type):
     finally:
         sys.setprofile(None)
     compiled = [name for name in kernels if name.endswith("_step") or name == "stage_inputs"]
-    assert len(compiled) == 1 and compiled[0].endswith("_checked_step"), kernels
+    step = {"afsmc": "afsmc_step", "hybrid_pid": "hybrid_step", "impedance": "impedance_step"}
+    assert compiled == [step.get(controller_type, "ideal_step")], kernels
     np.testing.assert_array_equal(controller.inputs.q, q)

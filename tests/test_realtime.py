@@ -123,7 +123,7 @@ def test_afsmc_step_calls_no_numpy(path):
     allowed = {
         "sys.setprofile",
         "controller.py:compute_torque",  # the boundary, then the step's Python part
-        "afsmc.py:afsmc_checked_step",  # one compiled call: checks, stages, steps
+        "afsmc.py:afsmc_step",  # one compiled call: checks, stages, steps
         "robot_state.py:update",
         "reference_grid.py:row",
         "builtins.round",

@@ -10,13 +10,13 @@ from typing import Any
 import numpy as np
 import pydantic
 
-from afsmc_pin.compiled import fixed_signature, jit_disabled, load_for
+from afsmc_pin.compiled import fixed_signature, jit_disabled
 from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEstimate
 from afsmc_pin.controllers.measurement.force_sensor import ForceSensor
 from afsmc_pin.controllers.measurement.measurement_inputs import (
     ACCEPTED,
     MeasurementInputs,
-    checked_step_signature,
+    step_signature,
 )
 from afsmc_pin.controllers.measurement.sensing import SensingOptions, TaskMeasurement
 from afsmc_pin.exceptions import ImplausibleForce
@@ -62,9 +62,9 @@ class Controller(Plugin):
     (:mod:`~afsmc_pin.controllers.measurement.measurement_inputs`), converts a force/torque
     sensor's reading when ``sensing.force_sensor`` is set
     (:mod:`~afsmc_pin.controllers.measurement.force_sensor`)
-    and hands a subclass's :meth:`control_step` the checked measurement. A law whose step
-    kernel can check the inputs itself registers it (:meth:`use_checked_step`): a call is
-    then one compiled call, checks included.
+    and hands a subclass's :meth:`control_step` the checked measurement. A law's one step
+    kernel checks the inputs itself where it may (:meth:`use_step`): a call is then one
+    compiled call, checks included.
 
     Before a real-time loop starts, :meth:`warm_up` loads every compiled kernel the calls
     need: after it, the first call costs what the hundredth does.
@@ -87,8 +87,9 @@ class Controller(Plugin):
     last: Any = None
     #: the joint friction compensation a subclass adds to τ (:meth:`compensate_friction`)
     friction_compensation: Any = None
-    #: the law's step behind the boundary's checks, or None (:meth:`use_checked_step`)
-    _checked_kernel: Callable[..., int] | None = None
+    #: the law's step kernel where :meth:`compute_torque` calls it with its checks, or None
+    #: (:meth:`use_step`)
+    _checked_step: Callable[..., int] | None = None
 
     def __init__(self, context: ControllerContext) -> None:
         self.context = context
@@ -169,14 +170,14 @@ class Controller(Plugin):
             robot; the controller refuses every call until :meth:`reset`.
         """
         inputs = self.inputs
-        checked_kernel = self._checked_kernel
-        if checked_kernel is not None and not inputs.converts_first:
-            # One compiled call (use_checked_step): the step kernel checks, stages and steps.
+        step = self._checked_step
+        if step is not None and not inputs.converts_first:
+            # One compiled call (use_step): the step kernel checks, stages and steps.
             try:
                 self._update_state(q, v, False)  # Pinocchio on the caller's q, q̇
                 time = float(t)
                 row = self._reference_row(time)
-                code = checked_kernel(t, q, v, measured_wrench, row, *self._checked_arrays)
+                code = step(t, q, v, measured_wrench, row, True, *self._checked_arrays)
             except (TypeError, ValueError, ArithmeticError):
                 pass  # what it cannot take (types, a size Pinocchio refuses): accept() says why
             else:
@@ -202,28 +203,36 @@ class Controller(Plugin):
                 raise
         return self.control_step(t, inputs.q, inputs.v, force, measured_task)
 
-    def use_checked_step(
+    def use_step(
         self,
-        checked_kernel: Callable[..., int],
-        step: Callable[..., None],
+        step: Callable[..., int],
         step_arrays: tuple[np.ndarray, ...],
+        measures: bool,
         record: Any,
         update_state: Callable[[np.ndarray, np.ndarray, bool], None],
         reference_row: Callable[[float], int],
     ) -> None:
-        """Let :meth:`compute_torque` make one compiled call: ``checked_kernel``, where it may.
+        """Compile the law's one step kernel now; let :meth:`compute_torque` call it checked.
 
-        ``checked_kernel(t, q, q̇, wrench, row, *step_arrays)`` is the law's ``step`` behind
-        the boundary's checks, staging into the ``inputs`` part of the workspace
-        ``step_arrays[0]`` (where :attr:`inputs` keeps them:
+        ``step(t, q, q̇, wrench, row, checks, *step_arrays)`` is the law's step, the
+        boundary's checks at its top
+        (:func:`~afsmc_pin.controllers.measurement.measurement_inputs.step_inputs`): with
+        ``checks`` it checks the caller's (t, q, q̇, wrench), stages them into the ``inputs``
+        part of the workspace ``step_arrays[0]`` (where :attr:`inputs` keeps them:
         :meth:`~afsmc_pin.controllers.measurement.measurement_inputs.MeasurementInputs.use_buffer`)
-        (:func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage`, then
-        ``step`` on the staged copy if it accepted them; it returns their code), where the
-        boundary made two calls (``stage_inputs``, then the step: 0.5 µs more,
-        ``docs/developer/performance.md``). Its one signature is compiled now from the
-        arrays: numba's dispatch is the type gate. ``update_state(q, q̇, False)`` makes the
-        step's Pinocchio calls, ``reference_row(t)`` gives the reference row; after an
-        accepted step :attr:`last` is ``record``, its ``t`` and ``row`` set, and
+        and steps on that copy only if it accepted them; without, it steps on inputs checked
+        in Python (:meth:`control_step`). It returns the checks' code. Its one signature
+        (:func:`~afsmc_pin.controllers.measurement.measurement_inputs.step_signature`) is
+        compiled now from the arrays, whatever the path: numba's dispatch is the type gate,
+        and :meth:`control_step`'s calls on the controller's buffers convert to it, so a law
+        compiles its step once and a converted call loads nothing.
+
+        Where the kernel ``measures`` too (d̂, K̂ fixed) and :meth:`checks_in_step`,
+        :meth:`compute_torque` makes one compiled call, checks included, where the boundary
+        made two (``stage_inputs``, then the step: 0.5 µs more,
+        ``docs/developer/performance.md``): ``update_state(q, q̇, False)`` makes the step's
+        Pinocchio calls, ``reference_row(t)`` gives the reference row; after an accepted
+        step :attr:`last` is ``record``, its ``t`` and ``row`` set, and
         :meth:`compensate_friction` runs if the law compensates friction.
 
         The Pinocchio calls read the caller's q, q̇ before the kernel checks them. That is
@@ -231,23 +240,21 @@ class Controller(Plugin):
         then overwrote only Pinocchio's data, which the next update rewrites. Elsewhere
         nothing changes: :meth:`compute_torque` checks, then calls :meth:`control_step`.
         """
-        if not self.checks_in_step():
+        fixed_signature(step, step_signature(*step_arrays))
+        if not (measures and self.checks_in_step()):
             return
         inputs = self.inputs
         if not np.shares_memory(inputs.buffer, step_arrays[0]):
             raise TypeError(
                 f"{type(self).__name__}: the inputs buffer is not a part of the step's workspace "
-                "(inputs.use_buffer(its inputs part) before use_checked_step)"
+                "(inputs.use_buffer(its inputs part) before use_step)"
             )
-        fixed_signature(checked_kernel, checked_step_signature(*step_arrays))
-        # the step on converted inputs (control_step) too: a converted call loads nothing
-        load_for(step, inputs.q, inputs.v, inputs.force, 0, *step_arrays)
-        self._checked_kernel, self._checked_arrays = checked_kernel, step_arrays
+        self._checked_step, self._checked_arrays = step, step_arrays
         self._step_record = record
         self._update_state, self._reference_row = update_state, reference_row
 
     def checks_in_step(self) -> bool:
-        """Whether the boundary's checks may run inside the law's step (:meth:`use_checked_step`).
+        """Whether the boundary's checks may run inside the law's step (:meth:`use_step`).
 
         No force sensor adapter (it reads the staged wrench in Python), every joint with one
         coordinate (q is then Pinocchio's configuration as given), compiled kernels (numba's
@@ -262,7 +269,7 @@ class Controller(Plugin):
     def compensate_friction(self) -> None:
         """Add :attr:`friction_compensation` to τ after a step, at the law's velocity.
 
-        Called after a checked step (:meth:`use_checked_step`) of a law that compensates
+        Called after a checked step (:meth:`use_step`) of a law that compensates
         friction; a subclass that does overrides it.
         """
         raise NotImplementedError(f"{type(self).__name__} compensates no friction")

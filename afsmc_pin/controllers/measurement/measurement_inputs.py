@@ -5,14 +5,15 @@ bigger state vector, a read-only array, a (6,) wrench. One inlined kernel,
 :func:`check_and_stage`, the only copy of the checks, takes float64 arrays of any layout,
 writeable or not, checks the lengths and that every value is finite, and only then copies
 q, q̇ and the wrench into the controller's own buffer (:class:`MeasurementInputs`); the
-kernels past the edge read that buffer and may trust it. It runs inside each law's checked
-step kernel (``afsmc_checked_step``..., one fixed signature each:
-:meth:`~afsmc_pin.controllers.controller.Controller.use_checked_step`), so that a call is one
-compiled call, or alone as :func:`stage_inputs` (one fixed signature) before a step that
-needs the staged inputs in Python first (a force sensor adapter). Neither compiles inside a
-call. Anything else (a list, another dtype) is converted once in Python and checked again:
-numba refuses it with a ``TypeError`` that costs 0.1-0.3 ms to build, so after one such call
-the next ones are converted first without trying (:attr:`MeasurementInputs.converts_first`).
+kernels past the edge read that buffer and may trust it. It runs at the top of each law's
+one step kernel (``afsmc_step``..., through :func:`step_inputs`; one fixed signature each,
+:func:`step_signature`, :meth:`~afsmc_pin.controllers.controller.Controller.use_step`), so
+that a call is one compiled call, or alone as :func:`stage_inputs` (one fixed signature)
+before a step that needs the staged inputs in Python first (a force sensor adapter), which
+then runs the same step kernel with its checks off. Neither compiles inside a call.
+Anything else (a list, another dtype) is converted once in Python and checked again: numba
+refuses it with a ``TypeError`` that costs 0.1-0.3 ms to build, so after one such call the
+next ones are converted first without trying (:attr:`MeasurementInputs.converts_first`).
 What cannot be converted is a one-line :class:`~afsmc_pin.exceptions.MeasurementError`
 (a ``ValueError``) naming the argument, what was received and what is expected. A refused
 call writes nothing.
@@ -91,8 +92,8 @@ def check_and_stage(t, q, v, wrench, buffer):
     wrench of 3 (a force; the torque is then 0) or 6 (force, torque), every value finite.
     An accepted call advances the clock of :data:`SPACING_WINDOW` calls and returns
     ``SPACING_OFF`` (once) when their mean spacing is off the period. The one copy of the
-    checks: :func:`stage_inputs` runs it alone, a law's checked step kernel runs it first
-    (:func:`accepted` tells whether the step may follow).
+    checks: :func:`stage_inputs` runs it alone, a law's step kernel first (:func:`step_inputs`;
+    :func:`accepted` tells whether the step may follow).
     """
     n = (buffer.shape[0] - 6 - CLOCK_SIZE) // 2
     if not math.isfinite(t):
@@ -140,21 +141,44 @@ def accepted(code):
     return code == ACCEPTED or code == SPACING_OFF
 
 
+@kernel(inline=True)
+def step_inputs(checks, t, q, v, wrench, buffer):
+    """What a law's step kernel reads: (code, q, q̇, force), checked here or before.
+
+    With ``checks`` (``compute_torque``'s one compiled call): :func:`check_and_stage`'s code
+    and, if it :func:`accepted` them, the staged copies of q, q̇ and the force (refused: the
+    arguments, which the step does not read: it returns the code at once). Without (the
+    step on inputs already checked and staged in Python: ``control_step``): ``ACCEPTED``
+    and the arguments as given, ``wrench`` the force (3,). numba types the views as the
+    arguments' (any layout, read-only): the step compiles once for both.
+    """
+    if not checks:
+        return ACCEPTED, q, v, wrench
+    code = check_and_stage(t, q, v, wrench, buffer)
+    if not accepted(code):
+        return code, q, v, wrench
+    staged = staged_inputs(buffer)
+    return code, staged.q, staged.v, staged.wrench[0:3]
+
+
 @kernel(signature=types.int64(*CHECKED_INPUTS))
 def stage_inputs(t, q, v, wrench, buffer):
     """:func:`check_and_stage` as a compiled call of its own (one fixed signature)."""
     return check_and_stage(t, q, v, wrench, buffer)
 
 
-def checked_step_signature(*arrays: np.ndarray) -> Any:
-    """The one signature of a law's checked step kernel: (t, q, q̇, wrench, row, ...).
+def step_signature(*arrays: np.ndarray) -> Any:
+    """The one signature of a law's step kernel: (t, q, q̇, wrench, row, checks, ...) -> code.
 
-    (t, q, q̇, wrench) as :func:`stage_inputs` takes them, the reference row, then the numba
-    types of ``arrays``: the step kernel's own (its workspace, which holds the inputs buffer,
-    its indices, Pinocchio's arrays). A call of any other types is a ``TypeError`` at
-    dispatch, never a compile (:func:`~afsmc_pin.compiled.fixed_signature`).
+    (t, q, q̇, wrench) as :func:`stage_inputs` takes them, the reference row, whether the
+    kernel checks them (:func:`step_inputs`), then the numba types of ``arrays``: the step
+    kernel's own (its workspace, which holds the inputs buffer, its indices, Pinocchio's
+    arrays). A call of any other types is a ``TypeError`` at dispatch, never a compile
+    (:func:`~afsmc_pin.compiled.fixed_signature`); the controller's own C-contiguous buffers
+    convert to it without one.
     """
-    return types.int64(*CHECKED_INPUTS[:4], types.int64, *(typeof(array) for array in arrays))
+    arguments = (*CHECKED_INPUTS[:4], types.int64, types.boolean)
+    return types.int64(*arguments, *(typeof(array) for array in arrays))
 
 
 class MeasurementInputs:

@@ -28,11 +28,7 @@ from afsmc_pin.controllers.gains.model_gains import (
     start_model,
 )
 from afsmc_pin.controllers.measurement.feedback import index_views, measure_state, state_views
-from afsmc_pin.controllers.measurement.measurement_inputs import (
-    accepted,
-    check_and_stage,
-    staged_inputs,
-)
+from afsmc_pin.controllers.measurement.measurement_inputs import accepted, step_inputs
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.law_coordinates import (
     CoordinateBuffers,
@@ -148,28 +144,36 @@ def afsmc_adapt(s, state, settings):
 
 @kernel
 def afsmc_step(
-    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
-    frame_rotation,
+    t, q, v, measured_wrench, row, checks, workspace, indices, joint_jacobians,
+    frame_translation, frame_rotation,
 ):  # fmt: skip
     """One AFSMC control step in one compiled call: the only compiled copy of the law.
 
-    Where the index array says so (d̂, K̂ known before the measurement) it first measures
+    With ``checks`` it first checks the caller's (t, q, q̇, wrench) and stages them in the
+    workspace's ``inputs``
+    (:func:`~afsmc_pin.controllers.measurement.measurement_inputs.step_inputs`), and
+    returns their code at once if it refused them; without, they were checked in
+    Python (:meth:`AFSMC.control_step`). Where the index array says so (d̂, K̂ known before
+    the measurement) it then measures
     (:func:`~afsmc_pin.controllers.measurement.feedback.measure_on_fixed_surface`, from q, q̇, F̄ and
     Pinocchio's joint Jacobians and frame placement); without, the measurement was made in
     Python (:meth:`AFSMC.measure`: an online estimate's K̂, a curved surface's, copied into
     the workspace) and q, q̇, F̄ are not read. Then s (eqs. 13, 16), σ = Tᵀ s, τ
     (eqs. 42-43), the adaptation (eq. 44) and the surfaces' integrals, on the views of
-    :data:`AFSMCWorkspace`.
+    :data:`AFSMCWorkspace`. Returns the checks' code (``ACCEPTED`` without them).
     """
     index = index_views(indices)
     dims, columns, rows = index.dims, index.columns, index.rows
     ws = carve(AFSMCWorkspace, workspace, 0, dims)[0]
+    code, q, v, force = step_inputs(checks, t, q, v, measured_wrench, ws.inputs)
+    if not accepted(code):
+        return code
     state = state_views(ws.state, dims.n, dims.m)
     feedback, law = ws.feedback, ws.rest
     if index.measure:
         measure_state(
-            q, v, measured_wrench, feedback, state, joint_jacobians, frame_translation,
-            frame_rotation, columns, rows,
+            q, v, force, feedback, state, joint_jacobians, frame_translation, frame_rotation,
+            columns, rows,
         )  # fmt: skip
     sliding_variable_into(
         ws.sliding, ws.projectors, state.J, feedback.x, feedback.xdot, state.q, state.v,
@@ -181,28 +185,6 @@ def afsmc_step(
                  coordinates.T, coupled, coordinates.u)  # fmt: skip
     afsmc_adapt(coordinates.sigma, ws.signals, law.settings)
     advance_surfaces(ws.integrals, ws.sliding, law.settings[PERIOD])
-
-
-@kernel
-def afsmc_checked_step(
-    t, q, v, measured_wrench, row, workspace, indices, joint_jacobians,
-    frame_translation, frame_rotation,
-):  # fmt: skip
-    """:func:`afsmc_step` behind the boundary's checks, in one compiled call; returns their code.
-
-    :func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage` checks the
-    caller's (t, q, q̇, wrench) and copies them into the workspace's ``inputs``; only if it
-    accepted them does the step run, on that copy
-    (:meth:`~afsmc_pin.controllers.controller.Controller.use_checked_step`).
-    """
-    inputs = carve(AFSMCWorkspace, workspace, 0, index_views(indices).dims)[0].inputs
-    code = check_and_stage(t, q, v, measured_wrench, inputs)
-    if accepted(code):
-        staged = staged_inputs(inputs)
-        afsmc_step(
-            staged.q, staged.v, staged.wrench[0:3], row, workspace, indices, joint_jacobians,
-            frame_translation, frame_rotation,
-        )  # fmt: skip
     return code
 
 
@@ -329,7 +311,7 @@ class AFSMC(SlidingModeController):
         self._diagnostics: dict[str, np.ndarray] | None = None
         self._update_state, self._grid_row = self.feedback.state.update, self.references.row
         joint_jacobians, frame_translation, frame_rotation, _ = self.feedback.state.pinocchio_views
-        #: the arrays of :func:`afsmc_step` after (q, v, wrench, row)
+        #: the arrays of :func:`afsmc_step` after (t, q, v, wrench, row, checks)
         self._step_arrays = (
             self.workspace,
             self.indices,
@@ -337,11 +319,10 @@ class AFSMC(SlidingModeController):
             frame_translation,
             frame_rotation,
         )
-        if self.measures_in_kernel:  # d̂, K̂ fixed: the kernel may check the inputs too
-            self.use_checked_step(
-                afsmc_checked_step, afsmc_step, self._step_arrays, self.sliding,
-                self._update_state, self._grid_row,
-            )  # fmt: skip
+        self.use_step(
+            afsmc_step, self._step_arrays, self.measures_in_kernel, self.sliding,
+            self._update_state, self._grid_row,
+        )  # fmt: skip
         self.reset()
 
     def own_index(self) -> int:
@@ -400,11 +381,11 @@ class AFSMC(SlidingModeController):
             self._update_state(q, v, False)  # the Pinocchio calls; the kernel does the rest
             sliding = self.last = self.sliding
             sliding.t, sliding.row = t, self._grid_row(t)
-            afsmc_step(q, v, force_world, sliding.row, *self._step_arrays)
+            afsmc_step(t, q, v, force_world, sliding.row, False, *self._step_arrays)
         else:
             sliding = self.measure(t, q, v, force_world, measured_task)
             self.feedback.buffers.K_hat[:] = sliding.feedback.K_hat  # this measurement's
-            afsmc_step(q, v, force_world, sliding.row, *self._step_arrays)
+            afsmc_step(t, q, v, force_world, sliding.row, False, *self._step_arrays)
             self.last = sliding
         if self.friction_compensation is not None:  # at q̇_r = q̇ − s
             self.compensate_friction()

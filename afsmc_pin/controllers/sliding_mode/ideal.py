@@ -30,11 +30,7 @@ from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.measurement.feedback import index_views, measure_state, state_views
-from afsmc_pin.controllers.measurement.measurement_inputs import (
-    accepted,
-    check_and_stage,
-    staged_inputs,
-)
+from afsmc_pin.controllers.measurement.measurement_inputs import accepted, step_inputs
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.law_coordinates import (
     CoordinateBuffers,
@@ -148,30 +144,38 @@ def model_law_into(s, law, coordinates):
 
 @kernel
 def ideal_step(
-    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
-    frame_rotation, M, C, G, joint_jacobian_rates,
+    t, q, v, measured_wrench, row, checks, workspace, indices, joint_jacobians,
+    frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
 ):  # fmt: skip
     """One step of the ideal law (eq. 22) or SMC (eq. 25) in one compiled call.
 
-    Where the index array says so (d̂, K̂ known before the measurement) it first measures
-    from q, q̇, F̄ and Pinocchio's joint Jacobians and frame placement; without, the
-    measurement was made in Python (K̂ copied into the workspace) and q, q̇, F̄ are not
-    read. Then s (eqs. 13, 16), J̇ (:func:`frame_jacobian_rate`), q̇_r and q̈_r
-    (:func:`reference_motion_into`), ẑ and τ_e (eq. 20), τ (eq. 22), the switching term of
-    eq. (25) when the law's settings name one (both per coordinate of σ = Tᵀ s,
-    :func:`model_law_into`), and the surfaces' integrals. M, C, G and Pinocchio's
-    joint-Jacobian rates are those of the same (q, q̇). The law is compiled once, for the
-    ideal law, SMC1 and SMC2.
+    With ``checks`` it first checks the caller's (t, q, q̇, wrench) and stages them in the
+    workspace's ``inputs``
+    (:func:`~afsmc_pin.controllers.measurement.measurement_inputs.step_inputs`), and
+    returns their code at once if it refused them; without, they were checked in
+    Python (:meth:`IdealSMC.control_step`). Where the index array says so (d̂, K̂ known
+    before the measurement) it then measures from q, q̇, F̄ and Pinocchio's joint Jacobians
+    and frame placement; without, the measurement was made in Python (K̂ copied into the
+    workspace) and q, q̇, F̄ are not read. Then s (eqs. 13, 16), J̇
+    (:func:`frame_jacobian_rate`), q̇_r and q̈_r (:func:`reference_motion_into`), ẑ and τ_e
+    (eq. 20), τ (eq. 22), the switching term of eq. (25) when the law's settings name one
+    (both per coordinate of σ = Tᵀ s, :func:`model_law_into`), and the surfaces'
+    integrals. M, C, G and Pinocchio's joint-Jacobian rates are those of the same (q, q̇).
+    The law is compiled once, for the ideal law, SMC1 and SMC2. Returns the checks' code
+    (``ACCEPTED`` without them).
     """
     index = index_views(indices)
     dims, columns, rows = index.dims, index.columns, index.rows
     ws = carve(IdealWorkspace, workspace, 0, dims)[0]
+    code, q, v, force = step_inputs(checks, t, q, v, measured_wrench, ws.inputs)
+    if not accepted(code):
+        return code
     state = state_views(ws.state, dims.n, dims.m)
     feedback, law, motion = ws.feedback, ws.signals, ws.rest.motion
     if index.measure:
         measure_state(
-            q, v, measured_wrench, feedback, state, joint_jacobians, frame_translation,
-            frame_rotation, columns, rows,
+            q, v, force, feedback, state, joint_jacobians, frame_translation, frame_rotation,
+            columns, rows,
         )  # fmt: skip
     sliding_variable_into(
         ws.sliding, ws.projectors, state.J, feedback.x, feedback.xdot, state.q, state.v,
@@ -192,28 +196,6 @@ def ideal_step(
     )  # fmt: skip
     model_law_into(ws.sliding.s, law, ws.rest.coordinates)
     advance_surfaces(ws.integrals, ws.sliding, law.settings[PERIOD])
-
-
-@kernel
-def ideal_checked_step(
-    t, q, v, measured_wrench, row, workspace, indices, joint_jacobians,
-    frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
-):  # fmt: skip
-    """:func:`ideal_step` behind the boundary's checks, in one compiled call; returns their code.
-
-    :func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage` checks the
-    caller's (t, q, q̇, wrench) and copies them into the workspace's ``inputs``; only if it
-    accepted them does the step run, on that copy
-    (:meth:`~afsmc_pin.controllers.controller.Controller.use_checked_step`).
-    """
-    inputs = carve(IdealWorkspace, workspace, 0, index_views(indices).dims)[0].inputs
-    code = check_and_stage(t, q, v, measured_wrench, inputs)
-    if accepted(code):
-        staged = staged_inputs(inputs)
-        ideal_step(
-            staged.q, staged.v, staged.wrench[0:3], row, workspace, indices, joint_jacobians,
-            frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
-        )  # fmt: skip
     return code
 
 
@@ -279,16 +261,15 @@ class IdealSMC(SlidingModeController):
         state.prefetch({"M", "C", "G", "Jdot"})
         joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views
         M, C, G, joint_jacobian_rates = state.dynamics_views
-        #: the arrays of :func:`ideal_step` after (q, v, wrench, row)
+        #: the arrays of :func:`ideal_step` after (t, q, v, wrench, row, checks)
         self._step_arrays = (
             self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation, M,
             C, G, joint_jacobian_rates,
         )  # fmt: skip
-        if self.measures_in_kernel:  # d̂, K̂ fixed: the kernel may check the inputs too
-            self.use_checked_step(
-                ideal_checked_step, ideal_step, self._step_arrays, self.sliding, state.update,
-                self.references.row,
-            )  # fmt: skip
+        self.use_step(
+            ideal_step, self._step_arrays, self.measures_in_kernel, self.sliding, state.update,
+            self.references.row,
+        )  # fmt: skip
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
@@ -323,11 +304,11 @@ class IdealSMC(SlidingModeController):
         if self.measures_in_kernel:  # d̂, K̂ fixed: the kernel measures too
             self.feedback.state.update(q, v, kinematics=False)
             sliding.t, sliding.row = t, self.references.row(t)
-            ideal_step(q, v, force_world, sliding.row, *self._step_arrays)
+            ideal_step(t, q, v, force_world, sliding.row, False, *self._step_arrays)
         else:
             sliding = self.measure(t, q, v, force_world, measured_task)
             self.feedback.buffers.K_hat[:] = sliding.feedback.K_hat  # this measurement's
-            ideal_step(q, v, force_world, sliding.row, *self._step_arrays)
+            ideal_step(t, q, v, force_world, sliding.row, False, *self._step_arrays)
         self.last = sliding
         if self.friction_compensation is not None:  # after eq. (22)/(25): at q̇_r
             self.compensate_friction()

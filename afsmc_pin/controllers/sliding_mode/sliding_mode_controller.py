@@ -395,7 +395,7 @@ class SlidingModeController(Controller):
         self.workspace = new_workspace(layout_size(self.Workspace, dims))
         #: the named views of :attr:`workspace` (an instance of :attr:`Workspace`)
         self.buffers = buffers = carve(self.Workspace, self.workspace, 0, dims)[0]
-        self.inputs.use_buffer(buffers.inputs)  # the checked step kernel finds them there
+        self.inputs.use_buffer(buffers.inputs)  # the step kernel stages the checked inputs there
         self.own_signals, self.own_rest = buffers.signals, buffers.rest
         self.settings = buffers.settings
         #: the integral states I_F, I_x, I_q of eq. (13) in one array (:func:`advance_surfaces`);

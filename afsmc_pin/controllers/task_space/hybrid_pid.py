@@ -18,11 +18,7 @@ from afsmc_pin.controllers.gains.model_gains import (
     translational_stiffness,
 )
 from afsmc_pin.controllers.measurement.feedback import index_views, state_views
-from afsmc_pin.controllers.measurement.measurement_inputs import (
-    accepted,
-    check_and_stage,
-    staged_inputs,
-)
+from afsmc_pin.controllers.measurement.measurement_inputs import accepted, step_inputs
 from afsmc_pin.controllers.sliding_mode.sliding_surface import advance_integral
 from afsmc_pin.controllers.task_space.task_space_controller import (
     INERTIA_FEEDFORWARD,
@@ -95,23 +91,28 @@ def hybrid_task_force_into(
 
 @kernel
 def hybrid_step(
-    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
-    frame_rotation, M, C, G, joint_jacobian_rates,
+    t, q, v, measured_wrench, row, checks, workspace, indices, joint_jacobians,
+    frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
 ):  # fmt: skip
     """One hybrid PID step in one compiled call (:attr:`TaskSpaceController.step`).
 
-    The measurement (where the index array says so), F̃, x̃, the selection
-    (:func:`measure_task_space`), F_task, J̇q̇ where the inertia feed-forward is on
-    (:func:`task_rate_term_into`), τ (:func:`joint_torque_into`), ∫F̃ and ∫S_x x̃, on the
-    views of :data:`HybridWorkspace`.
+    The boundary's checks with ``checks``
+    (:func:`~afsmc_pin.controllers.measurement.measurement_inputs.step_inputs`: a refused
+    call returns their code at once), the measurement (where the index array says so), F̃,
+    x̃, the selection (:func:`measure_task_space`), F_task, J̇q̇ where the inertia
+    feed-forward is on (:func:`task_rate_term_into`), τ (:func:`joint_torque_into`), ∫F̃ and
+    ∫S_x x̃, on the views of :data:`HybridWorkspace`. Returns the checks' code.
     """
     index = index_views(indices)
     dims, columns, rows = index.dims, index.columns, index.rows
     ws = carve(HybridWorkspace, workspace, 0, dims)[0]
+    code, q, v, force = step_inputs(checks, t, q, v, measured_wrench, ws.inputs)
+    if not accepted(code):
+        return code
     state = state_views(ws.state, dims.n, dims.m)
     measure_task_space(
-        q, v, measured_wrench, row, index.measure, ws, state, joint_jacobians,
-        frame_translation, frame_rotation, columns, rows,
+        q, v, force, row, index.measure, ws, state, joint_jacobians, frame_translation,
+        frame_rotation, columns, rows,
     )  # fmt: skip
     step, selection, gains = ws.step, ws.matrices, ws.gains
     l, m, n = dims.l, dims.m, dims.n
@@ -138,27 +139,6 @@ def hybrid_step(
             total += selection.S_position[i, k] * step.position_error[k]
         projected[i] = total
     advance_integral(gains.position_integral, projected, ws.settings.scalars[PERIOD])
-
-
-@kernel
-def hybrid_checked_step(
-    t, q, v, measured_wrench, row, workspace, indices, joint_jacobians,
-    frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
-):  # fmt: skip
-    """:func:`hybrid_step` behind the boundary's checks, in one compiled call; returns their code.
-
-    :func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage` checks the
-    caller's (t, q, q̇, wrench) and copies them into the workspace's ``inputs``; only if it
-    accepted them does the step run, on that copy (:attr:`TaskSpaceController.checked_kernel`).
-    """
-    inputs = carve(HybridWorkspace, workspace, 0, index_views(indices).dims)[0].inputs
-    code = check_and_stage(t, q, v, measured_wrench, inputs)
-    if accepted(code):
-        staged = staged_inputs(inputs)
-        hybrid_step(
-            staged.q, staged.v, staged.wrench[0:3], row, workspace, indices, joint_jacobians,
-            frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
-        )  # fmt: skip
     return code
 
 
@@ -231,7 +211,6 @@ class HybridPID(TaskSpaceController):
 
     Workspace = HybridWorkspace
     step = staticmethod(hybrid_step)
-    checked_kernel = staticmethod(hybrid_checked_step)
 
     def __init__(self, context: ControllerContext, params: HybridPIDParams) -> None:
         super().__init__(context, params)

@@ -16,11 +16,7 @@ from afsmc_pin.controllers.gains.model_gains import (
     task_space_gains,
 )
 from afsmc_pin.controllers.measurement.feedback import index_views, state_views
-from afsmc_pin.controllers.measurement.measurement_inputs import (
-    accepted,
-    check_and_stage,
-    staged_inputs,
-)
+from afsmc_pin.controllers.measurement.measurement_inputs import accepted, step_inputs
 from afsmc_pin.controllers.task_space.task_space_controller import (
     INERTIA_FEEDFORWARD,
     TaskSpaceController,
@@ -78,23 +74,29 @@ def coriolis_gravity_into(G, C, v, out):
 
 @kernel
 def impedance_step(
-    q, v, measured_wrench, row, workspace, indices, joint_jacobians, frame_translation,
-    frame_rotation, M, C, G, joint_jacobian_rates,
+    t, q, v, measured_wrench, row, checks, workspace, indices, joint_jacobians,
+    frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
 ):  # fmt: skip
     """One impedance step in one compiled call (:attr:`TaskSpaceController.step`).
 
-    The measurement (where the index array says so), F̃, x̃, d̂ (:func:`measure_task_space`), F_task,
-    Ĝ + Ĉq̇, J̇q̇ for the inertia feed-forward (:func:`frame_jacobian_rate`, from the joint
-    Jacobians' rates that Ĉ's Pinocchio call filled), τ (:func:`joint_torque_into`) and ∫F̃,
-    on the views of :data:`ImpedanceWorkspace`.
+    The boundary's checks with ``checks``
+    (:func:`~afsmc_pin.controllers.measurement.measurement_inputs.step_inputs`: a refused
+    call returns their code at once), the measurement (where the index array says so), F̃,
+    x̃, d̂ (:func:`measure_task_space`), F_task, Ĝ + Ĉq̇, J̇q̇ for the inertia feed-forward
+    (:func:`frame_jacobian_rate`, from the joint Jacobians' rates that Ĉ's Pinocchio call
+    filled), τ (:func:`joint_torque_into`) and ∫F̃, on the views of
+    :data:`ImpedanceWorkspace`. Returns the checks' code.
     """
     index = index_views(indices)
     dims, columns, rows = index.dims, index.columns, index.rows
     ws = carve(ImpedanceWorkspace, workspace, 0, dims)[0]
+    code, q, v, force = step_inputs(checks, t, q, v, measured_wrench, ws.inputs)
+    if not accepted(code):
+        return code
     state = state_views(ws.state, dims.n, dims.m)
     measure_task_space(
-        q, v, measured_wrench, row, index.measure, ws, state, joint_jacobians,
-        frame_translation, frame_rotation, columns, rows,
+        q, v, force, row, index.measure, ws, state, joint_jacobians, frame_translation,
+        frame_rotation, columns, rows,
     )  # fmt: skip
     step = ws.step
     F_d = reference_views(ws.table, row, dims.l, dims.m, dims.n).F_d
@@ -111,27 +113,6 @@ def impedance_step(
         state.J, state.q, state.v, M, ws.table, row, ws.integral, ws.settings, step,
         ws.matrices, ws.tau,
     )  # fmt: skip
-
-
-@kernel
-def impedance_checked_step(
-    t, q, v, measured_wrench, row, workspace, indices, joint_jacobians,
-    frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
-):  # fmt: skip
-    """:func:`impedance_step` behind the boundary's checks in one compiled call; returns their code.
-
-    :func:`~afsmc_pin.controllers.measurement.measurement_inputs.check_and_stage` checks the
-    caller's (t, q, q̇, wrench) and copies them into the workspace's ``inputs``; only if it
-    accepted them does the step run, on that copy (:attr:`TaskSpaceController.checked_kernel`).
-    """
-    inputs = carve(ImpedanceWorkspace, workspace, 0, index_views(indices).dims)[0].inputs
-    code = check_and_stage(t, q, v, measured_wrench, inputs)
-    if accepted(code):
-        staged = staged_inputs(inputs)
-        impedance_step(
-            staged.q, staged.v, staged.wrench[0:3], row, workspace, indices, joint_jacobians,
-            frame_translation, frame_rotation, M, C, G, joint_jacobian_rates,
-        )  # fmt: skip
     return code
 
 
@@ -198,7 +179,6 @@ class Impedance(TaskSpaceController):
     MODEL_TERMS = frozenset({"G", "C"})
     Workspace = ImpedanceWorkspace
     step = staticmethod(impedance_step)
-    checked_kernel = staticmethod(impedance_checked_step)
 
     def __init__(self, context: ControllerContext, params: ImpedanceParams) -> None:
         super().__init__(context, params)

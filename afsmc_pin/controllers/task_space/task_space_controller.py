@@ -401,14 +401,12 @@ class TaskSpaceController(Controller):
     MODEL_TERMS: frozenset[str] = frozenset({"G"})
     #: the layout of :attr:`workspace` (:func:`task_space_layout` with the law's gains)
     Workspace: ClassVar[Any]
-    #: the law's one compiled step: (q, q̇, F̄, the reference row, the workspace, the index
-    #: array, Pinocchio's joint Jacobians, frame translation and rotation, M, C, G and the
-    #: joint Jacobians' rates, valid where the law prefetched C or J̇); where
-    #: the index array says it does not measure, the measurement was made in Python
-    step: ClassVar[Callable[..., None]]
-    #: :attr:`step` behind the boundary's checks (``<law>_checked_step``): (t, q, q̇, the
-    #: wrench, the row, then :attr:`step`'s arrays); returns their code
-    checked_kernel: ClassVar[Callable[..., int]]
+    #: the law's one compiled step: (t, q, q̇, F̄, the reference row, whether it checks
+    #: them first (:meth:`use_step`), the workspace, the index array, Pinocchio's joint
+    #: Jacobians, frame translation and rotation, M, C, G and the joint Jacobians' rates,
+    #: valid where the law prefetched C or J̇); where the index array says it does not
+    #: measure, the measurement was made in Python. Returns the checks' code
+    step: ClassVar[Callable[..., int]]
 
     def __init__(self, context: ControllerContext, params: TaskSpaceParams) -> None:
         super().__init__(context)
@@ -421,7 +419,7 @@ class TaskSpaceController(Controller):
         self.workspace = new_workspace(layout_size(self.Workspace, dims))
         #: the named views of :attr:`workspace` (an instance of :attr:`Workspace`)
         self.buffers = buffers = carve(self.Workspace, self.workspace, 0, dims)[0]
-        self.inputs.use_buffer(buffers.inputs)  # the checked step kernel finds them there
+        self.inputs.use_buffer(buffers.inputs)  # the step kernel stages the checked inputs there
         self._tau = buffers.tau
         #: K_q, D_q and the scalar settings (:class:`PostureSettings`), read by the kernels
         self.settings = settings = buffers.settings
@@ -450,18 +448,17 @@ class TaskSpaceController(Controller):
         M, C, G, joint_jacobian_rates = state.dynamics_views
         joint_jacobians, frame_translation, frame_rotation, _ = state.pinocchio_views
         self._update_state, self._grid_row = state.update, self.references.row
-        #: the arrays of :attr:`step` after (q, v, wrench, row)
+        #: the arrays of :attr:`step` after (t, q, v, wrench, row, checks)
         self._step_arrays = (
             self.workspace, self.indices, joint_jacobians, frame_translation, frame_rotation, M,
             C, G, joint_jacobian_rates,
         )  # fmt: skip
         step = buffers.step
         self._step = TaskSpaceStep(self.feedback, step.force_error, step.task_force, step.posture)
-        if self.feedback.directions_fixed:  # d̂, K̂ fixed: the kernel may check the inputs too
-            self.use_checked_step(
-                self.checked_kernel, self.step, self._step_arrays, self._step,
-                self._update_state, self._grid_row,
-            )  # fmt: skip
+        self.use_step(
+            self.step, self._step_arrays, self.feedback.directions_fixed, self._step,
+            self._update_state, self._grid_row,
+        )  # fmt: skip
         self.last: TaskSpaceStep | None = None
         #: the model's joint friction at the planned velocity w, added to τ, or None
         self.friction_compensation = friction_compensation(
@@ -507,12 +504,12 @@ class TaskSpaceController(Controller):
         if self.feedback.directions_fixed:  # d̂, K̂ fixed: the kernel measures too
             self._update_state(q, v, False)
             row = self._grid_row(t)
-            self.step(q, v, force_world, row, *self._step_arrays)
+            self.step(t, q, v, force_world, row, False, *self._step_arrays)
         else:
             feedback = self.feedback.measure(q, v, force_world, measured_task)
             self.feedback.buffers.K_hat[:] = feedback.K_hat  # this measurement's
             row = self._grid_row(t)
-            self.step(q, v, force_world, row, *self._step_arrays)
+            self.step(t, q, v, force_world, row, False, *self._step_arrays)
         last = self.last = self._step
         last.t, last.row = t, row
         if self.friction_compensation is not None:  # at the planned w, not the measured q̇
