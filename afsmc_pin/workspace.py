@@ -11,6 +11,7 @@ Kernels compile through :mod:`afsmc_pin.compiled`.
 
 from __future__ import annotations
 
+import ast
 import collections
 import sys
 from typing import Any, NamedTuple
@@ -290,41 +291,70 @@ def declare(name: str, module: str, names: str, **specs: Any) -> Any:
 
 @overload(carve, jit_options={"forceinline": True})
 def _carve_in_kernels(declaration, buffer, start, dims):
-    """:func:`carve` in a kernel: straight-line slicing generated from the declaration."""
+    """:func:`carve` in a kernel: straight-line slicing generated from the declaration.
+
+    Nested declarations are carved in the same function (one compiled function per layout,
+    not one per level: each level was a library of its own that numba optimised and
+    emitted, and its caller again). A size expression names its own declaration's module
+    (:func:`_namespace`): those names are bound under aliases of their own.
+    """
     if not isinstance(declaration, types.NamedTupleClass):
         return None
-    cls = declaration.instance_class
     lines = [
         "def carve_impl(declaration, buffer, start, dims):",
         "    n, m, l, own = dims.n, dims.m, dims.l, dims.own",
         "    at = start",
     ]
-    namespace = dict(vars(sys.modules[getattr(cls, "names_module", cls.__module__)]))
-    namespace.update(
-        _borrowed_vector=_borrowed_vector, _borrowed_matrix=_borrowed_matrix, carve=carve
-    )
-    parts = []
-    for index, (_, spec) in enumerate(_field_specs(cls)):
-        part = f"part{index}"
-        if _is_declaration(spec):
-            namespace[f"_nested{index}"] = spec
-            lines.append(f"    {part}, at = carve(_nested{index}, buffer, at, dims)")
-        elif isinstance(spec, tuple):
-            rows, columns = spec
-            lines.append(f"    rows, columns = ({rows}), ({columns})")
-            lines.append(f"    {part} = _borrowed_matrix(buffer, at, rows, columns)")
-            lines.append("    at = at + rows * columns")
-        else:
-            lines.append(f"    size = ({spec})")
-            lines.append(f"    {part} = _borrowed_vector(buffer, at, size)")
-            lines.append("    at = at + size")
-        parts.append(part)
+    cls = declaration.instance_class
+    namespace: dict[str, Any] = {
+        "__name__": getattr(cls, "names_module", cls.__module__),  # the function's module
+        "_borrowed_vector": _borrowed_vector,
+        "_borrowed_matrix": _borrowed_matrix,
+    }
+    result = _carve_lines(cls, lines, namespace, "p")
     lines.append("    if at > buffer.shape[0]:")
     lines.append('        raise ValueError("the buffer is too small for its layout")')
-    namespace[f"_{cls.__name__}"] = cls
-    lines.append(f"    return _{cls.__name__}({', '.join(parts)}), at")
+    lines.append(f"    return {result}, at")
     exec("\n".join(lines), namespace)  # noqa: S102 - code generated from a declaration
     return namespace["carve_impl"]
+
+
+#: The names a size expression may use besides its module's globals (:class:`Dims`).
+_SIZE_NAMES = frozenset({"n", "m", "l", "own"})
+
+
+def _carve_lines(cls: Any, lines: list[str], namespace: dict[str, Any], prefix: str) -> str:
+    """Append the lines that carve ``cls`` (nested ones inline); the name of its views."""
+    module = vars(sys.modules[getattr(cls, "names_module", cls.__module__)])
+
+    def size(expression: str) -> str:
+        tree = ast.parse(expression, mode="eval")
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Name) and node.id not in _SIZE_NAMES:
+                alias = f"_{prefix}_{node.id}"
+                namespace[alias] = module[node.id]
+                node.id = alias
+        return f"({ast.unparse(tree)})"
+
+    parts = []
+    for index, (_, spec) in enumerate(_field_specs(cls)):
+        part = f"{prefix}{index}"
+        if _is_declaration(spec):
+            parts.append(_carve_lines(spec, lines, namespace, f"{part}_"))
+        elif isinstance(spec, tuple):
+            rows, columns = (size(expression) for expression in spec)
+            lines.append(f"    rows, columns = {rows}, {columns}")
+            lines.append(f"    {part} = _borrowed_matrix(buffer, at, rows, columns)")
+            lines.append("    at = at + rows * columns")
+            parts.append(part)
+        else:
+            lines.append(f"    size = {size(spec)}")
+            lines.append(f"    {part} = _borrowed_vector(buffer, at, size)")
+            lines.append("    at = at + size")
+            parts.append(part)
+    namespace[f"_{prefix}_{cls.__name__}"] = cls
+    lines.append(f"    {prefix} = _{prefix}_{cls.__name__}({', '.join(parts)})")
+    return prefix
 
 
 def new_workspace(size: int) -> np.ndarray:
