@@ -125,17 +125,6 @@ def measure_on_fixed_surface(
     project_force(feedback.direction, feedback.wrench_world, feedback.force)
 
 
-@kernel(inline=True)
-def measure_state(q, v, measured_wrench, feedback, state, joint_jacobians, frame_translation,
-                  frame_rotation, columns, rows):  # fmt: skip
-    """:func:`measure_on_fixed_surface` into a step's feedback and state views."""
-    measure_on_fixed_surface(
-        feedback, state.kinematics, state.kinematic_matrices, q, v, joint_jacobians,
-        frame_translation, frame_rotation, columns, rows, state.orientation_origin,
-        measured_wrench,
-    )  # fmt: skip
-
-
 class Feedback:
     """The controller's view of the task at one control instant, refilled by :meth:`measure`.
 
@@ -211,7 +200,7 @@ class Feedback:
     def indices(self, own_size: int = 0, measure: bool = False) -> np.ndarray:
         """The int64 array of :func:`index_views`: sizes, support columns, task rows.
 
-        ``measure``: the step kernel measures (``measure_state``) before its law.
+        ``measure``: the step kernel measures (:func:`measure_on_fixed_surface`) before its law.
         """
         state, rows = self.state, self.task.rows
         n, m, l = state.robot.nq, rows.size, self.K_hat.shape[0]

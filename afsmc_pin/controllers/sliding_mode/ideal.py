@@ -29,7 +29,11 @@ from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
 from afsmc_pin.controllers.gains.model_gains import sliding_mode_rates, start_model
-from afsmc_pin.controllers.measurement.feedback import index_views, measure_state, state_views
+from afsmc_pin.controllers.measurement.feedback import (
+    index_views,
+    measure_on_fixed_surface,
+    state_views,
+)
 from afsmc_pin.controllers.measurement.measurement_inputs import accepted, step_inputs
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.law_coordinates import (
@@ -173,9 +177,9 @@ def ideal_step(
     state = state_views(ws.state, dims.n, dims.m)
     feedback, law, motion = ws.feedback, ws.signals, ws.rest.motion
     if index.measure:
-        measure_state(
-            q, v, force, feedback, state, joint_jacobians, frame_translation, frame_rotation,
-            columns, rows,
+        measure_on_fixed_surface(
+            feedback, state.kinematics, state.kinematic_matrices, q, v, joint_jacobians,
+            frame_translation, frame_rotation, columns, rows, state.orientation_origin, force,
         )  # fmt: skip
     sliding_variable_into(
         ws.sliding, ws.projectors, state.J, feedback.x, feedback.xdot, state.q, state.v,

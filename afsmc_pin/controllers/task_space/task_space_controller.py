@@ -19,7 +19,11 @@ from afsmc_pin.controllers.gains.model_gains import (
     sampled_rate_limit,
     start_model,
 )
-from afsmc_pin.controllers.measurement.feedback import Feedback, FeedbackBuffers, measure_state
+from afsmc_pin.controllers.measurement.feedback import (
+    Feedback,
+    FeedbackBuffers,
+    measure_on_fixed_surface,
+)
 from afsmc_pin.controllers.measurement.measurement_inputs import CLOCK_SIZE  # noqa: F401 - named in layouts
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.decomposition import (
@@ -121,9 +125,10 @@ def measure_task_space(q, v, measured_wrench, row, measure, ws, state, joint_jac
     """
     feedback = ws.feedback
     if measure:
-        measure_state(
-            q, v, measured_wrench, feedback, state, joint_jacobians, frame_translation,
-            frame_rotation, columns, rows,
+        measure_on_fixed_surface(
+            feedback, state.kinematics, state.kinematic_matrices, q, v, joint_jacobians,
+            frame_translation, frame_rotation, columns, rows, state.orientation_origin,
+            measured_wrench,
         )  # fmt: skip
     task_space_errors(
         feedback.x, feedback.xdot, feedback.force, feedback.K_hat, ws.table, row, rows,
