@@ -368,17 +368,6 @@ def jit_disabled() -> bool:
     return bool(numba.config.DISABLE_JIT)  # type: ignore[attr-defined]
 
 
-def load_for(dispatcher: Any, *arguments: Any) -> None:
-    """Load (or compile) now the version of a lazily compiled kernel that ``arguments`` call.
-
-    For a kernel a controller calls only on a rarer path (the step on converted inputs,
-    beside its checked step): its first such call then does not load it from the disk cache
-    (milliseconds) inside a real-time loop.
-    """
-    if not jit_disabled():
-        dispatcher.compile(tuple(numba.typeof(argument) for argument in arguments))
-
-
 def fixed_signature(dispatcher: Any, signature: Any) -> Any:
     """Compile (or load) one ``signature`` of a kernel now, and never another version.
 
