@@ -84,7 +84,7 @@ class ImplausibleForce(AfsmcError):
     def __init__(self, time: float, reason: str) -> None:
         self.time = time
         self.reason = reason
-        super().__init__(f"force sensor implausible at t = {time:.4f} s: {reason}")
+        super().__init__(f"measured force implausible at t = {time:.4f} s: {reason}")
 
 
 class SimulationDiverged(AfsmcError):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from afsmc_pin import load_controller
-from afsmc_pin.exceptions import AfsmcWarning, ConfigError
+from afsmc_pin.exceptions import AfsmcWarning, ConfigError, ImplausibleForce, MeasurementError
 from afsmc_pin.experiments import load_config
 from afsmc_pin.experiments.config import PROJECT_ROOT
 from afsmc_pin.experiments.runs.build import build_experiment
@@ -182,3 +182,59 @@ def test_effort_limits_of_0_are_inf_for_a_driver_with_a_warning(tmp_path):
     tau = setup.controller.compute_torque(0.0, q0, np.zeros(6), np.zeros(3))
     assert np.all(np.clip(tau, -setup.joints.effort, setup.joints.effort) == tau)
     assert np.abs(tau).max() > 10.0  # it holds the arm against gravity
+
+
+def guarded_panda():
+    return load_controller(controller_only(), BELIEFS, base_dir=PANDA.parent, warm_up=False)
+
+
+def test_a_clock_that_goes_back_is_refused_and_reset_restarts_it():
+    controller = guarded_panda().controller
+    q, v = guarded_panda().q0, np.zeros(7)
+    controller.compute_torque(0.010, q, v, np.zeros(3))
+    controller.compute_torque(0.010, q, v, np.zeros(3))  # a repeated t is taken
+    with pytest.raises(MeasurementError, match=r"t = 0.005 s is before the previous call's 0.01 s"):
+        controller.compute_torque(0.005, q, v, np.zeros(3))
+    controller.compute_torque(0.011, q, v, np.zeros(3))
+    controller.reset()
+    controller.compute_torque(0.0, q, v, np.zeros(3))
+
+
+def test_a_driver_s_q_outside_the_urdf_limits_is_refused_and_changes_nothing():
+    setup = guarded_panda()
+    controller, joints = setup.controller, setup.joints
+    q = setup.q0.copy()
+    controller.compute_torque(0.0, q, np.zeros(7), np.zeros(3))
+    before = controller.inputs.buffer.copy()
+    q[3] = joints.upper[3] + 0.06  # beyond the 0.05 margin
+    with pytest.raises(MeasurementError, match=r"q\[3\] \(panda_joint4\) is .* outside its URDF"):
+        controller.compute_torque(0.001, q, np.zeros(7), np.zeros(3))
+    np.testing.assert_array_equal(controller.inputs.buffer, before)
+    q[3] = joints.upper[3] + 0.04  # at a hard stop, within the margin
+    controller.compute_torque(0.001, q, np.zeros(7), np.zeros(3))
+
+
+@pytest.mark.parametrize("as_list", [False, True], ids=["one call", "converted"])
+def test_a_flipped_force_sign_without_a_sensor_stops_the_guarded_controller(as_list):
+    """The believed table's normal is near +z: the force ON it is along −z; +30 N pulls."""
+    setup = guarded_panda()
+    controller, q, v = setup.controller, setup.q0, np.zeros(7)
+    pulling = [0.0, 0.0, 30.0] if as_list else np.array([0.0, 0.0, 30.0])  # a list converts
+    steps = int(np.ceil(0.02 / controller.period))
+    for k in range(steps - 1):
+        controller.compute_torque(k * controller.period, q, v, pulling)
+    with pytest.raises(ImplausibleForce, match=r"-29.7 N along the force direction \(pulling\)"):
+        controller.compute_torque(steps * controller.period, q, v, pulling)
+    with pytest.raises(ImplausibleForce, match="-29.7 N"):  # latched, whatever comes next
+        controller.compute_torque(1.0, q, v, np.array([0.0, 0.0, -10.0]))
+    controller.reset()
+    controller.compute_torque(0.0, q, v, np.array([0.0, 0.0, -10.0]))
+
+
+def test_a_simulation_s_controller_is_not_guarded():
+    """Its plant may leave the joint ranges (joint_limits: warn), its events fake sensor faults."""
+    config, base_dir = load_config(PANDA)
+    controller = build_experiment(config, base_dir).controller
+    q = controller.context.initial_q + 0.0
+    q[3] += 10.0
+    controller.compute_torque(0.0, q, np.zeros(7), np.array([0.0, 0.0, 30.0]))

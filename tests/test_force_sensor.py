@@ -89,7 +89,7 @@ def test_a_flipped_sign_stops_the_controller_before_the_force_runs_away():
     )  # fmt: skip
     result = simulator.run(experiment.q0, experiment.v0)
     assert result.status == "diverged"
-    assert "force sensor implausible" in result.message
+    assert "measured force implausible" in result.message
     assert "sensing.force_sensor.convention (now 'on_environment')" in result.message
     assert result.arrays["t"][-1] < 1.0
     assert np.abs(result.arrays["F"]).max() < 60.0  # stopped before the force ran away

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from abc import abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -15,6 +16,7 @@ from afsmc_pin.controllers.estimation.environment_estimate import EnvironmentEst
 from afsmc_pin.controllers.measurement.force_sensor import ForceSensor
 from afsmc_pin.controllers.measurement.measurement_inputs import (
     ACCEPTED,
+    LIMIT_MARGIN,
     MeasurementInputs,
     step_signature,
 )
@@ -24,8 +26,14 @@ from afsmc_pin.references.reference_set import ReferenceSet
 from afsmc_pin.registry import Plugin, Registry
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.task_space import TaskSpace
+from afsmc_pin.sensing_options import ForceSensorOptions
 from afsmc_pin.validation import StrictModel
 from afsmc_pin.workspace import numpy_view
+
+#: The pull check's defaults without a force sensor: the sensor adapter's
+#: (``sensing.force_sensor.pull_limit`` [N], ``pull_time`` [s]).
+PULL_LIMIT_N = ForceSensorOptions.model_fields["pull_limit"].default
+PULL_TIME_S = ForceSensorOptions.model_fields["pull_time"].default
 
 
 @dataclass(frozen=True)
@@ -166,8 +174,10 @@ class Controller(Plugin):
             Bad input (above).
         ImplausibleForce
             The sensor's force has pulled out of the material for
-            ``sensing.force_sensor.pull_time``: a sign, frame, tare or tool error. Stop the
-            robot; the controller refuses every call until :meth:`reset`.
+            ``sensing.force_sensor.pull_time`` (or, without a sensor, once :meth:`guard`
+            armed it, the force on the environment for its ``pull_time``): a sign, frame,
+            tare or tool error. Stop the robot; the controller refuses every call until
+            :meth:`reset`.
         """
         inputs = self.inputs
         step = self._checked_step
@@ -188,12 +198,14 @@ class Controller(Plugin):
                 if self.friction_compensation is not None:
                     self.compensate_friction()
                 return self._tau
+        if inputs.pull_guarded and self.force_sensor is None:
+            inputs.guard_direction(self.feedback.force_direction_world[0])  # d̂ may move
+        if self._stopped is not None:  # latched by the sensor's pull check until reset()
+            raise self._stopped
         inputs.accept(t, q, v, measured_wrench)
         t = float(t)  # a NumPy scalar (a driver's buffer) costs 3 µs of scalar arithmetic below
         force = inputs.force
         if self.force_sensor is not None:
-            if self._stopped is not None:
-                raise self._stopped
             try:
                 force = self.force_sensor.on_environment(
                     t, inputs.q, inputs.wrench, self.feedback.force_direction_world
@@ -202,6 +214,34 @@ class Controller(Plugin):
                 self._stopped = error
                 raise
         return self.control_step(t, inputs.q, inputs.v, force, measured_task)
+
+    def guard(
+        self,
+        limit_margin: float = LIMIT_MARGIN,
+        pull_limit: float = PULL_LIMIT_N,
+        pull_time: float = PULL_TIME_S,
+    ) -> None:
+        """Arm a driver's checks of every call (``load_controller`` does; a simulation not).
+
+        A q more than ``limit_margin`` [rad or m] outside the URDF limits is refused
+        (:class:`~afsmc_pin.exceptions.MeasurementError`): an encoder offset or another
+        joint order. Without ``sensing.force_sensor``, a force ON the environment that pulls
+        along d̂ by more than ``pull_limit`` [N] for ``pull_time`` [s] (a flipped sign) stops
+        the controller (:class:`~afsmc_pin.exceptions.ImplausibleForce`) until :meth:`reset`;
+        the sensor adapter checks its own reading the same way.
+        """
+        for name, value in (("limit_margin", limit_margin), ("pull_limit", pull_limit),
+                            ("pull_time", pull_time)):  # fmt: skip
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"guard: {name} is {value!r}; expected a finite value ≥ 0")
+        direction = (
+            None if self.force_sensor is not None else self.feedback.force_direction_world[0]
+        )
+        steps = max(1, math.ceil(pull_time / self.period - 1e-9))
+        self.inputs.guard(
+            self.robot.lower_position_limit, self.robot.upper_position_limit, limit_margin,
+            direction, pull_limit, steps,
+        )  # fmt: skip
 
     def use_step(
         self,

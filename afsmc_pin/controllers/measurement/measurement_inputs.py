@@ -21,7 +21,16 @@ call writes nothing.
 The same call keeps the clock of the calls: when their mean spacing over
 :data:`SPACING_WINDOW` calls differs from the controller's period by more than
 :data:`SPACING_TOLERANCE`, it warns once (the integrals and the adaptation advance by the
-period at every call, whatever the clock says).
+period at every call, whatever the clock says); a t before the previous call's is refused
+(the clock went back: ``reset()`` restarts it).
+
+A driver's checks (:meth:`MeasurementInputs.guard`, armed by ``load_controller``; off in a
+simulation, whose plant may leave the joint ranges and whose events fake sensor faults):
+q outside the URDF limits by more than a margin (an encoder offset, a wrong joint order) is
+refused, and so is a force that pulls out of the material along d̂ for a while (without a
+force sensor adapter the wrench is the force ON the environment: a flipped sign pulls; the
+adapter has its own such check on the reading it converts). The pull stops the controller
+until ``reset()``.
 """
 
 from __future__ import annotations
@@ -35,7 +44,7 @@ import numpy as np
 from numba import typeof, types
 
 from afsmc_pin.compiled import kernel, layout
-from afsmc_pin.exceptions import MeasurementError
+from afsmc_pin.exceptions import ImplausibleForce, MeasurementError
 from afsmc_pin.workspace import Dims, carve, layout_size, new_workspace
 
 #: Calls over which the mean spacing of the calls is compared with the period.
@@ -43,15 +52,22 @@ SPACING_WINDOW = 100
 #: Largest relative difference of that mean spacing from the period before a warning.
 SPACING_TOLERANCE = 0.2
 
+#: How far beyond its URDF limits a joint may read in a guarded call [rad or m]
+#: (:meth:`MeasurementInputs.guard`): a reading at a hard stop, not an offset.
+LIMIT_MARGIN = 0.05
+
 #: Entries of the clock part of an inputs buffer (:class:`InputBuffers`).
-PERIOD, WINDOW_START, CALLS, WARNED, MEAN_SPACING = range(5)
-CLOCK_SIZE = 5
+PERIOD, WINDOW_START, CALLS, WARNED, MEAN_SPACING, LAST_TIME, STARTED = range(7)
+CLOCK_SIZE = 7
+#: Entries of the guard part: the pull check (:meth:`MeasurementInputs.guard`) and d̂ (world).
+PULL_LIMIT, PULL_STEPS, PULLING, DIRECTION = 0, 1, 2, 3
+GUARD_SIZE = 6
 
 #: What :func:`stage_inputs` found (0: accepted and staged).
 (
     ACCEPTED, SPACING_OFF, BAD_TIME, Q_SIZE, V_SIZE, WRENCH_SIZE, Q_NOT_FINITE, V_NOT_FINITE,
-    WRENCH_NOT_FINITE,
-) = range(9)  # fmt: skip
+    WRENCH_NOT_FINITE, TIME_BACKWARDS, Q_OUT_OF_LIMITS, FORCE_PULLS,
+) = range(12)  # fmt: skip
 
 WRENCH_EXPECTED = "(3,) force [N] or (6,) wrench (force [N], torque [N·m])"
 
@@ -70,6 +86,9 @@ class InputBuffers(NamedTuple):
     v: Any = "n"
     wrench: Any = "6"  # force, torque
     clock: Any = "CLOCK_SIZE"
+    lower: Any = "n"  # the joint limits the driver's checks allow (±inf: not checked)
+    upper: Any = "n"
+    guard: Any = "GUARD_SIZE"
 
 
 def input_size(n: int) -> int:
@@ -80,7 +99,7 @@ def input_size(n: int) -> int:
 @layout
 def staged_inputs(buffer):
     """The named views of an inputs buffer (:class:`InputBuffers`) of an n-joint controller."""
-    n = (buffer.shape[0] - 6 - CLOCK_SIZE) // 2
+    n = (buffer.shape[0] - 6 - CLOCK_SIZE - GUARD_SIZE) // 4
     return carve(InputBuffers, buffer, 0, Dims(n, 0, 0, 0))[0]
 
 
@@ -88,14 +107,17 @@ def staged_inputs(buffer):
 def check_and_stage(t, q, v, wrench, buffer):
     """Check (t, q, q̇, wrench), then copy them into ``buffer``; returns what it found.
 
-    Nothing is written unless every check passes: t finite, q and q̇ of n entries, the
-    wrench of 3 (a force; the torque is then 0) or 6 (force, torque), every value finite.
-    An accepted call advances the clock of :data:`SPACING_WINDOW` calls and returns
+    Nothing is written unless every check passes: t finite and not before the previous
+    accepted call's, q and q̇ of n entries, the wrench of 3 (a force; the torque is then 0)
+    or 6 (force, torque), every value finite, q within the guard's limits, the force not
+    pulling along the guard's d̂ for its pull steps (that count is the one thing a refused
+    call advances; once reached, every call is refused until ``reset()``). An accepted call
+    advances the clock of :data:`SPACING_WINDOW` calls and returns
     ``SPACING_OFF`` (once) when their mean spacing is off the period. The one copy of the
     checks: :func:`stage_inputs` runs it alone, a law's step kernel first (:func:`step_inputs`;
     :func:`accepted` tells whether the step may follow).
     """
-    n = (buffer.shape[0] - 6 - CLOCK_SIZE) // 2
+    n = (buffer.shape[0] - 6 - CLOCK_SIZE - GUARD_SIZE) // 4
     if not math.isfinite(t):
         return BAD_TIME
     if q.shape[0] != n:
@@ -115,12 +137,30 @@ def check_and_stage(t, q, v, wrench, buffer):
         if not math.isfinite(wrench[i]):
             return WRENCH_NOT_FINITE
     staged = staged_inputs(buffer)
+    clock, guard = staged.clock, staged.guard
+    if clock[STARTED] != 0.0 and t < clock[LAST_TIME]:
+        return TIME_BACKWARDS
+    for i in range(n):
+        if q[i] < staged.lower[i] or q[i] > staged.upper[i]:
+            return Q_OUT_OF_LIMITS
+    if guard[PULLING] >= guard[PULL_STEPS]:
+        return FORCE_PULLS
+    along = 0.0
+    for i in range(3):
+        along += guard[DIRECTION + i] * wrench[i]
+    if along < -guard[PULL_LIMIT]:
+        guard[PULLING] += 1.0
+        if guard[PULLING] >= guard[PULL_STEPS]:
+            return FORCE_PULLS
+    else:
+        guard[PULLING] = 0.0
     for i in range(n):
         staged.q[i] = q[i]
         staged.v[i] = v[i]
     for i in range(6):
         staged.wrench[i] = wrench[i] if i < k else 0.0
-    clock = staged.clock
+    clock[LAST_TIME] = t
+    clock[STARTED] = 1.0
     if clock[CALLS] == 0.0:
         clock[WINDOW_START] = t
     clock[CALLS] += 1.0
@@ -196,11 +236,16 @@ class MeasurementInputs:
         (3,) force.
     force : its force part, (3,).
     buffer : the one array all of them are views of (:class:`InputBuffers`).
+    limit_margin : how far beyond the URDF limits q may read [rad or m] (:meth:`guard`), or
+        None while unguarded.
     """
 
     def __init__(self, joint_names: Sequence[str], period: float) -> None:
         self.joint_names = tuple(joint_names)
         self.period = float(period)
+        self.limit_margin: float | None = None
+        self._pull: tuple[float, float] | None = None
+        self._pulled: ImplausibleForce | None = None  # the error that stopped the calls
         self.use_buffer(new_workspace(input_size(len(self.joint_names))))
         #: calls left that convert before staging (after a call numba's signature refused)
         self.converts_first = 0
@@ -211,19 +256,74 @@ class MeasurementInputs:
         What the old buffer held (the clock of the calls) is carried over.
         """
         old = getattr(self, "buffer", None)
+        views = staged_inputs(buffer)
         if old is not None:
             buffer[:] = old
         else:
             buffer[:] = 0.0
+            views.lower[:], views.upper[:] = -np.inf, np.inf
+            views.guard[PULL_LIMIT] = views.guard[PULL_STEPS] = np.inf
         self.buffer = buffer
-        views = staged_inputs(buffer)
         self.q, self.v, self.wrench, self.clock = views.q, views.v, views.wrench, views.clock
+        self.lower, self.upper, self.guard_state = views.lower, views.upper, views.guard
         self.force = self.wrench[0:3]
         self.clock[PERIOD] = self.period
 
     def reset(self) -> None:
-        """Start the clock of the calls afresh (the next call opens a new window)."""
-        self.clock[CALLS] = 0.0
+        """Start the clock of the calls afresh; clear the pull count.
+
+        The next call opens a new window and may have any t; a controller stopped by a
+        pulling force resumes.
+        """
+        self.clock[CALLS] = self.clock[STARTED] = 0.0
+        self.guard_state[PULLING] = 0.0
+        self._pulled = None
+
+    def guard(
+        self,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        limit_margin: float,
+        direction: np.ndarray | None,
+        pull_limit: float,
+        pull_steps: int,
+    ) -> None:
+        """Arm a driver's checks: q within [lower − margin, upper + margin], and no pull.
+
+        Parameters
+        ----------
+        lower, upper : the URDF's joint limits [rad or m], (n,); a joint without (lower ≥
+            upper, or infinite) is not checked.
+        limit_margin : how far beyond them a reading may be [rad or m], ≥ 0.
+        direction : d̂, the force direction (world, (3,)), along which the force ON the
+            environment must not pull; None: no pull check (a force sensor adapter checks
+            its own reading).
+        pull_limit : a pull beyond this [N] counts...
+        pull_steps : ...and this many calls in a row of it stop the controller.
+        """
+        lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        limited = (lower < upper) & np.isfinite(lower) & np.isfinite(upper)
+        self.lower[:] = np.where(limited, lower - limit_margin, -np.inf)
+        self.upper[:] = np.where(limited, upper + limit_margin, np.inf)
+        self.limit_margin = float(limit_margin)
+        guard = self.guard_state
+        if direction is None:
+            guard[PULL_LIMIT] = guard[PULL_STEPS] = np.inf
+            self._pull = None
+        else:
+            guard[DIRECTION : DIRECTION + 3] = direction
+            guard[PULL_LIMIT], guard[PULL_STEPS] = pull_limit, pull_steps
+            self._pull = (float(pull_limit), float(pull_steps) * self.period)
+        guard[PULLING] = 0.0
+
+    @property
+    def pull_guarded(self) -> bool:
+        """Whether :meth:`guard` armed the pull check."""
+        return self._pull is not None
+
+    def guard_direction(self, direction: np.ndarray) -> None:
+        """The current d̂ (world, (3,)) for the pull check (a curved or estimated surface)."""
+        self.guard_state[DIRECTION : DIRECTION + 3] = direction
 
     def accept(self, t: float, q: object, v: object, measured_wrench: object) -> None:
         """Check and stage one call's measurement, or raise :class:`MeasurementError`.
@@ -283,6 +383,36 @@ class MeasurementInputs:
             return
         if code == BAD_TIME:
             raise MeasurementError(f"compute_torque: t is {t!r}; expected a finite time [s]")
+        if code == TIME_BACKWARDS:
+            raise MeasurementError(
+                f"compute_torque: t = {float(cast(Any, t)):.6g} s is before the previous call's "
+                f"{self.clock[LAST_TIME]:.6g} s: the clock went back (reset() restarts the "
+                "controller and its clock)"
+            )
+        if code == Q_OUT_OF_LIMITS:
+            values = np.asarray(q, dtype=float)
+            index = int(np.flatnonzero((values < self.lower) | (values > self.upper))[0])
+            margin = cast(float, self.limit_margin)
+            raise MeasurementError(
+                f"compute_torque: q[{index}] ({self.joint_names[index]}) is "
+                f"{values[index]:.6g}, outside its URDF limits [{self.lower[index] + margin:.6g}, "
+                f"{self.upper[index] - margin:.6g}] by more than {margin:g}: an encoder offset "
+                "or the joints in another order than joints.names?"
+            )
+        if code == FORCE_PULLS:
+            if self._pulled is not None:  # stopped: the same error until reset()
+                raise self._pulled
+            limit, duration = cast(tuple[float, float], self._pull)
+            direction = self.guard_state[DIRECTION : DIRECTION + 3]
+            along = float(np.dot(direction, np.asarray(wrench, dtype=float)[:3]))
+            self._pulled = ImplausibleForce(
+                float(cast(Any, t)),
+                f"the measured force is {along:.3g} N along the force direction (pulling) for "
+                f"{duration:g} s, beyond {limit:g} N: a contact only pushes; measured_wrench is "
+                "the force the tool exerts ON the environment, world axes (the opposite of an "
+                "F/T sensor's reading and of Franka's external wrench); reset() to resume",
+            )
+            raise self._pulled
         sizes = {
             Q_SIZE: ("q", q, self._joints_expected()),
             V_SIZE: ("v", v, self._joints_expected()),

@@ -12,7 +12,10 @@ from afsmc_pin.controllers.controller import Controller, ControllerContext, Cont
 from afsmc_pin.controllers.friction_compensation import friction_compensation
 from afsmc_pin.controllers.gains.model_gains import sliding_mode_rates, start_model
 from afsmc_pin.controllers.measurement.feedback import Feedback, FeedbackBuffers
-from afsmc_pin.controllers.measurement.measurement_inputs import CLOCK_SIZE  # noqa: F401 - named in layouts
+from afsmc_pin.controllers.measurement.measurement_inputs import (  # noqa: F401 - named in layouts
+    CLOCK_SIZE,
+    GUARD_SIZE,
+)
 from afsmc_pin.controllers.measurement.sensing import FilteredDerivative, TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.decomposition import (
     Decomposition,
@@ -129,7 +132,7 @@ def sliding_mode_layout(name: str, module: str, signals: Any, rest: Any) -> Any:
         name, module, __name__, feedback=FeedbackBuffers, sliding=SlidingSignals,
         signals=signals, state="state_size(n, m)", projectors=SlidingMatrices,
         integrals="l + m + n", settings="SETTINGS", rest=rest,
-        table=("BLOCK + 1", "3 * (l + m + n)"), inputs="2 * n + 6 + CLOCK_SIZE",
+        table=("BLOCK + 1", "3 * (l + m + n)"), inputs="4 * n + 6 + CLOCK_SIZE + GUARD_SIZE",
     )  # fmt: skip
 
 

@@ -24,7 +24,10 @@ from afsmc_pin.controllers.measurement.feedback import (
     FeedbackBuffers,
     measure_on_fixed_surface,
 )
-from afsmc_pin.controllers.measurement.measurement_inputs import CLOCK_SIZE  # noqa: F401 - named in layouts
+from afsmc_pin.controllers.measurement.measurement_inputs import (  # noqa: F401 - named in layouts
+    CLOCK_SIZE,
+    GUARD_SIZE,
+)
 from afsmc_pin.controllers.measurement.sensing import TaskMeasurement
 from afsmc_pin.controllers.sliding_mode.decomposition import (
     right_pseudo_inverse_into,
@@ -110,7 +113,7 @@ def task_space_layout(name: str, module: str, gains: Any) -> Any:
         name, module, __name__, feedback=FeedbackBuffers, step=StepSignals, integral="l",
         gains=gains, settings=PostureSettings, tau="n", state="state_size(n, m)",
         matrices=StepMatrices, table=("BLOCK + 1", "3 * (l + m + n)"),
-        inputs="2 * n + 6 + CLOCK_SIZE",
+        inputs="4 * n + 6 + CLOCK_SIZE + GUARD_SIZE",
     )  # fmt: skip
 
 

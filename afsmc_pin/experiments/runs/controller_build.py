@@ -503,6 +503,12 @@ def load_controller(
         one).
     warm_up : load every kernel now (:meth:`Controller.warm_up`), so that the first call of
         the loop costs what the others do.
+
+    The controller's calls are guarded as a driver's (:meth:`Controller.guard`): a t before
+    the previous call's, a q more than
+    :data:`~afsmc_pin.controllers.measurement.measurement_inputs.LIMIT_MARGIN` outside the
+    URDF limits, and (without a force sensor) a force pulling out of the material are
+    refused; ``setup.controller.guard(...)`` sets other margins.
     """
     if isinstance(config, ControllerConfig):
         if overrides:
@@ -531,6 +537,7 @@ def load_controller(
             AfsmcWarning,
             stacklevel=2,
         )
+    setup.controller.guard()  # a driver's checks: joint limits, a pulling force
     if warm_up:
         setup.controller.warm_up(setup.q0)
     return setup
