@@ -6,7 +6,7 @@ import pytest
 
 from afsmc_pin.cli import main
 from afsmc_pin.experiments.config import PROJECT_ROOT
-from afsmc_pin.experiments.studies.acceptance import judge
+from afsmc_pin.experiments.studies.acceptance import judge, verdict_cell
 from afsmc_pin.experiments.studies.sweep import SweepCase
 from afsmc_pin.experiments.studies.sweep_case import CaseResult
 
@@ -30,6 +30,16 @@ def test_a_run_passes_with_2_percent_force_error_and_2_mm_path_error():
     verdict = judge(CaseResult(CASE, "completed", "", metrics(), None))
     assert verdict.passed and verdict.failures == ()
     assert verdict.force_error_percent == 2.0 and verdict.tangential_error_mm == 2.0
+    assert verdict.orientation_error_deg is None  # no rotation axis measured
+
+
+def test_the_orientation_is_judged_when_the_task_has_rotation_axes():
+    """Within 5° passes and shows in the cell; a task without rotation axes has None."""
+    run = metrics(orientation_error_max_after_3s_deg=2.9)
+    verdict = judge(CaseResult(CASE, "completed", "", run, None))
+    assert verdict.passed and verdict.orientation_error_deg == 2.9
+    assert verdict_cell(verdict) == "✓ 2 % / 2 mm / 2.9°"
+    assert verdict_cell(judge(CaseResult(CASE, "completed", "", metrics(), None))) == "✓ 2 % / 2 mm"
 
 
 def test_each_criterion_fails_on_its_own():
@@ -39,6 +49,10 @@ def test_each_criterion_fails_on_its_own():
     assert judge(CaseResult(CASE, "completed", "", path, None)).failures == ("path error 6 mm",)
     limits = metrics(joint_limit_violations=["joint2"])
     assert judge(CaseResult(CASE, "completed", "", limits, None)).failures == ("joint limits",)
+    rolled = metrics(orientation_error_max_after_3s_deg=67.0)
+    assert judge(CaseResult(CASE, "completed", "", rolled, None)).failures == (
+        "orientation error 67°",
+    )
     lost = judge(CaseResult(CASE, "contact_lost", "contact lost at t = 1 s", metrics(), None))
     assert not lost.passed and lost.failures == ("contact_lost: contact lost at t = 1 s",)
 
@@ -82,6 +96,19 @@ def test_a_long_run_is_judged_on_its_last_half_and_its_posture_drift():
     assert failures(task_position_error_max_m=6e-3) == ("path error 6 mm (last half)",)
     assert failures(null_space_posture_drift_rad_per_min=0.02) == ("posture drift 20 mrad/min",)
     assert failures(null_space_posture_drift_rad_per_min=None) == ()  # n ≤ m: no self-motion
+    assert failures(task_orientation_error_max_deg=5.5) == ("orientation error 5.5° (last half)",)
+    assert failures(task_orientation_error_max_deg=None) == ()  # no rotation axis
+
+
+def test_a_long_run_shows_its_orientation_and_an_unmeasured_drift():
+    run = long_metrics(task_orientation_error_max_deg=0.25)
+    verdict = judge(CaseResult(CASE, "completed", "", run, None), long_horizon=True)
+    assert verdict_cell(verdict) == "✓ 0.1 N / 1 mm / 0.25° / 0.1 mrad/min"
+    unmeasured = long_metrics(
+        null_space_posture_drift_rad_per_min=None, null_space_posture_drift_method="not measured"
+    )
+    verdict = judge(CaseResult(CASE, "completed", "", unmeasured, None), long_horizon=True)
+    assert verdict.passed and verdict_cell(verdict) == "✓ 0.1 N / 1 mm / drift not measured"
 
 
 def test_the_command_writes_the_arm_by_controller_table(tmp_path, capsys):

@@ -11,7 +11,6 @@ from afsmc_pin.experiments.runs.metrics import (
     compute_metrics,
     first_contact_time,
     force_overshoot_percent,
-    posture_drift_rate,
     settling_time,
     tangential_position_error,
     torque_total_variation_rate,
@@ -67,17 +66,6 @@ def test_metrics_of_a_run_shorter_than_the_variation_window_are_strict_json():
     json.dumps(metrics, allow_nan=False)  # raises on NaN
     assert metrics["torque_total_variation_after_0.1s_Nm_per_s"] == [None, None]
     assert metrics["force_overshoot_percent"] is None  # F_d(end) = 0: undefined
-
-
-def test_posture_drift_is_the_walking_speed_over_the_last_half():
-    """A steady walk of 0.02 rad/min along (3, 4)/5 after 60 s; a lap-periodic posture: ~0."""
-    t = np.linspace(0.0, 120.0, 1001)
-    direction = np.array([0.6, 0.8])
-    walking = np.outer(np.maximum(t - 60.0, 0.0) * 0.02 / 60.0, direction)
-    assert posture_drift_rate(t, walking) == pytest.approx(0.02, rel=1e-9)
-    laps = np.outer(0.01 * np.sin(np.pi * t), direction) + 0.05  # 2 s laps, 10 mrad
-    assert posture_drift_rate(t, laps) < 12 * 0.01 / (np.pi * 60.0**2) * 60.0
-    assert posture_drift_rate(t[:4], walking[:4]) is None  # fewer than 3 samples in the window
 
 
 def test_stick_slip_metrics_of_a_sticking_joint_and_a_force_cycle():

@@ -108,6 +108,7 @@ def test_a_panda_wiping_a_circle_holds_its_posture_for_40_s():
     assert result.status == "completed", result.message
     metrics = result.metrics
     assert metrics["task"] == "met", metrics["task_reasons"]
-    assert metrics["null_space_posture_drift_rad_per_min"] < 1e-3  # 5e-6 measured
+    assert metrics["null_space_posture_drift_method"] == "periods"  # 2 s laps from 20 s
+    assert metrics["null_space_posture_drift_rad_per_min"] < 1e-3  # 1.1e-7 measured
     assert metrics["null_space_posture_error_max_rad"] < 0.02
     assert np.abs(result.arrays["ctrl_s_q"][-1]).max() < 5.0  # 1.34 measured

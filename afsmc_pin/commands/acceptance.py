@@ -29,11 +29,14 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         description="Run each controller on each CONFIG (default: configs/arms/*.yaml and "
         "configs/arms/example_robot_data/*.yaml, where no gains are given) and judge each "
         "run: completed, contact kept, mean |F - F_d| over the last 2 s <= 5 % of F_d, "
-        "tangential error after 3 s <= 5 mm, every joint inside its URDF range. Prints a "
+        "tangential error after 3 s <= 5 mm, orientation error after 3 s <= 5 degrees "
+        "(tasks with rotation axes), every joint inside its URDF range. Prints a "
         "markdown table (arms x controllers) and writes it to OUT/acceptance.md with one "
         "results.csv per arm. With --duration every run lasts that long and its last half is "
         "judged: max |F - F_d| within the task's force tolerance (5 % of F_d, at least "
-        "0.5 N), tangential error <= 5 mm, null-space posture drift <= 0.01 rad/min. Exit "
+        "0.5 N), tangential error <= 5 mm, orientation error <= 5 degrees, null-space "
+        "posture drift <= 0.01 rad/min (measured between instants where the references "
+        "repeat, or over a hold). Exit "
         "code 0 if every run passes, 1 if one fails, 2 for bad input.",
     )
     parser.add_argument("configs", nargs="*", metavar="CONFIG")

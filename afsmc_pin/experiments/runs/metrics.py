@@ -7,7 +7,8 @@ from typing import Any
 import numpy as np
 
 from afsmc_pin.experiments.config import TaskCriteria
-from afsmc_pin.experiments.runs.verdict import judge_task
+from afsmc_pin.experiments.runs.posture_drift import posture_drift, reference_state
+from afsmc_pin.experiments.runs.verdict import judge_task, orientation_error_deg
 from afsmc_pin.robot.robot_model import RobotModel
 from afsmc_pin.robot.robot_state import RobotState
 from afsmc_pin.robot.so3 import exp3_into
@@ -122,22 +123,29 @@ def joint_limit_violation(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -
     return np.maximum(np.maximum(below, above), 0.0)
 
 
-def null_space_posture_vectors(
-    robot: RobotModel, task: TaskSpace, q: np.ndarray, q_d: np.ndarray, samples: int = 1000
-) -> tuple[np.ndarray, np.ndarray]:
-    """J⁻(q)(q − q_d) with the true model's J⁻ = I − J⁺J, on about ``samples`` log rows.
+def null_space_posture_at(
+    robot: RobotModel, task: TaskSpace, q: np.ndarray, q_d: np.ndarray, rows: np.ndarray
+) -> np.ndarray:
+    """J⁻(q)(q − q_d) with the true model's J⁻ = I − J⁺J on the log ``rows`` [rad], (rows, n).
 
     The part of the posture error that the task does not fix: the self-motion the J⁻ s_q
-    term of eq. (16) must hold. Returns the row indices and the vectors [rad], (rows, n).
+    term of eq. (16) must hold.
     """
-    rows = np.unique(np.r_[np.arange(0, len(q), max(len(q) // samples, 1)), len(q) - 1])
     zeros = np.zeros(robot.nq)
     vectors = np.empty((len(rows), robot.nq))
     for i, row in enumerate(rows):
         J = RobotState(robot, task, q[row], zeros).J
         J_minus = np.eye(robot.nq) - np.linalg.pinv(J) @ J
         vectors[i] = J_minus @ (q[row] - q_d[row])
-    return rows, vectors
+    return vectors
+
+
+def null_space_posture_vectors(
+    robot: RobotModel, task: TaskSpace, q: np.ndarray, q_d: np.ndarray, samples: int = 1000
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`null_space_posture_at` on about ``samples`` log rows: the rows and the vectors."""
+    rows = np.unique(np.r_[np.arange(0, len(q), max(len(q) // samples, 1)), len(q) - 1])
+    return rows, null_space_posture_at(robot, task, q, q_d, rows)
 
 
 def null_space_posture_error(
@@ -149,30 +157,6 @@ def null_space_posture_error(
     """
     rows, vectors = null_space_posture_vectors(robot, task, q, q_d, samples)
     return rows, np.linalg.norm(vectors, axis=1)
-
-
-def posture_drift_rate(t: np.ndarray, vectors: np.ndarray) -> float | None:
-    """How fast the self-motion drifts: 60 ‖β‖ [rad/min], β the least-squares slope of e(t).
-
-    e(t) = J⁻(q)(q − q_d) (:func:`null_space_posture_vectors`), fitted by e ≈ α + β t over
-    the last half of the run, one slope per joint (β ∈ Rⁿ). A posture that settles, or
-    repeats lap after lap on a cyclic path, has β ≈ 0 (a periodic part of amplitude A and
-    angular frequency ω biases it by at most ~12 A / (ω T²) over a window T); one that
-    walks along the self-motion, as an integral leaking through J⁻ makes it, has ‖β‖ of
-    its walking speed. None with fewer than three samples in the window.
-
-    Parameters
-    ----------
-    t : sample times [s], (N,).
-    vectors : e at those times [rad], (N, n).
-    """
-    window = t >= 0.5 * (float(t[0]) + float(t[-1]))
-    if window.sum() < 3:
-        return None
-    times = t[window] - float(np.mean(t[window]))
-    values = vectors[window] - np.mean(vectors[window], axis=0)
-    slope = times @ values / float(times @ times)
-    return 60.0 * float(np.linalg.norm(slope))
 
 
 def _schmitt_rises(signal: np.ndarray, low: float, high: float) -> np.ndarray:
@@ -241,8 +225,12 @@ def arm_metrics(
     """Metrics of the arm itself: posture (null space), joint limits, torque saturation.
 
     ``null_space_posture_error_*`` (‖J⁻(q − q_d)‖, final and largest) and
-    ``null_space_posture_drift_rad_per_min`` (its drift over the last half of the run,
-    :func:`posture_drift_rate`) are None when n ≤ m (no self-motion). Joint limits are
+    ``null_space_posture_drift_rad_per_min`` (how fast J⁻(q − q_d) walks over the last half
+    of the run, between instants where the references repeat,
+    :func:`~afsmc_pin.experiments.runs.posture_drift.posture_drift`; with
+    ``null_space_posture_drift_method``, ``_start_s`` and ``_period_s``) are None when
+    n ≤ m (no self-motion); the drift is None too when the references neither repeat nor
+    hold over the last half (method ``not measured``). Joint limits are
     the true model's; ``torque_saturated_fraction`` is the fraction of control steps at
     which any joint's torque was clipped at its effort limit (0 with ``torque_limits: none``)
     and ``torque_saturated_joints`` names the joints clipped at least once. Then
@@ -254,16 +242,26 @@ def arm_metrics(
         "null_space_posture_error_final_rad": None,
         "null_space_posture_error_max_rad": None,
         "null_space_posture_drift_rad_per_min": None,
+        "null_space_posture_drift_method": None,
+        "null_space_posture_drift_start_s": None,
+        "null_space_posture_drift_period_s": None,
     }
     if robot.nq > task.m:
         rows, vectors = null_space_posture_vectors(robot, task, q, arrays["q_d"])
         errors = np.linalg.norm(vectors, axis=1)
         metrics["null_space_posture_error_final_rad"] = float(errors[-1])
         metrics["null_space_posture_error_max_rad"] = float(np.max(errors))
-        if "t" in arrays:  # the drift needs the sample times
-            metrics["null_space_posture_drift_rad_per_min"] = posture_drift_rate(
-                arrays["t"][rows], vectors
+        if all(name in arrays for name in ("t", "x_d", "F_d")):  # the drift's references
+            reference = reference_state(arrays["x_d"], arrays["F_d"], arrays["q_d"])
+            drift = posture_drift(
+                arrays["t"],
+                reference,
+                lambda at: null_space_posture_at(robot, task, q, arrays["q_d"], at),
             )
+            metrics["null_space_posture_drift_rad_per_min"] = drift.rate
+            metrics["null_space_posture_drift_method"] = drift.method
+            metrics["null_space_posture_drift_start_s"] = drift.start
+            metrics["null_space_posture_drift_period_s"] = drift.period
     metrics["joint_limit_violation_max_rad"] = float(np.max(violation))
     metrics["joint_limit_violations"] = [
         name for name, value in zip(robot.joint_names, violation, strict=True) if value > 0
@@ -391,6 +389,7 @@ def compute_metrics(
     late = t >= POSITION_AFTER
     tv = torque_total_variation_rate(t, tau, TORQUE_TV_AFTER)
     verdict = judge_task(arrays, axes, position_error, status, criteria, tilt_error_deg)
+    orientation_error = orientation_error_deg(axes, position_error)
     F_measured = arrays.get("F_measured", arrays["F"])[:, 0]
     return {
         **verdict.as_metrics(),
@@ -413,6 +412,11 @@ def compute_metrics(
             axis: (float(np.max(np.abs(position_error[late, i]))) if late.any() else None)
             for i, axis in enumerate(axes)
         },
+        "orientation_error_max_after_3s_deg": (
+            float(np.max(orientation_error[late]))
+            if orientation_error is not None and late.any()
+            else None
+        ),
         "torque_max_abs_Nm": [float(value) for value in np.max(np.abs(tau), axis=0)],
         "torque_total_variation_after_0.1s_Nm_per_s": [_finite_or_none(value) for value in tv],
         "first_contact_time_s": first_contact_time(t, arrays["in_contact"]),

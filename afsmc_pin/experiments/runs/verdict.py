@@ -11,7 +11,7 @@ from typing import Any, NamedTuple, cast
 import numpy as np
 
 from afsmc_pin.experiments.config import TaskCriteria
-from afsmc_pin.robot.task_space import POSITION_AXES
+from afsmc_pin.robot.task_space import ORIENTATION_AXES, POSITION_AXES
 
 #: Default force tolerance: this fraction of |F_d| at the end of the run ...
 FORCE_TOLERANCE_RELATIVE = 0.05
@@ -33,6 +33,8 @@ class TaskVerdict(NamedTuple):
     tilt_error_max : largest error of the tool's tilt to the normal in the window [deg]
         (None: the tool does not follow the normal).
     window_start : time the judged window starts [s].
+    orientation_error_max : largest orientation error in the window [deg], measured and
+        reported, not judged here (:func:`orientation_error_deg`; None: no rotation axis).
     """
 
     met: bool
@@ -42,6 +44,7 @@ class TaskVerdict(NamedTuple):
     position_error_max: float | None
     window_start: float
     tilt_error_max: float | None = None
+    orientation_error_max: float | None = None
 
     def as_metrics(self) -> dict[str, Any]:
         """The verdict as JSON-ready metrics (``task`` is ``met`` or ``missed``)."""
@@ -53,7 +56,21 @@ class TaskVerdict(NamedTuple):
             "task_force_tolerance_N": self.force_tolerance,
             "task_position_error_max_m": self.position_error_max,
             "task_tilt_error_max_deg": self.tilt_error_max,
+            "task_orientation_error_max_deg": self.orientation_error_max,
         }
+
+
+def orientation_error_deg(axes: list[str], error: np.ndarray) -> np.ndarray | None:
+    """The tool's orientation error on each row [deg], (N,); None without rotation axes.
+
+    The norm of the orientation rows of the task error x̃ (``error``, (N, m)): with all of
+    ``rx, ry, rz`` the angle of R R_dᵀ (the SO(3) log), with a subset the norm of the
+    selected components of φ − φ_d (see :func:`~afsmc_pin.robot.task_space.task_error`).
+    """
+    columns = [i for i, axis in enumerate(axes) if axis in ORIENTATION_AXES]
+    if not columns:
+        return None
+    return np.degrees(np.linalg.norm(error[:, columns], axis=1))
 
 
 def judge_task(
@@ -70,7 +87,8 @@ def judge_task(
     ----------
     arrays : the log; ``F`` is the true contact force.
     axes : task axis names.
-    position_error : tangential task position error per row, shape (N, m) [m, rad].
+    position_error : tangential task position error per row, shape (N, m) [m, rad] (its
+        orientation rows the orientation error, :func:`orientation_error_deg`).
     status : how the run ended; anything but ``completed`` misses the task.
     criteria : the config's ``task`` section.
     tilt_error_deg : per row, the error of the tool's tilt to the inward normal [deg] when
@@ -112,4 +130,9 @@ def judge_task(
                 f"the tool's tilt to the surface normal was off by {tilt_max:.3g}° after "
                 f"t = {start:g} s (task.tilt_tolerance {criteria.tilt_tolerance:g}°)"
             )
-    return TaskVerdict(not reasons, reasons, force_error, tolerance, position_max, start, tilt_max)
+    orientation = orientation_error_deg(axes, position_error)
+    orientation_max = None if orientation is None else float(np.max(orientation[window]))
+    return TaskVerdict(
+        not reasons, reasons, force_error, tolerance, position_max, start, tilt_max,
+        orientation_max,
+    )  # fmt: skip

@@ -3,17 +3,23 @@
 For each experiment file and each controller, one run (a sweep over ``controller.type``, in
 worker processes) judged by :func:`judge`: it completes, keeps contact, holds the
 force (mean |F − F_d| over the last 2 s ≤ 5 % of F_d at the end of the run), tracks the
-path (tangential error after 3 s ≤ 5 mm) and keeps every joint inside its URDF range. The
-result is a markdown table (one row per arm, one column per controller) and a CSV of every
-run's metrics.
+path (tangential error after 3 s ≤ 5 mm), holds the tool's orientation (when the task has
+rotation axes: orientation error after 3 s ≤ :data:`ORIENTATION_ERROR_DEG`) and keeps every
+joint inside its URDF range. The result is a markdown table (one row per arm, one column per
+controller) and a CSV of every run's metrics.
 
 A long-horizon acceptance (``duration`` given: every run lasts that long, e.g. 120 s) judges
 the last half of each run instead, where a slow drift shows: max |F − F_d| within the
 task's force tolerance (``task.force_tolerance``, default 5 % of F_d and at least 0.5 N),
-tangential error ≤ 5 mm, and a null-space posture drift of at most
-:data:`POSTURE_DRIFT_RAD_PER_MIN` (``null_space_posture_drift_rad_per_min``, the
-least-squares slope of J⁻(q − q_d) over the last half,
-:func:`~afsmc_pin.experiments.runs.metrics.posture_drift_rate`; arms with n > m only).
+tangential error ≤ 5 mm, orientation error ≤ :data:`ORIENTATION_ERROR_DEG` (rotation axes
+only), and a null-space posture drift of at most :data:`POSTURE_DRIFT_RAD_PER_MIN`
+(``null_space_posture_drift_rad_per_min``: how fast J⁻(q − q_d) walks over the last half,
+measured between instants where the references repeat,
+:func:`~afsmc_pin.experiments.runs.posture_drift.posture_drift`; arms with n > m only; a run
+whose references neither repeat nor hold there is not judged on it and says so).
+
+The orientation error is the angle of R R_dᵀ (the norm of the orientation rows of the task
+error, :func:`~afsmc_pin.experiments.runs.verdict.orientation_error_deg`).
 """
 
 from __future__ import annotations
@@ -33,6 +39,14 @@ from afsmc_pin.experiments.studies.sweep_table import SweepTable
 FORCE_ERROR_FRACTION = 0.05
 #: Largest tangential position error after 3 s [m] (orientation rows are not counted).
 TANGENTIAL_ERROR_M = 5e-3
+#: Largest orientation error of the tool, as the path error (after 3 s; long horizon: over
+#: the last half) [deg], when the task has rotation axes. Measured: the frictionless runs
+#: reach 2.6° at most (impedance on kuka_iiwa_circle, after 3 s and over 60-120 s; every
+#: other arm and controller ≤ 1.9°); with friction the controller does not know, 4.6° on
+#: arms that pass every other criterion, 6.1° on xarm7_aligned; a TIAGo arm rolled by 67°
+#: passed before orientation was judged. (5° turns a point 57 mm up the tool by the 5 mm
+#: the path is allowed.)
+ORIENTATION_ERROR_DEG = 5.0
 #: Largest null-space posture drift of a long-horizon run, over its last half [rad/min].
 POSTURE_DRIFT_RAD_PER_MIN = 0.01
 #: The controllers judged by default.
@@ -52,7 +66,11 @@ class Verdict(NamedTuple):
         the last half) [mm], or None.
     force_error_max_N : long horizon: max |F − F_d| over the last half [N], else None.
     posture_drift_mrad_per_min : long horizon: the null-space posture drift over the last
-        half [mrad/min] (n > m), else None.
+        half [mrad/min] (n > m, measured), else None.
+    orientation_error_deg : largest orientation error after 3 s (long horizon: over the last
+        half) [deg], or None (no rotation axis).
+    posture_drift_unmeasured : long horizon, n > m: the references neither repeat nor hold
+        over the last half, so the drift was not measured (nor judged).
     """
 
     passed: bool
@@ -61,6 +79,8 @@ class Verdict(NamedTuple):
     tangential_error_mm: float | None
     force_error_max_N: float | None = None
     posture_drift_mrad_per_min: float | None = None
+    orientation_error_deg: float | None = None
+    posture_drift_unmeasured: bool = False
 
 
 def judge(result: CaseResult, long_horizon: bool = False) -> Verdict:
@@ -95,9 +115,14 @@ def judge(result: CaseResult, long_horizon: bool = False) -> Verdict:
     tangential_mm = 1e3 * max(tangential) if tangential else None
     if tangential_mm is not None and tangential_mm > 1e3 * TANGENTIAL_ERROR_M:
         failures.append(f"path error {tangential_mm:.3g} mm")
+    orientation = metrics.get("orientation_error_max_after_3s_deg")
+    if orientation is not None and orientation > ORIENTATION_ERROR_DEG:
+        failures.append(f"orientation error {orientation:.3g}°")
     if metrics.get("joint_limit_violations"):
         failures.append("joint limits")
-    return Verdict(not failures, tuple(failures), force_error, tangential_mm)
+    return Verdict(
+        not failures, tuple(failures), force_error, tangential_mm, orientation_error_deg=orientation
+    )
 
 
 def _judge_last_half(metrics: dict[str, Any]) -> Verdict:
@@ -115,13 +140,19 @@ def _judge_last_half(metrics: dict[str, Any]) -> Verdict:
     tangential_mm = None if position is None else 1e3 * float(position)
     if tangential_mm is not None and tangential_mm > 1e3 * TANGENTIAL_ERROR_M:
         failures.append(f"path error {tangential_mm:.3g} mm (last half)")
+    orientation = metrics.get("task_orientation_error_max_deg")
+    if orientation is not None and orientation > ORIENTATION_ERROR_DEG:
+        failures.append(f"orientation error {orientation:.3g}° (last half)")
     drift = metrics.get("null_space_posture_drift_rad_per_min")
     drift_mrad = None if drift is None else 1e3 * float(drift)
     if drift is not None and drift > POSTURE_DRIFT_RAD_PER_MIN:
         failures.append(f"posture drift {drift_mrad:.3g} mrad/min")
     if metrics.get("joint_limit_violations"):
         failures.append("joint limits")
-    return Verdict(not failures, tuple(failures), None, tangential_mm, force_error, drift_mrad)
+    return Verdict(
+        not failures, tuple(failures), None, tangential_mm, force_error, drift_mrad,
+        orientation, metrics.get("null_space_posture_drift_method") == "not measured",
+    )  # fmt: skip
 
 
 class AcceptanceTable(NamedTuple):
@@ -156,7 +187,7 @@ class AcceptanceTable(NamedTuple):
         """One row per experiment: per controller ✓ with (force error %, path error mm) or ✗ why."""
         lines = markdown_table(
             ["experiment", *self.controllers],
-            ([name, *map(_cell, verdicts)] for name, verdicts in self.verdicts()),
+            ([name, *map(verdict_cell, verdicts)] for name, verdicts in self.verdicts()),
         )
         passed = sum(v.passed for _, verdicts in self.verdicts() for v in verdicts)
         total = sum(len(verdicts) for _, verdicts in self.verdicts())
@@ -164,33 +195,46 @@ class AcceptanceTable(NamedTuple):
         if self.duration is None:
             legend = (
                 "✓ force error % of F_d over the last 2 s / largest tangential error after 3 s "
-                "in mm"
+                "in mm / largest orientation error after 3 s in degrees (rotation axes)"
             )
         else:
             legend = (
                 f"{self.duration:g} s runs, judged from {self.duration / 2:g} s: ✓ max |F − F_d| "
-                "in N / largest tangential error in mm / null-space posture drift in mrad/min "
-                "(n > m)"
+                "in N / largest tangential error in mm / largest orientation error in degrees "
+                "(rotation axes) / null-space posture drift in mrad/min (n > m)"
             )
         lines.append(f"{passed} of {total} runs pass ({legend}).")
         return "\n".join(lines)
 
 
-def _cell(verdict: Verdict) -> str:
+def verdict_cell(verdict: Verdict) -> str:
+    """A table cell: ✓ and the numbers (force / path / orientation / drift) or ✗ and why."""
     if verdict.force_error_max_N is not None:  # long horizon
         parts = [f"{verdict.force_error_max_N:.2g} N"]
         if verdict.tangential_error_mm is not None:
             parts.append(f"{verdict.tangential_error_mm:.2g} mm")
+        if verdict.orientation_error_deg is not None:
+            parts.append(f"{verdict.orientation_error_deg:.2g}°")
         if verdict.posture_drift_mrad_per_min is not None:
             parts.append(f"{verdict.posture_drift_mrad_per_min:.2g} mrad/min")
+        elif verdict.posture_drift_unmeasured:
+            parts.append("drift not measured")
         detail = " / ".join(parts)
-    elif verdict.force_error_percent is not None and verdict.tangential_error_mm is not None:
-        detail = f"{verdict.force_error_percent:.2g} % / {verdict.tangential_error_mm:.2g} mm"
     else:
-        detail = ""
+        detail = short_detail(verdict)
     if verdict.passed:
         return f"✓ {detail}"
     return "✗ " + "; ".join(verdict.failures)
+
+
+def short_detail(verdict: Verdict) -> str:
+    """A short-horizon verdict's numbers: force error % / path error mm [/ orientation °]."""
+    if verdict.force_error_percent is None or verdict.tangential_error_mm is None:
+        return ""
+    detail = f"{verdict.force_error_percent:.2g} % / {verdict.tangential_error_mm:.2g} mm"
+    if verdict.orientation_error_deg is not None:
+        detail += f" / {verdict.orientation_error_deg:.2g}°"
+    return detail
 
 
 def run_acceptance(

@@ -3,11 +3,11 @@
 Each config runs with the same joint dynamics on the true plant for every joint (Coulomb,
 static and viscous friction, armature: ``robot.friction`` and ``robot.armature``). A run
 passes if it passes acceptance (:func:`~afsmc_pin.experiments.studies.acceptance.judge`: mean
-force error over the last 2 s, path after 3 s...) and meets its task (the run's ``task``
-verdict: max |F − F_d| over its last second within tolerance, which a stick-slip cycle
-that averages out does not). By default
-the controller does not know them (its model is the URDF's); with ``known`` it is told
-(``estimates.robot.friction`` and ``estimates.robot.armature`` the plant's) and compensates
+force error over the last 2 s, path and orientation after 3 s...) and meets its task (the
+run's ``task`` verdict: max |F − F_d| over its last second within tolerance, which a
+stick-slip cycle that averages out does not). By default the controller does not know
+them (its model is the URDF's); with ``known`` it is told (``estimates.robot.friction``
+and ``estimates.robot.armature`` the plant's) and compensates
 (``controller.friction_compensation``). The runs go through the acceptance sweeps (one
 executor for every run). A cell that fails says why in numbers: the stick-slip of the
 force (range, amplitude and frequency over the second half of the run) and the joints
@@ -29,6 +29,7 @@ from afsmc_pin.experiments.studies.acceptance import (
     AcceptanceTable,
     Verdict,
     judge,
+    short_detail,
 )
 from afsmc_pin.experiments.studies.sweep import Sweep
 from afsmc_pin.experiments.studies.sweep_case import CaseResult
@@ -163,7 +164,8 @@ class FrictionStudy(NamedTuple):
             "",
             f"{passed} of {total} runs pass; {self.dynamics.describe()}, {told}; "
             f"{self.duration:g} s each. ✓: force error % of F_d over the last 2 s / largest "
-            "tangential error after 3 s in mm; ✗: what failed (the acceptance criteria, and "
+            "tangential error after 3 s in mm / largest orientation error after 3 s in degrees "
+            "(rotation axes); ✗: what failed (the acceptance criteria, and "
             "max |F − F_d| over the last second against the task's tolerance), then the force "
             "over the second half of the run (range, ± half its peak-to-peak at the rate of "
             f"its cycles) and the joints stuck ≥ {100 * STUCK_NOTE_FRACTION:.0f} % of that "
@@ -191,11 +193,7 @@ def study_verdict(result: CaseResult) -> Verdict:
 def _cell(result: CaseResult) -> str:
     verdict = study_verdict(result)
     if verdict.passed:
-        return (
-            f"✓ {verdict.force_error_percent:.2g} % / {verdict.tangential_error_mm:.2g} mm"
-            if verdict.force_error_percent is not None and verdict.tangential_error_mm is not None
-            else "✓"
-        )
+        return f"✓ {short_detail(verdict)}".rstrip()
     note = stick_slip_note(result.metrics)
     return "✗ " + "; ".join(verdict.failures) + (f"; {note}" if note else "")
 
