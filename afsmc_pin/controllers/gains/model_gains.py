@@ -72,6 +72,17 @@ POSITION_BANDWIDTH_RATIO = 3.0
 INTEGRAL_STABILITY_MARGIN = 6.0
 #: Largest ω_c Δt before the period is too long to resolve the contact oscillation.
 CONTACT_RESOLUTION = 0.5
+#: Model error a derived switching gain K_p is sized to reject, as a fraction of the model's
+#: own torque at the task (the paper's masses ×0.9: |ΔG| = 0.1 |G|) (:func:`switching_gain`).
+MODEL_ERROR_FRACTION = 0.1
+#: The task's force tolerance as :class:`~afsmc_pin.experiments.config.TaskCriteria` defaults
+#: it: 5 % of |F_d|, at least 0.5 N; a sign relay's force ripple is kept to
+#: :data:`CHATTER_TOLERANCE_FRACTION` of it (:func:`switching_gain`).
+FORCE_TOLERANCE_FRACTION, FORCE_TOLERANCE_MIN = 0.05, 0.5
+CHATTER_TOLERANCE_FRACTION = 0.2
+#: How far a derived force integral k_iF stays below the largest one that no contact
+#: stiffness destabilises (:func:`force_integral_rate`).
+FORCE_INTEGRAL_MARGIN = 2.0
 
 
 class StartModel(NamedTuple):
@@ -383,3 +394,136 @@ def translational_stiffness(stiffness: np.ndarray, rotation: np.ndarray) -> np.n
     R = np.diag(np.asarray(rotation, dtype=float))
     coupling = stiffness @ R
     return stiffness - coupling @ np.linalg.pinv(R @ stiffness @ R, rcond=1e-12) @ coupling.T
+
+
+def force_integral_limit(start: StartModel, stiffness: np.ndarray, damping: np.ndarray) -> float:
+    """The largest force-integral gain k_iF [1/s] that no contact stiffness k > 0 destabilises.
+
+    With Ĉq̇ + Ĝ and the reference's acceleration compensated the task-space loop is
+    Λ̂ ẍ̃ + D ẋ̃ + K x̃ = −d̂ (F̃ + k_iF ∫F̃) with F̃ = k p, p = d̂ᵀ x̃ the indentation: a force
+    integral on a contact is an integral on p times k. With h(s) = Λ̂ s² + D s + K in an
+    orthonormal basis (B, d̂), B across d̂, the free rows give x̃_f = −h_ff⁻¹ h_fd p and d̂'s
+    row the scalar loop H(s) + k (1 + k_iF / s) = 0, H = h_dd − h_df h_ff⁻¹ h_fd the arm as
+    the force loop meets it (passive: Re(H(jν)/jν) ≥ 0). A root on the imaginary axis at
+    s = jν needs k = −Re H(jν) and k_iF = −ν Im H / Re H; below the smallest such k_iF
+    over ν (where Re H < 0) no k puts a root on the axis, and k_iF → 0 is stable, so the
+    loop is stable for every contact. For the derived gains (K = ω² S Λ̂ S, D = 2ω S Λ̂ S +
+    c d̂d̂ᵀ, every free mode at ω) it is, with r = Λ̂_dd − m_F ≥ 0,
+
+        Re H = −ν² [m_F + r ω² (ω² + 3ν²) / (ω² + ν²)²],  Im H = ν [c + 2ω r ν⁴ / (ω² + ν²)²]:
+
+    below ω the free springs hold the free directions and d̂ moves Λ̂_dd (up to 9/8 of it),
+    above ω only m_F; the scalar test k_iF < c/m_F sees only the second. Where d̂ is no
+    eigenvector of Λ̂ (KR210 at q0: Λ̂_dd = 545 kg, m_F = 34 kg, c = 1020 N·s/m, ω = 14.9
+    rad/s) a contact whose mode √(k/Λ̂_dd) falls below ω needs k_iF < c/Λ̂_dd: the bound is
+    1.85 1/s (6.98 1/s at k = 10⁵ N/m, where k_iF = 10 oscillated at 2.3 Hz). Where d̂ is an
+    eigenvector (r = 0) it is c/m_F for every k.
+
+    Parameters
+    ----------
+    start : the estimated model at q0.
+    stiffness, damping : the law's K and D [N/m, N·s/m], (m, m).
+    """
+    d = start.direction_task
+    values, vectors = np.linalg.eigh(np.eye(len(d)) - np.outer(d, d))
+    Q = np.column_stack([vectors[:, values > 0.5], d])
+    inertia, spring, damper = (Q.T @ A @ Q for A in (start.Lambda, stiffness, damping))
+    nu = np.geomspace(1e-3, np.pi / start.period, 4000)
+    h = -(nu**2)[:, None, None] * inertia + 1j * nu[:, None, None] * damper + spring
+    f = inertia.shape[0] - 1
+    H = h[:, f, f]
+    if f > 0:
+        try:
+            coupling = np.linalg.solve(h[:, :f, :f], h[:, :f, f:])
+        except np.linalg.LinAlgError:  # Λ̂ singular across d̂ (its pseudo-inverse)
+            coupling = np.linalg.pinv(h[:, :f, :f]) @ h[:, :f, f:]
+        H = H - (h[:, f:, :f] @ coupling)[:, 0, 0]
+    crossing = H.real < 0
+    if not np.any(crossing):
+        return float("inf")
+    return float(np.min(-nu[crossing] * H.imag[crossing] / H.real[crossing]))
+
+
+def force_integral_rate(
+    start: StartModel, stiffness: np.ndarray, damping: np.ndarray, bandwidth: float
+) -> float:
+    """k_iF = min(ω_b, k_iF,max / :data:`FORCE_INTEGRAL_MARGIN`) [1/s].
+
+    k_iF,max from :func:`force_integral_limit`, the bound over every contact stiffness (the
+    softest contacts set it; at the estimated k̂ the margin is larger). Where d̂ is an
+    eigenvector of Λ̂, k_iF,max = c/m_F = 2 ω_p f and k_iF = ω_b unless the sampled-loop
+    factor f of :func:`task_space_gains` is below 1/3 (ω_p = 3 ω_b).
+    """
+    limit = force_integral_limit(start, stiffness, damping)
+    return float(min(bandwidth, limit / FORCE_INTEGRAL_MARGIN))
+
+
+def largest_force(context: ControllerContext, horizon: float = 10.0) -> float:
+    """The largest |F_d| over the first ``horizon`` seconds [N], sampled every 10 ms."""
+    force = context.references.force
+    times = np.linspace(0.0, horizon, int(round(horizon / 0.01)) + 1)
+    return float(max(abs(float(force.sample(float(t)).value[0])) for t in times))
+
+
+class SwitchingGain(NamedTuple):
+    """A sign relay's derived gain and what sized it (:func:`switching_gain`).
+
+    Attributes
+    ----------
+    gain : K_p per coordinate of σ = Tᵀ s [N·m], (n,).
+    rejected : |T⁻¹ Δz| it is sized to dominate (before the chatter cap) [N·m], (n,).
+    ripple : the force ripple its chatter makes on the estimated contact [N].
+    scale : the factor (≤ 1) the chatter budget put on ``rejected``.
+    """
+
+    gain: np.ndarray
+    rejected: np.ndarray
+    ripple: float
+    scale: float
+
+
+def switching_gain(
+    start: StartModel, T: np.ndarray, force: float, unmodelled: np.ndarray | None = None
+) -> SwitchingGain:
+    """K_p of a sign relay (SMC1): what eq. (27) asks it to reject, inside the chatter budget.
+
+    **What it must reject.** Eq. (27) needs K_pj ≥ |(T⁻¹ Δz)_j|, Δz = ẑ − z the error of the
+    law's model (per coordinate of σ = Tᵀ s, ``docs/theory/aligned_axes.md``). The
+    controller cannot know Δz (with the estimated model equal to the plant it is 0 and the
+    ideal law holds the force to 1e-10 N); it is sized as :data:`MODEL_ERROR_FRACTION` of
+    the model's torque at the task, τ_F = Ĝ(q0) + J_linᵀ d̂ F (the paper's masses ×0.9,
+    |ΔG| = 0.1 |G|), plus the joint friction the law does not compensate, summed with the
+    worst signs: rejected = 0.1 |T⁻¹ τ_F| + |T⁻¹| F_s.
+
+    **What the sampled loop allows.** Held for one period, a relay of amplitude K_pj moves
+    σ_j by K_pj Δt / m_j (Tᵀ M̂⁻¹ T = diag(m_j)⁻¹ in the inertia coordinates): at the
+    Nyquist rate the relay's limit cycle swings σ by ± K_pj Δt / (2 m_j), and the tool's
+    velocity along d̂ by v = ½ Δt Σ_j |(d̂ᵀ J_lin M̂⁻¹ T)_j| K_pj with the worst signs. On a
+    contact of stiffness k̂ that is a force ripple of k̂ v Δt (the spring's share is k̂ v Δt/4
+    between samples; a contact damping c adds c v, at most k̂ v Δt while c ≤ k̂ Δt). It is
+    kept within :data:`CHATTER_TOLERANCE_FRACTION` of the task's default force tolerance
+    (5 % of |F|, at least 0.5 N) by one factor on ``rejected``. The former K_p = ½ K_D w
+    rejected nothing in particular: it scales with κ m_j, 2.1e4 N·m on the KR210's joint 2,
+    4.4 times the whole gravity torque there, and chattered the force by ±3.56 N.
+
+    Parameters
+    ----------
+    start : the estimated model at q0.
+    T : the law's coordinates (σ = Tᵀ s), (n, n).
+    force : the largest desired force |F_d| [N].
+    unmodelled : torque the law's ẑ leaves out that the model states (the static joint
+        friction F_s when it is not compensated) [N·m], (n,).
+    """
+    T_inv = np.linalg.inv(T)
+    task_torque = start.G + start.jacobian_linear.T @ (start.direction_world * force)
+    rejected = MODEL_ERROR_FRACTION * np.abs(T_inv @ task_torque)
+    if unmodelled is not None:
+        rejected = rejected + np.abs(T_inv) @ np.abs(unmodelled)
+    reach = np.abs(start.direction_world @ start.jacobian_linear @ start.M_inv @ T)
+    velocity = 0.5 * start.period * float(reach @ rejected)
+    ripple = start.stiffness * velocity * start.period
+    budget = CHATTER_TOLERANCE_FRACTION * max(
+        FORCE_TOLERANCE_FRACTION * force, FORCE_TOLERANCE_MIN
+    )
+    scale = 1.0 if ripple <= budget else budget / ripple
+    return SwitchingGain(rejected * scale, rejected, ripple * scale, scale)

@@ -11,7 +11,9 @@ import pydantic
 
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
+from afsmc_pin.controllers.gains.model_gains import largest_force, start_model, switching_gain
 from afsmc_pin.controllers.sliding_mode.ideal import SWITCHING, WIDTH, IdealParams, IdealSMC
+from afsmc_pin.controllers.sliding_mode.law_coordinates import coordinate_matrix
 from afsmc_pin.controllers.sliding_mode.switching import SWITCHING_FUNCTIONS, SWITCHING_KINDS
 
 #: Default width w of the boundary layer of SMC2 [rad/s].
@@ -92,13 +94,23 @@ class SMC(IdealSMC):
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
-        """K_p left out: ½ K_D w (class docstring of :class:`SMCParams`)."""
+        """K_p left out: sized to the model error (sign) or ½ K_D w (class docstring of
+        :class:`SMCParams`)."""
         params = super().with_model_gains(params, context)
         if params.K_p is not None:
             return params
-        width = DEFAULT_BOUNDARY_LAYER if params.boundary_layer is None else params.boundary_layer
-        K_D = gain_vector(params.K_D, context.robot.nq, "controller.K_D")
-        return params.model_copy(update={"K_p": tuple(float(g) for g in 0.5 * K_D * width)})
+        if params.switching == "sign":
+            friction = context.robot.joint_friction
+            gain = switching_gain(
+                start_model(context),
+                coordinate_matrix(params.coordinates, context),
+                largest_force(context),
+                None if params.friction_compensation else friction.static,
+            ).gain
+        else:
+            K_D = gain_vector(params.K_D, context.robot.nq, "controller.K_D")
+            gain = 0.5 * K_D * params.width
+        return params.model_copy(update={"K_p": tuple(float(g) for g in gain)})
 
 
 class SMC2Params(SMCParams):

@@ -12,6 +12,7 @@ from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import MatrixGain, gain_matrix, gain_rows
 from afsmc_pin.controllers.gains.model_gains import (
     POSITION_BANDWIDTH_RATIO,
+    force_integral_rate,
     start_model,
     task_space_gains,
 )
@@ -131,7 +132,10 @@ class ImpedanceParams(TaskSpaceParams):
     inertia, K = ω_p² S_x Λ̂ S_x and D = 2ω_p S_x Λ̂ S_x + 2 m_F ω_p d̂d̂ᵀ
     (:func:`~afsmc_pin.controllers.gains.model_gains.task_space_gains`, lowered if the period
     cannot hold them; along the force direction the force loop, not a spring, sets the
-    contact, and d̂ keeps its own damper), and force_ki = ω_b.
+    contact, and d̂ keeps its own damper), and force_ki = min(ω_b, k_iF,max / 2), k_iF,max the
+    largest integral no contact stiffness destabilises with the law's K, D and Λ̂
+    (:func:`~afsmc_pin.controllers.gains.model_gains.force_integral_rate`: where d̂ is not an
+    eigenvector of Λ̂ the free springs make d̂ move Λ̂_dd, not m_F, below their frequency).
     The paper configs give the gains tuned on the paper's arm (3000 N/m, 800 N·s/m, force_ki
     2: the lowest overshoot among those that settle within 2 s on a grid, nominal case at
     1 ms) and no inertia feed-forward (the baseline as the paper's comparisons ran it).
@@ -205,8 +209,13 @@ class Impedance(TaskSpaceController):
         derived = {
             "stiffness": gain_rows(gains.stiffness),
             "damping": gain_rows(gains.damping + gains.force_damping * np.outer(d, d)),
-            "force_ki": params.bandwidth,
         }
-        return params.model_copy(
-            update={name: derived[name] for name in names if getattr(params, name) is None}
-        )
+        update = {name: derived[name] for name in names[:2] if getattr(params, name) is None}
+        if params.force_ki is None:  # from the K and D the law runs with, given or derived
+            m = len(d)
+            K, D = (
+                gain_matrix(update.get(name, getattr(params, name)), m, f"controller.{name}")
+                for name in names[:2]
+            )
+            update["force_ki"] = force_integral_rate(start, K, D, params.bandwidth)
+        return params.model_copy(update=update)
