@@ -522,8 +522,6 @@ def switching_gain(
     reach = np.abs(start.direction_world @ start.jacobian_linear @ start.M_inv @ T)
     velocity = 0.5 * start.period * float(reach @ rejected)
     ripple = start.stiffness * velocity * start.period
-    budget = CHATTER_TOLERANCE_FRACTION * max(
-        FORCE_TOLERANCE_FRACTION * force, FORCE_TOLERANCE_MIN
-    )
+    budget = CHATTER_TOLERANCE_FRACTION * max(FORCE_TOLERANCE_FRACTION * force, FORCE_TOLERANCE_MIN)
     scale = 1.0 if ripple <= budget else budget / ripple
     return SwitchingGain(rejected * scale, rejected, ripple * scale, scale)

@@ -94,8 +94,7 @@ class SMC(IdealSMC):
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
-        """K_p left out: sized to the model error (sign) or ½ K_D w (class docstring of
-        :class:`SMCParams`)."""
+        """K_p left out: sized to the model error (sign), or ½ K_D w (:class:`SMCParams`)."""
         params = super().with_model_gains(params, context)
         if params.K_p is not None:
             return params

@@ -210,7 +210,9 @@ class Impedance(TaskSpaceController):
             "stiffness": gain_rows(gains.stiffness),
             "damping": gain_rows(gains.damping + gains.force_damping * np.outer(d, d)),
         }
-        update = {name: derived[name] for name in names[:2] if getattr(params, name) is None}
+        update: dict[str, Any] = {
+            name: derived[name] for name in names[:2] if getattr(params, name) is None
+        }
         if params.force_ki is None:  # from the K and D the law runs with, given or derived
             m = len(d)
             K, D = (
