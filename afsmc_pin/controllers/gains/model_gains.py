@@ -396,7 +396,12 @@ def translational_stiffness(stiffness: np.ndarray, rotation: np.ndarray) -> np.n
     return stiffness - coupling @ np.linalg.pinv(R @ stiffness @ R, rcond=1e-12) @ coupling.T
 
 
-def force_integral_limit(start: StartModel, stiffness: np.ndarray, damping: np.ndarray) -> float:
+def force_integral_limit(
+    start: StartModel,
+    stiffness: np.ndarray,
+    damping: np.ndarray,
+    integral: np.ndarray | None = None,
+) -> float:
     """The largest force-integral gain k_iF [1/s] that no contact stiffness k > 0 destabilises.
 
     With Ĉq̇ + Ĝ and the reference's acceleration compensated the task-space loop is
@@ -419,17 +424,27 @@ def force_integral_limit(start: StartModel, stiffness: np.ndarray, damping: np.n
     1.85 1/s (6.98 1/s at k = 10⁵ N/m, where k_iF = 10 oscillated at 2.3 Hz). Where d̂ is an
     eigenvector (r = 0) it is c/m_F for every k.
 
+    A proportional force gain k_pF (the hybrid law) only scales the contact: H + k (1 + k_pF)
+    (1 + k_iF / ((1 + k_pF) s)), so its bound is (1 + k_pF) times this one.
+
     Parameters
     ----------
     start : the estimated model at q0.
-    stiffness, damping : the law's K and D [N/m, N·s/m], (m, m).
+    stiffness, damping : the task force's K and D as the law applies them, −K x̃ − D ẋ̃
+        [N/m, N·s/m], (m, m).
+    integral : a position integral's K_I, −K_I ∫x̃ [N/(m·s)], (m, m), if the law has one.
     """
     d = start.direction_task
     values, vectors = np.linalg.eigh(np.eye(len(d)) - np.outer(d, d))
     Q = np.column_stack([vectors[:, values > 0.5], d])
-    inertia, spring, damper = (Q.T @ A @ Q for A in (start.Lambda, stiffness, damping))
-    nu = np.geomspace(1e-3, np.pi / start.period, 4000)
-    h = -(nu**2)[:, None, None] * inertia + 1j * nu[:, None, None] * damper + spring
+    zero = np.zeros_like(stiffness)
+    inertia, spring, damper, summed = (
+        Q.T @ A @ Q
+        for A in (start.Lambda, stiffness, damping, zero if integral is None else integral)
+    )
+    nu = np.geomspace(1e-3, np.pi / start.period, 4000)[:, None, None]
+    h = -(nu**2) * inertia + 1j * nu * damper + spring + summed / (1j * nu)
+    nu = nu[:, 0, 0]
     f = inertia.shape[0] - 1
     H = h[:, f, f]
     if f > 0:

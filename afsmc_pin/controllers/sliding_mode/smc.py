@@ -25,10 +25,14 @@ class SMCParams(IdealParams):
 
     ``K_D`` [N·m·s/rad]: as for the ideal law. ``K_p`` [N·m]: the switching gain; eq. (27)
     needs K_pj ≥ |Δz_j| (on the paper's arm with masses ×0.9 the gravity error alone is
-    |ΔG| ≤ 11.4 N·m; the paper configs give 20). Left out, K_p = ½ K_D w (w the boundary
-    layer, :data:`DEFAULT_BOUNDARY_LAYER` for ``sign``): inside the layer the switching term
-    then adds at most half of K_D to the loop gain, which keeps the sampled loop inside its
-    bound. ``switching``: φ = ``sign``
+    |ΔG| ≤ 11.4 N·m; the paper configs give 20). Left out, with ``sign``: the model error it
+    must reject, 10 % of the model's torque at the task plus the joint friction the law does
+    not compensate, scaled down if its chatter (σ_j moves K_pj Δt/m_j per period) would
+    ripple the force on the estimated contact by more than a fifth of the task's default
+    tolerance (:func:`~afsmc_pin.controllers.gains.model_gains.switching_gain`); with a
+    boundary layer, K_p = ½ K_D w: inside the layer the switching term then adds at most
+    half of K_D to the loop gain, which keeps the sampled loop inside its bound.
+    ``switching``: φ = ``sign``
     (SMC1, the default here), ``tanh`` (φ = tanh(s/w), the sigmoid of SMC2; the logistic
     2/(1 + e^(−s/w)) − 1 equals tanh(s/2w)) or ``saturation`` (φ = sat(s/w), the classical
     boundary layer). ``boundary_layer`` w [rad/s] applies to ``tanh`` and ``saturation``

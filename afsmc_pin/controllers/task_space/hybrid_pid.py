@@ -11,7 +11,9 @@ from afsmc_pin.compiled import kernel
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import MatrixGain, gain_matrix, gain_rows
 from afsmc_pin.controllers.gains.model_gains import (
+    FORCE_INTEGRAL_MARGIN,
     POSITION_BANDWIDTH_RATIO,
+    force_integral_limit,
     position_integral_rate,
     start_model,
     task_space_gains,
@@ -158,7 +160,10 @@ class HybridPIDParams(TaskSpaceParams):
     (:mod:`~afsmc_pin.controllers.gains.model_gains`): along d̂ the tool of inertia m_F on the
     surface k̂ is the loop m_F ẍ + c_F ẋ + (1 + k_pF) k̂ x = …, critically damped by
     c_F = 2 √(m_F k̂ (1 + k_pF)); the integral makes F̃ decay at min(ω_b, ω_f/5) with
-    ω_f = √((1 + k_pF) k̂ / m_F), so k_iF = (1 + k_pF) min(ω_b, ω_f/5); the free directions
+    ω_f = √((1 + k_pF) k̂ / m_F), so k_iF = (1 + k_pF) min(ω_b, ω_f/5, k_iF,max/2), k_iF,max
+    the largest integral that no contact stiffness destabilises with the free directions'
+    gains and Λ̂ (:func:`~afsmc_pin.controllers.gains.model_gains.force_integral_limit`: the
+    tool moves m_F along d̂ only above the free modes, Λ̂_dd below them); the free directions
     get K_P and K_D in the task-space inertia, natural frequency ω_p =
     POSITION_BANDWIDTH_RATIO ω_b on every free mode
     (:func:`~afsmc_pin.controllers.gains.model_gains.task_space_gains`), and K_I = ω_i K_t, K_t
@@ -250,7 +255,6 @@ class HybridPID(TaskSpaceController):
             np.eye(len(d)) - np.outer(d, d),
         )
         derived = {
-            "force_ki": (1.0 + params.force_kp) * min(params.bandwidth, force_frequency / 5),
             "force_damping": gains.force_damping,
             "position_stiffness": gain_rows(gains.stiffness),
             "position_damping": gain_rows(gains.damping),
@@ -269,7 +273,27 @@ class HybridPID(TaskSpaceController):
             start, stiffness, position_damping, np.eye(len(d)) - np.outer(d, d), params.bandwidth
         )
         rotation = np.array([axis not in POSITION_AXES for axis in context.task.axes])
-        derived["position_ki"] = gain_rows(rate * translational_stiffness(stiffness, rotation))
+        position_ki = (
+            rate * translational_stiffness(stiffness, rotation)
+            if params.position_ki is None
+            else gain_matrix(params.position_ki, len(d), "controller.position_ki")
+        )
+        derived["position_ki"] = gain_rows(position_ki)
+        # The force integral on the contact, with the free directions as the kernel applies
+        # them (S_x K, S_x D, S_x K_I) and c_F along d̂: no contact stiffness destabilises it.
+        across = np.eye(len(d)) - np.outer(d, d)
+        force_damping = (
+            gains.force_damping if params.force_damping is None else params.force_damping
+        )
+        limit = force_integral_limit(
+            start,
+            across @ stiffness,
+            across @ position_damping + force_damping * np.outer(d, d),
+            across @ position_ki,
+        )
+        derived["force_ki"] = (1.0 + params.force_kp) * min(
+            params.bandwidth, force_frequency / 5, limit / FORCE_INTEGRAL_MARGIN
+        )
         return params.model_copy(
             update={name: derived[name] for name in names if getattr(params, name) is None}
         )
