@@ -11,7 +11,9 @@ import pydantic
 
 from afsmc_pin.controllers.controller import CONTROLLERS, ControllerContext
 from afsmc_pin.controllers.gains.gain import Gain, gain_vector
+from afsmc_pin.controllers.gains.model_gains import largest_force, start_model, switching_gain
 from afsmc_pin.controllers.sliding_mode.ideal import SWITCHING, WIDTH, IdealParams, IdealSMC
+from afsmc_pin.controllers.sliding_mode.law_coordinates import coordinate_matrix
 from afsmc_pin.controllers.sliding_mode.switching import SWITCHING_FUNCTIONS, SWITCHING_KINDS
 
 #: Default width w of the boundary layer of SMC2 [rad/s].
@@ -23,10 +25,14 @@ class SMCParams(IdealParams):
 
     ``K_D`` [N·m·s/rad]: as for the ideal law. ``K_p`` [N·m]: the switching gain; eq. (27)
     needs K_pj ≥ |Δz_j| (on the paper's arm with masses ×0.9 the gravity error alone is
-    |ΔG| ≤ 11.4 N·m; the paper configs give 20). Left out, K_p = ½ K_D w (w the boundary
-    layer, :data:`DEFAULT_BOUNDARY_LAYER` for ``sign``): inside the layer the switching term
-    then adds at most half of K_D to the loop gain, which keeps the sampled loop inside its
-    bound. ``switching``: φ = ``sign``
+    |ΔG| ≤ 11.4 N·m; the paper configs give 20). Left out, with ``sign``: the model error it
+    must reject, 10 % of the model's torque at the task plus the joint friction the law does
+    not compensate, scaled down if its chatter (σ_j moves K_pj Δt/m_j per period) would
+    ripple the force on the estimated contact by more than a fifth of the task's default
+    tolerance (:func:`~afsmc_pin.controllers.gains.model_gains.switching_gain`); with a
+    boundary layer, K_p = ½ K_D w: inside the layer the switching term then adds at most
+    half of K_D to the loop gain, which keeps the sampled loop inside its bound.
+    ``switching``: φ = ``sign``
     (SMC1, the default here), ``tanh`` (φ = tanh(s/w), the sigmoid of SMC2; the logistic
     2/(1 + e^(−s/w)) − 1 equals tanh(s/2w)) or ``saturation`` (φ = sat(s/w), the classical
     boundary layer). ``boundary_layer`` w [rad/s] applies to ``tanh`` and ``saturation``
@@ -92,13 +98,22 @@ class SMC(IdealSMC):
 
     @classmethod
     def with_model_gains(cls, params: Any, context: ControllerContext) -> Any:
-        """K_p left out: ½ K_D w (class docstring of :class:`SMCParams`)."""
+        """K_p left out: sized to the model error (sign), or ½ K_D w (:class:`SMCParams`)."""
         params = super().with_model_gains(params, context)
         if params.K_p is not None:
             return params
-        width = DEFAULT_BOUNDARY_LAYER if params.boundary_layer is None else params.boundary_layer
-        K_D = gain_vector(params.K_D, context.robot.nq, "controller.K_D")
-        return params.model_copy(update={"K_p": tuple(float(g) for g in 0.5 * K_D * width)})
+        if params.switching == "sign":
+            friction = context.robot.joint_friction
+            gain = switching_gain(
+                start_model(context),
+                coordinate_matrix(params.coordinates, context),
+                largest_force(context),
+                None if params.friction_compensation else friction.static,
+            ).gain
+        else:
+            K_D = gain_vector(params.K_D, context.robot.nq, "controller.K_D")
+            gain = 0.5 * K_D * params.width
+        return params.model_copy(update={"K_p": tuple(float(g) for g in gain)})
 
 
 class SMC2Params(SMCParams):
