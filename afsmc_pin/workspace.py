@@ -306,7 +306,7 @@ def _carve_in_kernels(declaration, buffer, start, dims):
         "    at = start",
     ]
     cls = declaration.instance_class
-    namespace: dict[str, Any] = {
+    namespace = {
         "__name__": getattr(cls, "names_module", cls.__module__),  # the function's module
         "_borrowed_vector": _borrowed_vector,
         "_borrowed_matrix": _borrowed_matrix,

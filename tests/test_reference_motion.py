@@ -41,6 +41,7 @@ def qdot_r_at(controller: IdealSMC, t: float, q: np.ndarray, v: np.ndarray, inte
         strict=True,
     ):
         surface.error_integral[:] = integral  # a view of the controller's integrals
+    controller.inputs.reset()  # probed at any t, back and forth: the calls' clock restarts
     controller.compute_torque(t, q, v, wall_wrench(controller, q))
     sliding, motion = controller.last, controller.motion
     assert sliding is not None and motion is not None
