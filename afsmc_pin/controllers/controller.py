@@ -198,7 +198,7 @@ class Controller(Plugin):
                 if self.friction_compensation is not None:
                     self.compensate_friction()
                 return self._tau
-        if inputs.pull_guarded and self.force_sensor is None:
+        if inputs.pull_guarded:  # (never with a sensor adapter: guard() leaves it off)
             inputs.guard_direction(self.feedback.force_direction_world[0])  # d̂ may move
         if self._stopped is not None:  # latched by the sensor's pull check until reset()
             raise self._stopped

@@ -244,7 +244,6 @@ class MeasurementInputs:
         self.joint_names = tuple(joint_names)
         self.period = float(period)
         self.limit_margin: float | None = None
-        self._pull: tuple[float, float] | None = None
         self._pulled: ImplausibleForce | None = None  # the error that stopped the calls
         self.use_buffer(new_workspace(input_size(len(self.joint_names))))
         #: calls left that convert before staging (after a call numba's signature refused)
@@ -309,17 +308,15 @@ class MeasurementInputs:
         guard = self.guard_state
         if direction is None:
             guard[PULL_LIMIT] = guard[PULL_STEPS] = np.inf
-            self._pull = None
         else:
             guard[DIRECTION : DIRECTION + 3] = direction
             guard[PULL_LIMIT], guard[PULL_STEPS] = pull_limit, pull_steps
-            self._pull = (float(pull_limit), float(pull_steps) * self.period)
         guard[PULLING] = 0.0
 
     @property
     def pull_guarded(self) -> bool:
         """Whether :meth:`guard` armed the pull check."""
-        return self._pull is not None
+        return bool(np.isfinite(self.guard_state[PULL_LIMIT]))
 
     def guard_direction(self, direction: np.ndarray) -> None:
         """The current d̂ (world, (3,)) for the pull check (a curved or estimated surface)."""
@@ -402,8 +399,9 @@ class MeasurementInputs:
         if code == FORCE_PULLS:
             if self._pulled is not None:  # stopped: the same error until reset()
                 raise self._pulled
-            limit, duration = cast(tuple[float, float], self._pull)
-            direction = self.guard_state[DIRECTION : DIRECTION + 3]
+            guard = self.guard_state
+            limit, duration = guard[PULL_LIMIT], guard[PULL_STEPS] * self.period
+            direction = guard[DIRECTION : DIRECTION + 3]
             along = float(np.dot(direction, np.asarray(wrench, dtype=float)[:3]))
             self._pulled = ImplausibleForce(
                 float(cast(Any, t)),
